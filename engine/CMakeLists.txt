@@ -1,0 +1,22 @@
+# The engine: one static library per layer, lowest first. A layer names only layers
+# before it in DEPENDS (shared/docs/architecture.md). No Qt and no VTK here.
+configure_file(include/persona/core/version.h.in
+               ${PROJECT_BINARY_DIR}/engine/include/persona/core/version.h @ONLY)
+
+persona_add_engine_library(core
+  SOURCES src/core/error.cpp src/core/progress.cpp src/core/files.cpp src/core/random.cpp
+          src/core/parallel.cpp src/core/landmarks.cpp src/core/pts.cpp src/core/text.cpp
+          src/core/classes.cpp src/core/image.cpp
+  PRIVATE_LIBS persona_resources_data TBB::tbb opencv_core opencv_imgproc opencv_imgcodecs
+  PUBLIC_LIBS Threads::Threads)
+
+persona_add_engine_library(geometry
+  SOURCES src/geometry/procrustes.cpp src/geometry/hausdorff.cpp
+  DEPENDS core)
+
+persona_add_engine_library(scan
+  SOURCES src/scan/bosphorus.cpp
+  DEPENDS geometry
+  PRIVATE_LIBS opencv_core opencv_imgproc pcl_common pcl_kdtree pcl_search)
+
+add_subdirectory(cli)

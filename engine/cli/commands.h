@@ -1,0 +1,17 @@
+#pragma once
+// The list of subcommands. Each lives in its own cmd_*.cpp and registers itself here.
+#include <vector>
+
+#include "common.h"
+
+namespace persona::cli {
+
+void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+
+inline std::vector<Registrar> allCommands() {
+  return {
+      &registerScanInfo,
+  };
+}
+
+}  // namespace persona::cli

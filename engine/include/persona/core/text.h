@@ -1,0 +1,21 @@
+#pragma once
+// Small text-parsing helpers shared by the readers of text formats.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace persona::text {
+
+std::string_view trim(std::string_view s);
+// Splits on runs of blanks (space, tab, CR).
+std::vector<std::string_view> splitBlanks(std::string_view s);
+// Splits on a separator, keeping empty fields; fields are trimmed.
+std::vector<std::string_view> split(std::string_view s, char separator);
+// Whole-field numeric parses (locale-independent); "nan"/"inf" parse and are returned as such.
+std::optional<double> toDouble(std::string_view s);
+std::optional<long> toLong(std::string_view s);
+// Shortest representation that reads back to the same double.
+std::string formatDouble(double v);
+
+}  // namespace persona::text

@@ -1,0 +1,3 @@
+# Standard data compiled into the engine (looked up with persona::resource()).
+persona_embed_resources(persona_resources_data FILES
+  README.md)
