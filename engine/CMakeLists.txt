@@ -19,4 +19,9 @@ persona_add_engine_library(scan
   DEPENDS geometry
   PRIVATE_LIBS opencv_core opencv_imgproc pcl_common pcl_kdtree pcl_search)
 
+persona_add_engine_library(prep
+  SOURCES src/prep/work_folder.cpp
+  DEPENDS scan
+  PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
 add_subdirectory(cli)
