@@ -16,12 +16,18 @@ persona_add_engine_library(geometry
 
 persona_add_engine_library(scan
   SOURCES src/scan/bosphorus.cpp
+          src/scan/depth_map.cpp src/scan/contour.cpp
   DEPENDS geometry
   PRIVATE_LIBS opencv_core opencv_imgproc pcl_common pcl_kdtree pcl_search)
 
+persona_add_engine_library(mask
+  SOURCES src/mask/mask_topology.cpp
+  DEPENDS scan
+  PRIVATE_LIBS OpenMeshCore opencv_core opencv_imgproc nlohmann_json::nlohmann_json)
+
 persona_add_engine_library(prep
   SOURCES src/prep/work_folder.cpp
-  DEPENDS scan
+  DEPENDS mask
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)
