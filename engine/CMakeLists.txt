@@ -27,6 +27,7 @@ persona_add_engine_library(mask
 
 persona_add_engine_library(prep
   SOURCES src/prep/work_folder.cpp
+          src/prep/preprocessor.cpp
   DEPENDS mask
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 

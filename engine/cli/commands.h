@@ -8,11 +8,13 @@ namespace persona::cli {
 
 void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerMaskStandard(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
       &registerScanInfo,
       &registerMaskStandard,
+      &registerPrep,
   };
 }
 

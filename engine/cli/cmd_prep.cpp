@@ -1,0 +1,79 @@
+// persona prep: preprocesses a scan database into a work folder (landmarks, contours,
+// control masks, quality flags, summary).
+#include <chrono>
+#include <filesystem>
+
+#include "commands.h"
+#include "persona/core/error.h"
+#include "persona/prep/preprocessor.h"
+
+namespace persona::cli {
+
+namespace {
+struct Options {
+  std::string db, out, landmarks;
+};
+
+int run(Command& c, const Options& o) {
+  Session session(c.common);
+  const ScanListing listing = listScans(o.db, o.landmarks);
+  const Preprocessor preprocessor;
+  const WorkFolder work(o.out);
+  const auto start = std::chrono::steady_clock::now();
+  PrepSummary summary;
+  bool cancelled = false;
+  try {
+    summary = preprocessDatabase(listing, work, preprocessor, {}, c.common.threads,
+                                 session.progress("prep"));
+  } catch (const Cancelled&) {
+    cancelled = true;
+  }
+  session.finishProgress();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (cancelled) {
+    session.warn("prep: cancelled; results so far are in " + work.root().string() +
+                 " (summary.json lists the scans not run)");
+    return kCancelled;
+  }
+  for (const auto& i : summary.items)
+    if (i.outcome == PrepItem::Outcome::Failed) session.warn("error: " + i.error);
+  const int accepted = summary.count(PrepItem::Outcome::Accepted);
+  const int rejected = summary.count(PrepItem::Outcome::Rejected);
+  const int failed = summary.count(PrepItem::Outcome::Failed);
+  session.say(std::to_string(summary.items.size()) + " scans: " + std::to_string(accepted) +
+              " accepted, " + std::to_string(rejected) + " rejected, " + std::to_string(failed) +
+              " failed, " + std::to_string(summary.skipped.size()) + " skipped -> " +
+              work.summaryFile().string());
+  nlohmann::json failures = nlohmann::json::array();
+  for (const auto& i : summary.items)
+    if (i.outcome == PrepItem::Outcome::Failed) failures.push_back({{"scan", i.scan}, {"error", i.error}});
+  session.emitJson({{"scans", summary.items.size()},
+                    {"accepted", accepted},
+                    {"rejected", rejected},
+                    {"failed", failed},
+                    {"skipped", summary.skipped.size()},
+                    {"failures", failures},
+                    {"seconds", seconds},
+                    {"summary", work.summaryFile().string()}});
+  return failed ? kSomeFailed : kOk;
+}
+}  // namespace
+
+void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
+  auto c = std::make_unique<Command>();
+  auto o = std::make_shared<Options>();
+  c->app = app.add_subcommand(
+      "prep", "Preprocess a scan database: 2D->3D registration, hole filling, depth, contour, control masks");
+  c->app->add_option("--db", o->db, "Database folder (Bosphorus layout)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  c->app->add_option("--out", o->out, "Work folder to write (scans/, summary.json)")->required();
+  c->app->add_option("--landmarks", o->landmarks,
+                     "Folder with the .pts iBUG landmark files (default: beside the scans)")
+      ->check(CLI::ExistingDirectory);
+  addCommonOptions(c->app, c->common);
+  c->run = [o](Command& self) { return run(self, *o); };
+  commands.push_back(std::move(c));
+}
+
+}  // namespace persona::cli

@@ -1,0 +1,339 @@
+#include "persona/prep/preprocessor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "persona/core/error.h"
+#include "persona/core/files.h"
+#include "persona/core/image.h"
+#include "persona/core/parallel.h"
+#include "persona/core/pts.h"
+#include "persona/scan/depth_map.h"
+
+namespace persona {
+
+void PreprocessOptions::Check() const {
+  contour.Check();
+  if (minRegistrationPoints < 3)
+    throw InvalidArgument("minRegistrationPoints must be >= 3 (a 2D similarity needs 2, 3 to check it)");
+  if (!(maxRegistrationResidual > 0 && maxRegistrationResidual <= 1))
+    throw InvalidArgument("maxRegistrationResidual must be in (0, 1]");
+  if (!(maxMaskRms > 0)) throw InvalidArgument("maxMaskRms must be > 0");
+  if (maxHolesLeft < 0) throw InvalidArgument("maxHolesLeft must be >= 0");
+}
+
+// ---------------------------------------------------------------- reading
+
+namespace {
+std::filesystem::path siblingOf(const ScanFiles& f, const char* ext) {
+  for (const auto* p : {&f.bnt, &f.lm2, &f.lm3, &f.png, &f.pts})
+    if (!p->empty()) return std::filesystem::path(*p).replace_extension(ext);
+  return f.id.stem() + ext;
+}
+const std::filesystem::path& need(const ScanFiles& f, const std::filesystem::path& p,
+                                  const char* ext, const char* what) {
+  if (p.empty()) throw IoError(std::string("missing ") + what, siblingOf(f, ext));
+  return p;
+}
+}  // namespace
+
+ScanInputs readScanInputs(const ScanFiles& f) {
+  ScanInputs in;
+  in.id = f.id;
+  in.grid = readBnt(need(f, f.bnt, ".bnt", "depth grid (.bnt)"));
+  in.lm2File = need(f, f.lm2, ".lm2", "2D landmark file (.lm2)").string();
+  in.lm2 = readLm2(f.lm2);
+  in.lm3 = readLm3(need(f, f.lm3, ".lm3", "3D landmark file (.lm3)")).points;
+  in.ptsFile = need(f, f.pts, ".pts", "iBUG landmark file (.pts; run a tracker or give --landmarks)").string();
+  in.pts = readPts(f.pts, ibug::kCount);
+  readImageSize(need(f, f.png, ".png", "image (.png)"), in.imageWidth, in.imageHeight);
+  return in;
+}
+
+// ---------------------------------------------------------------- one scan
+
+Preprocessor::Preprocessor(PreprocessOptions options, const MaskTopology& mask)
+    : options_(std::move(options)), mask_(mask) {
+  options_.Check();
+  for (int k : MaskTopology::kStablePoints)
+    if (k >= mask_.vertexCount()) throw InvalidArgument("mask lacks a stable point");
+}
+
+ScanResult Preprocessor::run(const ScanFiles& files, const ScanCorrection* correction) const {
+  return run(readScanInputs(files), correction);
+}
+
+namespace {
+void flag(ScanResult& r, std::string code, std::string message, bool severe) {
+  r.flags.push_back({std::move(code), std::move(message), severe});
+}
+std::string listOf(const std::vector<int>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size() && i < 8; ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  if (v.size() > 8) s += ", ...";
+  return s;
+}
+}  // namespace
+
+ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) const {
+  ScanResult r;
+  r.id = in.id;
+  r.className = in.id.className();
+  if (in.pts.size() != static_cast<std::size_t>(ibug::kCount))
+    throw FormatError("expected 68 points, found " + std::to_string(in.pts.size()), in.ptsFile);
+
+  // 1. 2D→3D registration: image (x, −y) of the .lm2 points onto x, y of the .lm3 points.
+  Points2 from, to;
+  for (int i = 0; i < bosphorus::kCount; ++i)
+    if (in.lm2[i] && in.lm3[i]) {
+      from.emplace_back(in.lm2[i]->x(), -in.lm2[i]->y());
+      to.push_back(in.lm3[i]->head<2>());
+    }
+  r.registrationPoints = static_cast<int>(from.size());
+  if (r.registrationPoints < options_.minRegistrationPoints)
+    throw FormatError("only " + std::to_string(from.size()) +
+                          " landmarks in both .lm2 and .lm3 (need " +
+                          std::to_string(options_.minRegistrationPoints) + " to register)",
+                      in.lm2File);
+  const ProcrustesFit<2> reg = procrustes(from, to);
+  r.scan_from_image = reg.to_from_from;
+  r.registrationRms = reg.rms;
+  r.registrationResidual = reg.normalizedResidual;
+  if (reg.normalizedResidual > options_.maxRegistrationResidual)
+    flag(r, "registration_residual",
+         "2D->3D registration residual " + std::to_string(reg.normalizedResidual) + " (rms " +
+             std::to_string(reg.rms) + " mm) above " +
+             std::to_string(options_.maxRegistrationResidual),
+         true);
+
+  // 2. Tracked points into the scan frame, then manual corrections.
+  r.landmarksImage = in.pts;
+  std::vector<int> outside;
+  Points2 xy(ibug::kCount);
+  for (int i = 0; i < ibug::kCount; ++i) {
+    const Point2& p = in.pts[i];
+    if (p.x() < 0 || p.y() < 0 || p.x() > in.imageWidth || p.y() > in.imageHeight)
+      outside.push_back(i);
+    xy[i] = r.scan_from_image.apply(Point2(p.x(), -p.y()));
+  }
+  if (!outside.empty())
+    flag(r, "landmarks_outside_image",
+         std::to_string(outside.size()) + " tracked points outside the image: " + listOf(outside), true);
+  if (correction)
+    for (const auto& [k, p] : correction->landmarks) {
+      if (k < 0 || k >= ibug::kCount || !p.allFinite())
+        throw InvalidArgument("correction of landmark " + std::to_string(k) + " is invalid",
+                              in.id.stem());
+      xy[k] = p;
+      r.corrections.push_back("landmark " + std::to_string(k));
+    }
+
+  // 3. Hole filling inside the hull of the mask's 2D vertices.
+  DepthMap map(std::move(in.grid));
+  const Points2 mask2 = mask_.derive2D(xy);
+  const HoleFillReport holes = map.fillHoles(mask2);
+  r.holesInHull = holes.holesInRegion;
+  r.holesFilled = holes.filled;
+  if (holes.left > options_.maxHolesLeft)
+    flag(r, "unfilled_holes",
+         std::to_string(holes.left) + " holes inside the landmark hull could not be filled", true);
+
+  // 4. Depth of the mask vertices (0..67 are the landmarks).
+  std::vector<int> missing;
+  r.mask = mask_.build3D(mask2, [&](const Point2& p) { return map.depthAt(p); }, &missing);
+  r.landmarks.assign(r.mask.begin(), r.mask.begin() + ibug::kCount);
+  if (!missing.empty())
+    flag(r, "landmarks_off_grid",
+         std::to_string(missing.size()) + " mask vertices have no depth (off the grid): " +
+             listOf(missing),
+         true);
+
+  // 5. Face contour.
+  const double zBrow = 0.5 * (r.landmarks[17].z() + r.landmarks[26].z());
+  FaceContour contour;
+  if (std::isfinite(r.landmarks[ibug::kNoseTip].z()) && std::isfinite(zBrow))
+    contour = estimateContour(map, r.landmarks[ibug::kNoseTip], zBrow, options_.contour);
+  else
+    contour.failure = "nose tip or outer brows have no depth";
+  r.contourCentroid = contour.centroid;
+  r.contour = contour.points;
+  if (correction && !correction->contour.empty()) {
+    if (r.contour.size() != static_cast<std::size_t>(options_.contour.rays))
+      r.contour.assign(options_.contour.rays, Point3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    for (const auto& [k, p] : correction->contour) {
+      if (k < 0 || k >= options_.contour.rays || !p.allFinite())
+        throw InvalidArgument("correction of contour point " + std::to_string(k) + " is invalid",
+                              in.id.stem());
+      const auto z = map.depthAt(p);
+      r.contour[k] = Point3(p.x(), p.y(), z ? *z : std::numeric_limits<double>::quiet_NaN());
+      r.corrections.push_back("contour " + std::to_string(k));
+    }
+    contour.ok = std::all_of(r.contour.begin(), r.contour.end(),
+                             [](const Point3& p) { return p.allFinite(); });
+    if (!contour.ok) contour.failure = "corrected contour still has points without depth";
+  }
+  if (!contour.ok) {
+    flag(r, "contour_failed", "face contour: " + contour.failure, true);
+    r.contour.clear();
+  }
+
+  // 6. Registration to K0 on the six stable points.
+  Points3 stableScan, stableK0;
+  for (int k : MaskTopology::kStablePoints) {
+    stableScan.push_back(r.mask[k]);
+    stableK0.push_back(mask_.neutral()[k]);
+  }
+  bool stableOk = true;
+  for (const auto& p : stableScan) stableOk = stableOk && p.allFinite();
+  if (stableOk) {
+    const ProcrustesFit<3> fit = procrustes(stableScan, stableK0);
+    r.mask_from_scan = fit.to_from_from;
+    r.maskRms = fit.rms;
+    r.maskRegistered.reserve(r.mask.size());
+    for (const auto& p : r.mask) r.maskRegistered.push_back(r.mask_from_scan.apply(p));
+    if (fit.rms > options_.maxMaskRms)
+      flag(r, "mask_registration",
+           "stable points fit K0 with rms " + std::to_string(fit.rms) + " mm (above " +
+               std::to_string(options_.maxMaskRms) + ")",
+           true);
+  } else {
+    flag(r, "mask_registration", "a stable point has no depth: no registration to K0", true);
+    r.maskRegistered = r.mask;
+  }
+
+  // 7. A person's decision overrides the automatic one.
+  bool severe = false;
+  for (const auto& f : r.flags) severe = severe || f.severe;
+  r.status = severe ? ScanStatus::Rejected : ScanStatus::Accepted;
+  if (correction && correction->accepted) {
+    if (*correction->accepted) {
+      r.status = ScanStatus::Accepted;
+      r.corrections.push_back("accepted");
+    } else {
+      r.status = ScanStatus::Rejected;
+      flag(r, "manual_reject",
+           correction->reason.empty() ? "rejected by a person" : correction->reason, true);
+      r.corrections.push_back("rejected");
+    }
+  }
+  // JSON cannot hold NaN: a vertex without depth is written with z = the grid's background.
+  for (auto* pts : {&r.landmarks, &r.mask, &r.maskRegistered})
+    for (auto& p : *pts)
+      if (!std::isfinite(p.z())) p.z() = map.grid().zmin;
+  return r;
+}
+
+// ---------------------------------------------------------------- batch
+
+int PrepSummary::count(PrepItem::Outcome o) const {
+  return static_cast<int>(std::count_if(items.begin(), items.end(),
+                                        [o](const PrepItem& i) { return i.outcome == o; }));
+}
+
+std::string serializePrepSummary(const PrepSummary& s) {
+  using nlohmann::json;
+  json accepted = json::array(), rejected = json::array(), failed = json::array(),
+       skipped = json::array(), notRun = json::array();
+  for (const auto& i : s.items) {
+    switch (i.outcome) {
+      case PrepItem::Outcome::Accepted:
+        accepted.push_back({{"scan", i.scan},
+                            {"registration_rms", i.registrationRms},
+                            {"registration_residual", i.registrationResidual},
+                            {"mask_rms", i.maskRms}});
+        break;
+      case PrepItem::Outcome::Rejected: {
+        json reasons = json::array();
+        for (const auto& f : i.flags)
+          if (f.severe) reasons.push_back({{"code", f.code}, {"message", f.message}});
+        rejected.push_back({{"scan", i.scan},
+                            {"reasons", reasons},
+                            {"registration_rms", i.registrationRms},
+                            {"registration_residual", i.registrationResidual},
+                            {"mask_rms", i.maskRms}});
+        break;
+      }
+      case PrepItem::Outcome::Failed:
+        failed.push_back({{"scan", i.scan}, {"error", i.error}});
+        break;
+      case PrepItem::Outcome::NotRun:
+        notRun.push_back(i.scan);
+        break;
+    }
+  }
+  for (const auto& k : s.skipped)
+    skipped.push_back({{"scan", k.stem}, {"file", k.file.string()}, {"reason", k.reason}});
+  const json j = {{"format", "persona-prep-summary"},
+                  {"version", 1},
+                  {"cancelled", s.cancelled},
+                  {"counts",
+                   {{"scans", s.items.size()},
+                    {"accepted", accepted.size()},
+                    {"rejected", rejected.size()},
+                    {"failed", failed.size()},
+                    {"skipped", skipped.size()},
+                    {"not_run", notRun.size()}}},
+                  {"accepted", accepted},
+                  {"rejected", rejected},
+                  {"failed", failed},
+                  {"skipped", skipped},
+                  {"not_run", notRun}};
+  return j.dump(1) + "\n";
+}
+
+PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& work,
+                               const Preprocessor& preprocessor, const Corrections& corrections,
+                               unsigned threads, const Progress& progress) {
+  PrepSummary summary;
+  summary.skipped = listing.skipped;
+  summary.items.resize(listing.scans.size());
+  std::atomic<std::size_t> done{0};
+  const std::size_t n = listing.scans.size();
+  parallelFor(
+      n,
+      [&](std::size_t k) {
+        const ScanFiles& files = listing.scans[k];
+        PrepItem& item = summary.items[k];
+        item.scan = files.id.stem();
+        if (progress.cancelled()) return;  // keep what is done; the rest stays "not run"
+        const auto resultFile = work.scanFile(files.id);
+        try {
+          const auto c = corrections.find(item.scan);
+          const ScanResult r =
+              preprocessor.run(files, c == corrections.end() ? nullptr : &c->second);
+          writeScanResult(resultFile, r);
+          item.outcome = r.status == ScanStatus::Accepted ? PrepItem::Outcome::Accepted
+                                                          : PrepItem::Outcome::Rejected;
+          item.flags = r.flags;
+          std::stable_partition(item.flags.begin(), item.flags.end(),
+                                [](const QualityFlag& f) { return f.severe; });
+          item.registrationRms = r.registrationRms;
+          item.registrationResidual = r.registrationResidual;
+          item.maskRms = r.maskRms;
+          item.holesLeft = r.holesInHull - r.holesFilled;
+        } catch (const Cancelled&) {
+          return;
+        } catch (const Error& e) {
+          item.outcome = PrepItem::Outcome::Failed;
+          item.error = e.what();
+        } catch (const std::exception& e) {
+          item.outcome = PrepItem::Outcome::Failed;
+          item.error = item.scan + ": internal error: " + e.what();
+        }
+        if (item.outcome == PrepItem::Outcome::Failed) {
+          std::error_code ec;
+          std::filesystem::remove(resultFile, ec);  // no stale result of an earlier run
+        }
+        progress.report(static_cast<double>(++done) / static_cast<double>(n), item.scan);
+      },
+      threads);
+  summary.cancelled = progress.cancelled();
+  ensureDirectory(work.root());
+  writeFileAtomic(work.summaryFile(), serializePrepSummary(summary));
+  if (summary.cancelled) throw Cancelled();
+  return summary;
+}
+
+}  // namespace persona
