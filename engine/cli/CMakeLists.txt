@@ -2,6 +2,6 @@ add_executable(persona
   main.cpp common.cpp cmd_scan_info.cpp)
 target_link_libraries(persona PRIVATE persona_scan CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(persona PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_sources(persona PRIVATE cmd_mask_standard.cpp cmd_prep.cpp)
+target_sources(persona PRIVATE cmd_mask_standard.cpp cmd_prep.cpp cmd_bench.cpp)
 target_link_libraries(persona PRIVATE persona_prep)
 persona_warnings(persona)

@@ -9,12 +9,14 @@ namespace persona::cli {
 void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerMaskStandard(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerBench(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
       &registerScanInfo,
       &registerMaskStandard,
       &registerPrep,
+      &registerBench,
   };
 }
 

@@ -38,6 +38,17 @@ BntGrid makeGrid(int rows, int cols, double step, Z f, H hole) {
     }
   return g;
 }
+ScanInputs inputsOf(const analytic::Face& f, const char* stem) {
+  ScanInputs in;
+  in.id = ScanId::parse(stem);
+  in.grid = f.grid;
+  in.lm2 = f.lm2;
+  in.lm3 = f.lm3;
+  in.pts = f.ibugPx;
+  in.imageWidth = f.width;
+  in.imageHeight = f.height;
+  return in;
+}
 Points2 box(double x0, double y0, double x1, double y1) {
   return {Point2(x0, y0), Point2(x1, y0), Point2(x1, y1), Point2(x0, y1)};
 }
@@ -310,14 +321,7 @@ class TestPrep : public QObject {
   // landmarks land on the surface, every hole in the hull is filled and none outside.
   void preprocessAnalyticScan() {
     const analytic::Face f = analytic::makeFace();
-    ScanInputs in;
-    in.id = ScanId::parse("bs001_LFAU_12_0");
-    in.grid = f.grid;
-    in.lm2 = f.lm2;
-    in.lm3 = f.lm3;
-    in.pts = f.ibugPx;
-    in.imageWidth = f.width;
-    in.imageHeight = f.height;
+    const ScanInputs in = inputsOf(f, "bs001_LFAU_12_0");
     const Preprocessor prep;
     const ScanResult r = prep.run(in);
     for (const auto& fl : r.flags) qWarning("%s: %s", fl.code.c_str(), fl.message.c_str());
@@ -345,14 +349,7 @@ class TestPrep : public QObject {
 
   void correctionsOverride() {
     const analytic::Face f = analytic::makeFace();
-    ScanInputs in;
-    in.id = ScanId::parse("bs001_N_N_0");
-    in.grid = f.grid;
-    in.lm2 = f.lm2;
-    in.lm3 = f.lm3;
-    in.pts = f.ibugPx;
-    in.imageWidth = f.width;
-    in.imageHeight = f.height;
+    const ScanInputs in = inputsOf(f, "bs001_N_N_0");
     ScanCorrection c;
     c.landmarks[48] = Point2(-27, -36);
     c.contour[4] = Point2(0, 60);
@@ -369,14 +366,7 @@ class TestPrep : public QObject {
 
   void scanResultJsonRoundTrip() {
     const analytic::Face f = analytic::makeFace();
-    ScanInputs in;
-    in.id = ScanId::parse("bs002_E_HAPPY_0");
-    in.grid = f.grid;
-    in.lm2 = f.lm2;
-    in.lm3 = f.lm3;
-    in.pts = f.ibugPx;
-    in.imageWidth = f.width;
-    in.imageHeight = f.height;
+    const ScanInputs in = inputsOf(f, "bs002_E_HAPPY_0");
     const ScanResult r = Preprocessor().run(in);
     const ScanResult back = parseScanResult(serializeScanResult(r), "x.json");
     QCOMPARE(back.id.stem(), r.id.stem());
