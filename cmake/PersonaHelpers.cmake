@@ -33,6 +33,7 @@ function(persona_add_test name)
   cmake_parse_arguments(ARG "XVFB" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE Qt6::Test ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     PERSONA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PERSONA_BINARY_DIR="${PROJECT_BINARY_DIR}"

@@ -24,4 +24,9 @@ persona_add_engine_library(prep
   DEPENDS scan
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
+persona_add_engine_library(synth
+  SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
+  DEPENDS scan
+  PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
 add_subdirectory(cli)

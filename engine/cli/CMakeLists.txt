@@ -1,5 +1,5 @@
 add_executable(persona
-  main.cpp common.cpp cmd_scan_info.cpp)
-target_link_libraries(persona PRIVATE persona_scan CLI11::CLI11 nlohmann_json::nlohmann_json)
+  main.cpp common.cpp cmd_scan_info.cpp cmd_synth.cpp)
+target_link_libraries(persona PRIVATE persona_synth persona_prep CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(persona PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 persona_warnings(persona)

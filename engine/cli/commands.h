@@ -7,10 +7,12 @@
 namespace persona::cli {
 
 void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerSynth(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
       &registerScanInfo,
+      &registerSynth,
   };
 }
 

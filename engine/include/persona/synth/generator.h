@@ -1,0 +1,80 @@
+#pragma once
+// The synthetic FACS scan generator: writes a database in the Bosphorus formats (and
+// naming) so that everything downstream runs through the real readers.
+//
+// Each subject is a parametric 3D face (identity: proportions, lip thickness, mouth and eye
+// size, brow mobility, skin tones) rigged with FACS action units as displacement fields
+// (a blendshape basis per AU and side). A scan applies the class's AUs with per-subject
+// intensity, style and asymmetry plus small leakage of other AUs, then renders
+//  - the depth grid (.bnt, ~0.85 mm cells) by z-buffered rasterisation, with scanner holes on
+//    steep surfaces, inside an open mouth, in the eyes and as random dropouts;
+//  - a photo (.png) from a near-frontal camera whose pixels agree with the grid's U, V;
+//  - the 22 hand landmarks (.lm2 pixels, .lm3 mm) with annotator noise, some files missing
+//    a few labels, some .lm3 with the '*' info header;
+//  - the 68 iBUG image landmarks a tracker would report (.pts) with configurable noise;
+//  - ground truth (<stem>.truth.json, see docs in README.md).
+// Deterministic for a seed: every scan draws from its own stream derived from
+// (seed, subject, scan), so output bytes do not depend on threads.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "persona/core/image.h"
+#include "persona/core/landmarks.h"
+#include "persona/core/progress.h"
+#include "persona/scan/bosphorus.h"
+
+namespace persona {
+
+struct SynthOptions {
+  int subjects = 105;
+  std::uint64_t seed = 1;
+  double ptsNoise = 1.0;        // px, sd of the tracker noise in .pts files
+  double handNoise2D = 1.0;     // px, sd of annotator noise in .lm2
+  double handNoise3D = 0.6;     // mm, sd of annotator noise in .lm3
+  double cellSize = 0.85;       // mm between grid cells
+  int imageWidth = 480;
+  int imageHeight = 600;
+  double dropoutRate = 0.002;   // fraction of isolated random hole cells
+  double missingLandmarkRate = 0.04;  // probability that a landmark file lacks labels
+  bool excludedScans = true;    // one YR and one O scan per subject (readers must skip them)
+  int pngCompression = 1;
+  unsigned threads = 0;
+
+  // Throws InvalidArgument naming the option.
+  void check() const;
+};
+
+// The scans generated for every subject, in order: "N" twice, the emotions, the lower-
+// and upper-face AUs, two combined-AU scans, and (excludedScans) YR_R10 and O_EYE.
+std::vector<ScanId> scanPlan(int subject, const SynthOptions& options);
+
+struct SyntheticScan {
+  ScanId id;
+  BntGrid grid;
+  RgbImage image;
+  Bosphorus2 lm2;
+  Lm3File lm3;
+  Points2 pts;                 // with tracker noise
+  Points2 truthImage;          // 68 iBUG, noise-free pixels
+  Points3 truthLandmarks;      // 68 iBUG on the surface, scan frame
+  Points3 truthBosphorus;      // 22, noise-free
+  std::map<std::string, double> actions;  // "AU12L" → intensity applied
+};
+
+// One scan, in memory (what generateDatabase writes).
+SyntheticScan generateScan(const SynthOptions& options, const ScanId& id);
+
+struct SynthSummary {
+  int subjects = 0;
+  int scans = 0;
+  double seconds = 0.0;
+};
+
+// Writes DIR/bsNNN/<stem>.{bnt,lm2,lm3,png,pts,truth.json} and DIR/database.json.
+SynthSummary generateDatabase(const std::filesystem::path& dir, const SynthOptions& options,
+                              const Progress& progress = {});
+
+}  // namespace persona

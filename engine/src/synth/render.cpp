@@ -1,0 +1,234 @@
+#include "render.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace persona::synth {
+
+namespace {
+constexpr double kZmin = -1e9;
+
+struct Vertex {
+  Eigen::Vector3d p;     // scan frame
+  Eigen::Vector3f color;
+  float eye;
+};
+
+template <typename Fn>
+void rasterTriangle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                    int width, int height, Fn&& fn) {
+  const double minX = std::max(0.0, std::ceil(std::min({a.x(), b.x(), c.x()}) - 0.5));
+  const double maxX = std::min(width - 1.0, std::floor(std::max({a.x(), b.x(), c.x()}) - 0.5));
+  const double minY = std::max(0.0, std::ceil(std::min({a.y(), b.y(), c.y()}) - 0.5));
+  const double maxY = std::min(height - 1.0, std::floor(std::max({a.y(), b.y(), c.y()}) - 0.5));
+  if (minX > maxX || minY > maxY) return;
+  const double area = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+  if (std::abs(area) < 1e-12) return;
+  for (int py = static_cast<int>(minY); py <= static_cast<int>(maxY); ++py)
+    for (int px = static_cast<int>(minX); px <= static_cast<int>(maxX); ++px) {
+      const double qx = px + 0.5, qy = py + 0.5;
+      const double w0 = ((b.x() - qx) * (c.y() - qy) - (c.x() - qx) * (b.y() - qy)) / area;
+      const double w1 = ((c.x() - qx) * (a.y() - qy) - (a.x() - qx) * (c.y() - qy)) / area;
+      const double w2 = 1.0 - w0 - w1;
+      if (w0 < -1e-9 || w1 < -1e-9 || w2 < -1e-9) continue;
+      fn(px, py, w0, w1, w2);
+    }
+}
+}  // namespace
+
+Eigen::Vector2d SubjectModel::Camera::project(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d q = rotation * p;
+  return {principal.x() + pixelsPerMm * q.x(), principal.y() - pixelsPerMm * q.y()};
+}
+
+SubjectModel::SubjectModel(const Identity& identity) : rig_(identity) {
+  nx_ = static_cast<int>(std::round(164.0 / step_)) + 1;
+  ny_ = static_cast<int>(std::round(216.0 / step_)) + 1;
+  const std::size_t n = static_cast<std::size_t>(nx_) * ny_;
+  valid_.assign(n, 0);
+  z0_.assign(n, 0.0f);
+  lower_.assign(n, 0.0f);
+  albedo_.assign(n, Eigen::Vector3f::Zero());
+  eye_.assign(n, 0);
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
+      const double x = x0_ + i * step_, y = y1_ - j * step_;
+      if (!rig_.onHead(x, y)) continue;
+      valid_[k] = 1;
+      z0_[k] = static_cast<float>(rig_.neutralZ(x, y));
+      lower_[k] = static_cast<float>(rig_.lowerFace(x, y));
+      albedo_[k] = rig_.albedo(x, y);
+      eye_[k] = rig_.inEye(x, y) ? 1 : 0;
+    }
+  // Quads whose corners straddle the lip seam between the mouth corners open with the mouth.
+  seam_.assign(n, 0);
+  for (int j = 0; j + 1 < ny_; ++j)
+    for (int i = 0; i + 1 < nx_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
+      const float a = lower_[k], b = lower_[k + 1], c = lower_[k + nx_], d = lower_[k + nx_ + 1];
+      const float lo = std::min({a, b, c, d}), hi = std::max({a, b, c, d});
+      if (hi - lo > 0.3f && rig_.betweenMouthCorners(x0_ + (i + 0.5) * step_)) seam_[k] = 1;
+    }
+}
+
+Eigen::Vector3d SubjectModel::pose(const Activation& act, const Pose& p, double x, double y) const {
+  const Eigen::Vector3d d = rig_.displacement(act, x, y);
+  Eigen::Vector3d q(x + d.x(), y + d.y(), rig_.neutralZ(x, y) + d.z());
+  if (p.occludeEye) {
+    // A hand held over the subject's right eye: a flat occluder in front of the face.
+    const double hx = -32.0 * rig_.identity().scale, hy = 32.0 * rig_.identity().scale;
+    if (std::abs(x - hx) < 22.0 && std::abs(y - hy) < 18.0) q.z() = std::max(q.z(), 12.0);
+  }
+  return p.apply(q);
+}
+
+void SubjectModel::render(const Activation& act, const Pose& p, const Camera& camera,
+                          const RenderSettings& settings, Rng& rng, BntGrid& grid,
+                          RgbImage& image) const {
+  const std::size_t n = valid_.size();
+  std::vector<Vertex> verts(n);
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
+      if (!valid_[k]) continue;
+      const double x = x0_ + i * step_, y = y1_ - j * step_;
+      const Eigen::Vector3d d = rig_.displacement(act, x, y);
+      Eigen::Vector3d q(x + d.x(), y + d.y(), z0_[k] + d.z());
+      if (p.occludeEye) q = pose(act, p, x, y);
+      else q = p.apply(q);
+      verts[k] = {q, albedo_[k], static_cast<float>(eye_[k])};
+    }
+
+  // Depth grid layout: fixed extent around the face.
+  const double cs = settings.cellSize;
+  const double gx0 = -80.0, gx1 = 80.0, gy0 = -100.0, gy1 = 106.0;
+  grid.cols = static_cast<int>(std::floor((gx1 - gx0) / cs)) + 1;
+  grid.rows = static_cast<int>(std::floor((gy1 - gy0) / cs)) + 1;
+  grid.zmin = kZmin;
+  const std::size_t cells = grid.size();
+  std::vector<double> zbuf(cells, -std::numeric_limits<double>::infinity());
+  std::vector<char> cellOk(cells, 0);
+  std::vector<float> cellEye(cells, 0.0f);
+
+  image.width = settings.imageWidth;
+  image.height = settings.imageHeight;
+  image.rgb.assign(static_cast<std::size_t>(image.width) * image.height * 3, 0);
+  std::vector<double> ibuf(static_cast<std::size_t>(image.width) * image.height,
+                           -std::numeric_limits<double>::infinity());
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      std::uint8_t* px = image.pixel(x, y);
+      const double t = static_cast<double>(y) / image.height;
+      px[0] = static_cast<std::uint8_t>(70 + 30 * t);
+      px[1] = static_cast<std::uint8_t>(80 + 30 * t);
+      px[2] = static_cast<std::uint8_t>(95 + 25 * t);
+    }
+  const Eigen::Vector3d light = Eigen::Vector3d(-0.35, 0.45, 1.0).normalized();
+  const Eigen::Vector3f cavity(0.22f, 0.07f, 0.08f);
+
+  auto drawTriangle = [&](std::size_t ka, std::size_t kb, std::size_t kc, bool seamQuad) {
+    const Vertex& A = verts[ka];
+    const Vertex& B = verts[kb];
+    const Vertex& C = verts[kc];
+    const Eigen::Vector3d nrm = (B.p - A.p).cross(C.p - A.p);
+    const double len = nrm.norm();
+    if (len < 1e-12) return;
+    // Faces towards the camera have +z normals (counter-clockwise seen from +z).
+    const double nz = nrm.z() / len;
+    const bool open = seamQuad && (std::max({A.p.y(), B.p.y(), C.p.y()}) -
+                                   std::min({A.p.y(), B.p.y(), C.p.y()})) > 1.6;
+    const bool steep = nz < 0.28;
+    if (nz > 0.0) {
+      // Scanner grid.
+      auto toCell = [&](const Eigen::Vector3d& q) {
+        return Eigen::Vector2d((q.x() - gx0) / cs + 0.5, (gy1 - q.y()) / cs + 0.5);
+      };
+      rasterTriangle(toCell(A.p), toCell(B.p), toCell(C.p), grid.cols, grid.rows,
+                     [&](int c, int r, double w0, double w1, double w2) {
+                       const std::size_t k = static_cast<std::size_t>(r) * grid.cols + c;
+                       const double z = w0 * A.p.z() + w1 * B.p.z() + w2 * C.p.z();
+                       if (z <= zbuf[k]) return;
+                       zbuf[k] = z;
+                       cellOk[k] = (!steep && !open) ? 1 : 0;
+                       cellEye[k] = static_cast<float>(w0 * A.eye + w1 * B.eye + w2 * C.eye);
+                     });
+    }
+    // Photo.
+    const Eigen::Vector3d camN = camera.rotation * nrm / len;
+    if (camN.z() <= 0.0) return;
+    const double shade = 0.35 + 0.65 * std::max(0.0, camN.dot(light));
+    const Eigen::Vector2d a = camera.project(A.p), b = camera.project(B.p), c = camera.project(C.p);
+    const double za = (camera.rotation * A.p).z(), zb = (camera.rotation * B.p).z(),
+                 zc = (camera.rotation * C.p).z();
+    rasterTriangle(a, b, c, image.width, image.height,
+                   [&](int x, int y, double w0, double w1, double w2) {
+                     const std::size_t k = static_cast<std::size_t>(y) * image.width + x;
+                     const double z = w0 * za + w1 * zb + w2 * zc;
+                     if (z <= ibuf[k]) return;
+                     ibuf[k] = z;
+                     Eigen::Vector3f col = open ? cavity
+                                                : (static_cast<float>(w0) * A.color +
+                                                   static_cast<float>(w1) * B.color +
+                                                   static_cast<float>(w2) * C.color);
+                     col *= static_cast<float>(shade);
+                     std::uint8_t* px = image.pixel(x, y);
+                     for (int ch = 0; ch < 3; ++ch)
+                       px[ch] = static_cast<std::uint8_t>(std::clamp(col[ch] * 255.0f, 0.0f, 255.0f));
+                   });
+  };
+  for (int j = 0; j + 1 < ny_; ++j)
+    for (int i = 0; i + 1 < nx_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
+      const std::size_t r = k + 1, d = k + nx_, dr = k + nx_ + 1;
+      if (!valid_[k] || !valid_[r] || !valid_[d] || !valid_[dr]) continue;
+      // Row j is above row j+1 (y decreases): (k, d, r) is counter-clockwise seen from +z.
+      drawTriangle(k, d, r, seam_[k]);
+      drawTriangle(r, d, dr, seam_[k]);
+    }
+
+  // Scanner artefacts: random dropouts, a few blobs, specular eyes.
+  std::vector<char> hole(cells, 0);
+  for (std::size_t k = 0; k < cells; ++k) {
+    if (!cellOk[k]) {
+      hole[k] = 1;
+      continue;
+    }
+    if (uniform01(rng) < settings.dropoutRate) hole[k] = 1;
+    if (cellEye[k] > 0.5f && uniform01(rng) < 0.35) hole[k] = 1;
+  }
+  const int blobs = static_cast<int>(uniform(rng, 2, 6));
+  for (int b = 0; b < blobs; ++b) {
+    const int cr = static_cast<int>(uniform(rng, grid.rows * 0.2, grid.rows * 0.8));
+    const int cc = static_cast<int>(uniform(rng, grid.cols * 0.25, grid.cols * 0.75));
+    const double radius = uniform(rng, 1.0, 3.0);
+    for (int r = cr - 4; r <= cr + 4; ++r)
+      for (int c = cc - 4; c <= cc + 4; ++c)
+        if (r >= 0 && c >= 0 && r < grid.rows && c < grid.cols &&
+            std::hypot(r - cr, c - cc) <= radius)
+          hole[static_cast<std::size_t>(r) * grid.cols + c] = 1;
+  }
+
+  for (auto* plane : {&grid.x, &grid.y, &grid.z, &grid.u, &grid.v}) plane->assign(cells, 0.0);
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      const std::size_t k = grid.index(r, c);
+      const double x = gx0 + c * cs, y = gy1 - r * cs;
+      Eigen::Vector3d q(x, y, -60.0);
+      if (!hole[k]) {
+        q.z() = zbuf[k];
+        grid.x[k] = x;
+        grid.y[k] = y;
+        grid.z[k] = zbuf[k];
+      } else {
+        grid.x[k] = grid.y[k] = grid.z[k] = kZmin;
+      }
+      const Eigen::Vector2d uv = camera.project(q);
+      grid.u[k] = std::clamp(uv.x() / image.width, 0.0, 1.0);
+      grid.v[k] = std::clamp(uv.y() / image.height, 0.0, 1.0);
+    }
+}
+
+}  // namespace persona::synth
