@@ -377,13 +377,14 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
   const double mw = mouthHalfWidth_, my = mouthY_;
   // Left and right halves blend over a wide band so asymmetric intensities leave no crease.
   const double sideW = side == 1 ? smoothstep(-25.0, 25.0, x) : 1.0 - smoothstep(-25.0, 25.0, x);
-  const double L = lowerFace(x, y), U = 1.0 - L;
-  const double corner = gauss(x, y, sgn * mw, my, 10.0 * s, 9.0 * s);
-  const double cornerBroad = gauss(x, y, sgn * mw, my, 13.0 * s, 11.0 * s);
-  const double lips = gauss(x, y, 0.0, my, mw * 0.95, 9.0 * s);
-  const double lipsTight = gauss(x, y, 0.0, my, mw * 0.9, 7.0 * s);
+  // Shared terms, evaluated only by the AUs that use them (this is the generator's hot path).
+  const auto lower = [&] { return lowerFace(x, y); };
+  const auto corner = [&] { return gauss(x, y, sgn * mw, my, 10.0 * s, 9.0 * s); };
+  const auto cornerBroad = [&] { return gauss(x, y, sgn * mw, my, 13.0 * s, 11.0 * s); };
+  const auto lips = [&] { return gauss(x, y, 0.0, my, mw * 0.95, 9.0 * s); };
+  const auto lipsTight = [&] { return gauss(x, y, 0.0, my, mw * 0.9, 7.0 * s); };
   const Eye& eye = eyes_[side];
-  const double jawSpan = 1.0 - smoothstep(mw + 15.0 * s, 75.0 * s, std::abs(x));
+  const auto jawSpan = [&] { return 1.0 - smoothstep(mw + 15.0 * s, 75.0 * s, std::abs(x)); };
   Eigen::Vector3d d = Eigen::Vector3d::Zero();
   switch (a) {
     case AU::AU1: {
@@ -416,14 +417,14 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     case AU::AU9: {
       const double w = gauss(x, y, sgn * 12.0 * s, noseBaseY_ + 6.0 * s, 8.0 * s, 9.0 * s);
-      d.y() = 3.5 * st.x() * w + 2.0 * st.y() * U * lips * sideW -
+      d.y() = 3.5 * st.x() * w + 2.0 * st.y() * (1.0 - lower()) * lips() * sideW -
               2.0 * browWeight(side, x, y, 1.0) + eyeLid(eye, x, y, 0.05, 0.2);
       d.z() = -1.0 * w;
       break;
     }
     case AU::AU10: {
-      const double w = U * gauss(x, y, sgn * 8.0 * s, my + 4.0 * s, 12.0 * s, 7.0 * s);
-      d = Eigen::Vector3d(0.3 * sgn * w, 4.0 * st.x() * w + 1.0 * corner * st.y(), 1.0 * w);
+      const double w = (1.0 - lower()) * gauss(x, y, sgn * 8.0 * s, my + 4.0 * s, 12.0 * s, 7.0 * s);
+      d = Eigen::Vector3d(0.3 * sgn * w, 4.0 * st.x() * w + 1.0 * corner() * st.y(), 1.0 * w);
       break;
     }
     case AU::AU12: {
@@ -433,21 +434,21 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     }
     case AU::AU14:
-      d = Eigen::Vector3d(-2.0 * sgn * st.y(), 1.0 * st.x(), -3.0 * st.z()) * corner;
+      d = Eigen::Vector3d(-2.0 * sgn * st.y(), 1.0 * st.x(), -3.0 * st.z()) * corner();
       break;
     case AU::AU15:
-      d = Eigen::Vector3d(1.0 * sgn * st.y(), -5.0 * st.x(), -0.5) * corner;
+      d = Eigen::Vector3d(1.0 * sgn * st.y(), -5.0 * st.x(), -0.5) * corner();
       break;
     case AU::AU16: {
-      const double w = L * gauss(x, y, sgn * 6.0 * s, my - 6.0 * s, 10.0 * s, 8.0 * s);
+      const double w = lower() * gauss(x, y, sgn * 6.0 * s, my - 6.0 * s, 10.0 * s, 8.0 * s);
       d = Eigen::Vector3d(0.8 * sgn * st.y() * w, -5.0 * st.x() * w, 1.5 * w);
       break;
     }
     case AU::AU17: {
-      const double chin = L * gauss(x, y, 0.0, chinY_ + 12.0 * s, 16.0 * s, 12.0 * s);
-      const double lower = L * gauss(x, y, 0.0, my - 5.0 * s, mw * 0.8, 5.0 * s);
-      d = Eigen::Vector3d(0.0, 4.0 * st.x() * chin + 2.5 * st.y() * lower,
-                          2.0 * L * gauss(x, y, 0.0, my - 8.0 * s, 14.0 * s, 8.0 * s)) *
+      const double chin = lower() * gauss(x, y, 0.0, chinY_ + 12.0 * s, 16.0 * s, 12.0 * s);
+      const double lowerLip = lower() * gauss(x, y, 0.0, my - 5.0 * s, mw * 0.8, 5.0 * s);
+      d = Eigen::Vector3d(0.0, 4.0 * st.x() * chin + 2.5 * st.y() * lowerLip,
+                          2.0 * lower() * gauss(x, y, 0.0, my - 8.0 * s, 14.0 * s, 8.0 * s)) *
           sideW;
       break;
     }
@@ -460,52 +461,52 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     }
     case AU::AU20:
-      d = Eigen::Vector3d(6.0 * st.x() * sgn * cornerBroad, -1.5 * cornerBroad, -0.5 * cornerBroad);
-      d.y() -= 0.25 * st.y() * (y - my) * lips * sideW;
+      d = Eigen::Vector3d(6.0 * st.x() * sgn * cornerBroad(), -1.5 * cornerBroad(), -0.5 * cornerBroad());
+      d.y() -= 0.25 * st.y() * (y - my) * lips() * sideW;
       break;
     case AU::AU22:
-      d = Eigen::Vector3d(-0.2 * x * lips, (2.5 * U - 2.5 * L) * st.y() * lips,
-                          5.0 * st.z() * lips) *
+      d = Eigen::Vector3d(-0.2 * x * lips(), (2.5 * (1.0 - lower()) - 2.5 * lower()) * st.y() * lips(),
+                          5.0 * st.z() * lips()) *
           sideW;
       break;
     case AU::AU23:
-      d = Eigen::Vector3d(-1.5 * sgn * corner * st.y(), -0.35 * st.x() * (y - my) * lipsTight * sideW,
-                          -0.5 * lipsTight * sideW);
+      d = Eigen::Vector3d(-1.5 * sgn * corner() * st.y(), -0.35 * st.x() * (y - my) * lipsTight() * sideW,
+                          -0.5 * lipsTight() * sideW);
       break;
     case AU::AU24:
-      d = Eigen::Vector3d(-0.8 * sgn * corner, -0.5 * st.x() * (y - my) * lipsTight * sideW,
-                          -1.5 * st.z() * lips * sideW);
+      d = Eigen::Vector3d(-0.8 * sgn * corner(), -0.5 * st.x() * (y - my) * lipsTight() * sideW,
+                          -1.5 * st.z() * lips() * sideW);
       break;
     case AU::AU25:
-      d.y() = (-3.5 * st.x() * L * gauss(x, y, 0.0, my - 4.0 * s, mw * 0.9, 9.0 * s) +
-               1.0 * U * lips) *
+      d.y() = (-3.5 * st.x() * lower() * gauss(x, y, 0.0, my - 4.0 * s, mw * 0.9, 9.0 * s) +
+               1.0 * (1.0 - lower()) * lips()) *
               sideW;
       break;
     case AU::AU26: {
-      const double j = 12.0 * st.x() * L * jawSpan * sideW;
+      const double j = 12.0 * st.x() * lower() * jawSpan() * sideW;
       const double below = std::clamp((my - y) / 40.0, 0.0, 1.0);
-      d = Eigen::Vector3d(-1.2 * sgn * corner, -j * (0.85 + 0.15 * below), -0.25 * j);
+      d = Eigen::Vector3d(-1.2 * sgn * corner(), -j * (0.85 + 0.15 * below), -0.25 * j);
       break;
     }
     case AU::AU27: {
-      const double j = 24.0 * st.x() * L * jawSpan * sideW;
+      const double j = 24.0 * st.x() * lower() * jawSpan() * sideW;
       const double below = std::clamp((my - y) / 40.0, 0.0, 1.0);
-      d = Eigen::Vector3d(-4.0 * st.y() * sgn * corner, -j * (0.85 + 0.15 * below) + 1.5 * U * lips * sideW,
+      d = Eigen::Vector3d(-4.0 * st.y() * sgn * corner(), -j * (0.85 + 0.15 * below) + 1.5 * (1.0 - lower()) * lips() * sideW,
                           -0.25 * j);
       break;
     }
     case AU::AU28: {
       const double w = gauss(x, y, 0.0, my, mw * 0.85, 6.0 * s);
       const double back = gauss(x, y, 0.0, my, mw * 0.9, 10.0 * s);
-      d = Eigen::Vector3d(-1.5 * sgn * corner, -0.55 * st.x() * (y - my) * w * sideW,
+      d = Eigen::Vector3d(-1.5 * sgn * corner(), -0.55 * st.x() * (y - my) * w * sideW,
                           -7.0 * st.z() * back * sideW);
       break;
     }
     case AU::AU34: {
       const double cheek = gauss(x, y, sgn * 42.0 * s, my + 5.0 * s, 18.0 * s, 18.0 * s);
       const double outer = gauss(x, y, sgn * 50.0 * s, my + 5.0 * s, 16.0 * s, 18.0 * s);
-      d = Eigen::Vector3d(2.5 * sgn * outer + 1.0 * sgn * corner,
-                          -0.25 * st.y() * (y - my) * lipsTight * sideW, 9.0 * st.x() * cheek);
+      d = Eigen::Vector3d(2.5 * sgn * outer + 1.0 * sgn * corner(),
+                          -0.25 * st.y() * (y - my) * lipsTight() * sideW, 9.0 * st.x() * cheek);
       break;
     }
     case AU::AU43:
