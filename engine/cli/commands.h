@@ -7,6 +7,7 @@
 namespace persona::cli {
 
 void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerSynth(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerMaskStandard(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBench(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
@@ -14,6 +15,7 @@ void registerBench(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
 inline std::vector<Registrar> allCommands() {
   return {
       &registerScanInfo,
+      &registerSynth,
       &registerMaskStandard,
       &registerPrep,
       &registerBench,
