@@ -10,3 +10,5 @@ persona_add_test(test_prep SOURCES engine/test_prep.cpp LIBS persona_prep LABELS
 persona_add_test(test_cli_prep SOURCES cli/test_cli_prep.cpp
                  LIBS persona_prep nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(test_cli_prep persona)
+persona_add_test(test_prep_synth SOURCES engine/test_prep_synth.cpp
+                 LIBS persona_prep persona_synth nlohmann_json::nlohmann_json LABELS engine)

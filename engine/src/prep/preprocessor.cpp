@@ -141,13 +141,14 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
          std::to_string(holes.left) + " holes inside the landmark hull could not be filled", true);
 
   // 4. Depth of the mask vertices (0..67 are the landmarks).
-  std::vector<int> missing;
-  r.mask = mask_.build3D(mask2, [&](const Point2& p) { return map.depthAt(p); }, &missing);
+  r.mask = mask_.build3D(mask2, [&](const Point2& p) { return map.depthAt(p); }, &r.missingDepth);
+  for (int k : r.missingDepth) r.mask[k].z() = map.nearestMeasuredDepth(mask2[k]);
   r.landmarks.assign(r.mask.begin(), r.mask.begin() + ibug::kCount);
-  if (!missing.empty())
+  if (!r.missingDepth.empty())
     flag(r, "landmarks_off_grid",
-         std::to_string(missing.size()) + " mask vertices have no depth (off the grid): " +
-             listOf(missing),
+         std::to_string(r.missingDepth.size()) +
+             " mask vertices off the grid (depth of the nearest measured cell used): " +
+             listOf(r.missingDepth),
          true);
 
   // 5. Face contour.
@@ -185,9 +186,7 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
     stableScan.push_back(r.mask[k]);
     stableK0.push_back(mask_.neutral()[k]);
   }
-  bool stableOk = true;
-  for (const auto& p : stableScan) stableOk = stableOk && p.allFinite();
-  if (stableOk) {
+  {
     const ProcrustesFit<3> fit = procrustes(stableScan, stableK0);
     r.mask_from_scan = fit.to_from_from;
     r.maskRms = fit.rms;
@@ -198,9 +197,6 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
            "stable points fit K0 with rms " + std::to_string(fit.rms) + " mm (above " +
                std::to_string(options_.maxMaskRms) + ")",
            true);
-  } else {
-    flag(r, "mask_registration", "a stable point has no depth: no registration to K0", true);
-    r.maskRegistered = r.mask;
   }
 
   // 7. A person's decision overrides the automatic one.
@@ -218,10 +214,6 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
       r.corrections.push_back("rejected");
     }
   }
-  // JSON cannot hold NaN: a vertex without depth is written with z = the grid's background.
-  for (auto* pts : {&r.landmarks, &r.mask, &r.maskRegistered})
-    for (auto& p : *pts)
-      if (!std::isfinite(p.z())) p.z() = map.grid().zmin;
   return r;
 }
 

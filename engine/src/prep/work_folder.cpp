@@ -100,6 +100,7 @@ std::string serializeScanResult(const ScanResult& r) {
       {"contour_centroid", vec<3>(r.contourCentroid)},
       {"mask", points(r.mask)},
       {"mask_registered", points(r.maskRegistered)},
+      {"missing_depth", r.missingDepth},
       {"mask_from_scan", similarity<3>(r.mask_from_scan)},
       {"mask_rms", r.maskRms},
       {"holes", {{"in_hull", r.holesInHull}, {"filled", r.holesFilled}}},
@@ -151,6 +152,12 @@ ScanResult parseScanResult(const std::string& text, const std::string& file) {
   r.contourCentroid = rd.vector<3>(rd.at(j, "contour_centroid", ""), "contour_centroid");
   r.mask = rd.pointList<3, Points3>(rd.at(j, "mask", ""), "mask");
   r.maskRegistered = rd.pointList<3, Points3>(rd.at(j, "mask_registered", ""), "mask_registered");
+  if (j.contains("missing_depth")) {  // added in version 1 files from the start of prep
+    for (const auto& k : j["missing_depth"]) {
+      if (!k.is_number_integer()) rd.fail("missing_depth", "entries must be vertex indices");
+      r.missingDepth.push_back(k.get<int>());
+    }
+  }
   r.mask_from_scan = rd.transform<3>(rd.at(j, "mask_from_scan", ""), "mask_from_scan");
   r.maskRms = rd.number(rd.at(j, "mask_rms", ""), "mask_rms");
   const json& holes = rd.at(j, "holes", "");

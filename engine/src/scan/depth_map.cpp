@@ -136,6 +136,10 @@ std::optional<double> DepthMap::depthAt(const Point2& xy) const {
   return sum / weight;
 }
 
+double DepthMap::nearestMeasuredDepth(const Point2& xy) const {
+  return grid_.z[nearestMeasured(index_->tree, xy, nullptr)];
+}
+
 std::optional<double> DepthMap::nearestDepth(const Point2& xy, double maxDistance) const {
   const Point2 g = gridFromScan(xy);
   const int radius = static_cast<int>(std::ceil(maxDistance / cellSize()));

@@ -56,6 +56,9 @@ class DepthMap {
   // left out and the weights renormalised; nullopt when x, y is outside the grid or all four
   // corners are holes.
   std::optional<double> depthAt(const Point2& xy) const;
+  // z of the measured cell nearest to x, y (kd-tree), however far: a fallback for points
+  // off the grid, which callers must flag.
+  double nearestMeasuredDepth(const Point2& xy) const;
   // Depth of the nearest known cell (measured or filled) within maxDistance mm.
   std::optional<double> nearestDepth(const Point2& xy, double maxDistance) const;
 
