@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "../common/analytic_face.h"
 #include "persona/core/error.h"
@@ -241,8 +242,23 @@ class TestPrep : public QObject {
       }
     }
     for (int i = 0; i < m.vertexCount(); ++i) QVERIFY2(used[i] > 0, qPrintable(QString::number(i)));
-    // K0's 68 points are the mean face of the resource the generator reads.
-    QCOMPARE(m.neutral()[30], Point3(0, 2, 0));
+    // K0 is in the scan frame of the mean face: nose tip at x = z = 0, in front of the rest.
+    QVERIFY(std::abs(m.neutral()[30].x()) < 1e-9 && std::abs(m.neutral()[30].z()) < 1e-9);
+    for (int i = 0; i < m.vertexCount(); ++i)
+      if (i != 30) QVERIFY(m.neutral()[i].z() < 0);
+    // ... and its 68 points are the generator's input, resources/masks/mean_face_ibug68.txt.
+    const std::string text = readTextFile(PERSONA_SOURCE_DIR "/resources/masks/mean_face_ibug68.txt");
+    std::istringstream in(text);
+    std::string line;
+    int i = 0;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream l(line);
+      Point3 p;
+      l >> p.x() >> p.y() >> p.z();
+      QVERIFY((p - m.neutral()[i++]).norm() < 1e-4);  // OpenMesh writes OBJ in float
+    }
+    QCOMPARE(i, 68);
   }
 
   void maskRulesOnKnownPoints() {

@@ -18,7 +18,12 @@
 namespace persona {
 
 using nlohmann::json;
-using MeshT = OpenMesh::TriMesh_ArrayKernelT<>;
+// Double-precision positions: K0 round-trips through its files without float rounding.
+struct MaskMeshTraits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+};
+using MeshT = OpenMesh::TriMesh_ArrayKernelT<MaskMeshTraits>;
 
 namespace {
 constexpr const char* kFormat = "persona-mask";
@@ -307,7 +312,7 @@ void MaskTopology::save(const std::filesystem::path& meshPath,
   std::ostringstream out;
   omlog().disable();  // OpenMesh's writers chat on stdout ("[OBJWriter] : write file")
   omout().disable();
-  if (!OpenMesh::IO::write_mesh(mesh, out, ext, OpenMesh::IO::Options::Default, 10))
+  if (!OpenMesh::IO::write_mesh(mesh, out, ext, OpenMesh::IO::Options::Default, 12))
     throw IoError("cannot write mesh format '" + ext + "'", meshPath);
   json vs = json::array();
   for (int i = 0; i < vertexCount(); ++i) {
