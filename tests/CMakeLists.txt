@@ -6,7 +6,8 @@ persona_add_test(test_synth SOURCES engine/test_synth.cpp LIBS persona_synth LAB
 persona_add_test(test_cli_synth SOURCES cli/test_cli_synth.cpp LIBS persona_scan LABELS "cli;slow"
                  TIMEOUT 900)
 add_dependencies(test_cli_synth persona)
-persona_add_test(test_prep SOURCES engine/test_prep.cpp LIBS persona_prep LABELS engine)
+persona_add_test(test_prep SOURCES engine/test_prep.cpp LIBS persona_prep nlohmann_json::nlohmann_json
+                 LABELS engine)
 persona_add_test(test_cli_prep SOURCES cli/test_cli_prep.cpp
                  LIBS persona_prep nlohmann_json::nlohmann_json LABELS cli)
 add_dependencies(test_cli_prep persona)

@@ -109,11 +109,23 @@ class TestCliPrep : public QObject {
   void cleanDatabaseExitsZero() {
     QTemporaryDir tmp;
     const std::filesystem::path db = tmp.filePath("db").toStdString();
-    analytic::writeScan(db, ScanId::parse("bs001_N_N_0"), analytic::makeFace());
+    const auto stem = analytic::writeScan(db, ScanId::parse("bs001_N_N_0"), analytic::makeFace());
     const Run r = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
                            tmp.filePath("work"), "--quiet"});
     QCOMPARE(r.exitCode, 0);
     QVERIFY2(r.out.contains("1 accepted"), qPrintable(r.out + r.err));
+    // Tracker output kept in another folder: --landmarks finds it, without it the scan fails.
+    const std::filesystem::path lms = tmp.filePath("tracker").toStdString();
+    ensureDirectory(lms);
+    std::filesystem::rename(file(stem, ".pts"), lms / "bs001_N_N_0.pts");
+    const Run without = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
+                                 tmp.filePath("work2"), "--quiet"});
+    QCOMPARE(without.exitCode, 1);
+    QVERIFY2(without.err.contains("bs001_N_N_0.pts: missing iBUG landmark file"), qPrintable(without.err));
+    const Run with = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
+                              tmp.filePath("work3"), "--landmarks", QString::fromStdString(lms.string()),
+                              "--quiet"});
+    QCOMPARE(with.exitCode, 0);
     const Run usage = runCli({"prep", "--out", tmp.filePath("work")});
     QCOMPARE(usage.exitCode, 2);
     QCOMPARE(runCli({"prep", "--help"}).exitCode, 0);

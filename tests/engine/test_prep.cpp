@@ -6,6 +6,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "../common/analytic_face.h"
 #include "persona/core/error.h"
 #include "persona/mask/mask_topology.h"
@@ -401,6 +403,26 @@ class TestPrep : public QObject {
     } catch (const VersionError& e) {
       QVERIFY(std::string(e.what()).find("new.json") != std::string::npos);
     }
+  }
+
+  // Ctrl-C during a batch: the scans done are kept, the summary says which were not run.
+  void batchCancelKeepsWhatIsDone() {
+    QTemporaryDir tmp;
+    const std::filesystem::path db = tmp.filePath("db").toStdString();
+    const analytic::Face f = analytic::makeFace();
+    for (const char* stem : {"bs001_N_N_0", "bs001_N_N_1", "bs002_N_N_0", "bs003_N_N_0"})
+      analytic::writeScan(db, ScanId::parse(stem), f);
+    const WorkFolder work(tmp.filePath("work").toStdString());
+    auto cancel = std::make_shared<std::atomic<bool>>(false);
+    const Progress progress([&](double fraction, const std::string&) {
+      if (fraction >= 0.5) cancel->store(true);  // the user presses Ctrl-C after two scans
+    }, cancel);
+    QVERIFY_THROWS_EXCEPTION(Cancelled, preprocessDatabase(listScans(db), work, Preprocessor(), {}, 1, progress));
+    const auto summary = nlohmann::json::parse(readTextFile(work.summaryFile()));
+    QVERIFY(summary["cancelled"].get<bool>());
+    QCOMPARE(summary["counts"]["accepted"].get<int>(), 2);
+    QCOMPARE(summary["not_run"].size(), std::size_t(2));
+    QCOMPARE(work.loadAll().size(), std::size_t(2));
   }
 
   void optionsCheck() {
