@@ -144,12 +144,23 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
   r.mask = mask_.build3D(mask2, [&](const Point2& p) { return map.depthAt(p); }, &r.missingDepth);
   for (int k : r.missingDepth) r.mask[k].z() = map.nearestMeasuredDepth(mask2[k]);
   r.landmarks.assign(r.mask.begin(), r.mask.begin() + ibug::kCount);
-  if (!r.missingDepth.empty())
+  // A tracked point off the grid has no measured depth at all: the scan is rejected. A
+  // derived vertex off it (a forehead or temple beyond the scanned area) keeps the depth of
+  // the nearest measured cell and is only reported.
+  std::vector<int> trackedOff, derivedOff;
+  for (int k : r.missingDepth) (k < ibug::kCount ? trackedOff : derivedOff).push_back(k);
+  if (!trackedOff.empty())
     flag(r, "landmarks_off_grid",
-         std::to_string(r.missingDepth.size()) +
-             " mask vertices off the grid (depth of the nearest measured cell used): " +
-             listOf(r.missingDepth),
+         std::to_string(trackedOff.size()) +
+             " tracked points off the grid (depth of the nearest measured cell used): " +
+             listOf(trackedOff),
          true);
+  if (!derivedOff.empty())
+    flag(r, "mask_vertices_off_grid",
+         std::to_string(derivedOff.size()) +
+             " derived mask vertices off the grid (depth of the nearest measured cell used): " +
+             listOf(derivedOff),
+         false);
 
   // 5. Face contour.
   const double zBrow = 0.5 * (r.landmarks[17].z() + r.landmarks[26].z());

@@ -55,7 +55,8 @@ struct ScanResult {
   // the standard mask (same order as resources/masks/standard_mask.json).
   Points3 mask;            // scan frame
   // Mask vertices (0..67 = landmarks) whose x, y fell off the grid or on an unfilled hole:
-  // their z is that of the nearest measured cell, and the scan carries a severe flag.
+  // their z is that of the nearest measured cell, and the scan carries a flag (severe for
+  // tracked points 0..67).
   std::vector<int> missingDepth;
   Points3 maskRegistered;  // mask frame, after Procrustes on the six stable points
   Similarity3 mask_from_scan;
