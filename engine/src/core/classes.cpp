@@ -53,12 +53,12 @@ const std::vector<ExpressionClass>& expressionClasses() {
     using C = Category;
     using R = FaceRegion;
     add(C::Neutral, "N", R::None, "neutral face");
-    add(C::Emotion, "ANGER", R::Both, "anger (AU 4+5+7+23)");
-    add(C::Emotion, "DISGUST", R::Both, "disgust (AU 9+15+16)");
-    add(C::Emotion, "FEAR", R::Both, "fear (AU 1+2+4+5+20+26)");
+    add(C::Emotion, "ANGER", R::Both, "anger (AU 4+5+7+17+23+24)");
+    add(C::Emotion, "DISGUST", R::Both, "disgust (AU 4+6+9+10+15+16)");
+    add(C::Emotion, "FEAR", R::Both, "fear (AU 1+2+4+5+7+20+25+26)");
     add(C::Emotion, "HAPPY", R::Both, "happiness (AU 6+12+25)");
     add(C::Emotion, "SADNESS", R::Both, "sadness (AU 1+4+15)");
-    add(C::Emotion, "SURPRISE", R::Both, "surprise (AU 1+2+5+26)");
+    add(C::Emotion, "SURPRISE", R::Both, "surprise (AU 1+2+5+25+26)");
     add(C::LowerAU, "9", R::Lower, "nose wrinkler");
     add(C::LowerAU, "10", R::Lower, "upper lip raiser");
     add(C::LowerAU, "12", R::Lower, "lip corner puller");

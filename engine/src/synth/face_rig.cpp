@@ -417,7 +417,7 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     case AU::AU9: {
       const double w = gauss(x, y, sgn * 12.0 * s, noseBaseY_ + 6.0 * s, 8.0 * s, 9.0 * s);
-      d.y() = 3.5 * st.x() * w + 2.0 * st.y() * (1.0 - lower()) * lips() * sideW -
+      d.y() = 3.5 * st.x() * w + 3.0 * st.y() * (1.0 - lower()) * lips() * sideW -
               2.0 * browWeight(side, x, y, 1.0) + eyeLid(eye, x, y, 0.05, 0.2);
       d.z() = -1.0 * w;
       break;
@@ -445,10 +445,11 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     }
     case AU::AU17: {
+      // The chin boss rises and pushes the lower lip up and forward.
       const double chin = lower() * gauss(x, y, 0.0, chinY_ + 12.0 * s, 16.0 * s, 12.0 * s);
       const double lowerLip = lower() * gauss(x, y, 0.0, my - 5.0 * s, mw * 0.8, 5.0 * s);
-      d = Eigen::Vector3d(0.0, 4.0 * st.x() * chin + 2.5 * st.y() * lowerLip,
-                          2.0 * lower() * gauss(x, y, 0.0, my - 8.0 * s, 14.0 * s, 8.0 * s)) *
+      d = Eigen::Vector3d(0.0, 4.5 * st.x() * chin + 3.5 * st.y() * lowerLip,
+                          2.5 * lower() * gauss(x, y, 0.0, my - 8.0 * s, 14.0 * s, 8.0 * s)) *
           sideW;
       break;
     }
