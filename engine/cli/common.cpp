@@ -25,6 +25,15 @@ extern "C" void onSigint(int) {
 }
 }  // namespace
 
+CLI::App* benchGroup(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App* a) { return a->get_name() == "bench"; }))
+    return sub;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Benchmarks that print throughput figures (speed goals are checked here, not in tests)");
+  bench->require_subcommand(1);
+  return bench;
+}
+
 void addCommonOptions(CLI::App* sub, CommonOptions& o) {
   sub->add_flag("--json", o.json, "Print a machine-readable summary on stdout");
   sub->add_flag("-q,--quiet", o.quiet, "No progress bar");

@@ -62,4 +62,8 @@ class Session {
 
 using Registrar = void (*)(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
+// The `persona bench` group: benchmark subcommands register below it
+// (`persona bench prep`, `persona bench track`, ...), each as a Command of its own.
+CLI::App* benchGroup(CLI::App& app);
+
 }  // namespace persona::cli
