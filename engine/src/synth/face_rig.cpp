@@ -233,7 +233,7 @@ bool FaceRig::onHead(double x, double y) const {
   const double ax = 80.0 * s * std::sqrt(id_.jawWidth), by = 125.0 * s, yc = 10.0 * s;
   const double rx = x / ax, ry = (y - yc) / by;
   if (rx * rx + ry * ry >= 0.999) return false;
-  if (y < -105.0 * s) return false;
+  if (y < -125.0 * s) return false;
   // Below the jaw only the neck remains.
   if (std::abs(x) < jaw_.back().x()) {
     // Jaw line height at x by linear interpolation along the polyline 0..16.

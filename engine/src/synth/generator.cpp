@@ -95,9 +95,9 @@ SyntheticScan makeScan(const SynthOptions& o, const SubjectModel& model, const S
   pose.occludeEye = id.category == Category::Occlusion;
   SubjectModel::Camera camera;
   camera.rotation = rotation(normal(rng, 0, 1.0), normal(rng, 0, 1.0), normal(rng, 0, 1.5));
-  camera.pixelsPerMm = 2.6 * o.imageWidth / 480.0 * uniform(rng, 0.95, 1.05);
+  camera.pixelsPerMm = 2.35 * o.imageWidth / 480.0 * uniform(rng, 0.95, 1.05);
   camera.principal = Eigen::Vector2d(o.imageWidth * 0.5 + normal(rng, 0, 6),
-                                     o.imageHeight * 0.48 + normal(rng, 0, 6));
+                                     o.imageHeight * 0.45 + normal(rng, 0, 5));
 
   synth::RenderSettings settings;
   settings.cellSize = o.cellSize;
