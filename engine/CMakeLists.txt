@@ -19,9 +19,18 @@ persona_add_engine_library(scan
   DEPENDS geometry
   PRIVATE_LIBS opencv_core opencv_imgproc pcl_common pcl_kdtree pcl_search)
 
+persona_add_engine_library(track
+  SOURCES src/track/track.cpp src/track/importers.cpp src/track/filter.cpp
+          src/track/plugin.cpp src/track/follow.cpp src/track/overlay.cpp
+  DEPENDS geometry
+  PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_videoio)
+target_compile_definitions(persona_track PRIVATE
+  PERSONA_SOURCE_PLUGINS_DIR="${PROJECT_SOURCE_DIR}/plugins")
+
 persona_add_engine_library(prep
   SOURCES src/prep/work_folder.cpp
   DEPENDS scan
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)
+

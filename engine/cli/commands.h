@@ -7,10 +7,20 @@
 namespace persona::cli {
 
 void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerImport(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerTrackInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerOverlay(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerBenchTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
       &registerScanInfo,
+      &registerTrack,
+      &registerImport,
+      &registerTrackInfo,
+      &registerOverlay,
+      &registerBenchTrack,
   };
 }
 

@@ -1,0 +1,95 @@
+// persona track: landmarks from a video through a tracker plugin, written as a track.
+#include <filesystem>
+
+#include "commands.h"
+#include "persona/core/error.h"
+#include "persona/track/filter.h"
+#include "track_options.h"
+
+namespace persona::cli {
+
+namespace {
+struct Options {
+  std::string video;
+  std::string out;
+  std::string face = "largest";
+  int every = 10;
+  int maxFrames = 0;
+  double minScore = 0.5;
+  PluginChoice plugin;
+};
+
+int run(Command& c, const Options& o) {
+  TrackOptions to;
+  parseFaceChoice(o.face, to);
+  to.every = o.every;
+  to.maxFrames = o.maxFrames;
+  to.minScore = o.minScore;
+  to.check();
+  Session session(c.common);
+  auto reader = openVideo(o.video);
+  auto plugin = startPlugin(o.plugin);
+  TrackRunStats stats;
+  Track track = trackFrames(*reader, *plugin, to, session.progress("track"), &stats);
+  plugin.reset();
+  session.finishProgress();
+  writeTrack(o.out, track);
+
+  nlohmann::json faces = nlohmann::json::array();
+  for (const auto& s : trackStats(track)) {
+    faces.push_back({{"id", s.id}, {"label", s.label}, {"success", s.success},
+                     {"success_rate", s.successRate}, {"detected", s.detected},
+                     {"followed", s.followed}});
+    session.say(s.label + ": " + std::to_string(s.success) + "/" + std::to_string(s.frames) +
+                " frames with landmarks (" + std::to_string(s.detected) + " detected, " +
+                std::to_string(s.followed) + " followed)");
+  }
+  const double fps = stats.seconds > 0 ? stats.frames / stats.seconds : 0.0;
+  session.say("wrote " + o.out + ": " + std::to_string(stats.frames) + " frames, " +
+              std::to_string(track.faces.size()) + " face(s), " + std::to_string(fps).substr(0, 5) +
+              " frames/s");
+  nlohmann::json summary = {{"video", o.video},
+                            {"out", o.out},
+                            {"plugin", o.plugin.name},
+                            {"frames", stats.frames},
+                            {"faces", faces},
+                            {"detect_calls", stats.detectCalls},
+                            {"landmark_calls", stats.landmarkCalls},
+                            {"scene_cuts", stats.sceneCuts},
+                            {"lost", stats.lost},
+                            {"seconds", stats.seconds},
+                            {"fps", fps},
+                            {"complete", stats.error.empty()}};
+  if (!stats.error.empty()) summary["error"] = stats.error;
+  session.emitJson(summary);
+  if (stats.cancelled) throw Cancelled();
+  if (!stats.error.empty()) {
+    session.warn("persona track: " + stats.error + "; the " + std::to_string(stats.frames) +
+                 " frames done are in " + o.out);
+    return kFailed;
+  }
+  return kOk;
+}
+}  // namespace
+
+void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
+  auto c = std::make_unique<Command>();
+  auto o = std::make_shared<Options>();
+  c->app = app.add_subcommand("track", "Track facial landmarks in a video with a tracker plugin");
+  c->app->add_option("video", o->video, "Video file (decoded with OpenCV)")->required()->check(CLI::ExistingFile);
+  c->app->add_option("--out", o->out, "Track file to write (.json)")->required();
+  c->app->add_option("--face", o->face, "Which face: largest, box=x,y,w,h (nearest to it) or "
+                                        "identity (one track per person)")
+      ->capture_default_str();
+  c->app->add_option("--every", o->every, "Re-detect at least every N frames (1: detect on every frame)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  c->app->add_option("--max-frames", o->maxFrames, "Stop after N frames (0: all)")->check(CLI::NonNegativeNumber);
+  c->app->add_option("--min-score", o->minScore, "Ignore detections scored below this")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  addPluginOptions(c->app, o->plugin);
+  addCommonOptions(c->app, c->common);
+  c->run = [o](Command& self) { return run(self, *o); };
+  commands.push_back(std::move(c));
+}
+
+}  // namespace persona::cli

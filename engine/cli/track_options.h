@@ -1,0 +1,30 @@
+#pragma once
+// Options shared by the subcommands that run a tracker plugin (track, bench track).
+#include <CLI/CLI.hpp>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "persona/track/filter.h"
+#include "persona/track/follow.h"
+#include "persona/track/plugin.h"
+
+namespace persona::cli {
+
+struct PluginChoice {
+  std::string name = "faceapi";
+  std::vector<std::string> dirs;      // --plugins DIR (repeatable)
+  std::vector<std::string> settings;  // --set KEY=VALUE (repeatable)
+  double timeout = 0;                 // --timeout seconds per frame (0: the manifest's)
+};
+
+void addPluginOptions(CLI::App* sub, PluginChoice& choice);
+// Finds and starts the plugin; InvalidArgument for a bad --set, PluginError if it fails.
+std::unique_ptr<TrackerProcess> startPlugin(const PluginChoice& choice);
+// --smooth, --min-cutoff, --beta: one-euro smoothing applied on the fly.
+void addSmoothingOptions(CLI::App* sub, bool& smooth, OneEuroOptions& filter, const std::string& what);
+// "largest", "identity" or "box=x,y,w,h" into options; InvalidArgument otherwise.
+void parseFaceChoice(const std::string& text, TrackOptions& options);
+
+}  // namespace persona::cli

@@ -1,0 +1,78 @@
+#pragma once
+// The tracking loop: decode frames, detect faces now and then, follow the chosen faces
+// from frame to frame with landmarks on a crop derived from the previous points, and pick
+// faces (largest, nearest to a box, or by identity) independently of the tracker used.
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "persona/core/image.h"
+#include "persona/core/progress.h"
+#include "persona/track/plugin.h"
+#include "persona/track/track.h"
+
+namespace persona {
+
+// Frames in order. openVideo() decodes with OpenCV videoio.
+class FrameReader {
+ public:
+  virtual ~FrameReader() = default;
+  virtual VideoInfo info() const = 0;
+  // The next frame as RGB; false at the end.
+  virtual bool read(RgbImage& frame) = 0;
+};
+// IoError naming the file when it cannot be opened or decoded.
+std::unique_ptr<FrameReader> openVideo(const std::filesystem::path& path);
+
+enum class FaceChoice {
+  Largest,  // at each detection, the largest face
+  NearestBox,  // the face nearest to TrackOptions::box, then the one that continues it
+  Identity,  // every person, told apart by face descriptors: one track per person
+};
+
+struct TrackOptions {
+  FaceChoice choice = FaceChoice::Largest;
+  Box box;           // for NearestBox, in video pixels
+  int every = 10;    // re-detect at least every N frames (1: detection on every frame)
+  double minScore = 0.5;  // detections below this are ignored
+  // Detections whose landmarks span less than this fraction of the box's width or height
+  // are ignored.
+  double minFill = 0.45;
+  // Followed points are rejected (and the face re-detected) when their box changes size
+  // by more than this factor between frames or their centre moves more than this
+  // fraction of the face size.
+  double maxScaleChange = 1.5;
+  double maxShift = 0.5;
+  double cropScale = 1.25;  // crop side = this x the larger side of the previous points' box
+  // A scene cut (mean absolute grey difference of 64x48 thumbnails, 0-255) forces detection.
+  double sceneCut = 30.0;
+  // Identity: a face whose descriptor is nearer than this (mean Euclidean distance to the
+  // person's descriptors) is that person.
+  double identityThreshold = 0.55;
+  // Identity: persons are kept when they have at least this many successful frames and
+  // this fraction of the most-present person's frames.
+  int minPersonFrames = 10;
+  double minPresence = 0.2;
+  int maxFrames = 0;  // 0: the whole video
+  void check() const;  // InvalidArgument naming the option
+};
+
+struct TrackRunStats {
+  int frames = 0;         // frames processed
+  int detectCalls = 0;
+  int landmarkCalls = 0;
+  int sceneCuts = 0;
+  int lost = 0;           // follow attempts rejected
+  double seconds = 0.0;   // wall time of the loop
+  double decodeSeconds = 0.0;
+  double pluginSeconds = 0.0;
+  std::string error;      // why tracking stopped early, empty when it finished
+  bool cancelled = false;
+};
+
+// Runs the loop. A PluginError or a cancel stops it: the frames done are kept in the
+// returned track (Track::incomplete and stats->error/cancelled say why).
+Track trackFrames(FrameReader& frames, LandmarkTracker& tracker, const TrackOptions& options,
+                  const Progress& progress = {}, TrackRunStats* stats = nullptr);
+
+}  // namespace persona

@@ -1,0 +1,123 @@
+#pragma once
+// Tracker plugins: separate processes that find faces and landmarks in frames the engine
+// decodes. A plugin lives in a folder with a manifest, plugin.json:
+//   {"name": "faceapi", "kind": "tracker", "protocol": 1,
+//    "command": ["node", "tracker.js"],            // run in the plugin's folder
+//    "operations": ["detect", "landmarks"],
+//    "outputs": {"scheme": "ibug68", "points": 68, "descriptor": 128},
+//    "startup_timeout": 120, "frame_timeout": 20}  // seconds, optional
+// The wire protocol (README.md, "Tracker plugin protocol"): newline-terminated JSON
+// messages; a request that carries pixels is followed by exactly `bytes` raw RGB bytes.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "persona/core/error.h"
+#include "persona/core/image.h"
+#include "persona/track/track.h"
+
+namespace persona {
+
+inline constexpr int kPluginProtocolVersion = 1;
+
+// A plugin failed: crashed, timed out, or sent something that is not the protocol.
+// The message names the plugin and the frame.
+class PluginError : public Error {
+ public:
+  PluginError(const std::string& plugin, int frame, const std::string& what);
+  const std::string& plugin() const { return plugin_; }
+  int frame() const { return frame_; }  // -1: during start-up
+
+ private:
+  std::string plugin_;
+  int frame_;
+};
+
+struct PluginManifest {
+  std::filesystem::path dir;   // the plugin's folder
+  std::filesystem::path file;  // its plugin.json
+  std::string name;
+  std::string kind;  // "tracker"
+  std::string description;
+  int protocol = 0;
+  std::vector<std::string> command;
+  std::vector<std::string> operations;
+  int points = 68;
+  int descriptorSize = 0;  // 0: no face descriptors
+  double startupTimeout = 120.0;
+  double frameTimeout = 20.0;
+
+  bool supports(const std::string& op) const;
+};
+
+// FormatError naming the manifest and the field for a bad manifest; VersionError when it
+// asks for a newer protocol than this engine speaks.
+PluginManifest readPluginManifest(const std::filesystem::path& manifest);
+
+// Where plugins are looked for, in order: `extra` (e.g. --plugins DIR), the folders of
+// PERSONA_PLUGIN_PATH (':'-separated), plugins/ of the source tree the engine was built
+// from, and ../share/persona/plugins next to the running binary.
+std::vector<std::filesystem::path> pluginSearchPath(const std::vector<std::filesystem::path>& extra = {});
+// Every <dir>/<name>/plugin.json on the path (first one wins per name). Unreadable
+// manifests are reported in `problems` (when given) and skipped.
+std::vector<PluginManifest> discoverPlugins(const std::vector<std::filesystem::path>& searchPath,
+                                            std::vector<std::string>* problems = nullptr);
+// InvalidArgument listing the plugins found when `name` is not among them.
+PluginManifest findPlugin(const std::string& name,
+                          const std::vector<std::filesystem::path>& searchPath);
+
+// A face found by a detector, in frame pixels.
+struct DetectedFace {
+  Box box;
+  double score = 0.0;
+  Points2 points;                 // 68 iBUG points
+  std::vector<float> descriptor;  // empty unless asked for and supported
+};
+
+// What the tracking loop needs from a tracker; TrackerProcess speaks it to a plugin.
+class LandmarkTracker {
+ public:
+  virtual ~LandmarkTracker() = default;
+  virtual std::string name() const = 0;
+  virtual bool hasDescriptors() const = 0;
+  // Faces in the whole frame.
+  virtual std::vector<DetectedFace> detect(int frame, const RgbImage& image, bool descriptors) = 0;
+  // 68 points for each box (frame pixels in, frame pixels out).
+  virtual std::vector<Points2> landmarks(int frame, const RgbImage& image,
+                                         const std::vector<Box>& boxes) = 0;
+};
+
+struct PluginProcessOptions {
+  double startupTimeout = 0;  // seconds; 0: the manifest's value
+  double frameTimeout = 0;    // seconds; 0: the manifest's value
+  std::map<std::string, std::string> settings;  // passed to the plugin's init
+  int cropSize = 160;  // landmark crops are scaled so their longer side is at most this
+};
+
+// Spawns the plugin (posix_spawn, pipes on stdin/stdout, stderr kept for messages) and
+// waits for its "ready" answer. Every failure is a PluginError naming plugin and frame; after
+// one, the process is gone and further calls throw again.
+class TrackerProcess : public LandmarkTracker {
+ public:
+  TrackerProcess(const PluginManifest& manifest, const PluginProcessOptions& options = {});
+  ~TrackerProcess() override;
+  TrackerProcess(const TrackerProcess&) = delete;
+  TrackerProcess& operator=(const TrackerProcess&) = delete;
+
+  std::string name() const override;
+  bool hasDescriptors() const override;
+  std::vector<DetectedFace> detect(int frame, const RgbImage& image, bool descriptors) override;
+  std::vector<Points2> landmarks(int frame, const RgbImage& image,
+                                 const std::vector<Box>& boxes) override;
+  const PluginManifest& manifest() const;
+  // What the plugin said about itself in its ready message (e.g. backend, versions).
+  std::string readyInfo() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace persona

@@ -1,0 +1,450 @@
+#include "persona/track/follow.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "persona/core/error.h"
+#include "persona/geometry/procrustes.h"
+
+namespace persona {
+
+// ------------------------------------------------------------------ video decoding
+namespace {
+class VideoReader : public FrameReader {
+ public:
+  explicit VideoReader(const std::filesystem::path& path) : path_(path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw IoError("no such video file", path);
+    if (!capture_.open(path.string(), cv::CAP_ANY) || !capture_.isOpened())
+      throw IoError("cannot open as a video (OpenCV videoio)", path);
+    info_.path = path.string();
+    info_.fps = capture_.get(cv::CAP_PROP_FPS);
+    info_.width = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
+    info_.height = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
+    info_.frameCount = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_COUNT));
+    if (info_.width <= 0 || info_.height <= 0) throw IoError("video has no frame size", path);
+    if (!(info_.fps > 0 && info_.fps < 1000)) info_.fps = 25.0;
+  }
+  VideoInfo info() const override { return info_; }
+  bool read(RgbImage& frame) override {
+    if (!capture_.read(bgr_) || bgr_.empty()) return false;
+    if (bgr_.type() != CV_8UC3) throw IoError("video frames are not 8-bit colour", path_);
+    frame.width = bgr_.cols;
+    frame.height = bgr_.rows;
+    frame.rgb.resize(static_cast<std::size_t>(bgr_.cols) * bgr_.rows * 3);
+    cv::Mat out(bgr_.rows, bgr_.cols, CV_8UC3, frame.rgb.data());
+    cv::cvtColor(bgr_, out, cv::COLOR_BGR2RGB);
+    return true;
+  }
+
+ private:
+  std::filesystem::path path_;
+  cv::VideoCapture capture_;
+  cv::Mat bgr_;
+  VideoInfo info_;
+};
+}  // namespace
+
+std::unique_ptr<FrameReader> openVideo(const std::filesystem::path& path) {
+  return std::make_unique<VideoReader>(path);
+}
+
+void TrackOptions::check() const {
+  if (every < 1) throw InvalidArgument("must be at least 1", {}, -1, "--every");
+  if (choice == FaceChoice::NearestBox && !(box.width > 0 && box.height > 0))
+    throw InvalidArgument("the box needs a positive width and height", {}, -1, "--face box");
+  if (!(minScore >= 0 && minScore <= 1)) throw InvalidArgument("must be in [0, 1]", {}, -1, "min score");
+  if (!(maxScaleChange > 1)) throw InvalidArgument("must be above 1", {}, -1, "max scale change");
+  if (!(maxShift > 0)) throw InvalidArgument("must be positive", {}, -1, "max shift");
+  if (!(cropScale >= 1)) throw InvalidArgument("must be at least 1", {}, -1, "crop scale");
+  if (!(identityThreshold > 0)) throw InvalidArgument("must be positive", {}, -1, "identity threshold");
+  if (maxFrames < 0) throw InvalidArgument("must not be negative", {}, -1, "--max-frames");
+}
+
+// ------------------------------------------------------------------ the loop
+namespace {
+using Clock = std::chrono::steady_clock;
+
+struct Person {
+  int id = 0;
+  // Face descriptors seen so far (the first kKeep and a ring of the latest kKeep).
+  static constexpr std::size_t kKeep = 24;
+  std::vector<Eigen::VectorXf> descriptors;
+  std::size_t seen = 0;
+  std::vector<TrackFrame> frames;  // successful frames only, in order
+  void addDescriptor(const std::vector<float>& d) {
+    if (d.empty()) return;
+    Eigen::VectorXf v = Eigen::Map<const Eigen::VectorXf>(d.data(), static_cast<Eigen::Index>(d.size()));
+    if (descriptors.size() < 2 * kKeep) descriptors.push_back(std::move(v));
+    else descriptors[kKeep + (seen % kKeep)] = std::move(v);
+    ++seen;
+  }
+};
+
+struct Target {
+  int person = 0;
+  Points2 points;
+  Points2 reference;  // points at the last detection
+  double score = 0.0;
+};
+
+// Average linkage: the mean distance to the person's descriptors. (The distance to their
+// mean descriptor would shrink for everybody as a person collects descriptors.)
+double descriptorDistance(const Person& p, const Eigen::VectorXf& d) {
+  if (p.descriptors.empty() || p.descriptors.front().size() != d.size()) return 1e9;
+  double s = 0;
+  for (const auto& q : p.descriptors) s += (q - d).norm();
+  return s / static_cast<double>(p.descriptors.size());
+}
+double descriptorDistance(const Person& p, const std::vector<float>& d) {
+  if (d.empty()) return 1e9;
+  return descriptorDistance(p, Eigen::Map<const Eigen::VectorXf>(d.data(), static_cast<Eigen::Index>(d.size())));
+}
+double personDistance(const Person& a, const Person& b) {
+  if (a.descriptors.empty() || b.descriptors.empty()) return 1e9;
+  double s = 0;
+  for (const auto& q : b.descriptors) s += descriptorDistance(a, q);
+  return s / static_cast<double>(b.descriptors.size());
+}
+
+Box cropAround(const Points2& pts, double scale) {
+  const Box b = Box::around(pts);
+  const double side = std::max(b.width, b.height) * scale;
+  const Point2 c = b.center();
+  return {c.x() - side / 2, c.y() - side / 2, side, side};
+}
+
+class Loop {
+ public:
+  Loop(FrameReader& reader, LandmarkTracker& tracker, const TrackOptions& o, const Progress& progress,
+       TrackRunStats& stats)
+      : reader_(reader), tracker_(tracker), o_(o), progress_(progress), stats_(stats) {}
+
+  Track run() {
+    const VideoInfo info = reader_.info();
+    const auto start = Clock::now();
+    RgbImage frame;
+    const int total = o_.maxFrames > 0 ? (info.frameCount > 0 ? std::min(o_.maxFrames, info.frameCount)
+                                                              : o_.maxFrames)
+                                       : info.frameCount;
+    fps_ = info.fps > 0 ? info.fps : 25.0;
+    try {
+      for (int index = 0;; ++index) {
+        if (o_.maxFrames > 0 && index >= o_.maxFrames) break;
+        progress_.throwIfCancelled();
+        const auto t0 = Clock::now();
+        const bool ok = reader_.read(frame);
+        stats_.decodeSeconds += seconds(t0);
+        if (!ok) break;
+        step(index, frame);
+        stats_.frames = index + 1;
+        if (total > 0)
+          progress_.report(std::min(1.0, static_cast<double>(index + 1) / total),
+                           "frame " + std::to_string(index + 1) + "/" + std::to_string(total));
+      }
+    } catch (const PluginError& e) {
+      stats_.error = e.what();
+    } catch (const Cancelled&) {
+      stats_.cancelled = true;
+      stats_.error = "cancelled by the user";
+    }
+    stats_.seconds = seconds(start);
+    Track t = finish(info);
+    t.tracker = tracker_.name();
+    if (!stats_.error.empty())
+      t.incomplete = stats_.error + " (frames 0-" + std::to_string(stats_.frames - 1) + " kept)";
+    return t;
+  }
+
+ private:
+  static double seconds(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  bool sceneCut(const RgbImage& frame) {
+    const cv::Mat full(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.data()));
+    cv::Mat small, grey;
+    cv::resize(full, small, cv::Size(64, 48), 0, 0, cv::INTER_AREA);
+    cv::cvtColor(small, grey, cv::COLOR_RGB2GRAY);
+    bool cut = false;
+    if (!thumb_.empty()) cut = cv::norm(grey, thumb_, cv::NORM_L1) / grey.total() > o_.sceneCut;
+    thumb_ = grey;
+    return cut;
+  }
+
+  // Followed points are plausible when the face keeps its size, stays near and keeps its
+  // shape; the returned value in (0, 1] goes into the confidence, 0 means rejected.
+  double plausibility(const Target& t, const Points2& next) const {
+    const Box a = Box::around(t.points), b = Box::around(next);
+    const double sa = std::max(a.width, a.height), sb = std::max(b.width, b.height);
+    if (!(sa > 1 && sb > 1)) return 0;
+    const double ratio = sb / sa;
+    if (ratio > o_.maxScaleChange || ratio < 1 / o_.maxScaleChange) return 0;
+    if ((b.center() - a.center()).norm() > o_.maxShift * sa) return 0;
+    double residual = 1;
+    try {
+      residual = procrustes(next, t.reference).normalizedResidual;
+    } catch (const Error&) {
+      return 0;
+    }
+    constexpr double kMaxResidual = 0.1;
+    if (residual > kMaxResidual) return 0;
+    return std::max(0.05, 1.0 - residual / kMaxResidual);
+  }
+
+  TrackFrame makeFrame(int index, const Points2& pts, double confidence, FrameSource src,
+                       const Box& box) const {
+    TrackFrame f;
+    f.index = index;
+    f.time = index / fps_;
+    f.success = true;
+    f.points = pts;
+    f.confidence = std::clamp(confidence, 0.0, 1.0);
+    f.source = src;
+    f.box = box;
+    return f;
+  }
+
+  void step(int index, const RgbImage& frame) {
+    const bool cut = sceneCut(frame);
+    if (cut) ++stats_.sceneCuts;
+    bool detectNow = targets_.empty() || index - lastDetect_ >= o_.every || cut;
+    if (!detectNow) {
+      std::vector<Box> boxes;
+      for (const auto& t : targets_) boxes.push_back(cropAround(t.points, o_.cropScale));
+      const auto t0 = Clock::now();
+      const auto pts = tracker_.landmarks(index, frame, boxes);
+      stats_.pluginSeconds += seconds(t0);
+      ++stats_.landmarkCalls;
+      std::vector<TrackFrame> done;
+      for (std::size_t k = 0; k < targets_.size() && !detectNow; ++k) {
+        const double p = pts[k].size() == static_cast<std::size_t>(ibug::kCount)
+                             ? plausibility(targets_[k], pts[k])
+                             : 0.0;
+        if (p <= 0) {
+          ++stats_.lost;
+          detectNow = true;
+          break;
+        }
+        done.push_back(makeFrame(index, pts[k], targets_[k].score * p, FrameSource::Followed, boxes[k]));
+      }
+      if (!detectNow) {
+        for (std::size_t k = 0; k < targets_.size(); ++k) {
+          targets_[k].points = pts[k];
+          persons_[targets_[k].person].frames.push_back(std::move(done[k]));
+        }
+        return;
+      }
+    }
+    detect(index, frame);
+  }
+
+  void detect(int index, const RgbImage& frame) {
+    const bool identity = o_.choice == FaceChoice::Identity;
+    const auto t0 = Clock::now();
+    auto faces = tracker_.detect(index, frame, identity);
+    stats_.pluginSeconds += seconds(t0);
+    ++stats_.detectCalls;
+    lastDetect_ = index;
+    // A detection whose landmarks fill only a small part of its box is not a face the
+    // landmark net understood (e.g. a box around a whole head seen from behind).
+    std::erase_if(faces, [&](const DetectedFace& f) {
+      if (f.score < o_.minScore || f.points.size() != static_cast<std::size_t>(ibug::kCount)) return true;
+      const Box lm = Box::around(f.points);
+      return lm.width < o_.minFill * f.box.width || lm.height < o_.minFill * f.box.height;
+    });
+    std::vector<Target> previous = std::move(targets_);
+    targets_.clear();
+    auto add = [&](int person, const DetectedFace& f) {
+      Target t;
+      t.person = person;
+      t.points = t.reference = f.points;
+      t.score = f.score;
+      targets_.push_back(t);
+      persons_[person].frames.push_back(makeFrame(index, f.points, f.score, FrameSource::Detected, f.box));
+    };
+    if (faces.empty()) return;
+    if (o_.choice == FaceChoice::Largest) {
+      const auto it = std::max_element(faces.begin(), faces.end(), [](const auto& a, const auto& b) {
+        return a.box.area() < b.box.area();
+      });
+      add(single(), *it);
+    } else if (o_.choice == FaceChoice::NearestBox) {
+      // Continue the face followed so far when it is still there, else the one nearest the box.
+      const DetectedFace* pick = nullptr;
+      if (!previous.empty()) {
+        const Box prev = Box::around(previous[0].points);
+        double best = 0.1;
+        for (const auto& f : faces)
+          if (double v = f.box.iou(prev); v > best) {
+            best = v;
+            pick = &f;
+          }
+      }
+      if (!pick) {
+        double best = 1e300;
+        for (const auto& f : faces)
+          if (double d = (f.box.center() - o_.box.center()).norm(); d < best) {
+            best = d;
+            pick = &f;
+          }
+      }
+      add(single(), *pick);
+    } else {
+      assignIdentities(faces, previous, add);
+    }
+  }
+
+  int single() {
+    if (persons_.empty()) persons_.push_back(Person{});
+    return 0;
+  }
+
+  template <typename Add>
+  void assignIdentities(const std::vector<DetectedFace>& faces, const std::vector<Target>& previous,
+                        Add& add) {
+    // Greedy one-to-one matching on descriptor distance; without descriptors, box overlap
+    // with the faces followed so far.
+    struct Pair {
+      double cost;
+      std::size_t face;
+      int person;
+    };
+    std::vector<Pair> pairs;
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      if (!faces[f].descriptor.empty()) {
+        for (std::size_t p = 0; p < persons_.size(); ++p) {
+          const double d = descriptorDistance(persons_[p], faces[f].descriptor);
+          if (d < o_.identityThreshold) pairs.push_back({d, f, static_cast<int>(p)});
+        }
+      } else {
+        for (const auto& t : previous) {
+          const double v = faces[f].box.iou(Box::around(t.points));
+          if (v > 0.2) pairs.push_back({1.0 - v, f, t.person});
+        }
+      }
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
+    std::vector<int> personOf(faces.size(), -1);
+    std::vector<bool> taken(persons_.size(), false);
+    for (const auto& pr : pairs) {
+      if (personOf[pr.face] >= 0 || taken[static_cast<std::size_t>(pr.person)]) continue;
+      personOf[pr.face] = pr.person;
+      taken[static_cast<std::size_t>(pr.person)] = true;
+    }
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      if (personOf[f] < 0) {
+        Person p;
+        p.id = static_cast<int>(persons_.size());
+        persons_.push_back(std::move(p));
+        personOf[f] = static_cast<int>(persons_.size()) - 1;
+      }
+      persons_[static_cast<std::size_t>(personOf[f])].addDescriptor(faces[f].descriptor);
+      add(personOf[f], faces[f]);
+    }
+  }
+
+  static bool disjoint(const Person& a, const Person& b) {
+    std::size_t i = 0, j = 0;
+    while (i < a.frames.size() && j < b.frames.size()) {
+      if (a.frames[i].index == b.frames[j].index) return false;
+      a.frames[i].index < b.frames[j].index ? ++i : ++j;
+    }
+    return true;
+  }
+
+  Track finish(const VideoInfo& info) {
+    Track t;
+    t.video = info;
+    if (o_.choice == FaceChoice::Identity) {
+      // Persons split by one unlucky descriptor are merged back when their means agree and
+      // they never appear in the same frame.
+      for (bool merged = true; merged;) {
+        merged = false;
+        for (std::size_t a = 0; a < persons_.size() && !merged; ++a)
+          for (std::size_t b = a + 1; b < persons_.size() && !merged; ++b) {
+            Person& pa = persons_[a];
+            Person& pb = persons_[b];
+            const double d = personDistance(pa, pb);
+            if (d >= o_.identityThreshold || !disjoint(pa, pb)) continue;
+            for (const auto& q : pb.descriptors)
+              pa.addDescriptor(std::vector<float>(q.data(), q.data() + q.size()));
+            pa.frames.insert(pa.frames.end(), std::make_move_iterator(pb.frames.begin()),
+                             std::make_move_iterator(pb.frames.end()));
+            std::sort(pa.frames.begin(), pa.frames.end(),
+                      [](const auto& x, const auto& y) { return x.index < y.index; });
+            persons_.erase(persons_.begin() + static_cast<long>(b));
+            merged = true;
+          }
+      }
+    }
+    std::size_t most = 0;
+    for (const auto& p : persons_) most = std::max(most, p.frames.size());
+    std::vector<const Person*> kept;
+    for (const auto& p : persons_) {
+      if (o_.choice == FaceChoice::Identity &&
+          (static_cast<int>(p.frames.size()) < o_.minPersonFrames ||
+           static_cast<double>(p.frames.size()) < o_.minPresence * static_cast<double>(most)))
+        continue;
+      if (!p.frames.empty() || o_.choice != FaceChoice::Identity) kept.push_back(&p);
+    }
+    if (kept.empty() && o_.choice != FaceChoice::Identity) {
+      static const Person none;
+      kept.push_back(&none);
+    }
+    std::sort(kept.begin(), kept.end(), [](const Person* a, const Person* b) {
+      const int fa = a->frames.empty() ? 1 << 30 : a->frames.front().index;
+      const int fb = b->frames.empty() ? 1 << 30 : b->frames.front().index;
+      return fa < fb;
+    });
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      FaceTrack face;
+      face.id = static_cast<int>(k);
+      face.label = o_.choice == FaceChoice::Identity ? "person " + std::to_string(k + 1) : "face";
+      std::size_t next = 0;
+      const auto& fr = kept[k]->frames;
+      for (int i = 0; i < stats_.frames; ++i) {
+        if (next < fr.size() && fr[next].index == i) {
+          face.frames.push_back(fr[next++]);
+        } else {
+          TrackFrame f;
+          f.index = i;
+          f.time = i / fps_;
+          f.source = FrameSource::Detected;  // the detector found nothing to follow
+          face.frames.push_back(f);
+        }
+      }
+      t.faces.push_back(std::move(face));
+    }
+    return t;
+  }
+
+  FrameReader& reader_;
+  LandmarkTracker& tracker_;
+  const TrackOptions& o_;
+  const Progress& progress_;
+  TrackRunStats& stats_;
+  double fps_ = 25.0;
+  cv::Mat thumb_;
+  int lastDetect_ = -1;
+  std::vector<Target> targets_;
+  std::vector<Person> persons_;
+};
+}  // namespace
+
+Track trackFrames(FrameReader& frames, LandmarkTracker& tracker, const TrackOptions& options,
+                  const Progress& progress, TrackRunStats* stats) {
+  options.check();
+  TrackRunStats local;
+  TrackRunStats& s = stats ? *stats : local;
+  s = TrackRunStats{};
+  Loop loop(frames, tracker, options, progress, s);
+  return loop.run();
+}
+
+}  // namespace persona
