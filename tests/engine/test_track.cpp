@@ -1,0 +1,428 @@
+// The track layer: file format, importers on hand-made files, smoothing, statistics, and
+// the tracker plugin protocol's failure handling with fake plugins.
+#include <QTemporaryDir>
+#include <QtTest>
+#include <cmath>
+#include <filesystem>
+
+#include "../support/fake_plugin.h"
+#include "persona/core/error.h"
+#include "persona/core/files.h"
+#include "persona/core/random.h"
+#include "persona/track/filter.h"
+#include "persona/track/follow.h"
+#include "persona/track/importers.h"
+#include "persona/track/plugin.h"
+#include "persona/track/track.h"
+
+using namespace persona;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kData = fs::path(PERSONA_TEST_DATA) / "track";
+
+Points2 line68(double x0, double y0, double dx, double dy) {
+  Points2 p;
+  for (int i = 0; i < 68; ++i) p.emplace_back(x0 + dx * i + 3 * std::sin(i), y0 + dy * i + 2 * std::cos(i));
+  return p;
+}
+
+Track sampleTrack() {
+  Track t;
+  t.tracker = "test";
+  t.video = {"/videos/a.avi", 25.0, 640, 480, 3};
+  FaceTrack f;
+  f.id = 4;
+  f.label = "person 1";
+  for (int i = 0; i < 3; ++i) {
+    TrackFrame fr;
+    fr.index = i;
+    fr.time = i / 25.0;
+    fr.success = i != 1;
+    fr.confidence = fr.success ? 0.75 : 0.0;
+    fr.source = i == 0 ? FrameSource::Detected : FrameSource::Followed;
+    if (fr.success) {
+      fr.points = line68(100.125 + i, 50.5, 1.5, 0.25);
+      fr.pointConfidence.assign(68, 0.5);
+      fr.pose = HeadPose{{0.1, -0.2, 0.3}, {10, 20, 400}};
+      fr.box = Box{90, 40, 120, 130};
+    }
+    f.frames.push_back(fr);
+  }
+  t.faces.push_back(f);
+  return t;
+}
+
+QString message(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const std::exception& e) {
+    return QString::fromStdString(e.what());
+  }
+  return {};
+}
+
+// Solid grey frames; a video stand-in for the tracking loop.
+class GreyFrames : public FrameReader {
+ public:
+  explicit GreyFrames(int count) : count_(count) {}
+  VideoInfo info() const override { return {"grey", 25.0, 400, 300, count_}; }
+  bool read(RgbImage& f) override {
+    if (next_ >= count_) return false;
+    f.width = 400;
+    f.height = 300;
+    f.rgb.assign(400 * 300 * 3, static_cast<std::uint8_t>(100));
+    ++next_;
+    return true;
+  }
+
+ private:
+  int count_;
+  int next_ = 0;
+};
+}  // namespace
+
+class TestTrack : public QObject {
+  Q_OBJECT
+ private slots:
+  // ------------------------------------------------------------ file format
+  void roundTripKeepsEverything() {
+    const Track t = sampleTrack();
+    const Track r = parseTrack(serializeTrack(t), "mem.json");
+    QCOMPARE(r.tracker, std::string("test"));
+    QCOMPARE(r.video.path, t.video.path);
+    QCOMPARE(r.video.frameCount, 3);
+    QCOMPARE(r.faces.size(), std::size_t(1));
+    QCOMPARE(r.faces[0].id, 4);
+    QCOMPARE(r.faces[0].frames.size(), std::size_t(3));
+    const TrackFrame& a = t.faces[0].frames[2];
+    const TrackFrame& b = r.faces[0].frames[2];
+    QVERIFY(b.source == FrameSource::Followed);
+    QVERIFY(b.success && !r.faces[0].frames[1].success);
+    QVERIFY(r.faces[0].frames[1].points.empty());
+    for (int i = 0; i < 68; ++i) QVERIFY((a.points[i] - b.points[i]).norm() < 1e-3);
+    QVERIFY(b.pose && std::abs(b.pose->translation.z() - 400) < 1e-9);
+    QVERIFY(b.box && std::abs(b.box->height - 130) < 1e-9);
+    QCOMPARE(b.pointConfidence.size(), std::size_t(68));
+  }
+
+  void newerVersionAndCorruptFilesFailNamingTheFile() {
+    std::string text = serializeTrack(sampleTrack());
+    const auto at = text.find("\"version\":1");
+    QVERIFY(at != std::string::npos);
+    std::string newer = text;
+    newer.replace(at, 11, "\"version\":7");
+    bool version = false;
+    try {
+      parseTrack(newer, "clip.track.json");
+    } catch (const VersionError& e) {
+      version = true;
+      QVERIFY(QString(e.what()).contains("clip.track.json"));
+      QVERIFY(QString(e.what()).contains("newer"));
+    }
+    QVERIFY(version);
+    QVERIFY(message([&] { parseTrack(text.substr(0, text.size() / 2), "cut.json"); }).contains("cut.json"));
+    std::string wrong = text;
+    const auto p = wrong.find("\"points\":[");
+    wrong.insert(p + 10, "1,2,");  // 69 points
+    const QString m = message([&] { parseTrack(wrong, "w.json"); });
+    QVERIFY2(m.contains("w.json") && m.contains("68"), qPrintable(m));
+  }
+
+  void writeIsAtomicAndReadsBack() {
+    QTemporaryDir dir;
+    const fs::path file = fs::path(dir.path().toStdString()) / "sub" / "t.json";
+    writeTrack(file, sampleTrack());
+    QCOMPARE(readTrack(file).faces[0].frames.size(), std::size_t(3));
+    int entries = 0;
+    for (const auto& e : fs::directory_iterator(file.parent_path())) entries += e.is_regular_file();
+    QCOMPARE(entries, 1);  // no temporary left behind
+    Track bad = sampleTrack();
+    bad.faces[0].frames[2].points.pop_back();
+    QVERIFY_THROWS_EXCEPTION(FormatError, writeTrack(file, bad));
+    QCOMPARE(readTrack(file).faces[0].frames[2].points.size(), std::size_t(68));  // old file intact
+  }
+
+  // ------------------------------------------------------------ importers
+  void openFaceReadsPointsPoseAndIgnoresExtraColumns() {
+    const Track t = importOpenFace(kData / "openface.csv");
+    QCOMPARE(t.tracker, std::string("openface"));
+    QCOMPARE(t.faces.size(), std::size_t(1));
+    const auto& fr = t.faces[0].frames;
+    QCOMPARE(fr.size(), std::size_t(3));
+    QCOMPARE(fr[0].index, 0);  // OpenFace counts frames from 1
+    QVERIFY(!fr[1].success);
+    QVERIFY(std::abs(t.video.fps - 25.0) < 1e-6);
+    for (int f : {0, 2})
+      for (int i = 0; i < 68; ++i) {
+        QCOMPARE(fr[f].points[i].x(), 300 + 2.5 * i + 10 * f);
+        QCOMPARE(fr[f].points[i].y(), 200 + 1.5 * i - 5 * f);
+      }
+    QVERIFY(fr[2].pose);
+    QCOMPARE(fr[2].pose->rotation.y(), -0.2);
+    QCOMPARE(fr[2].pose->translation.z(), 450.0);
+    QCOMPARE(fr[0].confidence, 0.98);
+  }
+
+  void openFaceErrorsNameLineAndColumn_data() {
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<QStringList>("mentions");
+    QTest::newRow("missing column") << "openface_missing_column.csv"
+                                    << QStringList{"openface_missing_column.csv:1:", "'y_5'", "missing"};
+    QTest::newRow("text in number") << "openface_text_in_number.csv"
+                                    << QStringList{"openface_text_in_number.csv:4:", "column 20 'x_3'", "abc"};
+    QTest::newRow("wrong point count") << "openface_wrong_point_count.csv"
+                                       << QStringList{"openface_wrong_point_count.csv:1:", "66", "68"};
+  }
+  void openFaceErrorsNameLineAndColumn() {
+    QFETCH(QString, file);
+    QFETCH(QStringList, mentions);
+    bool threw = false;
+    try {
+      importOpenFace(kData / file.toStdString());
+    } catch (const FormatError& e) {
+      threw = true;
+      for (const auto& m : mentions) QVERIFY2(QString(e.what()).contains(m), e.what());
+      QVERIFY(e.line() > 0);
+    }
+    QVERIFY(threw);
+  }
+
+  void openFaceShortRowNamesTheLine() {
+    std::string text = readTextFile(kData / "openface.csv");
+    text.erase(text.rfind(','));  // cut the last row's last column
+    text += "\n";
+    const QString m = message([&] { parseOpenFace(text, "short.csv"); });
+    QVERIFY2(m.startsWith("short.csv:4:") && m.contains("columns"), qPrintable(m));
+  }
+
+  void mediaPipeMapsTo68PointsInPixels() {
+    const Track t = importMediaPipe(kData / "mediapipe.json");
+    QCOMPARE(t.video.width, 640);
+    QCOMPARE(t.faces.size(), std::size_t(1));
+    const auto& fr = t.faces[0].frames;
+    QCOMPARE(fr.size(), std::size_t(3));
+    QVERIFY(!fr[2].success);  // no face in the third frame
+    // Landmark m was written at (m / 1000, (m % 100) / 100 + 0.01 f) normalised.
+    auto expect = [&](int ibugIndex, int mp, int f) {
+      const Point2 p = fr[f].points[ibugIndex];
+      QVERIFY2(std::abs(p.x() - mp / 1000.0 * 640) < 1e-6, qPrintable(QString::number(ibugIndex)));
+      QVERIFY(std::abs(p.y() - ((mp % 100) / 100.0 + 0.01 * f) * 480) < 1e-6);
+    };
+    expect(ibug::kChin, 152, 0);
+    expect(ibug::kRightEyeOuter, 33, 0);
+    expect(ibug::kRightEyeInner, 133, 1);
+    expect(ibug::kLeftEyeInner, 362, 0);
+    expect(ibug::kLeftEyeOuter, 263, 1);
+    expect(ibug::kMouthRight, 61, 0);
+    expect(ibug::kMouthLeft, 291, 0);
+    expect(ibug::kUpperLipTop, 0, 1);
+    expect(ibug::kLowerLipBottom, 17, 1);
+    QCOMPARE(mediapipeToIbug().size(), std::size_t(68));
+    QVERIFY(std::abs(fr[1].time - 1 / 30.0) < 1e-4);
+    const QString m = message([&] { importMediaPipe(kData / "mediapipe_wrong_point_count.json"); });
+    QVERIFY2(m.contains("mediapipe_wrong_point_count.json") && m.contains("478") && m.contains("400"),
+             qPrintable(m));
+    const QString noSize = message([&] { parseMediaPipe(R"({"frames": []})", "nosize.json"); });
+    QVERIFY2(noSize.contains("width"), qPrintable(noSize));
+  }
+
+  void ptsSequenceInNaturalOrder() {
+    const Track t = importTrack(ImportKind::Pts, kData / "pts_seq", ImportOptions{25, 0, 0});
+    const auto& fr = t.faces[0].frames;
+    QCOMPARE(fr.size(), std::size_t(3));
+    // frame_1, frame_2, frame_10 were written as k = 0, 1, 2.
+    for (int k = 0; k < 3; ++k) {
+      QCOMPARE(fr[k].points[7].x(), 70.0 + k);
+      QCOMPARE(fr[k].points[7].y(), 35.0 + 2 * k);
+    }
+    QCOMPARE(fr[2].time, 2 / 25.0);
+    const Track l = importTrack(ImportKind::Pts, kData / "pts_list.txt");
+    QCOMPARE(l.faces[0].frames.size(), std::size_t(2));
+    QCOMPARE(l.faces[0].frames[1].points[0].x(), 2.0);  // frame_10 is k = 2
+    const QString m = message([&] { importPtsSequence({kData / "pts_67_points.pts"}); });
+    QVERIFY2(m.contains("pts_67_points.pts") && m.contains("67"), qPrintable(m));
+  }
+
+  void faceApiKeepsFacesApartByBox() {
+    const Track t = importFaceApi(kData / "faceapi.json");
+    QCOMPARE(t.faces.size(), std::size_t(2));
+    QCOMPARE(t.video.fps, 25.0);
+    // Face 0 starts around (100, 100) and stays there although it is listed second in frame 1.
+    const auto& a = t.faces[0].frames;
+    QCOMPARE(a.size(), std::size_t(3));
+    QCOMPARE(a[1].points[0].x(), 103.0 - 40);
+    QCOMPARE(a[1].confidence, 0.95);
+    QVERIFY(a[1].box && a[1].box->x == 53);
+    const auto& b = t.faces[1].frames;
+    QCOMPARE(b.size(), std::size_t(2));
+    QCOMPARE(b[1].points[0].x(), 402.0 - 40);
+  }
+
+  void importKindNames() {
+    QVERIFY(importKindFromName("openface") == ImportKind::OpenFace);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, importKindFromName("dlib"));
+  }
+
+  // ------------------------------------------------------------ smoothing and statistics
+  void oneEuroSmoothsNoiseAndRestartsAfterGaps() {
+    Track t;
+    t.video.fps = 30;
+    FaceTrack f;
+    Rng rng(7);
+    const Points2 base = line68(200, 100, 1, 1);
+    for (int i = 0; i < 60; ++i) {
+      TrackFrame fr;
+      fr.index = i;
+      fr.time = i / 30.0;
+      fr.success = i != 40;
+      fr.confidence = 1;
+      if (fr.success)
+        for (const auto& p : base) fr.points.push_back(p + Point2(normal(rng, 0, 1.5), normal(rng, 0, 1.5)));
+      f.frames.push_back(fr);
+    }
+    t.faces.push_back(f);
+    const Track s = smoothTrack(t);
+    const double raw = trackStats(t)[0].jitter, smooth = trackStats(s)[0].jitter;
+    QVERIFY2(smooth < 0.5 * raw, qPrintable(QString("%1 vs %2").arg(smooth).arg(raw)));
+    // After the failed frame 40 the filter starts again from the raw value.
+    QCOMPARE(s.faces[0].frames[41].points[3], t.faces[0].frames[41].points[3]);
+    QVERIFY(s.faces[0].frames[40].points.empty());
+    QVERIFY(s.faces[0].frames[30].points[3] != t.faces[0].frames[30].points[3]);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, smoothTrack(t, OneEuroOptions{0, 0.1, 1}));
+  }
+
+  void statsCountFramesAndJitter() {
+    Track t = sampleTrack();
+    const auto s = trackStats(t);
+    QCOMPARE(s[0].frames, 3);
+    QCOMPARE(s[0].success, 2);
+    QCOMPARE(s[0].detected, 1);
+    QCOMPARE(s[0].jitterSamples, 0);  // no three consecutive successful frames
+    // Uniform motion has no jitter; a zig-zag has.
+    FaceTrack f;
+    for (int i = 0; i < 5; ++i) {
+      TrackFrame fr;
+      fr.index = i;
+      fr.success = true;
+      fr.points = line68(100 + 4 * i, 100, 2, 0);
+      f.frames.push_back(fr);
+    }
+    t.faces = {f};
+    QVERIFY(trackStats(t)[0].jitter < 1e-9);
+    QCOMPARE(trackStats(t)[0].jitterSamples, 3);
+    t.faces[0].frames[2].points = line68(110, 100, 2, 0);
+    QVERIFY(trackStats(t)[0].jitter > 1);
+  }
+
+  // ------------------------------------------------------------ plugins
+  void discoveryFindsPluginsAndReportsBadManifests() {
+    QTemporaryDir dir;
+    test::writeFakePlugin(dir.path(), "good", "ok", -1);
+    test::writeFakePlugin(dir.path(), "future", "ok", -1, 99);
+    QDir().mkpath(dir.path() + "/broken");
+    QFile b(dir.path() + "/broken/plugin.json");
+    b.open(QIODevice::WriteOnly);
+    b.write("{\"name\": \"broken\"");
+    b.close();
+    std::vector<std::string> problems;
+    const auto found = discoverPlugins({dir.path().toStdString()}, &problems);
+    QCOMPARE(found.size(), std::size_t(1));
+    QCOMPARE(found[0].name, std::string("good"));
+    QCOMPARE(problems.size(), std::size_t(2));
+    const QString all = QString::fromStdString(problems[0] + " " + problems[1]);
+    QVERIFY2(all.contains("broken/plugin.json") && all.contains("protocol 99"), qPrintable(all));
+    qputenv("PERSONA_PLUGIN_PATH", dir.path().toUtf8());
+    QCOMPARE(findPlugin("good", pluginSearchPath()).name, std::string("good"));
+    qunsetenv("PERSONA_PLUGIN_PATH");
+    const QString m = message([&] { findPlugin("nope", {dir.path().toStdString()}); });
+    QVERIFY2(m.contains("nope") && m.contains("good"), qPrintable(m));
+    // The face-api plugin of the source tree is found without any option.
+    bool faceapi = false;
+    for (const auto& p : discoverPlugins(pluginSearchPath())) faceapi |= p.name == "faceapi";
+    QVERIFY(faceapi);
+  }
+
+  void followingWithAWellBehavedPlugin() {
+    QTemporaryDir dir;
+    test::writeFakePlugin(dir.path(), "fake", "ok", -1);
+    TrackerProcess plugin(findPlugin("fake", {dir.path().toStdString()}));
+    GreyFrames frames(12);
+    TrackOptions o;
+    o.every = 5;
+    TrackRunStats stats;
+    const Track t = trackFrames(frames, plugin, o, {}, &stats);
+    QVERIFY2(stats.error.empty(), stats.error.c_str());
+    QCOMPARE(stats.frames, 12);
+    QCOMPARE(stats.detectCalls, 3);  // frames 0, 5, 10
+    QCOMPARE(stats.landmarkCalls, 9);
+    QCOMPARE(t.faces.size(), std::size_t(1));
+    QCOMPARE(t.faces[0].successCount(), 12);
+    QVERIFY(t.faces[0].frames[3].source == FrameSource::Followed);
+    QCOMPARE(t.tracker, std::string("fake"));
+    QVERIFY(t.incomplete.empty());
+    // Followed points stay where the detector put the face (the crop maps back exactly).
+    const Box d = Box::around(t.faces[0].frames[0].points);
+    const Box f = Box::around(t.faces[0].frames[4].points);
+    QVERIFY2(std::abs(d.center().x() - f.center().x()) < 2 && std::abs(d.width - f.width) < 3,
+             qPrintable(QString("%1 %2 / %3 %4").arg(d.center().x()).arg(d.width).arg(f.center().x()).arg(f.width)));
+  }
+
+  void pluginFailuresNamePluginAndFrameAndKeepFrames_data() {
+    QTest::addColumn<QString>("mode");
+    QTest::addColumn<QStringList>("mentions");
+    QTest::newRow("crash") << "crash" << QStringList{"crashed", "exit code 7", "boom at frame 3"};
+    QTest::newRow("hang") << "hang" << QStringList{"timeout", "0.5 s"};
+    QTest::newRow("malformed") << "malformed" << QStringList{"malformed", "this is not json"};
+    QTest::newRow("wrong point count") << "wrong-count" << QStringList{"malformed", "expected 136"};
+  }
+  void pluginFailuresNamePluginAndFrameAndKeepFrames() {
+    QFETCH(QString, mode);
+    QFETCH(QStringList, mentions);
+    QTemporaryDir dir;
+    test::writeFakePlugin(dir.path(), "fake-" + mode, mode, 3);
+    PluginProcessOptions po;
+    po.frameTimeout = 0.5;
+    TrackerProcess plugin(findPlugin(("fake-" + mode).toStdString(), {dir.path().toStdString()}), po);
+    GreyFrames frames(8);
+    TrackOptions o;
+    o.every = mode == "wrong-count" ? 1 : 10;  // wrong-count misbehaves on a detect request
+    TrackRunStats stats;
+    const Track t = trackFrames(frames, plugin, o, {}, &stats);
+    const QString e = QString::fromStdString(stats.error);
+    QVERIFY2(e.contains("plugin 'fake-" + mode + "'") && e.contains("frame 3"), qPrintable(e));
+    for (const auto& m : mentions) QVERIFY2(e.contains(m), qPrintable(e));
+    QCOMPARE(stats.frames, 3);
+    QCOMPARE(t.faces.size(), std::size_t(1));
+    QCOMPARE(t.faces[0].frames.size(), std::size_t(3));
+    QCOMPARE(t.faces[0].successCount(), 3);
+    QVERIFY(QString::fromStdString(t.incomplete).contains("frame 3"));
+    // The process is gone; asking again fails at once with the reason.
+    RgbImage img;
+    img.width = 4;
+    img.height = 4;
+    img.rgb.assign(48, 0);
+    const QString again = message([&] { plugin.detect(4, img, false); });
+    QVERIFY2(again.contains("no longer running"), qPrintable(again));
+  }
+
+  void pluginThatDiesAtStartUp() {
+    QTemporaryDir dir;
+    test::writeFakePlugin(dir.path(), "dies", "startup-crash", -1);
+    bool threw = false;
+    try {
+      TrackerProcess p(findPlugin("dies", {dir.path().toStdString()}));
+    } catch (const PluginError& e) {
+      threw = true;
+      const QString m = e.what();
+      QVERIFY2(m.contains("plugin 'dies' during start-up") && m.contains("exit code 5") &&
+                   m.contains("cannot load models"),
+               qPrintable(m));
+      QCOMPARE(e.frame(), -1);
+    }
+    QVERIFY(threw);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestTrack)
+#include "test_track.moc"
