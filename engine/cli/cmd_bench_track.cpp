@@ -30,10 +30,11 @@ nlohmann::json runOnce(Session& session, const Options& o, int every, const std:
   to.every = every;
   to.maxFrames = o.frames;
   auto reader = openVideo(o.video);
-  auto plugin = startPlugin(o.plugin);  // start-up (model loading) is not timed
+  const Progress progress = session.progress(label);
+  auto plugin = startPlugin(o.plugin, progress.cancelFlag());  // start-up is not timed
   const auto start = std::chrono::steady_clock::now();
   TrackRunStats stats;
-  Track track = trackFrames(*reader, *plugin, to, session.progress(label), &stats);
+  Track track = trackFrames(*reader, *plugin, to, progress, &stats);
   const auto out = std::filesystem::temp_directory_path() /
                    ("persona-bench-" + std::to_string(::getpid()) + ".json");
   writeTrack(out, track);

@@ -28,9 +28,10 @@ int run(Command& c, const Options& o) {
   to.check();
   Session session(c.common);
   auto reader = openVideo(o.video);
-  auto plugin = startPlugin(o.plugin);
+  const Progress progress = session.progress("track");
+  auto plugin = startPlugin(o.plugin, progress.cancelFlag());
   TrackRunStats stats;
-  Track track = trackFrames(*reader, *plugin, to, session.progress("track"), &stats);
+  Track track = trackFrames(*reader, *plugin, to, progress, &stats);
   plugin.reset();
   session.finishProgress();
   writeTrack(o.out, track);

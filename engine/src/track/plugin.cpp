@@ -343,12 +343,21 @@ struct TrackerProcess::Impl {
       if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
         const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
         if (left.count() <= 0) timeout(frame);
+        checkCancel();
         pollfd p{toChild, POLLOUT, 0};
-        ::poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
+        ::poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 100)));
         if (p.revents & (POLLERR | POLLHUP)) crashed(frame, "reading its input");
         continue;
       }
       crashed(frame, "reading its input");
+    }
+  }
+
+  void checkCancel() {
+    if (options.cancel && options.cancel->load()) {
+      kill();
+      deathReason = "cancelled";
+      throw Cancelled();
     }
   }
 
@@ -374,8 +383,9 @@ struct TrackerProcess::Impl {
       if (buffer.size() > (64u << 20)) fail(frame, "malformed output: a line longer than 64 MiB");
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
       if (left.count() <= 0) timeout(frame);
+      checkCancel();
       pollfd p{fromChild, POLLIN, 0};
-      const int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
+      const int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 100)));
       if (r < 0 && errno == EINTR) continue;
       if (r <= 0) continue;
       char chunk[65536];

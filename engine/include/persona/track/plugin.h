@@ -8,6 +8,7 @@
 //    "startup_timeout": 120, "frame_timeout": 20}  // seconds, optional
 // The wire protocol (README.md, "Tracker plugin protocol"): newline-terminated JSON
 // messages; a request that carries pixels is followed by exactly `bytes` raw RGB bytes.
+#include <atomic>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -94,6 +95,9 @@ struct PluginProcessOptions {
   double frameTimeout = 0;    // seconds; 0: the manifest's value
   std::map<std::string, std::string> settings;  // passed to the plugin's init
   int cropSize = 160;  // landmark crops are scaled so their longer side is at most this
+  // When set and raised (e.g. Progress::cancelFlag()), a wait for the plugin stops within
+  // a tenth of a second with persona::Cancelled; the plugin is then stopped.
+  std::shared_ptr<std::atomic<bool>> cancel;
 };
 
 // Spawns the plugin (posix_spawn, pipes on stdin/stdout, stderr kept for messages) and

@@ -1,0 +1,162 @@
+// End-to-end: the tracking subcommands of the persona tool (import, track-info, track,
+// overlay) run as a user runs them, with exit codes, --json keys and files written.
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "../support/fake_plugin.h"
+#include "persona/track/track.h"
+
+namespace {
+const QString kData = QString(PERSONA_TEST_DATA) + "/track/";
+
+struct Run {
+  int code = -1;
+  QByteArray out, err;
+  QJsonObject json() const { return QJsonDocument::fromJson(out).object(); }
+};
+
+Run runCli(const QStringList& args, int timeoutMs = 120000) {
+  QProcess p;
+  p.start(qEnvironmentVariable("PERSONA_CLI"), args);
+  p.waitForFinished(timeoutMs);
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
+          p.readAllStandardError()};
+}
+
+// A small real video file (MJPG .avi) of grey frames.
+QString writeVideo(const QString& dir, int frames) {
+  const QString path = dir + "/grey.avi";
+  cv::VideoWriter w(path.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, {400, 300});
+  for (int i = 0; i < frames; ++i) w.write(cv::Mat(300, 400, CV_8UC3, cv::Scalar(90, 100, 110)));
+  return path;
+}
+}  // namespace
+
+class TestTrackCli : public QObject {
+  Q_OBJECT
+ private slots:
+  void importEachFormatThenInfo_data() {
+    QTest::addColumn<QString>("kind");
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<int>("faces");
+    QTest::addColumn<int>("success");
+    QTest::newRow("openface") << "openface" << "openface.csv" << 1 << 2;
+    QTest::newRow("mediapipe") << "mediapipe" << "mediapipe.json" << 1 << 2;
+    QTest::newRow("pts") << "pts" << "pts_seq" << 1 << 3;
+    QTest::newRow("faceapi") << "faceapi" << "faceapi.json" << 2 << 3;
+  }
+  void importEachFormatThenInfo() {
+    QFETCH(QString, kind);
+    QFETCH(QString, file);
+    QFETCH(int, faces);
+    QFETCH(int, success);
+    QTemporaryDir dir;
+    const QString out = dir.path() + "/t.json";
+    const Run r = runCli({"import", "--from", kind, kData + file, "--out", out, "--json"});
+    QVERIFY2(r.code == 0, r.err.constData());
+    QCOMPARE(r.json()["faces"].toArray().size(), faces);
+    QCOMPARE(r.json()["faces"].toArray()[0].toObject()["success"].toInt(), success);
+    const Run info = runCli({"track-info", out, "--json"});
+    QVERIFY2(info.code == 0, info.err.constData());
+    const QJsonObject j = info.json();
+    QCOMPARE(j["tracker"].toString(), kind);
+    QVERIFY(j["complete"].toBool());
+    const QJsonObject f0 = j["faces"].toArray()[0].toObject();
+    for (const char* key : {"id", "label", "frames", "success", "success_rate", "detected", "followed",
+                            "imported", "mean_confidence", "jitter", "jitter_samples"})
+      QVERIFY2(f0.contains(key), key);
+    QCOMPARE(f0["success"].toInt(), success);
+    QVERIFY(runCli({"track-info", out, "--smooth", "--json"}).json()["smoothed"].toBool());
+  }
+
+  void malformedImportNamesLineAndColumn() {
+    QTemporaryDir dir;
+    const Run r = runCli({"import", "--from", "openface", kData + "openface_text_in_number.csv",
+                           "--out", dir.path() + "/t.json"});
+    QCOMPARE(r.code, 3);
+    QVERIFY2(r.err.contains("openface_text_in_number.csv:4:") && r.err.contains("'x_3'"), r.err.constData());
+    QVERIFY(!QFile::exists(dir.path() + "/t.json"));
+  }
+
+  void badCommandLinesExit2() {
+    QTemporaryDir dir;
+    const QString video = writeVideo(dir.path(), 2);
+    QCOMPARE(runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "tallest"}).code, 2);
+    QCOMPARE(runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "box=1,2,0,4"}).code, 2);
+    QCOMPARE(runCli({"import", "--from", "dlib", kData + "openface.csv", "--out", "x.json"}).code, 2);
+  }
+
+  void trackWithAPluginAndOverlay() {
+    QTemporaryDir dir;
+    persona::test::writeFakePlugin(dir.path() + "/plugins", "fake", "ok", -1);
+    const QString video = writeVideo(dir.path(), 6);
+    const QString out = dir.path() + "/t.json";
+    const Run r = runCli({"track", video, "--out", out, "--plugins", dir.path() + "/plugins",
+                           "--plugin", "fake", "--face", "box=90,70,220,160", "--every", "4", "--json"});
+    QVERIFY2(r.code == 0, r.err.constData());
+    const QJsonObject j = r.json();
+    QCOMPARE(j["frames"].toInt(), 6);
+    QCOMPARE(j["detect_calls"].toInt(), 2);
+    QCOMPARE(j["landmark_calls"].toInt(), 4);
+    QVERIFY(j["complete"].toBool());
+    for (const char* key : {"video", "out", "plugin", "faces", "scene_cuts", "lost", "seconds", "fps"})
+      QVERIFY2(j.contains(key), key);
+    const persona::Track t = persona::readTrack(out.toStdString());
+    QCOMPARE(t.video.frameCount, 6);
+    QCOMPARE(t.faces[0].successCount(), 6);
+    const Run o = runCli({"overlay", out, "--out", dir.path() + "/frames", "--frames", "1-4:3", "--json"});
+    QVERIFY2(o.code == 0, o.err.constData());
+    QCOMPARE(o.json()["frames_written"].toInt(), 2);
+    QVERIFY(QFile::exists(dir.path() + "/frames/frame_000001.png"));
+    QVERIFY(QFile::exists(dir.path() + "/frames/frame_000004.png"));
+    const Run v = runCli({"overlay", out, "--out", dir.path() + "/overlay.avi", "--json"});
+    QVERIFY2(v.code == 0, v.err.constData());
+    QCOMPARE(v.json()["frames_written"].toInt(), 6);
+    cv::VideoCapture back((dir.path() + "/overlay.avi").toStdString());
+    QVERIFY(back.isOpened());
+    QCOMPARE(static_cast<int>(back.get(cv::CAP_PROP_FRAME_COUNT)), 6);
+  }
+
+  void crashingPluginKeepsTheFramesDone() {
+    QTemporaryDir dir;
+    persona::test::writeFakePlugin(dir.path(), "crashy", "crash", 3);
+    const QString video = writeVideo(dir.path(), 8);
+    const QString out = dir.path() + "/t.json";
+    const Run r = runCli({"track", video, "--out", out, "--plugins", dir.path(), "--plugin", "crashy"});
+    QCOMPARE(r.code, 3);
+    QVERIFY2(r.err.contains("plugin 'crashy' at frame 3") && r.err.contains("crashed"), r.err.constData());
+    const persona::Track t = persona::readTrack(out.toStdString());
+    QCOMPARE(t.faces[0].frames.size(), std::size_t(3));
+    QCOMPARE(t.faces[0].successCount(), 3);
+    QVERIFY(!t.incomplete.empty());
+    const Run info = runCli({"track-info", out, "--json"});
+    QVERIFY(!info.json()["complete"].toBool());
+  }
+
+  void interruptKeepsTheFramesDone() {
+    QTemporaryDir dir;
+    persona::test::writeFakePlugin(dir.path(), "stuck", "hang", 3);
+    const QString video = writeVideo(dir.path(), 8);
+    const QString out = dir.path() + "/t.json";
+    QProcess p;
+    p.start(qEnvironmentVariable("PERSONA_CLI"),
+            {"track", video, "--out", out, "--plugins", dir.path(), "--plugin", "stuck", "--timeout", "60"});
+    QVERIFY(p.waitForStarted());
+    // Frames 0-2 take a fraction of a second; then the plugin hangs until we interrupt.
+    QTest::qWait(3000);
+    p.terminate();  // SIGTERM: handled like Ctrl-C
+    QVERIFY(p.waitForFinished(10000));
+    QCOMPARE(p.exitCode(), 130);
+    const persona::Track t = persona::readTrack(out.toStdString());
+    QCOMPARE(t.faces[0].successCount(), 3);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestTrackCli)
+#include "test_track_cli.moc"
