@@ -87,28 +87,40 @@ async function landmarks(request, pixels) {
   return { frame: request.frame, faces };
 }
 
-// ---- framing: header line, then `bytes` bytes
-let buffer = Buffer.alloc(0);
+// ---- framing: header line, then `bytes` bytes. Chunks are joined once per message, so a
+// large frame arriving in many pipe reads costs one copy.
+let chunks = [];
+let total = 0;
 let pending = null;   // parsed header waiting for its payload
 let busy = Promise.resolve();
+
+function joined() {
+  if (chunks.length > 1) chunks = [Buffer.concat(chunks, total)];
+  return chunks.length ? chunks[0] : Buffer.alloc(0);
+}
+function consume(n) {
+  const all = joined();
+  const rest = all.subarray(n);
+  chunks = rest.length ? [rest] : [];
+  total = rest.length;
+  return all.subarray(0, n);
+}
 
 function pump() {
   for (;;) {
     if (!pending) {
-      const nl = buffer.indexOf(10);
+      const nl = joined().indexOf(10);
       if (nl < 0) return;
-      const line = buffer.subarray(0, nl).toString('utf8');
-      buffer = buffer.subarray(nl + 1);
-      if (!line.trim()) continue;
+      const line = consume(nl + 1).toString('utf8').trim();
+      if (!line) continue;
       try { pending = JSON.parse(line); } catch (e) {
         send({ frame: -1, error: `request is not JSON: ${line.slice(0, 80)}` }); continue;
       }
       pending.bytes = pending.bytes || 0;
     }
-    if (buffer.length < pending.bytes) return;
+    if (total < pending.bytes) return;
     const request = pending;
-    const payload = new Uint8Array(buffer.subarray(0, request.bytes));  // copy: buffer is reused
-    buffer = buffer.subarray(request.bytes);
+    const payload = new Uint8Array(consume(request.bytes));  // copy: the chunk may be reused
     pending = null;
     busy = busy.then(() => handle(request, payload));
   }
@@ -126,5 +138,5 @@ async function handle(request, payload) {
   }
 }
 
-process.stdin.on('data', (chunk) => { buffer = buffer.length ? Buffer.concat([buffer, chunk]) : chunk; pump(); });
+process.stdin.on('data', (chunk) => { chunks.push(chunk); total += chunk.length; pump(); });
 process.stdin.on('end', () => { busy.then(() => process.exit(0)); });
