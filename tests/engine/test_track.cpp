@@ -368,6 +368,69 @@ class TestTrack : public QObject {
              qPrintable(QString("%1 %2 / %3 %4").arg(d.center().x()).arg(d.width).arg(f.center().x()).arg(f.width)));
   }
 
+  void faceChoiceIsTrackerIndependent_data() {
+    QTest::addColumn<QString>("face");
+    QTest::addColumn<int>("faces");
+    QTest::newRow("largest") << "largest" << 1;
+    QTest::newRow("box on the left") << "box" << 1;
+    QTest::newRow("identity") << "identity" << 2;
+  }
+  void faceChoiceIsTrackerIndependent() {
+    QFETCH(QString, face);
+    QFETCH(int, faces);
+    QTemporaryDir dir;
+    test::writeFakePlugin(dir.path(), "two", "two-faces", -1);
+    TrackerProcess plugin(findPlugin("two", {dir.path().toStdString()}));
+    GreyFrames frames(9);
+    TrackOptions o;
+    o.every = 2;  // detections at 0, 2, 4, ... list the faces in a different order each time
+    o.minPersonFrames = 3;
+    if (face == "box") {
+      o.choice = FaceChoice::NearestBox;
+      o.box = {0, 90, 90, 90};
+    }
+    if (face == "identity") o.choice = FaceChoice::Identity;
+    const Track t = trackFrames(frames, plugin, o);
+    QCOMPARE(t.faces.size(), std::size_t(faces));
+    for (const auto& f : t.faces) {
+      QCOMPARE(f.successCount(), 9);
+      // A face stays on its side of the frame all along.
+      const bool left = Box::around(f.frames[0].points).center().x() < 200;
+      for (const auto& fr : f.frames) QCOMPARE(Box::around(fr.points).center().x() < 200, left);
+      if (face == "largest") QVERIFY(!left);
+      if (face == "box") QVERIFY(left);
+    }
+    if (faces == 2) {
+      const bool firstLeft = Box::around(t.faces[0].frames[0].points).center().x() < 200;
+      const bool secondLeft = Box::around(t.faces[1].frames[0].points).center().x() < 200;
+      QVERIFY(firstLeft != secondLeft);
+      QCOMPARE(t.faces[1].label, std::string("person 2"));
+    }
+  }
+
+  void sceneCutForcesDetection() {
+    QTemporaryDir dir;
+    test::writeFakePlugin(dir.path(), "fake", "ok", -1);
+    TrackerProcess plugin(findPlugin("fake", {dir.path().toStdString()}));
+    class Cut : public FrameReader {
+     public:
+      VideoInfo info() const override { return {"cut", 25.0, 400, 300, 8}; }
+      bool read(RgbImage& f) override {
+        if (next_ >= 8) return false;
+        f.width = 400;
+        f.height = 300;
+        f.rgb.assign(400 * 300 * 3, static_cast<std::uint8_t>(next_ < 5 ? 30 : 200));
+        ++next_;
+        return true;
+      }
+      int next_ = 0;
+    } frames;
+    TrackRunStats stats;
+    trackFrames(frames, plugin, TrackOptions{}, {}, &stats);
+    QCOMPARE(stats.sceneCuts, 1);
+    QCOMPARE(stats.detectCalls, 2);  // frame 0 and the cut at frame 5
+  }
+
   void pluginFailuresNamePluginAndFrameAndKeepFrames_data() {
     QTest::addColumn<QString>("mode");
     QTest::addColumn<QStringList>("mentions");

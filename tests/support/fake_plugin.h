@@ -9,7 +9,9 @@
 namespace persona::test {
 
 // Writes <root>/<name>/plugin.json and fake.js. mode: "ok", "crash", "hang", "malformed",
-// "wrong-count", "startup-crash"; failAt: the frame at which it misbehaves.
+// "wrong-count", "startup-crash"; failAt: the frame at which it misbehaves. Mode
+// "two-faces" detects two faces with 4-d descriptors, listed in alternating order: a small
+// one on the left (descriptor [1,0,0,0]) and a larger one on the right ([0,1,0,0]).
 inline void writeFakePlugin(const QString& root, const QString& name, const QString& mode,
                             int failAt, int protocol = 1) {
   QDir().mkpath(root + "/" + name);
@@ -17,11 +19,12 @@ inline void writeFakePlugin(const QString& root, const QString& name, const QStr
   manifest.open(QIODevice::WriteOnly);
   manifest.write(QString(R"({"name": "%1", "kind": "tracker", "protocol": %4,
  "command": ["node", "fake.js", "%2", "%3"], "operations": ["detect", "landmarks"],
- "outputs": {"scheme": "ibug68", "points": 68, "descriptor": 0},
+ "outputs": {"scheme": "ibug68", "points": 68, "descriptor": %5},
  "startup_timeout": 20, "frame_timeout": 20})")
                      .arg(name, mode)
                      .arg(failAt)
                      .arg(protocol)
+                     .arg(mode == "two-faces" ? 4 : 0)
                      .toUtf8());
   manifest.close();
   QFile script(root + "/" + name + "/fake.js");
@@ -55,6 +58,11 @@ function handle(req, payload) {
   if (misbehave(req.frame)) return;
   if (req.op === 'detect') {
     if (payload.length !== req.width * req.height * 3) return send({ frame: req.frame, error: 'bad payload size' });
+    if (mode === 'two-faces') {
+      const face = (x, y, s, d) => ({ box: [x, y, s, s], score: 0.9, points: shape(x, y, s, s), ...(req.descriptors ? { descriptor: d } : {}) });
+      const left = face(20, 100, 80, [1, 0, 0, 0]), right = face(220, 80, 120, [0, 1, 0, 0]);
+      return send({ frame: req.frame, faces: req.frame % 2 ? [left, right] : [right, left] });
+    }
     const s = Math.min(req.width, req.height) / 2, x = req.width / 4, y = req.height / 4;
     return send({ frame: req.frame, faces: [{ box: [x, y, s, s], score: 0.9, points: shape(x, y, s, s) }] });
   }
