@@ -103,7 +103,7 @@ class TestTrackCli : public QObject {
     const QJsonObject j = r.json();
     QCOMPARE(j["frames"].toInt(), 6);
     QCOMPARE(j["detect_calls"].toInt(), 2);
-    QCOMPARE(j["landmark_calls"].toInt(), 4);
+    QCOMPARE(j["landmark_calls"].toInt(), 4 + 2);  // followed frames + refinement after each detection
     QVERIFY(j["complete"].toBool());
     for (const char* key : {"video", "out", "plugin", "faces", "scene_cuts", "lost", "seconds", "fps"})
       QVERIFY2(j.contains(key), key);

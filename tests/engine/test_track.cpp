@@ -355,7 +355,7 @@ class TestTrack : public QObject {
     QVERIFY2(stats.error.empty(), stats.error.c_str());
     QCOMPARE(stats.frames, 12);
     QCOMPARE(stats.detectCalls, 3);  // frames 0, 5, 10
-    QCOMPARE(stats.landmarkCalls, 9);
+    QCOMPARE(stats.landmarkCalls, 9 + 3);  // 9 followed frames + a refinement after each detection
     QCOMPARE(t.faces.size(), std::size_t(1));
     QCOMPARE(t.faces[0].successCount(), 12);
     QVERIFY(t.faces[0].frames[3].source == FrameSource::Followed);

@@ -298,6 +298,26 @@ class Loop {
     } else {
       assignIdentities(faces, previous, add);
     }
+    if (o_.refine) refine(index, frame);
+  }
+
+  // Detected points come from the detector's box; followed ones from a crop around the
+  // previous points. One landmark pass on that crop right after a detection puts both on
+  // the same footing, so that re-detections do not make the points jump.
+  void refine(int index, const RgbImage& frame) {
+    if (targets_.empty()) return;
+    std::vector<Box> boxes;
+    for (const auto& t : targets_) boxes.push_back(cropAround(t.points, o_.cropScale));
+    const auto t0 = Clock::now();
+    const auto pts = tracker_.landmarks(index, frame, boxes);
+    stats_.pluginSeconds += seconds(t0);
+    ++stats_.landmarkCalls;
+    for (std::size_t k = 0; k < targets_.size(); ++k) {
+      Target& t = targets_[k];
+      if (pts[k].size() != static_cast<std::size_t>(ibug::kCount) || plausibility(t, pts[k]) <= 0) continue;
+      t.points = t.reference = pts[k];
+      persons_[static_cast<std::size_t>(t.person)].frames.back().points = pts[k];
+    }
   }
 
   int single() {

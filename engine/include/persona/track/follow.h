@@ -44,6 +44,9 @@ struct TrackOptions {
   double maxScaleChange = 1.5;
   double maxShift = 0.5;
   double cropScale = 1.25;  // crop side = this x the larger side of the previous points' box
+  // After a detection, run the landmarks once more on the follow crop around the detected
+  // points, so that detected and followed frames agree (less jump at re-detections).
+  bool refine = true;
   // A scene cut (mean absolute grey difference of 64x48 thumbnails, 0-255) forces detection.
   double sceneCut = 30.0;
   // Identity: a face whose descriptor is nearer than this (mean Euclidean distance to the
