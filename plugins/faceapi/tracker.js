@@ -4,9 +4,17 @@
 // stdout: one JSON line per request. Errors go to stderr and as {"frame", "error"}.
 'use strict';
 const path = require('path');
-const tf = require('@tensorflow/tfjs');
-require('@tensorflow/tfjs-backend-wasm');
-const faceapi = require('@vladmandic/face-api/dist/face-api.node-wasm.js');
+let tf;
+let faceapi;
+try {
+  tf = require('@tensorflow/tfjs');
+  require('@tensorflow/tfjs-backend-wasm');
+  faceapi = require('@vladmandic/face-api/dist/face-api.node-wasm.js');
+} catch (e) {
+  process.stderr.write(`faceapi plugin: npm packages missing (${e.code || e.message}); ` +
+    `run 'npm ci' in ${__dirname} (packaging/build.sh does)\n`);
+  process.exit(1);
+}
 
 const PROTOCOL = 1;
 const settings = {
