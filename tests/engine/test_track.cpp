@@ -223,6 +223,8 @@ class TestTrack : public QObject {
     const QString m = message([&] { importMediaPipe(kData / "mediapipe_wrong_point_count.json"); });
     QVERIFY2(m.contains("mediapipe_wrong_point_count.json") && m.contains("478") && m.contains("400"),
              qPrintable(m));
+    const Track sized = importMediaPipe(kData / "mediapipe.json", ImportOptions{0, 1000, 500});
+    QVERIFY(std::abs(sized.faces[0].frames[0].points[ibug::kChin].x() - 152) < 1e-6);  // 0.152 * 1000
     const QString noSize = message([&] { parseMediaPipe(R"({"frames": []})", "nosize.json"); });
     QVERIFY2(noSize.contains("width"), qPrintable(noSize));
   }

@@ -85,7 +85,7 @@ struct Csv {
   int require(const std::string& name) const {
     auto it = column.find(name);
     if (it == column.end())
-      throw FormatError("missing column '" + name + "'", file, 1, "column '" + name + "'");
+      throw FormatError("missing from the header", file, 1, "column '" + name + "'");
     return it->second;
   }
   int optional(const std::string& name) const {
@@ -238,9 +238,10 @@ Track parseMediaPipe(const std::string& text, const std::string& file, const Imp
     rd.fail("frames", "expected an object with a 'frames' list");
   Track t;
   t.tracker = "mediapipe";
+  // The caller's size (--size, --video) wins over the file's: it is the real image size.
   int width = o.width, height = o.height;
-  if (j.contains("width")) width = static_cast<int>(rd.number(j["width"], "width"));
-  if (j.contains("height")) height = static_cast<int>(rd.number(j["height"], "height"));
+  if (width <= 0 && j.contains("width")) width = static_cast<int>(rd.number(j["width"], "width"));
+  if (height <= 0 && j.contains("height")) height = static_cast<int>(rd.number(j["height"], "height"));
   if (width <= 0 || height <= 0)
     rd.fail("width", "MediaPipe coordinates are normalised: the file (or --size) must give "
                      "'width' and 'height'");

@@ -19,8 +19,8 @@ struct ImportOptions {
   // Frame rate for formats that do not carry time (pts) or as a fallback; 0: derive from
   // the timestamps when the file has them, else 30.
   double fps = 0.0;
-  // Image size for formats with normalised coordinates (MediaPipe) when the file does not
-  // say it; 0: the file must say it.
+  // Image size for formats with normalised coordinates (MediaPipe); when given it wins over
+  // the size the file states. 0: the file must say it.
   int width = 0;
   int height = 0;
 };
