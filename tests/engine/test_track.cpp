@@ -12,6 +12,7 @@
 #include "persona/track/filter.h"
 #include "persona/track/follow.h"
 #include "persona/track/importers.h"
+#include "persona/track/overlay.h"
 #include "persona/track/plugin.h"
 #include "persona/track/track.h"
 
@@ -315,6 +316,35 @@ class TestTrack : public QObject {
     QCOMPARE(trackStats(t)[0].jitterSamples, 3);
     t.faces[0].frames[2].points = line68(110, 100, 2, 0);
     QVERIFY(trackStats(t)[0].jitter > 1);
+  }
+
+  void overlayDrawsAtThePoints() {
+    const Track t = sampleTrack();
+    RgbImage img;
+    img.width = 640;
+    img.height = 480;
+    img.rgb.assign(640 * 480 * 3, 0);
+    drawTrackFrame(img, t, 1);  // frame 1 failed: nothing but the frame number
+    const auto at = [&](const Point2& p) {
+      const auto* px = img.pixel(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+      return px[0] + px[1] + px[2];
+    };
+    const Points2& p = t.faces[0].frames[0].points;
+    for (const auto& q : p) QCOMPARE(at(q), 0);
+    drawTrackFrame(img, t, 0);
+    int lit = 0;
+    for (const auto& q : p) lit += at(q) > 0;
+    QCOMPARE(lit, 68);
+    QVERIFY(at({5, 5}) == 0);  // far from the face
+  }
+
+  void videoThatCannotBeOpenedNamesTheFile() {
+    QTemporaryDir dir;
+    const fs::path bogus = fs::path(dir.path().toStdString()) / "not-a-video.avi";
+    writeFileAtomic(bogus, "hello");
+    const QString m = message([&] { openVideo(bogus); });
+    QVERIFY2(m.contains("not-a-video.avi"), qPrintable(m));
+    QVERIFY(message([&] { openVideo("/nonexistent/x.avi"); }).contains("/nonexistent/x.avi"));
   }
 
   // ------------------------------------------------------------ plugins
