@@ -210,17 +210,24 @@ class Loop {
     return f;
   }
 
+  // Landmarks of every target on a crop around its current points (boxes: the crops).
+  std::vector<Points2> followCrops(int index, const RgbImage& frame, std::vector<Box>& boxes) {
+    boxes.clear();
+    for (const auto& t : targets_) boxes.push_back(cropAround(t.points, o_.cropScale));
+    const auto t0 = Clock::now();
+    auto pts = tracker_.landmarks(index, frame, boxes);
+    stats_.pluginSeconds += seconds(t0);
+    ++stats_.landmarkCalls;
+    return pts;
+  }
+
   void step(int index, const RgbImage& frame) {
     const bool cut = sceneCut(frame);
     if (cut) ++stats_.sceneCuts;
     bool detectNow = targets_.empty() || index - lastDetect_ >= o_.every || cut;
     if (!detectNow) {
       std::vector<Box> boxes;
-      for (const auto& t : targets_) boxes.push_back(cropAround(t.points, o_.cropScale));
-      const auto t0 = Clock::now();
-      const auto pts = tracker_.landmarks(index, frame, boxes);
-      stats_.pluginSeconds += seconds(t0);
-      ++stats_.landmarkCalls;
+      const auto pts = followCrops(index, frame, boxes);
       std::vector<TrackFrame> done;
       for (std::size_t k = 0; k < targets_.size() && !detectNow; ++k) {
         const double p = pts[k].size() == static_cast<std::size_t>(ibug::kCount)
@@ -307,11 +314,7 @@ class Loop {
   void refine(int index, const RgbImage& frame) {
     if (targets_.empty()) return;
     std::vector<Box> boxes;
-    for (const auto& t : targets_) boxes.push_back(cropAround(t.points, o_.cropScale));
-    const auto t0 = Clock::now();
-    const auto pts = tracker_.landmarks(index, frame, boxes);
-    stats_.pluginSeconds += seconds(t0);
-    ++stats_.landmarkCalls;
+    const auto pts = followCrops(index, frame, boxes);
     for (std::size_t k = 0; k < targets_.size(); ++k) {
       Target& t = targets_[k];
       if (pts[k].size() != static_cast<std::size_t>(ibug::kCount) || plausibility(t, pts[k]) <= 0) continue;
