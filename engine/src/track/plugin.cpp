@@ -182,10 +182,13 @@ struct TrackerProcess::Impl {
 
   ~Impl() { shutdown(); }
 
-  [[noreturn]] void fail(int frame, const std::string& what) {
+  // Stops the plugin and throws; its last line of error output is quoted unless the
+  // message is the plugin's own report.
+  [[noreturn]] void fail(int frame, const std::string& what, bool quoteStderr = true) {
+    const std::string tail = quoteStderr ? stderrTail() : std::string();
     kill();
     deathReason = what;
-    throw PluginError(manifest.name, frame, what + stderrTail());
+    throw PluginError(manifest.name, frame, what + tail);
   }
 
   std::string stderrTail() const {
@@ -407,7 +410,7 @@ struct TrackerProcess::Impl {
     if (!j.is_object()) fail(frame, "malformed output (not a JSON object): '" + line.substr(0, 120) + "'");
     if (j.contains("error")) {
       const std::string e = j["error"].is_string() ? j["error"].get<std::string>() : j["error"].dump();
-      fail(frame, "reported an error: " + e);
+      fail(frame, "reported an error: " + e, false);
     }
     return j;
   }
