@@ -113,8 +113,7 @@ int runPrep(Command& c, const Options& o) {
 }  // namespace
 
 void registerBench(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
-  auto* bench = app.add_subcommand("bench", "Speed measurements (figures on stdout)");
-  bench->require_subcommand(1);
+  CLI::App* bench = benchGroup(app);
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
   c->app = bench->add_subcommand(
