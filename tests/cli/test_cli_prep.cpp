@@ -65,14 +65,20 @@ class TestCliPrep : public QObject {
       writePts(file(s, ".pts"), pts);
     }
     writeFileAtomic(file(scan("bs007_N_N_0"), ".png"), "not a PNG at all");  // unreadable PNG
+    {  // a grid of background only
+      analytic::Face empty = face;
+      for (auto* p : {&empty.grid.x, &empty.grid.y, &empty.grid.z})
+        std::fill(p->begin(), p->end(), empty.grid.zmin);
+      analytic::writeScan(db, ScanId::parse("bs008_N_N_0"), empty);
+    }
 
     const Run r = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
                            QString::fromStdString(work.string()), "--json", "-j", "2"});
     QCOMPARE(r.exitCode, 1);
     const auto j = nlohmann::json::parse(r.out.toStdString());
-    QCOMPARE(j["scans"].get<int>(), 8);
+    QCOMPARE(j["scans"].get<int>(), 9);
     QCOMPARE(j["accepted"].get<int>() + j["rejected"].get<int>(), 2);
-    QCOMPARE(j["failed"].get<int>(), 6);
+    QCOMPARE(j["failed"].get<int>(), 7);
     QCOMPARE(j["skipped"].get<int>(), 1);
     // scan → (file named in the error, words that say what is wrong)
     const std::map<std::string, std::pair<std::string, std::string>> expected = {
@@ -82,6 +88,7 @@ class TestCliPrep : public QObject {
         {"bs005_N_N_0", {"bs005_N_N_0.lm2", "missing"}},
         {"bs006_N_N_0", {"bs006_N_N_0.pts", "67"}},
         {"bs007_N_N_0", {"bs007_N_N_0.png", "decode"}},
+        {"bs008_N_N_0", {"bs008_N_N_0.bnt", "measured cells"}},
     };
     QCOMPARE(j["failures"].size(), expected.size());
     for (const auto& f : j["failures"]) {
@@ -100,7 +107,7 @@ class TestCliPrep : public QObject {
     QVERIFY(std::filesystem::exists(work / "scans" / "bs001" / "bs001_E_HAPPY_0.json"));
     const auto summary = nlohmann::json::parse(readTextFile(work / "summary.json"));
     QCOMPARE(summary["format"].get<std::string>(), std::string("persona-prep-summary"));
-    QCOMPARE(summary["failed"].size(), std::size_t(6));
+    QCOMPARE(summary["failed"].size(), std::size_t(7));
     QCOMPARE(summary["skipped"][0]["scan"].get<std::string>(), std::string("bs001_YR_R10_0"));
     QVERIFY(summary["skipped"][0]["reason"].get<std::string>().find("excluded") != std::string::npos);
     QCOMPARE(summary["accepted"].size() + summary["rejected"].size(), std::size_t(2));

@@ -42,7 +42,8 @@ const std::filesystem::path& need(const ScanFiles& f, const std::filesystem::pat
 ScanInputs readScanInputs(const ScanFiles& f) {
   ScanInputs in;
   in.id = f.id;
-  in.grid = readBnt(need(f, f.bnt, ".bnt", "depth grid (.bnt)"));
+  in.bntFile = need(f, f.bnt, ".bnt", "depth grid (.bnt)").string();
+  in.grid = readBnt(f.bnt);
   in.lm2File = need(f, f.lm2, ".lm2", "2D landmark file (.lm2)").string();
   in.lm2 = readLm2(f.lm2);
   in.lm3 = readLm3(need(f, f.lm3, ".lm3", "3D landmark file (.lm3)")).points;
@@ -68,6 +69,14 @@ ScanResult Preprocessor::run(const ScanFiles& files, const ScanCorrection* corre
 namespace {
 void flag(ScanResult& r, std::string code, std::string message, bool severe) {
   r.flags.push_back({std::move(code), std::move(message), severe});
+}
+// A grid the depth map cannot use (no measured cell, all on a line) is a fault of its file.
+DepthMap depthMapOf(BntGrid grid, const std::string& file) {
+  try {
+    return DepthMap(std::move(grid));
+  } catch (const InvalidArgument& e) {
+    throw FormatError(e.message(), file);
+  }
 }
 std::string listOf(const std::vector<int>& v) {
   std::string s;
@@ -131,7 +140,7 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
     }
 
   // 3. Hole filling inside the hull of the mask's 2D vertices.
-  DepthMap map(std::move(in.grid));
+  DepthMap map = depthMapOf(std::move(in.grid), in.bntFile.empty() ? in.id.stem() + ".bnt" : in.bntFile);
   const Points2 mask2 = mask_.derive2D(xy);
   const HoleFillReport holes = map.fillHoles(mask2);
   r.holesInHull = holes.holesInRegion;

@@ -45,7 +45,7 @@ struct ScanInputs {
   Bosphorus3 lm3;
   Points2 pts;  // 68 iBUG points, image pixels
   int imageWidth = 0, imageHeight = 0;
-  std::string ptsFile, lm2File;  // for messages
+  std::string bntFile, ptsFile, lm2File;  // for messages
 };
 
 // Reads a scan's five files. Throws IoError/FormatError naming the file and the fault: a file
