@@ -7,6 +7,8 @@ find_package(TBB REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs videoio ml calib3d)
 find_package(OpenMesh REQUIRED)
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # Qt6 first: PCL's VTK import looks for Qt5 (for VTK::GUISupportQt), and Qt5 must not
 # create the versionless Qt:: targets that Qt6 owns.

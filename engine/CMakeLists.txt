@@ -8,6 +8,7 @@ persona_add_engine_library(core
           src/core/parallel.cpp src/core/landmarks.cpp src/core/pts.cpp src/core/text.cpp
           src/core/classes.cpp src/core/image.cpp
   PRIVATE_LIBS persona_resources_data TBB::tbb opencv_core opencv_imgproc opencv_imgcodecs
+               PNG::PNG ZLIB::ZLIB
   PUBLIC_LIBS Threads::Threads)
 
 persona_add_engine_library(geometry

@@ -9,7 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git ccache file
   # engine
   libeigen3-dev libpcl-dev libopencv-dev libopenmesh-dev nlohmann-json3-dev
-  libcli11-dev libtbb-dev libsqlite3-dev
+  libcli11-dev libtbb-dev libsqlite3-dev libpng-dev zlib1g-dev
   # benchmarks
   libbenchmark-dev
   # studio (Qt6 widgets + VTK) and its GUI tests under a real X server

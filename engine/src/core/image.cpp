@@ -2,6 +2,12 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <png.h>
+#include <zlib.h>
+
+#include <csetjmp>
+#include <string>
+#include <vector>
 
 #include "persona/core/error.h"
 #include "persona/core/files.h"
@@ -35,20 +41,62 @@ void readImageSize(const std::filesystem::path& path, int& width, int& height) {
   height = img.height;
 }
 
+namespace {
+// PNG encoding through libpng directly: OpenCV's encoder leaves libpng's adaptive filter
+// search on, which costs more than the compression itself (profiled: 28 % of `persona synth`).
+// The SUB filter with zlib's run-length strategy is several times faster at the same size.
+struct PngBuffer {
+  std::string bytes;
+  std::string error;
+};
+extern "C" void pngWrite(png_structp png, png_bytep data, png_size_t length) {
+  static_cast<PngBuffer*>(png_get_io_ptr(png))->bytes.append(reinterpret_cast<const char*>(data), length);
+}
+extern "C" void pngFlush(png_structp) {}
+extern "C" void pngError(png_structp png, png_const_charp message) {
+  static_cast<PngBuffer*>(png_get_error_ptr(png))->error = message;
+  png_longjmp(png, 1);
+}
+extern "C" void pngWarning(png_structp, png_const_charp) {}
+
+bool encodePng(const RgbImage& image, int compression, PngBuffer& out) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &out, pngError, pngWarning);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    return false;
+  }
+  std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, &out, pngWrite, pngFlush);
+  png_set_compression_level(png, compression);
+  png_set_compression_strategy(png, Z_RLE);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
+               static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  for (int y = 0; y < image.height; ++y)
+    rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(image.pixel(0, y));
+  png_set_rows(png, info, rows.data());
+  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+}  // namespace
+
 void writePng(const std::filesystem::path& path, const RgbImage& image, int compression) {
   if (image.empty() || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
     throw InvalidArgument("image buffer does not match its size", path);
-  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::vector<unsigned char> buf;
-  // Run-length strategy: as small as the default on rendered and photographic faces and
-  // faster to encode (measured: 8.5 vs 13 ms for a 480x600 photo at level 1).
-  if (!cv::imencode(".png", bgr, buf,
-                    {cv::IMWRITE_PNG_COMPRESSION, compression, cv::IMWRITE_PNG_STRATEGY,
-                     cv::IMWRITE_PNG_STRATEGY_RLE}))
-    throw IoError("PNG encoding failed", path);
-  writeFileAtomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+  if (compression < 0 || compression > 9)
+    throw InvalidArgument("PNG compression must be 0..9", path);
+  PngBuffer buf;
+  if (!encodePng(image, compression, buf))
+    throw IoError("PNG encoding failed" + (buf.error.empty() ? std::string() : ": " + buf.error), path);
+  writeFileAtomic(path, buf.bytes);
 }
 
 }  // namespace persona
