@@ -24,4 +24,9 @@ persona_add_engine_library(prep
   DEPENDS scan
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
+persona_add_engine_library(workspace
+  SOURCES src/workspace/workspace.cpp src/workspace/scan_view.cpp
+  DEPENDS prep
+  PRIVATE_LIBS SQLite::SQLite3 pcl_common pcl_kdtree opencv_core opencv_imgproc)
+
 add_subdirectory(cli)

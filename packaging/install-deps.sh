@@ -10,6 +10,8 @@ packages=(
   # engine
   libeigen3-dev libpcl-dev libopencv-dev libopenmesh-dev nlohmann-json3-dev
   libcli11-dev libtbb-dev libsqlite3-dev
+  # studio workspace tests inspect the store with the sqlite3 shell
+  sqlite3
   # benchmarks
   libbenchmark-dev
   # studio (Qt6 widgets + VTK) and its GUI tests under a real X server

@@ -1,0 +1,562 @@
+#include "persona/workspace/workspace.h"
+
+#include <sqlite3.h>
+
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <system_error>
+
+#include "persona/core/error.h"
+
+namespace persona {
+
+std::string_view toString(SourceKind k) {
+  switch (k) {
+    case SourceKind::Database: return "database";
+    case SourceKind::WorkFolder: return "work";
+    case SourceKind::Model: return "model";
+    case SourceKind::Track: return "track";
+    case SourceKind::Persona: return "persona";
+  }
+  return "database";
+}
+
+std::string_view toString(EditKind k) {
+  switch (k) {
+    case EditKind::Landmark: return "landmark";
+    case EditKind::Contour: return "contour";
+    case EditKind::Decision: return "decision";
+    case EditKind::Note: return "note";
+    case EditKind::Reset: return "reset";
+  }
+  return "note";
+}
+
+std::string_view toString(EditState s) {
+  switch (s) {
+    case EditState::Active: return "active";
+    case EditState::Undone: return "undone";
+    case EditState::Discarded: return "discarded";
+  }
+  return "active";
+}
+
+namespace {
+
+template <typename E, int N>
+E parseEnum(const std::string& text, const E (&all)[N], const std::string& file, const char* field) {
+  for (E e : all)
+    if (toString(e) == text) return e;
+  throw FormatError("unknown value '" + text + "'", file, -1, field);
+}
+constexpr SourceKind kSourceKinds[] = {SourceKind::Database, SourceKind::WorkFolder,
+                                       SourceKind::Model, SourceKind::Track, SourceKind::Persona};
+constexpr EditKind kEditKinds[] = {EditKind::Landmark, EditKind::Contour, EditKind::Decision,
+                                   EditKind::Note, EditKind::Reset};
+constexpr EditState kEditStates[] = {EditState::Active, EditState::Undone, EditState::Discarded};
+
+std::string nowUtc() {
+  using namespace std::chrono;
+  const auto now = system_clock::now();
+  const std::time_t t = system_clock::to_time_t(now);
+  const auto ms = duration_cast<milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
+  return buf;
+}
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE schema_version(version INTEGER NOT NULL, created_at TEXT NOT NULL);
+CREATE TABLE sources(
+  id INTEGER PRIMARY KEY,
+  kind TEXT NOT NULL CHECK(kind IN ('database','work','model','track','persona')),
+  path TEXT NOT NULL,
+  added_at TEXT NOT NULL,
+  UNIQUE(kind, path));
+CREATE TABLE scans(stem TEXT PRIMARY KEY, first_edit_at TEXT NOT NULL);
+CREATE TABLE edits(
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  scan TEXT NOT NULL REFERENCES scans(stem),
+  kind TEXT NOT NULL CHECK(kind IN ('landmark','contour','decision','note','reset')),
+  point INTEGER,
+  x REAL, y REAL, z REAL,
+  before_x REAL, before_y REAL, before_z REAL,
+  auto_x REAL, auto_y REAL, auto_z REAL,
+  accepted INTEGER CHECK(accepted IN (0, 1)),
+  text TEXT NOT NULL DEFAULT '',
+  author TEXT NOT NULL,
+  at TEXT NOT NULL,
+  state TEXT NOT NULL DEFAULT 'active' CHECK(state IN ('active','undone','discarded')));
+CREATE INDEX edits_by_scan ON edits(scan, id);
+CREATE INDEX edits_by_state ON edits(state, id);
+CREATE TABLE history(
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  edit INTEGER NOT NULL REFERENCES edits(id),
+  action TEXT NOT NULL CHECK(action IN ('do','undo','redo','discard')),
+  author TEXT NOT NULL,
+  at TEXT NOT NULL);
+)sql";
+
+// One prepared statement; reset on destruction.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql, const std::string& file) : db_(db), file_(file) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK)
+      throw IoError(std::string("SQLite: ") + sqlite3_errmsg(db), file_);
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, std::int64_t v) { return check(sqlite3_bind_int64(stmt_, i, v)); }
+  Statement& bind(int i, int v) { return check(sqlite3_bind_int(stmt_, i, v)); }
+  Statement& bind(int i, double v) { return check(sqlite3_bind_double(stmt_, i, v)); }
+  Statement& bind(int i, const std::string& v) {
+    return check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+  Statement& bindNull(int i) { return check(sqlite3_bind_null(stmt_, i)); }
+  Statement& bindPoint(int first, const std::optional<Point3>& p) {
+    for (int k = 0; k < 3; ++k) {
+      if (p) bind(first + k, (*p)[k]);
+      else bindNull(first + k);
+    }
+    return *this;
+  }
+  // True while a row is available.
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw IoError(std::string("SQLite: ") + sqlite3_errmsg(db_), file_);
+  }
+  void run() {
+    while (step()) {
+    }
+  }
+  bool isNull(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
+  std::int64_t integer(int c) const { return sqlite3_column_int64(stmt_, c); }
+  double real(int c) const { return sqlite3_column_double(stmt_, c); }
+  std::string text(int c) const {
+    const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, c));
+    return t ? std::string(t, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c))) : std::string();
+  }
+  std::optional<Point3> point(int c) const {
+    if (isNull(c)) return std::nullopt;
+    return Point3(real(c), real(c + 1), real(c + 2));
+  }
+
+ private:
+  Statement& check(int rc) {
+    if (rc != SQLITE_OK) throw IoError(std::string("SQLite: ") + sqlite3_errmsg(db_), file_);
+    return *this;
+  }
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+  const std::string& file_;
+};
+
+constexpr const char* kEditColumns =
+    "SELECT id, scan, kind, point, x, y, z, before_x, before_y, before_z, auto_x, auto_y, "
+    "auto_z, accepted, text, author, at, state FROM edits ";
+
+}  // namespace
+
+struct Workspace::Impl {
+  std::filesystem::path path;
+  std::string file;  // path as text, for errors
+  std::string author;
+  sqlite3* db = nullptr;
+
+  ~Impl() {
+    if (db) sqlite3_close_v2(db);
+  }
+
+  void exec(const char* sql) const {
+    char* err = nullptr;
+    if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+      std::string msg = err ? err : sqlite3_errmsg(db);
+      sqlite3_free(err);
+      throw IoError("SQLite: " + msg, file);
+    }
+  }
+
+  // Runs f inside BEGIN IMMEDIATE ... COMMIT; rolls back on any exception.
+  template <typename F>
+  auto transaction(F&& f) {
+    exec("BEGIN IMMEDIATE");
+    try {
+      if constexpr (std::is_void_v<decltype(f())>) {
+        f();
+        exec("COMMIT");
+      } else {
+        auto r = f();
+        exec("COMMIT");
+        return r;
+      }
+    } catch (...) {
+      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  }
+
+  Edit readEdit(const Statement& s) const {
+    Edit e;
+    e.id = s.integer(0);
+    e.scan = s.text(1);
+    e.kind = parseEnum(s.text(2), kEditKinds, file, "edits.kind");
+    e.point = s.isNull(3) ? -1 : static_cast<int>(s.integer(3));
+    if (auto v = s.point(4)) e.value = *v;
+    e.before = s.point(7);
+    e.automatic = s.point(10);
+    e.accepted = !s.isNull(13) && s.integer(13) != 0;
+    e.text = s.text(14);
+    e.author = s.text(15);
+    e.at = s.text(16);
+    e.state = parseEnum(s.text(17), kEditStates, file, "edits.state");
+    return e;
+  }
+
+  std::vector<Edit> query(const std::string& where, const std::string& arg = {},
+                          bool bindArg = false) const {
+    const std::string sql = std::string(kEditColumns) + where;
+    Statement s(db, sql.c_str(), file);
+    if (bindArg) s.bind(1, arg);
+    std::vector<Edit> out;
+    while (s.step()) out.push_back(readEdit(s));
+    return out;
+  }
+
+  void log(std::int64_t edit, const char* action, const std::string& at) {
+    Statement(db, "INSERT INTO history(edit, action, author, at) VALUES (?, ?, ?, ?)", file)
+        .bind(1, edit).bind(2, std::string(action)).bind(3, author).bind(4, at).run();
+  }
+
+  std::int64_t insert(const Edit& e) {
+    return transaction([&] {
+      const std::string at = nowUtc();
+      // A new edit ends the redo branch.
+      {
+        Statement undone(db, "SELECT id FROM edits WHERE state = 'undone' ORDER BY id", file);
+        std::vector<std::int64_t> ids;
+        while (undone.step()) ids.push_back(undone.integer(0));
+        for (auto id : ids) log(id, "discard", at);
+        exec("UPDATE edits SET state = 'discarded' WHERE state = 'undone'");
+      }
+      Statement(db, "INSERT OR IGNORE INTO scans(stem, first_edit_at) VALUES (?, ?)", file)
+          .bind(1, e.scan).bind(2, at).run();
+      Statement s(db,
+                  "INSERT INTO edits(scan, kind, point, x, y, z, before_x, before_y, before_z, "
+                  "auto_x, auto_y, auto_z, accepted, text, author, at, state) VALUES "
+                  "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'active')",
+                  file);
+      s.bind(1, e.scan).bind(2, std::string(toString(e.kind)));
+      if (e.point >= 0) s.bind(3, e.point);
+      else s.bindNull(3);
+      const bool positional = e.kind == EditKind::Landmark || e.kind == EditKind::Contour;
+      s.bindPoint(4, positional ? std::optional<Point3>(e.value) : std::nullopt);
+      s.bindPoint(7, e.before);
+      s.bindPoint(10, e.automatic);
+      if (e.kind == EditKind::Decision) s.bind(13, e.accepted ? 1 : 0);
+      else s.bindNull(13);
+      s.bind(14, e.text).bind(15, author).bind(16, at);
+      s.run();
+      const std::int64_t id = sqlite3_last_insert_rowid(db);
+      log(id, "do", at);
+      return id;
+    });
+  }
+
+  std::optional<Edit> move(const char* pickSql, const char* newState, const char* action) {
+    return transaction([&]() -> std::optional<Edit> {
+      auto picked = query(pickSql);
+      if (picked.empty()) return std::nullopt;
+      Edit e = picked.front();
+      Statement(db, "UPDATE edits SET state = ? WHERE id = ?", file)
+          .bind(1, std::string(newState)).bind(2, e.id).run();
+      log(e.id, action, nowUtc());
+      e.state = parseEnum(newState, kEditStates, file, "edits.state");
+      return e;
+    });
+  }
+};
+
+namespace {
+std::unique_ptr<Workspace::Impl> connect(const std::filesystem::path& file, std::string author,
+                                         bool create) {
+  auto impl = std::make_unique<Workspace::Impl>();
+  impl->path = std::filesystem::absolute(file);
+  impl->file = impl->path.string();
+  impl->author = author.empty() ? std::string("unknown") : std::move(author);
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(impl->path, ec);
+  if (create && exists) throw IoError("a file of that name already exists", impl->file);
+  if (!create && !exists) throw IoError("no such workspace", impl->file);
+  const int flags = create ? (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) : SQLITE_OPEN_READWRITE;
+  if (sqlite3_open_v2(impl->file.c_str(), &impl->db, flags, nullptr) != SQLITE_OK) {
+    const std::string msg = impl->db ? sqlite3_errmsg(impl->db) : "out of memory";
+    throw IoError("cannot open workspace: " + msg, impl->file);
+  }
+  sqlite3_busy_timeout(impl->db, 5000);
+  sqlite3_extended_result_codes(impl->db, 1);
+  try {
+    // Reading the header detects files that are not SQLite databases at all.
+    Statement(impl->db, "PRAGMA schema_version", impl->file).run();
+  } catch (const IoError&) {
+    throw FormatError("not a workspace (not an SQLite database)", impl->file);
+  }
+  impl->exec("PRAGMA journal_mode = WAL");
+  impl->exec("PRAGMA synchronous = FULL");
+  impl->exec("PRAGMA foreign_keys = ON");
+  if (create) {
+    impl->transaction([&] {
+      impl->exec(kSchema);
+      Statement(impl->db, "INSERT INTO schema_version(version, created_at) VALUES (?, ?)",
+                impl->file)
+          .bind(1, Workspace::kSchemaVersion).bind(2, nowUtc()).run();
+    });
+  } else {
+    Statement t(impl->db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = "
+                "'schema_version'", impl->file);
+    t.step();
+    if (t.integer(0) == 0) throw FormatError("not a workspace (no schema_version table)", impl->file);
+    Statement v(impl->db, "SELECT max(version) FROM schema_version", impl->file);
+    if (!v.step() || v.isNull(0)) throw FormatError("empty schema_version", impl->file, -1, "schema_version");
+    const auto version = v.integer(0);
+    if (version > Workspace::kSchemaVersion)
+      throw VersionError("workspace schema version " + std::to_string(version) +
+                             " is newer than this program's (" +
+                             std::to_string(Workspace::kSchemaVersion) + ")",
+                         impl->file, -1, "schema_version");
+  }
+  return impl;
+}
+}  // namespace
+
+Workspace::Workspace(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Workspace::Workspace(Workspace&&) noexcept = default;
+Workspace& Workspace::operator=(Workspace&&) noexcept = default;
+Workspace::~Workspace() = default;
+
+Workspace Workspace::create(const std::filesystem::path& file, std::string author) {
+  return Workspace(connect(file, std::move(author), true));
+}
+Workspace Workspace::open(const std::filesystem::path& file, std::string author) {
+  return Workspace(connect(file, std::move(author), false));
+}
+
+const std::filesystem::path& Workspace::file() const { return impl_->path; }
+const std::string& Workspace::author() const { return impl_->author; }
+
+void Workspace::addSource(SourceKind kind, const std::filesystem::path& path) {
+  const std::string p = std::filesystem::absolute(path).lexically_normal().string();
+  impl_->transaction([&] {
+    Statement(impl_->db, "INSERT OR IGNORE INTO sources(kind, path, added_at) VALUES (?, ?, ?)",
+              impl_->file)
+        .bind(1, std::string(toString(kind))).bind(2, p).bind(3, nowUtc()).run();
+  });
+}
+
+void Workspace::removeSource(SourceKind kind, const std::filesystem::path& path) {
+  const std::string p = std::filesystem::absolute(path).lexically_normal().string();
+  impl_->transaction([&] {
+    Statement(impl_->db, "DELETE FROM sources WHERE kind = ? AND path = ?", impl_->file)
+        .bind(1, std::string(toString(kind))).bind(2, p).run();
+  });
+}
+
+std::vector<WorkspaceSource> Workspace::sources() const {
+  Statement s(impl_->db, "SELECT kind, path, added_at FROM sources ORDER BY id", impl_->file);
+  std::vector<WorkspaceSource> out;
+  while (s.step())
+    out.push_back({parseEnum(s.text(0), kSourceKinds, impl_->file, "sources.kind"), s.text(1), s.text(2)});
+  return out;
+}
+
+std::vector<std::filesystem::path> Workspace::sources(SourceKind kind) const {
+  std::vector<std::filesystem::path> out;
+  for (const auto& s : sources())
+    if (s.kind == kind) out.push_back(s.path);
+  return out;
+}
+
+std::filesystem::path Workspace::database() const {
+  auto v = sources(SourceKind::Database);
+  return v.empty() ? std::filesystem::path() : v.front();
+}
+std::filesystem::path Workspace::workFolder() const {
+  auto v = sources(SourceKind::WorkFolder);
+  return v.empty() ? std::filesystem::path() : v.front();
+}
+
+namespace {
+void checkPointEdit(const std::string& scan, int index, int count, const char* what) {
+  if (scan.empty()) throw InvalidArgument("empty scan name", {}, -1, "scan");
+  if (index < 0 || index >= count)
+    throw InvalidArgument(std::string(what) + " index " + std::to_string(index) + " out of range",
+                          scan, -1, what);
+}
+}  // namespace
+
+std::int64_t Workspace::moveLandmark(const std::string& scan, int index, const Point3& value,
+                                     const std::optional<Point3>& before,
+                                     const std::optional<Point3>& automatic) {
+  checkPointEdit(scan, index, ibug::kCount, "landmark");
+  Edit e;
+  e.scan = scan;
+  e.kind = EditKind::Landmark;
+  e.point = index;
+  e.value = value;
+  e.before = before;
+  e.automatic = automatic;
+  return impl_->insert(e);
+}
+
+std::int64_t Workspace::moveContourPoint(const std::string& scan, int index, const Point3& value,
+                                         const std::optional<Point3>& before,
+                                         const std::optional<Point3>& automatic) {
+  checkPointEdit(scan, index, 16, "contour");
+  Edit e;
+  e.scan = scan;
+  e.kind = EditKind::Contour;
+  e.point = index;
+  e.value = value;
+  e.before = before;
+  e.automatic = automatic;
+  return impl_->insert(e);
+}
+
+std::int64_t Workspace::decide(const std::string& scan, bool accepted, const std::string& reason) {
+  if (scan.empty()) throw InvalidArgument("empty scan name", {}, -1, "scan");
+  if (!accepted && reason.empty())
+    throw InvalidArgument("a rejection needs a reason", scan, -1, "reason");
+  Edit e;
+  e.scan = scan;
+  e.kind = EditKind::Decision;
+  e.accepted = accepted;
+  e.text = reason;
+  return impl_->insert(e);
+}
+
+std::int64_t Workspace::addNote(const std::string& scan, const std::string& note) {
+  if (scan.empty()) throw InvalidArgument("empty scan name", {}, -1, "scan");
+  Edit e;
+  e.scan = scan;
+  e.kind = EditKind::Note;
+  e.text = note;
+  return impl_->insert(e);
+}
+
+std::int64_t Workspace::resetToAutomatic(const std::string& scan) {
+  if (scan.empty()) throw InvalidArgument("empty scan name", {}, -1, "scan");
+  Edit e;
+  e.scan = scan;
+  e.kind = EditKind::Reset;
+  return impl_->insert(e);
+}
+
+bool Workspace::canUndo() const {
+  Statement s(impl_->db, "SELECT count(*) FROM edits WHERE state = 'active'", impl_->file);
+  s.step();
+  return s.integer(0) > 0;
+}
+bool Workspace::canRedo() const {
+  Statement s(impl_->db, "SELECT count(*) FROM edits WHERE state = 'undone'", impl_->file);
+  s.step();
+  return s.integer(0) > 0;
+}
+
+std::optional<Edit> Workspace::undo() {
+  return impl_->move("WHERE state = 'active' ORDER BY id DESC LIMIT 1", "undone", "undo");
+}
+std::optional<Edit> Workspace::redo() {
+  return impl_->move("WHERE state = 'undone' ORDER BY id ASC LIMIT 1", "active", "redo");
+}
+
+std::vector<Edit> Workspace::edits(const std::string& scan) const {
+  if (scan.empty()) return impl_->query("ORDER BY id");
+  return impl_->query("WHERE scan = ? ORDER BY id", scan, true);
+}
+
+std::optional<Edit> Workspace::edit(std::int64_t id) const {
+  auto v = impl_->query("WHERE id = ?", std::to_string(id), true);
+  if (v.empty()) return std::nullopt;
+  return v.front();
+}
+
+std::vector<Edit> Workspace::undoStack() const {
+  return impl_->query("WHERE state = 'active' ORDER BY id");
+}
+std::vector<Edit> Workspace::redoStack() const {
+  return impl_->query("WHERE state = 'undone' ORDER BY id");
+}
+
+namespace {
+void apply(ScanReview& r, const Edit& e) {
+  switch (e.kind) {
+    case EditKind::Landmark: r.landmarks[e.point] = e.value; break;
+    case EditKind::Contour: r.contour[e.point] = e.value; break;
+    case EditKind::Decision:
+      r.accepted = e.accepted;
+      r.reason = e.accepted ? std::string() : e.text;
+      break;
+    case EditKind::Note: r.notes.push_back(e.text); break;
+    case EditKind::Reset:
+      r.landmarks.clear();
+      r.contour.clear();
+      break;
+  }
+}
+}  // namespace
+
+ScanReview Workspace::review(const std::string& scan) const {
+  ScanReview r;
+  for (const auto& e : impl_->query("WHERE scan = ? AND state = 'active' ORDER BY id", scan, true))
+    apply(r, e);
+  return r;
+}
+
+std::map<std::string, ScanReview> Workspace::reviews() const {
+  std::map<std::string, ScanReview> out;
+  for (const auto& e : impl_->query("WHERE state = 'active' ORDER BY id")) apply(out[e.scan], e);
+  return out;
+}
+
+Corrections Workspace::corrections() const {
+  Corrections out;
+  for (const auto& [stem, r] : reviews()) {
+    if (!r.corrected() && !r.accepted) continue;
+    ScanCorrection c;
+    for (const auto& [i, p] : r.landmarks) c.landmarks[i] = p.head<2>();
+    for (const auto& [i, p] : r.contour) c.contour[i] = p.head<2>();
+    c.accepted = r.accepted;
+    c.reason = r.reason;
+    out.emplace(stem, std::move(c));
+  }
+  return out;
+}
+
+std::string Workspace::checkIntegrity() const {
+  {
+    Statement s(impl_->db, "PRAGMA integrity_check", impl_->file);
+    if (s.step()) {
+      const std::string r = s.text(0);
+      if (r != "ok") return r;
+    }
+  }
+  Statement fk(impl_->db, "PRAGMA foreign_key_check", impl_->file);
+  if (fk.step()) return "foreign key violation in table " + fk.text(0);
+  // The undo invariant: every undone edit is newer than every active one.
+  Statement inv(impl_->db,
+                "SELECT (SELECT min(id) FROM edits WHERE state = 'undone') < "
+                "(SELECT max(id) FROM edits WHERE state = 'active')",
+                impl_->file);
+  if (inv.step() && !inv.isNull(0) && inv.integer(0) != 0)
+    return "an undone edit is older than an active one";
+  return "ok";
+}
+
+}  // namespace persona
