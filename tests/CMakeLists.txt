@@ -2,3 +2,16 @@ set(CMAKE_AUTOMOC ON)
 # Engine unit tests, CLI end-to-end tests and studio GUI tests, all QtTest, all in CTest.
 persona_add_test(test_core SOURCES engine/test_core.cpp LIBS persona_core LABELS engine)
 persona_add_test(test_workspace SOURCES engine/test_workspace.cpp LIBS persona_workspace LABELS engine)
+if(TARGET persona_studio_lib)
+  # A synthetic scan database written with the engine's writers (studio tests, benchmark).
+  add_library(persona_tiny_database STATIC studio/tiny_database.cpp)
+  target_include_directories(persona_tiny_database PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
+  target_link_libraries(persona_tiny_database PUBLIC persona_prep)
+  persona_warnings(persona_tiny_database)
+  persona_add_test(test_studio SOURCES studio/test_studio.cpp
+                   LIBS persona_studio_lib persona_tiny_database LABELS studio XVFB TIMEOUT 600)
+  add_executable(bench_studio_load studio/bench_studio_load.cpp)
+  target_link_libraries(bench_studio_load PRIVATE persona_studio_lib persona_tiny_database Qt6::Test)
+  set_target_properties(bench_studio_load PROPERTIES AUTOMOC ON)
+  persona_warnings(bench_studio_load)
+endif()

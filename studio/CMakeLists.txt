@@ -1,0 +1,41 @@
+# persona-studio: Qt6 widgets + VTK views over the engine's public API.
+# Never link VTK::GUISupportQt / RenderingQt (they pull Qt5 into a Qt6 process); VTK draws
+# into a native child window instead (shared/docs/platform.md).
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel FiltersCore RenderingCore
+  RenderingOpenGL2 RenderingUI InteractionStyle)
+find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets)
+
+set(CMAKE_AUTOMOC ON)
+set(CMAKE_AUTORCC ON)
+
+set(_vtk_libs VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
+    VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingUI VTK::InteractionStyle)
+
+# Everything but main(): the application and the GUI tests link the same widgets.
+add_library(persona_studio_lib STATIC
+  src/point_ref.h
+  src/task_runner.h src/task_runner.cpp
+  src/review_session.h src/review_session.cpp
+  src/edit_command.h src/edit_command.cpp
+  src/scan_table_model.h src/scan_table_model.cpp
+  src/scan_browser.h src/scan_browser.cpp
+  src/scene_view.h src/scene_view.cpp
+  src/photo_view.h src/photo_view.cpp
+  src/review_panel.h src/review_panel.cpp
+  src/log_panel.h src/log_panel.cpp
+  src/progress_panel.h src/progress_panel.cpp
+  src/workspace_dialog.h src/workspace_dialog.cpp
+  src/help_dialog.h src/help_dialog.cpp
+  src/main_window.h src/main_window.cpp
+  studio.qrc)
+target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(persona_studio_lib PUBLIC persona_workspace Qt6::Core Qt6::Gui Qt6::Widgets
+                      PRIVATE ${_vtk_libs})
+persona_warnings(persona_studio_lib)
+vtk_module_autoinit(TARGETS persona_studio_lib MODULES ${_vtk_libs})
+
+add_executable(persona-studio src/main.cpp)
+target_link_libraries(persona-studio PRIVATE persona_studio_lib)
+persona_warnings(persona-studio)
+vtk_module_autoinit(TARGETS persona-studio MODULES ${_vtk_libs})

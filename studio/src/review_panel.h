@@ -1,0 +1,46 @@
+#pragma once
+// Review panel: the scan under review, its status, accept / reject with a reason, reset to
+// automatic, notes, the selected point and the scan's edit history from the workspace.
+#include <QWidget>
+
+class QLabel;
+class QComboBox;
+class QLineEdit;
+class QPushButton;
+class QListWidget;
+
+namespace studio {
+
+class ReviewSession;
+
+class ReviewPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ReviewPanel(ReviewSession* session, QWidget* parent = nullptr);
+  QPushButton* acceptButton() const { return accept_; }
+  QPushButton* rejectButton() const { return reject_; }
+  QComboBox* reasonBox() const { return reason_; }
+  QListWidget* history() const { return history_; }
+
+ public slots:
+  void acceptScan();
+  void rejectScan();
+  void resetScan();
+
+ private:
+  void refresh();
+  void refreshSelection();
+
+  ReviewSession* session_;
+  QLabel* title_;
+  QLabel* status_;
+  QLabel* selection_;
+  QPushButton* accept_;
+  QPushButton* reject_;
+  QPushButton* reset_;
+  QComboBox* reason_;
+  QLineEdit* note_;
+  QListWidget* history_;
+};
+
+}  // namespace studio

@@ -1,0 +1,117 @@
+#pragma once
+// The studio's logic without widgets: the open workspace, the scan database listing, the
+// scan under review and every edit (each committed to the workspace when made and pushed
+// on a QUndoStack that mirrors the workspace's persisted undo log). Panels observe it
+// through signals and act through its methods; errors become message(), never a throw.
+#include <QObject>
+#include <QPointF>
+#include <QString>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "persona/prep/scan_result.h"
+#include "persona/scan/bosphorus.h"
+#include "persona/workspace/scan_view.h"
+#include "persona/workspace/workspace.h"
+#include "point_ref.h"
+
+class QUndoStack;
+
+namespace studio {
+
+class TaskRunner;
+
+enum class ReviewStatus { Automatic, Corrected, Accepted, Rejected };
+QString toDisplay(ReviewStatus s);
+
+struct ScanRow {
+  persona::ScanFiles files;
+  QString stem, subject, category, className;
+  std::optional<double> residual;             // registration residual from preprocessing
+  std::optional<persona::ScanStatus> prep;    // preprocessing's own verdict
+};
+
+class ReviewSession : public QObject {
+  Q_OBJECT
+ public:
+  enum Level { Info, Warning, Error };
+
+  explicit ReviewSession(QObject* parent = nullptr);
+  ~ReviewSession() override;
+
+  TaskRunner* tasks() const { return tasks_; }
+  QUndoStack* undoStack() const { return undo_; }
+  bool hasWorkspace() const { return ws_ != nullptr; }
+  const persona::Workspace* workspace() const { return ws_.get(); }
+  QString author() const { return author_; }
+
+  // Create/open a workspace, then list its database on a worker thread (rowsChanged).
+  bool createWorkspace(const QString& file, const QString& database, const QString& workFolder);
+  bool openWorkspace(const QString& file);
+  void closeWorkspace();
+  void reloadDatabase();
+
+  const std::vector<ScanRow>& rows() const { return rows_; }
+  ReviewStatus status(int row) const;
+  int rowOf(const QString& stem) const;
+
+  // Loads a scan (synchronously: it is meant to take well under half a second).
+  bool selectScan(int row);
+  int currentRow() const { return current_; }
+  const persona::ScanView* scan() const { return scan_.get(); }
+  persona::ScanReview currentReview() const;
+
+  PointRef selectedPoint() const { return selected_; }
+  void selectPoint(PointRef p);
+  // Effective position of a point of the current scan, if it has one.
+  std::optional<persona::Point3> pointPosition(PointRef p) const;
+
+  // Edits of the current scan; each is committed before returning true.
+  bool movePoint(PointRef p, const persona::Point3& value);
+  bool movePointToPixel(PointRef p, QPointF pixel);  // snaps to the surface
+  bool movePointToCell(PointRef p, std::size_t cell);
+  bool accept();
+  bool reject(const QString& reason);
+  bool resetToAutomatic();
+  bool addNote(const QString& note);
+  std::vector<persona::Edit> currentEdits() const;
+
+  // For EditCommand: replay the workspace's undo/redo (no-ops while the stack is rebuilt).
+  void undoEdit(std::int64_t id);
+  void redoEdit(std::int64_t id);
+  bool replaying() const { return replaying_; }
+
+ signals:
+  void workspaceChanged();
+  void rowsChanged();
+  void rowStatusChanged(int row);
+  void scanChanged();
+  void pointsChanged();
+  void selectedPointChanged(studio::PointRef p);
+  void message(int level, const QString& text);
+
+ private:
+  bool adopt(const QString& file, const QString& verb,
+             const std::function<std::unique_ptr<persona::Workspace>()>& make);
+  bool commit(const QString& description, const std::function<std::int64_t()>& edit);
+  void refresh(const std::string& stem);
+  void replay(std::int64_t id, bool undo);
+  void rebuildUndoStack();
+  void report(const std::exception& e, const QString& what);
+
+  QString author_;
+  std::unique_ptr<persona::Workspace> ws_;
+  std::vector<ScanRow> rows_;
+  std::map<std::string, persona::ScanReview> reviews_;
+  std::unique_ptr<persona::ScanView> scan_;
+  int current_ = -1;
+  PointRef selected_;
+  TaskRunner* tasks_;
+  QUndoStack* undo_;
+  bool replaying_ = false;
+};
+
+}  // namespace studio

@@ -1,0 +1,387 @@
+// GUI tests of persona-studio under Xvfb: open a workspace on a small synthetic database,
+// show a scan in 3D (compared with a stored baseline) and in the photo, correct a landmark
+// by dragging it with the mouse and by picking in 3D, undo/redo, accept, restart and find
+// every edit again. Screenshots for people: build/tests/studio-screenshots/.
+#include <QAction>
+#include <QComboBox>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QPushButton>
+#include <QScreen>
+#include <QSignalSpy>
+#include <QSortFilterProxyModel>
+#include <QSplitter>
+#include <QTableView>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QUndoStack>
+#include <QtTest>
+#include <memory>
+
+#include "help_dialog.h"
+#include "log_panel.h"
+#include "main_window.h"
+#include "persona/workspace/workspace.h"
+#include "photo_view.h"
+#include "review_panel.h"
+#include "review_session.h"
+#include "scan_browser.h"
+#include "scene_view.h"
+#include "tiny_database.h"
+
+using namespace studio;
+
+namespace {
+const QString kBaseline = QStringLiteral(PERSONA_TEST_DATA "/studio/scene_baseline.png");
+const QString kArtifacts = QStringLiteral(PERSONA_BINARY_DIR "/tests/studio-artifacts");
+const QString kScreenshots = QStringLiteral(PERSONA_BINARY_DIR "/tests/studio-screenshots");
+constexpr QRgb kBackground = qRgb(33, 35, 43);  // the 3D view's background (0.13, 0.14, 0.17)
+
+// Mean absolute difference per channel (0..255) after bringing both to the same size, and
+// the fraction of pixels differing by more than 48 in some channel.
+std::pair<double, double> difference(const QImage& a, const QImage& b) {
+  const QSize size(240, 200);
+  const QImage x = a.scaled(size, Qt::IgnoreAspectRatio, Qt::SmoothTransformation).convertToFormat(QImage::Format_RGB888);
+  const QImage y = b.scaled(size, Qt::IgnoreAspectRatio, Qt::SmoothTransformation).convertToFormat(QImage::Format_RGB888);
+  double sum = 0;
+  int bad = 0;
+  for (int r = 0; r < size.height(); ++r) {
+    const uchar* p = x.constScanLine(r);
+    const uchar* q = y.constScanLine(r);
+    for (int c = 0; c < size.width(); ++c) {
+      int worst = 0;
+      for (int k = 0; k < 3; ++k) {
+        const int d = std::abs(int(p[3 * c + k]) - int(q[3 * c + k]));
+        sum += d;
+        worst = std::max(worst, d);
+      }
+      bad += worst > 48 ? 1 : 0;
+    }
+  }
+  const double n = double(size.width()) * size.height();
+  return {sum / (3 * n), bad / n};
+}
+
+// Fraction of pixels that are not the background, and the number of distinct colours.
+std::pair<double, int> content(const QImage& img) {
+  int fg = 0;
+  QSet<QRgb> colours;
+  for (int y = 0; y < img.height(); y += 2)
+    for (int x = 0; x < img.width(); x += 2) {
+      const QRgb c = img.pixel(x, y);
+      if (std::abs(qRed(c) - qRed(kBackground)) + std::abs(qGreen(c) - qGreen(kBackground)) +
+              std::abs(qBlue(c) - qBlue(kBackground)) > 24)
+        ++fg;
+      colours.insert(c & 0xF0F0F0);
+    }
+  return {fg / (double(img.width() / 2) * (img.height() / 2)), int(colours.size())};
+}
+
+void saveArtifact(const QImage& img, const QString& name) {
+  QDir().mkpath(kArtifacts);
+  img.save(kArtifacts + "/" + name);
+}
+}  // namespace
+
+class TestStudio : public QObject {
+  Q_OBJECT
+
+  QTemporaryDir tmp_;
+  std::filesystem::path root_;
+  QString ws_, db_, work_;
+  std::vector<std::string> stems_;
+  std::unique_ptr<MainWindow> w_;
+
+  std::unique_ptr<MainWindow> makeWindow() {
+    auto w = std::make_unique<MainWindow>();
+    w->resize(1700, 1000);
+    w->sceneView()->renderWidget()->setFixedSize(520, 460);  // a stable size for the baseline
+    w->show();
+    if (!QTest::qWaitForWindowExposed(w.get())) return nullptr;
+    w->activateWindow();
+    if (!QTest::qWaitForWindowActive(w.get())) return nullptr;
+    return w;
+  }
+  int rowOf(const std::string& stem) const { return w_->session()->rowOf(QString::fromStdString(stem)); }
+  QPoint viewportPos(PointRef p) const {
+    const auto px = w_->photoView()->pointPixel(p);
+    return px ? w_->photoView()->mapFromScene(*px) : QPoint(-1, -1);
+  }
+  void grabMainWindow(const QString& name) {
+    QDir().mkpath(kScreenshots);
+    QTest::qWait(200);
+    QApplication::processEvents();
+    w_->sceneView()->renderImage();
+    const QImage shot = w_->screen()->grabWindow(w_->winId()).toImage();
+    QVERIFY(!shot.isNull());
+    QVERIFY(shot.save(kScreenshots + "/" + name));
+  }
+
+ private slots:
+  void initTestCase() {
+    QVERIFY(tmp_.isValid());
+    root_ = tmp_.path().toStdString();
+    db_ = QString::fromStdString((root_ / "db").string());
+    work_ = QString::fromStdString((root_ / "work").string());
+    ws_ = QString::fromStdString((root_ / "review.persona-ws").string());
+    stems_ = tiny::write(root_ / "db", root_ / "work");
+    QCOMPARE(stems_.size(), std::size_t(6));
+    // A scan the browser must leave out (a head rotation) and a stray file.
+    std::filesystem::copy_file(root_ / "db/bs001/bs001_N_N_0.bnt", root_ / "db/bs001/bs001_YR_R10_0.bnt");
+  }
+
+  void rejectsBadWorkspaceWithoutCrashing() {
+    w_ = makeWindow();
+    QVERIFY(w_);
+    const QString junk = QString::fromStdString((root_ / "junk.persona-ws").string());
+    QFile f(junk);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QByteArray(4096, 'x'));
+    f.close();
+    const int before = w_->logPanel()->errorCount();
+    QVERIFY(!w_->openWorkspace(junk));
+    QVERIFY(w_->logPanel()->errorCount() > before);
+    QVERIFY(w_->logPanel()->toPlainText().contains("junk.persona-ws"));
+    QVERIFY(!w_->session()->hasWorkspace());
+    // A workspace whose database folder has gone: the load fails in the log, not a crash.
+    const QString gone = QString::fromStdString((root_ / "gone.persona-ws").string());
+    QVERIFY(w_->createWorkspace(gone, QString::fromStdString((root_ / "no-such-db").string()), {}));
+    QTRY_VERIFY(w_->logPanel()->errorCount() > before + 1);
+    QVERIFY(w_->logPanel()->toPlainText().contains("no such scan database folder"));
+    QCOMPARE(w_->session()->rows().size(), std::size_t(0));
+  }
+
+  void opensWorkspaceAndListsScans() {
+    QVERIFY(w_->createWorkspace(ws_, db_, work_));
+    QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
+    auto* table = w_->browser()->table();
+    QCOMPARE(table->model()->rowCount(), int(stems_.size()));
+    // Preprocessed subject 1 has residuals; subject 2 shows "not run".
+    const int r1 = rowOf("bs001_N_N_0"), r2 = rowOf("bs002_N_N_0");
+    QVERIFY(w_->session()->rows()[r1].residual.has_value());
+    QVERIFY(!w_->session()->rows()[r2].residual.has_value());
+    // Filtering by class, then clearing.
+    w_->browser()->filterEdit()->setText("LFAU");
+    QCOMPARE(table->model()->rowCount(), 2);
+    w_->browser()->filterEdit()->clear();
+    QCOMPARE(table->model()->rowCount(), int(stems_.size()));
+    // Sorting by residual puts the unprocessed scans (no residual) first.
+    table->sortByColumn(5, Qt::AscendingOrder);
+    QCOMPARE(table->model()->index(0, 5).data().toString(), QString("–"));
+    table->sortByColumn(0, Qt::AscendingOrder);
+    QCOMPARE(table->model()->index(0, 0).data().toString(), QString::fromStdString(stems_.front()));
+  }
+
+  void showsScanIn3DAndPhoto() {
+    // Keyboard: Ctrl+Down from nothing selects the first row.
+    QTest::keyClick(w_.get(), Qt::Key_Down, Qt::ControlModifier);
+    QTRY_COMPARE(w_->session()->currentRow(), rowOf(stems_.front()));
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    const auto* scan = w_->session()->scan();
+    QVERIFY(scan);
+    QCOMPARE(scan->landmarkSource, persona::LandmarkSource::Preprocessing);
+    QCOMPARE(w_->sceneView()->cloudPointCount(), int(scan->valid.size()));
+    QVERIFY(scan->valid.size() > 3000);
+    QVERIFY(w_->sceneView()->holeCount() > 0);
+    // Holes beside the nose and in the mouth are inside the mask's hull; the forehead one is not.
+    const auto inHull = std::count(scan->holeInHull.begin(), scan->holeInHull.end(), true);
+    QVERIFY(inHull > 0);
+    QVERIFY(inHull < long(scan->holes.size()));
+    QCOMPARE(scan->landmarks.size(), std::size_t(68));
+    QCOMPARE(scan->contour.size(), std::size_t(16));
+    QVERIFY(w_->photoView()->pointPixel({PointKind::Landmark, 30}).has_value());
+    QVERIFY(w_->photoView()->pointPixel({PointKind::Contour, 15}).has_value());
+
+    QTest::qWait(100);
+    const QImage img = w_->sceneView()->renderImage();
+    QVERIFY(!img.isNull());
+    saveArtifact(img, "scene_actual.png");
+    const auto [fg, colours] = content(img);
+    QVERIFY2(fg > 0.15, qPrintable(QString("3D view nearly blank: %1 of pixels drawn").arg(fg)));
+    QVERIFY2(colours > 40, qPrintable(QString("3D view has only %1 colours").arg(colours)));
+    const QImage baseline(kBaseline);
+    QVERIFY2(!baseline.isNull(), qPrintable("no baseline " + kBaseline + "; the actual image is in " + kArtifacts));
+    const auto [mean, bad] = difference(img, baseline);
+    QVERIFY2(mean < 8.0 && bad < 0.04,
+             qPrintable(QString("3D view differs from %1: mean %2, %3 of pixels; actual image in %4/scene_actual.png")
+                            .arg(kBaseline).arg(mean).arg(bad).arg(kArtifacts)));
+    // Screenshots for people use the normal layout.
+    w_->sceneView()->renderWidget()->setMinimumSize(200, 200);
+    w_->sceneView()->renderWidget()->setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX);
+    if (auto* views = w_->findChild<QSplitter*>("viewSplitter")) views->setSizes({600, 500});
+    // Colouring by depth changes the picture but still draws the cloud.
+    w_->sceneView()->depthColourAction()->trigger();
+    const QImage depth = w_->sceneView()->renderImage();
+    QVERIFY(difference(depth, img).first > 3.0);
+    QVERIFY(content(depth).first > 0.15);
+    grabMainWindow("main_window_depth.png");
+    w_->sceneView()->depthColourAction()->trigger();
+    grabMainWindow("main_window_scan.png");
+  }
+
+  void dragLandmarkInPhoto() {
+    const PointRef nose{PointKind::Landmark, 30};
+    auto* photo = w_->photoView();
+    const QPoint from = viewportPos(nose);
+    QVERIFY(photo->viewport()->rect().contains(from));
+    const QPoint to = from + QPoint(18, 14);
+    QSignalSpy points(w_->session(), &ReviewSession::pointsChanged);
+    QTest::mousePress(photo->viewport(), Qt::LeftButton, {}, from);
+    QCOMPARE(w_->session()->selectedPoint(), nose);
+    for (int k = 1; k <= 6; ++k) QTest::mouseMove(photo->viewport(), from + (to - from) * k / 6);
+    QTest::mouseRelease(photo->viewport(), Qt::LeftButton, {}, to);
+    QCOMPARE(points.count(), 1);
+
+    // Stored in the workspace, snapped to the surface cell under the pointer.
+    const auto expected = w_->session()->scan()->snapPixel({photo->mapToScene(to).x(), photo->mapToScene(to).y()});
+    QVERIFY(expected);
+    const auto review = w_->session()->currentReview();
+    QVERIFY(review.landmarks.count(30));
+    QCOMPARE(review.landmarks.at(30), *expected);
+    const auto* scan = w_->session()->scan();
+    QVERIFY(scan->landmarkCorrected[30]);
+    QCOMPARE(scan->landmarks[30], *expected);
+    QCOMPARE(scan->mask[30], *expected);  // the mask follows its landmark
+    QVERIFY(scan->landmarks[30] != scan->automaticLandmarks[30]);
+    // The marker sits on the snapped cell, near where it was dropped.
+    const QPoint now = viewportPos(nose);
+    QVERIFY2((now - to).manhattanLength() < 12, qPrintable(QString("marker at %1,%2").arg(now.x()).arg(now.y())));
+    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Corrected);
+    const auto edits = w_->session()->workspace()->edits("bs001_N_N_0");
+    QCOMPARE(edits.size(), std::size_t(1));
+    QCOMPARE(*edits[0].automatic, scan->automaticLandmarks[30]);
+    // A click without a drag only selects.
+    QTest::mouseClick(photo->viewport(), Qt::LeftButton, {}, viewportPos({PointKind::Contour, 4}));
+    QCOMPARE(w_->session()->selectedPoint(), (PointRef{PointKind::Contour, 4}));
+    QCOMPARE(w_->session()->workspace()->edits().size(), std::size_t(1));
+  }
+
+  void undoAndRedo() {
+    auto* stack = w_->session()->undoStack();
+    QCOMPARE(stack->count(), 1);
+    const auto moved = w_->session()->scan()->landmarks[30];
+    QAction* undo = w_->findChild<QAction*>("actionUndo");
+    QAction* redo = w_->findChild<QAction*>("actionRedo");
+    QVERIFY(undo && redo);
+    undo->trigger();
+    QVERIFY(!w_->session()->currentReview().landmarks.count(30));
+    QCOMPARE(w_->session()->scan()->landmarks[30], w_->session()->scan()->automaticLandmarks[30]);
+    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->workspace()->canRedo());
+    QTest::keyClick(w_.get(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);  // redo by keyboard
+    QCOMPARE(w_->session()->scan()->landmarks[30], moved);
+    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Corrected);
+    QVERIFY(!w_->session()->workspace()->canRedo());
+  }
+
+  void pickOnSurfaceIn3D() {
+    // Select the chin in the photo, then Ctrl+click the middle of the 3D view.
+    QTest::mouseClick(w_->photoView()->viewport(), Qt::LeftButton, {}, viewportPos({PointKind::Landmark, 8}));
+    QCOMPARE(w_->session()->selectedPoint(), (PointRef{PointKind::Landmark, 8}));
+    QWidget* vtk = w_->sceneView()->renderWidget();
+    QTest::mouseClick(vtk, Qt::LeftButton, Qt::ControlModifier, vtk->rect().center());
+    const auto review = w_->session()->currentReview();
+    QVERIFY(review.landmarks.count(8));
+    const auto p = review.landmarks.at(8);
+    // The view is frontal on the face: the centre is near the middle of the face.
+    QVERIFY2(std::abs(p.x()) < 25 && std::abs(p.y()) < 30, qPrintable(QString("%1 %2").arg(p.x()).arg(p.y())));
+    const auto cell = w_->session()->scan()->nearestToXY(p.head<2>());
+    QCOMPARE(w_->session()->scan()->cellPoint(*cell), p);  // a surface point
+    QCOMPARE(w_->session()->undoStack()->count(), 2);
+  }
+
+  void acceptAndNavigate() {
+    QTest::mouseClick(w_->reviewPanel()->acceptButton(), Qt::LeftButton);
+    const int row = rowOf("bs001_N_N_0");
+    QCOMPARE(w_->session()->status(row), ReviewStatus::Accepted);
+    const QModelIndex src = w_->browser()->proxy()->sourceModel()->index(row, 4);
+    QCOMPARE(src.data().toString(), QString("accepted"));
+    QCOMPARE(w_->reviewPanel()->history()->count(), 3);
+    // Reject another with a reason, then "next unreviewed" skips both decided scans.
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_LFAU_12_0")));
+    w_->reviewPanel()->reasonBox()->setCurrentText("motion blur");
+    QTest::mouseClick(w_->reviewPanel()->rejectButton(), Qt::LeftButton);
+    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_E_HAPPY_0")));
+    w_->browser()->nextUnreviewed();
+    QCOMPARE(w_->session()->currentRow(), rowOf("bs002_E_HAPPY_0"));
+    // An unpreprocessed scan gets its automatic landmarks from the tracker's .pts file.
+    QCOMPARE(w_->session()->scan()->landmarkSource, persona::LandmarkSource::Tracker);
+    QCOMPARE(w_->session()->scan()->landmarks.size(), std::size_t(68));
+    QVERIFY(w_->session()->scan()->contour.empty());
+    w_->browser()->statusFilter()->setCurrentIndex(1);  // unreviewed
+    QCOMPARE(w_->browser()->table()->model()->rowCount(), int(stems_.size()) - 2);
+    w_->browser()->statusFilter()->setCurrentIndex(0);
+    // Corrections as `persona prep --workspace` reads them.
+    const auto c = w_->session()->workspace()->corrections();
+    QCOMPARE(c.size(), std::size_t(2));
+    QCOMPARE(c.at("bs001_N_N_0").landmarks.size(), std::size_t(2));
+    QCOMPARE(c.at("bs001_N_N_0").accepted, std::optional<bool>(true));
+    QCOMPARE(c.at("bs001_LFAU_12_0").reason, std::string("motion blur"));
+  }
+
+  void shortcutsAreListed() {
+    HelpDialog d(w_->actions());
+    QStringList keys;
+    for (int r = 0; r < d.table()->rowCount(); ++r) keys << d.table()->item(r, 0)->text();
+    for (const char* k : {"Ctrl+Z", "Ctrl+Return", "Ctrl+U", "Ctrl+Down", "F1"})
+      QVERIFY2(keys.join(' ').contains(k), k);
+  }
+
+  void restartFindsEdits() {
+    const auto before = w_->session()->currentReview();
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    const auto chin = w_->session()->currentReview().landmarks.at(8);
+    const auto nose = w_->session()->currentReview().landmarks.at(30);
+    w_->close();
+    w_.reset();
+
+    w_ = makeWindow();
+    QVERIFY(w_);
+    QVERIFY(w_->openWorkspace(ws_));
+    QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
+    QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Accepted);
+    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    QCOMPARE(w_->session()->scan()->landmarks[30], nose);
+    QCOMPARE(w_->session()->scan()->landmarks[8], chin);
+    QVERIFY(w_->session()->scan()->landmarkCorrected[8]);
+    // The undo history came back too: undo the rejection, the acceptance, the pick.
+    auto* stack = w_->session()->undoStack();
+    QCOMPARE(stack->count(), 4);
+    stack->undo();
+    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Automatic);
+    stack->undo();
+    stack->undo();
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Corrected);
+    QVERIFY(!w_->session()->scan()->landmarkCorrected[8]);
+    QCOMPARE(w_->session()->workspace()->checkIntegrity(), std::string("ok"));
+    grabMainWindow("main_window_reopened.png");
+    (void)before;
+  }
+
+  void resetToAutomatic() {
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    QVERIFY(w_->session()->scan()->landmarkCorrected[30]);
+    w_->findChild<QAction*>("actionResetAutomatic")->trigger();
+    QVERIFY(!w_->session()->scan()->landmarkCorrected[30]);
+    QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Automatic);
+    w_->session()->undoStack()->undo();
+    QVERIFY(w_->session()->scan()->landmarkCorrected[30]);
+  }
+
+  void cleanupTestCase() { w_.reset(); }
+};
+
+int main(int argc, char** argv) {
+  QTemporaryDir config;
+  qputenv("XDG_CONFIG_HOME", (config.path()).toUtf8());  // no user settings in tests
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("Persona");
+  QApplication::setApplicationName("Persona Studio Test");
+  TestStudio t;
+  return QTest::qExec(&t, argc, argv);
+}
+#include "test_studio.moc"
