@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName(QStringLiteral("Persona"));
   QApplication::setApplicationName(QStringLiteral("Persona Studio"));
   QApplication::setDesktopFileName(QStringLiteral("persona-studio"));
-  QApplication::setWindowIcon(QIcon(QStringLiteral(":/icons/persona-studio.svg")));
+  QApplication::setWindowIcon(QIcon(QStringLiteral(":/icons/persona-studio.png")));
 
   QCommandLineParser cli;
   cli.setApplicationDescription(QStringLiteral("Review and correct preprocessed face scans."));

@@ -48,7 +48,7 @@ MainWindow::MainWindow(QWidget* parent)
       log_(new LogPanel(session_)),
       progress_(new ProgressPanel(session_->tasks())) {
   setObjectName(QStringLiteral("mainWindow"));
-  setWindowIcon(QIcon(QStringLiteral(":/icons/persona-studio.svg")));
+  setWindowIcon(QIcon(QStringLiteral(":/icons/persona-studio.png")));
   auto* views = new QSplitter(Qt::Horizontal, this);
   views->setObjectName(QStringLiteral("viewSplitter"));
   views->addWidget(scene_);

@@ -127,7 +127,17 @@ struct SceneView::Impl {
   bool depth = false;
   int cloudPoints = 0;
   int holeCount = 0;
+  int gridRows = 0;
 };
+
+namespace {
+// Points about as large as a grid cell appears in the reset view, so the surface reads as a
+// surface at every grid density and window size.
+void updatePointSize(SceneView::Impl& impl, int height) {
+  const double size = std::round(0.9 * std::max(1, height) / std::max(1, impl.gridRows));
+  impl.cloud->GetProperty()->SetPointSize(static_cast<float>(std::clamp(size, 2.0, 6.0)));
+}
+}  // namespace
 
 namespace {
 
@@ -174,6 +184,7 @@ void VtkWindow::resizeEvent(QResizeEvent* e) {
   const int w = static_cast<int>(width() * r), h = static_cast<int>(height() * r);
   impl_.window->SetSize(w, h);
   if (impl_.initialised) impl_.interactor->SetSize(w, h);
+  updatePointSize(impl_, h);
   update();
 }
 
@@ -345,11 +356,8 @@ void SceneView::rebuildScan() {
   data->SetVerts(verts);
   data->GetPointData()->SetScalars(rgb);
   setData(impl_->cloud, data);
-  // Points about as large as a grid cell appears in the reset view, so the surface reads
-  // as a surface at every grid density.
-  const int h = std::max(1, impl_->widget->height());
-  impl_->cloud->GetProperty()->SetPointSize(
-      static_cast<float>(std::clamp(std::round(0.9 * h / std::max(1, s->grid.rows)), 2.0, 6.0)));
+  impl_->gridRows = s->grid.rows;
+  updatePointSize(*impl_, impl_->widget->height());
   impl_->cloud->SetVisibility(!s->valid.empty());
   impl_->cloudPoints = static_cast<int>(s->valid.size());
 

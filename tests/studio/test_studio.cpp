@@ -3,6 +3,9 @@
 // by dragging it with the mouse and by picking in 3D, undo/redo, accept, restart and find
 // every edit again. Screenshots for people: build/tests/studio-screenshots/.
 #include <QAction>
+#include <QDockWidget>
+#include <QProcess>
+#include <QThread>
 #include <QComboBox>
 #include <QLineEdit>
 #include <QListWidget>
@@ -27,6 +30,7 @@
 #include "review_session.h"
 #include "scan_browser.h"
 #include "scene_view.h"
+#include "task_runner.h"
 #include "tiny_database.h"
 
 using namespace studio;
@@ -212,6 +216,7 @@ class TestStudio : public QObject {
     // Colouring by depth changes the picture but still draws the cloud.
     w_->sceneView()->depthColourAction()->trigger();
     const QImage depth = w_->sceneView()->renderImage();
+    saveArtifact(depth, "scene_depth_actual.png");
     QVERIFY(difference(depth, img).first > 3.0);
     QVERIFY(content(depth).first > 0.15);
     grabMainWindow("main_window_depth.png");
@@ -369,6 +374,53 @@ class TestStudio : public QObject {
     QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Automatic);
     w_->session()->undoStack()->undo();
     QVERIFY(w_->session()->scan()->landmarkCorrected[30]);
+  }
+
+  void longOperationCanBeCancelled() {
+    // The progress panel's Cancel stops work running on the worker thread.
+    auto* tasks = w_->session()->tasks();
+    QSignalSpy cancelled(tasks, &TaskRunner::cancelled);
+    QSignalSpy progress(tasks, &TaskRunner::progress);
+    std::atomic<bool> ran{false};
+    QVERIFY(tasks->start("Counting", [&ran](const persona::Progress& p) -> std::any {
+      for (int k = 0;; ++k) {
+        p.report((k % 100) / 100.0, "working");
+        ran = true;
+        p.throwIfCancelled();
+        QThread::msleep(5);
+      }
+    }, nullptr));
+    QVERIFY(!tasks->start("Second", [](const persona::Progress&) { return std::any(); }, nullptr));
+    auto* cancel = w_->findChild<QPushButton*>("cancelButton");
+    QVERIFY(cancel);
+    QTRY_VERIFY(cancel->isVisible());
+    QTRY_VERIFY(progress.count() > 0);
+    QTest::mouseClick(cancel, Qt::LeftButton);
+    QTRY_COMPARE(cancelled.count(), 1);
+    QVERIFY(ran);
+    QVERIFY(!tasks->busy());
+    QTRY_VERIFY(!cancel->isVisible());
+    QVERIFY(w_->logPanel()->toPlainText().contains("Counting: cancelled"));
+  }
+
+  void rememberedLayout() {
+    auto* log = w_->findChild<QDockWidget*>("logDock");
+    QVERIFY(log && log->isVisible());
+    log->hide();
+    w_->close();
+    w_ = makeWindow();
+    QVERIFY(w_);
+    QVERIFY(!w_->findChild<QDockWidget*>("logDock")->isVisible());
+    w_->findChild<QDockWidget*>("logDock")->show();
+  }
+
+  void noQt5InTheStudio() {
+    QProcess ldd;
+    ldd.start("ldd", {PERSONA_BINARY_DIR "/bin/persona-studio"});
+    QVERIFY(ldd.waitForFinished());
+    const QString out = QString::fromUtf8(ldd.readAllStandardOutput());
+    QVERIFY(out.contains("libQt6Widgets"));
+    QVERIFY2(!out.contains("Qt5"), qPrintable(out));
   }
 
   void cleanupTestCase() { w_.reset(); }
