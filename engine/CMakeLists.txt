@@ -29,4 +29,9 @@ persona_add_engine_library(workspace
   DEPENDS prep
   PRIVATE_LIBS SQLite::SQLite3 pcl_common pcl_kdtree opencv_core opencv_imgproc)
 
+persona_add_engine_library(synth
+  SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
+  DEPENDS scan
+  PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
 add_subdirectory(cli)

@@ -1,6 +1,11 @@
 set(CMAKE_AUTOMOC ON)
 # Engine unit tests, CLI end-to-end tests and studio GUI tests, all QtTest, all in CTest.
 persona_add_test(test_core SOURCES engine/test_core.cpp LIBS persona_core LABELS engine)
+persona_add_test(test_scan_io SOURCES engine/test_scan_io.cpp LIBS persona_scan LABELS engine)
+persona_add_test(test_synth SOURCES engine/test_synth.cpp LIBS persona_synth LABELS engine)
+persona_add_test(test_cli_synth SOURCES cli/test_cli_synth.cpp LIBS persona_scan LABELS "cli;slow"
+                 TIMEOUT 900)
+add_dependencies(test_cli_synth persona)
 persona_add_test(test_workspace SOURCES engine/test_workspace.cpp LIBS persona_workspace LABELS engine)
 if(TARGET persona_studio_lib)
   # A synthetic scan database written with the engine's writers (studio tests, benchmark).
