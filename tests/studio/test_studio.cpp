@@ -24,6 +24,8 @@
 #include "help_dialog.h"
 #include "log_panel.h"
 #include "main_window.h"
+#include "persona/scan/bosphorus.h"
+#include "persona/synth/generator.h"
 #include "persona/workspace/workspace.h"
 #include "photo_view.h"
 #include "review_panel.h"
@@ -421,6 +423,32 @@ class TestStudio : public QObject {
     const QString out = QString::fromUtf8(ldd.readAllStandardOutput());
     QVERIFY(out.contains("libQt6Widgets"));
     QVERIFY2(!out.contains("Qt5"), qPrintable(out));
+  }
+
+  void opensSyntheticDatabase() {
+    // A database from the project's generator (persona synth): its scans load and render,
+    // with the tracker's .pts as the automatic landmarks until preprocessing has run.
+    persona::SynthOptions o;
+    o.subjects = 1;
+    o.seed = 7;
+    const auto dir = root_ / "synth";
+    persona::generateDatabase(dir, o);
+    const QString ws = QString::fromStdString((root_ / "synth.persona-ws").string());
+    QVERIFY(w_->createWorkspace(ws, QString::fromStdString(dir.string()), {}));
+    const std::size_t expected = persona::listScans(dir).scans.size();
+    QVERIFY(expected > 20);
+    QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), expected, 30000);
+    const auto stem = persona::scanPlan(0, o).front().stem();  // the first neutral scan
+    const int row = w_->session()->rowOf(QString::fromStdString(stem));
+    QVERIFY2(row >= 0, stem.c_str());
+    QVERIFY(w_->session()->selectScan(row));
+    const auto* scan = w_->session()->scan();
+    QCOMPARE(scan->landmarkSource, persona::LandmarkSource::Tracker);
+    QCOMPARE(scan->landmarks.size(), std::size_t(68));
+    QVERIFY(scan->valid.size() > 20000);
+    QVERIFY(!scan->holes.empty());
+    QVERIFY(content(w_->sceneView()->renderImage()).first > 0.15);
+    grabMainWindow("main_window_synth.png");
   }
 
   void cleanupTestCase() { w_.reset(); }
