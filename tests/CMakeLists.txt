@@ -16,7 +16,7 @@ if(TARGET persona_studio_lib)
   persona_add_test(test_studio SOURCES studio/test_studio.cpp
                    LIBS persona_studio_lib persona_tiny_database persona_synth LABELS studio XVFB TIMEOUT 600)
   add_executable(bench_studio_load studio/bench_studio_load.cpp)
-  target_link_libraries(bench_studio_load PRIVATE persona_studio_lib persona_tiny_database Qt6::Test)
+  target_link_libraries(bench_studio_load PRIVATE persona_studio_lib persona_synth Qt6::Test)
   set_target_properties(bench_studio_load PROPERTIES AUTOMOC ON)
   persona_warnings(bench_studio_load)
 endif()

@@ -1,6 +1,6 @@
 // Prints how long the studio takes to load and show a ~40,000-point scan: the engine's
-// loadScanView (reading .bnt, photo, landmarks, work-folder result, building the look-up
-// trees and holes) and the whole selectScan → first rendered 3D frame + photo view.
+// loadScanView (reading .bnt, photo and landmark files, building the look-up trees and the
+// holes) and the whole selectScan → first rendered 3D frame + photo view.
 // Run under X (e.g. xvfb-run -a build/bin/bench_studio_load). Goal: < 0.5 s. Not a test.
 #include <QApplication>
 #include <QElapsedTimer>
@@ -11,10 +11,10 @@
 
 #include "main_window.h"
 #include "persona/scan/bosphorus.h"
+#include "persona/synth/generator.h"
 #include "persona/workspace/scan_view.h"
 #include "review_session.h"
 #include "scene_view.h"
-#include "tiny_database.h"
 
 int main(int argc, char** argv) {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
@@ -22,12 +22,14 @@ int main(int argc, char** argv) {
   qputenv("XDG_CONFIG_HOME", (tmp.path() + "/config").toUtf8());
   QApplication app(argc, argv);
   const std::filesystem::path root = tmp.path().toStdString();
-  tiny::Options o;
-  o.cell = 0.72;
-  o.pixelsPerMm = 3.0;
+  // One synthetic subject from the project's generator, cells a little finer than its
+  // default so that a scan has about 40,000 surface points.
+  persona::SynthOptions o;
   o.subjects = 1;
-  o.codes = {"N_N_0", "LFAU_12_0", "E_HAPPY_0", "UFAU_2_0"};
-  tiny::write(root / "db", root / "work", o);
+  o.seed = 3;
+  o.cellSize = 0.75;
+  o.excludedScans = false;
+  persona::generateDatabase(root / "db", o);
 
   studio::MainWindow w;
   w.resize(1600, 950);
@@ -40,7 +42,7 @@ int main(int argc, char** argv) {
   QSignalSpy rows(s, &studio::ReviewSession::rowsChanged);
   if (!w.createWorkspace(QString::fromStdString((root / "bench.persona-ws").string()),
                          QString::fromStdString((root / "db").string()),
-                         QString::fromStdString((root / "work").string())) ||
+                         QString()) ||
       !rows.wait(30000) || s->rows().empty()) {
     std::fprintf(stderr, "bench_studio_load: could not open the benchmark database\n");
     return 3;
@@ -52,13 +54,13 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 3; ++k) {
     QElapsedTimer t;
     t.start();
-    const auto v = persona::loadScanView(files, root / "work");
+    const auto v = persona::loadScanView(files, {});
     engineBest = std::min(engineBest, t.nsecsElapsed() / 1e6);
     if (k == 0) std::printf("scan %s: %zu grid cells, %zu surface points, %zu holes\n", files.id.stem().c_str(),
                             v.grid.size(), v.valid.size(), v.holes.size());
   }
   std::vector<double> shown;
-  for (int row = 0; row < static_cast<int>(s->rows().size()); ++row) {
+  for (int row = 0; row < std::min(12, static_cast<int>(s->rows().size())); ++row) {
     QElapsedTimer t;
     t.start();
     s->selectScan(row);

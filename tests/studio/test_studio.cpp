@@ -281,6 +281,24 @@ class TestStudio : public QObject {
     QVERIFY(!w_->session()->workspace()->canRedo());
   }
 
+  void dragContourPoint() {
+    const PointRef p{PointKind::Contour, 4};
+    auto* photo = w_->photoView();
+    const QPoint from = viewportPos(p);
+    const QPoint to = from + QPoint(-10, 6);
+    QTest::mousePress(photo->viewport(), Qt::LeftButton, {}, from);
+    QTest::mouseMove(photo->viewport(), to);
+    QTest::mouseRelease(photo->viewport(), Qt::LeftButton, {}, to);
+    const auto review = w_->session()->currentReview();
+    QVERIFY(review.contour.count(4));
+    QVERIFY(w_->session()->scan()->contourCorrected[4]);
+    QVERIFY(!w_->session()->scan()->contourCorrected[3]);
+    const auto c = w_->session()->workspace()->corrections().at("bs001_N_N_0");
+    QCOMPARE(c.contour.at(4), persona::Point2(review.contour.at(4).head<2>()));
+    w_->session()->undoStack()->undo();  // keep the rest of the story about landmarks
+    QVERIFY(!w_->session()->currentReview().contour.count(4));
+  }
+
   void pickOnSurfaceIn3D() {
     // Select the chin in the photo, then Ctrl+click the middle of the 3D view.
     QTest::mouseClick(w_->photoView()->viewport(), Qt::LeftButton, {}, viewportPos({PointKind::Landmark, 8}));
@@ -303,7 +321,7 @@ class TestStudio : public QObject {
     QCOMPARE(w_->session()->status(row), ReviewStatus::Accepted);
     const QModelIndex src = w_->browser()->proxy()->sourceModel()->index(row, 4);
     QCOMPARE(src.data().toString(), QString("accepted"));
-    QCOMPARE(w_->reviewPanel()->history()->count(), 3);
+    QCOMPARE(w_->reviewPanel()->history()->count(), 4);  // with the discarded contour move
     // Reject another with a reason, then "next unreviewed" skips both decided scans.
     QVERIFY(w_->session()->selectScan(rowOf("bs001_LFAU_12_0")));
     w_->reviewPanel()->reasonBox()->setCurrentText("motion blur");
