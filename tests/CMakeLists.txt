@@ -7,12 +7,14 @@ persona_add_test(test_cli_synth SOURCES cli/test_cli_synth.cpp LIBS persona_scan
                  TIMEOUT 900)
 add_dependencies(test_cli_synth persona)
 persona_add_test(test_workspace SOURCES engine/test_workspace.cpp LIBS persona_workspace LABELS engine)
+# A small synthetic scan database written with the engine's writers (workspace and studio tests).
+add_library(persona_tiny_database STATIC studio/tiny_database.cpp)
+target_include_directories(persona_tiny_database PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
+target_link_libraries(persona_tiny_database PUBLIC persona_prep)
+persona_warnings(persona_tiny_database)
+persona_add_test(test_scan_view SOURCES engine/test_scan_view.cpp
+                 LIBS persona_workspace persona_tiny_database LABELS engine)
 if(TARGET persona_studio_lib)
-  # A synthetic scan database written with the engine's writers (studio tests, benchmark).
-  add_library(persona_tiny_database STATIC studio/tiny_database.cpp)
-  target_include_directories(persona_tiny_database PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
-  target_link_libraries(persona_tiny_database PUBLIC persona_prep)
-  persona_warnings(persona_tiny_database)
   persona_add_test(test_studio SOURCES studio/test_studio.cpp
                    LIBS persona_studio_lib persona_tiny_database persona_synth LABELS studio XVFB TIMEOUT 600)
   add_executable(bench_studio_load studio/bench_studio_load.cpp)
