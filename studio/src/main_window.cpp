@@ -101,6 +101,19 @@ void MainWindow::createActions() {
   add(file, tr("&Reload scan database"), QStringLiteral("actionReload"), {QKeySequence(Qt::Key_F5)},
       [this] { session_->reloadDatabase(); });
   add(file, tr("&Close workspace"), QStringLiteral("actionClose"), {}, [this] { session_->closeWorkspace(); });
+  QMenu* sources = file->addMenu(tr("&Add to workspace"));
+  auto addSource = [this, sources](const QString& text, persona::SourceKind kind, bool folder) {
+    QAction* a = sources->addAction(text);
+    connect(a, &QAction::triggered, this, [this, kind, folder, text] {
+      const QString p = folder ? QFileDialog::getExistingDirectory(this, text)
+                               : QFileDialog::getOpenFileName(this, text);
+      session_->addSource(kind, p);
+    });
+  };
+  addSource(tr("Preprocessing &work folder…"), persona::SourceKind::WorkFolder, true);
+  addSource(tr("&Model…"), persona::SourceKind::Model, false);
+  addSource(tr("&Track…"), persona::SourceKind::Track, false);
+  addSource(tr("&Persona…"), persona::SourceKind::Persona, false);
   file->addSeparator();
   add(file, tr("&Quit"), QStringLiteral("actionQuit"), {QKeySequence::Quit}, &QWidget::close);
 

@@ -77,9 +77,25 @@ bool ReviewSession::adopt(const QString& file, const QString& verb,
   closeWorkspace();
   ws_ = std::move(ws);
   emit message(Info, QStringLiteral("%1 workspace %2").arg(verb == QLatin1String("open") ? "opened" : "created", file));
+  for (const auto& src : ws_->sources())
+    emit message(Info, QStringLiteral("workspace %1: %2").arg(QString::fromUtf8(std::string(persona::toString(src.kind)).c_str()),
+                                                             QString::fromStdString(src.path.string())));
   rebuildUndoStack();
   emit workspaceChanged();
   reloadDatabase();
+  return true;
+}
+
+bool ReviewSession::addSource(persona::SourceKind kind, const QString& path) {
+  if (!ws_ || path.isEmpty()) return false;
+  try {
+    ws_->addSource(kind, toPath(path));
+  } catch (const std::exception& e) {
+    report(e, QStringLiteral("cannot add %1").arg(path));
+    return false;
+  }
+  emit message(Info, QStringLiteral("added %1 %2").arg(QString::fromUtf8(std::string(persona::toString(kind)).c_str()), path));
+  if (kind == persona::SourceKind::Database || kind == persona::SourceKind::WorkFolder) reloadDatabase();
   return true;
 }
 

@@ -53,6 +53,9 @@ class ReviewSession : public QObject {
   bool openWorkspace(const QString& file);
   void closeWorkspace();
   void reloadDatabase();
+  // Refers the workspace to a work folder, model, track or Persona (a new database or work
+  // folder reloads the scan list).
+  bool addSource(persona::SourceKind kind, const QString& path);
 
   const std::vector<ScanRow>& rows() const { return rows_; }
   ReviewStatus status(int row) const;

@@ -443,6 +443,21 @@ class TestStudio : public QObject {
     QVERIFY2(!out.contains("Qt5"), qPrintable(out));
   }
 
+  void addingAWorkFolderLaterShowsItsResults() {
+    // A workspace made before preprocessing ran: the work folder is added afterwards.
+    const QString ws = QString::fromStdString((root_ / "late.persona-ws").string());
+    QVERIFY(w_->createWorkspace(ws, db_, {}));
+    QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
+    QVERIFY(!w_->session()->rows()[rowOf("bs001_N_N_0")].residual);
+    QSignalSpy rows(w_->session(), &ReviewSession::rowsChanged);
+    QVERIFY(w_->session()->addSource(persona::SourceKind::WorkFolder, work_));
+    QVERIFY(rows.wait(20000));
+    QVERIFY(w_->session()->rows()[rowOf("bs001_N_N_0")].residual.has_value());
+    QCOMPARE(w_->session()->workspace()->workFolder().string(), work_.toStdString());
+    QVERIFY(w_->session()->addSource(persona::SourceKind::Persona, "/data/actor.persona"));
+    QCOMPARE(w_->session()->workspace()->sources(persona::SourceKind::Persona).size(), std::size_t(1));
+  }
+
   void opensSyntheticDatabase() {
     // A database from the project's generator (persona synth): its scans load and render,
     // with the tracker's .pts as the automatic landmarks until preprocessing has run.
