@@ -5,10 +5,30 @@
 #include <QFileInfo>
 #include <QIcon>
 #include <QSettings>
+#include <cstdio>
 
 #include "main_window.h"
 
 int main(int argc, char** argv) {
+  QCommandLineParser cli;
+  cli.setApplicationDescription(QStringLiteral("Review and correct preprocessed face scans."));
+  const QCommandLineOption help = cli.addHelpOption();
+  cli.addPositionalArgument(QStringLiteral("workspace"), QStringLiteral("Workspace file (.persona-ws) to open or create"));
+  QCommandLineOption db(QStringLiteral("db"), QStringLiteral("Create the workspace on this scan database folder"), QStringLiteral("DIR"));
+  QCommandLineOption work(QStringLiteral("work"), QStringLiteral("Preprocessing work folder for a new workspace"), QStringLiteral("DIR"));
+  cli.addOptions({db, work});
+  QStringList args;
+  for (int i = 0; i < argc; ++i) args << QString::fromLocal8Bit(argv[i]);
+  // Parse before the GUI exists so that --help and mistakes work without a display.
+  if (!cli.parse(args)) {
+    std::fprintf(stderr, "persona-studio: %s\n", qPrintable(cli.errorText()));
+    return 2;
+  }
+  if (cli.isSet(help) || cli.isSet(QStringLiteral("help-all"))) {
+    std::printf("%s", qPrintable(cli.helpText().replace(QLatin1String("<executable_name>"), QLatin1String("persona-studio"))));
+    return 0;
+  }
+
   // VTK renders into a native X11 window: the xcb platform is required (platform.md).
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
   QApplication app(argc, argv);
@@ -17,23 +37,14 @@ int main(int argc, char** argv) {
   QApplication::setDesktopFileName(QStringLiteral("persona-studio"));
   QApplication::setWindowIcon(QIcon(QStringLiteral(":/icons/persona-studio.png")));
 
-  QCommandLineParser cli;
-  cli.setApplicationDescription(QStringLiteral("Review and correct preprocessed face scans."));
-  cli.addHelpOption();
-  cli.addPositionalArgument(QStringLiteral("workspace"), QStringLiteral("Workspace file (.persona-ws) to open or create"));
-  QCommandLineOption db(QStringLiteral("db"), QStringLiteral("Create the workspace on this scan database folder"), QStringLiteral("DIR"));
-  QCommandLineOption work(QStringLiteral("work"), QStringLiteral("Preprocessing work folder for a new workspace"), QStringLiteral("DIR"));
-  cli.addOptions({db, work});
-  cli.process(app);
-
   studio::MainWindow window;
   window.show();
-  const QStringList args = cli.positionalArguments();
-  if (!args.isEmpty()) {
-    if (cli.isSet(db) && !QFileInfo::exists(args.first()))
-      window.createWorkspace(args.first(), cli.value(db), cli.value(work));
+  const QStringList positional = cli.positionalArguments();
+  if (!positional.isEmpty()) {
+    if (cli.isSet(db) && !QFileInfo::exists(positional.first()))
+      window.createWorkspace(positional.first(), cli.value(db), cli.value(work));
     else
-      window.openWorkspace(args.first());
+      window.openWorkspace(positional.first());
   } else {
     const QString last = QSettings().value(QStringLiteral("workspace/last")).toString();
     if (!last.isEmpty() && QFileInfo::exists(last)) window.openWorkspace(last);
