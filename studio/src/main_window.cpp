@@ -73,6 +73,7 @@ MainWindow::MainWindow(QWidget* parent)
     emit session_->message(ReviewSession::Warning, tr("%1: cancelled").arg(title));
   });
   connect(session_, &ReviewSession::workspaceChanged, this, &MainWindow::updateTitle);
+  connect(review_, &ReviewPanel::advanceRequested, browser_, &ScanBrowser::nextUnreviewed);
   createActions();
   updateTitle();
 

@@ -1,6 +1,8 @@
 #include "review_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
+#include <QSettings>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -24,7 +26,11 @@ ReviewPanel::ReviewPanel(ReviewSession* session, QWidget* parent)
       reset_(new QPushButton(tr("Reset to automatic"), this)),
       reason_(new QComboBox(this)),
       note_(new QLineEdit(this)),
-      history_(new QListWidget(this)) {
+      history_(new QListWidget(this)),
+      advance_(new QCheckBox(tr("Then go to the next unreviewed scan"), this)) {
+  advance_->setObjectName(QStringLiteral("advanceAfterDecision"));
+  advance_->setChecked(QSettings().value(QStringLiteral("review/advance"), false).toBool());
+  connect(advance_, &QCheckBox::toggled, this, [](bool on) { QSettings().setValue(QStringLiteral("review/advance"), on); });
   setObjectName(QStringLiteral("reviewPanel"));
   accept_->setObjectName(QStringLiteral("acceptButton"));
   reject_->setObjectName(QStringLiteral("rejectButton"));
@@ -54,6 +60,7 @@ ReviewPanel::ReviewPanel(ReviewSession* session, QWidget* parent)
   layout->addWidget(title_);
   layout->addLayout(form);
   layout->addLayout(decide);
+  layout->addWidget(advance_);
   layout->addWidget(reset_);
   layout->addWidget(note_);
   layout->addWidget(new QLabel(tr("Edits of this scan (newest last):"), this));
@@ -72,8 +79,12 @@ ReviewPanel::ReviewPanel(ReviewSession* session, QWidget* parent)
   refresh();
 }
 
-void ReviewPanel::acceptScan() { session_->accept(); }
-void ReviewPanel::rejectScan() { session_->reject(reason_->currentText()); }
+void ReviewPanel::acceptScan() {
+  if (session_->accept() && advance_->isChecked()) emit advanceRequested();
+}
+void ReviewPanel::rejectScan() {
+  if (session_->reject(reason_->currentText()) && advance_->isChecked()) emit advanceRequested();
+}
 void ReviewPanel::resetScan() { session_->resetToAutomatic(); }
 
 void ReviewPanel::refresh() {

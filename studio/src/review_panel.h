@@ -8,6 +8,7 @@ class QComboBox;
 class QLineEdit;
 class QPushButton;
 class QListWidget;
+class QCheckBox;
 
 namespace studio {
 
@@ -21,6 +22,11 @@ class ReviewPanel : public QWidget {
   QPushButton* rejectButton() const { return reject_; }
   QComboBox* reasonBox() const { return reason_; }
   QListWidget* history() const { return history_; }
+  QCheckBox* advanceBox() const { return advance_; }
+
+ signals:
+  // A decision was saved and "then next unreviewed" is ticked.
+  void advanceRequested();
 
  public slots:
   void acceptScan();
@@ -41,6 +47,7 @@ class ReviewPanel : public QWidget {
   QComboBox* reason_;
   QLineEdit* note_;
   QListWidget* history_;
+  QCheckBox* advance_;
 };
 
 }  // namespace studio

@@ -6,6 +6,7 @@
 #include <QDockWidget>
 #include <QProcess>
 #include <QThread>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QLineEdit>
 #include <QListWidget>
@@ -330,6 +331,14 @@ class TestStudio : public QObject {
     QVERIFY(w_->session()->selectScan(rowOf("bs001_E_HAPPY_0")));
     w_->browser()->nextUnreviewed();
     QCOMPARE(w_->session()->currentRow(), rowOf("bs002_E_HAPPY_0"));
+    // With "then next unreviewed" ticked, a decision moves on by itself.
+    w_->reviewPanel()->advanceBox()->setChecked(true);
+    QTest::keyClick(w_.get(), Qt::Key_Return, Qt::ControlModifier);  // accept
+    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Accepted);
+    QCOMPARE(w_->session()->currentRow(), rowOf("bs002_LFAU_12_0"));
+    w_->session()->undoStack()->undo();  // back to two decisions
+    w_->reviewPanel()->advanceBox()->setChecked(false);
+    QVERIFY(w_->session()->selectScan(rowOf("bs002_E_HAPPY_0")));
     // An unpreprocessed scan gets its automatic landmarks from the tracker's .pts file.
     QCOMPARE(w_->session()->scan()->landmarkSource, persona::LandmarkSource::Tracker);
     QCOMPARE(w_->session()->scan()->landmarks.size(), std::size_t(68));
@@ -373,7 +382,10 @@ class TestStudio : public QObject {
     QVERIFY(w_->session()->scan()->landmarkCorrected[8]);
     // The undo history came back too: undo the rejection, the acceptance, the pick.
     auto* stack = w_->session()->undoStack();
-    QCOMPARE(stack->count(), 4);
+    // 4 active edits and the acceptance undone before the restart, still redoable.
+    QCOMPARE(stack->count(), 5);
+    QCOMPARE(stack->index(), 4);
+    QVERIFY(stack->canRedo());
     stack->undo();
     QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Automatic);
     stack->undo();
