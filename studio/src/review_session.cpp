@@ -178,13 +178,16 @@ void ReviewSession::reloadDatabase() {
           rows_.push_back(std::move(r));
         }
         reviews_ = ws_ ? ws_->reviews() : decltype(reviews_){};
+        const QString previous = scan_ ? QString::fromStdString(scan_->files.id.stem()) : QString();
         scan_.reset();
         current_ = -1;
         for (const auto& e : l.errors) emit message(Warning, QString::fromStdString(e));
         emit message(Info, QStringLiteral("%1 scans (%2 skipped: rotations, occlusions, unknown names), %3 preprocessed")
                                .arg(rows_.size()).arg(l.scans.skipped.size()).arg(l.results.size()));
         emit rowsChanged();
-        emit scanChanged();
+        // Stay on the scan under review (it may have new preprocessing results).
+        if (const int row = rowOf(previous); row >= 0) selectScan(row);
+        else emit scanChanged();
       });
   if (!started) emit message(Warning, QStringLiteral("another operation is running; try again when it ends"));
 }

@@ -461,10 +461,16 @@ class TestStudio : public QObject {
     QVERIFY(w_->createWorkspace(ws, db_, {}));
     QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
     QVERIFY(!w_->session()->rows()[rowOf("bs001_N_N_0")].residual);
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    QCOMPARE(w_->session()->scan()->landmarkSource, persona::LandmarkSource::Tracker);
     QSignalSpy rows(w_->session(), &ReviewSession::rowsChanged);
     QVERIFY(w_->session()->addSource(persona::SourceKind::WorkFolder, work_));
     QVERIFY(rows.wait(20000));
     QVERIFY(w_->session()->rows()[rowOf("bs001_N_N_0")].residual.has_value());
+    // Still on the same scan, now with preprocessing's landmarks, contour and mask.
+    QCOMPARE(w_->session()->currentRow(), rowOf("bs001_N_N_0"));
+    QCOMPARE(w_->session()->scan()->landmarkSource, persona::LandmarkSource::Preprocessing);
+    QCOMPARE(w_->session()->scan()->contour.size(), std::size_t(16));
     QCOMPARE(w_->session()->workspace()->workFolder().string(), work_.toStdString());
     QVERIFY(w_->session()->addSource(persona::SourceKind::Persona, "/data/actor.persona"));
     QCOMPARE(w_->session()->workspace()->sources(persona::SourceKind::Persona).size(), std::size_t(1));
