@@ -145,6 +145,11 @@ void MainWindow::createActions() {
       [this] { browser_->previous(); });
   add(review, tr("Next &unreviewed scan"), QStringLiteral("actionNextUnreviewed"), {QKeySequence(Qt::CTRL | Qt::Key_U)},
       [this] { browser_->nextUnreviewed(); });
+  review->addSeparator();
+  add(review, tr("Re-run preprocessing on this &scan"), QStringLiteral("actionRerunScan"),
+      {QKeySequence(Qt::CTRL | Qt::Key_P)}, [this] { session_->rerunPreprocessing(true); });
+  add(review, tr("Re-run preprocessing on &all scans"), QStringLiteral("actionRerunAll"),
+      {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P)}, [this] { session_->rerunPreprocessing(false); });
   add(review, tr("&Filter scans"), QStringLiteral("actionFilter"), {QKeySequence::Find}, [this] {
     browser_->filterEdit()->setFocus();
     browser_->filterEdit()->selectAll();

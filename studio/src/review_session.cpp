@@ -4,6 +4,7 @@
 
 #include "edit_command.h"
 #include "persona/core/error.h"
+#include "persona/prep/preprocessor.h"
 #include "persona/prep/work_folder.h"
 #include "task_runner.h"
 
@@ -190,6 +191,74 @@ void ReviewSession::reloadDatabase() {
         else emit scanChanged();
       });
   if (!started) emit message(Warning, QStringLiteral("another operation is running; try again when it ends"));
+}
+
+bool ReviewSession::rerunPreprocessing(bool currentScanOnly) {
+  if (!ws_) return false;
+  const auto work = ws_->workFolder();
+  if (work.empty()) {
+    emit message(Warning, QStringLiteral("the workspace has no work folder: add one (File > Add to workspace) first"));
+    return false;
+  }
+  if (currentScanOnly && !scan_) {
+    emit message(Warning, QStringLiteral("open a scan first"));
+    return false;
+  }
+  persona::ScanListing listing;
+  if (currentScanOnly) listing.scans.push_back(scan_->files);
+  else
+    for (const auto& r : rows_) listing.scans.push_back(r.files);
+  persona::Corrections corrections;
+  try {
+    corrections = ws_->corrections();
+  } catch (const std::exception& e) {
+    report(e, QStringLiteral("cannot read the corrections"));
+    return false;
+  }
+  const bool started = tasks_->start(
+      currentScanOnly ? QStringLiteral("Re-running preprocessing on %1").arg(QString::fromStdString(scan_->files.id.stem()))
+                      : QStringLiteral("Re-running preprocessing on %1 scans").arg(listing.scans.size()),
+      [listing, corrections, work, currentScanOnly](const persona::Progress& progress) -> std::any {
+        const persona::Preprocessor preprocessor;
+        const persona::WorkFolder folder(work);
+        persona::PrepSummary summary;
+        if (currentScanOnly) {
+          // One scan: its result file only (the batch summary stays as the last full run wrote it).
+          const auto& files = listing.scans.front();
+          const auto c = corrections.find(files.id.stem());
+          progress.report(0.1, files.id.stem());
+          const persona::ScanResult r = preprocessor.run(files, c == corrections.end() ? nullptr : &c->second);
+          persona::writeScanResult(folder.scanFile(files.id), r);
+          persona::PrepItem item;
+          item.scan = files.id.stem();
+          item.outcome = r.status == persona::ScanStatus::Accepted ? persona::PrepItem::Outcome::Accepted
+                                                                   : persona::PrepItem::Outcome::Rejected;
+          item.flags = r.flags;
+          summary.items.push_back(item);
+          progress.report(1.0, "done");
+          return summary;
+        }
+        try {
+          return persona::preprocessDatabase(listing, folder, preprocessor, corrections, 0, progress);
+        } catch (const persona::Cancelled&) {
+          summary.cancelled = true;  // the scans done so far are kept
+          return summary;
+        }
+      },
+      [this](std::any value) {
+        const auto s = std::any_cast<persona::PrepSummary>(std::move(value));
+        using O = persona::PrepItem::Outcome;
+        for (const auto& item : s.items)
+          if (item.outcome == O::Failed)
+            emit message(Warning, QStringLiteral("%1: %2").arg(QString::fromStdString(item.scan), QString::fromStdString(item.error)));
+        emit message(s.cancelled ? Warning : Info,
+                     QStringLiteral("preprocessing %1: %2 accepted, %3 rejected, %4 failed")
+                         .arg(s.cancelled ? QStringLiteral("cancelled (results so far kept)") : QStringLiteral("done"))
+                         .arg(s.count(O::Accepted)).arg(s.count(O::Rejected)).arg(s.count(O::Failed)));
+        reloadDatabase();
+      });
+  if (!started) emit message(Warning, QStringLiteral("another operation is running; try again when it ends"));
+  return started;
 }
 
 ReviewStatus ReviewSession::status(int row) const {

@@ -56,6 +56,10 @@ class ReviewSession : public QObject {
   // Refers the workspace to a work folder, model, track or Persona (a new database or work
   // folder reloads the scan list).
   bool addSource(persona::SourceKind kind, const QString& path);
+  // Runs `persona prep` again with the workspace's corrections, on a worker thread, into the
+  // workspace's work folder: the current scan only, or every scan (which also rewrites the
+  // work folder's summary.json). The scan list and the current scan reload afterwards.
+  bool rerunPreprocessing(bool currentScanOnly);
 
   const std::vector<ScanRow>& rows() const { return rows_; }
   ReviewStatus status(int row) const;

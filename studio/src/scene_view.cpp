@@ -397,10 +397,29 @@ void SceneView::rebuildPoints() {
   if (!ct.empty()) setData(impl_->contour, pointCloud(ct, colours));
   impl_->contour->SetVisibility(!ct.empty());
 
-  // The fitted control mask: its vertices triangulated in x, y, drawn as a wireframe.
+  // The fitted control mask as a wireframe.
   const persona::Points3& mk = s->mask;
   bool showMask = false;
-  if (mask_->isChecked() && mk.size() >= 3) {
+  if (mask_->isChecked() && !s->maskTriangles.empty()) {
+    // The standard mask's own triangles.
+    vtkNew<vtkPolyData> wire;
+    vtkNew<vtkPoints> points;
+    for (const auto& p : mk) {  // vertices without depth are left out of the triangles
+      const persona::Point3 q = p.allFinite() ? p : persona::Point3::Zero();
+      points->InsertNextPoint(q.data());
+    }
+    vtkNew<vtkCellArray> polys;
+    for (const auto& t : s->maskTriangles) {
+      if (!mk[t[0]].allFinite() || !mk[t[1]].allFinite() || !mk[t[2]].allFinite()) continue;
+      const vtkIdType ids[3] = {t[0], t[1], t[2]};
+      polys->InsertNextCell(3, ids);
+    }
+    wire->SetPoints(points);
+    wire->SetPolys(polys);
+    setData(impl_->mask, wire);
+    showMask = polys->GetNumberOfCells() > 0;
+  } else if (mask_->isChecked() && mk.size() >= 3) {
+    // A mask of another topology: its vertices triangulated in x, y.
     vtkNew<vtkDelaunay2D> tri;
     tri->SetInputData(pointCloud(mk, {kSelected}));
     tri->Update();

@@ -25,6 +25,8 @@
 #include "help_dialog.h"
 #include "log_panel.h"
 #include "main_window.h"
+#include "persona/mask/mask_topology.h"
+#include "persona/prep/work_folder.h"
 #include "persona/scan/bosphorus.h"
 #include "persona/synth/generator.h"
 #include "persona/workspace/workspace.h"
@@ -314,6 +316,34 @@ class TestStudio : public QObject {
     const auto cell = w_->session()->scan()->nearestToXY(p.head<2>());
     QCOMPARE(w_->session()->scan()->cellPoint(*cell), p);  // a surface point
     QCOMPARE(w_->session()->undoStack()->count(), 2);
+  }
+
+  void rerunPreprocessingAppliesCorrections() {
+    auto* session = w_->session();
+    const auto corrected = session->currentReview().landmarks;
+    QVERIFY(corrected.count(30) && corrected.count(8));
+    QSignalSpy done(session->tasks(), &TaskRunner::finished);
+    QSignalSpy failed(session->tasks(), &TaskRunner::failed);
+    QSignalSpy rows(session, &ReviewSession::rowsChanged);
+    w_->findChild<QAction*>("actionRerunScan")->trigger();
+    QTRY_VERIFY_WITH_TIMEOUT(done.count() + failed.count() > 0, 60000);
+    QVERIFY2(failed.isEmpty(), failed.isEmpty() ? "" : qPrintable(failed.front().at(1).toString()));
+    QTRY_VERIFY_WITH_TIMEOUT(rows.count() > 0, 20000);
+    // The work folder's result now has the corrected points as its landmarks...
+    const auto id = persona::ScanId::parse("bs001_N_N_0");
+    const auto r = persona::readScanResult(persona::WorkFolder(root_ / "work").scanFile(id));
+    for (int k : {8, 30}) {
+      QVERIFY((r.landmarks[k].head<2>() - corrected.at(k).head<2>()).norm() < 1e-6);
+      QVERIFY(std::find(r.corrections.begin(), r.corrections.end(), "landmark " + std::to_string(k)) != r.corrections.end());
+    }
+    // ...and the studio, still on the scan, shows them with the standard mask's triangles.
+    QCOMPARE(session->currentRow(), rowOf("bs001_N_N_0"));
+    const auto* scan = session->scan();
+    QVERIFY((scan->automaticLandmarks[30].head<2>() - corrected.at(30).head<2>()).norm() < 1e-6);
+    QVERIFY(!scan->maskTriangles.empty());
+    QCOMPARE(int(scan->mask.size()), persona::MaskTopology::standard().vertexCount());
+    QVERIFY(content(w_->sceneView()->renderImage()).first > 0.15);
+    grabMainWindow("main_window_after_prep.png");
   }
 
   void acceptAndNavigate() {

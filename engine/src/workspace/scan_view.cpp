@@ -9,6 +9,7 @@
 
 #include "persona/core/error.h"
 #include "persona/core/pts.h"
+#include "persona/mask/mask_topology.h"
 #include "persona/prep/work_folder.h"
 
 namespace persona {
@@ -78,8 +79,32 @@ void ScanView::applyReview(const ScanReview& review) {
     mask = result->mask;
     for (std::size_t i = 0; i < landmarks.size() && i < mask.size(); ++i)
       if (landmarkCorrected[i]) mask[i] = landmarks[i];
+    rederiveMask();
   } else {
     mask.clear();
+  }
+}
+
+void ScanView::rederiveMask() {
+  const MaskTopology& topology = MaskTopology::standard();
+  if (static_cast<int>(mask.size()) != topology.vertexCount() ||
+      landmarks.size() != static_cast<std::size_t>(ibug::kCount))
+    return;
+  bool anyCorrected = false;
+  for (bool c : landmarkCorrected) anyCorrected = anyCorrected || c;
+  if (!anyCorrected) return;
+  // The derivation rules on the corrected 68 points; depth from the surface under them.
+  Points2 xy68;
+  for (const auto& p : landmarks) xy68.push_back(p.head<2>());
+  const Points2 xy = topology.derive2D(xy68);
+  const auto& vertices = topology.vertices();
+  for (std::size_t i = ibug::kCount; i < mask.size(); ++i) {
+    bool uses = false;
+    for (const auto* terms : {&vertices[i].x, &vertices[i].y})
+      for (const auto& t : *terms) uses = uses || landmarkCorrected[static_cast<std::size_t>(t.ibug)];
+    if (!uses) continue;
+    const auto cell = nearestToXY(xy[i]);
+    mask[i] = Point3(xy[i].x(), xy[i].y(), cell ? grid.z[*cell] : mask[i].z());
   }
 }
 
@@ -238,6 +263,8 @@ ScanView loadScanView(const ScanFiles& files, const std::filesystem::path& workF
     });
   }
   if (v.automaticContour.size() != static_cast<std::size_t>(kContourCount)) v.automaticContour.clear();
+  if (v.result && static_cast<int>(v.result->mask.size()) == MaskTopology::standard().vertexCount())
+    v.maskTriangles = MaskTopology::standard().triangles();
   v.applyReview({});
   findHoles(v);
   markHull(v);

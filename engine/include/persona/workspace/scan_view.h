@@ -7,6 +7,7 @@
 // Frames as in persona/prep/scan_result.h (image pixels; scan mm). A point "snaps to the
 // surface" by taking the nearest valid grid cell: in the photo by the cells' (U·w, V·h)
 // pixels, in the scan by the cells' x, y.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -51,7 +52,10 @@ class ScanView {
   Points3 contour;
   std::vector<bool> landmarkCorrected;
   std::vector<bool> contourCorrected;
-  Points3 mask;  // control mask vertices (scan frame); vertices < 68 follow the landmarks
+  Points3 mask;  // control mask vertices (scan frame); vertices < 68 follow the landmarks,
+                 // derived vertices whose rule uses a corrected landmark are re-derived
+  // The mask's triangles when the result's mask has the standard topology, else empty.
+  std::vector<std::array<int, 3>> maskTriangles;
 
   // Replaces the effective points with the automatic ones overridden by 'review'.
   void applyReview(const ScanReview& review);
@@ -70,6 +74,9 @@ class ScanView {
 
   struct Index;
   std::shared_ptr<const Index> index;  // kd-trees over valid cells
+
+ private:
+  void rederiveMask();
 };
 
 // Loads one scan. The work folder may be empty. Throws IoError/FormatError naming the file
