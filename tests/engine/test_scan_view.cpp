@@ -3,6 +3,9 @@
 #include <QtTest>
 
 #include "persona/core/error.h"
+#include "persona/mask/mask_topology.h"
+#include "persona/prep/preprocessor.h"
+#include "persona/prep/work_folder.h"
 #include "persona/workspace/scan_view.h"
 #include "tiny_database.h"
 
@@ -89,6 +92,43 @@ class TestScanView : public QObject {
     v.applyReview({});
     QCOMPARE(v.landmarks[48], v.automaticLandmarks[48]);
     QCOMPARE(v.mask[48], v.automaticLandmarks[48]);
+  }
+
+  void maskFollowsCorrectedLandmarks() {
+    // A result from the real preprocessor has the standard mask; correcting an iBUG point
+    // re-derives exactly the derived vertices whose rule uses it.
+    const ScanFiles& f = files("bs001_N_N_0");
+    const auto work = root_ / "prepped";
+    writeScanResult(WorkFolder(work).scanFile(f.id), Preprocessor().run(f));
+    ScanView v = loadScanView(f, work);
+    const MaskTopology& topo = MaskTopology::standard();
+    QCOMPARE(int(v.mask.size()), topo.vertexCount());
+    QVERIFY(!v.maskTriangles.empty());
+    const int k = topo.vertices()[ibug::kCount].x.front().ibug;  // used by the first derived vertex
+    const Points3 before = v.mask;
+    ScanReview r;
+    const auto cell = v.nearestToXY(v.landmarks[k].head<2>() + Point2(4, -3));
+    r.landmarks[k] = v.cellPoint(*cell);
+    v.applyReview(r);
+    QCOMPARE(v.mask[k], r.landmarks[k]);
+    Points2 xy68;
+    for (const auto& p : v.landmarks) xy68.push_back(p.head<2>());
+    const Points2 derived = topo.derive2D(xy68);
+    int moved = 0, kept = 0;
+    for (int i = ibug::kCount; i < topo.vertexCount(); ++i) {
+      bool uses = false;
+      for (const auto* terms : {&topo.vertices()[i].x, &topo.vertices()[i].y})
+        for (const auto& t : *terms) uses = uses || t.ibug == k;
+      if (uses) {
+        ++moved;
+        QVERIFY((v.mask[i].head<2>() - derived[i]).norm() < 1e-9);
+      } else {
+        ++kept;
+        QCOMPARE(v.mask[i], before[i]);
+      }
+    }
+    QVERIFY(moved > 0);
+    QVERIFY(kept > 0);
   }
 
   void trackerLandmarksWithoutPreprocessing() {
