@@ -13,6 +13,12 @@ persona_add_test(test_cli_prep SOURCES cli/test_cli_prep.cpp
 add_dependencies(test_cli_prep persona)
 persona_add_test(test_prep_synth SOURCES engine/test_prep_synth.cpp
                  LIBS persona_prep persona_synth nlohmann_json::nlohmann_json LABELS engine)
+persona_add_test(test_track SOURCES engine/test_track.cpp support/fake_plugin.h
+  LIBS persona_track LABELS engine)
+persona_add_test(test_track_cli SOURCES cli/test_track_cli.cpp support/fake_plugin.h
+  LIBS persona_track opencv_core opencv_videoio LABELS cli)
+persona_add_test(test_track_megamind SOURCES cli/test_track_megamind.cpp
+  LIBS persona_track LABELS cli slow TIMEOUT 900)
 persona_add_test(test_workspace SOURCES engine/test_workspace.cpp LIBS persona_workspace LABELS engine)
 # A small synthetic scan database written with the engine's writers (workspace and studio tests).
 add_library(persona_tiny_database STATIC studio/tiny_database.cpp)
