@@ -39,6 +39,11 @@ persona_add_engine_library(prep
   DEPENDS mask
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
+persona_add_engine_library(workspace
+  SOURCES src/workspace/workspace.cpp src/workspace/scan_view.cpp
+  DEPENDS prep
+  PRIVATE_LIBS SQLite::SQLite3 pcl_common pcl_kdtree opencv_core opencv_imgproc)
+
 persona_add_engine_library(synth
   SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
   DEPENDS scan
