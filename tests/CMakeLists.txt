@@ -35,3 +35,6 @@ if(TARGET persona_studio_lib)
   set_target_properties(bench_studio_load PROPERTIES AUTOMOC ON)
   persona_warnings(bench_studio_load)
 endif()
+persona_add_test(test_cli_prep_workspace SOURCES cli/test_cli_prep_workspace.cpp
+                 LIBS persona_workspace LABELS cli)
+add_dependencies(test_cli_prep_workspace persona)

@@ -6,5 +6,5 @@ target_sources(persona PRIVATE track_options.cpp cmd_track.cpp cmd_import.cpp cm
 target_link_libraries(persona PRIVATE persona_track)
 target_include_directories(persona PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_sources(persona PRIVATE cmd_mask_standard.cpp cmd_prep.cpp cmd_bench.cpp)
-target_link_libraries(persona PRIVATE persona_prep)
+target_link_libraries(persona PRIVATE persona_prep persona_workspace)
 persona_warnings(persona)

@@ -1,29 +1,44 @@
 // persona prep: preprocesses a scan database into a work folder (landmarks, contours,
 // control masks, quality flags, summary).
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 
 #include "commands.h"
 #include "persona/core/error.h"
 #include "persona/prep/preprocessor.h"
+#include "persona/workspace/workspace.h"
 
 namespace persona::cli {
 
 namespace {
 struct Options {
-  std::string db, out, landmarks;
+  std::string db, out, landmarks, workspace;
 };
 
 int run(Command& c, const Options& o) {
   Session session(c.common);
-  const ScanListing listing = listScans(o.db, o.landmarks);
+  // A studio workspace supplies the manual corrections (and, when --db is left out, the
+  // database it refers to).
+  Corrections corrections;
+  std::filesystem::path db = o.db;
+  if (!o.workspace.empty()) {
+    const char* user = std::getenv("USER");
+    const Workspace ws = Workspace::open(o.workspace, user ? user : "persona");
+    corrections = ws.corrections();
+    if (db.empty()) db = ws.database();
+    session.say("prep: " + std::to_string(corrections.size()) + " corrected scans from " +
+                o.workspace);
+  }
+  if (db.empty()) throw InvalidArgument("give --db, or a --workspace that refers to a database");
+  const ScanListing listing = listScans(db, o.landmarks);
   const Preprocessor preprocessor;
   const WorkFolder work(o.out);
   const auto start = std::chrono::steady_clock::now();
   PrepSummary summary;
   bool cancelled = false;
   try {
-    summary = preprocessDatabase(listing, work, preprocessor, {}, c.common.threads,
+    summary = preprocessDatabase(listing, work, preprocessor, corrections, c.common.threads,
                                  session.progress("prep"));
   } catch (const Cancelled&) {
     cancelled = true;
@@ -65,8 +80,11 @@ void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands
   c->app = app.add_subcommand(
       "prep", "Preprocess a scan database: 2D->3D registration, hole filling, depth, contour, control masks");
   c->app->add_option("--db", o->db, "Database folder (Bosphorus layout)")
-      ->required()
       ->check(CLI::ExistingDirectory);
+  c->app->add_option("--workspace", o->workspace,
+                     "Studio workspace whose manual corrections (landmarks, contours, accept/"
+                     "reject) are applied; its database is used when --db is left out")
+      ->check(CLI::ExistingFile);
   c->app->add_option("--out", o->out, "Work folder to write (scans/, summary.json)")->required();
   c->app->add_option("--landmarks", o->landmarks,
                      "Folder with the .pts iBUG landmark files (default: beside the scans)")
