@@ -88,8 +88,18 @@ Eigen::Vector3d SubjectModel::pose(const Activation& act, const Pose& p, double 
 void SubjectModel::render(const Activation& act, const Pose& p, const Camera& camera,
                           const RenderSettings& settings, Rng& rng, BntGrid& grid,
                           RgbImage& image) const {
+  // Scratch buffers live per thread: allocating them per scan made page faults and
+  // zero-filling a third of the generator's time (perf).
+  struct Scratch {
+    std::vector<Vertex> verts;
+    std::vector<double> zbuf, ibuf;
+    std::vector<char> cellOk, hole;
+    std::vector<float> cellEye;
+  };
+  static thread_local Scratch scratch;
   const std::size_t n = valid_.size();
-  std::vector<Vertex> verts(n);
+  std::vector<Vertex>& verts = scratch.verts;
+  verts.resize(n);
   for (int j = 0; j < ny_; ++j)
     for (int i = 0; i < nx_; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
@@ -110,15 +120,19 @@ void SubjectModel::render(const Activation& act, const Pose& p, const Camera& ca
   grid.rows = static_cast<int>(std::floor((gy1 - gy0) / cs)) + 1;
   grid.zmin = kZmin;
   const std::size_t cells = grid.size();
-  std::vector<double> zbuf(cells, -std::numeric_limits<double>::infinity());
-  std::vector<char> cellOk(cells, 0);
-  std::vector<float> cellEye(cells, 0.0f);
+  std::vector<double>& zbuf = scratch.zbuf;
+  zbuf.assign(cells, -std::numeric_limits<double>::infinity());
+  std::vector<char>& cellOk = scratch.cellOk;
+  cellOk.assign(cells, 0);
+  std::vector<float>& cellEye = scratch.cellEye;
+  cellEye.assign(cells, 0.0f);
 
   image.width = settings.imageWidth;
   image.height = settings.imageHeight;
-  image.rgb.assign(static_cast<std::size_t>(image.width) * image.height * 3, 0);
-  std::vector<double> ibuf(static_cast<std::size_t>(image.width) * image.height,
-                           -std::numeric_limits<double>::infinity());
+  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
+  std::vector<double>& ibuf = scratch.ibuf;
+  ibuf.assign(static_cast<std::size_t>(image.width) * image.height,
+              -std::numeric_limits<double>::infinity());
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x) {
       std::uint8_t* px = image.pixel(x, y);
@@ -191,7 +205,8 @@ void SubjectModel::render(const Activation& act, const Pose& p, const Camera& ca
     }
 
   // Scanner artefacts: random dropouts, a few blobs, specular eyes.
-  std::vector<char> hole(cells, 0);
+  std::vector<char>& hole = scratch.hole;
+  hole.assign(cells, 0);
   for (std::size_t k = 0; k < cells; ++k) {
     if (!cellOk[k]) {
       hole[k] = 1;
@@ -212,7 +227,7 @@ void SubjectModel::render(const Activation& act, const Pose& p, const Camera& ca
           hole[static_cast<std::size_t>(r) * grid.cols + c] = 1;
   }
 
-  for (auto* plane : {&grid.x, &grid.y, &grid.z, &grid.u, &grid.v}) plane->assign(cells, 0.0);
+  for (auto* plane : {&grid.x, &grid.y, &grid.z, &grid.u, &grid.v}) plane->resize(cells);
   for (int r = 0; r < grid.rows; ++r)
     for (int c = 0; c < grid.cols; ++c) {
       const std::size_t k = grid.index(r, c);
