@@ -24,4 +24,11 @@ persona_add_engine_library(prep
   DEPENDS scan
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
+persona_add_engine_library(learn
+  SOURCES src/learn/components.cpp src/learn/features.cpp src/learn/classifier.cpp
+          src/learn/model.cpp src/learn/training.cpp src/learn/report.cpp
+          src/learn/synthetic.cpp
+  DEPENDS prep
+  PRIVATE_LIBS opencv_core opencv_ml nlohmann_json::nlohmann_json)
+
 add_subdirectory(cli)

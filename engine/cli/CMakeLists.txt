@@ -1,5 +1,7 @@
 add_executable(persona
   main.cpp common.cpp cmd_scan_info.cpp)
+target_sources(persona PRIVATE cmd_train.cpp cmd_classify.cpp cmd_bench_train.cpp)
 target_link_libraries(persona PRIVATE persona_scan CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(persona PRIVATE persona_learn)
 target_include_directories(persona PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 persona_warnings(persona)

@@ -7,10 +7,16 @@
 namespace persona::cli {
 
 void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerClassify(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
       &registerScanInfo,
+      &registerTrain,
+      &registerClassify,
+      &registerBenchTrain,
   };
 }
 

@@ -1,0 +1,129 @@
+// persona train: per-component features, PCA and classifiers from a preprocessing work
+// folder; evaluation on held-out subjects; one model file.
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "persona/core/error.h"
+#include "persona/core/files.h"
+#include "persona/learn/training.h"
+#include "persona/prep/work_folder.h"
+
+namespace persona::cli {
+
+namespace {
+struct Options {
+  std::string work, out, report, classifier = "mlp";
+  std::uint64_t seed = 1;
+  TrainOptions train;
+};
+
+std::string pct(double v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%5.1f %%", 100.0 * v);
+  return b;
+}
+
+int run(Command& c, Options& o) {
+  Session session(c.common);
+  o.train.kind = classifierKindFromString(o.classifier);
+  o.train.seed = o.seed;
+  o.train.threads = c.common.threads;
+  o.train.database = o.work;
+  o.train.check();
+  std::vector<std::string> errors;
+  const WorkFolder folder(o.work);
+  const auto results = folder.loadAll(&errors, session.progress("reading"));
+  for (const auto& e : errors) session.warn("error: " + e);
+  if (results.empty()) throw IoError("no preprocessing results in the work folder", o.work);
+  const TrainResult r = train(results, o.train, session.progress("training"));
+  session.finishProgress();
+  writeModel(o.out, r.model);
+  std::string reportDir;
+  if (!o.report.empty()) {
+    ensureDirectory(o.report);
+    writeFileAtomic(std::filesystem::path(o.report) / "report.json", reportJson(r.report, r.model));
+    writeFileAtomic(std::filesystem::path(o.report) / "report.html", reportHtml(r.report, r.model));
+    reportDir = o.report;
+  }
+  for (const auto& n : r.report.notes) session.warn("note: " + n);
+  session.say("trained on " + std::to_string(r.report.scans) + " scans: " +
+              std::to_string(r.report.trainSubjects.size()) + " training, " +
+              std::to_string(r.report.validationSubjects.size()) + " validation, " +
+              std::to_string(r.report.testSubjects.size()) + " held-out subjects (" +
+              o.classifier + ", seed " + std::to_string(o.seed) + ")");
+  session.say("component    classes  PCA(thesis) variance  held-out   +accepted  level");
+  bool allMet = true;
+  nlohmann::json comps = nlohmann::json::array();
+  for (const auto& e : r.report.components) {
+    const double level = e.component == "mouth" ? 0.6 : 0.9;
+    const bool met = e.accuracy >= level;
+    allMet = allMet && met;
+    char line[200];
+    std::snprintf(line, sizeof line, "%-12s %7zu  %3d (%2d)   %s   %s   %s  %s %s", e.component.c_str(),
+                  e.classes.size(), e.pcaDimensions, e.thesisPcaDimensions,
+                  pct(e.cumulativeVariance[e.pcaDimensions - 1]).c_str(), pct(e.accuracy).c_str(),
+                  pct(e.acceptedAccuracy).c_str(), pct(level).c_str(), met ? "met" : "NOT met");
+    session.say(line);
+    comps.push_back({{"component", e.component},
+                     {"classes", e.classes.size()},
+                     {"pca_dimensions", e.pcaDimensions},
+                     {"variance_kept", e.cumulativeVariance[e.pcaDimensions - 1]},
+                     {"accuracy", e.accuracy},
+                     {"accepted_accuracy", e.acceptedAccuracy},
+                     {"acceptance_level", level},
+                     {"met", met},
+                     {"test_samples", e.testSamples}});
+  }
+  session.say("model: " + o.out + (reportDir.empty() ? "" : "; report: " + reportDir + "/report.html") +
+              "; " + std::to_string(static_cast<int>(r.report.seconds * 10) / 10.0).substr(0, 5) + " s");
+  session.emitJson({{"model", o.out},
+                    {"report", reportDir},
+                    {"scans", r.report.scans},
+                    {"test_subjects", r.report.testSubjects.size()},
+                    {"components", comps},
+                    {"acceptance_met", allMet},
+                    {"notes", r.report.notes},
+                    {"read_errors", errors},
+                    {"seconds", r.report.seconds}});
+  return errors.empty() ? kOk : kSomeFailed;
+}
+}  // namespace
+
+void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
+  auto c = std::make_unique<Command>();
+  auto o = std::make_shared<Options>();
+  c->app = app.add_subcommand("train", "Train the per-component action-unit classifiers");
+  c->app->add_option("--work", o->work, "Preprocessing work folder (persona prep --out)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  c->app->add_option("--out", o->out, "Model file to write")->required();
+  c->app->add_option("--classifier", o->classifier, "mlp (the thesis's network) or svm")
+      ->check(CLI::IsMember({"mlp", "svm"}))
+      ->capture_default_str();
+  c->app->add_option("--seed", o->seed, "Seed of every random choice")->capture_default_str();
+  c->app->add_option("--restarts", o->train.restarts, "Random restarts per network (best kept)")
+      ->capture_default_str();
+  c->app->add_option("--report", o->report, "Folder for report.json and report.html");
+  c->app->add_option("--pca-variance", o->train.pcaVariance,
+                     "Explained variance that chooses each PCA dimension")
+      ->capture_default_str();
+  c->app->add_option("--test-fraction", o->train.testFraction,
+                     "Fraction of subjects held out for evaluation (0: none)")
+      ->capture_default_str();
+  c->app->add_option("--validation-fraction", o->train.validationFraction,
+                     "Fraction of the other subjects used for early stopping")
+      ->capture_default_str();
+  c->app->add_option("--max-epochs", o->train.maxEpochs, "RPROP epochs per restart at most")
+      ->capture_default_str();
+  c->app->add_option("--l1", o->train.thresholds.l1, "Interpretation: unknown below this score")
+      ->capture_default_str();
+  c->app->add_option("--l2", o->train.thresholds.l2,
+                     "Interpretation: composite when runner-up > l2 x best")
+      ->capture_default_str();
+  addCommonOptions(c->app, c->common);
+  c->run = [o](Command& self) { return run(self, *o); };
+  commands.push_back(std::move(c));
+}
+
+}  // namespace persona::cli

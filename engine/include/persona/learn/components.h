@@ -1,0 +1,52 @@
+#pragma once
+// The five facial components the method learns separately (method.md, "features";
+// thesis §4.1.5): the ONE table of components, their anchors, points and class lists.
+//
+// iBUG "right" is the subject's right, which is the image left (persona/core/landmarks.h).
+// Anchors: the mouth is anchored on the upper-lip middle (51), as in the thesis; each eye
+// and each brow on that side's inner eye corner (39 right, 42 left), so brow features
+// measure the brow relative to the eye, which is what AU 1, 2 and 4 change.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "persona/core/classes.h"
+
+namespace persona {
+
+enum class ComponentId { Mouth, RightEye, LeftEye, RightBrow, LeftBrow };
+
+struct Component {
+  ComponentId id;
+  std::string name;         // "mouth", "right_eye", "left_eye", "right_brow", "left_brow"
+  int anchor;               // iBUG index the component's points are translated to
+  std::vector<int> points;  // iBUG indices whose anchored x, y displacements are the features
+                            // (the anchor itself is left out: its displacement is always 0)
+  FaceRegion region;        // Lower (mouth) or Upper (eyes, brows)
+  int hiddenUnits;          // thesis: 30 for the mouth, 20 for the others
+  int thesisPcaDimensions;  // thesis: 11 for the mouth, 5 for the others (for reports)
+
+  int featureCount() const { return 2 * static_cast<int>(points.size()); }
+};
+
+// Mouth, right eye, left eye, right brow, left brow: in this fixed order.
+const std::vector<Component>& components();
+const Component& component(ComponentId id);
+// nullptr when the name is not a component's.
+const Component* findComponent(std::string_view name);
+
+// The classes a component learns: "N" first, then every class of expressionClasses() that
+// acts on the component's region (emotions act on both), in the table's order.
+std::vector<std::string> componentClasses(const Component& c);
+
+// What a scan of class 'className' counts as for the component: the class itself when it
+// acts on the component's region, "N" when it does not; empty when 'className' is not in
+// the class table (e.g. combined AUs "CAU_*"), so the scan is not used.
+std::string componentLabel(const Component& c, std::string_view className);
+
+// Accepted confusions (thesis §5): pairs of mouth classes that a classifier may swap and
+// still be counted right in the lenient accuracy. True for (a, a) as well.
+bool acceptedConfusion(std::string_view truth, std::string_view predicted);
+const std::vector<std::pair<std::string, std::string>>& acceptedConfusions();
+
+}  // namespace persona

@@ -1,0 +1,96 @@
+#pragma once
+// A trained action-unit model: everything `persona classify` and the Persona stages need
+// to turn a landmark frame into per-component classes. Stored as one versioned JSON file
+// (format "persona-model"), documented in README.md ("Model file").
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "persona/core/landmarks.h"
+#include "persona/geometry/procrustes.h"
+#include "persona/learn/classifier.h"
+#include "persona/learn/features.h"
+
+namespace persona {
+
+struct ComponentModel {
+  std::string component;             // Component::name
+  std::vector<std::string> classes;  // the classes learnt, "N" first (dropped ones absent)
+  Standardizer standardizer;         // of the raw anchored displacements
+  Pca pca;                           // of the standardised features
+  TrainedClassifier classifier;      // on the PCA coordinates
+  int trainingSamples = 0;
+};
+
+struct Provenance {
+  std::string database;         // the work folder (or data set) trained on
+  int scanCount = 0;            // scans used (train + validation + test)
+  int subjectCount = 0;
+  std::uint64_t seed = 0;
+  std::string softwareVersion;  // PERSONA_VERSION_STRING of the writer
+  std::string classifier;       // "mlp" or "svm"
+  int restarts = 0;
+  double pcaVariance = 0.0;     // explained-variance target used to choose PCA dimensions
+  std::vector<std::string> testSubjects;  // held out from training ("bs007", ...)
+};
+
+struct Model {
+  static constexpr int kFormatVersion = 1;
+  std::vector<ComponentModel> components;  // trained components only
+  // Mean neutral shape of the training subjects, 68 iBUG points, x, y in the mask frame:
+  // the reference that frames are registered to.
+  Points2 reference;
+  InterpretationThresholds thresholds;
+  Provenance provenance;
+
+  const ComponentModel* find(std::string_view component) const;
+};
+
+std::string serializeModel(const Model& m);
+// FormatError naming the file (and field) for malformed content; VersionError when the
+// file was written by a newer format version.
+Model parseModel(const std::string& text, const std::string& fileNameForErrors);
+Model readModel(const std::filesystem::path& path);
+void writeModel(const std::filesystem::path& path, const Model& m);  // atomic
+
+// The six stable points used to register a frame to the reference: inner eye corners,
+// nose tip, both nostrils, upper-lip middle (method.md, "control mask").
+const std::vector<int>& stablePoints();
+
+// mask_from_image: (x, -y) of image pixels mapped onto the reference by a 2D similarity
+// fitted on the stable points. InvalidArgument for fewer than 68 points.
+Similarity2 registerToReference(const Points2& imagePoints, const Points2& reference);
+
+struct ComponentResult {
+  std::string component;
+  std::vector<std::string> classes;
+  std::vector<double> scores;  // φ per class
+  Interpretation interpretation;
+};
+
+// Classifies frames with a model. Construction loads the stored classifiers (FormatError
+// naming 'sourceForErrors' when one is corrupt). Thread-safe.
+class FrameClassifier {
+ public:
+  explicit FrameClassifier(const Model& model, const std::string& sourceForErrors = {});
+  const Model& model() const { return model_; }
+
+  // Both point sets are 68 iBUG points already in the mask frame (x, y).
+  std::vector<ComponentResult> classifyRegistered(const Points2& points,
+                                                  const Points2& neutral) const;
+  // Image pixels (y down), each set registered to the reference first.
+  std::vector<ComponentResult> classifyImage(const Points2& pixels,
+                                             const Points2& neutralPixels) const;
+  // Scores of one component (index into model().components) into 'out'.
+  void componentScores(std::size_t component, const Points2& points, const Points2& neutral,
+                       std::vector<double>& out) const;
+
+ private:
+  Model model_;
+  std::vector<ClassifierRuntime> runtimes_;
+  std::vector<const Component*> table_;
+};
+
+}  // namespace persona

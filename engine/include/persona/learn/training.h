@@ -1,0 +1,93 @@
+#pragma once
+// Training and evaluating the per-component classifiers from preprocessing results
+// (`persona train`). Subjects are split into test (held out, evaluation only), validation
+// (early stopping) and training subjects: no subject is in two of them.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "persona/core/progress.h"
+#include "persona/learn/model.h"
+#include "persona/prep/scan_result.h"
+
+namespace persona {
+
+struct TrainOptions {
+  ClassifierKind kind = ClassifierKind::Mlp;
+  std::uint64_t seed = 1;
+  int restarts = 5;
+  double pcaVariance = 0.95;         // smallest PCA dimension reaching this explained variance
+  double testFraction = 0.2;         // of the subjects, held out for evaluation (0: none)
+  double validationFraction = 0.15;  // of the remaining subjects, for early stopping
+  int minClassSamples = 2;           // classes with fewer training samples are dropped
+  InterpretationThresholds thresholds;
+  int maxEpochs = 600;
+  unsigned threads = 0;
+  std::string database;  // recorded in the model's provenance
+  void check() const;    // InvalidArgument naming the bad option
+};
+
+// A scan usable for training: accepted, of a class in the class table, with 68 points.
+struct LabelledScan {
+  ScanId id;
+  std::string className;
+  Points2 points;  // maskRegistered x, y (mask frame), 68 points
+};
+
+struct Dataset {
+  std::vector<LabelledScan> scans;   // usable scans, neutral replicas included (class "N")
+  std::map<int, Points2> neutrals;   // per subject: mean of its neutral replicas
+  std::vector<std::string> notes;    // one line per thing dropped, and why
+  int subjectCount() const { return static_cast<int>(neutrals.size()); }
+};
+
+// Keeps accepted scans of known classes whose subject has a neutral scan; says in 'notes'
+// what it dropped (rejected scans, unknown classes, subjects without a neutral, scans
+// with too few mask vertices).
+Dataset buildDataset(const std::vector<ScanResult>& results);
+
+struct ComponentEvaluation {
+  std::string component;
+  std::vector<std::string> classes;  // as in the model (row/column order of 'confusion')
+  int pcaDimensions = 0;
+  int thesisPcaDimensions = 0;
+  std::vector<double> cumulativeVariance;  // over all PCA axes
+  int trainingSamples = 0, validationSamples = 0, testSamples = 0;
+  double trainingAccuracy = 0.0, validationAccuracy = 0.0;
+  std::vector<double> restartAccuracies;
+  int chosenRestart = 0, epochs = 0;
+  // On the held-out subjects (arg-max class):
+  double accuracy = 0.0;
+  double acceptedAccuracy = 0.0;  // counting the accepted confusions (26/27, 23/34) as right
+  std::vector<std::vector<int>> confusion;  // [truth][predicted]
+  // Interpretation with the model's thresholds, on the held-out subjects:
+  double unknownRate = 0.0, compositeRate = 0.0;
+  double seconds = 0.0;  // training time of this component
+};
+
+struct TrainReport {
+  std::vector<ComponentEvaluation> components;
+  std::vector<std::string> notes;  // dropped data and skipped components
+  std::vector<std::string> trainSubjects, validationSubjects, testSubjects;
+  int scans = 0;
+  double seconds = 0.0;
+};
+
+struct TrainResult {
+  Model model;
+  TrainReport report;
+};
+
+// Trains every component that has at least two classes with enough samples; the others
+// are skipped with a note. InvalidArgument when nothing can be trained at all.
+TrainResult train(const std::vector<ScanResult>& results, const TrainOptions& options,
+                  const Progress& progress = {});
+TrainResult train(const Dataset& data, const TrainOptions& options, const Progress& progress = {});
+
+// The report as JSON (keys: README.md, "persona train") and as a self-contained HTML page
+// with inline SVG plots.
+std::string reportJson(const TrainReport& report, const Model& model);
+std::string reportHtml(const TrainReport& report, const Model& model);
+
+}  // namespace persona

@@ -1,0 +1,293 @@
+#include "persona/learn/model.h"
+
+#include <nlohmann/json.hpp>
+
+#include "persona/core/error.h"
+#include "persona/core/files.h"
+#include "persona/core/version.h"
+
+namespace persona {
+
+using nlohmann::json;
+
+namespace {
+constexpr const char* kFormat = "persona-model";
+
+json vec(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+json mat(const Eigen::MatrixXd& m) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(vec(m.row(i).transpose()));
+  return a;
+}
+
+struct Reader {
+  const std::string& file;
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+    throw FormatError(what, file, -1, field);
+  }
+  const json& at(const json& j, const char* key, const std::string& path) const {
+    if (!j.is_object() || !j.contains(key)) fail(path + key, "missing");
+    return j.at(key);
+  }
+  double number(const json& j, const std::string& field) const {
+    if (!j.is_number()) fail(field, "not a number");
+    return j.get<double>();
+  }
+  int integer(const json& j, const std::string& field) const {
+    if (!j.is_number_integer()) fail(field, "not an integer");
+    return j.get<int>();
+  }
+  std::string text(const json& j, const std::string& field) const {
+    if (!j.is_string()) fail(field, "not a string");
+    return j.get<std::string>();
+  }
+  std::vector<std::string> texts(const json& j, const std::string& field) const {
+    if (!j.is_array()) fail(field, "not a list");
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < j.size(); ++i)
+      out.push_back(text(j[i], field + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+  std::vector<double> numbers(const json& j, const std::string& field) const {
+    if (!j.is_array()) fail(field, "not a list");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < j.size(); ++i)
+      out.push_back(number(j[i], field + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+  Eigen::VectorXd vector(const json& j, const std::string& field, Eigen::Index size = -1) const {
+    const auto v = numbers(j, field);
+    if (size >= 0 && static_cast<Eigen::Index>(v.size()) != size)
+      fail(field, "expected " + std::to_string(size) + " numbers, found " + std::to_string(v.size()));
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  }
+  Eigen::MatrixXd matrix(const json& j, const std::string& field, Eigen::Index cols) const {
+    if (!j.is_array()) fail(field, "not a list");
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(j.size()), cols);
+    for (std::size_t i = 0; i < j.size(); ++i)
+      m.row(static_cast<Eigen::Index>(i)) =
+          vector(j[i], field + "[" + std::to_string(i) + "]", cols).transpose();
+    return m;
+  }
+};
+}  // namespace
+
+const ComponentModel* Model::find(std::string_view component) const {
+  for (const auto& c : components)
+    if (c.component == component) return &c;
+  return nullptr;
+}
+
+std::string serializeModel(const Model& m) {
+  json j;
+  j["format"] = kFormat;
+  j["version"] = Model::kFormatVersion;
+  const Provenance& p = m.provenance;
+  j["provenance"] = {{"database", p.database},       {"scan_count", p.scanCount},
+                     {"subject_count", p.subjectCount}, {"seed", p.seed},
+                     {"software_version", p.softwareVersion}, {"classifier", p.classifier},
+                     {"restarts", p.restarts},      {"pca_variance", p.pcaVariance},
+                     {"test_subjects", p.testSubjects}};
+  j["thresholds"] = {{"l1", m.thresholds.l1}, {"l2", m.thresholds.l2}};
+  json ref = json::array();
+  for (const auto& q : m.reference) ref.push_back({q.x(), q.y()});
+  j["reference"] = ref;
+  json comps = json::array();
+  for (const auto& c : m.components) {
+    const Component* table = findComponent(c.component);
+    const TrainedClassifier& t = c.classifier;
+    comps.push_back({
+        {"name", c.component},
+        {"anchor", table ? table->anchor : -1},
+        {"points", table ? table->points : std::vector<int>{}},
+        {"classes", c.classes},
+        {"training_samples", c.trainingSamples},
+        {"standardizer", {{"mean", vec(c.standardizer.mean)}, {"sd", vec(c.standardizer.sd)}}},
+        {"pca",
+         {{"mean", vec(c.pca.mean)},
+          {"basis", mat(c.pca.basis)},
+          {"explained_variance", vec(c.pca.explainedVariance)},
+          {"explained_ratio", vec(c.pca.explainedRatio)}}},
+        {"classifier",
+         {{"kind", toString(t.kind)},
+          {"inputs", t.inputs},
+          {"classes", t.classes},
+          {"validation_accuracy", t.validationAccuracy},
+          {"training_accuracy", t.trainingAccuracy},
+          {"chosen_restart", t.chosenRestart},
+          {"epochs", t.epochs},
+          {"restart_accuracies", t.restartAccuracies},
+          {"signs", t.signs},
+          {"opencv", t.models}}},
+    });
+  }
+  j["components"] = comps;
+  return j.dump(1) + "\n";
+}
+
+Model parseModel(const std::string& text, const std::string& file) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw FormatError(std::string("not a model file (corrupt JSON: ") + e.what() + ")", file);
+  }
+  const Reader r{file};
+  if (!j.is_object() || !j.contains("format") || j["format"] != kFormat)
+    r.fail("format", std::string("not a model file (expected format \"") + kFormat + "\")");
+  const int version = r.integer(r.at(j, "version", ""), "version");
+  if (version > Model::kFormatVersion)
+    throw VersionError("model written by a newer version of Persona (format version " +
+                           std::to_string(version) + "; this software reads up to " +
+                           std::to_string(Model::kFormatVersion) + ")",
+                       file, -1, "version");
+  if (version < 1) r.fail("version", "invalid format version " + std::to_string(version));
+  Model m;
+  const json& p = r.at(j, "provenance", "");
+  m.provenance.database = r.text(r.at(p, "database", "provenance."), "provenance.database");
+  m.provenance.scanCount = r.integer(r.at(p, "scan_count", "provenance."), "provenance.scan_count");
+  m.provenance.subjectCount =
+      r.integer(r.at(p, "subject_count", "provenance."), "provenance.subject_count");
+  const json& seed = r.at(p, "seed", "provenance.");
+  if (!seed.is_number_unsigned() && !seed.is_number_integer()) r.fail("provenance.seed", "not an integer");
+  m.provenance.seed = seed.get<std::uint64_t>();
+  m.provenance.softwareVersion =
+      r.text(r.at(p, "software_version", "provenance."), "provenance.software_version");
+  m.provenance.classifier = r.text(r.at(p, "classifier", "provenance."), "provenance.classifier");
+  m.provenance.restarts = r.integer(r.at(p, "restarts", "provenance."), "provenance.restarts");
+  m.provenance.pcaVariance =
+      r.number(r.at(p, "pca_variance", "provenance."), "provenance.pca_variance");
+  m.provenance.testSubjects =
+      r.texts(r.at(p, "test_subjects", "provenance."), "provenance.test_subjects");
+  const json& th = r.at(j, "thresholds", "");
+  m.thresholds.l1 = r.number(r.at(th, "l1", "thresholds."), "thresholds.l1");
+  m.thresholds.l2 = r.number(r.at(th, "l2", "thresholds."), "thresholds.l2");
+  const Eigen::MatrixXd ref = r.matrix(r.at(j, "reference", ""), "reference", 2);
+  if (ref.rows() != ibug::kCount) r.fail("reference", "expected 68 points");
+  for (Eigen::Index i = 0; i < ref.rows(); ++i) m.reference.emplace_back(ref(i, 0), ref(i, 1));
+  const json& comps = r.at(j, "components", "");
+  if (!comps.is_array()) r.fail("components", "not a list");
+  for (std::size_t k = 0; k < comps.size(); ++k) {
+    const std::string f = "components[" + std::to_string(k) + "].";
+    const json& c = comps[k];
+    ComponentModel cm;
+    cm.component = r.text(r.at(c, "name", f), f + "name");
+    const Component* table = findComponent(cm.component);
+    if (!table) r.fail(f + "name", "unknown component '" + cm.component + "'");
+    cm.classes = r.texts(r.at(c, "classes", f), f + "classes");
+    if (cm.classes.size() < 2) r.fail(f + "classes", "fewer than two classes");
+    cm.trainingSamples = r.integer(r.at(c, "training_samples", f), f + "training_samples");
+    const Eigen::Index d = table->featureCount();
+    const json& s = r.at(c, "standardizer", f);
+    cm.standardizer.mean = r.vector(r.at(s, "mean", f + "standardizer."), f + "standardizer.mean", d);
+    cm.standardizer.sd = r.vector(r.at(s, "sd", f + "standardizer."), f + "standardizer.sd", d);
+    if ((cm.standardizer.sd.array() <= 0).any()) r.fail(f + "standardizer.sd", "not positive");
+    const json& pc = r.at(c, "pca", f);
+    cm.pca.mean = r.vector(r.at(pc, "mean", f + "pca."), f + "pca.mean", d);
+    cm.pca.basis = r.matrix(r.at(pc, "basis", f + "pca."), f + "pca.basis", d);
+    if (cm.pca.basis.rows() < 1) r.fail(f + "pca.basis", "empty");
+    cm.pca.explainedVariance =
+        r.vector(r.at(pc, "explained_variance", f + "pca."), f + "pca.explained_variance");
+    cm.pca.explainedRatio = r.vector(r.at(pc, "explained_ratio", f + "pca."), f + "pca.explained_ratio");
+    const json& cl = r.at(c, "classifier", f);
+    const std::string g = f + "classifier.";
+    TrainedClassifier& t = cm.classifier;
+    try {
+      t.kind = classifierKindFromString(r.text(r.at(cl, "kind", g), g + "kind"));
+    } catch (const InvalidArgument& e) {
+      r.fail(g + "kind", e.message());
+    }
+    t.inputs = r.integer(r.at(cl, "inputs", g), g + "inputs");
+    t.classes = r.integer(r.at(cl, "classes", g), g + "classes");
+    if (t.inputs != cm.pca.basis.rows()) r.fail(g + "inputs", "does not match the PCA dimension");
+    if (t.classes != static_cast<int>(cm.classes.size()))
+      r.fail(g + "classes", "does not match the class list");
+    t.validationAccuracy = r.number(r.at(cl, "validation_accuracy", g), g + "validation_accuracy");
+    t.trainingAccuracy = r.number(r.at(cl, "training_accuracy", g), g + "training_accuracy");
+    t.chosenRestart = r.integer(r.at(cl, "chosen_restart", g), g + "chosen_restart");
+    t.epochs = r.integer(r.at(cl, "epochs", g), g + "epochs");
+    t.restartAccuracies = r.numbers(r.at(cl, "restart_accuracies", g), g + "restart_accuracies");
+    t.signs = r.numbers(r.at(cl, "signs", g), g + "signs");
+    t.models = r.texts(r.at(cl, "opencv", g), g + "opencv");
+    m.components.push_back(std::move(cm));
+  }
+  return m;
+}
+
+Model readModel(const std::filesystem::path& path) {
+  const std::string text = readTextFile(path);
+  Model m = parseModel(text, path.string());
+  // Parse the stored OpenCV classifiers now, so a corrupt one is reported on load.
+  for (const auto& c : m.components) ClassifierRuntime(c.classifier, path.string() + ": " + c.component);
+  return m;
+}
+
+void writeModel(const std::filesystem::path& path, const Model& m) {
+  writeFileAtomic(path, serializeModel(m));
+}
+
+const std::vector<int>& stablePoints() {
+  static const std::vector<int> p = {ibug::kRightEyeInner, ibug::kLeftEyeInner, ibug::kNoseTip,
+                                     ibug::kRightNostril,  ibug::kLeftNostril,  ibug::kUpperLipTop};
+  return p;
+}
+
+Similarity2 registerToReference(const Points2& image, const Points2& reference) {
+  if (image.size() < static_cast<std::size_t>(ibug::kCount) ||
+      reference.size() < static_cast<std::size_t>(ibug::kCount))
+    throw InvalidArgument("registration needs 68 landmarks, got " + std::to_string(image.size()));
+  Points2 from, to;
+  for (int i : stablePoints()) {
+    from.emplace_back(image[i].x(), -image[i].y());
+    to.push_back(reference[i]);
+  }
+  return procrustes(from, to).to_from_from;
+}
+
+FrameClassifier::FrameClassifier(const Model& model, const std::string& source) : model_(model) {
+  for (const auto& c : model_.components) {
+    const Component* t = findComponent(c.component);
+    if (!t) throw FormatError("unknown component '" + c.component + "'", source);
+    table_.push_back(t);
+    runtimes_.emplace_back(c.classifier, source.empty() ? c.component : source + ": " + c.component);
+  }
+}
+
+void FrameClassifier::componentScores(std::size_t k, const Points2& points, const Points2& neutral,
+                                      std::vector<double>& out) const {
+  const ComponentModel& c = model_.components.at(k);
+  const Eigen::VectorXd f = componentFeatures(*table_[k], points, neutral);
+  runtimes_[k].scores(c.pca.project(c.standardizer.apply(f)), out);
+}
+
+std::vector<ComponentResult> FrameClassifier::classifyRegistered(const Points2& points,
+                                                                 const Points2& neutral) const {
+  std::vector<ComponentResult> out;
+  for (std::size_t k = 0; k < model_.components.size(); ++k) {
+    ComponentResult r;
+    r.component = model_.components[k].component;
+    r.classes = model_.components[k].classes;
+    componentScores(k, points, neutral, r.scores);
+    r.interpretation = interpret(r.scores, r.classes, model_.thresholds);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<ComponentResult> FrameClassifier::classifyImage(const Points2& pixels,
+                                                            const Points2& neutralPixels) const {
+  auto toMask = [this](const Points2& px) {
+    const Similarity2 t = registerToReference(px, model_.reference);
+    Points2 out;
+    out.reserve(px.size());
+    for (const auto& p : px) out.push_back(t.apply(Point2(p.x(), -p.y())));
+    return out;
+  };
+  return classifyRegistered(toMask(pixels), toMask(neutralPixels));
+}
+
+}  // namespace persona

@@ -1,0 +1,288 @@
+#include "persona/learn/training.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "persona/core/error.h"
+#include "persona/core/random.h"
+#include "persona/core/version.h"
+
+namespace persona {
+
+void TrainOptions::check() const {
+  if (restarts < 1) throw InvalidArgument("--restarts must be at least 1");
+  if (!(pcaVariance > 0.0 && pcaVariance <= 1.0)) throw InvalidArgument("--pca-variance must be in (0, 1]");
+  if (!(testFraction >= 0.0 && testFraction < 1.0)) throw InvalidArgument("--test-fraction must be in [0, 1)");
+  if (!(validationFraction >= 0.0 && validationFraction < 1.0))
+    throw InvalidArgument("--validation-fraction must be in [0, 1)");
+  if (minClassSamples < 1) throw InvalidArgument("minimum class samples must be at least 1");
+  if (!(thresholds.l1 >= -1.0 && thresholds.l1 <= 1.0)) throw InvalidArgument("--l1 must be in [-1, 1]");
+  if (!(thresholds.l2 >= 0.0 && thresholds.l2 <= 1.0)) throw InvalidArgument("--l2 must be in [0, 1]");
+  if (maxEpochs < 1) throw InvalidArgument("--max-epochs must be at least 1");
+}
+
+Dataset buildDataset(const std::vector<ScanResult>& results) {
+  Dataset d;
+  int rejected = 0;
+  std::map<std::string, int> unknown;
+  std::map<int, std::vector<const ScanResult*>> bySubject;
+  for (const auto& r : results) {
+    if (r.status != ScanStatus::Accepted) {
+      ++rejected;
+      continue;
+    }
+    if (!findClass(r.className)) {
+      ++unknown[r.className];
+      continue;
+    }
+    if (r.maskRegistered.size() < static_cast<std::size_t>(ibug::kCount)) {
+      d.notes.push_back(r.id.stem() + ": registered mask has " +
+                        std::to_string(r.maskRegistered.size()) + " vertices (68 needed); dropped");
+      continue;
+    }
+    bySubject[r.id.subject].push_back(&r);
+  }
+  if (rejected) d.notes.push_back(std::to_string(rejected) + " rejected scans not used");
+  if (!unknown.empty()) {
+    std::string line;
+    int n = 0;
+    for (const auto& [name, count] : unknown) {
+      line += (line.empty() ? "" : ", ") + name;
+      n += count;
+    }
+    d.notes.push_back(std::to_string(n) + " scans of classes outside the class table not used (" +
+                      line + ")");
+  }
+  for (const auto& [subject, scans] : bySubject) {
+    Points2 mean(ibug::kCount, Point2::Zero());
+    int neutrals = 0;
+    for (const ScanResult* s : scans)
+      if (s->className == "N") {
+        for (int i = 0; i < ibug::kCount; ++i)
+          mean[i] += Point2(s->maskRegistered[i].x(), s->maskRegistered[i].y());
+        ++neutrals;
+      }
+    if (neutrals == 0) {
+      d.notes.push_back(scans.front()->id.subjectName() + ": no accepted neutral scan; its " +
+                        std::to_string(scans.size()) + " scans dropped");
+      continue;
+    }
+    for (auto& p : mean) p /= neutrals;
+    d.neutrals[subject] = mean;
+    for (const ScanResult* s : scans) {
+      LabelledScan l;
+      l.id = s->id;
+      l.className = s->className;
+      l.points = xyOf(s->maskRegistered);
+      l.points.resize(ibug::kCount);
+      d.scans.push_back(std::move(l));
+    }
+  }
+  return d;
+}
+
+TrainResult train(const std::vector<ScanResult>& results, const TrainOptions& options,
+                  const Progress& progress) {
+  return train(buildDataset(results), options, progress);
+}
+
+namespace {
+std::string subjectName(int s) {
+  ScanId id;
+  id.subject = s;
+  return id.subjectName();
+}
+
+// Deterministic shuffle (Fisher–Yates with the project's platform-independent draws).
+template <typename T>
+void shuffle(std::vector<T>& v, Rng& rng) {
+  for (std::size_t i = v.size(); i > 1; --i) {
+    const auto j = static_cast<std::size_t>(uniform01(rng) * static_cast<double>(i));
+    std::swap(v[i - 1], v[std::min(j, i - 1)]);
+  }
+}
+}  // namespace
+
+TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& progress) {
+  o.check();
+  const auto t0 = std::chrono::steady_clock::now();
+  TrainResult out;
+  TrainReport& rep = out.report;
+  rep.notes = data.notes;
+  if (data.neutrals.size() < 2)
+    throw InvalidArgument("training needs at least two subjects with a neutral scan, found " +
+                          std::to_string(data.neutrals.size()));
+
+  // Subject split: test, validation, training.
+  std::vector<int> subjects;
+  for (const auto& [s, n] : data.neutrals) subjects.push_back(s);
+  Rng splitRng(deriveSeed(o.seed, {0x73706c6974}));
+  shuffle(subjects, splitRng);
+  auto take = [](double fraction, std::size_t n) {
+    if (fraction <= 0.0) return std::size_t{0};
+    return std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(fraction * n)), 1,
+                                   n > 1 ? n - 1 : 0);
+  };
+  const std::size_t nTest = take(o.testFraction, subjects.size());
+  const std::size_t nVal = take(o.validationFraction, subjects.size() - nTest);
+  std::set<int> testSet(subjects.begin(), subjects.begin() + nTest);
+  std::set<int> valSet(subjects.begin() + nTest, subjects.begin() + nTest + nVal);
+  for (int s : subjects) {
+    if (testSet.count(s)) continue;
+    (valSet.count(s) ? rep.validationSubjects : rep.trainSubjects).push_back(subjectName(s));
+  }
+  for (int s : testSet) rep.testSubjects.push_back(subjectName(s));
+  std::sort(rep.trainSubjects.begin(), rep.trainSubjects.end());
+  std::sort(rep.validationSubjects.begin(), rep.validationSubjects.end());
+
+  Model& m = out.model;
+  m.thresholds = o.thresholds;
+  m.reference.assign(ibug::kCount, Point2::Zero());
+  int refCount = 0;
+  for (const auto& [s, n] : data.neutrals)
+    if (!testSet.count(s)) {
+      for (int i = 0; i < ibug::kCount; ++i) m.reference[i] += n[i];
+      ++refCount;
+    }
+  for (auto& p : m.reference) p /= std::max(refCount, 1);
+  m.provenance.database = o.database;
+  m.provenance.scanCount = static_cast<int>(data.scans.size());
+  m.provenance.subjectCount = data.subjectCount();
+  m.provenance.seed = o.seed;
+  m.provenance.softwareVersion = PERSONA_VERSION_STRING;
+  m.provenance.classifier = std::string(toString(o.kind));
+  m.provenance.restarts = o.restarts;
+  m.provenance.pcaVariance = o.pcaVariance;
+  m.provenance.testSubjects = rep.testSubjects;
+  rep.scans = static_cast<int>(data.scans.size());
+
+  const auto& table = components();
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    const Component& comp = table[k];
+    const Progress sub = progress.sub(static_cast<double>(k) / table.size(),
+                                      static_cast<double>(k + 1) / table.size());
+    sub.throwIfCancelled();
+    const auto c0 = std::chrono::steady_clock::now();
+    const std::vector<std::string> all = componentClasses(comp);
+    // Count the training samples (train + validation subjects) of each class.
+    std::map<std::string, int> counts;
+    for (const auto& s : data.scans)
+      if (!testSet.count(s.id.subject)) ++counts[componentLabel(comp, s.className)];
+    std::vector<std::string> classes;
+    for (const auto& c : all) {
+      const int n = counts.count(c) ? counts[c] : 0;
+      if (n >= o.minClassSamples) {
+        classes.push_back(c);
+      } else if (n > 0) {
+        rep.notes.push_back(comp.name + ": class " + c + " has " + std::to_string(n) +
+                            " training sample" + (n == 1 ? "" : "s") + " (" +
+                            std::to_string(o.minClassSamples) + " needed); dropped");
+      }
+    }
+    if (classes.size() < 2) {
+      rep.notes.push_back(comp.name + ": " +
+                          (classes.empty() ? std::string("no class has")
+                                           : "only class " + classes.front() + " has") +
+                          " enough samples; component not trained");
+      continue;
+    }
+    std::map<std::string, int> index;
+    for (std::size_t i = 0; i < classes.size(); ++i) index[classes[i]] = static_cast<int>(i);
+
+    std::vector<Eigen::VectorXd> trainF, testF;
+    std::vector<int> trainY, testY;
+    std::vector<bool> isVal;
+    int droppedTest = 0;
+    for (const auto& s : data.scans) {
+      const auto it = index.find(componentLabel(comp, s.className));
+      const bool test = testSet.count(s.id.subject) > 0;
+      if (it == index.end()) {
+        droppedTest += test;
+        continue;
+      }
+      Eigen::VectorXd f = componentFeatures(comp, s.points, data.neutrals.at(s.id.subject));
+      if (test) {
+        testF.push_back(std::move(f));
+        testY.push_back(it->second);
+      } else {
+        trainF.push_back(std::move(f));
+        trainY.push_back(it->second);
+        isVal.push_back(valSet.count(s.id.subject) > 0);
+      }
+    }
+    if (droppedTest)
+      rep.notes.push_back(comp.name + ": " + std::to_string(droppedTest) +
+                          " held-out scans of dropped classes not evaluated");
+    auto stack = [&](const std::vector<Eigen::VectorXd>& rows) {
+      Eigen::MatrixXd x(static_cast<Eigen::Index>(rows.size()), comp.featureCount());
+      for (std::size_t i = 0; i < rows.size(); ++i) x.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+      return x;
+    };
+    ComponentModel cm;
+    cm.component = comp.name;
+    cm.classes = classes;
+    cm.trainingSamples = static_cast<int>(trainF.size());
+    const Eigen::MatrixXd xTrain = stack(trainF);
+    cm.standardizer = Standardizer::fit(xTrain);
+    const Eigen::MatrixXd zTrain = cm.standardizer.apply(xTrain);
+    cm.pca = Pca::fit(zTrain, o.pcaVariance);
+    ClassifierOptions co;
+    co.kind = o.kind;
+    co.hiddenUnits = comp.hiddenUnits;
+    co.restarts = o.restarts;
+    co.seed = deriveSeed(o.seed, {static_cast<std::uint64_t>(k)});
+    co.maxEpochs = o.maxEpochs;
+    co.threads = o.threads;
+    cm.classifier = trainClassifier(cm.pca.project(zTrain), trainY, isVal,
+                                    static_cast<int>(classes.size()), co, sub);
+
+    ComponentEvaluation ev;
+    ev.component = comp.name;
+    ev.classes = classes;
+    ev.pcaDimensions = cm.pca.dimensions();
+    ev.thesisPcaDimensions = comp.thesisPcaDimensions;
+    ev.cumulativeVariance = cm.pca.cumulativeRatio();
+    ev.trainingSamples = static_cast<int>(std::count(isVal.begin(), isVal.end(), false));
+    ev.validationSamples = static_cast<int>(isVal.size()) - ev.trainingSamples;
+    ev.testSamples = static_cast<int>(testF.size());
+    ev.trainingAccuracy = cm.classifier.trainingAccuracy;
+    ev.validationAccuracy = cm.classifier.validationAccuracy;
+    ev.restartAccuracies = cm.classifier.restartAccuracies;
+    ev.chosenRestart = cm.classifier.chosenRestart;
+    ev.epochs = cm.classifier.epochs;
+    ev.confusion.assign(classes.size(), std::vector<int>(classes.size(), 0));
+    if (!testF.empty()) {
+      ClassifierRuntime rt(cm.classifier, comp.name);
+      int ok = 0, lenient = 0, unknown = 0, composite = 0;
+      std::vector<double> sc;
+      for (std::size_t i = 0; i < testF.size(); ++i) {
+        rt.scores(cm.pca.project(cm.standardizer.apply(testF[i])), sc);
+        const Interpretation in = interpret(sc, classes, o.thresholds);
+        const int p = in.first;
+        ++ev.confusion[testY[i]][p];
+        ok += p == testY[i];
+        lenient += acceptedConfusion(classes[testY[i]], classes[p]);
+        unknown += in.kind == Interpretation::Kind::Unknown;
+        composite += in.kind == Interpretation::Kind::Composite;
+      }
+      const double n = static_cast<double>(testF.size());
+      ev.accuracy = ok / n;
+      ev.acceptedAccuracy = lenient / n;
+      ev.unknownRate = unknown / n;
+      ev.compositeRate = composite / n;
+    }
+    ev.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    rep.components.push_back(std::move(ev));
+    m.components.push_back(std::move(cm));
+    sub.report(1.0, comp.name);
+  }
+  if (m.components.empty())
+    throw InvalidArgument("no component could be trained: " +
+                          (rep.notes.empty() ? std::string("no usable scans") : rep.notes.back()));
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace persona
