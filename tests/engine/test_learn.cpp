@@ -1,0 +1,427 @@
+#include <QtTest>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "persona/core/error.h"
+#include "persona/core/files.h"
+#include "persona/learn/components.h"
+#include "persona/learn/synthetic.h"
+#include "persona/learn/training.h"
+
+using namespace persona;
+
+namespace {
+Eigen::MatrixXd matrixOf(const nlohmann::json& j) {
+  Eigen::MatrixXd m(j.size(), j[0].size());
+  for (std::size_t i = 0; i < j.size(); ++i)
+    for (std::size_t k = 0; k < j[i].size(); ++k) m(i, k) = j[i][k].get<double>();
+  return m;
+}
+Eigen::VectorXd vectorOf(const nlohmann::json& j) {
+  Eigen::VectorXd v(j.size());
+  for (std::size_t i = 0; i < j.size(); ++i) v[i] = j[i].get<double>();
+  return v;
+}
+
+TrainOptions quickOptions() {
+  TrainOptions o;
+  o.restarts = 2;
+  o.maxEpochs = 200;
+  o.seed = 7;
+  return o;
+}
+
+std::vector<ScanResult> without(std::vector<ScanResult> v, const std::function<bool(const ScanResult&)>& drop) {
+  v.erase(std::remove_if(v.begin(), v.end(), drop), v.end());
+  return v;
+}
+
+bool anyNoteContains(const std::vector<std::string>& notes, const QString& text) {
+  for (const auto& n : notes)
+    if (QString::fromStdString(n).contains(text)) return true;
+  return false;
+}
+
+QString joined(const std::vector<std::string>& notes) {
+  QStringList l;
+  for (const auto& n : notes) l << QString::fromStdString(n);
+  return l.join(" | ");
+}
+}  // namespace
+
+class TestLearn : public QObject {
+  Q_OBJECT
+ private slots:
+  // --- the component table --------------------------------------------------------------
+  void componentTable() {
+    QCOMPARE(components().size(), std::size_t(5));
+    const Component& mouth = component(ComponentId::Mouth);
+    QCOMPARE(mouth.anchor, 51);
+    QCOMPARE(mouth.points.size(), std::size_t(19));  // 48..67 without the anchor
+    QCOMPARE(component(ComponentId::RightEye).anchor, 39);
+    QCOMPARE(component(ComponentId::LeftBrow).anchor, 42);
+    QCOMPARE(component(ComponentId::RightBrow).points.front(), 17);
+    QCOMPARE(findComponent("left_eye")->points.front(), 43);
+    QVERIFY(findComponent("nose") == nullptr);
+    const auto mc = componentClasses(mouth);
+    QCOMPARE(mc.front(), std::string("N"));
+    QCOMPARE(mc.size(), std::size_t(1 + 6 + 20));
+    const auto ec = componentClasses(component(ComponentId::LeftEye));
+    QCOMPARE(ec.size(), std::size_t(1 + 6 + 5));
+    QVERIFY(std::find(ec.begin(), ec.end(), "LFAU_12") == ec.end());
+  }
+  void componentLabels_data() {
+    QTest::addColumn<QString>("component");
+    QTest::addColumn<QString>("cls");
+    QTest::addColumn<QString>("label");
+    QTest::newRow("mouth smile") << "mouth" << "LFAU_12" << "LFAU_12";
+    QTest::newRow("eye ignores smile") << "left_eye" << "LFAU_12" << "N";
+    QTest::newRow("mouth ignores brow") << "mouth" << "UFAU_2" << "N";
+    QTest::newRow("brow raise") << "right_brow" << "UFAU_2" << "UFAU_2";
+    QTest::newRow("emotion on eye") << "right_eye" << "E_FEAR" << "E_FEAR";
+    QTest::newRow("emotion on mouth") << "mouth" << "E_HAPPY" << "E_HAPPY";
+    QTest::newRow("neutral") << "left_brow" << "N" << "N";
+    QTest::newRow("combined AU unused") << "mouth" << "CAU_A12A25" << "";
+  }
+  void componentLabels() {
+    QFETCH(QString, component);
+    QFETCH(QString, cls);
+    QFETCH(QString, label);
+    QCOMPARE(QString::fromStdString(componentLabel(*findComponent(component.toStdString()), cls.toStdString())),
+             label);
+  }
+  void acceptedConfusions() {
+    QVERIFY(acceptedConfusion("LFAU_26", "LFAU_27"));
+    QVERIFY(acceptedConfusion("LFAU_34", "LFAU_23"));
+    QVERIFY(acceptedConfusion("N", "N"));
+    QVERIFY(!acceptedConfusion("LFAU_26", "LFAU_25"));
+    QVERIFY(!acceptedConfusion("LFAU_23", "LFAU_27"));
+  }
+
+  // --- features ---------------------------------------------------------------------------
+  void anchoredDisplacement() {
+    Points2 neutral = meanFace();
+    Points2 expr = neutral;
+    // Translating the whole face changes nothing; moving point 54 by (1, 2) does.
+    for (auto& p : expr) p += Point2(5, -3);
+    const Component& mouth = component(ComponentId::Mouth);
+    QVERIFY(componentFeatures(mouth, expr, neutral).norm() < 1e-12);
+    expr[54] += Point2(1, 2);
+    const Eigen::VectorXd f = componentFeatures(mouth, expr, neutral);
+    const auto at = std::find(mouth.points.begin(), mouth.points.end(), 54) - mouth.points.begin();
+    QCOMPARE(f[2 * at], 1.0);
+    QCOMPARE(f[2 * at + 1], 2.0);
+    QCOMPARE(f.norm(), std::sqrt(5.0));
+    // Moving the anchor moves every other point relative to it.
+    expr = neutral;
+    expr[51] += Point2(0, 1);
+    QCOMPARE(componentFeatures(mouth, expr, neutral)[1], -1.0);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, componentFeatures(mouth, Points2(10), neutral));
+  }
+
+  // Standardisation and PCA against numpy/scikit-learn (tests/data/learn/make_pca_reference.py).
+  void pcaMatchesScikitLearn() {
+    const auto ref = nlohmann::json::parse(readTextFile(std::string(PERSONA_TEST_DATA) + "/learn/pca_reference.json"));
+    const Eigen::MatrixXd x = matrixOf(ref["x"]);
+    const Standardizer s = Standardizer::fit(x);
+    QVERIFY((s.mean - vectorOf(ref["mean"])).cwiseAbs().maxCoeff() < 1e-6);
+    QVERIFY((s.sd - vectorOf(ref["scale"])).cwiseAbs().maxCoeff() < 1e-6);
+    const Eigen::MatrixXd z = s.apply(x);
+    QVERIFY((z - matrixOf(ref["z"])).cwiseAbs().maxCoeff() < 1e-6);
+    const Pca p = Pca::fit(z, 1.0);
+    const Eigen::VectorXd ev = vectorOf(ref["explained_variance"]);
+    const Eigen::VectorXd evr = vectorOf(ref["explained_variance_ratio"]);
+    const Eigen::MatrixXd comps = matrixOf(ref["components"]);
+    const Eigen::MatrixXd proj = matrixOf(ref["projection"]);
+    QVERIFY((p.mean - vectorOf(ref["pca_mean"])).cwiseAbs().maxCoeff() < 1e-6);
+    // Axes with variance (the constant column leaves one axis of zero variance, whose
+    // direction is arbitrary).
+    int axes = 0;
+    while (axes < evr.size() && evr[axes] > 1e-9) ++axes;
+    QCOMPARE(axes, 11);
+    QVERIFY(p.explainedVariance.size() >= axes);
+    for (int i = 0; i < axes; ++i) {
+      QVERIFY2(std::abs(p.explainedVariance[i] - ev[i]) < 1e-6, qPrintable(QString::number(i)));
+      QVERIFY(std::abs(p.explainedRatio[i] - evr[i]) < 1e-6);
+      QVERIFY2((p.basis.row(i) - comps.row(i)).cwiseAbs().maxCoeff() < 1e-6, qPrintable(QString::number(i)));
+    }
+    const Pca p5 = Pca::fitDimensions(z, 5);
+    QVERIFY((p5.project(z) - proj.leftCols(5)).cwiseAbs().maxCoeff() < 1e-6);
+    // The dimension chosen by explained variance: smallest k reaching the target.
+    const auto cum = p.cumulativeRatio();
+    const Pca p95 = Pca::fit(z, 0.95);
+    QVERIFY(cum[p95.dimensions() - 1] >= 0.95);
+    QVERIFY(cum[p95.dimensions() - 2] < 0.95);
+    QCOMPARE(Pca::fit(z, 0.95, 2).dimensions(), 2);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, Pca::fit(z.topRows(1), 0.9));
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, Pca::fit(z, 1.5));
+  }
+
+  // --- interpretation ---------------------------------------------------------------------
+  void interpretation_data() {
+    QTest::addColumn<QVector<double>>("scores");
+    QTest::addColumn<QString>("kind");
+    QTest::addColumn<QString>("label");
+    QTest::newRow("simple") << QVector<double>{0.9, 0.2, -0.5} << "simple" << "A";
+    QTest::newRow("composite") << QVector<double>{0.5, 0.8, 0.49} << "composite" << "B/A";
+    QTest::newRow("runner-up exactly l2 x best is simple") << QVector<double>{1.0, 0.6, 0.0} << "simple" << "A";
+    QTest::newRow("unknown below l1") << QVector<double>{0.05, 0.09, -1.0} << "unknown" << "";
+    QTest::newRow("best exactly l1 is known") << QVector<double>{0.1, -1.0, -1.0} << "simple" << "A";
+    QTest::newRow("all negative") << QVector<double>{-0.2, -0.1, -0.9} << "unknown" << "";
+    QTest::newRow("tie goes to the lower index") << QVector<double>{0.3, 0.7, 0.7} << "composite" << "B/C";
+  }
+  void interpretation() {
+    QFETCH(QVector<double>, scores);
+    QFETCH(QString, kind);
+    QFETCH(QString, label);
+    const std::vector<std::string> classes{"A", "B", "C"};
+    const Interpretation in = interpret(std::vector<double>(scores.begin(), scores.end()), classes);
+    QCOMPARE(QString::fromStdString(std::string(toString(in.kind))), kind);
+    QCOMPARE(QString::fromStdString(in.label), label);
+  }
+  void interpretationOptions() {
+    const std::vector<std::string> classes{"A", "B"};
+    InterpretationThresholds t;
+    t.l1 = 0.5;
+    QVERIFY(interpret({0.4, 0.0}, classes, t).kind == Interpretation::Kind::Unknown);
+    t = {};
+    t.l2 = 0.9;
+    QVERIFY(interpret({1.0, 0.8}, classes, t).kind == Interpretation::Kind::Simple);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, interpret({1.0}, classes, t));
+  }
+
+  // --- training: determinism, accuracy, bad input ----------------------------------------
+  void sameSeedSameModelBytes() {
+    SyntheticLandmarkOptions so;
+    so.subjects = 12;
+    const auto data = syntheticLandmarkResults(so);
+    TrainOptions o = quickOptions();
+    o.threads = 2;
+    const std::string a = serializeModel(train(data, o).model);
+    o.threads = 1;  // thread count must not matter
+    const std::string b = serializeModel(train(data, o).model);
+    QVERIFY(a == b);
+    o.seed = 8;
+    const std::string c = serializeModel(train(data, o).model);
+    QVERIFY(a != c);
+    o.kind = ClassifierKind::Svm;
+    QVERIFY(serializeModel(train(data, o).model) == serializeModel(train(data, o).model));
+  }
+
+  void heldOutSubjectAccuracy() {
+    // Harder than the defaults: small displacements, strong noise, so that the classes
+    // overlap and a broken split or feature would show.
+    SyntheticLandmarkOptions so;
+    so.subjects = 40;
+    so.magnitude = 1.5;
+    so.noise = 0.35;
+    so.seed = 3;
+    TrainOptions o = quickOptions();
+    o.restarts = 3;
+    o.maxEpochs = 400;
+    const TrainResult r = train(syntheticLandmarkResults(so), o);
+    QCOMPARE(r.report.components.size(), std::size_t(5));
+    QCOMPARE(r.report.testSubjects.size(), std::size_t(8));
+    // No subject in two of the sets.
+    for (const auto& t : r.report.testSubjects) {
+      QVERIFY(std::find(r.report.trainSubjects.begin(), r.report.trainSubjects.end(), t) == r.report.trainSubjects.end());
+      QVERIFY(std::find(r.report.validationSubjects.begin(), r.report.validationSubjects.end(), t) ==
+              r.report.validationSubjects.end());
+    }
+    for (const auto& e : r.report.components) {
+      const double level = e.component == "mouth" ? 0.6 : 0.9;
+      qInfo("%s: held-out accuracy %.3f", e.component.c_str(), e.accuracy);
+      QVERIFY2(e.accuracy >= level, qPrintable(QString::fromStdString(e.component) + " " + QString::number(e.accuracy)));
+      QVERIFY(e.acceptedAccuracy >= e.accuracy);
+      int total = 0, diag = 0;
+      for (std::size_t i = 0; i < e.confusion.size(); ++i)
+        for (std::size_t j = 0; j < e.confusion.size(); ++j) {
+          total += e.confusion[i][j];
+          diag += i == j ? e.confusion[i][j] : 0;
+        }
+      QCOMPARE(total, e.testSamples);
+      QCOMPARE(static_cast<double>(diag) / total, e.accuracy);
+      QVERIFY(e.pcaDimensions >= 1 && e.cumulativeVariance[e.pcaDimensions - 1] >= 0.95);
+    }
+    // The 8 held-out subjects × (2 neutrals + 31 classes) mouth samples.
+    QCOMPARE(r.report.components[0].testSamples, 8 * 33);
+    // The model classifies a held-out scan the way the evaluation did.
+    const FrameClassifier fc(r.model);
+    const Dataset d = buildDataset(syntheticLandmarkResults(so));
+    int agree = 0, n = 0;
+    for (const auto& s : d.scans) {
+      if (std::find(r.report.testSubjects.begin(), r.report.testSubjects.end(), s.id.subjectName()) ==
+          r.report.testSubjects.end())
+        continue;
+      const auto res = fc.classifyRegistered(s.points, d.neutrals.at(s.id.subject));
+      QCOMPARE(res.size(), std::size_t(5));
+      agree += res[0].classes[res[0].interpretation.first] == componentLabel(component(ComponentId::Mouth), s.className);
+      ++n;
+    }
+    QCOMPARE(static_cast<double>(agree) / n, r.report.components[0].accuracy);
+  }
+
+  void svmClassifier() {
+    SyntheticLandmarkOptions so;
+    so.subjects = 20;
+    so.magnitude = 1.5;
+    TrainOptions o = quickOptions();
+    o.kind = ClassifierKind::Svm;
+    const TrainResult r = train(syntheticLandmarkResults(so), o);
+    QCOMPARE(r.model.provenance.classifier, std::string("svm"));
+    for (const auto& e : r.report.components) {
+      qInfo("svm %s: held-out accuracy %.3f", e.component.c_str(), e.accuracy);
+      QVERIFY2(e.accuracy >= (e.component == "mouth" ? 0.6 : 0.9), qPrintable(QString::fromStdString(e.component)));
+    }
+    // Scores of an svm are about [-1, 1] too.
+    const FrameClassifier fc(parseModel(serializeModel(r.model), "svm model"));
+    const Dataset d = buildDataset(syntheticLandmarkResults(so));
+    const auto res = fc.classifyRegistered(d.scans[5].points, d.neutrals.at(d.scans[5].id.subject));
+    for (double s : res[0].scores) QVERIFY(s >= -1.0 && s <= 1.0);
+  }
+
+  void imageFrameRegistration() {
+    // Image pixels = similarity of (x, -y); classifying pixels must equal classifying the
+    // mask-frame points.
+    SyntheticLandmarkOptions so;
+    so.subjects = 10;
+    const auto data = syntheticLandmarkResults(so);
+    const TrainResult r = train(data, quickOptions());
+    const FrameClassifier fc(r.model);
+    const Dataset d = buildDataset(data);
+    const auto& s = d.scans[40];
+    const double a = 0.1, scale = 3.2;
+    auto toPixels = [&](const Points2& pts) {
+      Points2 out;
+      for (const auto& p : pts) {
+        const Point2 q(std::cos(a) * p.x() - std::sin(a) * p.y(), std::sin(a) * p.x() + std::cos(a) * p.y());
+        out.emplace_back(240 + scale * q.x(), 300 - scale * q.y());
+      }
+      return out;
+    };
+    // Use the reference as the neutral so that registration is exactly invertible.
+    Points2 expr = s.points, neutral = d.neutrals.at(s.id.subject);
+    const Similarity2 toRef = procrustes(Points2{neutral[39], neutral[42], neutral[30], neutral[31], neutral[35], neutral[51]},
+                                         Points2{r.model.reference[39], r.model.reference[42], r.model.reference[30],
+                                                 r.model.reference[31], r.model.reference[35], r.model.reference[51]})
+                                  .to_from_from;
+    for (auto& p : expr) p = toRef.apply(p);
+    for (auto& p : neutral) p = toRef.apply(p);
+    const auto viaPixels = fc.classifyImage(toPixels(expr), toPixels(neutral));
+    const Similarity2 exprToRef = registerToReference(toPixels(expr), r.model.reference);
+    Points2 exprBack;
+    for (const auto& p : toPixels(expr)) exprBack.push_back(exprToRef.apply(Point2(p.x(), -p.y())));
+    const auto direct = fc.classifyRegistered(exprBack, neutral);
+    for (std::size_t k = 0; k < direct.size(); ++k)
+      for (std::size_t c = 0; c < direct[k].scores.size(); ++c)
+        QVERIFY(std::abs(direct[k].scores[c] - viaPixels[k].scores[c]) < 1e-4);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, fc.classifyImage(Points2(5), neutral));
+  }
+
+  void subjectWithoutNeutral() {
+    SyntheticLandmarkOptions so;
+    so.subjects = 10;
+    const auto data = without(syntheticLandmarkResults(so),
+                              [](const ScanResult& r) { return r.id.subject == 3 && r.className == "N"; });
+    const TrainResult r = train(data, quickOptions());
+    QVERIFY2(anyNoteContains(r.report.notes, "bs003: no accepted neutral scan; its 31 scans dropped"),
+             qPrintable(joined(r.report.notes)));
+    QCOMPARE(r.model.provenance.subjectCount, 9);
+    QCOMPARE(r.report.components.size(), std::size_t(5));
+  }
+
+  void classWithOneSample() {
+    SyntheticLandmarkOptions so;
+    so.subjects = 10;
+    auto data = without(syntheticLandmarkResults(so), [](const ScanResult& r) {
+      return r.className == "LFAU_28" && r.id.subject != 4;
+    });
+    TrainOptions o = quickOptions();
+    o.testFraction = 0.0;
+    const TrainResult r = train(data, o);
+    QVERIFY2(anyNoteContains(r.report.notes, "mouth: class LFAU_28 has 1 training sample (2 needed); dropped"),
+             qPrintable(joined(r.report.notes)));
+    const ComponentModel* mouth = r.model.find("mouth");
+    QVERIFY(mouth);
+    QVERIFY(std::find(mouth->classes.begin(), mouth->classes.end(), "LFAU_28") == mouth->classes.end());
+    QCOMPARE(mouth->classes.size(), std::size_t(26));
+  }
+
+  void emptyComponent() {
+    SyntheticLandmarkOptions so;
+    so.subjects = 8;
+    // Only neutral and lower-face scans: eyes and brows have nothing but N.
+    auto data = without(syntheticLandmarkResults(so), [](const ScanResult& r) {
+      return r.id.category == Category::UpperAU || r.id.category == Category::Emotion;
+    });
+    data.push_back(data.front());
+    data.back().status = ScanStatus::Rejected;
+    data.push_back(data.front());
+    data.back().className = "CAU_A12A25";
+    data.back().id.category = Category::CombinedAU;
+    const TrainResult r = train(data, quickOptions());
+    QCOMPARE(r.model.components.size(), std::size_t(1));
+    QCOMPARE(r.model.components[0].component, std::string("mouth"));
+    QVERIFY2(anyNoteContains(r.report.notes, "left_eye: only class N has enough samples; component not trained"),
+             qPrintable(joined(r.report.notes)));
+    QVERIFY(anyNoteContains(r.report.notes, "1 rejected scans not used"));
+    QVERIFY(anyNoteContains(r.report.notes, "outside the class table not used (CAU_A12A25)"));
+    // Nothing at all to train: a clear error.
+    auto neutralsOnly = without(data, [](const ScanResult& s) { return s.className != "N"; });
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, train(neutralsOnly, quickOptions()));
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, train(std::vector<ScanResult>{}, quickOptions()));
+  }
+
+  // --- the model file ---------------------------------------------------------------------
+  void modelFile() {
+    SyntheticLandmarkOptions so;
+    so.subjects = 8;
+    const TrainResult r = train(syntheticLandmarkResults(so), quickOptions());
+    const std::string text = serializeModel(r.model);
+    QCOMPARE(serializeModel(parseModel(text, "m.json")), text);
+    const auto dir = std::filesystem::temp_directory_path() / ("persona_test_learn_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const auto path = dir / "model.json";
+    writeModel(path, r.model);
+    QCOMPARE(serializeModel(readModel(path)), text);
+    const Model loaded = readModel(path);
+    QCOMPARE(loaded.provenance.seed, std::uint64_t(7));
+    QCOMPARE(loaded.provenance.scanCount, 8 * 33);
+    QCOMPARE(loaded.components.size(), std::size_t(5));
+
+    auto expectError = [&](const std::string& content, const QString& part, bool version) {
+      writeFileAtomic(path, content);
+      try {
+        readModel(path);
+        QFAIL("no error");
+      } catch (const VersionError& e) {
+        QVERIFY(version);
+        QVERIFY2(QString(e.what()).contains(QString::fromStdString(path.string())), e.what());
+        QVERIFY2(QString(e.what()).contains(part), e.what());
+      } catch (const FormatError& e) {
+        QVERIFY2(!version, e.what());
+        QVERIFY2(QString(e.what()).contains(QString::fromStdString(path.string())), e.what());
+        QVERIFY2(QString(e.what()).contains(part), e.what());
+      }
+    };
+    auto j = nlohmann::json::parse(text);
+    j["version"] = 2;
+    expectError(j.dump(), "newer version", true);
+    expectError(text.substr(0, text.size() / 2), "corrupt JSON", false);
+    expectError("{\"format\": \"something-else\"}", "not a model file", false);
+    j = nlohmann::json::parse(text);
+    j["components"][1]["pca"].erase("basis");
+    expectError(j.dump(), "components[1].pca.basis", false);
+    j = nlohmann::json::parse(text);
+    j["components"][0]["standardizer"]["sd"][3] = "x";
+    expectError(j.dump(), "components[0].standardizer.sd[3]", false);
+    j = nlohmann::json::parse(text);
+    j["components"][2]["classifier"]["opencv"][0] = "{ \"format\": 3, \"layer_sizes\": [";
+    expectError(j.dump(), "left_eye: stored classifier cannot be read", false);
+    std::filesystem::remove_all(dir);
+  }
+};
+
+QTEST_APPLESS_MAIN(TestLearn)
+#include "test_learn.moc"
