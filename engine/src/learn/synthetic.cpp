@@ -91,6 +91,9 @@ std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions&
                            Point2(normal(rng, 0, o.noise), normal(rng, 0, o.noise));
           res.maskRegistered.emplace_back(p.x(), p.y(), 0.0);
         }
+        // The scan frame is the mask frame here: identity registration.
+        res.mask = res.maskRegistered;
+        res.landmarks = res.maskRegistered;
         out.push_back(std::move(res));
       }
     }

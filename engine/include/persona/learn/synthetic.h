@@ -22,7 +22,8 @@ struct SyntheticLandmarkOptions {
 };
 
 // One accepted ScanResult per class and subject (neutral: neutralReplicas of them), with id,
-// className and maskRegistered (68 points, z = 0) set.
+// className, maskRegistered (68 points, z = 0), and mask = landmarks = maskRegistered
+// (the scan frame is the mask frame) set.
 std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions& options);
 
 // The 68 iBUG points (x, y) of the mean neutral face, in mm (x = subject's left, y up).

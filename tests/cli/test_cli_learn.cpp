@@ -1,0 +1,148 @@
+// End-to-end: persona train / classify / bench train on a work folder of parametric scans.
+#include <QtTest>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "persona/core/files.h"
+#include "persona/core/pts.h"
+#include "persona/learn/synthetic.h"
+#include "persona/prep/work_folder.h"
+
+using namespace persona;
+namespace fs = std::filesystem;
+
+namespace {
+struct Run {
+  int code = -1;
+  QByteArray out, err;
+};
+Run runCli(const QStringList& args) {
+  QProcess p;
+  p.start(qEnvironmentVariable("PERSONA_CLI", PERSONA_BINARY_DIR "/bin/persona"), args);
+  p.waitForFinished(600000);
+  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
+}
+QString q(const fs::path& p) { return QString::fromStdString(p.string()); }
+}  // namespace
+
+class TestCliLearn : public QObject {
+  Q_OBJECT
+  fs::path dir_;
+  std::vector<ScanResult> scans_;
+
+ private slots:
+  void initTestCase() {
+    dir_ = fs::temp_directory_path() / ("persona_cli_learn_" + std::to_string(QCoreApplication::applicationPid()));
+    fs::remove_all(dir_);
+    SyntheticLandmarkOptions so;
+    so.subjects = 15;
+    so.magnitude = 1.5;
+    scans_ = syntheticLandmarkResults(so);
+    const WorkFolder work(dir_ / "work");
+    for (const auto& s : scans_) {
+      ensureDirectory(work.scanFile(s.id).parent_path());
+      writeScanResult(work.scanFile(s.id), s);
+    }
+  }
+  void cleanupTestCase() { fs::remove_all(dir_); }
+
+  void trainWritesModelAndReport() {
+    const QStringList args{"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "model.json"), "--report",
+                           q(dir_ / "report"), "--restarts", "2", "--max-epochs", "200", "--json", "--seed", "5"};
+    const Run r = runCli(args);
+    QVERIFY2(r.code == 0, r.err.constData());
+    const auto j = nlohmann::json::parse(r.out.toStdString());
+    QCOMPARE(j["scans"].get<int>(), 15 * 33);
+    QCOMPARE(j["components"].size(), std::size_t(5));
+    QCOMPARE(j["test_subjects"].get<int>(), 3);
+    QVERIFY(j["acceptance_met"].get<bool>());
+    for (const auto& c : j["components"]) QVERIFY(c["accuracy"].get<double>() >= 0.6);
+    QVERIFY(fs::exists(dir_ / "report" / "report.html"));
+    const auto rep = nlohmann::json::parse(readTextFile(dir_ / "report" / "report.json"));
+    QCOMPARE(rep["components"][0]["component"].get<std::string>(), std::string("mouth"));
+    QCOMPARE(rep["components"][0]["confusion"].size(), std::size_t(27));
+    QVERIFY(readTextFile(dir_ / "report" / "report.html").find("<svg") != std::string::npos);
+    // Same data and seed: the same model file, byte for byte.
+    QStringList again = args;
+    again[4] = q(dir_ / "model2.json");
+    again[6] = q(dir_ / "report2");
+    QCOMPARE(runCli(again).code, 0);
+    QVERIFY(readBinaryFile(dir_ / "model.json") == readBinaryFile(dir_ / "model2.json"));
+  }
+
+  void classifyOneFrame() {
+    // A smile of subject 1 and its neutral, as image pixels (x right, y down).
+    auto pixels = [](const ScanResult& s) {
+      Points2 p;
+      for (int i = 0; i < 68; ++i) p.emplace_back(300 + 4 * s.maskRegistered[i].x(), 350 - 4 * s.maskRegistered[i].y());
+      return p;
+    };
+    const ScanResult* smile = nullptr;
+    const ScanResult* neutral = nullptr;
+    for (const auto& s : scans_) {
+      if (s.id.subject == 1 && s.className == "LFAU_12") smile = &s;
+      if (s.id.subject == 1 && s.className == "N" && !neutral) neutral = &s;
+    }
+    QVERIFY(smile && neutral);
+    writePts(dir_ / "smile.pts", pixels(*smile));
+    writePts(dir_ / "neutral.pts", pixels(*neutral));
+    const Run r = runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),
+                           "--neutral", q(dir_ / "neutral.pts"), "--json"});
+    QVERIFY2(r.code == 0, r.err.constData());
+    const auto j = nlohmann::json::parse(r.out.toStdString());
+    QCOMPARE(j["components"].size(), std::size_t(5));
+    QCOMPARE(j["components"][0]["component"].get<std::string>(), std::string("mouth"));
+    QCOMPARE(j["components"][0]["first"].get<std::string>(), std::string("LFAU_12"));
+    QCOMPARE(j["components"][0]["scores"].size(), std::size_t(27));
+    QCOMPARE(j["components"][1]["first"].get<std::string>(), std::string("N"));
+    // Human-readable form names the class and its score.
+    const Run h = runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),
+                           "--neutral", q(dir_ / "neutral.pts")});
+    QVERIFY(h.out.contains("mouth: ") && h.out.contains("LFAU_12"));
+  }
+
+  void badModelFiles() {
+    auto text = nlohmann::json::parse(readTextFile(dir_ / "model.json"));
+    text["version"] = 99;
+    writeFileAtomic(dir_ / "newer.json", text.dump());
+    Run r = runCli({"classify", "--model", q(dir_ / "newer.json"), "--pts", q(dir_ / "smile.pts"), "--neutral",
+                     q(dir_ / "neutral.pts")});
+    QCOMPARE(r.code, 3);
+    QVERIFY2(r.err.contains("newer.json") && r.err.contains("newer version"), r.err.constData());
+    writeFileAtomic(dir_ / "corrupt.json", "{\"format\": \"persona-model\", \"vers");
+    r = runCli({"classify", "--model", q(dir_ / "corrupt.json"), "--pts", q(dir_ / "smile.pts"), "--neutral",
+                 q(dir_ / "neutral.pts")});
+    QCOMPARE(r.code, 3);
+    QVERIFY2(r.err.contains("corrupt.json") && r.err.contains("corrupt JSON"), r.err.constData());
+    // Bad options are usage errors.
+    r = runCli({"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "x.json"), "--classifier", "knn"});
+    QCOMPARE(r.code, 2);
+    r = runCli({"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "x.json"), "--restarts", "0"});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.contains("--restarts"));
+  }
+
+  void emptyWorkFolder() {
+    ensureDirectory(dir_ / "empty");
+    Run r = runCli({"train", "--work", q(dir_ / "empty"), "--out", q(dir_ / "x.json")});
+    QCOMPARE(r.code, 3);
+    QVERIFY2(r.err.contains("not a preprocessing work folder"), r.err.constData());
+    ensureDirectory(dir_ / "empty" / "scans");
+    r = runCli({"train", "--work", q(dir_ / "empty"), "--out", q(dir_ / "x.json")});
+    QCOMPARE(r.code, 3);
+    QVERIFY2(r.err.contains("no preprocessing results") && r.err.contains("empty"), r.err.constData());
+    QVERIFY(!fs::exists(dir_ / "x.json"));
+  }
+
+  void benchTrainPrintsTimings() {
+    const Run r = runCli({"bench", "train", "--subjects", "6", "--restarts", "1", "--frames", "200", "--json"});
+    QVERIFY2(r.code == 0, r.err.constData());
+    const auto j = nlohmann::json::parse(r.out.toStdString());
+    QVERIFY(j["training_seconds"].get<double>() > 0);
+    QVERIFY(j["classify_us_per_frame"].get<double>() > 0);
+    QCOMPARE(j["component_seconds"].size(), std::size_t(5));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCliLearn)
+#include "test_cli_learn.moc"
