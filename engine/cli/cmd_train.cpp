@@ -75,8 +75,10 @@ int run(Command& c, Options& o) {
                      {"met", met},
                      {"test_samples", e.testSamples}});
   }
+  char took[32];
+  std::snprintf(took, sizeof took, "%.1f s", r.report.seconds);
   session.say("model: " + o.out + (reportDir.empty() ? "" : "; report: " + reportDir + "/report.html") +
-              "; " + std::to_string(static_cast<int>(r.report.seconds * 10) / 10.0).substr(0, 5) + " s");
+              "; " + took);
   session.emitJson({{"model", o.out},
                     {"report", reportDir},
                     {"scans", r.report.scans},

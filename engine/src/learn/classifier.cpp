@@ -173,7 +173,8 @@ struct RestartResult {
 };
 
 RestartResult trainMlpRestart(const Split& s, const Eigen::MatrixXd& trainRows, int inputs,
-                              int classes, const ClassifierOptions& o, int restart) {
+                              int classes, const ClassifierOptions& o, int restart,
+                              const Progress& progress) {
   Rng rng(deriveSeed(o.seed, {0x6d6c70, static_cast<std::uint64_t>(restart)}));
   cv::Ptr<cv::ml::ANN_MLP> net = seededMlp(inputs, o.hiddenUnits, classes, trainRows, rng);
   net->setTermCriteria(cv::TermCriteria(cv::TermCriteria::COUNT, std::max(1, o.epochsPerCheck), 0));
@@ -182,6 +183,7 @@ RestartResult trainMlpRestart(const Split& s, const Eigen::MatrixXd& trainRows, 
   int sinceBest = 0;
   for (int epochs = o.epochsPerCheck; epochs <= std::max(o.maxEpochs, o.epochsPerCheck);
        epochs += o.epochsPerCheck) {
+    progress.throwIfCancelled();
     net->train(data, kMlpFlags);
     double mse = 0.0;
     const double acc = accuracyOf(net, s.valX, s.valLabels, &mse);
@@ -253,7 +255,7 @@ TrainedClassifier trainClassifier(const Eigen::MatrixXd& x, const std::vector<in
         results.size(),
         [&](std::size_t r) {
           progress.throwIfCancelled();
-          results[r] = trainMlpRestart(s, trainRows, t.inputs, classCount, o, static_cast<int>(r));
+          results[r] = trainMlpRestart(s, trainRows, t.inputs, classCount, o, static_cast<int>(r), progress);
           progress.report(static_cast<double>(++done) / o.restarts,
                           "restart " + std::to_string(done.load()));
         },
