@@ -31,4 +31,9 @@ persona_add_engine_library(learn
   DEPENDS prep
   PRIVATE_LIBS opencv_core opencv_ml nlohmann_json::nlohmann_json)
 
+persona_add_engine_library(synth
+  SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
+  DEPENDS scan
+  PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
 add_subdirectory(cli)

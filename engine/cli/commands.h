@@ -7,6 +7,7 @@
 namespace persona::cli {
 
 void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerSynth(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerClassify(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
@@ -14,6 +15,7 @@ void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& co
 inline std::vector<Registrar> allCommands() {
   return {
       &registerScanInfo,
+      &registerSynth,
       &registerTrain,
       &registerClassify,
       &registerBenchTrain,
