@@ -5,6 +5,7 @@
 
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "persona/core/random.h"
 #include "persona/learn/components.h"
 #include "persona/learn/synthetic.h"
 #include "persona/learn/training.h"
@@ -279,6 +280,54 @@ class TestLearn : public QObject {
     const Dataset d = buildDataset(syntheticLandmarkResults(so));
     const auto res = fc.classifyRegistered(d.scans[5].points, d.neutrals.at(d.scans[5].id.subject));
     for (double s : res[0].scores) QVERIFY(s >= -1.0 && s <= 1.0);
+  }
+
+  // A rare class that cannot be told from the common one (as a brow AU for the eye among
+  // neutral eyes) must not take over the others' scores: three 2D classes, 0 (80 %) and
+  // 2 (5 %) drawn alike, 1 (15 %) apart.
+  void indistinguishableClass_data() {
+    QTest::addColumn<int>("kind");
+    QTest::newRow("mlp") << int(ClassifierKind::Mlp);
+    QTest::newRow("svm") << int(ClassifierKind::Svm);
+  }
+  void indistinguishableClass() {
+    QFETCH(int, kind);
+    Rng rng(5);
+    const int n = 300;
+    Eigen::MatrixXd x(n, 2);
+    std::vector<int> y(n);
+    std::vector<bool> val(n);
+    for (int i = 0; i < n; ++i) {
+      y[i] = i % 20 == 0 ? 2 : (i % 20 < 4 ? 1 : 0);
+      const double cx = y[i] == 1 ? 3.0 : 0.0;
+      x(i, 0) = cx + normal(rng, 0, 0.5);
+      x(i, 1) = normal(rng, 0, 0.5);
+      val[i] = i % 7 == 3;
+    }
+    ClassifierOptions o;
+    o.kind = static_cast<ClassifierKind>(kind);
+    o.restarts = 2;
+    TrainedClassifier t;
+    try {
+      t = trainClassifier(x, y, val, 3, o);
+    } catch (const std::exception& e) {
+      QFAIL(e.what());
+    }
+    const ClassifierRuntime rt(t);
+    const auto p = rt.predict(x);
+    int ones = 0, onesRight = 0, others = 0, othersAsOne = 0;
+    for (int i = 0; i < n; ++i) {
+      if (y[i] == 1) {
+        ++ones;
+        onesRight += p[i] == 1;
+      } else {
+        ++others;
+        othersAsOne += p[i] == 1;
+      }
+    }
+    QVERIFY2(onesRight >= 0.95 * ones, qPrintable(QString::number(onesRight)));
+    QVERIFY2(othersAsOne <= 0.05 * others, qPrintable(QString::number(othersAsOne)));
+    QVERIFY(t.validationAccuracy > 0.55);
   }
 
   void imageFrameRegistration() {

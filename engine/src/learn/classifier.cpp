@@ -88,22 +88,26 @@ cv::Ptr<T> readModel(const std::string& text, const std::string& source) {
 constexpr int kMlpFlags =
     cv::ml::ANN_MLP::UPDATE_WEIGHTS | cv::ml::ANN_MLP::NO_INPUT_SCALE | cv::ml::ANN_MLP::NO_OUTPUT_SCALE;
 
-cv::Ptr<cv::ml::ANN_MLP> mlpShape(int inputs, int hidden, int outputs) {
-  auto m = cv::ml::ANN_MLP::create();
-  m->setLayerSizes(cv::Mat((cv::Mat_<int>(1, 3) << inputs, hidden, outputs)));
-  m->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, 0, 0);  // 1.7159·tanh(2x/3)
-  m->setTrainMethod(cv::ml::ANN_MLP::RPROP, 0.1, FLT_EPSILON);
-  return m;
-}
-
 // An untrained network whose weights come from 'rng' (uniform in ±1/√fan-in) and whose
 // input scaling standardises each input with the training rows' mean and deviation.
 // OpenCV's own initialisation uses a fixed internal generator, so restarts would all be
 // alike; writing the start state ourselves makes them differ, and only by the seed.
 cv::Ptr<cv::ml::ANN_MLP> seededMlp(int inputs, int hidden, int outputs, const Eigen::MatrixXd& x,
                                    Rng& rng) {
-  nlohmann::json j = nlohmann::json::parse(writeModel(mlpShape(inputs, hidden, outputs)));
-  nlohmann::json in = nlohmann::json::array();
+  // The FileStorage layout of OpenCV's ANN_MLP::write (format 3), written here because an
+  // untrained network's own output holds uninitialised weights.
+  nlohmann::ordered_json j;
+  j["format"] = 3;
+  j["layer_sizes"] = {inputs, hidden, outputs};
+  j["activation_function"] = "SIGMOID_SYM";
+  j["f_param1"] = 2.0 / 3.0;  // 1.7159·tanh(2x/3), LeCun's recommended symmetric sigmoid
+  j["f_param2"] = 1.7159;
+  j["min_val"] = -0.95;
+  j["max_val"] = 0.95;
+  j["training_params"] = {{"train_method", "RPROP"}, {"dw0", 0.1},    {"dw_plus", 1.2},
+                          {"dw_minus", 0.5},         {"dw_min", FLT_EPSILON}, {"dw_max", 50.0},
+                          {"term_criteria", {{"iterations", 10}}}};
+  nlohmann::ordered_json in = nlohmann::ordered_json::array();
   for (int c = 0; c < inputs; ++c) {
     const double mean = x.col(c).mean();
     const double sd = std::sqrt((x.col(c).array() - mean).square().mean());
@@ -111,7 +115,7 @@ cv::Ptr<cv::ml::ANN_MLP> seededMlp(int inputs, int hidden, int outputs, const Ei
     in.push_back(s);
     in.push_back(-mean * s);
   }
-  nlohmann::json identity = nlohmann::json::array();
+  nlohmann::ordered_json identity = nlohmann::ordered_json::array();
   for (int c = 0; c < outputs; ++c) {
     identity.push_back(1.0);
     identity.push_back(0.0);
@@ -122,10 +126,10 @@ cv::Ptr<cv::ml::ANN_MLP> seededMlp(int inputs, int hidden, int outputs, const Ei
   // Targets are ±1; OpenCV refuses targets outside [min_val1, max_val1] when updating.
   j["min_val1"] = -1.5;
   j["max_val1"] = 1.5;
-  nlohmann::json weights = nlohmann::json::array();
+  nlohmann::ordered_json weights = nlohmann::ordered_json::array();
   const int sizes[] = {inputs, hidden, outputs};
   for (int l = 0; l < 2; ++l) {
-    nlohmann::json w = nlohmann::json::array();
+    nlohmann::ordered_json w = nlohmann::ordered_json::array();
     const double r = 1.0 / std::sqrt(static_cast<double>(sizes[l]));
     for (int k = 0; k < (sizes[l] + 1) * sizes[l + 1]; ++k) w.push_back(uniform(rng, -r, r));
     weights.push_back(w);
@@ -299,14 +303,17 @@ TrainedClassifier trainClassifier(const Eigen::MatrixXd& x, const std::vector<in
           svm->setTermCriteria(cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10000, 1e-4));
           if (positives == 0) throw InvalidArgument("svm: a class has no training sample");
           svm->train(cv::ml::TrainData::create(s.trainX, cv::ml::ROW_SAMPLE, y));
-          // OpenCV's raw decision value has no documented sign: orient it so that the
-          // class's own training samples score positive on average.
+          // OpenCV documents no sign for the raw decision value: read it off the machine
+          // itself, from a sample whose value is not zero and the label it predicts.
           cv::Mat out;
           svm->predict(s.trainX, out, cv::ml::StatModel::RAW_OUTPUT);
-          double pos = 0.0;
-          for (int i = 0; i < out.rows; ++i)
-            if (s.trainLabels[i] == c) pos += out.at<float>(i);
-          signs[g][c] = pos >= 0 ? 1.0 : -1.0;
+          for (int i = 0; i < out.rows; ++i) {
+            const float v = out.at<float>(i);
+            if (std::abs(v) < 1e-6f) continue;
+            const float label = svm->predict(s.trainX.row(i));
+            signs[g][c] = (label > 0) == (v > 0) ? 1.0 : -1.0;
+            break;
+          }
           svm->predict(s.valX, raw[g][c], cv::ml::StatModel::RAW_OUTPUT);
           models[g][c] = writeModel(svm);
           progress.report(static_cast<double>(++done) / (grid * classCount), "svm");
