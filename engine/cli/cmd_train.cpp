@@ -13,7 +13,7 @@ namespace persona::cli {
 
 namespace {
 struct Options {
-  std::string work, out, report, classifier = "mlp";
+  std::string work, out, report, classifier = "mlp", classes = "region";
   std::uint64_t seed = 1;
   TrainOptions train;
 };
@@ -28,6 +28,7 @@ int run(Command& c, Options& o) {
   Session session(c.common);
   o.train.kind = classifierKindFromString(o.classifier);
   o.train.seed = o.seed;
+  o.train.classMapping = classMappingFromString(o.classes);
   o.train.threads = c.common.threads;
   o.train.database = o.work;
   o.train.check();
@@ -102,6 +103,11 @@ void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
   c->app->add_option("--out", o->out, "Model file to write")->required();
   c->app->add_option("--classifier", o->classifier, "mlp (the thesis's network) or svm")
       ->check(CLI::IsMember({"mlp", "svm"}))
+      ->capture_default_str();
+  c->app->add_option("--component-classes", o->classes,
+                     "region: every class of the component's face region (the thesis); action: "
+                     "only classes whose AUs move the component's points")
+      ->check(CLI::IsMember({"region", "action"}))
       ->capture_default_str();
   c->app->add_option("--seed", o->seed, "Seed of every random choice")->capture_default_str();
   c->app->add_option("--restarts", o->train.restarts, "Random restarts per network (best kept)")

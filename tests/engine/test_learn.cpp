@@ -92,6 +92,40 @@ class TestLearn : public QObject {
     QCOMPARE(QString::fromStdString(componentLabel(*findComponent(component.toStdString()), cls.toStdString())),
              label);
   }
+  void actionMapping_data() {
+    QTest::addColumn<QString>("component");
+    QTest::addColumn<QString>("cls");
+    QTest::addColumn<QString>("label");
+    QTest::newRow("brow raise is not an eye class") << "right_eye" << "UFAU_1" << "N";
+    QTest::newRow("brow raise is a brow class") << "right_brow" << "UFAU_1" << "UFAU_1";
+    QTest::newRow("eyes closed is not a brow class") << "left_brow" << "UFAU_43" << "N";
+    QTest::newRow("eyes closed is an eye class") << "left_eye" << "UFAU_43" << "UFAU_43";
+    QTest::newRow("happiness (AU 6) on the eye") << "left_eye" << "E_HAPPY" << "E_HAPPY";
+    QTest::newRow("happiness not on the brow") << "left_brow" << "E_HAPPY" << "N";
+    QTest::newRow("sadness (AU 1+4) on the brow") << "right_brow" << "E_SADNESS" << "E_SADNESS";
+    QTest::newRow("sadness not on the eye") << "right_eye" << "E_SADNESS" << "N";
+    QTest::newRow("mouth keeps its region") << "mouth" << "LFAU_9" << "LFAU_9";
+    QTest::newRow("mouth ignores upper AUs") << "mouth" << "UFAU_4" << "N";
+  }
+  void actionMapping() {
+    QFETCH(QString, component);
+    QFETCH(QString, cls);
+    QFETCH(QString, label);
+    const Component& c = *findComponent(component.toStdString());
+    QCOMPARE(QString::fromStdString(componentLabel(c, cls.toStdString(), ClassMapping::Action)), label);
+    const auto classes = componentClasses(c, ClassMapping::Action);
+    QCOMPARE(std::find(classes.begin(), classes.end(), cls.toStdString()) != classes.end(), label == cls);
+  }
+  void actionUnits() {
+    QCOMPARE(actionUnitsOf(*findClass("E_FEAR")), (std::vector<int>{1, 2, 4, 5, 20, 26}));
+    QCOMPARE(actionUnitsOf(*findClass("LFAU_12LW")), (std::vector<int>{12}));
+    QCOMPARE(actionUnitsOf(*findClass("UFAU_43")), (std::vector<int>{43}));
+    QVERIFY(actionUnitsOf(*findClass("N")).empty());
+    QCOMPARE(componentClasses(component(ComponentId::Mouth), ClassMapping::Action),
+             componentClasses(component(ComponentId::Mouth)));
+    QVERIFY(classMappingFromString("action") == ClassMapping::Action);
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, classMappingFromString("finest"));
+  }
   void acceptedConfusions() {
     QVERIFY(acceptedConfusion("LFAU_26", "LFAU_27"));
     QVERIFY(acceptedConfusion("LFAU_34", "LFAU_23"));

@@ -91,6 +91,7 @@ std::string serializeModel(const Model& m) {
                      {"subject_count", p.subjectCount}, {"seed", p.seed},
                      {"software_version", p.softwareVersion}, {"classifier", p.classifier},
                      {"restarts", p.restarts},      {"pca_variance", p.pcaVariance},
+                     {"class_mapping", p.classMapping},
                      {"test_subjects", p.testSubjects}};
   j["thresholds"] = {{"l1", m.thresholds.l1}, {"l2", m.thresholds.l2}};
   json ref = json::array();
@@ -161,6 +162,8 @@ Model parseModel(const std::string& text, const std::string& file) {
   m.provenance.restarts = r.integer(r.at(p, "restarts", "provenance."), "provenance.restarts");
   m.provenance.pcaVariance =
       r.number(r.at(p, "pca_variance", "provenance."), "provenance.pca_variance");
+  m.provenance.classMapping =
+      r.text(r.at(p, "class_mapping", "provenance."), "provenance.class_mapping");
   m.provenance.testSubjects =
       r.texts(r.at(p, "test_subjects", "provenance."), "provenance.test_subjects");
   const json& th = r.at(j, "thresholds", "");

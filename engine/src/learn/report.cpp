@@ -42,6 +42,7 @@ std::string reportJson(const TrainReport& r, const Model& m) {
                   {"seed", m.provenance.seed},
                   {"restarts", m.provenance.restarts},
                   {"pca_variance", m.provenance.pcaVariance},
+                  {"class_mapping", m.provenance.classMapping},
                   {"thresholds", {{"l1", m.thresholds.l1}, {"l2", m.thresholds.l2}}},
                   {"scans", r.scans},
                   {"train_subjects", r.trainSubjects},
@@ -185,7 +186,8 @@ std::string reportHtml(const TrainReport& r, const Model& m) {
   s << "<p>Database <code>" << esc(m.provenance.database) << "</code>, " << r.scans << " scans of "
     << m.provenance.subjectCount << " subjects; classifier <b>" << esc(m.provenance.classifier)
     << "</b>, seed " << m.provenance.seed << ", " << m.provenance.restarts
-    << " restarts, PCA variance target " << pct(m.provenance.pcaVariance) << ", thresholds l1 = "
+    << " restarts, PCA variance target " << pct(m.provenance.pcaVariance) << ", class mapping "
+    << esc(m.provenance.classMapping) << ", thresholds l1 = "
     << m.thresholds.l1 << ", l2 = " << m.thresholds.l2 << "; software "
     << esc(m.provenance.softwareVersion) << ". Split by subject: " << r.trainSubjects.size()
     << " training, " << r.validationSubjects.size() << " validation (early stopping), "

@@ -155,6 +155,7 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   m.provenance.classifier = std::string(toString(o.kind));
   m.provenance.restarts = o.restarts;
   m.provenance.pcaVariance = o.pcaVariance;
+  m.provenance.classMapping = std::string(toString(o.classMapping));
   m.provenance.testSubjects = rep.testSubjects;
   rep.scans = static_cast<int>(data.scans.size());
 
@@ -165,11 +166,11 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
                                       static_cast<double>(k + 1) / table.size());
     sub.throwIfCancelled();
     const auto c0 = std::chrono::steady_clock::now();
-    const std::vector<std::string> all = componentClasses(comp);
+    const std::vector<std::string> all = componentClasses(comp, o.classMapping);
     // Count the training samples (train + validation subjects) of each class.
     std::map<std::string, int> counts;
     for (const auto& s : data.scans)
-      if (!testSet.count(s.id.subject)) ++counts[componentLabel(comp, s.className)];
+      if (!testSet.count(s.id.subject)) ++counts[componentLabel(comp, s.className, o.classMapping)];
     std::vector<std::string> classes;
     for (const auto& c : all) {
       const int n = counts.count(c) ? counts[c] : 0;
@@ -196,7 +197,7 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
     std::vector<bool> isVal;
     int droppedTest = 0;
     for (const auto& s : data.scans) {
-      const auto it = index.find(componentLabel(comp, s.className));
+      const auto it = index.find(componentLabel(comp, s.className, o.classMapping));
       const bool test = testSet.count(s.id.subject) > 0;
       if (it == index.end()) {
         droppedTest += test;

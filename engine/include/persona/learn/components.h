@@ -16,6 +16,16 @@ namespace persona {
 
 enum class ComponentId { Mouth, RightEye, LeftEye, RightBrow, LeftBrow };
 
+// Which classes a component learns.
+//   Region (the thesis): every class acting on the component's face region (upper-face AUs
+//     and emotions for eyes and brows, lower-face AUs and emotions for the mouth);
+//   Action: only classes whose action units include one of the component's actingUnits
+//     (e.g. AU 1, 2, 4 for the brows but not for the eyes); the others count as N.
+enum class ClassMapping { Region, Action };
+std::string_view toString(ClassMapping m);  // "region", "action"
+// InvalidArgument naming the value for anything else.
+ClassMapping classMappingFromString(std::string_view s);
+
 struct Component {
   ComponentId id;
   std::string name;         // "mouth", "right_eye", "left_eye", "right_brow", "left_brow"
@@ -25,6 +35,8 @@ struct Component {
   FaceRegion region;        // Lower (mouth) or Upper (eyes, brows)
   int hiddenUnits;          // thesis: 30 for the mouth, 20 for the others
   int thesisPcaDimensions;  // thesis: 11 for the mouth, 5 for the others (for reports)
+  std::vector<int> actingUnits;  // FACS AUs that move these points (ClassMapping::Action);
+                                 // empty: every AU of the region
 
   int featureCount() const { return 2 * static_cast<int>(points.size()); }
 };
@@ -36,13 +48,19 @@ const Component& component(ComponentId id);
 const Component* findComponent(std::string_view name);
 
 // The classes a component learns: "N" first, then every class of expressionClasses() that
-// acts on the component's region (emotions act on both), in the table's order.
-std::vector<std::string> componentClasses(const Component& c);
+// acts on the component (by 'mapping'; emotions act on both regions), in the table's order.
+std::vector<std::string> componentClasses(const Component& c,
+                                          ClassMapping mapping = ClassMapping::Region);
 
 // What a scan of class 'className' counts as for the component: the class itself when it
-// acts on the component's region, "N" when it does not; empty when 'className' is not in
+// acts on the component (by 'mapping'), "N" when it does not; empty when 'className' is not in
 // the class table (e.g. combined AUs "CAU_*"), so the scan is not used.
-std::string componentLabel(const Component& c, std::string_view className);
+std::string componentLabel(const Component& c, std::string_view className,
+                           ClassMapping mapping = ClassMapping::Region);
+
+// The FACS action units of a class: the AU number of an AU class ("LFAU_12L" → 12), the
+// AUs listed in an emotion's description ("anger (AU 4+5+7+23)"), none for N.
+std::vector<int> actionUnitsOf(const ExpressionClass& c);
 
 // Accepted confusions (thesis §5): pairs of mouth classes that a classifier may swap and
 // still be counted right in the lenient accuracy. True for (a, a) as well.

@@ -33,6 +33,7 @@ struct Provenance {
   std::string classifier;       // "mlp" or "svm"
   int restarts = 0;
   double pcaVariance = 0.0;     // explained-variance target used to choose PCA dimensions
+  std::string classMapping;     // "region" or "action" (ClassMapping)
   std::vector<std::string> testSubjects;  // held out from training ("bs007", ...)
 };
 
