@@ -108,14 +108,7 @@ int run(Command& c, const Options& o) {
 }  // namespace
 
 void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
-  // "bench" groups the benchmarks of several stages; whoever registers first creates it.
-  CLI::App* bench = nullptr;
-  for (CLI::App* sub : app.get_subcommands([](CLI::App* a) { return a->get_name() == "bench"; }))
-    bench = sub;
-  if (!bench) {
-    bench = app.add_subcommand("bench", "Benchmarks (print timings)");
-    bench->require_subcommand(1);
-  }
+  CLI::App* bench = benchGroup(app);
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
   c->app = bench->add_subcommand("train", "Time training the five components and classifying a frame");

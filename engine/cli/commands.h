@@ -8,6 +8,9 @@ namespace persona::cli {
 
 void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerSynth(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerMaskStandard(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerBench(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerClassify(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
@@ -16,6 +19,9 @@ inline std::vector<Registrar> allCommands() {
   return {
       &registerScanInfo,
       &registerSynth,
+      &registerMaskStandard,
+      &registerPrep,
+      &registerBench,
       &registerTrain,
       &registerClassify,
       &registerBenchTrain,
