@@ -117,7 +117,9 @@ class TestLearn : public QObject {
     QCOMPARE(std::find(classes.begin(), classes.end(), cls.toStdString()) != classes.end(), label == cls);
   }
   void actionUnits() {
-    QCOMPARE(actionUnitsOf(*findClass("E_FEAR")), (std::vector<int>{1, 2, 4, 5, 20, 26}));
+    const ExpressionClass fear{"E_FEAR", Category::Emotion, "FEAR", FaceRegion::Both, "fear (AU 1+2+4+5+20+26)"};
+    QCOMPARE(actionUnitsOf(fear), (std::vector<int>{1, 2, 4, 5, 20, 26}));
+    QCOMPARE(actionUnitsOf(*findClass("E_HAPPY")), (std::vector<int>{6, 12, 25}));
     QCOMPARE(actionUnitsOf(*findClass("LFAU_12LW")), (std::vector<int>{12}));
     QCOMPARE(actionUnitsOf(*findClass("UFAU_43")), (std::vector<int>{43}));
     QVERIFY(actionUnitsOf(*findClass("N")).empty());
