@@ -18,3 +18,6 @@ persona_add_test(test_learn SOURCES engine/test_learn.cpp
 persona_add_test(test_cli_learn SOURCES cli/test_cli_learn.cpp
   LIBS persona_learn nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
 add_dependencies(test_cli_learn persona)
+persona_add_test(test_cli_learn_synth SOURCES cli/test_cli_learn_synth.cpp
+  LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
+add_dependencies(test_cli_learn_synth persona)
