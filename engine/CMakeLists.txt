@@ -8,6 +8,7 @@ persona_add_engine_library(core
           src/core/parallel.cpp src/core/landmarks.cpp src/core/pts.cpp src/core/text.cpp
           src/core/classes.cpp src/core/image.cpp
   PRIVATE_LIBS persona_resources_data TBB::tbb opencv_core opencv_imgproc opencv_imgcodecs
+               PNG::PNG ZLIB::ZLIB
   PUBLIC_LIBS Threads::Threads)
 
 persona_add_engine_library(geometry
@@ -24,6 +25,13 @@ persona_add_engine_library(mask
   SOURCES src/mask/mask_topology.cpp
   DEPENDS scan
   PRIVATE_LIBS OpenMeshCore opencv_core opencv_imgproc nlohmann_json::nlohmann_json)
+persona_add_engine_library(track
+  SOURCES src/track/track.cpp src/track/importers.cpp src/track/filter.cpp
+          src/track/plugin.cpp src/track/follow.cpp src/track/overlay.cpp
+  DEPENDS geometry
+  PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_videoio)
+target_compile_definitions(persona_track PRIVATE
+  PERSONA_SOURCE_PLUGINS_DIR="${PROJECT_SOURCE_DIR}/plugins")
 
 persona_add_engine_library(prep
   SOURCES src/prep/work_folder.cpp
@@ -44,3 +52,4 @@ persona_add_engine_library(synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 add_subdirectory(cli)
+

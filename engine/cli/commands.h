@@ -11,6 +11,11 @@ void registerSynth(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
 void registerMaskStandard(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBench(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerImport(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerTrackInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerOverlay(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerBenchTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerClassify(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
@@ -22,6 +27,11 @@ inline std::vector<Registrar> allCommands() {
       &registerMaskStandard,
       &registerPrep,
       &registerBench,
+      &registerTrack,
+      &registerImport,
+      &registerTrackInfo,
+      &registerOverlay,
+      &registerBenchTrack,
       &registerTrain,
       &registerClassify,
       &registerBenchTrain,
