@@ -44,6 +44,13 @@ persona_add_engine_library(workspace
   DEPENDS prep
   PRIVATE_LIBS SQLite::SQLite3 pcl_common pcl_kdtree opencv_core opencv_imgproc)
 
+persona_add_engine_library(learn
+  SOURCES src/learn/components.cpp src/learn/features.cpp src/learn/classifier.cpp
+          src/learn/model.cpp src/learn/training.cpp src/learn/report.cpp
+          src/learn/synthetic.cpp
+  DEPENDS prep
+  PRIVATE_LIBS opencv_core opencv_ml nlohmann_json::nlohmann_json)
+
 persona_add_engine_library(synth
   SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
   DEPENDS scan

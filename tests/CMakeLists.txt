@@ -38,3 +38,11 @@ endif()
 persona_add_test(test_cli_prep_workspace SOURCES cli/test_cli_prep_workspace.cpp
                  LIBS persona_workspace LABELS cli)
 add_dependencies(test_cli_prep_workspace persona)
+persona_add_test(test_learn SOURCES engine/test_learn.cpp
+  LIBS persona_learn nlohmann_json::nlohmann_json LABELS engine TIMEOUT 600)
+persona_add_test(test_cli_learn SOURCES cli/test_cli_learn.cpp
+  LIBS persona_learn nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
+add_dependencies(test_cli_learn persona)
+persona_add_test(test_cli_learn_synth SOURCES cli/test_cli_learn_synth.cpp
+  LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
+add_dependencies(test_cli_learn_synth persona)

@@ -16,6 +16,9 @@ void registerImport(CLI::App& app, std::vector<std::unique_ptr<Command>>& comman
 void registerTrackInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerOverlay(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBenchTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerClassify(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -29,6 +32,9 @@ inline std::vector<Registrar> allCommands() {
       &registerTrackInfo,
       &registerOverlay,
       &registerBenchTrack,
+      &registerTrain,
+      &registerClassify,
+      &registerBenchTrain,
   };
 }
 
