@@ -13,7 +13,7 @@ namespace persona::cli {
 
 namespace {
 struct Options {
-  std::string work, out, report, classifier = "mlp", classes = "region";
+  std::string work, out, report, classifier = "mlp", classes = "action";
   std::uint64_t seed = 1;
   TrainOptions train;
 };
@@ -105,8 +105,8 @@ void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
       ->check(CLI::IsMember({"mlp", "svm"}))
       ->capture_default_str();
   c->app->add_option("--component-classes", o->classes,
-                     "region: every class of the component's face region (the thesis); action: "
-                     "only classes whose AUs move the component's points")
+                     "action: only classes whose AUs move the component's points, the others "
+                     "count as N; region: every class of the component's face region (the thesis)")
       ->check(CLI::IsMember({"region", "action"}))
       ->capture_default_str();
   c->app->add_option("--seed", o->seed, "Seed of every random choice")->capture_default_str();

@@ -92,7 +92,7 @@ class TestSynth : public QObject {
       int holes = 0, total = 0;
       for (std::size_t i = 0; i < s.grid.size(); ++i) {
         const int r = static_cast<int>(i / s.grid.cols), col = static_cast<int>(i % s.grid.cols);
-        const double x = -80.0 + col * 0.85, y = 106.0 - r * 0.85;
+        const double x = -92.0 + col * 0.85, y = 106.0 - r * 0.85;
         if (std::hypot(x - c.x(), y - c.y()) < 2.0) {
           ++total;
           holes += s.grid.isHole(i) ? 1 : 0;

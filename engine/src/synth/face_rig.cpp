@@ -230,7 +230,7 @@ double FaceRig::lowerFace(double x, double y) const {
 
 bool FaceRig::onHead(double x, double y) const {
   const double s = id_.scale;
-  const double ax = 80.0 * s * std::sqrt(id_.jawWidth), by = 125.0 * s, yc = 10.0 * s;
+  const double ax = 84.0 * s * id_.jawWidth, by = 125.0 * s, yc = 10.0 * s;
   const double rx = x / ax, ry = (y - yc) / by;
   if (rx * rx + ry * ry >= 0.999) return false;
   if (y < -125.0 * s) return false;
@@ -252,7 +252,7 @@ bool FaceRig::onHead(double x, double y) const {
 
 double FaceRig::neutralZ(double x, double y) const {
   const double s = id_.scale;
-  const double ax = 80.0 * s * std::sqrt(id_.jawWidth), by = 125.0 * s, yc = 10.0 * s;
+  const double ax = 84.0 * s * id_.jawWidth, by = 125.0 * s, yc = 10.0 * s;
   const double rx = x / ax, ry = (y - yc) / by;
   const double r2 = std::min(0.999, rx * rx + ry * ry);
   double z = id_.depth * std::pow(1.0 - std::pow(r2, 1.2), 1.0 / 2.4);
@@ -404,16 +404,16 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     }
     case AU::AU5:
-      d.y() = eyeLid(eye, x, y, -0.35 * st.x(), 0.0) + 0.8 * browWeight(side, x, y, 0.5);
+      d.y() = eyeLid(eye, x, y, -0.55 * st.x(), 0.0) + 0.8 * browWeight(side, x, y, 0.5);
       break;
     case AU::AU6: {
       const double w = gauss(x, y, sgn * 40.0 * s, noseTipY_ + 2.0 * s, 14.0 * s, 12.0 * s);
       d = Eigen::Vector3d(0.0, 3.0 * st.x() * w, 1.5 * w);
-      d.y() += eyeLid(eye, x, y, 0.05, 0.35 * st.y());
+      d.y() += eyeLid(eye, x, y, 0.05, 0.5 * st.y());
       break;
     }
     case AU::AU7:
-      d.y() = eyeLid(eye, x, y, 0.15 * st.x(), 0.45 * st.y());
+      d.y() = eyeLid(eye, x, y, 0.2 * st.x(), 0.6 * st.y());
       break;
     case AU::AU9: {
       const double w = gauss(x, y, sgn * 12.0 * s, noseBaseY_ + 6.0 * s, 8.0 * s, 9.0 * s);

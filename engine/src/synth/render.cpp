@@ -44,7 +44,7 @@ Eigen::Vector2d SubjectModel::Camera::project(const Eigen::Vector3d& p) const {
 }
 
 SubjectModel::SubjectModel(const Identity& identity) : rig_(identity) {
-  nx_ = static_cast<int>(std::round(164.0 / step_)) + 1;
+  nx_ = static_cast<int>(std::round(192.0 / step_)) + 1;
   ny_ = static_cast<int>(std::round(236.0 / step_)) + 1;
   const std::size_t n = static_cast<std::size_t>(nx_) * ny_;
   valid_.assign(n, 0);
@@ -115,7 +115,7 @@ void SubjectModel::render(const Activation& act, const Pose& p, const Camera& ca
   // Depth grid layout: fixed extent around the face.
   const double cs = settings.cellSize;
   // Tall enough for the chin of a fully dropped jaw (AU27) on a large subject.
-  const double gx0 = -80.0, gx1 = 80.0, gy0 = -128.0, gy1 = 106.0;
+  const double gx0 = -92.0, gx1 = 92.0, gy0 = -128.0, gy1 = 106.0;
   grid.cols = static_cast<int>(std::floor((gx1 - gx0) / cs)) + 1;
   grid.rows = static_cast<int>(std::floor((gy1 - gy0) / cs)) + 1;
   grid.zmin = kZmin;

@@ -41,7 +41,7 @@ class SubjectModel {
  private:
   FaceRig rig_;
   int nx_ = 0, ny_ = 0;
-  double x0_ = -82.0, y1_ = 108.0, step_ = 1.0;
+  double x0_ = -96.0, y1_ = 108.0, step_ = 1.0;
   std::vector<char> valid_;
   std::vector<float> z0_, lower_;
   std::vector<Eigen::Vector3f> albedo_;

@@ -21,7 +21,9 @@ struct TrainOptions {
   double testFraction = 0.2;         // of the subjects, held out for evaluation (0: none)
   double validationFraction = 0.15;  // of the remaining subjects, for early stopping
   int minClassSamples = 2;           // classes with fewer training samples are dropped
-  ClassMapping classMapping = ClassMapping::Region;  // which classes each component learns
+  // Action by default: "a scan whose class does not act on a component counts as neutral for
+  // it", read at the level of action units (a brow raise does not act on the eyes).
+  ClassMapping classMapping = ClassMapping::Action;  // which classes each component learns
   InterpretationThresholds thresholds;
   int maxEpochs = 600;
   unsigned threads = 0;
