@@ -41,7 +41,8 @@ struct JsonFields {
     if (!j.is_array()) fail(field, "not a list");
     std::vector<double> out;
     out.reserve(j.size());
-    for (const auto& v : j) out.push_back(number(v, field));
+    for (std::size_t i = 0; i < j.size(); ++i)
+      out.push_back(number(j[i], field + "[" + std::to_string(i) + "]"));
     return out;
   }
 };

@@ -5,6 +5,7 @@
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/core/version.h"
+#include "core/json_fields.h"
 
 namespace persona {
 
@@ -24,39 +25,14 @@ json mat(const Eigen::MatrixXd& m) {
   return a;
 }
 
-struct Reader {
-  const std::string& file;
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw FormatError(what, file, -1, field);
-  }
-  const json& at(const json& j, const char* key, const std::string& path) const {
-    if (!j.is_object() || !j.contains(key)) fail(path + key, "missing");
-    return j.at(key);
-  }
-  double number(const json& j, const std::string& field) const {
-    if (!j.is_number()) fail(field, "not a number");
-    return j.get<double>();
-  }
-  int integer(const json& j, const std::string& field) const {
-    if (!j.is_number_integer()) fail(field, "not an integer");
-    return j.get<int>();
-  }
-  std::string text(const json& j, const std::string& field) const {
-    if (!j.is_string()) fail(field, "not a string");
-    return j.get<std::string>();
-  }
+// Field-by-field reading with file and field in every error (shared helpers), plus the
+// list and matrix shapes of the model file.
+struct Reader : detail::JsonFields {
   std::vector<std::string> texts(const json& j, const std::string& field) const {
     if (!j.is_array()) fail(field, "not a list");
     std::vector<std::string> out;
     for (std::size_t i = 0; i < j.size(); ++i)
-      out.push_back(text(j[i], field + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-  std::vector<double> numbers(const json& j, const std::string& field) const {
-    if (!j.is_array()) fail(field, "not a list");
-    std::vector<double> out;
-    for (std::size_t i = 0; i < j.size(); ++i)
-      out.push_back(number(j[i], field + "[" + std::to_string(i) + "]"));
+      out.push_back(string(j[i], field + "[" + std::to_string(i) + "]"));
     return out;
   }
   Eigen::VectorXd vector(const json& j, const std::string& field, Eigen::Index size = -1) const {
@@ -137,7 +113,7 @@ Model parseModel(const std::string& text, const std::string& file) {
   } catch (const json::parse_error& e) {
     throw FormatError(std::string("not a model file (corrupt JSON: ") + e.what() + ")", file);
   }
-  const Reader r{file};
+  const Reader r{{file}};
   if (!j.is_object() || !j.contains("format") || j["format"] != kFormat)
     r.fail("format", std::string("not a model file (expected format \"") + kFormat + "\")");
   const int version = r.integer(r.at(j, "version", ""), "version");
@@ -149,7 +125,7 @@ Model parseModel(const std::string& text, const std::string& file) {
   if (version < 1) r.fail("version", "invalid format version " + std::to_string(version));
   Model m;
   const json& p = r.at(j, "provenance", "");
-  m.provenance.database = r.text(r.at(p, "database", "provenance."), "provenance.database");
+  m.provenance.database = r.string(r.at(p, "database", "provenance."), "provenance.database");
   m.provenance.scanCount = r.integer(r.at(p, "scan_count", "provenance."), "provenance.scan_count");
   m.provenance.subjectCount =
       r.integer(r.at(p, "subject_count", "provenance."), "provenance.subject_count");
@@ -157,13 +133,13 @@ Model parseModel(const std::string& text, const std::string& file) {
   if (!seed.is_number_unsigned() && !seed.is_number_integer()) r.fail("provenance.seed", "not an integer");
   m.provenance.seed = seed.get<std::uint64_t>();
   m.provenance.softwareVersion =
-      r.text(r.at(p, "software_version", "provenance."), "provenance.software_version");
-  m.provenance.classifier = r.text(r.at(p, "classifier", "provenance."), "provenance.classifier");
+      r.string(r.at(p, "software_version", "provenance."), "provenance.software_version");
+  m.provenance.classifier = r.string(r.at(p, "classifier", "provenance."), "provenance.classifier");
   m.provenance.restarts = r.integer(r.at(p, "restarts", "provenance."), "provenance.restarts");
   m.provenance.pcaVariance =
       r.number(r.at(p, "pca_variance", "provenance."), "provenance.pca_variance");
   m.provenance.classMapping =
-      r.text(r.at(p, "class_mapping", "provenance."), "provenance.class_mapping");
+      r.string(r.at(p, "class_mapping", "provenance."), "provenance.class_mapping");
   m.provenance.testSubjects =
       r.texts(r.at(p, "test_subjects", "provenance."), "provenance.test_subjects");
   const json& th = r.at(j, "thresholds", "");
@@ -178,7 +154,7 @@ Model parseModel(const std::string& text, const std::string& file) {
     const std::string f = "components[" + std::to_string(k) + "].";
     const json& c = comps[k];
     ComponentModel cm;
-    cm.component = r.text(r.at(c, "name", f), f + "name");
+    cm.component = r.string(r.at(c, "name", f), f + "name");
     const Component* table = findComponent(cm.component);
     if (!table) r.fail(f + "name", "unknown component '" + cm.component + "'");
     cm.classes = r.texts(r.at(c, "classes", f), f + "classes");
@@ -200,7 +176,7 @@ Model parseModel(const std::string& text, const std::string& file) {
     const std::string g = f + "classifier.";
     TrainedClassifier& t = cm.classifier;
     try {
-      t.kind = classifierKindFromString(r.text(r.at(cl, "kind", g), g + "kind"));
+      t.kind = classifierKindFromString(r.string(r.at(cl, "kind", g), g + "kind"));
     } catch (const InvalidArgument& e) {
       r.fail(g + "kind", e.message());
     }

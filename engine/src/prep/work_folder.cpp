@@ -5,6 +5,7 @@
 
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "core/json_fields.h"
 
 namespace persona {
 
@@ -35,20 +36,8 @@ json similarity(const Similarity<D>& t) {
   return {{"scale", t.scale}, {"rotation", r}, {"translation", vec<D>(t.translation)}};
 }
 
-// Reading with the field path in every error.
-struct Reader {
-  const std::string& file;
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw FormatError(what, file, -1, field);
-  }
-  const json& at(const json& j, const char* key, const std::string& path) const {
-    if (!j.is_object() || !j.contains(key)) fail(path + key, "missing");
-    return j.at(key);
-  }
-  double number(const json& j, const std::string& field) const {
-    if (!j.is_number()) fail(field, "not a number");
-    return j.get<double>();
-  }
+// Reading with the field path in every error (shared helpers), plus the geometric shapes.
+struct Reader : detail::JsonFields {
   template <int D>
   Eigen::Matrix<double, D, 1> vector(const json& j, const std::string& field) const {
     if (!j.is_array() || j.size() != D) fail(field, "expected " + std::to_string(D) + " numbers");
@@ -110,13 +99,8 @@ std::string serializeScanResult(const ScanResult& r) {
 }
 
 ScanResult parseScanResult(const std::string& text, const std::string& file) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw FormatError(std::string("not valid JSON: ") + e.what(), file);
-  }
-  const Reader rd{file};
+  const json j = detail::parseJson(text, file);
+  const Reader rd{{file}};
   if (!j.is_object() || j.value("format", "") != kFormat)
     throw FormatError("not a preprocessing result (format is not 'persona-prep')", file);
   const int version = static_cast<int>(rd.number(rd.at(j, "version", ""), "version"));
