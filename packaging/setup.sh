@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
 # One command: install everything, build, and run the main job on built-in default data:
-# generate a synthetic FACS scan database and preprocess it into control masks.
+# generate a synthetic FACS scan database, preprocess it into control masks, train the
+# action-unit classifiers on it, and track the landmarks of Debian's Megamind.avi.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/build.sh
 out=build/demo
 rm -rf "$out"
-./build/bin/persona synth --out "$out/db" --subjects 6 --seed 1
+./build/bin/persona synth --out "$out/db" --subjects 16 --seed 1
 ./build/bin/persona prep --db "$out/db" --out "$out/work"
-echo "setup: done. Database in $out/db, preprocessing results in $out/work (summary.json)."
+./build/bin/persona train --work "$out/work" --out "$out/model.json" --report "$out/report"
+video=/usr/share/doc/opencv-doc/examples/data/Megamind.avi
+./build/bin/persona track "$video" --out "$out/megamind.track.json" --face identity
+./build/bin/persona track-info "$out/megamind.track.json"
+./build/bin/persona overlay "$out/megamind.track.json" --out "$out/overlay" --frames 120-120:1
+echo "setup: done. In $out: db/ (synthetic scans), work/ (preprocessing, summary.json),"
+echo "  model.json and report/report.html (classifiers), megamind.track.json and overlay/."
