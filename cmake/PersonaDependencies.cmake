@@ -33,6 +33,14 @@ foreach(_pcl_target pcl_common pcl_kdtree pcl_search pcl_io)
   endif()
 endforeach()
 unset(QT_NO_CREATE_VERSIONLESS_TARGETS)
+# pcl_io's imported target drags VTK's interface (GUISupportQt, hence Qt5) into whatever
+# links it. The library itself needs only non-Qt VTK libraries at run time, so link its
+# file directly, with PCL's include directories.
+find_library(PERSONA_PCL_IO_LIBRARY NAMES pcl_io REQUIRED)
+add_library(persona_pcl_io INTERFACE IMPORTED)
+set_target_properties(persona_pcl_io PROPERTIES
+  INTERFACE_LINK_LIBRARIES "${PERSONA_PCL_IO_LIBRARY};pcl_common"
+  INTERFACE_INCLUDE_DIRECTORIES "${PCL_INCLUDE_DIRS}")
 
 if(PERSONA_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -56,5 +56,12 @@ persona_add_engine_library(synth
   DEPENDS scan
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
+# Point-cloud export through PCL's writers (pcl_io: its VTK libraries come in at link time
+# only, none of their headers).
+persona_add_engine_library(io
+  SOURCES src/io/cloud_export.cpp
+  DEPENDS scan
+  PRIVATE_LIBS pcl_common persona_pcl_io)
+
 add_subdirectory(cli)
 

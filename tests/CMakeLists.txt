@@ -46,3 +46,5 @@ add_dependencies(test_cli_learn persona)
 persona_add_test(test_cli_learn_synth SOURCES cli/test_cli_learn_synth.cpp
   LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
 add_dependencies(test_cli_learn_synth persona)
+persona_add_test(test_cloud_export SOURCES engine/test_cloud_export.cpp
+                 LIBS persona_io persona_synth persona_pcl_io LABELS engine)

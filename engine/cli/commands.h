@@ -7,6 +7,7 @@
 namespace persona::cli {
 
 void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerExportCloud(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerSynth(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerMaskStandard(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
@@ -23,6 +24,7 @@ void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& co
 inline std::vector<Registrar> allCommands() {
   return {
       &registerScanInfo,
+      &registerExportCloud,
       &registerSynth,
       &registerMaskStandard,
       &registerPrep,
