@@ -11,6 +11,7 @@
 
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "core/opencv_image.h"
 
 namespace persona {
 
@@ -26,11 +27,7 @@ RgbImage readImage(const std::filesystem::path& path) {
   }
   if (bgr.empty()) throw FormatError("cannot decode image (corrupt or not PNG/JPEG)", path);
   RgbImage out;
-  out.width = bgr.cols;
-  out.height = bgr.rows;
-  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
-  cv::Mat rgb(bgr.rows, bgr.cols, CV_8UC3, out.rgb.data());
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  detail::copyBgrToRgb(bgr, out);
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/opencv_image.h"
 #include "persona/core/error.h"
 #include "persona/geometry/procrustes.h"
 
@@ -34,11 +35,7 @@ class VideoReader : public FrameReader {
   bool read(RgbImage& frame) override {
     if (!capture_.read(bgr_) || bgr_.empty()) return false;
     if (bgr_.type() != CV_8UC3) throw IoError("video frames are not 8-bit colour", path_);
-    frame.width = bgr_.cols;
-    frame.height = bgr_.rows;
-    frame.rgb.resize(static_cast<std::size_t>(bgr_.cols) * bgr_.rows * 3);
-    cv::Mat out(bgr_.rows, bgr_.cols, CV_8UC3, frame.rgb.data());
-    cv::cvtColor(bgr_, out, cv::COLOR_BGR2RGB);
+    detail::copyBgrToRgb(bgr_, frame);
     return true;
   }
 
