@@ -7,21 +7,13 @@
 #include "persona/core/pts.h"
 #include "persona/learn/synthetic.h"
 #include "persona/prep/work_folder.h"
+#include "support/test_support.h"
 
 using namespace persona;
 namespace fs = std::filesystem;
+using persona::test::runCli;
 
 namespace {
-struct Run {
-  int code = -1;
-  QByteArray out, err;
-};
-Run runCli(const QStringList& args) {
-  QProcess p;
-  p.start(qEnvironmentVariable("PERSONA_CLI", PERSONA_BINARY_DIR "/bin/persona"), args);
-  p.waitForFinished(600000);
-  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
-}
 QString q(const fs::path& p) { return QString::fromStdString(p.string()); }
 }  // namespace
 
@@ -49,8 +41,8 @@ class TestCliLearn : public QObject {
   void trainWritesModelAndReport() {
     const QStringList args{"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "model.json"), "--report",
                            q(dir_ / "report"), "--restarts", "2", "--max-epochs", "200", "--json", "--seed", "5"};
-    const Run r = runCli(args);
-    QVERIFY2(r.code == 0, r.err.constData());
+    const persona::test::CliResult r = runCli(args);
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const auto j = nlohmann::json::parse(r.out.toStdString());
     QCOMPARE(j["scans"].get<int>(), 15 * 33);
     QCOMPARE(j["components"].size(), std::size_t(5));
@@ -66,7 +58,7 @@ class TestCliLearn : public QObject {
     QStringList again = args;
     again[4] = q(dir_ / "model2.json");
     again[6] = q(dir_ / "report2");
-    QCOMPARE(runCli(again).code, 0);
+    QCOMPARE(runCli(again).exitCode, 0);
     QVERIFY(readBinaryFile(dir_ / "model.json") == readBinaryFile(dir_ / "model2.json"));
   }
 
@@ -86,9 +78,9 @@ class TestCliLearn : public QObject {
     QVERIFY(smile && neutral);
     writePts(dir_ / "smile.pts", pixels(*smile));
     writePts(dir_ / "neutral.pts", pixels(*neutral));
-    const Run r = runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),
+    const persona::test::CliResult r = runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),
                            "--neutral", q(dir_ / "neutral.pts"), "--json"});
-    QVERIFY2(r.code == 0, r.err.constData());
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const auto j = nlohmann::json::parse(r.out.toStdString());
     QCOMPARE(j["components"].size(), std::size_t(5));
     QCOMPARE(j["components"][0]["component"].get<std::string>(), std::string("mouth"));
@@ -96,7 +88,7 @@ class TestCliLearn : public QObject {
     QCOMPARE(j["components"][0]["scores"].size(), std::size_t(27));
     QCOMPARE(j["components"][1]["first"].get<std::string>(), std::string("N"));
     // Human-readable form names the class and its score.
-    const Run h = runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),
+    const persona::test::CliResult h = runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),
                            "--neutral", q(dir_ / "neutral.pts")});
     QVERIFY(h.out.contains("mouth: ") && h.out.contains("LFAU_12"));
   }
@@ -105,38 +97,38 @@ class TestCliLearn : public QObject {
     auto text = nlohmann::json::parse(readTextFile(dir_ / "model.json"));
     text["version"] = 99;
     writeFileAtomic(dir_ / "newer.json", text.dump());
-    Run r = runCli({"classify", "--model", q(dir_ / "newer.json"), "--pts", q(dir_ / "smile.pts"), "--neutral",
+    persona::test::CliResult r = runCli({"classify", "--model", q(dir_ / "newer.json"), "--pts", q(dir_ / "smile.pts"), "--neutral",
                      q(dir_ / "neutral.pts")});
-    QCOMPARE(r.code, 3);
-    QVERIFY2(r.err.contains("newer.json") && r.err.contains("newer version"), r.err.constData());
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("newer.json") && r.err.contains("newer version"), qPrintable(r.err));
     writeFileAtomic(dir_ / "corrupt.json", "{\"format\": \"persona-model\", \"vers");
     r = runCli({"classify", "--model", q(dir_ / "corrupt.json"), "--pts", q(dir_ / "smile.pts"), "--neutral",
                  q(dir_ / "neutral.pts")});
-    QCOMPARE(r.code, 3);
-    QVERIFY2(r.err.contains("corrupt.json") && r.err.contains("corrupt JSON"), r.err.constData());
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("corrupt.json") && r.err.contains("corrupt JSON"), qPrintable(r.err));
     // Bad options are usage errors.
     r = runCli({"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "x.json"), "--classifier", "knn"});
-    QCOMPARE(r.code, 2);
+    QCOMPARE(r.exitCode, 2);
     r = runCli({"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "x.json"), "--restarts", "0"});
-    QCOMPARE(r.code, 2);
+    QCOMPARE(r.exitCode, 2);
     QVERIFY(r.err.contains("--restarts"));
   }
 
   void emptyWorkFolder() {
     ensureDirectory(dir_ / "empty");
-    Run r = runCli({"train", "--work", q(dir_ / "empty"), "--out", q(dir_ / "x.json")});
-    QCOMPARE(r.code, 3);
-    QVERIFY2(r.err.contains("not a preprocessing work folder"), r.err.constData());
+    persona::test::CliResult r = runCli({"train", "--work", q(dir_ / "empty"), "--out", q(dir_ / "x.json")});
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("not a preprocessing work folder"), qPrintable(r.err));
     ensureDirectory(dir_ / "empty" / "scans");
     r = runCli({"train", "--work", q(dir_ / "empty"), "--out", q(dir_ / "x.json")});
-    QCOMPARE(r.code, 3);
-    QVERIFY2(r.err.contains("no preprocessing results") && r.err.contains("empty"), r.err.constData());
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("no preprocessing results") && r.err.contains("empty"), qPrintable(r.err));
     QVERIFY(!fs::exists(dir_ / "x.json"));
   }
 
   void benchTrainPrintsTimings() {
-    const Run r = runCli({"bench", "train", "--subjects", "6", "--restarts", "1", "--frames", "200", "--json"});
-    QVERIFY2(r.code == 0, r.err.constData());
+    const persona::test::CliResult r = runCli({"bench", "train", "--subjects", "6", "--restarts", "1", "--frames", "200", "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const auto j = nlohmann::json::parse(r.out.toStdString());
     QVERIFY(j["training_seconds"].get<double>() > 0);
     QVERIFY(j["classify_us_per_frame"].get<double>() > 0);

@@ -6,21 +6,12 @@
 #include "../common/analytic_face.h"
 #include "persona/core/error.h"
 #include "persona/prep/work_folder.h"
+#include "support/test_support.h"
 
 using namespace persona;
+using persona::test::runCli;
 
 namespace {
-struct Run {
-  int exitCode = -1;
-  QString out, err;
-};
-Run runCli(const QStringList& args) {
-  QProcess p;
-  p.start(qEnvironmentVariable("PERSONA_CLI"), args);
-  p.waitForFinished(240000);
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
-          QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
-}
 std::filesystem::path file(const std::filesystem::path& stem, const char* ext) {
   return stem.string() + ext;
 }
@@ -72,7 +63,7 @@ class TestCliPrep : public QObject {
       analytic::writeScan(db, ScanId::parse("bs008_N_N_0"), empty);
     }
 
-    const Run r = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
+    const persona::test::CliResult r = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
                            QString::fromStdString(work.string()), "--json", "-j", "2"});
     QCOMPARE(r.exitCode, 1);
     const auto j = nlohmann::json::parse(r.out.toStdString());
@@ -117,7 +108,7 @@ class TestCliPrep : public QObject {
     QTemporaryDir tmp;
     const std::filesystem::path db = tmp.filePath("db").toStdString();
     const auto stem = analytic::writeScan(db, ScanId::parse("bs001_N_N_0"), analytic::makeFace());
-    const Run r = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
+    const persona::test::CliResult r = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
                            tmp.filePath("work"), "--quiet"});
     QCOMPARE(r.exitCode, 0);
     QVERIFY2(r.out.contains("1 accepted"), qPrintable(r.out + r.err));
@@ -125,15 +116,15 @@ class TestCliPrep : public QObject {
     const std::filesystem::path lms = tmp.filePath("tracker").toStdString();
     ensureDirectory(lms);
     std::filesystem::rename(file(stem, ".pts"), lms / "bs001_N_N_0.pts");
-    const Run without = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
+    const persona::test::CliResult without = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
                                  tmp.filePath("work2"), "--quiet"});
     QCOMPARE(without.exitCode, 1);
     QVERIFY2(without.err.contains("bs001_N_N_0.pts: missing iBUG landmark file"), qPrintable(without.err));
-    const Run with = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
+    const persona::test::CliResult with = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
                               tmp.filePath("work3"), "--landmarks", QString::fromStdString(lms.string()),
                               "--quiet"});
     QCOMPARE(with.exitCode, 0);
-    const Run usage = runCli({"prep", "--out", tmp.filePath("work")});
+    const persona::test::CliResult usage = runCli({"prep", "--out", tmp.filePath("work")});
     QCOMPARE(usage.exitCode, 2);
     QCOMPARE(runCli({"prep", "--help"}).exitCode, 0);
   }
