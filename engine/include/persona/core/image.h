@@ -21,7 +21,8 @@ struct RgbImage {
 
 // PNG/JPEG via OpenCV. IoError/FormatError naming the file when it cannot be decoded.
 RgbImage readImage(const std::filesystem::path& path);
-// Only the header is read: width and height, or FormatError.
+// Width and height; the image is decoded in full, which also proves it is readable
+// (FormatError naming the file otherwise).
 void readImageSize(const std::filesystem::path& path, int& width, int& height);
 // Atomic write; compression 0-9 for PNG (1 is fast, 9 small).
 void writePng(const std::filesystem::path& path, const RgbImage& image, int compression = 3);
