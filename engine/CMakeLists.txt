@@ -31,7 +31,8 @@ persona_add_engine_library(track
   DEPENDS geometry
   PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_videoio)
 target_compile_definitions(persona_track PRIVATE
-  PERSONA_SOURCE_PLUGINS_DIR="${PROJECT_SOURCE_DIR}/plugins")
+  PERSONA_SOURCE_PLUGINS_DIR="${PROJECT_SOURCE_DIR}/plugins"
+  PERSONA_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}")
 
 persona_add_engine_library(prep
   SOURCES src/prep/work_folder.cpp

@@ -30,6 +30,7 @@ int run(Command& c, const Options& o) {
   auto reader = openVideo(o.video);
   const Progress progress = session.progress("track");
   auto plugin = startPlugin(o.plugin, progress.cancelFlag());
+  const std::string pluginDir = plugin->manifest().dir.string();
   TrackRunStats stats;
   Track track = trackFrames(*reader, *plugin, to, progress, &stats);
   plugin.reset();
@@ -52,6 +53,7 @@ int run(Command& c, const Options& o) {
   nlohmann::json summary = {{"video", o.video},
                             {"out", o.out},
                             {"plugin", o.plugin.name},
+                            {"plugin_dir", pluginDir},
                             {"frames", stats.frames},
                             {"faces", faces},
                             {"detect_calls", stats.detectCalls},

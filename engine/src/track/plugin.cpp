@@ -106,6 +106,20 @@ PluginManifest readPluginManifest(const std::filesystem::path& path) {
   return m;
 }
 
+#if defined(PERSONA_SOURCE_PLUGINS_DIR) && defined(PERSONA_BUILD_TREE_DIR)
+namespace {
+// True when `path` is `dir` or lies below it (both made absolute and normalised first).
+bool isWithin(const std::filesystem::path& path, const std::filesystem::path& dir) {
+  std::error_code ec;
+  const auto p = std::filesystem::weakly_canonical(path, ec);
+  if (ec) return false;
+  const auto d = std::filesystem::weakly_canonical(dir, ec);
+  if (ec || d.empty()) return false;
+  return std::mismatch(d.begin(), d.end(), p.begin(), p.end()).first == d.end();
+}
+}  // namespace
+#endif
+
 std::vector<std::filesystem::path> pluginSearchPath(const std::vector<std::filesystem::path>& extra) {
   std::vector<std::filesystem::path> out = extra;
   if (const char* env = std::getenv("PERSONA_PLUGIN_PATH")) {
@@ -117,12 +131,16 @@ std::vector<std::filesystem::path> pluginSearchPath(const std::vector<std::files
       b = e + 1;
     }
   }
-#ifdef PERSONA_SOURCE_PLUGINS_DIR
-  out.emplace_back(PERSONA_SOURCE_PLUGINS_DIR);
-#endif
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) out.push_back(exe.parent_path().parent_path() / "share" / "persona" / "plugins");
+  if (ec) return out;
+  // Installed: <prefix>/bin/persona finds <prefix>/share/persona/plugins.
+  out.push_back(exe.parent_path().parent_path() / "share" / "persona" / "plugins");
+#if defined(PERSONA_SOURCE_PLUGINS_DIR) && defined(PERSONA_BUILD_TREE_DIR)
+  // A program run from the build tree it was built in uses the source tree's plugins; an
+  // installed copy never looks there.
+  if (isWithin(exe, PERSONA_BUILD_TREE_DIR)) out.emplace_back(PERSONA_SOURCE_PLUGINS_DIR);
+#endif
   return out;
 }
 

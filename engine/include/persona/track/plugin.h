@@ -57,9 +57,11 @@ struct PluginManifest {
 // asks for a newer protocol than this engine speaks.
 PluginManifest readPluginManifest(const std::filesystem::path& manifest);
 
-// Where plugins are looked for, in order: `extra` (e.g. --plugins DIR), the folders of
-// PERSONA_PLUGIN_PATH (':'-separated), plugins/ of the source tree the engine was built
-// from, and ../share/persona/plugins next to the running binary.
+// Where plugins are looked for, in order (the first plugin of a name wins): `extra` (e.g.
+// --plugins DIR), the folders of PERSONA_PLUGIN_PATH (':'-separated),
+// <exe>/../share/persona/plugins next to the running executable (/proc/self/exe: the
+// installed plugins), and plugins/ of the source tree only when the running executable
+// lies inside the build tree the engine was built in.
 std::vector<std::filesystem::path> pluginSearchPath(const std::vector<std::filesystem::path>& extra = {});
 // Every <dir>/<name>/plugin.json on the path (first one wins per name). Unreadable
 // manifests are reported in `problems` (when given) and skipped.
