@@ -37,6 +37,8 @@ add_subdirectory(engine)
 if(PERSONA_BUILD_STUDIO AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/studio/CMakeLists.txt)
   add_subdirectory(studio)
 endif()
+# Installation rules and the Debian package (after the targets they install).
+add_subdirectory(packaging)
 if(PERSONA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
