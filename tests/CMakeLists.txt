@@ -48,3 +48,12 @@ persona_add_test(test_cli_learn_synth SOURCES cli/test_cli_learn_synth.cpp
 add_dependencies(test_cli_learn_synth persona)
 persona_add_test(test_cloud_export SOURCES engine/test_cloud_export.cpp
                  LIBS persona_io persona_synth persona_pcl_io LABELS engine)
+# Installs the build into a temporary prefix and runs the installed persona from there.
+persona_add_test(test_install SOURCES cli/test_install.cpp
+                 LIBS persona_track nlohmann_json::nlohmann_json LABELS "cli;install" TIMEOUT 600)
+target_compile_definitions(test_install PRIVATE PERSONA_CMAKE_COMMAND="${CMAKE_COMMAND}")
+add_dependencies(test_install persona)
+if(TARGET persona-studio)
+  target_compile_definitions(test_install PRIVATE PERSONA_INSTALLS_STUDIO)
+  add_dependencies(test_install persona-studio)
+endif()

@@ -48,15 +48,18 @@ struct CliResult {
   QString out, err;
 };
 
-// Runs build/bin/persona (PERSONA_CLI from CTest, or the build folder) with arguments.
-inline CliResult runCli(const QStringList& args, int timeoutMs = 600000) {
-  QString cli = qEnvironmentVariable("PERSONA_CLI");
-  if (cli.isEmpty()) cli = QStringLiteral(PERSONA_BINARY_DIR "/bin/persona");
+// Runs `program` with arguments in `env`; exit code -1 if it did not start, crashed or
+// timed out (then `err` says which).
+inline CliResult runProgram(
+    const QString& program, const QStringList& args,
+    const QProcessEnvironment& env = QProcessEnvironment::systemEnvironment(),
+    int timeoutMs = 600000) {
   QProcess p;
-  p.start(cli, args);
+  p.setProcessEnvironment(env);
+  p.start(program, args);
   CliResult r;
   if (!p.waitForStarted(10000)) {
-    r.err = "could not start " + cli;
+    r.err = "could not start " + program;
     return r;
   }
   p.closeWriteChannel();
@@ -70,6 +73,13 @@ inline CliResult runCli(const QStringList& args, int timeoutMs = 600000) {
   r.out = QString::fromUtf8(p.readAllStandardOutput());
   r.err = QString::fromUtf8(p.readAllStandardError());
   return r;
+}
+
+// Runs build/bin/persona (PERSONA_CLI from CTest, or the build folder) with arguments.
+inline CliResult runCli(const QStringList& args, int timeoutMs = 600000) {
+  QString cli = qEnvironmentVariable("PERSONA_CLI");
+  if (cli.isEmpty()) cli = QStringLiteral(PERSONA_BINARY_DIR "/bin/persona");
+  return runProgram(cli, args, QProcessEnvironment::systemEnvironment(), timeoutMs);
 }
 
 }  // namespace persona::test
