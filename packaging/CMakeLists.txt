@@ -79,17 +79,23 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # The summary line comes first (CPack prepends it); paragraphs are one line each.
+if(TARGET persona-studio)
+  set(_persona_studio_part ", the persona-studio review workstation (Qt 6 and VTK)")
+endif()
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
     "Persona Studio learns how an actor performs each facial action from 3D FACS scans \
 and ordinary video, and drives an avatar from anyone else's video so that it moves the way \
 the actor does.\n\n\
 This package holds the persona command-line tool (synthetic scan database, \
-preprocessing, training, classification, landmark tracking of videos), the persona-studio \
-review workstation (Qt 6 and VTK) and the face-api tracker plugin with its JavaScript \
-packages, which runs on Node.js.")
-# Shared-library dependencies from dpkg-shlibdeps; Node.js runs the tracker plugin, which
-# only `persona track` needs.
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+preprocessing, training, classification, landmark tracking of videos)${_persona_studio_part} \
+and the face-api tracker plugin with its JavaScript packages, which runs on Node.js.")
+# Depends: dpkg-shlibdeps on the programs (packaging/CPackProjectConfig.cmake); Node.js
+# runs the tracker plugin, which only `persona track` needs.
+set(CPACK_PERSONA_PROGRAMS ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/persona)
+if(TARGET persona-studio)
+  list(APPEND CPACK_PERSONA_PROGRAMS ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/persona-studio)
+endif()
+set(CPACK_PROJECT_CONFIG_FILE ${CMAKE_CURRENT_SOURCE_DIR}/CPackProjectConfig.cmake)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "nodejs (>= 18)")
 set(CPACK_DEBIAN_COMPRESSION_TYPE xz)
 include(CPack)
