@@ -18,6 +18,8 @@ packages=(
   qt6-base-dev libvtk9-dev xvfb xauth libgl1-mesa-dri
   # tracker plugin (face-api runs on Node) and the real test video
   nodejs npm opencv-doc
+  # the Debian package check (packaging/check-deb.sh: dpkg-shlibdeps, JSON checks)
+  dpkg-dev python3
   # independent reference numerics used to regenerate stored test data
   python3-numpy python3-sklearn
 )
