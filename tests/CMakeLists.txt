@@ -38,6 +38,8 @@ endif()
 persona_add_test(test_cli_prep_workspace SOURCES cli/test_cli_prep_workspace.cpp
                  LIBS persona_workspace LABELS cli)
 add_dependencies(test_cli_prep_workspace persona)
+persona_add_test(test_registration SOURCES engine/test_registration.cpp
+  LIBS persona_learn persona_synth LABELS engine)
 persona_add_test(test_learn SOURCES engine/test_learn.cpp
   LIBS persona_learn nlohmann_json::nlohmann_json LABELS engine TIMEOUT 600)
 persona_add_test(test_cli_learn SOURCES cli/test_cli_learn.cpp

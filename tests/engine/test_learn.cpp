@@ -9,6 +9,7 @@
 #include "persona/learn/components.h"
 #include "persona/learn/synthetic.h"
 #include "persona/learn/training.h"
+#include "persona/mask/mask_topology.h"
 
 using namespace persona;
 
@@ -138,7 +139,7 @@ class TestLearn : public QObject {
 
   // --- features ---------------------------------------------------------------------------
   void anchoredDisplacement() {
-    Points2 neutral = meanFace();
+    Points2 neutral = ibug::meanFace();
     Points2 expr = neutral;
     // Translating the whole face changes nothing; moving point 54 by (1, 2) does.
     for (auto& p : expr) p += Point2(5, -3);
@@ -387,16 +388,20 @@ class TestLearn : public QObject {
     };
     // Use the reference as the neutral so that registration is exactly invertible.
     Points2 expr = s.points, neutral = d.neutrals.at(s.id.subject);
-    const Similarity2 toRef = procrustes(Points2{neutral[39], neutral[42], neutral[30], neutral[31], neutral[35], neutral[51]},
-                                         Points2{r.model.reference[39], r.model.reference[42], r.model.reference[30],
-                                                 r.model.reference[31], r.model.reference[35], r.model.reference[51]})
-                                  .to_from_from;
+    Points2 stableNeutral, stableReference;
+    for (int k : MaskTopology::kStablePoints) {
+      stableNeutral.push_back(neutral[k]);
+      stableReference.push_back(r.model.reference[k]);
+    }
+    const Similarity2 toRef = procrustes(stableNeutral, stableReference).to_from_from;
     for (auto& p : expr) p = toRef.apply(p);
     for (auto& p : neutral) p = toRef.apply(p);
     const auto viaPixels = fc.classifyImage(toPixels(expr), toPixels(neutral));
     const Similarity2 exprToRef = registerToReference(toPixels(expr), r.model.reference);
     Points2 exprBack;
-    for (const auto& p : toPixels(expr)) exprBack.push_back(exprToRef.apply(Point2(p.x(), -p.y())));
+    for (const auto& p : toPixels(expr)) exprBack.push_back(exprToRef.apply(flipImageY(p)));
+    const Points2 viaFrame = toReferenceFrame(toPixels(expr), r.model.reference);
+    for (std::size_t i = 0; i < exprBack.size(); ++i) QCOMPARE(viaFrame[i], exprBack[i]);
     const auto direct = fc.classifyRegistered(exprBack, neutral);
     for (std::size_t k = 0; k < direct.size(); ++k)
       for (std::size_t c = 0; c < direct[k].scores.size(); ++c)

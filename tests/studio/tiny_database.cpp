@@ -9,6 +9,7 @@
 #include "persona/core/pts.h"
 #include "persona/prep/work_folder.h"
 #include "persona/scan/bosphorus.h"
+#include "persona/scan/contour.h"
 
 namespace tiny {
 
@@ -33,26 +34,6 @@ double surfaceZ(double x, double y, int subject) {
   if (e <= 0.02) return std::numeric_limits<double>::quiet_NaN();
   const double nose = 14.0 * std::exp(-(x * x + (y - 8) * (y - 8) / 2.5) / (2 * 9.0 * 9.0));
   return 75.0 * (std::sqrt(e) - 1.0) + nose - 14.0;
-}
-
-persona::Points2 meanLandmarksXY() {
-  const double jaw[9][2] = {{-70, 30}, {-69, 14}, {-67, -2}, {-64, -18}, {-59, -33},
-                            {-51, -47}, {-40, -60}, {-24, -71}, {0, -77}};
-  const double brow[5][2] = {{-58, 44}, {-47, 51}, {-35, 53}, {-23, 51.5}, {-11, 47}};
-  const double rest[41][2] = {
-      {0, 32}, {0, 22}, {0, 12}, {0, 2}, {-14, -8}, {-7, -10}, {0, -11}, {7, -10}, {14, -8},
-      {-46, 33.5}, {-38, 37.5}, {-25, 38}, {-16, 32.5}, {-25, 28.5}, {-38, 28.5},
-      {16, 32.5}, {25, 38}, {38, 37.5}, {46, 33.5}, {38, 28.5}, {25, 28.5},
-      {-25, -38}, {-16, -32}, {-6, -29}, {0, -30}, {6, -29}, {16, -32}, {25, -38}, {16, -45},
-      {6, -48}, {0, -48.5}, {-6, -48}, {-16, -45},
-      {-22, -38}, {-8, -37.8}, {0, -37.8}, {8, -37.8}, {22, -38}, {8, -38.2}, {0, -38.2}, {-8, -38.2}};
-  persona::Points2 p;
-  for (auto& j : jaw) p.emplace_back(j[0], j[1]);
-  for (int k = 7; k >= 0; --k) p.emplace_back(-jaw[k][0], jaw[k][1]);
-  for (auto& b : brow) p.emplace_back(b[0], b[1]);
-  for (int k = 4; k >= 0; --k) p.emplace_back(-brow[k][0], brow[k][1]);
-  for (auto& r : rest) p.emplace_back(r[0], r[1]);
-  return p;
 }
 
 std::vector<std::string> write(const std::filesystem::path& db, const std::filesystem::path& work,
@@ -123,7 +104,7 @@ std::vector<std::string> write(const std::filesystem::path& db, const std::files
       persona::writePng(dir / (stem + ".png"), img, 1);
 
       // Landmarks on the surface; the smile widens the mouth.
-      persona::Points2 xy = meanLandmarksXY();
+      persona::Points2 xy = persona::ibug::meanFace();
       const double s = 1.0 + 0.03 * (subject - 1);
       for (int i = 0; i < persona::ibug::kCount; ++i) {
         xy[i] *= 0.97 * s;
@@ -172,8 +153,8 @@ std::vector<std::string> write(const std::filesystem::path& db, const std::files
         for (const auto& p : lm3) centroid += p;
         centroid /= static_cast<double>(lm3.size());
         res.contourCentroid = centroid;
-        for (int k = 0; k < 16; ++k) {
-          const double a = k * 22.5 * M_PI / 180.0;
+        for (int k = 0; k < persona::kContourPoints; ++k) {
+          const double a = k * (360.0 / persona::kContourPoints) * M_PI / 180.0;
           res.contour.push_back(onSurface(Point2(centroid.x() + 0.9 * kA * s * std::cos(a) * 0.92,
                                                  centroid.y() + 0.9 * kB * s * std::sin(a) * 0.85)));
         }

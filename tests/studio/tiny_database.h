@@ -28,7 +28,5 @@ std::vector<std::string> write(const std::filesystem::path& db, const std::files
 
 // The face surface z(x, y) of subject s, or NaN outside the face.
 double surfaceZ(double x, double y, int subject);
-// The 68 iBUG points' x, y (mm) of the mean face (SYNTH_SPEC's table).
-persona::Points2 meanLandmarksXY();
 
 }  // namespace tiny

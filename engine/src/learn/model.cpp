@@ -5,6 +5,7 @@
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/core/version.h"
+#include "persona/mask/mask_topology.h"
 #include "core/json_fields.h"
 
 namespace persona {
@@ -209,10 +210,17 @@ void writeModel(const std::filesystem::path& path, const Model& m) {
   writeFileAtomic(path, serializeModel(m));
 }
 
-const std::vector<int>& stablePoints() {
-  static const std::vector<int> p = {ibug::kRightEyeInner, ibug::kLeftEyeInner, ibug::kNoseTip,
-                                     ibug::kRightNostril,  ibug::kLeftNostril,  ibug::kUpperLipTop};
-  return p;
+Eigen::VectorXd ComponentModel::classifierInputs(const Eigen::VectorXd& features) const {
+  return pca.project(standardizer.apply(features));
+}
+
+Eigen::MatrixXd ComponentModel::classifierInputs(const Eigen::MatrixXd& rows) const {
+  return pca.project(standardizer.apply(rows));
+}
+
+void scoreComponent(const ComponentModel& c, const ClassifierRuntime& runtime,
+                    const Eigen::VectorXd& features, std::vector<double>& out) {
+  runtime.scores(c.classifierInputs(features), out);
 }
 
 Similarity2 registerToReference(const Points2& image, const Points2& reference) {
@@ -220,11 +228,19 @@ Similarity2 registerToReference(const Points2& image, const Points2& reference) 
       reference.size() < static_cast<std::size_t>(ibug::kCount))
     throw InvalidArgument("registration needs 68 landmarks, got " + std::to_string(image.size()));
   Points2 from, to;
-  for (int i : stablePoints()) {
-    from.emplace_back(image[i].x(), -image[i].y());
+  for (int i : MaskTopology::kStablePoints) {
+    from.push_back(flipImageY(image[i]));
     to.push_back(reference[i]);
   }
   return procrustes(from, to).to_from_from;
+}
+
+Points2 toReferenceFrame(const Points2& image, const Points2& reference) {
+  const Similarity2 t = registerToReference(image, reference);
+  Points2 out;
+  out.reserve(image.size());
+  for (const auto& p : image) out.push_back(t.apply(flipImageY(p)));
+  return out;
 }
 
 FrameClassifier::FrameClassifier(const Model& model, const std::string& source) : model_(model) {
@@ -238,9 +254,8 @@ FrameClassifier::FrameClassifier(const Model& model, const std::string& source) 
 
 void FrameClassifier::componentScores(std::size_t k, const Points2& points, const Points2& neutral,
                                       std::vector<double>& out) const {
-  const ComponentModel& c = model_.components.at(k);
-  const Eigen::VectorXd f = componentFeatures(*table_[k], points, neutral);
-  runtimes_[k].scores(c.pca.project(c.standardizer.apply(f)), out);
+  scoreComponent(model_.components.at(k), runtimes_[k],
+                 componentFeatures(*table_[k], points, neutral), out);
 }
 
 std::vector<ComponentResult> FrameClassifier::classifyRegistered(const Points2& points,
@@ -259,14 +274,8 @@ std::vector<ComponentResult> FrameClassifier::classifyRegistered(const Points2& 
 
 std::vector<ComponentResult> FrameClassifier::classifyImage(const Points2& pixels,
                                                             const Points2& neutralPixels) const {
-  auto toMask = [this](const Points2& px) {
-    const Similarity2 t = registerToReference(px, model_.reference);
-    Points2 out;
-    out.reserve(px.size());
-    for (const auto& p : px) out.push_back(t.apply(Point2(p.x(), -p.y())));
-    return out;
-  };
-  return classifyRegistered(toMask(pixels), toMask(neutralPixels));
+  return classifyRegistered(toReferenceFrame(pixels, model_.reference),
+                            toReferenceFrame(neutralPixels, model_.reference));
 }
 
 }  // namespace persona

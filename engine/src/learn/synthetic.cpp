@@ -3,37 +3,10 @@
 #include <cmath>
 
 #include "persona/core/classes.h"
+#include "persona/core/landmarks.h"
 #include "persona/core/random.h"
 
 namespace persona {
-
-const Points2& meanFace() {
-  static const Points2 face = [] {
-    // x, y of the synthetic generator's mean neutral subject (SYNTH_SPEC.md).
-    const double jaw[9][2] = {{-70, 30}, {-69, 14}, {-67, -2}, {-64, -18}, {-59, -33},
-                              {-51, -47}, {-40, -60}, {-24, -71}, {0, -77}};
-    const double rbrow[5][2] = {{-58, 44}, {-47, 51}, {-35, 53}, {-23, 51.5}, {-11, 47}};
-    const double nose[9][2] = {{0, 32}, {0, 22}, {0, 12}, {0, 2}, {-14, -8},
-                               {-7, -10}, {0, -11}, {7, -10}, {14, -8}};
-    const double reye[6][2] = {{-46, 33.5}, {-38, 37.5}, {-25, 38}, {-16, 32.5}, {-25, 28.5}, {-38, 28.5}};
-    const double leye[6][2] = {{16, 32.5}, {25, 38}, {38, 37.5}, {46, 33.5}, {38, 28.5}, {25, 28.5}};
-    const double lips[20][2] = {{-25, -38}, {-16, -32}, {-6, -29}, {0, -30}, {6, -29}, {16, -32},
-                                {25, -38},  {16, -45},  {6, -48},  {0, -48.5}, {-6, -48}, {-16, -45},
-                                {-22, -38}, {-8, -37.8}, {0, -37.8}, {8, -37.8}, {22, -38},
-                                {8, -38.2}, {0, -38.2}, {-8, -38.2}};
-    Points2 f(68);
-    for (int i = 0; i < 9; ++i) f[i] = Point2(jaw[i][0], jaw[i][1]);
-    for (int i = 9; i <= 16; ++i) f[i] = Point2(-jaw[16 - i][0], jaw[16 - i][1]);
-    for (int i = 0; i < 5; ++i) f[17 + i] = Point2(rbrow[i][0], rbrow[i][1]);
-    for (int i = 0; i < 5; ++i) f[22 + i] = Point2(-rbrow[4 - i][0], rbrow[4 - i][1]);
-    for (int i = 0; i < 9; ++i) f[27 + i] = Point2(nose[i][0], nose[i][1]);
-    for (int i = 0; i < 6; ++i) f[36 + i] = Point2(reye[i][0], reye[i][1]);
-    for (int i = 0; i < 6; ++i) f[42 + i] = Point2(leye[i][0], leye[i][1]);
-    for (int i = 0; i < 20; ++i) f[48 + i] = Point2(lips[i][0], lips[i][1]);
-    return f;
-  }();
-  return face;
-}
 
 namespace {
 bool lowerPoint(int i) { return (i >= 48 && i <= 67) || (i >= 4 && i <= 12); }
@@ -55,7 +28,7 @@ Points2 classPattern(std::size_t classIndex, FaceRegion region, double magnitude
     const Point2 centre = lower ? Point2(0, -38) : Point2(0, 40);
     for (int i = 0; i < 68; ++i) {
       if (lower ? !lowerPoint(i) : !upperPoint(i)) continue;
-      const Point2 rel = (meanFace()[i] - centre) / 25.0;
+      const Point2 rel = (ibug::meanFace()[i] - centre) / 25.0;
       d[i] = magnitude * (0.6 * (a * rel + t) + 0.5 * Point2(normal(rng), normal(rng)));
     }
   }
@@ -72,7 +45,7 @@ std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions&
   for (int s = 1; s <= o.subjects; ++s) {
     Rng rng(deriveSeed(o.seed, {static_cast<std::uint64_t>(s)}));
     const double scale = 1.0 + 0.08 * (2 * uniform01(rng) - 1);
-    Points2 face = meanFace();
+    Points2 face = ibug::meanFace();
     for (auto& p : face) p = scale * p + Point2(normal(rng, 0, 0.8), normal(rng, 0, 0.8));
     for (std::size_t c = 0; c < classes.size(); ++c) {
       const bool neutral = classes[c].category == Category::Neutral;

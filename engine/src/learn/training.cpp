@@ -227,8 +227,7 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
     cm.trainingSamples = static_cast<int>(trainF.size());
     const Eigen::MatrixXd xTrain = stack(trainF);
     cm.standardizer = Standardizer::fit(xTrain);
-    const Eigen::MatrixXd zTrain = cm.standardizer.apply(xTrain);
-    cm.pca = Pca::fit(zTrain, o.pcaVariance);
+    cm.pca = Pca::fit(cm.standardizer.apply(xTrain), o.pcaVariance);
     ClassifierOptions co;
     co.kind = o.kind;
     co.hiddenUnits = comp.hiddenUnits;
@@ -236,7 +235,7 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
     co.seed = deriveSeed(o.seed, {static_cast<std::uint64_t>(k)});
     co.maxEpochs = o.maxEpochs;
     co.threads = o.threads;
-    cm.classifier = trainClassifier(cm.pca.project(zTrain), trainY, isVal,
+    cm.classifier = trainClassifier(cm.classifierInputs(xTrain), trainY, isVal,
                                     static_cast<int>(classes.size()), co, sub);
 
     ComponentEvaluation ev;
@@ -259,7 +258,7 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
       int ok = 0, lenient = 0, unknown = 0, composite = 0;
       std::vector<double> sc;
       for (std::size_t i = 0; i < testF.size(); ++i) {
-        rt.scores(cm.pca.project(cm.standardizer.apply(testF[i])), sc);
+        scoreComponent(cm, rt, testF[i], sc);
         const Interpretation in = interpret(sc, classes, o.thresholds);
         const int p = in.first;
         ++ev.confusion[testY[i]][p];

@@ -93,11 +93,11 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
   if (in.pts.size() != static_cast<std::size_t>(ibug::kCount))
     throw FormatError("expected 68 points, found " + std::to_string(in.pts.size()), in.ptsFile);
 
-  // 1. 2D→3D registration: image (x, −y) of the .lm2 points onto x, y of the .lm3 points.
+  // 1. 2D→3D registration: the .lm2 points, image y flipped, onto x, y of the .lm3 points.
   Points2 from, to;
   for (int i = 0; i < bosphorus::kCount; ++i)
     if (in.lm2[i] && in.lm3[i]) {
-      from.emplace_back(in.lm2[i]->x(), -in.lm2[i]->y());
+      from.push_back(flipImageY(*in.lm2[i]));
       to.push_back(in.lm3[i]->head<2>());
     }
   r.registrationPoints = static_cast<int>(from.size());
@@ -125,7 +125,7 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
     const Point2& p = in.pts[i];
     if (p.x() < 0 || p.y() < 0 || p.x() > in.imageWidth || p.y() > in.imageHeight)
       outside.push_back(i);
-    xy[i] = r.scan_from_image.apply(Point2(p.x(), -p.y()));
+    xy[i] = r.scan_from_image.apply(flipImageY(p));
   }
   if (!outside.empty())
     flag(r, "landmarks_outside_image",

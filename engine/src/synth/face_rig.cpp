@@ -20,23 +20,6 @@ double clampNormal(Rng& rng, double mean, double sd, double lo, double hi) {
   return std::clamp(normal(rng, mean, sd), lo, hi);
 }
 
-// The mean neutral face (SYNTH_SPEC): iBUG 68, x to the image right, y up, mm.
-const double kMean[68][2] = {
-    {-70, 30},  {-69, 14},  {-67, -2},  {-64, -18}, {-59, -33}, {-51, -47}, {-40, -60},
-    {-24, -71}, {0, -77},   {24, -71},  {40, -60},  {51, -47},  {59, -33},  {64, -18},
-    {67, -2},   {69, 14},   {70, 30},                                                  // jaw
-    {-58, 44},  {-47, 51},  {-35, 53},  {-23, 51.5}, {-11, 47},                        // r brow
-    {11, 47},   {23, 51.5}, {35, 53},   {47, 51},   {58, 44},                          // l brow
-    {0, 32},    {0, 22},    {0, 12},    {0, 2},                                        // bridge
-    {-14, -8},  {-7, -10},  {0, -11},   {7, -10},   {14, -8},                          // nose
-    {-46, 33.5}, {-38, 37.5}, {-25, 38}, {-16, 32.5}, {-25, 28.5}, {-38, 28.5},        // r eye
-    {16, 32.5}, {25, 38},   {38, 37.5}, {46, 33.5}, {38, 28.5}, {25, 28.5},            // l eye
-    {-25, -38}, {-16, -32}, {-6, -29},  {0, -30},   {6, -29},   {16, -32},  {25, -38},
-    {16, -45},  {6, -48},   {0, -48.5}, {-6, -48},  {-16, -45},                        // lips
-    {-22, -38}, {-8, -37.8}, {0, -37.8}, {8, -37.8}, {22, -38}, {8, -38.2}, {0, -38.2},
-    {-8, -38.2},                                                                        // inner
-};
-
 bool insidePolygon(const Points2& poly, double x, double y) {
   bool in = false;
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
@@ -104,8 +87,7 @@ Identity sampleIdentity(Rng& rng) {
 
 FaceRig::FaceRig(const Identity& id) : id_(id) {
   const double s = id.scale;
-  ibug_.resize(68);
-  for (int i = 0; i < 68; ++i) ibug_[i] = Eigen::Vector2d(kMean[i][0], kMean[i][1]);
+  ibug_ = ibug::meanFace();
   // Eyes: spacing, height, size, opening.
   for (int side = 0; side < 2; ++side) {
     const int first = side == 0 ? 36 : 42;

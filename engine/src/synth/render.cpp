@@ -40,7 +40,7 @@ void rasterTriangle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Ei
 
 Eigen::Vector2d SubjectModel::Camera::project(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d q = rotation * p;
-  return {principal.x() + pixelsPerMm * q.x(), principal.y() - pixelsPerMm * q.y()};
+  return principal + pixelsPerMm * flipImageY(q.head<2>());
 }
 
 SubjectModel::SubjectModel(const Identity& identity) : rig_(identity) {

@@ -48,7 +48,7 @@ std::optional<std::size_t> ScanView::nearestToXY(const Point2& xy) const {
 }
 Point2 ScanView::pixelOf(const Point3& p) const {
   const auto c = nearestToXY(p.head<2>());
-  return c ? cellPixel(*c) : Point2(p.x(), -p.y());
+  return c ? cellPixel(*c) : flipImageY(p.head<2>());
 }
 std::optional<Point3> ScanView::snapPixel(const Point2& pixel) const {
   const auto c = nearestToPixel(pixel);
@@ -71,7 +71,7 @@ void ScanView::applyReview(const ScanReview& review) {
     landmarkCorrected[static_cast<std::size_t>(i)] = true;
   }
   for (const auto& [i, p] : review.contour) {
-    if (i < 0 || i >= kContourCount || contour.empty()) continue;
+    if (i < 0 || i >= kContourPoints || contour.empty()) continue;
     contour[static_cast<std::size_t>(i)] = p;
     contourCorrected[static_cast<std::size_t>(i)] = true;
   }
@@ -262,7 +262,7 @@ ScanView loadScanView(const ScanFiles& files, const std::filesystem::path& workF
       }
     });
   }
-  if (v.automaticContour.size() != static_cast<std::size_t>(kContourCount)) v.automaticContour.clear();
+  if (v.automaticContour.size() != static_cast<std::size_t>(kContourPoints)) v.automaticContour.clear();
   if (v.result && static_cast<int>(v.result->mask.size()) == MaskTopology::standard().vertexCount())
     v.maskTriangles = MaskTopology::standard().triangles();
   v.applyReview({});

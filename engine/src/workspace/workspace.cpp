@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "persona/core/error.h"
+#include "persona/scan/contour.h"
 
 namespace persona {
 
@@ -418,7 +419,7 @@ std::int64_t Workspace::moveLandmark(const std::string& scan, int index, const P
 std::int64_t Workspace::moveContourPoint(const std::string& scan, int index, const Point3& value,
                                          const std::optional<Point3>& before,
                                          const std::optional<Point3>& automatic) {
-  checkPointEdit(scan, index, 16, "contour");
+  checkPointEdit(scan, index, kContourPoints, "contour");
   Edit e;
   e.scan = scan;
   e.kind = EditKind::Contour;

@@ -16,6 +16,12 @@ using Point3 = Eigen::Vector3d;
 using Points2 = std::vector<Point2, Eigen::aligned_allocator<Point2>>;
 using Points3 = std::vector<Point3, Eigen::aligned_allocator<Point3>>;
 
+// Image pixels have y down; the scan, mask and reference frames have y up. Every change
+// between the two goes through this mirror of the y axis, (x, y) -> (x, -y), which is its
+// own inverse; a transform fitted after it (scan_from_image, mask_from_image) is then a
+// proper similarity, never a reflection (docs/architecture.md, "Frames").
+inline Point2 flipImageY(const Point2& p) { return {p.x(), -p.y()}; }
+
 namespace ibug {
 inline constexpr int kCount = 68;
 // Named indices (0-based).
@@ -38,13 +44,18 @@ std::string_view groupName(Group g);
 std::string pointName(int index);
 // The index of the mirror-image point (subject's left <-> right).
 int mirror(int index);
-// MPEG-4 feature point ("8.4") of an index, or empty when it has none (formats.md).
+// MPEG-4 feature point ("8.4") of an index, or empty when it has none (docs/formats.md).
 std::string_view mpeg4Of(int index);
+// The mean neutral face of the synthetic generator's design (docs/synth.md, "The mean
+// face"): the 68 points' x, y in mm, scan frame (x to the subject's left, y up),
+// mirror-symmetric about x = 0. The one copy of that table: the generator's rig, the
+// parametric landmark data and the test databases use it.
+const Points2& meanFace();
 }  // namespace ibug
 
 namespace bosphorus {
 inline constexpr int kCount = 22;
-// Indices in file order (formats.md). "left" is the image left.
+// Indices in file order (docs/formats.md). "left" is the image left.
 enum Landmark : int {
   OuterLeftEyebrow, MiddleLeftEyebrow, InnerLeftEyebrow, InnerRightEyebrow, MiddleRightEyebrow,
   OuterRightEyebrow, OuterLeftEyeCorner, InnerLeftEyeCorner, InnerRightEyeCorner,

@@ -22,7 +22,17 @@ struct ComponentModel {
   Pca pca;                           // of the standardised features
   TrainedClassifier classifier;      // on the PCA coordinates
   int trainingSamples = 0;
+
+  // Standardise, then project on the PCA: the classifier's inputs for raw component
+  // features (one vector, or one sample per row). Training and classification both call it.
+  Eigen::VectorXd classifierInputs(const Eigen::VectorXd& features) const;
+  Eigen::MatrixXd classifierInputs(const Eigen::MatrixXd& rows) const;
 };
+
+// φ per class of one raw feature vector of component 'c': classifierInputs(), then the
+// classifier's scores ('runtime' must be built from c.classifier).
+void scoreComponent(const ComponentModel& c, const ClassifierRuntime& runtime,
+                    const Eigen::VectorXd& features, std::vector<double>& out);
 
 struct Provenance {
   std::string database;         // the work folder (or data set) trained on
@@ -56,13 +66,13 @@ Model parseModel(const std::string& text, const std::string& fileNameForErrors);
 Model readModel(const std::filesystem::path& path);
 void writeModel(const std::filesystem::path& path, const Model& m);  // atomic
 
-// The six stable points used to register a frame to the reference: inner eye corners,
-// nose tip, both nostrils, upper-lip middle (method.md, "control mask").
-const std::vector<int>& stablePoints();
-
-// mask_from_image: (x, -y) of image pixels mapped onto the reference by a 2D similarity
-// fitted on the stable points. InvalidArgument for fewer than 68 points.
+// mask_from_image: image pixels, y flipped (flipImageY), mapped onto the reference by a 2D
+// similarity fitted on the six stable points MaskTopology::kStablePoints, the points that
+// preprocessing registers scans to K0 on (docs/architecture.md, "One registration
+// convention"). InvalidArgument for fewer than 68 points.
 Similarity2 registerToReference(const Points2& imagePoints, const Points2& reference);
+// All points of a frame in the mask frame: registerToReference() applied to each.
+Points2 toReferenceFrame(const Points2& imagePoints, const Points2& reference);
 
 struct ComponentResult {
   std::string component;

@@ -1,7 +1,7 @@
 #pragma once
 // Parametric landmark data with known classes, for tests and benchmarks of the learning
 // stage without a scan database: every subject is the mean face of the synthetic scan
-// generator (x, y of its iBUG 68 points, mask frame, mm) with its own scale and shape,
+// generator (ibug::meanFace(), taken as mask-frame mm) with its own scale and shape,
 // performing each class of the class table as a class-specific displacement of the
 // points of the regions the class acts on, with a subject-specific intensity and
 // per-scan Gaussian noise. The class patterns are fixed (independent of the seed); the
@@ -25,8 +25,5 @@ struct SyntheticLandmarkOptions {
 // className, maskRegistered (68 points, z = 0), and mask = landmarks = maskRegistered
 // (the scan frame is the mask frame) set.
 std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions& options);
-
-// The 68 iBUG points (x, y) of the mean neutral face, in mm (x = subject's left, y up).
-const Points2& meanFace();
 
 }  // namespace persona

@@ -45,8 +45,10 @@ using Triangle = std::array<int, 3>;
 class MaskTopology {
  public:
   // The six stable points of the thesis's K0 registration, as iBUG indices: inner eye corners
-  // 39 and 42, nose tip 30, nostrils 31 and 35, upper-lip middle 51. See mask_from_scan in
-  // persona/prep/preprocessor.h for why these six.
+  // 39 and 42, nose tip 30, nostrils 31 and 35, upper-lip middle 51. The one list: scans are
+  // registered to K0 on them (preprocessing, in 3D) and frames to a model's reference
+  // (classification, in 2D; docs/architecture.md, "One registration convention"). See
+  // mask_from_scan in persona/prep/preprocessor.h for why these six.
   static constexpr std::array<int, 6> kStablePoints = {39, 42, 30, 31, 35, 51};
 
   MaskTopology() = default;

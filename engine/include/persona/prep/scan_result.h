@@ -48,7 +48,7 @@ struct ScanResult {
 
   Points2 landmarksImage;  // 68 iBUG points as tracked on the PNG (image frame)
   Points3 landmarks;       // 68 iBUG points on the surface (scan frame)
-  Points3 contour;         // 16 face-contour points, ray k at angle k·22.5° (scan frame)
+  Points3 contour;         // kContourPoints face-contour points, ray k at k·22.5° (scan frame)
   Point3 contourCentroid = Point3::Zero();
 
   // Control mask: vertex i < 68 is iBUG point i; the rest follow the derivation rules of
@@ -73,7 +73,7 @@ struct ScanResult {
 // Manual corrections made in the studio, applied by preprocessing when it runs again.
 struct ScanCorrection {
   std::map<int, Point2> landmarks;  // iBUG index → scan-frame x, y (mm); depth is looked up
-  std::map<int, Point2> contour;    // contour index 0..15 → scan-frame x, y (mm)
+  std::map<int, Point2> contour;    // contour index 0..kContourPoints-1 → scan-frame x, y (mm)
   std::optional<bool> accepted;     // a person's accept (true) or reject (false) decision
   std::string reason;               // the reason given with a rejection
 };

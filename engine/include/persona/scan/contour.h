@@ -23,10 +23,14 @@
 
 namespace persona {
 
+// Points of a face contour (thesis: 16 rays, 22.5° apart): what preprocessing writes, what
+// the studio shows and corrects, and what workspace contour edits index.
+inline constexpr int kContourPoints = 16;
+
 struct ContourOptions {
   double frontMargin = 5.0;   // mm in front of the nose tip still kept (thesis δ1)
   double backMargin = 10.0;   // mm behind the outer brows still kept (thesis δ2)
-  int rays = 16;              // thesis: 16 rays, 22.5° apart
+  int rays = kContourPoints;  // rays, evenly spaced
   int minComponentCells = 200;
   void Check() const;  // InvalidArgument for impossible values
 };

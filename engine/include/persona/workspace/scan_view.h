@@ -1,8 +1,8 @@
 #pragma once
 // Everything a reviewer looks at for one scan, gathered from the database files, the work
 // folder and the workspace's corrections: the surface (valid grid cells with their photo
-// colours), interior holes, the 22 hand landmarks, the 68 landmarks, the 16 contour points
-// and the control mask, plus look-ups between photo pixels and the surface.
+// colours), interior holes, the 22 hand landmarks, the 68 landmarks, the kContourPoints
+// contour points and the control mask, plus look-ups between photo pixels and the surface.
 //
 // Frames as in persona/prep/scan_result.h (image pixels; scan mm). A point "snaps to the
 // surface" by taking the nearest valid grid cell: in the photo by the cells' (U·w, V·h)
@@ -20,11 +20,10 @@
 #include "persona/core/progress.h"
 #include "persona/prep/scan_result.h"
 #include "persona/scan/bosphorus.h"
+#include "persona/scan/contour.h"
 #include "persona/workspace/workspace.h"
 
 namespace persona {
-
-inline constexpr int kContourCount = 16;
 
 // Where the automatic landmarks come from.
 enum class LandmarkSource { None, Preprocessing, Tracker };
@@ -46,7 +45,7 @@ class ScanView {
   std::vector<std::string> warnings;    // one line each, naming the file (unreadable parts)
 
   Points3 automaticLandmarks;  // 68 or empty
-  Points3 automaticContour;    // 16 or empty
+  Points3 automaticContour;    // kContourPoints or empty
   // After applyReview(): automatic values overridden by the workspace's corrections.
   Points3 landmarks;
   Points3 contour;
