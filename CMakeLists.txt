@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.24)
-# C is needed: PCL's VTK import refers to MPI::MPI_C (see shared/docs/platform.md).
+# C is needed: PCL's VTK import refers to MPI::MPI_C (see docs/platform.md).
 project(PersonaStudio VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Facial motion style transfer: Persona engine, CLI and studio")
 
@@ -17,7 +17,9 @@ set_property(GLOBAL PROPERTY GLOBAL_DEPENDS_NO_CYCLES ON)
 
 option(PERSONA_BUILD_STUDIO "Build the Qt6 + VTK studio" ON)
 option(PERSONA_BUILD_TESTS "Build the test suite" ON)
-option(PERSONA_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
+# Stand-alone benchmark programs (bench_studio_load, with the studio). The engine's speed
+# figures come from `persona bench ...`, which is always built.
+option(PERSONA_BUILD_BENCHMARKS "Build stand-alone benchmark programs (bench_studio_load)" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

@@ -1,4 +1,4 @@
-# Dependency lookup, with the Debian 12 quirks of shared/docs/platform.md.
+# Dependency lookup, with the Debian 12 quirks described in docs/platform.md.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -42,6 +42,3 @@ set_target_properties(persona_pcl_io PROPERTIES
   INTERFACE_LINK_LIBRARIES "${PERSONA_PCL_IO_LIBRARY};pcl_common"
   INTERFACE_INCLUDE_DIRECTORIES "${PCL_INCLUDE_DIRS}")
 
-if(PERSONA_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-endif()

@@ -54,11 +54,13 @@ function(persona_add_test name)
   else()
     set(_platform offscreen)
   endif()
+  # A QtTest QSKIP prints "SKIP   : ..." and still exits 0: report it as skipped, not passed.
   set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    SKIP_REGULAR_EXPRESSION "SKIP   : "
     ENVIRONMENT "QT_QPA_PLATFORM=${_platform};PERSONA_CLI=${PROJECT_BINARY_DIR}/bin/persona")
 endfunction()
 
-# persona_embed_resources(<target> <namespace-free symbol prefix> FILES f1 f2 ...)
+# persona_embed_resources(<target> FILES f1 f2 ...)
 # Compiles the listed files (paths relative to resources/) into <target> so that the
 # engine finds its standard data without a run-time path. Look-up: persona::resource().
 function(persona_embed_resources target)

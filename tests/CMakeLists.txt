@@ -17,9 +17,12 @@ persona_add_test(test_track SOURCES engine/test_track.cpp support/fake_plugin.h
   LIBS persona_track LABELS engine)
 persona_add_test(test_track_cli SOURCES cli/test_track_cli.cpp support/fake_plugin.h
   LIBS persona_track opencv_core opencv_videoio LABELS cli)
+add_dependencies(test_track_cli persona)
 persona_add_test(test_track_megamind SOURCES cli/test_track_megamind.cpp
-  LIBS persona_track LABELS cli slow TIMEOUT 900)
-persona_add_test(test_workspace SOURCES engine/test_workspace.cpp LIBS persona_workspace LABELS engine)
+  LIBS persona_track LABELS "cli;slow" TIMEOUT 900)
+add_dependencies(test_track_megamind persona)
+persona_add_test(test_workspace SOURCES engine/test_workspace.cpp LIBS persona_workspace SQLite::SQLite3
+                 LABELS engine)
 # A small synthetic scan database written with the engine's writers (workspace and studio tests).
 add_library(persona_tiny_database STATIC studio/tiny_database.cpp)
 target_include_directories(persona_tiny_database PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
@@ -30,10 +33,12 @@ persona_add_test(test_scan_view SOURCES engine/test_scan_view.cpp
 if(TARGET persona_studio_lib)
   persona_add_test(test_studio SOURCES studio/test_studio.cpp
                    LIBS persona_studio_lib persona_tiny_database persona_synth LABELS studio XVFB TIMEOUT 600)
-  add_executable(bench_studio_load studio/bench_studio_load.cpp)
-  target_link_libraries(bench_studio_load PRIVATE persona_studio_lib persona_synth Qt6::Test)
-  set_target_properties(bench_studio_load PROPERTIES AUTOMOC ON)
-  persona_warnings(bench_studio_load)
+  if(PERSONA_BUILD_BENCHMARKS)
+    add_executable(bench_studio_load studio/bench_studio_load.cpp)
+    target_link_libraries(bench_studio_load PRIVATE persona_studio_lib persona_synth Qt6::Test)
+    set_target_properties(bench_studio_load PROPERTIES AUTOMOC ON)
+    persona_warnings(bench_studio_load)
+  endif()
 endif()
 persona_add_test(test_cli_prep_workspace SOURCES cli/test_cli_prep_workspace.cpp
                  LIBS persona_workspace LABELS cli)

@@ -9,25 +9,15 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "../support/fake_plugin.h"
+#include "support/fake_plugin.h"
+#include "support/test_support.h"
 #include "persona/track/track.h"
 
 namespace {
 const QString kData = QString(PERSONA_TEST_DATA) + "/track/";
 
-struct Run {
-  int code = -1;
-  QByteArray out, err;
-  QJsonObject json() const { return QJsonDocument::fromJson(out).object(); }
-};
-
-Run runCli(const QStringList& args, int timeoutMs = 120000) {
-  QProcess p;
-  p.start(qEnvironmentVariable("PERSONA_CLI"), args);
-  p.waitForFinished(timeoutMs);
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, p.readAllStandardOutput(),
-          p.readAllStandardError()};
-}
+using persona::test::CliResult;
+using persona::test::runCli;
 
 // A small real video file (MJPG .avi) of grey frames.
 QString writeVideo(const QString& dir, int frames) {
@@ -58,12 +48,12 @@ class TestTrackCli : public QObject {
     QFETCH(int, success);
     QTemporaryDir dir;
     const QString out = dir.path() + "/t.json";
-    const Run r = runCli({"import", "--from", kind, kData + file, "--out", out, "--json"});
-    QVERIFY2(r.code == 0, r.err.constData());
+    const CliResult r = runCli({"import", "--from", kind, kData + file, "--out", out, "--json"});
+    QVERIFY2(r.exitCode == 0, r.err.toUtf8().constData());
     QCOMPARE(r.json()["faces"].toArray().size(), faces);
     QCOMPARE(r.json()["faces"].toArray()[0].toObject()["success"].toInt(), success);
-    const Run info = runCli({"track-info", out, "--json"});
-    QVERIFY2(info.code == 0, info.err.constData());
+    const CliResult info = runCli({"track-info", out, "--json"});
+    QVERIFY2(info.exitCode == 0, info.err.toUtf8().constData());
     const QJsonObject j = info.json();
     QCOMPARE(j["tracker"].toString(), kind);
     QVERIFY(j["complete"].toBool());
@@ -77,19 +67,19 @@ class TestTrackCli : public QObject {
 
   void malformedImportNamesLineAndColumn() {
     QTemporaryDir dir;
-    const Run r = runCli({"import", "--from", "openface", kData + "openface_text_in_number.csv",
+    const CliResult r = runCli({"import", "--from", "openface", kData + "openface_text_in_number.csv",
                            "--out", dir.path() + "/t.json"});
-    QCOMPARE(r.code, 3);
-    QVERIFY2(r.err.contains("openface_text_in_number.csv:4:") && r.err.contains("'x_3'"), r.err.constData());
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("openface_text_in_number.csv:4:") && r.err.contains("'x_3'"), r.err.toUtf8().constData());
     QVERIFY(!QFile::exists(dir.path() + "/t.json"));
   }
 
   void badCommandLinesExit2() {
     QTemporaryDir dir;
     const QString video = writeVideo(dir.path(), 2);
-    QCOMPARE(runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "tallest"}).code, 2);
-    QCOMPARE(runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "box=1,2,0,4"}).code, 2);
-    QCOMPARE(runCli({"import", "--from", "dlib", kData + "openface.csv", "--out", "x.json"}).code, 2);
+    QCOMPARE(runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "tallest"}).exitCode, 2);
+    QCOMPARE(runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "box=1,2,0,4"}).exitCode, 2);
+    QCOMPARE(runCli({"import", "--from", "dlib", kData + "openface.csv", "--out", "x.json"}).exitCode, 2);
   }
 
   void trackWithAPluginAndOverlay() {
@@ -97,9 +87,9 @@ class TestTrackCli : public QObject {
     persona::test::writeFakePlugin(dir.path() + "/plugins", "fake", "ok", -1);
     const QString video = writeVideo(dir.path(), 6);
     const QString out = dir.path() + "/t.json";
-    const Run r = runCli({"track", video, "--out", out, "--plugins", dir.path() + "/plugins",
+    const CliResult r = runCli({"track", video, "--out", out, "--plugins", dir.path() + "/plugins",
                            "--plugin", "fake", "--face", "box=90,70,220,160", "--every", "4", "--json"});
-    QVERIFY2(r.code == 0, r.err.constData());
+    QVERIFY2(r.exitCode == 0, r.err.toUtf8().constData());
     const QJsonObject j = r.json();
     QCOMPARE(j["frames"].toInt(), 6);
     QCOMPARE(j["detect_calls"].toInt(), 2);
@@ -110,13 +100,13 @@ class TestTrackCli : public QObject {
     const persona::Track t = persona::readTrack(out.toStdString());
     QCOMPARE(t.video.frameCount, 6);
     QCOMPARE(t.faces[0].successCount(), 6);
-    const Run o = runCli({"overlay", out, "--out", dir.path() + "/frames", "--frames", "1-4:3", "--json"});
-    QVERIFY2(o.code == 0, o.err.constData());
+    const CliResult o = runCli({"overlay", out, "--out", dir.path() + "/frames", "--frames", "1-4:3", "--json"});
+    QVERIFY2(o.exitCode == 0, o.err.toUtf8().constData());
     QCOMPARE(o.json()["frames_written"].toInt(), 2);
     QVERIFY(QFile::exists(dir.path() + "/frames/frame_000001.png"));
     QVERIFY(QFile::exists(dir.path() + "/frames/frame_000004.png"));
-    const Run v = runCli({"overlay", out, "--out", dir.path() + "/overlay.avi", "--json"});
-    QVERIFY2(v.code == 0, v.err.constData());
+    const CliResult v = runCli({"overlay", out, "--out", dir.path() + "/overlay.avi", "--json"});
+    QVERIFY2(v.exitCode == 0, v.err.toUtf8().constData());
     QCOMPARE(v.json()["frames_written"].toInt(), 6);
     cv::VideoCapture back((dir.path() + "/overlay.avi").toStdString());
     QVERIFY(back.isOpened());
@@ -128,14 +118,14 @@ class TestTrackCli : public QObject {
     persona::test::writeFakePlugin(dir.path(), "crashy", "crash", 3);
     const QString video = writeVideo(dir.path(), 8);
     const QString out = dir.path() + "/t.json";
-    const Run r = runCli({"track", video, "--out", out, "--plugins", dir.path(), "--plugin", "crashy"});
-    QCOMPARE(r.code, 3);
-    QVERIFY2(r.err.contains("plugin 'crashy' at frame 3") && r.err.contains("crashed"), r.err.constData());
+    const CliResult r = runCli({"track", video, "--out", out, "--plugins", dir.path(), "--plugin", "crashy"});
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("plugin 'crashy' at frame 3") && r.err.contains("crashed"), r.err.toUtf8().constData());
     const persona::Track t = persona::readTrack(out.toStdString());
     QCOMPARE(t.faces[0].frames.size(), std::size_t(3));
     QCOMPARE(t.faces[0].successCount(), 3);
     QVERIFY(!t.incomplete.empty());
-    const Run info = runCli({"track-info", out, "--json"});
+    const CliResult info = runCli({"track-info", out, "--json"});
     QVERIFY(!info.json()["complete"].toBool());
   }
 
@@ -145,7 +135,7 @@ class TestTrackCli : public QObject {
     const QString video = writeVideo(dir.path(), 8);
     const QString out = dir.path() + "/t.json";
     QProcess p;
-    p.start(qEnvironmentVariable("PERSONA_CLI"),
+    p.start(persona::test::cliPath(),
             {"track", video, "--out", out, "--plugins", dir.path(), "--plugin", "stuck", "--timeout", "60"});
     QVERIFY(p.waitForStarted());
     // Frames 0-2 take a fraction of a second; then the plugin hangs until we interrupt.

@@ -6,24 +6,23 @@
 // to look at: build/tests/megamind_overlay/frame_*.png.
 #include <QDir>
 #include <QFile>
-#include <QProcess>
 #include <QtTest>
 #include <map>
 #include <set>
 
 #include "persona/track/track.h"
+#include "support/test_support.h"
 
 using namespace persona;
 
 namespace {
 const QString kVideo = "/usr/share/doc/opencv-doc/examples/data/Megamind.avi";
 
-int runCli(const QStringList& args, QByteArray* err = nullptr) {
-  QProcess p;
-  p.start(qEnvironmentVariable("PERSONA_CLI"), args);
-  p.waitForFinished(600000);
-  if (err) *err = p.readAllStandardError();
-  return p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+// The persona tool's exit code; its stderr into 'err' when given.
+int runTool(const QStringList& args, QByteArray* err = nullptr) {
+  const persona::test::CliResult r = persona::test::runCli(args);
+  if (err) *err = r.err.toUtf8();
+  return r.exitCode;
 }
 
 std::map<int, const TrackFrame*> successes(const FaceTrack& f) {
@@ -45,9 +44,9 @@ class TestTrackMegamind : public QObject {
     dir_ = QString(PERSONA_BINARY_DIR) + "/tests/megamind";
     QDir().mkpath(dir_);
     QByteArray err;
-    QVERIFY2(runCli({"track", kVideo, "--face", "identity", "--out", dir_ + "/follow.json", "-q"}, &err) == 0,
+    QVERIFY2(runTool({"track", kVideo, "--face", "identity", "--out", dir_ + "/follow.json", "-q"}, &err) == 0,
              err.constData());
-    QVERIFY2(runCli({"track", kVideo, "--face", "identity", "--every", "1", "--out",
+    QVERIFY2(runTool({"track", kVideo, "--face", "identity", "--every", "1", "--out",
                      dir_ + "/reference.json", "-q"}, &err) == 0,
              err.constData());
     follow_ = readTrack((dir_ + "/follow.json").toStdString());
@@ -122,7 +121,7 @@ class TestTrackMegamind : public QObject {
     const QString out = QString(PERSONA_BINARY_DIR) + "/tests/megamind_overlay";
     QDir(out).removeRecursively();
     QByteArray err;
-    QVERIFY2(runCli({"overlay", dir_ + "/follow.json", "--out", out, "--frames", "60", "--frames", "120",
+    QVERIFY2(runTool({"overlay", dir_ + "/follow.json", "--out", out, "--frames", "60", "--frames", "120",
                      "--frames", "155", "--frames", "210", "-q"}, &err) == 0,
              err.constData());
     for (const char* f : {"frame_000060.png", "frame_000120.png", "frame_000155.png", "frame_000210.png"})

@@ -4,6 +4,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 #include <cstdio>
+#include <sqlite3.h>
 #include <iostream>
 
 #include "persona/core/error.h"
@@ -17,6 +18,19 @@ std::filesystem::path wsPath(const QTemporaryDir& d, const char* name = "review.
   return std::filesystem::path(d.path().toStdString()) / name;
 }
 Point3 pointFor(int k) { return {0.5 * k, -1.25 * k, 3.0 + k}; }
+
+// Runs one SQL statement on a workspace file behind the Workspace class's back (as another
+// program would), through the SQLite library itself.
+void sqlExec(const std::filesystem::path& file, const char* sql) {
+  sqlite3* db = nullptr;
+  QCOMPARE(sqlite3_open(file.string().c_str(), &db), SQLITE_OK);
+  char* error = nullptr;
+  const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &error);
+  const QString message = error ? QString::fromUtf8(error) : QString();
+  sqlite3_free(error);
+  sqlite3_close(db);
+  QVERIFY2(rc == SQLITE_OK, qPrintable(message));
+}
 
 // The child of crashKeepsCommittedEdits: applies edits forever, printing each id after its
 // call returned (= committed), until it is killed.
@@ -77,10 +91,7 @@ class TestWorkspace : public QObject {
     const auto f = wsPath(d);
     { Workspace::create(f, "ana"); }
     // A newer program wrote this file: refuse it rather than misread it.
-    QProcess sqlite;
-    sqlite.start("sqlite3", {QString::fromStdString(f.string()),
-                             "INSERT INTO schema_version VALUES (99, 'x')"});
-    if (!sqlite.waitForFinished() || sqlite.exitCode() != 0) QSKIP("sqlite3 shell not available");
+    sqlExec(f, "INSERT INTO schema_version VALUES (99, 'x')");
     QVERIFY_THROWS_EXCEPTION(VersionError, Workspace::open(f, "ana"));
   }
 

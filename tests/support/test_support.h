@@ -1,5 +1,7 @@
 #pragma once
 // Helpers shared by the test suites: temporary folders, error expectations, running the CLI.
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QtTest>
 #include <filesystem>
@@ -46,12 +48,20 @@ inline void expectError(const std::function<void()>& fn, const QString& part1,
 struct CliResult {
   int exitCode = -1;
   QString out, err;
+  // stdout parsed as one JSON object (a --json summary); empty when it is not one.
+  QJsonObject json() const { return QJsonDocument::fromJson(out.toUtf8()).object(); }
 };
 
-// Runs build/bin/persona (PERSONA_CLI from CTest, or the build folder) with arguments.
+// The persona tool under test: PERSONA_CLI from CTest, or the build folder's.
+inline QString cliPath() {
+  const QString cli = qEnvironmentVariable("PERSONA_CLI");
+  return cli.isEmpty() ? QStringLiteral(PERSONA_BINARY_DIR "/bin/persona") : cli;
+}
+
+// Runs the persona tool with arguments, stdin closed, and collects exit code and output
+// (exitCode -1 when it crashed, did not start or timed out; err then says which).
 inline CliResult runCli(const QStringList& args, int timeoutMs = 600000) {
-  QString cli = qEnvironmentVariable("PERSONA_CLI");
-  if (cli.isEmpty()) cli = QStringLiteral(PERSONA_BINARY_DIR "/bin/persona");
+  const QString cli = cliPath();
   QProcess p;
   p.start(cli, args);
   CliResult r;
