@@ -1,5 +1,5 @@
 # The engine: one static library per layer, lowest first. A layer names only layers
-# before it in DEPENDS (shared/docs/architecture.md). No Qt and no VTK here.
+# before it in DEPENDS (docs/architecture.md). No Qt and no VTK here.
 configure_file(include/persona/core/version.h.in
                ${PROJECT_BINARY_DIR}/engine/include/persona/core/version.h @ONLY)
 

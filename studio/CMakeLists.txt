@@ -1,6 +1,6 @@
 # persona-studio: Qt6 widgets + VTK views over the engine's public API.
 # Never link VTK::GUISupportQt / RenderingQt (they pull Qt5 into a Qt6 process); VTK draws
-# into a native child window instead (shared/docs/platform.md).
+# into a native child window instead (docs/platform.md).
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel FiltersCore RenderingCore
   RenderingOpenGL2 RenderingUI InteractionStyle)

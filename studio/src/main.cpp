@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  // VTK renders into a native X11 window: the xcb platform is required (platform.md).
+  // VTK renders into a native X11 window: the xcb platform is required (docs/platform.md).
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
   QApplication app(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("Persona"));

@@ -88,7 +88,7 @@ void setData(vtkActor* actor, vtkPolyData* data) {
   vtkPolyDataMapper::SafeDownCast(actor->GetMapper())->SetInputData(data);
 }
 
-// The native window VTK renders into (platform.md's verified recipe).
+// The native window VTK renders into (the recipe of docs/platform.md).
 class VtkWindow : public QWidget {
  public:
   VtkWindow(SceneView::Impl& impl, SceneView* owner);

@@ -51,7 +51,7 @@ struct Options {
   std::uint64_t seed = 7;
 };
 
-// iBUG index standing in for each Bosphorus landmark (file order of formats.md).
+// iBUG index standing in for each Bosphorus landmark (file order of docs/formats.md).
 inline constexpr int kBosphorusFromIbug[22] = {17, 19, 21, 22, 24, 26, 36, 39, 42, 45, 27,
                                                28, 31, 30, 35, 48, 51, 54, 62, 66, 57, 8};
 

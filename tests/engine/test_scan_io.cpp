@@ -21,7 +21,7 @@ template <typename T>
 void put(std::string& s, T v) {
   s.append(reinterpret_cast<const char*>(&v), sizeof v);
 }
-// A 2x3 .bnt written byte by byte as formats.md describes (rows bottom-to-top).
+// A 2x3 .bnt written byte by byte as docs/formats.md describes (rows bottom-to-top).
 std::string handMadeBnt() {
   std::string b;
   put<std::uint16_t>(b, 2);

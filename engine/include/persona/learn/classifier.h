@@ -1,5 +1,5 @@
 #pragma once
-// Per-component classifiers (method.md, "classifiers"; thesis §4.1.6) and the
+// Per-component classifiers (docs/method.md, "Classifiers"; thesis §4.1.6) and the
 // interpretation of their outputs (thesis §4.2, fig. 4.20).
 //
 // Two kinds, both from OpenCV's ml module (kept private to engine/src):

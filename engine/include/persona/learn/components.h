@@ -1,5 +1,5 @@
 #pragma once
-// The five facial components the method learns separately (method.md, "features";
+// The five facial components the method learns separately (docs/method.md, "Features";
 // thesis §4.1.5): the ONE table of components, their anchors, points and class lists.
 //
 // iBUG "right" is the subject's right, which is the image left (persona/core/landmarks.h).

@@ -1,5 +1,5 @@
 #pragma once
-// Per-component features (method.md, "features"; thesis §4.1.5): anchored x, y displacement
+// Per-component features (docs/method.md, "Features"; thesis §4.1.5): anchored x, y displacement
 // of an expression from the same subject's neutral, z-scored with training statistics and
 // projected on a per-component PCA. Rows of a matrix are samples, columns are features.
 #include <Eigen/Core>

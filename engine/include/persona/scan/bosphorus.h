@@ -1,5 +1,5 @@
 #pragma once
-// The Bosphorus 3D face database formats (shared/docs/formats.md): scan names, .bnt depth
+// The Bosphorus 3D face database formats (docs/formats.md): scan names, .bnt depth
 // grids, .lm2/.lm3 landmark files, and a database folder scan.
 #include <filesystem>
 #include <optional>
