@@ -2,6 +2,11 @@
 // show a scan in 3D (compared with a stored baseline) and in the photo, correct a landmark
 // by dragging it with the mouse and by picking in 3D, undo/redo, accept, restart and find
 // every edit again. Screenshots for people: build/tests/studio-screenshots/.
+//
+// Every slot stands alone (any one can run by itself: `test_studio dragLandmarkInPhoto`):
+// init() gives it a new window, no remembered settings, a fresh copy of the work folder and
+// its own workspace file; a slot that needs earlier edits makes them with the same helpers
+// the slots that test those edits use.
 #include <QAction>
 #include <QDockWidget>
 #include <QProcess>
@@ -12,6 +17,7 @@
 #include <QListWidget>
 #include <QPushButton>
 #include <QScreen>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QSortFilterProxyModel>
 #include <QSplitter>
@@ -27,6 +33,7 @@
 #include "main_window.h"
 #include "persona/mask/mask_topology.h"
 #include "persona/prep/work_folder.h"
+#include "persona/scan/contour.h"
 #include "persona/scan/bosphorus.h"
 #include "persona/synth/generator.h"
 #include "persona/workspace/workspace.h"
@@ -97,9 +104,13 @@ class TestStudio : public QObject {
 
   QTemporaryDir tmp_;
   std::filesystem::path root_;
-  QString ws_, db_, work_;
+  QString db_, pristineWork_;
   std::vector<std::string> stems_;
+  // Per slot (init()): its own folder, work folder copy, workspace and window.
+  std::unique_ptr<QTemporaryDir> case_;
+  QString ws_, work_;
   std::unique_ptr<MainWindow> w_;
+  persona::Point3 movedNose_ = persona::Point3::Zero();
 
   std::unique_ptr<MainWindow> makeWindow() {
     auto w = std::make_unique<MainWindow>();
@@ -126,23 +137,154 @@ class TestStudio : public QObject {
     QVERIFY(shot.save(kScreenshots + "/" + name));
   }
 
+  // ---- steps that slots share (each fails the slot on its own checks)
+
+  // Creates this slot's workspace on the database and work folder and waits for the scans;
+  // 'select': then opens bs001_N_N_0 (preprocessed, no edits yet).
+  void openReview(bool select = true) {
+    QVERIFY(w_->createWorkspace(ws_, db_, work_));
+    QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
+    if (!select) return;
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    QVERIFY(w_->session()->scan());
+    QCOMPARE(w_->session()->undoStack()->count(), 0);
+  }
+
+  // Drags the nose tip (landmark 30) in the photo; it snaps to the surface and is stored.
+  void dragNose() {
+    const PointRef nose{PointKind::Landmark, 30};
+    auto* photo = w_->photoView();
+    const QPoint from = viewportPos(nose);
+    QVERIFY(photo->viewport()->rect().contains(from));
+    const QPoint to = from + QPoint(18, 14);
+    QSignalSpy points(w_->session(), &ReviewSession::pointsChanged);
+    QTest::mousePress(photo->viewport(), Qt::LeftButton, {}, from);
+    QCOMPARE(w_->session()->selectedPoint(), nose);
+    for (int k = 1; k <= 6; ++k) QTest::mouseMove(photo->viewport(), from + (to - from) * k / 6);
+    QTest::mouseRelease(photo->viewport(), Qt::LeftButton, {}, to);
+    QCOMPARE(points.count(), 1);
+
+    // Stored in the workspace, snapped to the surface cell under the pointer.
+    const auto expected = w_->session()->scan()->snapPixel({photo->mapToScene(to).x(), photo->mapToScene(to).y()});
+    QVERIFY(expected);
+    const auto review = w_->session()->currentReview();
+    QVERIFY(review.landmarks.count(30));
+    QCOMPARE(review.landmarks.at(30), *expected);
+    const auto* scan = w_->session()->scan();
+    QVERIFY(scan->landmarkCorrected[30]);
+    QCOMPARE(scan->landmarks[30], *expected);
+    QCOMPARE(scan->mask[30], *expected);  // the mask follows its landmark
+    QVERIFY(scan->landmarks[30] != scan->automaticLandmarks[30]);
+    // The marker sits on the snapped cell, near where it was dropped.
+    const QPoint now = viewportPos(nose);
+    QVERIFY2((now - to).manhattanLength() < 12, qPrintable(QString("marker at %1,%2").arg(now.x()).arg(now.y())));
+    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Corrected);
+    movedNose_ = *expected;
+  }
+
+  // Drags contour point 4, checks it is stored as a correction, then undoes it.
+  void dragContourThenUndo() {
+    const PointRef p{PointKind::Contour, 4};
+    auto* photo = w_->photoView();
+    const QPoint from = viewportPos(p);
+    const QPoint to = from + QPoint(-10, 6);
+    QTest::mousePress(photo->viewport(), Qt::LeftButton, {}, from);
+    QTest::mouseMove(photo->viewport(), to);
+    QTest::mouseRelease(photo->viewport(), Qt::LeftButton, {}, to);
+    const auto review = w_->session()->currentReview();
+    QVERIFY(review.contour.count(4));
+    QVERIFY(w_->session()->scan()->contourCorrected[4]);
+    QVERIFY(!w_->session()->scan()->contourCorrected[3]);
+    const auto c = w_->session()->workspace()->corrections().at("bs001_N_N_0");
+    QCOMPARE(c.contour.at(4), persona::Point2(review.contour.at(4).head<2>()));
+    w_->session()->undoStack()->undo();
+    QVERIFY(!w_->session()->currentReview().contour.count(4));
+  }
+
+  // Selects the chin in the photo and Ctrl+clicks the middle of the 3D view.
+  void pickChin() {
+    QTest::mouseClick(w_->photoView()->viewport(), Qt::LeftButton, {}, viewportPos({PointKind::Landmark, 8}));
+    QCOMPARE(w_->session()->selectedPoint(), (PointRef{PointKind::Landmark, 8}));
+    QWidget* vtk = w_->sceneView()->renderWidget();
+    QTest::mouseClick(vtk, Qt::LeftButton, Qt::ControlModifier, vtk->rect().center());
+    const auto review = w_->session()->currentReview();
+    QVERIFY(review.landmarks.count(8));
+    const auto p = review.landmarks.at(8);
+    // The view is frontal on the face: the centre is near the middle of the face.
+    QVERIFY2(std::abs(p.x()) < 25 && std::abs(p.y()) < 30, qPrintable(QString("%1 %2").arg(p.x()).arg(p.y())));
+    const auto cell = w_->session()->scan()->nearestToXY(p.head<2>());
+    QCOMPARE(w_->session()->scan()->cellPoint(*cell), p);  // a surface point
+  }
+
+  // Accepts bs001_N_N_0 by button, rejects bs001_LFAU_12_0 with a reason, accepts
+  // bs002_E_HAPPY_0 by keyboard (moving on by itself) and undoes that acceptance.
+  void decideScans() {
+    QTest::mouseClick(w_->reviewPanel()->acceptButton(), Qt::LeftButton);
+    const int row = rowOf("bs001_N_N_0");
+    QCOMPARE(w_->session()->status(row), ReviewStatus::Accepted);
+    const QModelIndex src = w_->browser()->proxy()->sourceModel()->index(row, 4);
+    QCOMPARE(src.data().toString(), QString("accepted"));
+    // Reject another with a reason, then "next unreviewed" skips both decided scans.
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_LFAU_12_0")));
+    w_->reviewPanel()->reasonBox()->setCurrentText("motion blur");
+    QTest::mouseClick(w_->reviewPanel()->rejectButton(), Qt::LeftButton);
+    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_E_HAPPY_0")));
+    w_->browser()->nextUnreviewed();
+    QCOMPARE(w_->session()->currentRow(), rowOf("bs002_E_HAPPY_0"));
+    // With "then next unreviewed" ticked, a decision moves on by itself.
+    w_->reviewPanel()->advanceBox()->setChecked(true);
+    QTest::keyClick(w_.get(), Qt::Key_Return, Qt::ControlModifier);  // accept
+    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Accepted);
+    QCOMPARE(w_->session()->currentRow(), rowOf("bs002_LFAU_12_0"));
+    w_->session()->undoStack()->undo();  // back to two decisions
+    w_->reviewPanel()->advanceBox()->setChecked(false);
+  }
+
+  using Step = void (TestStudio::*)();
+  // openReview() on bs001_N_N_0, then each step in turn; false as soon as one has failed
+  // (the slot then returns: its own checks would only repeat the failure).
+  bool prepare(std::initializer_list<Step> steps) {
+    openReview();
+    for (Step step : steps) {
+      if (QTest::currentTestFailed()) return false;
+      (this->*step)();
+    }
+    return !QTest::currentTestFailed();
+  }
+
  private slots:
   void initTestCase() {
     QVERIFY(tmp_.isValid());
     root_ = tmp_.path().toStdString();
     db_ = QString::fromStdString((root_ / "db").string());
-    work_ = QString::fromStdString((root_ / "work").string());
-    ws_ = QString::fromStdString((root_ / "review.persona-ws").string());
+    pristineWork_ = QString::fromStdString((root_ / "work").string());
     stems_ = tiny::write(root_ / "db", root_ / "work");
     QCOMPARE(stems_.size(), std::size_t(6));
     // A scan the browser must leave out (a head rotation) and a stray file.
     std::filesystem::copy_file(root_ / "db/bs001/bs001_N_N_0.bnt", root_ / "db/bs001/bs001_YR_R10_0.bnt");
   }
 
-  void rejectsBadWorkspaceWithoutCrashing() {
+  void init() {
+    QSettings().clear();  // no window layout or last workspace remembered from another slot
+    case_ = std::make_unique<QTemporaryDir>();
+    QVERIFY(case_->isValid());
+    const std::filesystem::path dir = case_->path().toStdString();
+    std::filesystem::copy(pristineWork_.toStdString(), dir / "work", std::filesystem::copy_options::recursive);
+    work_ = QString::fromStdString((dir / "work").string());
+    ws_ = QString::fromStdString((dir / "review.persona-ws").string());
     w_ = makeWindow();
     QVERIFY(w_);
-    const QString junk = QString::fromStdString((root_ / "junk.persona-ws").string());
+  }
+
+  void cleanup() {
+    if (w_) w_->close();
+    w_.reset();
+    case_.reset();
+  }
+
+  void rejectsBadWorkspaceWithoutCrashing() {
+    const QString junk = QString::fromStdString((std::filesystem::path(case_->path().toStdString()) / "junk.persona-ws").string());
     QFile f(junk);
     QVERIFY(f.open(QIODevice::WriteOnly));
     f.write(QByteArray(4096, 'x'));
@@ -153,7 +295,7 @@ class TestStudio : public QObject {
     QVERIFY(w_->logPanel()->toPlainText().contains("junk.persona-ws"));
     QVERIFY(!w_->session()->hasWorkspace());
     // A workspace whose database folder has gone: the load fails in the log, not a crash.
-    const QString gone = QString::fromStdString((root_ / "gone.persona-ws").string());
+    const QString gone = QString::fromStdString((std::filesystem::path(case_->path().toStdString()) / "gone.persona-ws").string());
     QVERIFY(w_->createWorkspace(gone, QString::fromStdString((root_ / "no-such-db").string()), {}));
     QTRY_VERIFY(w_->logPanel()->errorCount() > before + 1);
     QVERIFY(w_->logPanel()->toPlainText().contains("no such scan database folder"));
@@ -161,8 +303,8 @@ class TestStudio : public QObject {
   }
 
   void opensWorkspaceAndListsScans() {
-    QVERIFY(w_->createWorkspace(ws_, db_, work_));
-    QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
+    openReview(false);
+    if (QTest::currentTestFailed()) return;
     auto* table = w_->browser()->table();
     QCOMPARE(table->model()->rowCount(), int(stems_.size()));
     // Preprocessed subject 1 has residuals; subject 2 shows "not run".
@@ -182,7 +324,11 @@ class TestStudio : public QObject {
   }
 
   void showsScanIn3DAndPhoto() {
-    // Keyboard: Ctrl+Down from nothing selects the first row.
+    openReview(false);
+    if (QTest::currentTestFailed()) return;
+    // Keyboard: Ctrl+Down from nothing selects the first row (sorted by scan).
+    w_->browser()->table()->sortByColumn(0, Qt::AscendingOrder);
+    QCOMPARE(w_->session()->currentRow(), -1);
     QTest::keyClick(w_.get(), Qt::Key_Down, Qt::ControlModifier);
     QTRY_COMPARE(w_->session()->currentRow(), rowOf(stems_.front()));
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
@@ -197,7 +343,7 @@ class TestStudio : public QObject {
     QVERIFY(inHull > 0);
     QVERIFY(inHull < long(scan->holes.size()));
     QCOMPARE(scan->landmarks.size(), std::size_t(68));
-    QCOMPARE(scan->contour.size(), std::size_t(16));
+    QCOMPARE(scan->contour.size(), std::size_t(persona::kContourPoints));
     QVERIFY(w_->photoView()->pointPixel({PointKind::Landmark, 30}).has_value());
     QVERIFY(w_->photoView()->pointPixel({PointKind::Contour, 15}).has_value());
 
@@ -230,46 +376,22 @@ class TestStudio : public QObject {
   }
 
   void dragLandmarkInPhoto() {
-    const PointRef nose{PointKind::Landmark, 30};
-    auto* photo = w_->photoView();
-    const QPoint from = viewportPos(nose);
-    QVERIFY(photo->viewport()->rect().contains(from));
-    const QPoint to = from + QPoint(18, 14);
-    QSignalSpy points(w_->session(), &ReviewSession::pointsChanged);
-    QTest::mousePress(photo->viewport(), Qt::LeftButton, {}, from);
-    QCOMPARE(w_->session()->selectedPoint(), nose);
-    for (int k = 1; k <= 6; ++k) QTest::mouseMove(photo->viewport(), from + (to - from) * k / 6);
-    QTest::mouseRelease(photo->viewport(), Qt::LeftButton, {}, to);
-    QCOMPARE(points.count(), 1);
-
-    // Stored in the workspace, snapped to the surface cell under the pointer.
-    const auto expected = w_->session()->scan()->snapPixel({photo->mapToScene(to).x(), photo->mapToScene(to).y()});
-    QVERIFY(expected);
-    const auto review = w_->session()->currentReview();
-    QVERIFY(review.landmarks.count(30));
-    QCOMPARE(review.landmarks.at(30), *expected);
-    const auto* scan = w_->session()->scan();
-    QVERIFY(scan->landmarkCorrected[30]);
-    QCOMPARE(scan->landmarks[30], *expected);
-    QCOMPARE(scan->mask[30], *expected);  // the mask follows its landmark
-    QVERIFY(scan->landmarks[30] != scan->automaticLandmarks[30]);
-    // The marker sits on the snapped cell, near where it was dropped.
-    const QPoint now = viewportPos(nose);
-    QVERIFY2((now - to).manhattanLength() < 12, qPrintable(QString("marker at %1,%2").arg(now.x()).arg(now.y())));
-    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Corrected);
+    if (!prepare({&TestStudio::dragNose})) return;
     const auto edits = w_->session()->workspace()->edits("bs001_N_N_0");
     QCOMPARE(edits.size(), std::size_t(1));
-    QCOMPARE(*edits[0].automatic, scan->automaticLandmarks[30]);
+    QCOMPARE(*edits[0].automatic, w_->session()->scan()->automaticLandmarks[30]);
     // A click without a drag only selects.
-    QTest::mouseClick(photo->viewport(), Qt::LeftButton, {}, viewportPos({PointKind::Contour, 4}));
+    QTest::mouseClick(w_->photoView()->viewport(), Qt::LeftButton, {}, viewportPos({PointKind::Contour, 4}));
     QCOMPARE(w_->session()->selectedPoint(), (PointRef{PointKind::Contour, 4}));
     QCOMPARE(w_->session()->workspace()->edits().size(), std::size_t(1));
   }
 
   void undoAndRedo() {
+    if (!prepare({&TestStudio::dragNose})) return;
     auto* stack = w_->session()->undoStack();
     QCOMPARE(stack->count(), 1);
     const auto moved = w_->session()->scan()->landmarks[30];
+    QCOMPARE(moved, movedNose_);
     QAction* undo = w_->findChild<QAction*>("actionUndo");
     QAction* redo = w_->findChild<QAction*>("actionRedo");
     QVERIFY(undo && redo);
@@ -285,40 +407,19 @@ class TestStudio : public QObject {
   }
 
   void dragContourPoint() {
-    const PointRef p{PointKind::Contour, 4};
-    auto* photo = w_->photoView();
-    const QPoint from = viewportPos(p);
-    const QPoint to = from + QPoint(-10, 6);
-    QTest::mousePress(photo->viewport(), Qt::LeftButton, {}, from);
-    QTest::mouseMove(photo->viewport(), to);
-    QTest::mouseRelease(photo->viewport(), Qt::LeftButton, {}, to);
-    const auto review = w_->session()->currentReview();
-    QVERIFY(review.contour.count(4));
-    QVERIFY(w_->session()->scan()->contourCorrected[4]);
-    QVERIFY(!w_->session()->scan()->contourCorrected[3]);
-    const auto c = w_->session()->workspace()->corrections().at("bs001_N_N_0");
-    QCOMPARE(c.contour.at(4), persona::Point2(review.contour.at(4).head<2>()));
-    w_->session()->undoStack()->undo();  // keep the rest of the story about landmarks
-    QVERIFY(!w_->session()->currentReview().contour.count(4));
+    if (!prepare({&TestStudio::dragContourThenUndo})) return;
+    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->workspace()->canRedo());
   }
 
   void pickOnSurfaceIn3D() {
-    // Select the chin in the photo, then Ctrl+click the middle of the 3D view.
-    QTest::mouseClick(w_->photoView()->viewport(), Qt::LeftButton, {}, viewportPos({PointKind::Landmark, 8}));
-    QCOMPARE(w_->session()->selectedPoint(), (PointRef{PointKind::Landmark, 8}));
-    QWidget* vtk = w_->sceneView()->renderWidget();
-    QTest::mouseClick(vtk, Qt::LeftButton, Qt::ControlModifier, vtk->rect().center());
-    const auto review = w_->session()->currentReview();
-    QVERIFY(review.landmarks.count(8));
-    const auto p = review.landmarks.at(8);
-    // The view is frontal on the face: the centre is near the middle of the face.
-    QVERIFY2(std::abs(p.x()) < 25 && std::abs(p.y()) < 30, qPrintable(QString("%1 %2").arg(p.x()).arg(p.y())));
-    const auto cell = w_->session()->scan()->nearestToXY(p.head<2>());
-    QCOMPARE(w_->session()->scan()->cellPoint(*cell), p);  // a surface point
+    if (!prepare({&TestStudio::dragNose, &TestStudio::pickChin})) return;
     QCOMPARE(w_->session()->undoStack()->count(), 2);
+    QCOMPARE(w_->session()->currentReview().landmarks.at(30), movedNose_);  // the first edit stays
   }
 
   void rerunPreprocessingAppliesCorrections() {
+    if (!prepare({&TestStudio::dragNose, &TestStudio::pickChin})) return;
     auto* session = w_->session();
     const auto corrected = session->currentReview().landmarks;
     QVERIFY(corrected.count(30) && corrected.count(8));
@@ -329,9 +430,9 @@ class TestStudio : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(done.count() + failed.count() > 0, 60000);
     QVERIFY2(failed.isEmpty(), failed.isEmpty() ? "" : qPrintable(failed.front().at(1).toString()));
     QTRY_VERIFY_WITH_TIMEOUT(rows.count() > 0, 20000);
-    // The work folder's result now has the corrected points as its landmarks...
+    // This slot's work folder's result now has the corrected points as its landmarks...
     const auto id = persona::ScanId::parse("bs001_N_N_0");
-    const auto r = persona::readScanResult(persona::WorkFolder(root_ / "work").scanFile(id));
+    const auto r = persona::readScanResult(persona::WorkFolder(work_.toStdString()).scanFile(id));
     for (int k : {8, 30}) {
       QVERIFY((r.landmarks[k].head<2>() - corrected.at(k).head<2>()).norm() < 1e-6);
       QVERIFY(std::find(r.corrections.begin(), r.corrections.end(), "landmark " + std::to_string(k)) != r.corrections.end());
@@ -347,28 +448,14 @@ class TestStudio : public QObject {
   }
 
   void acceptAndNavigate() {
-    QTest::mouseClick(w_->reviewPanel()->acceptButton(), Qt::LeftButton);
-    const int row = rowOf("bs001_N_N_0");
-    QCOMPARE(w_->session()->status(row), ReviewStatus::Accepted);
-    const QModelIndex src = w_->browser()->proxy()->sourceModel()->index(row, 4);
-    QCOMPARE(src.data().toString(), QString("accepted"));
-    QCOMPARE(w_->reviewPanel()->history()->count(), 4);  // with the discarded contour move
-    // Reject another with a reason, then "next unreviewed" skips both decided scans.
-    QVERIFY(w_->session()->selectScan(rowOf("bs001_LFAU_12_0")));
-    w_->reviewPanel()->reasonBox()->setCurrentText("motion blur");
-    QTest::mouseClick(w_->reviewPanel()->rejectButton(), Qt::LeftButton);
-    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
-    QVERIFY(w_->session()->selectScan(rowOf("bs001_E_HAPPY_0")));
-    w_->browser()->nextUnreviewed();
-    QCOMPARE(w_->session()->currentRow(), rowOf("bs002_E_HAPPY_0"));
-    // With "then next unreviewed" ticked, a decision moves on by itself.
-    w_->reviewPanel()->advanceBox()->setChecked(true);
-    QTest::keyClick(w_.get(), Qt::Key_Return, Qt::ControlModifier);  // accept
-    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Accepted);
-    QCOMPARE(w_->session()->currentRow(), rowOf("bs002_LFAU_12_0"));
-    w_->session()->undoStack()->undo();  // back to two decisions
-    w_->reviewPanel()->advanceBox()->setChecked(false);
+    if (!prepare({&TestStudio::dragNose, &TestStudio::dragContourThenUndo, &TestStudio::pickChin,
+                  &TestStudio::decideScans}))
+      return;
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    // nose, contour (discarded by the pick that followed its undo), chin, acceptance
+    QCOMPARE(w_->reviewPanel()->history()->count(), 4);
     QVERIFY(w_->session()->selectScan(rowOf("bs002_E_HAPPY_0")));
+    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Automatic);
     // An unpreprocessed scan gets its automatic landmarks from the tracker's .pts file.
     QCOMPARE(w_->session()->scan()->landmarkSource, persona::LandmarkSource::Tracker);
     QCOMPARE(w_->session()->scan()->landmarks.size(), std::size_t(68));
@@ -393,7 +480,9 @@ class TestStudio : public QObject {
   }
 
   void restartFindsEdits() {
-    const auto before = w_->session()->currentReview();
+    if (!prepare({&TestStudio::dragNose, &TestStudio::dragContourThenUndo, &TestStudio::pickChin,
+                  &TestStudio::decideScans}))
+      return;
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
     const auto chin = w_->session()->currentReview().landmarks.at(8);
     const auto nose = w_->session()->currentReview().landmarks.at(30);
@@ -406,6 +495,7 @@ class TestStudio : public QObject {
     QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
     QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Accepted);
     QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
+    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Automatic);
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
     QCOMPARE(w_->session()->scan()->landmarks[30], nose);
     QCOMPARE(w_->session()->scan()->landmarks[8], chin);
@@ -425,17 +515,17 @@ class TestStudio : public QObject {
     QVERIFY(!w_->session()->scan()->landmarkCorrected[8]);
     QCOMPARE(w_->session()->workspace()->checkIntegrity(), std::string("ok"));
     grabMainWindow("main_window_reopened.png");
-    (void)before;
   }
 
   void resetToAutomatic() {
-    QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    if (!prepare({&TestStudio::dragNose})) return;
     QVERIFY(w_->session()->scan()->landmarkCorrected[30]);
     w_->findChild<QAction*>("actionResetAutomatic")->trigger();
     QVERIFY(!w_->session()->scan()->landmarkCorrected[30]);
     QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Automatic);
     w_->session()->undoStack()->undo();
     QVERIFY(w_->session()->scan()->landmarkCorrected[30]);
+    QCOMPARE(w_->session()->scan()->landmarks[30], movedNose_);
   }
 
   void longOperationCanBeCancelled() {
@@ -480,6 +570,7 @@ class TestStudio : public QObject {
     QProcess ldd;
     ldd.start("ldd", {PERSONA_BINARY_DIR "/bin/persona-studio"});
     QVERIFY(ldd.waitForFinished());
+    QCOMPARE(ldd.exitCode(), 0);
     const QString out = QString::fromUtf8(ldd.readAllStandardOutput());
     QVERIFY(out.contains("libQt6Widgets"));
     QVERIFY2(!out.contains("Qt5"), qPrintable(out));
@@ -487,8 +578,7 @@ class TestStudio : public QObject {
 
   void addingAWorkFolderLaterShowsItsResults() {
     // A workspace made before preprocessing ran: the work folder is added afterwards.
-    const QString ws = QString::fromStdString((root_ / "late.persona-ws").string());
-    QVERIFY(w_->createWorkspace(ws, db_, {}));
+    QVERIFY(w_->createWorkspace(ws_, db_, {}));
     QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
     QVERIFY(!w_->session()->rows()[rowOf("bs001_N_N_0")].residual);
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
@@ -500,7 +590,7 @@ class TestStudio : public QObject {
     // Still on the same scan, now with preprocessing's landmarks, contour and mask.
     QCOMPARE(w_->session()->currentRow(), rowOf("bs001_N_N_0"));
     QCOMPARE(w_->session()->scan()->landmarkSource, persona::LandmarkSource::Preprocessing);
-    QCOMPARE(w_->session()->scan()->contour.size(), std::size_t(16));
+    QCOMPARE(w_->session()->scan()->contour.size(), std::size_t(persona::kContourPoints));
     QCOMPARE(w_->session()->workspace()->workFolder().string(), work_.toStdString());
     QVERIFY(w_->session()->addSource(persona::SourceKind::Persona, "/data/actor.persona"));
     QCOMPARE(w_->session()->workspace()->sources(persona::SourceKind::Persona).size(), std::size_t(1));
@@ -512,10 +602,9 @@ class TestStudio : public QObject {
     persona::SynthOptions o;
     o.subjects = 1;
     o.seed = 7;
-    const auto dir = root_ / "synth";
+    const auto dir = std::filesystem::path(case_->path().toStdString()) / "synth";
     persona::generateDatabase(dir, o);
-    const QString ws = QString::fromStdString((root_ / "synth.persona-ws").string());
-    QVERIFY(w_->createWorkspace(ws, QString::fromStdString(dir.string()), {}));
+    QVERIFY(w_->createWorkspace(ws_, QString::fromStdString(dir.string()), {}));
     const std::size_t expected = persona::listScans(dir).scans.size();
     QVERIFY(expected > 20);
     QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), expected, 30000);
