@@ -14,7 +14,7 @@ enum class Category { Neutral, Emotion, LowerAU, UpperAU, CombinedAU, Yaw, Pitch
 std::string_view categoryTag(Category c);
 // Throws InvalidArgument for an unknown tag.
 Category categoryFromTag(std::string_view tag);
-// Rotations and occlusions are excluded from training (docs/method.md, "Scan database and class table").
+// Rotations and occlusions are excluded from training (docs/method.md, section 1).
 bool isExcluded(Category c);
 std::string_view exclusionReason(Category c);
 
