@@ -1,5 +1,7 @@
 #pragma once
 // Helpers shared by the test suites: temporary folders, error expectations, running the CLI.
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QtTest>
 #include <filesystem>
@@ -46,7 +48,15 @@ inline void expectError(const std::function<void()>& fn, const QString& part1,
 struct CliResult {
   int exitCode = -1;
   QString out, err;
+  // stdout parsed as one JSON object (a --json summary); empty when it is not one.
+  QJsonObject json() const { return QJsonDocument::fromJson(out.toUtf8()).object(); }
 };
+
+// The persona tool under test: PERSONA_CLI from CTest, or the build folder's.
+inline QString cliPath() {
+  const QString cli = qEnvironmentVariable("PERSONA_CLI");
+  return cli.isEmpty() ? QStringLiteral(PERSONA_BINARY_DIR "/bin/persona") : cli;
+}
 
 // Runs `program` with arguments in `env`; exit code -1 if it did not start, crashed or
 // timed out (then `err` says which).
@@ -75,11 +85,9 @@ inline CliResult runProgram(
   return r;
 }
 
-// Runs build/bin/persona (PERSONA_CLI from CTest, or the build folder) with arguments.
+// Runs the persona tool (cliPath()) with arguments, stdin closed.
 inline CliResult runCli(const QStringList& args, int timeoutMs = 600000) {
-  QString cli = qEnvironmentVariable("PERSONA_CLI");
-  if (cli.isEmpty()) cli = QStringLiteral(PERSONA_BINARY_DIR "/bin/persona");
-  return runProgram(cli, args, QProcessEnvironment::systemEnvironment(), timeoutMs);
+  return runProgram(cliPath(), args, QProcessEnvironment::systemEnvironment(), timeoutMs);
 }
 
 }  // namespace persona::test
