@@ -53,6 +53,7 @@ persona_add_engine_library(learn
 
 persona_add_engine_library(synth
   SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
+          src/synth/subject.cpp
   DEPENDS scan
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 

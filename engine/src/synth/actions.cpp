@@ -8,13 +8,7 @@
 namespace persona::synth {
 
 namespace {
-enum Sides { Both, Left, Right };
-struct Step {
-  AU au;
-  double intensity;
-  Sides sides = Both;
-};
-using Recipe = std::vector<Step>;
+using enum Sides;
 
 const std::map<std::string, Recipe>& recipes() {
   using A = AU;
@@ -65,14 +59,24 @@ const std::map<std::string, Recipe>& recipes() {
 }
 }  // namespace
 
-Activation sampleActivation(const ScanId& id, const Identity& identity, Rng& rng) {
+const Recipe* recipeOf(const std::string& className) {
   const auto& table = recipes();
-  const auto it = table.find(id.className());
-  if (it == table.end())
+  const auto it = table.find(className);
+  return it == table.end() ? nullptr : &it->second;
+}
+
+Activation sampleActivation(const ScanId& id, const Identity& identity, Rng& rng) {
+  const Recipe* recipe = recipeOf(id.className());
+  if (!recipe)
     throw InvalidArgument("the generator has no recipe for class '" + id.className() + "'");
+  return sampleActivation(*recipe, identity, rng);
+}
+
+Activation sampleActivation(const Recipe& recipe, const Identity& identity, Rng& rng,
+                            bool leakage) {
   Activation act{};
   const double asym = identity.asymmetry + normal(rng, 0.0, 0.05);
-  for (const Step& step : it->second) {
+  for (const Step& step : recipe) {
     const int a = static_cast<int>(step.au);
     const double base = step.intensity * identity.strength[a] *
                         std::clamp(normal(rng, 1.0, 0.12), 0.6, 1.4);
@@ -80,8 +84,9 @@ Activation sampleActivation(const ScanId& id, const Identity& identity, Rng& rng
     if (step.sides != Right) act[a][1] += left;
     if (step.sides != Left) act[a][0] += right;
   }
+  if (!leakage) return act;
   // Leakage: people never perform one AU alone.
-  const double leak = it->second.empty() ? 0.06 : 0.12;
+  const double leak = recipe.empty() ? 0.06 : 0.12;
   for (int k = 0; k < 2; ++k) {
     const int a = static_cast<int>(uniform01(rng) * kAUCount) % kAUCount;
     const double v = uniform(rng, 0.0, leak);

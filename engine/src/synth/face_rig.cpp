@@ -65,6 +65,12 @@ int facsNumber(AU a) {
   return numbers[static_cast<int>(a)];
 }
 
+std::optional<AU> auFromFacs(int number) {
+  for (int a = 0; a < kAUCount; ++a)
+    if (facsNumber(static_cast<AU>(a)) == number) return static_cast<AU>(a);
+  return std::nullopt;
+}
+
 Identity sampleIdentity(Rng& rng) {
   Identity id;
   id.scale = clampNormal(rng, 1.0, 0.04, 0.9, 1.1);

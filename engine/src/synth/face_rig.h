@@ -3,6 +3,7 @@
 // and the FACS displacement fields. Internal to the generator.
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "persona/core/landmarks.h"
@@ -17,6 +18,8 @@ enum class AU : int {
 };
 inline constexpr int kAUCount = static_cast<int>(AU::Count);
 int facsNumber(AU a);
+// The rig's AU with this FACS number, or nullopt.
+std::optional<AU> auFromFacs(int number);
 
 // Intensities per AU and side (0: subject's right, x < 0; 1: subject's left, x > 0).
 using Activation = std::array<std::array<double, 2>, kAUCount>;

@@ -14,6 +14,7 @@
 #include "persona/core/random.h"
 #include "persona/core/version.h"
 #include "render.h"
+#include "subject.h"
 
 namespace persona {
 
@@ -67,16 +68,7 @@ std::uint64_t fnv1a(const std::string& s) {
 }
 
 synth::Identity identityOf(const SynthOptions& o, int subject) {
-  Rng rng(deriveSeed(o.seed, {static_cast<std::uint64_t>(subject), 0x1D}));
-  return synth::sampleIdentity(rng);
-}
-
-Eigen::Matrix3d rotation(double yawDeg, double pitchDeg, double rollDeg) {
-  const double k = 3.14159265358979323846 / 180.0;
-  return (Eigen::AngleAxisd(rollDeg * k, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(yawDeg * k, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(pitchDeg * k, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
+  return synth::subjectIdentity(o.seed, subject);
 }
 
 SyntheticScan makeScan(const SynthOptions& o, const SubjectModel& model, const ScanId& id) {
@@ -89,15 +81,10 @@ SyntheticScan makeScan(const SynthOptions& o, const SubjectModel& model, const S
   SubjectModel::Pose pose;
   if (id.category == Category::Yaw) {
     const double deg = std::stod(id.code.substr(1));
-    pose.head = rotation(id.code[0] == 'L' ? -deg : deg, 0, 0);
-    pose.pivot = Eigen::Vector3d(0.0, -20.0, -100.0);  // the neck, behind the face
+    pose = synth::headPose(id.code[0] == 'L' ? -deg : deg, 0, 0);
   }
   pose.occludeEye = id.category == Category::Occlusion;
-  SubjectModel::Camera camera;
-  camera.rotation = rotation(normal(rng, 0, 1.0), normal(rng, 0, 1.0), normal(rng, 0, 1.5));
-  camera.pixelsPerMm = 2.35 * o.imageWidth / 480.0 * uniform(rng, 0.95, 1.05);
-  camera.principal = Eigen::Vector2d(o.imageWidth * 0.5 + normal(rng, 0, 6),
-                                     o.imageHeight * 0.45 + normal(rng, 0, 5));
+  const SubjectModel::Camera camera = synth::sampleCamera(o.imageWidth, o.imageHeight, rng);
 
   synth::RenderSettings settings;
   settings.cellSize = o.cellSize;

@@ -88,6 +88,20 @@ Eigen::Vector3d SubjectModel::pose(const Activation& act, const Pose& p, double 
 void SubjectModel::render(const Activation& act, const Pose& p, const Camera& camera,
                           const RenderSettings& settings, Rng& rng, BntGrid& grid,
                           RgbImage& image) const {
+  draw(act, p, camera, settings, &rng, &grid, image);
+}
+
+void SubjectModel::renderPhoto(const Activation& act, const Pose& p, const Camera& camera,
+                               int width, int height, RgbImage& image) const {
+  RenderSettings settings;
+  settings.imageWidth = width;
+  settings.imageHeight = height;
+  draw(act, p, camera, settings, nullptr, nullptr, image);
+}
+
+void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& camera,
+                        const RenderSettings& settings, Rng* rng_, BntGrid* gridOut,
+                        RgbImage& image) const {
   // Scratch buffers live per thread: allocating them per scan made page faults and
   // zero-filling a third of the generator's time (perf).
   struct Scratch {
@@ -112,14 +126,17 @@ void SubjectModel::render(const Activation& act, const Pose& p, const Camera& ca
       verts[k] = {q, albedo_[k], static_cast<float>(eye_[k])};
     }
 
-  // Depth grid layout: fixed extent around the face.
+  // Depth grid layout: fixed extent around the face (a scratch grid when only the photo is
+  // wanted: its rasterisation is skipped).
+  BntGrid scratchGrid;
+  BntGrid& grid = gridOut ? *gridOut : scratchGrid;
   const double cs = settings.cellSize;
   // Tall enough for the chin of a fully dropped jaw (AU27) on a large subject.
   const double gx0 = -92.0, gx1 = 92.0, gy0 = -128.0, gy1 = 106.0;
   grid.cols = static_cast<int>(std::floor((gx1 - gx0) / cs)) + 1;
   grid.rows = static_cast<int>(std::floor((gy1 - gy0) / cs)) + 1;
   grid.zmin = kZmin;
-  const std::size_t cells = grid.size();
+  const std::size_t cells = gridOut ? grid.size() : 0;
   std::vector<double>& zbuf = scratch.zbuf;
   zbuf.assign(cells, -std::numeric_limits<double>::infinity());
   std::vector<char>& cellOk = scratch.cellOk;
@@ -156,7 +173,7 @@ void SubjectModel::render(const Activation& act, const Pose& p, const Camera& ca
     const bool open = seamQuad && (std::max({A.p.y(), B.p.y(), C.p.y()}) -
                                    std::min({A.p.y(), B.p.y(), C.p.y()})) > 1.6;
     const bool steep = nz < 0.28;
-    if (nz > 0.0) {
+    if (nz > 0.0 && gridOut) {
       // Scanner grid.
       auto toCell = [&](const Eigen::Vector3d& q) {
         return Eigen::Vector2d((q.x() - gx0) / cs + 0.5, (gy1 - q.y()) / cs + 0.5);
@@ -204,6 +221,8 @@ void SubjectModel::render(const Activation& act, const Pose& p, const Camera& ca
       drawTriangle(r, d, dr, seam_[k]);
     }
 
+  if (!gridOut) return;
+  Rng& rng = *rng_;
   // Scanner artefacts: random dropouts, a few blobs, specular eyes.
   std::vector<char>& hole = scratch.hole;
   hole.assign(cells, 0);

@@ -37,8 +37,14 @@ class SubjectModel {
   Eigen::Vector3d pose(const Activation& act, const Pose& pose, double x, double y) const;
   void render(const Activation& act, const Pose& pose, const Camera& camera,
               const RenderSettings& settings, Rng& rng, BntGrid& grid, RgbImage& image) const;
+  // The photo alone (no depth grid, no scanner artefacts: draws nothing random).
+  void renderPhoto(const Activation& act, const Pose& pose, const Camera& camera, int width,
+                   int height, RgbImage& image) const;
 
  private:
+  // grid == nullptr: the photo only (rng is then not used).
+  void draw(const Activation& act, const Pose& pose, const Camera& camera,
+            const RenderSettings& settings, Rng* rng, BntGrid* grid, RgbImage& image) const;
   FaceRig rig_;
   int nx_ = 0, ny_ = 0;
   double x0_ = -96.0, y1_ = 108.0, step_ = 1.0;
