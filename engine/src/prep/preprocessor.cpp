@@ -55,6 +55,23 @@ ScanInputs readScanInputs(const ScanFiles& f) {
 
 // ---------------------------------------------------------------- one scan
 
+MaskRegistration registerMaskToStandard(const Points3& mask, const MaskTopology& topology) {
+  Points3 stableScan, stableK0;
+  for (int k : MaskTopology::kStablePoints) {
+    if (k >= static_cast<int>(mask.size()) || k >= topology.vertexCount())
+      throw InvalidArgument("the mask lacks stable point " + std::to_string(k));
+    stableScan.push_back(mask[k]);
+    stableK0.push_back(topology.neutral()[k]);
+  }
+  const ProcrustesFit<3> fit = procrustes(stableScan, stableK0);
+  MaskRegistration reg;
+  reg.mask_from_scan = fit.to_from_from;
+  reg.rms = fit.rms;
+  reg.registered.reserve(mask.size());
+  for (const auto& p : mask) reg.registered.push_back(reg.mask_from_scan.apply(p));
+  return reg;
+}
+
 Preprocessor::Preprocessor(PreprocessOptions options, const MaskTopology& mask)
     : options_(std::move(options)), mask_(mask) {
   options_.Check();
@@ -201,20 +218,14 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
   }
 
   // 6. Registration to K0 on the six stable points.
-  Points3 stableScan, stableK0;
-  for (int k : MaskTopology::kStablePoints) {
-    stableScan.push_back(r.mask[k]);
-    stableK0.push_back(mask_.neutral()[k]);
-  }
   {
-    const ProcrustesFit<3> fit = procrustes(stableScan, stableK0);
-    r.mask_from_scan = fit.to_from_from;
-    r.maskRms = fit.rms;
-    r.maskRegistered.reserve(r.mask.size());
-    for (const auto& p : r.mask) r.maskRegistered.push_back(r.mask_from_scan.apply(p));
-    if (fit.rms > options_.maxMaskRms)
+    MaskRegistration reg = registerMaskToStandard(r.mask, mask_);
+    r.mask_from_scan = reg.mask_from_scan;
+    r.maskRms = reg.rms;
+    r.maskRegistered = std::move(reg.registered);
+    if (reg.rms > options_.maxMaskRms)
       flag(r, "mask_registration",
-           "stable points fit K0 with rms " + std::to_string(fit.rms) + " mm (above " +
+           "stable points fit K0 with rms " + std::to_string(reg.rms) + " mm (above " +
                std::to_string(options_.maxMaskRms) + ")",
            true);
   }

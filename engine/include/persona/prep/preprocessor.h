@@ -37,6 +37,18 @@ struct PreprocessOptions {
   void Check() const;                     // InvalidArgument for impossible values
 };
 
+// A control mask registered to the standard mask K0 (thesis §4.1.4): the similarity
+// (Procrustes, no reflection) that takes its six stable points onto K0's.
+struct MaskRegistration {
+  Similarity3 mask_from_scan;  // from the mask's own frame into the mask frame
+  double rms = 0.0;            // mm in the mask frame, over the six stable points
+  Points3 registered;          // every vertex of the mask, mask frame
+};
+// `mask` holds one 3D point per vertex of `topology` (vertex i < 68 is iBUG point i), in any
+// frame in mm; InvalidArgument when it has fewer vertices than the stable points need.
+MaskRegistration registerMaskToStandard(const Points3& mask,
+                                        const MaskTopology& topology = MaskTopology::standard());
+
 // The inputs of one scan, already read (tests and the studio build them in memory).
 struct ScanInputs {
   ScanId id;
