@@ -4,12 +4,12 @@
 #include <cctype>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <set>
 
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/track/follow.h"
+#include "persona/track/video_writer.h"
 
 namespace persona {
 
@@ -89,28 +89,22 @@ int writeOverlay(const Track& track, const std::filesystem::path& videoIn,
   const std::set<int> wanted(options.frames.begin(), options.frames.end());
   const int last = wanted.empty() ? (info.frameCount > 0 ? info.frameCount - 1 : 1 << 30) : *wanted.rbegin();
   const bool asVideo = isVideoPath(out);
-  cv::VideoWriter writer;
-  if (asVideo) {
-    if (out.has_parent_path()) ensureDirectory(out.parent_path());
-    std::string ext = out.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    const int fourcc = ext == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                                     : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-    if (!writer.open(out.string(), fourcc, info.fps, cv::Size(info.width, info.height)))
-      throw IoError("cannot write this video file (OpenCV videoio)", out);
-  } else {
+  std::unique_ptr<VideoFileWriter> writer;
+  if (asVideo)
+    writer = std::make_unique<VideoFileWriter>(out, info.fps, info.width, info.height);
+  else
     ensureDirectory(out);
-  }
   RgbImage frame;
   int written = 0;
-  cv::Mat bgr;
   for (int index = 0; index <= last && reader->read(frame); ++index) {
-    progress.throwIfCancelled();
+    if (progress.cancelled()) {
+      if (writer) writer->finish();  // the frames written so far are kept
+      throw Cancelled();
+    }
     if (!wanted.empty() && !wanted.count(index)) continue;
     drawTrackFrame(frame, track, index);
     if (asVideo) {
-      cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC3, frame.rgb.data()), bgr, cv::COLOR_RGB2BGR);
-      writer.write(bgr);
+      writer->write(frame);
     } else {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%06d.png", index);
@@ -119,6 +113,7 @@ int writeOverlay(const Track& track, const std::filesystem::path& videoIn,
     ++written;
     progress.report(std::min(1.0, (index + 1.0) / (last + 1.0)), "frame " + std::to_string(index));
   }
+  if (writer) writer->finish();
   return written;
 }
 
