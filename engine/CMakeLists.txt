@@ -54,8 +54,8 @@ persona_add_engine_library(learn
 
 persona_add_engine_library(synth
   SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
-          src/synth/subject.cpp
-  DEPENDS scan
+          src/synth/subject.cpp src/synth/performance.cpp
+  DEPENDS prep track
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 # Point-cloud export through PCL's writers (pcl_io: its VTK libraries come in at link time

@@ -48,3 +48,5 @@ persona_add_test(test_cli_learn_synth SOURCES cli/test_cli_learn_synth.cpp
 add_dependencies(test_cli_learn_synth persona)
 persona_add_test(test_cloud_export SOURCES engine/test_cloud_export.cpp
                  LIBS persona_io persona_synth persona_pcl_io LABELS engine)
+persona_add_test(test_synth_performance SOURCES engine/test_synth_performance.cpp
+                 LIBS persona_synth LABELS engine)
