@@ -50,3 +50,9 @@ persona_add_test(test_cloud_export SOURCES engine/test_cloud_export.cpp
                  LIBS persona_io persona_synth persona_pcl_io LABELS engine)
 persona_add_test(test_synth_performance SOURCES engine/test_synth_performance.cpp
                  LIBS persona_synth LABELS engine)
+persona_add_test(test_cli_synth_performance SOURCES cli/test_cli_synth_performance.cpp
+                 LIBS persona_track LABELS cli)
+add_dependencies(test_cli_synth_performance persona)
+persona_add_test(test_synth_performance_tracked SOURCES cli/test_synth_performance_tracked.cpp
+                 LIBS persona_track LABELS "cli;slow" TIMEOUT 900)
+add_dependencies(test_synth_performance_tracked persona)

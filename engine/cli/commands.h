@@ -20,6 +20,7 @@ void registerBenchTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& co
 void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerClassify(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerSynthPerformance(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -37,6 +38,7 @@ inline std::vector<Registrar> allCommands() {
       &registerTrain,
       &registerClassify,
       &registerBenchTrain,
+      &registerSynthPerformance,
   };
 }
 
