@@ -37,6 +37,18 @@ struct JsonFields {
     if (!j.is_string()) fail(field, "not a string");
     return j.get<std::string>();
   }
+  // A "version" field: VersionError naming both versions when it is above `known` (what
+  // this software reads), "must be at least 1" below 1.
+  int version(const nlohmann::json& j, int known, const std::string& formatName) const {
+    const int v = integer(j, "version");
+    if (v > known)
+      throw VersionError("written by a newer version (" + formatName + " format version " +
+                             std::to_string(v) + ", this software reads up to " +
+                             std::to_string(known) + ")",
+                         file, -1, "version");
+    if (v < 1) fail("version", "must be at least 1");
+    return v;
+  }
   std::vector<double> numbers(const nlohmann::json& j, const std::string& field) const {
     if (!j.is_array()) fail(field, "not a list");
     std::vector<double> out;

@@ -205,15 +205,7 @@ PerformanceScript parsePerformanceScript(const std::string& text, const std::str
       rd.fail(key, "unknown field (expected format, version, fps, duration, events)");
   if (j.contains("format") && rd.string(j["format"], "format") != "persona-performance-script")
     rd.fail("format", "expected \"persona-performance-script\"");
-  if (j.contains("version")) {
-    const int version = rd.integer(j["version"], "version");
-    if (version > PerformanceScript::kFormatVersion)
-      throw VersionError("written by a newer version (script format version " +
-                             std::to_string(version) + ", this software reads up to " +
-                             std::to_string(PerformanceScript::kFormatVersion) + ")",
-                         file, -1, "version");
-    if (version < 1) rd.fail("version", "must be at least 1");
-  }
+  if (j.contains("version")) rd.version(j["version"], PerformanceScript::kFormatVersion, "script");
   PerformanceScript s;
   if (j.contains("fps")) s.fps = rd.number(j["fps"], "fps");
   if (j.contains("duration")) s.duration = rd.number(j["duration"], "duration");

@@ -161,13 +161,7 @@ Track parseTrack(const std::string& text, const std::string& file) {
   const Reader rd{file};
   if (!j.is_object() || !j.contains("format") || j["format"] != kFormat)
     throw FormatError("not a landmark track (format is not 'persona-track')", file);
-  const int version = rd.integer(rd.at(j, "version", ""), "version");
-  if (version > Track::kFormatVersion)
-    throw VersionError("written by a newer version (track format version " +
-                           std::to_string(version) + ", this software reads up to " +
-                           std::to_string(Track::kFormatVersion) + ")",
-                       file, -1, "version");
-  if (version < 1) rd.fail("version", "must be at least 1");
+  rd.version(rd.at(j, "version", ""), Track::kFormatVersion, "track");
   Track t;
   t.tracker = rd.string(rd.at(j, "tracker", ""), "tracker");
   const json& v = rd.at(j, "video", "");
