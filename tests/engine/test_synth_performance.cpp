@@ -2,7 +2,9 @@
 // AUs move and nothing else, the same person as in the scan database, paired frames of two
 // subjects, script errors, the truth mask against preprocessing, and the video.
 #include <QtTest>
+#include <atomic>
 #include <cmath>
+#include <memory>
 #include <set>
 
 #include "persona/core/classes.h"
@@ -377,6 +379,25 @@ class TestSynthPerformance : public QObject {
     diff /= static_cast<double>(first.rgb.size());
     QVERIFY2(diff < 4.0,
              qPrintable(QString("mean JPEG error %1").arg(diff)));  // the picture, not another
+  }
+
+  void cancelledVideoKeepsTheFramesRendered() {
+    PerformanceScript s;
+    s.events = {makeEvent("UFAU_1", 1.0, 1.2, 1.5, 1.7)};
+    const SyntheticPerformer p(s, subject(0));
+    auto cancel = std::make_shared<std::atomic<bool>>(false);
+    const Progress progress([cancel](double, const std::string&) { cancel->store(true); }, cancel);
+    QTemporaryDir dir;
+    const std::filesystem::path file = dir.filePath("cut.avi").toStdString();
+    const PerformanceVideo v =
+        writePerformanceVideo(file, p, 1, progress);  // cancelled after one batch
+    QVERIFY(v.cancelled);
+    QVERIFY(v.frames > 0 && v.frames < p.frameCount());
+    auto reader = openVideo(file);
+    RgbImage frame;
+    int decoded = 0;
+    while (reader->read(frame)) ++decoded;
+    QCOMPARE(decoded, v.frames);
   }
 };
 
