@@ -28,6 +28,7 @@ persona_add_engine_library(mask
 persona_add_engine_library(track
   SOURCES src/track/track.cpp src/track/importers.cpp src/track/filter.cpp
           src/track/plugin.cpp src/track/follow.cpp src/track/overlay.cpp
+          src/track/video_writer.cpp
   DEPENDS geometry
   PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_videoio)
 target_compile_definitions(persona_track PRIVATE
@@ -54,7 +55,8 @@ persona_add_engine_library(learn
 
 persona_add_engine_library(synth
   SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
-  DEPENDS scan
+          src/synth/subject.cpp src/synth/performance.cpp
+  DEPENDS prep track
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 # Point-cloud export through PCL's writers (pcl_io: its VTK libraries come in at link time

@@ -64,3 +64,11 @@ if(TARGET persona-studio)
   target_compile_definitions(test_install PRIVATE PERSONA_INSTALLS_STUDIO)
   add_dependencies(test_install persona-studio)
 endif()
+persona_add_test(test_synth_performance SOURCES engine/test_synth_performance.cpp
+                 LIBS persona_synth LABELS engine)
+persona_add_test(test_cli_synth_performance SOURCES cli/test_cli_synth_performance.cpp
+                 LIBS persona_track LABELS cli)
+add_dependencies(test_cli_synth_performance persona)
+persona_add_test(test_synth_performance_tracked SOURCES cli/test_synth_performance_tracked.cpp
+                 LIBS persona_track LABELS "cli;slow" TIMEOUT 900)
+add_dependencies(test_synth_performance_tracked persona)
