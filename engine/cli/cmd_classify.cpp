@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "persona/core/error.h"
 #include "persona/core/pts.h"
 #include "persona/learn/model.h"
 
@@ -19,6 +20,14 @@ int run(Command& c, const Options& o) {
   const FrameClassifier fc(model, o.model);
   const Points2 pts = readPts(o.pts);
   const Points2 neutral = readPts(o.neutral);
+  if (!o.registered)
+    for (const auto& [frame, file] : {std::pair{&pts, &o.pts}, std::pair{&neutral, &o.neutral}}) {
+      try {
+        registerToReference(*frame, model.reference);
+      } catch (const DataError& e) {
+        throw DataError(e.message(), *file);  // name the frame that cannot be used
+      }
+    }
   const auto results = o.registered ? fc.classifyRegistered(pts, neutral) : fc.classifyImage(pts, neutral);
   nlohmann::json comps = nlohmann::json::array();
   for (const auto& r : results) {

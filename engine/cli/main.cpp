@@ -1,10 +1,32 @@
 // persona: the command-line tool over the engine, one subcommand per stage.
+#include <cctype>
 #include <iostream>
 
 #include "commands.h"
 #include "common.h"
 #include "persona/core/error.h"
 #include "persona/core/version.h"
+
+namespace {
+// An engine InvalidArgument names the options member ("restarts", "thresholds.l1"); on the
+// command line the user knows it as a flag. camelCase → --kebab-case when the subcommand
+// has such a flag ("handNoise2D" → --hand-noise-2d), else the member name as it is.
+std::string usageMessage(CLI::App& app, const persona::InvalidArgument& e) {
+  std::string member = e.field();
+  if (const auto dot = member.rfind('.'); dot != std::string::npos) member = member.substr(dot + 1);
+  std::string flag = "--";
+  for (std::size_t i = 0; i < member.size(); ++i) {
+    const unsigned char ch = static_cast<unsigned char>(member[i]);
+    const bool boundary = i > 0 && (std::isupper(ch) || (std::isdigit(ch) && std::isalpha(
+                                                             static_cast<unsigned char>(member[i - 1]))));
+    if (boundary && !(std::isupper(ch) && std::isdigit(static_cast<unsigned char>(member[i - 1]))))
+      flag += '-';
+    flag += static_cast<char>(std::tolower(ch));
+  }
+  if (member.empty() || !app.get_option_no_throw(flag)) return e.what();
+  return persona::formatError(e.message(), e.file(), e.line(), flag);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace persona::cli;
@@ -28,9 +50,11 @@ int main(int argc, char** argv) {
       std::cerr << "persona " << c->app->get_name() << ": cancelled" << std::endl;
       return kCancelled;
     } catch (const persona::InvalidArgument& e) {
-      std::cerr << "persona " << c->app->get_name() << ": " << e.what() << std::endl;
+      // Only values of the command line reach the engine's option checks.
+      std::cerr << "persona " << c->app->get_name() << ": " << usageMessage(*c->app, e) << std::endl;
       return kUsage;
     } catch (const persona::Error& e) {
+      // DataError, FormatError, IoError, PluginError: the command could not do its work.
       std::cerr << "persona " << c->app->get_name() << ": " << e.what() << std::endl;
       return kFailed;
     } catch (const std::exception& e) {

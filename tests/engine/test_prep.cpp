@@ -431,7 +431,7 @@ class TestPrep : public QObject {
     QVERIFY_THROWS_EXCEPTION(InvalidArgument, Preprocessor{o});
     ContourOptions c;
     c.rays = 2;
-    QVERIFY_THROWS_EXCEPTION(InvalidArgument, c.Check());
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, c.check());
   }
 };
 

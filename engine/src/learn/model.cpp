@@ -218,13 +218,18 @@ const std::vector<int>& stablePoints() {
 Similarity2 registerToReference(const Points2& image, const Points2& reference) {
   if (image.size() < static_cast<std::size_t>(ibug::kCount) ||
       reference.size() < static_cast<std::size_t>(ibug::kCount))
-    throw InvalidArgument("registration needs 68 landmarks, got " + std::to_string(image.size()));
+    throw DataError("registration needs 68 landmarks, got " + std::to_string(image.size()));
   Points2 from, to;
   for (int i : stablePoints()) {
     from.emplace_back(image[i].x(), -image[i].y());
     to.push_back(reference[i]);
   }
-  return procrustes(from, to).to_from_from;
+  try {
+    return procrustes(from, to).to_from_from;
+  } catch (const InvalidArgument& e) {
+    // Coinciding or non-finite stable points: a fault of the frame, not of the caller.
+    throw DataError("the frame cannot be registered on its stable points: " + e.message());
+  }
 }
 
 FrameClassifier::FrameClassifier(const Model& model, const std::string& source) : model_(model) {

@@ -12,15 +12,15 @@
 namespace persona {
 
 void TrainOptions::check() const {
-  if (restarts < 1) throw InvalidArgument("--restarts must be at least 1");
-  if (!(pcaVariance > 0.0 && pcaVariance <= 1.0)) throw InvalidArgument("--pca-variance must be in (0, 1]");
-  if (!(testFraction >= 0.0 && testFraction < 1.0)) throw InvalidArgument("--test-fraction must be in [0, 1)");
-  if (!(validationFraction >= 0.0 && validationFraction < 1.0))
-    throw InvalidArgument("--validation-fraction must be in [0, 1)");
-  if (minClassSamples < 1) throw InvalidArgument("minimum class samples must be at least 1");
-  if (!(thresholds.l1 >= -1.0 && thresholds.l1 <= 1.0)) throw InvalidArgument("--l1 must be in [-1, 1]");
-  if (!(thresholds.l2 >= 0.0 && thresholds.l2 <= 1.0)) throw InvalidArgument("--l2 must be in [0, 1]");
-  if (maxEpochs < 1) throw InvalidArgument("--max-epochs must be at least 1");
+  PERSONA_CHECK_OPTION(restarts, restarts >= 1, "must be at least 1");
+  PERSONA_CHECK_OPTION(pcaVariance, pcaVariance > 0.0 && pcaVariance <= 1.0, "must be in (0, 1]");
+  PERSONA_CHECK_OPTION(testFraction, testFraction >= 0.0 && testFraction < 1.0, "must be in [0, 1)");
+  PERSONA_CHECK_OPTION(validationFraction, validationFraction >= 0.0 && validationFraction < 1.0,
+                       "must be in [0, 1)");
+  PERSONA_CHECK_OPTION(minClassSamples, minClassSamples >= 1, "must be at least 1");
+  PERSONA_CHECK_OPTION(thresholds.l1, thresholds.l1 >= -1.0 && thresholds.l1 <= 1.0, "must be in [-1, 1]");
+  PERSONA_CHECK_OPTION(thresholds.l2, thresholds.l2 >= 0.0 && thresholds.l2 <= 1.0, "must be in [0, 1]");
+  PERSONA_CHECK_OPTION(maxEpochs, maxEpochs >= 1, "must be at least 1");
 }
 
 Dataset buildDataset(const std::vector<ScanResult>& results) {
@@ -112,8 +112,8 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   TrainReport& rep = out.report;
   rep.notes = data.notes;
   if (data.neutrals.size() < 2)
-    throw InvalidArgument("training needs at least two subjects with a neutral scan, found " +
-                          std::to_string(data.neutrals.size()));
+    throw DataError("training needs at least two subjects with a neutral scan, found " +
+                    std::to_string(data.neutrals.size()));
 
   // Subject split: test, validation, training.
   std::vector<int> subjects;
@@ -280,8 +280,8 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
     sub.report(1.0, comp.name);
   }
   if (m.components.empty())
-    throw InvalidArgument("no component could be trained: " +
-                          (rep.notes.empty() ? std::string("no usable scans") : rep.notes.back()));
+    throw DataError("no component could be trained: " +
+                    (rep.notes.empty() ? std::string("no usable scans") : rep.notes.back()));
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

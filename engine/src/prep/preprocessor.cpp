@@ -14,14 +14,14 @@
 
 namespace persona {
 
-void PreprocessOptions::Check() const {
-  contour.Check();
-  if (minRegistrationPoints < 3)
-    throw InvalidArgument("minRegistrationPoints must be >= 3 (a 2D similarity needs 2, 3 to check it)");
-  if (!(maxRegistrationResidual > 0 && maxRegistrationResidual <= 1))
-    throw InvalidArgument("maxRegistrationResidual must be in (0, 1]");
-  if (!(maxMaskRms > 0)) throw InvalidArgument("maxMaskRms must be > 0");
-  if (maxHolesLeft < 0) throw InvalidArgument("maxHolesLeft must be >= 0");
+void PreprocessOptions::check() const {
+  contour.check();
+  PERSONA_CHECK_OPTION(minRegistrationPoints, minRegistrationPoints >= 3,
+                       "must be at least 3 (a 2D similarity needs 2, 3 to check it)");
+  PERSONA_CHECK_OPTION(maxRegistrationResidual,
+                       maxRegistrationResidual > 0 && maxRegistrationResidual <= 1, "must be in (0, 1]");
+  PERSONA_CHECK_OPTION(maxMaskRms, maxMaskRms > 0, "must be positive");
+  PERSONA_CHECK_OPTION(maxHolesLeft, maxHolesLeft >= 0, "must not be negative");
 }
 
 // ---------------------------------------------------------------- reading
@@ -47,7 +47,7 @@ ScanInputs readScanInputs(const ScanFiles& f) {
   in.lm2File = need(f, f.lm2, ".lm2", "2D landmark file (.lm2)").string();
   in.lm2 = readLm2(f.lm2);
   in.lm3 = readLm3(need(f, f.lm3, ".lm3", "3D landmark file (.lm3)")).points;
-  in.ptsFile = need(f, f.pts, ".pts", "iBUG landmark file (.pts; run a tracker or give --landmarks)").string();
+  in.ptsFile = need(f, f.pts, ".pts", "iBUG landmark file (.pts; run a tracker or give a landmarks folder)").string();
   in.pts = readPts(f.pts, ibug::kCount);
   readImageSize(need(f, f.png, ".png", "image (.png)"), in.imageWidth, in.imageHeight);
   return in;
@@ -57,7 +57,7 @@ ScanInputs readScanInputs(const ScanFiles& f) {
 
 Preprocessor::Preprocessor(PreprocessOptions options, const MaskTopology& mask)
     : options_(std::move(options)), mask_(mask) {
-  options_.Check();
+  options_.check();
   for (int k : MaskTopology::kStablePoints)
     if (k >= mask_.vertexCount()) throw InvalidArgument("mask lacks a stable point");
 }

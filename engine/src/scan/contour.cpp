@@ -9,11 +9,11 @@
 
 namespace persona {
 
-void ContourOptions::Check() const {
-  if (!(frontMargin >= 0) || !(backMargin > 0))
-    throw InvalidArgument("contour depth margins must be >= 0 (front) and > 0 (back)");
-  if (rays < 3 || rays > 360) throw InvalidArgument("contour rays must be 3..360");
-  if (minComponentCells < 1) throw InvalidArgument("contour minComponentCells must be >= 1");
+void ContourOptions::check() const {
+  PERSONA_CHECK_OPTION(frontMargin, frontMargin >= 0, "must not be negative");
+  PERSONA_CHECK_OPTION(backMargin, backMargin > 0, "must be positive");
+  PERSONA_CHECK_OPTION(rays, rays >= 3 && rays <= 360, "must be 3..360");
+  PERSONA_CHECK_OPTION(minComponentCells, minComponentCells >= 1, "must be at least 1");
 }
 
 namespace {
@@ -26,7 +26,7 @@ FaceContour failed(std::string why) {
 
 FaceContour estimateContour(const DepthMap& map, const Point3& noseTip, double zOuterBrow,
                             const ContourOptions& options) {
-  options.Check();
+  options.check();
   const BntGrid& g = map.grid();
   const double zHigh = noseTip.z() + options.frontMargin;
   const double zLow = zOuterBrow - options.backMargin;

@@ -20,20 +20,17 @@ namespace persona {
 using synth::SubjectModel;
 
 void SynthOptions::check() const {
-  auto require = [](bool ok, const char* option, const std::string& what) {
-    if (!ok) throw InvalidArgument(what, "", -1, option);
-  };
-  require(subjects >= 1 && subjects <= 999, "--subjects", "must be 1..999");
-  require(ptsNoise >= 0 && std::isfinite(ptsNoise), "--pts-noise", "must be >= 0");
-  require(handNoise2D >= 0 && std::isfinite(handNoise2D), "--hand-noise-2d", "must be >= 0");
-  require(handNoise3D >= 0 && std::isfinite(handNoise3D), "--hand-noise-3d", "must be >= 0");
-  require(cellSize >= 0.4 && cellSize <= 3.0, "--cell-size", "must be 0.4..3 mm");
-  require(imageWidth >= 200 && imageWidth <= 4000, "--image-width", "must be 200..4000");
-  require(imageHeight >= 200 && imageHeight <= 4000, "--image-height", "must be 200..4000");
-  require(dropoutRate >= 0 && dropoutRate < 0.5, "--dropout", "must be in [0, 0.5)");
-  require(missingLandmarkRate >= 0 && missingLandmarkRate <= 1, "--missing-landmarks",
-          "must be in [0, 1]");
-  require(pngCompression >= 0 && pngCompression <= 9, "--png-compression", "must be 0..9");
+  PERSONA_CHECK_OPTION(subjects, subjects >= 1 && subjects <= 999, "must be 1..999");
+  PERSONA_CHECK_OPTION(ptsNoise, ptsNoise >= 0 && std::isfinite(ptsNoise), "must be >= 0");
+  PERSONA_CHECK_OPTION(handNoise2D, handNoise2D >= 0 && std::isfinite(handNoise2D), "must be >= 0");
+  PERSONA_CHECK_OPTION(handNoise3D, handNoise3D >= 0 && std::isfinite(handNoise3D), "must be >= 0");
+  PERSONA_CHECK_OPTION(cellSize, cellSize >= 0.4 && cellSize <= 3.0, "must be 0.4..3 mm");
+  PERSONA_CHECK_OPTION(imageWidth, imageWidth >= 200 && imageWidth <= 4000, "must be 200..4000");
+  PERSONA_CHECK_OPTION(imageHeight, imageHeight >= 200 && imageHeight <= 4000, "must be 200..4000");
+  PERSONA_CHECK_OPTION(dropoutRate, dropoutRate >= 0 && dropoutRate < 0.5, "must be in [0, 0.5)");
+  PERSONA_CHECK_OPTION(missingLandmarkRate, missingLandmarkRate >= 0 && missingLandmarkRate <= 1,
+                       "must be in [0, 1]");
+  PERSONA_CHECK_OPTION(pngCompression, pngCompression >= 0 && pngCompression <= 9, "must be 0..9");
 }
 
 std::vector<ScanId> scanPlan(int subject, const SynthOptions& options) {

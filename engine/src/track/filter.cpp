@@ -8,10 +8,9 @@
 namespace persona {
 
 void OneEuroOptions::check() const {
-  if (!(minCutoff > 0)) throw InvalidArgument("one-euro min cutoff must be positive", {}, -1, "min_cutoff");
-  if (!(beta >= 0)) throw InvalidArgument("one-euro beta must not be negative", {}, -1, "beta");
-  if (!(derivativeCutoff > 0))
-    throw InvalidArgument("one-euro derivative cutoff must be positive", {}, -1, "d_cutoff");
+  PERSONA_CHECK_OPTION(minCutoff, minCutoff > 0, "must be positive");
+  PERSONA_CHECK_OPTION(beta, beta >= 0, "must not be negative");
+  PERSONA_CHECK_OPTION(derivativeCutoff, derivativeCutoff > 0, "must be positive");
 }
 
 namespace {

@@ -52,15 +52,15 @@ std::unique_ptr<FrameReader> openVideo(const std::filesystem::path& path) {
 }
 
 void TrackOptions::check() const {
-  if (every < 1) throw InvalidArgument("must be at least 1", {}, -1, "--every");
-  if (choice == FaceChoice::NearestBox && !(box.width > 0 && box.height > 0))
-    throw InvalidArgument("the box needs a positive width and height", {}, -1, "--face box");
-  if (!(minScore >= 0 && minScore <= 1)) throw InvalidArgument("must be in [0, 1]", {}, -1, "min score");
-  if (!(maxScaleChange > 1)) throw InvalidArgument("must be above 1", {}, -1, "max scale change");
-  if (!(maxShift > 0)) throw InvalidArgument("must be positive", {}, -1, "max shift");
-  if (!(cropScale >= 1)) throw InvalidArgument("must be at least 1", {}, -1, "crop scale");
-  if (!(identityThreshold > 0)) throw InvalidArgument("must be positive", {}, -1, "identity threshold");
-  if (maxFrames < 0) throw InvalidArgument("must not be negative", {}, -1, "--max-frames");
+  PERSONA_CHECK_OPTION(every, every >= 1, "must be at least 1");
+  PERSONA_CHECK_OPTION(box, choice != FaceChoice::NearestBox || (box.width > 0 && box.height > 0),
+                       "needs a positive width and height");
+  PERSONA_CHECK_OPTION(minScore, minScore >= 0 && minScore <= 1, "must be in [0, 1]");
+  PERSONA_CHECK_OPTION(maxScaleChange, maxScaleChange > 1, "must be above 1");
+  PERSONA_CHECK_OPTION(maxShift, maxShift > 0, "must be positive");
+  PERSONA_CHECK_OPTION(cropScale, cropScale >= 1, "must be at least 1");
+  PERSONA_CHECK_OPTION(identityThreshold, identityThreshold > 0, "must be positive");
+  PERSONA_CHECK_OPTION(maxFrames, maxFrames >= 0, "must not be negative");
 }
 
 // ------------------------------------------------------------------ the loop

@@ -61,7 +61,8 @@ void writeModel(const std::filesystem::path& path, const Model& m);  // atomic
 const std::vector<int>& stablePoints();
 
 // mask_from_image: (x, -y) of image pixels mapped onto the reference by a 2D similarity
-// fitted on the stable points. InvalidArgument for fewer than 68 points.
+// fitted on the stable points. DataError for fewer than 68 points or stable points that
+// coincide.
 Similarity2 registerToReference(const Points2& imagePoints, const Points2& reference);
 
 struct ComponentResult {

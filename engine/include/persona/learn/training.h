@@ -83,7 +83,7 @@ struct TrainResult {
 };
 
 // Trains every component that has at least two classes with enough samples; the others
-// are skipped with a note. InvalidArgument when nothing can be trained at all.
+// are skipped with a note. DataError when nothing can be trained at all.
 TrainResult train(const std::vector<ScanResult>& results, const TrainOptions& options,
                   const Progress& progress = {});
 TrainResult train(const Dataset& data, const TrainOptions& options, const Progress& progress = {});

@@ -34,7 +34,7 @@ struct PreprocessOptions {
   double maxRegistrationResidual = 0.02;  // normalised ε² above which the scan is rejected
   double maxMaskRms = 6.0;                // mm: K0 fit on the six stable points
   int maxHolesLeft = 0;                   // unfilled holes inside the hull tolerated
-  void Check() const;                     // InvalidArgument for impossible values
+  void check() const;                     // InvalidArgument for impossible values
 };
 
 // The inputs of one scan, already read (tests and the studio build them in memory).

@@ -28,7 +28,7 @@ struct ContourOptions {
   double backMargin = 10.0;   // mm behind the outer brows still kept (thesis δ2)
   int rays = 16;              // thesis: 16 rays, 22.5° apart
   int minComponentCells = 200;
-  void Check() const;  // InvalidArgument for impossible values
+  void check() const;  // InvalidArgument for impossible values
 };
 
 struct FaceContour {
