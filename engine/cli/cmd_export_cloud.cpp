@@ -18,7 +18,7 @@ int run(Command& c, const Options& o) {
   const BntGrid grid = readBnt(o.bnt);
   RgbImage image;
   if (!o.noColor) {
-    const auto png = std::filesystem::path(o.bnt).parent_path() / grid.imageName;
+    const auto png = bntImagePath(o.bnt, grid);
     std::error_code ec;
     if (!std::filesystem::exists(png, ec))
       throw IoError("the scan's photo " + grid.imageName + " is missing (use --no-color)", png);

@@ -1,14 +1,13 @@
 #include "persona/core/files.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "persona/core/error.h"
 
@@ -18,23 +17,82 @@ const std::map<std::string, std::string_view>& embeddedResources();
 }
 
 namespace {
-std::string readAll(const std::filesystem::path& path, std::ios::openmode mode) {
-  std::ifstream in(path, mode);
-  if (!in) throw IoError(std::string("cannot open for reading: ") + std::strerror(errno), path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw IoError("read failed", path);
-  return ss.str();
+std::string kindOf(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a named pipe (FIFO)";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  return "not a regular file";
+}
+
+std::string readAll(const std::filesystem::path& path, std::uintmax_t maxBytes) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; the type is checked right after.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw IoError(std::string("cannot open for reading: ") + std::strerror(errno), path);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw IoError(std::string("cannot stat: ") + std::strerror(errno), path);
+  if (!S_ISREG(st.st_mode))
+    throw IoError("is " + kindOf(st.st_mode) + ", not a regular file; cannot read it as data", path);
+  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  if (size > maxBytes)
+    throw FormatError("is " + std::to_string(size) + " bytes, more than the " +
+                          std::to_string(maxBytes) + " its format allows",
+                      path);
+  std::string out(static_cast<std::size_t>(size), '\0');
+  std::size_t done = 0;
+  while (done < out.size()) {
+    const ssize_t n = ::read(fd, out.data() + done, out.size() - done);
+    if (n < 0) {
+      if (errno == EINTR || errno == EAGAIN) continue;
+      throw IoError(std::string("read failed: ") + std::strerror(errno), path);
+    }
+    if (n == 0) break;  // shrank while read: keep what is there
+    done += static_cast<std::size_t>(n);
+  }
+  out.resize(done);
+  return out;
 }
 }  // namespace
 
-std::string readTextFile(const std::filesystem::path& path) { return readAll(path, std::ios::in); }
+std::string readTextFile(const std::filesystem::path& path, std::uintmax_t maxBytes) {
+  return readAll(path, maxBytes);
+}
 
-std::string readBinaryFile(const std::filesystem::path& path) {
-  return readAll(path, std::ios::in | std::ios::binary);
+std::string readBinaryFile(const std::filesystem::path& path, std::uintmax_t maxBytes) {
+  return readAll(path, maxBytes);
+}
+
+void requireRegularFile(const std::filesystem::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw IoError(std::string("cannot open for reading: ") + std::strerror(errno), path);
+  if (!S_ISREG(st.st_mode))
+    throw IoError("is " + kindOf(st.st_mode) + ", not a regular file; cannot read it as data", path);
+}
+
+std::filesystem::path resolveInside(const std::filesystem::path& folder, const std::string& name,
+                                    const std::string& file, const std::string& field) {
+  if (name.empty()) throw FormatError("empty file name", file, -1, field);
+  if (name.find('\0') != std::string::npos)
+    throw FormatError("file name holds a NUL byte", file, -1, field);
+  const std::filesystem::path rel = std::filesystem::path(name).lexically_normal();
+  if (rel.is_absolute() || rel.has_root_name())
+    throw FormatError("file name '" + name + "' is absolute; it must name a file inside " +
+                          folder.string(),
+                      file, -1, field);
+  if (!rel.empty() && *rel.begin() == "..")
+    throw FormatError("file name '" + name + "' leads out of " + folder.string(), file, -1, field);
+  return folder / rel;
 }
 
 void writeFileAtomic(const std::filesystem::path& path, std::string_view bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw IoError("is a directory; give the name of a file to write", path);
   static std::atomic<unsigned> counter{0};
   const std::filesystem::path tmp =
       path.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);

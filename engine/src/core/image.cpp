@@ -5,6 +5,7 @@
 #include <png.h>
 #include <zlib.h>
 
+#include <cctype>
 #include <csetjmp>
 #include <string>
 #include <vector>
@@ -15,8 +16,32 @@
 
 namespace persona {
 
+namespace {
+const char* signatureKind(const std::string& bytes) {
+  if (bytes.rfind("\x89PNG\r\n\x1a\n", 0) == 0) return "PNG";
+  if (bytes.rfind("\xff\xd8\xff", 0) == 0) return "JPEG";
+  return nullptr;
+}
+// The extension promises a format; a .png whose bytes are a JPEG (or anything else) is a
+// mislabelled file, refused rather than decoded by whatever OpenCV recognises.
+void checkSignature(const std::filesystem::path& path, const std::string& bytes) {
+  std::string ext = path.extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const char* expected = ext == ".png" ? "PNG" : (ext == ".jpg" || ext == ".jpeg") ? "JPEG" : nullptr;
+  if (!expected) return;
+  const char* found = signatureKind(bytes);
+  if (!found || std::string(found) != expected)
+    throw FormatError(std::string("not a ") + expected + " file (" +
+                          (found ? std::string("its bytes are a ") + found + " image"
+                                 : std::string("no ") + expected + " signature") +
+                          ")",
+                      path);
+}
+}  // namespace
+
 RgbImage readImage(const std::filesystem::path& path) {
   const std::string bytes = readBinaryFile(path);
+  checkSignature(path, bytes);
   cv::Mat bgr;
   try {
     bgr = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1,

@@ -50,6 +50,9 @@ Points2 parsePts(const std::string& content, const std::string& file, int expect
       throw FormatError("not a number in '" + std::string(line) + "'", file, lineNo, field);
     if (!std::isfinite(*x) || !std::isfinite(*y))
       throw FormatError("coordinate is not finite", file, lineNo, field);
+    if (std::abs(*x) > kMaxPtsCoordinate || std::abs(*y) > kMaxPtsCoordinate)
+      throw FormatError("coordinate '" + std::string(line) + "' is implausible (beyond ±1e6)", file,
+                        lineNo, field);
     points.emplace_back(*x, *y);
   }
   if (declared < 0) throw FormatError("missing 'n_points:' header", file);
@@ -67,7 +70,7 @@ Points2 parsePts(const std::string& content, const std::string& file, int expect
 }
 
 Points2 readPts(const std::filesystem::path& path, int expectedCount) {
-  return parsePts(readTextFile(path), path.string(), expectedCount);
+  return parsePts(readTextFile(path, kMaxLandmarkFileBytes), path.string(), expectedCount);
 }
 
 std::string formatPts(const Points2& points) {

@@ -148,6 +148,10 @@ BntGrid readBnt(const std::filesystem::path& path) {
   return parseBnt(readBinaryFile(path), path.string());
 }
 
+std::filesystem::path bntImagePath(const std::filesystem::path& bnt, const BntGrid& grid) {
+  return resolveInside(bnt.parent_path(), grid.imageName, bnt.string(), "image name");
+}
+
 std::string serializeBnt(const BntGrid& g) {
   const std::size_t cells = g.size();
   if (g.rows <= 0 || g.cols <= 0 || g.rows > 65535 || g.cols > 65535)
@@ -305,10 +309,10 @@ Lm3File parseLm3(const std::string& content, const std::string& file) {
 }
 
 Bosphorus2 readLm2(const std::filesystem::path& path) {
-  return parseLm2(readTextFile(path), path.string());
+  return parseLm2(readTextFile(path, kMaxLandmarkFileBytes), path.string());
 }
 Lm3File readLm3(const std::filesystem::path& path) {
-  return parseLm3(readTextFile(path), path.string());
+  return parseLm3(readTextFile(path, kMaxLandmarkFileBytes), path.string());
 }
 
 std::string formatLm2(const Bosphorus2& points) {

@@ -10,6 +10,7 @@
 
 #include "core/opencv_image.h"
 #include "persona/core/error.h"
+#include "persona/core/files.h"
 #include "persona/geometry/procrustes.h"
 
 namespace persona {
@@ -19,8 +20,7 @@ namespace {
 class VideoReader : public FrameReader {
  public:
   explicit VideoReader(const std::filesystem::path& path) : path_(path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw IoError("no such video file", path);
+    requireRegularFile(path);  // a FIFO or device would block or never end
     if (!capture_.open(path.string(), cv::CAP_ANY) || !capture_.isOpened())
       throw IoError("cannot open as a video (OpenCV videoio)", path);
     info_.path = path.string();

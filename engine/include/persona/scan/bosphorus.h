@@ -46,6 +46,9 @@ struct BntGrid {
 // infinite coordinates, impossible sizes.
 BntGrid readBnt(const std::filesystem::path& path);
 BntGrid parseBnt(const std::string& bytes, const std::string& fileNameForErrors);
+// The photo the header of `bnt` names, resolved inside the .bnt's folder; FormatError naming
+// the .bnt and its "image name" when the name is absolute or leads out of that folder.
+std::filesystem::path bntImagePath(const std::filesystem::path& bnt, const BntGrid& grid);
 std::string serializeBnt(const BntGrid& grid);
 void writeBnt(const std::filesystem::path& path, const BntGrid& grid);
 
