@@ -98,7 +98,10 @@ void Session::finishProgress() {
 }
 
 void Session::emitJson(const nlohmann::json& summary) const {
-  if (impl_->options.json) std::cout << summary.dump(2) << std::endl;
+  // Names from files (scan names, labels, error messages quoting them) may hold bytes that
+  // are not UTF-8: replaced by U+FFFD so that the output stays valid JSON.
+  if (impl_->options.json)
+    std::cout << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
 }
 
 void Session::say(const std::string& line) const {

@@ -3,14 +3,30 @@
 // failure is a FormatError naming the file and the field path ("faces[2].frames[7].index").
 // Header-only and private to the engine (nlohmann-json stays out of public headers); a
 // layer that includes it links nlohmann_json itself.
+#include <climits>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "persona/core/error.h"
 
 namespace persona::detail {
+
+// v as an int when it is a whole number within [lo, hi]; nothing for 2.5, 3e9, NaN. The one
+// place a number read from a file becomes an integer (JSON fields, CSV columns), so that no
+// reader truncates or wraps (2^32 + 1 read as 1, 1e12 as -2147483648).
+inline std::optional<int> wholeInt(double v, int lo = INT_MIN, int hi = INT_MAX) {
+  if (!std::isfinite(v) || v != std::floor(v) || v < lo || v > hi) return std::nullopt;
+  return static_cast<int>(v);
+}
+// "a whole number in [lo, hi]" for messages, with the open ends left out.
+inline std::string wholeRange(int lo, int hi) {
+  if (lo == INT_MIN && hi == INT_MAX) return "a whole number of at most 10 digits";
+  if (hi == INT_MAX) return "a whole number >= " + std::to_string(lo);
+  return "a whole number in " + std::to_string(lo) + ".." + std::to_string(hi);
+}
 
 struct JsonFields {
   const std::string& file;
@@ -29,9 +45,32 @@ struct JsonFields {
     if (!std::isfinite(v)) fail(field, "not finite");
     return v;
   }
-  int integer(const nlohmann::json& j, const std::string& field) const {
-    if (!j.is_number_integer()) fail(field, "not a whole number");
-    return j.get<int>();
+  // A JSON integer within [lo, hi] (also the range of int): "expected a whole number >= 0,
+  // found 4294967297" rather than a silently truncated value.
+  int integer(const nlohmann::json& j, const std::string& field, int lo = INT_MIN,
+              int hi = INT_MAX) const {
+    if (!j.is_number()) fail(field, "not a number");
+    if (j.is_number_unsigned()) {
+      const auto v = j.get<std::uint64_t>();
+      if (v > static_cast<std::uint64_t>(hi))
+        fail(field, "expected " + wholeRange(lo, hi) + ", found " + std::to_string(v));
+      return static_cast<int>(v);
+    }
+    if (j.is_number_integer()) {
+      const auto v = j.get<std::int64_t>();
+      if (v < lo || v > hi) fail(field, "expected " + wholeRange(lo, hi) + ", found " + std::to_string(v));
+      return static_cast<int>(v);
+    }
+    fail(field, "expected " + wholeRange(lo, hi) + ", found " + j.dump());
+  }
+  // A number (integer-valued floats such as 3.0 included) that is a whole number in [lo, hi],
+  // for formats whose writers print every number as a float (face-api, MediaPipe sizes).
+  int wholeNumber(const nlohmann::json& j, const std::string& field, int lo = INT_MIN,
+                  int hi = INT_MAX) const {
+    if (j.is_number_integer()) return integer(j, field, lo, hi);
+    const auto v = wholeInt(number(j, field), lo, hi);
+    if (!v) fail(field, "expected " + wholeRange(lo, hi) + ", found " + j.dump());
+    return *v;
   }
   std::string string(const nlohmann::json& j, const std::string& field) const {
     if (!j.is_string()) fail(field, "not a string");
@@ -53,8 +92,27 @@ inline nlohmann::json parseJson(const std::string& text, const std::string& file
                                 const std::string& what = "not valid JSON") {
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double (1e400): name the file.
     throw FormatError(what + ": " + e.what(), file);
+  }
+}
+
+// Text of a document to write. Strings taken from files (scan names, labels, messages
+// quoting them) may hold bytes that are not UTF-8; they are replaced by U+FFFD instead of
+// failing the whole write (valid UTF-8 gives the same bytes as dump()).
+inline std::string dumpJson(const nlohmann::json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+// Runs a parser's body; a json::exception it lets through (a type_error from value(), an
+// out_of_range) becomes a FormatError naming the file, never "internal error: [json...]".
+template <typename Body>
+auto guardJson(const std::string& file, Body&& body) -> decltype(body()) {
+  try {
+    return body();
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(std::string("malformed: ") + e.what(), file);
   }
 }
 

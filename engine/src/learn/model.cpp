@@ -103,39 +103,40 @@ std::string serializeModel(const Model& m) {
     });
   }
   j["components"] = comps;
-  return j.dump(1) + "\n";
+  return detail::dumpJson(j, 1) + "\n";
 }
 
-Model parseModel(const std::string& text, const std::string& file) {
+namespace {
+Model parseModelBody(const std::string& text, const std::string& file) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
     throw FormatError(std::string("not a model file (corrupt JSON: ") + e.what() + ")", file);
   }
   const Reader r{{file}};
   if (!j.is_object() || !j.contains("format") || j["format"] != kFormat)
     r.fail("format", std::string("not a model file (expected format \"") + kFormat + "\")");
-  const int version = r.integer(r.at(j, "version", ""), "version");
+  const int version = r.integer(r.at(j, "version", ""), "version", 1);
   if (version > Model::kFormatVersion)
     throw VersionError("model written by a newer version of Persona (format version " +
                            std::to_string(version) + "; this software reads up to " +
                            std::to_string(Model::kFormatVersion) + ")",
                        file, -1, "version");
-  if (version < 1) r.fail("version", "invalid format version " + std::to_string(version));
   Model m;
   const json& p = r.at(j, "provenance", "");
   m.provenance.database = r.string(r.at(p, "database", "provenance."), "provenance.database");
-  m.provenance.scanCount = r.integer(r.at(p, "scan_count", "provenance."), "provenance.scan_count");
+  m.provenance.scanCount = r.integer(r.at(p, "scan_count", "provenance."), "provenance.scan_count", 0);
   m.provenance.subjectCount =
-      r.integer(r.at(p, "subject_count", "provenance."), "provenance.subject_count");
+      r.integer(r.at(p, "subject_count", "provenance."), "provenance.subject_count", 0);
   const json& seed = r.at(p, "seed", "provenance.");
-  if (!seed.is_number_unsigned() && !seed.is_number_integer()) r.fail("provenance.seed", "not an integer");
+  if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<std::int64_t>() >= 0))
+    r.fail("provenance.seed", "not a whole number >= 0");
   m.provenance.seed = seed.get<std::uint64_t>();
   m.provenance.softwareVersion =
       r.string(r.at(p, "software_version", "provenance."), "provenance.software_version");
   m.provenance.classifier = r.string(r.at(p, "classifier", "provenance."), "provenance.classifier");
-  m.provenance.restarts = r.integer(r.at(p, "restarts", "provenance."), "provenance.restarts");
+  m.provenance.restarts = r.integer(r.at(p, "restarts", "provenance."), "provenance.restarts", 1);
   m.provenance.pcaVariance =
       r.number(r.at(p, "pca_variance", "provenance."), "provenance.pca_variance");
   m.provenance.classMapping =
@@ -159,7 +160,7 @@ Model parseModel(const std::string& text, const std::string& file) {
     if (!table) r.fail(f + "name", "unknown component '" + cm.component + "'");
     cm.classes = r.texts(r.at(c, "classes", f), f + "classes");
     if (cm.classes.size() < 2) r.fail(f + "classes", "fewer than two classes");
-    cm.trainingSamples = r.integer(r.at(c, "training_samples", f), f + "training_samples");
+    cm.trainingSamples = r.integer(r.at(c, "training_samples", f), f + "training_samples", 0);
     const Eigen::Index d = table->featureCount();
     const json& s = r.at(c, "standardizer", f);
     cm.standardizer.mean = r.vector(r.at(s, "mean", f + "standardizer."), f + "standardizer.mean", d);
@@ -180,15 +181,15 @@ Model parseModel(const std::string& text, const std::string& file) {
     } catch (const InvalidArgument& e) {
       r.fail(g + "kind", e.message());
     }
-    t.inputs = r.integer(r.at(cl, "inputs", g), g + "inputs");
-    t.classes = r.integer(r.at(cl, "classes", g), g + "classes");
+    t.inputs = r.integer(r.at(cl, "inputs", g), g + "inputs", 1);
+    t.classes = r.integer(r.at(cl, "classes", g), g + "classes", 0);
     if (t.inputs != cm.pca.basis.rows()) r.fail(g + "inputs", "does not match the PCA dimension");
     if (t.classes != static_cast<int>(cm.classes.size()))
       r.fail(g + "classes", "does not match the class list");
     t.validationAccuracy = r.number(r.at(cl, "validation_accuracy", g), g + "validation_accuracy");
     t.trainingAccuracy = r.number(r.at(cl, "training_accuracy", g), g + "training_accuracy");
-    t.chosenRestart = r.integer(r.at(cl, "chosen_restart", g), g + "chosen_restart");
-    t.epochs = r.integer(r.at(cl, "epochs", g), g + "epochs");
+    t.chosenRestart = r.integer(r.at(cl, "chosen_restart", g), g + "chosen_restart", 0);
+    t.epochs = r.integer(r.at(cl, "epochs", g), g + "epochs", 0);
     t.restartAccuracies = r.numbers(r.at(cl, "restart_accuracies", g), g + "restart_accuracies");
     t.signs = r.numbers(r.at(cl, "signs", g), g + "signs");
     t.models = r.texts(r.at(cl, "opencv", g), g + "opencv");
@@ -196,9 +197,14 @@ Model parseModel(const std::string& text, const std::string& file) {
   }
   return m;
 }
+}  // namespace
+
+Model parseModel(const std::string& text, const std::string& file) {
+  return detail::guardJson(file, [&] { return parseModelBody(text, file); });
+}
 
 Model readModel(const std::filesystem::path& path) {
-  const std::string text = readTextFile(path);
+  const std::string text = readTextFile(path, kMaxModelFileBytes);
   Model m = parseModel(text, path.string());
   // Parse the stored OpenCV classifiers now, so a corrupt one is reported on load.
   for (const auto& c : m.components) ClassifierRuntime(c.classifier, path.string() + ": " + c.component);

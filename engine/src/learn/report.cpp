@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/json_fields.h"
 #include "persona/learn/training.h"
 
 namespace persona {
@@ -52,7 +53,7 @@ std::string reportJson(const TrainReport& r, const Model& m) {
                   {"components", comps},
                   {"notes", r.notes},
                   {"seconds", r.seconds}};
-  return j.dump(2) + "\n";
+  return detail::dumpJson(j, 2) + "\n";
 }
 
 namespace {

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 
@@ -194,9 +195,9 @@ std::vector<MaskTerm> parseTerms(const json& j, const std::string& file, const s
   if (!j.is_array()) throw FormatError("expected a list of [ibug, weight]", file, -1, field);
   std::vector<MaskTerm> out;
   for (const auto& t : j) {
-    if (!t.is_array() || t.size() != 2 || !t[0].is_number_integer() || !t[1].is_number())
+    if (!t.is_array() || t.size() != 2 || !t[1].is_number())
       throw FormatError("expected [ibug, weight]", file, -1, field);
-    out.push_back({t[0].get<int>(), t[1].get<double>()});
+    out.push_back({detail::JsonFields{file}.integer(t[0], field, 0, ibug::kCount - 1), t[1].get<double>()});
   }
   return out;
 }
@@ -215,16 +216,15 @@ MaskTopology MaskTopology::parse(const std::string& meshText, const std::string&
   json j;
   try {
     j = json::parse(labelsText);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
     throw FormatError(std::string("not valid JSON: ") + e.what(), labelsName);
   }
   if (!j.is_object() || j.value("format", "") != kFormat)
     throw FormatError("not a mask label file (format is not 'persona-mask')", labelsName);
-  if (!j.contains("version") || !j["version"].is_number_integer())
-    throw FormatError("missing", labelsName, -1, "version");
-  if (j["version"].get<int>() > kVersion)
-    throw VersionError("written by a newer version (format version " +
-                           std::to_string(j["version"].get<int>()) + ")",
+  const detail::JsonFields rd{labelsName};
+  const int version = rd.integer(rd.at(j, "version", ""), "version", 1);
+  if (version > kVersion)
+    throw VersionError("written by a newer version (format version " + std::to_string(version) + ")",
                        labelsName, -1, "version");
   if (!j.contains("vertices") || !j["vertices"].is_array())
     throw FormatError("missing or not a list", labelsName, -1, "vertices");
@@ -238,9 +238,8 @@ MaskTopology MaskTopology::parse(const std::string& meshText, const std::string&
     v.mpeg4 = e.value("mpeg4", "");
     const std::string source = e.value("source", "");
     if (source == "ibug") {
-      if (!e.contains("ibug") || !e["ibug"].is_number_integer())
-        throw FormatError("missing iBUG index", labelsName, -1, field + ".ibug");
-      v.ibug = e["ibug"].get<int>();
+      if (!e.contains("ibug")) throw FormatError("missing iBUG index", labelsName, -1, field + ".ibug");
+      v.ibug = rd.integer(e["ibug"], field + ".ibug", 0, ibug::kCount - 1);
       v.x = v.y = {{v.ibug, 1.0}};
     } else if (source == "rule") {
       v.rule = e.value("rule", "");
@@ -269,11 +268,10 @@ MaskTopology MaskTopology::parse(const std::string& meshText, const std::string&
     if (k != 3) throw FormatError("mask faces must be triangles", meshName);
     triangles.push_back(t);
   }
-  if (j.contains("triangle_count") && j["triangle_count"].is_number_integer() &&
-      j["triangle_count"].get<std::size_t>() != triangles.size())
+  if (j.contains("triangle_count") &&
+      rd.integer(j["triangle_count"], "triangle_count", 0) != static_cast<int>(triangles.size()))
     throw FormatError("mesh has " + std::to_string(triangles.size()) + " triangles, labels say " +
-                          std::to_string(j["triangle_count"].get<std::size_t>()) +
-                          " (a face was dropped as non-manifold?)",
+                          j["triangle_count"].dump() + " (a face was dropped as non-manifold?)",
                       meshName);
   MaskTopology m;
   m.vertices_ = std::move(vertices);

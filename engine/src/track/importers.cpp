@@ -1,6 +1,7 @@
 #include "persona/track/importers.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -76,6 +77,10 @@ FaceTrack& faceWithId(Track& t, int id) {
 
 double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 
+// Frame indices and face ids read from files: whole numbers that fit an int with room for
+// "one past the last" (frame_count = last + 1, next id = id + 1).
+constexpr int kMaxIndex = INT_MAX - 1;
+
 // ---------------------------------------------------------------- OpenFace CSV
 struct Csv {
   const std::string& file;
@@ -99,12 +104,23 @@ struct Csv {
                         "column " + std::to_string(col + 1) + " '" + header[col] + "'");
     return *v;
   }
+  // A whole number in [lo, kMaxIndex] (frame, face_id): 3e9 or 2.5 is an error, not a wrap.
+  int whole(const std::vector<std::string_view>& row, int col, long line, int lo) const {
+    const auto v = detail::wholeInt(number(row, col, line), lo, kMaxIndex);
+    if (!v)
+      throw FormatError("expected " + detail::wholeRange(lo, kMaxIndex) + ", found '" +
+                            std::string(row[col]) + "'",
+                        file, line, "column " + std::to_string(col + 1) + " '" + header[col] + "'");
+    return *v;
+  }
 };
 
 }  // namespace
 
 Track parseOpenFace(const std::string& content, const std::string& file, const ImportOptions& o) {
-  std::istringstream in(content);
+  // A UTF-8 byte-order mark (spreadsheet exports write one) is not part of the first column name.
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  std::istringstream in(content.rfind(kBom, 0) == 0 ? content.substr(kBom.size()) : content);
   std::string raw;
   long lineNo = 0;
   Csv csv{file, {}, {}};
@@ -146,6 +162,7 @@ Track parseOpenFace(const std::string& content, const std::string& file, const I
 
   Track t;
   t.tracker = "openface";
+  long rows = 0;
   while (std::getline(in, raw)) {
     ++lineNo;
     if (text::trim(raw).empty()) continue;
@@ -155,16 +172,12 @@ Track parseOpenFace(const std::string& content, const std::string& file, const I
                             std::to_string(csv.header.size()),
                         file, lineNo, "column " + std::to_string(std::min(row.size(), csv.header.size()) + 1));
     TrackFrame f;
-    const double frame = csv.number(row, cFrame, lineNo);
-    if (frame < 1 || frame != std::floor(frame))
-      throw FormatError("frame numbers are whole numbers from 1", file, lineNo,
-                        "column " + std::to_string(cFrame + 1) + " 'frame'");
-    f.index = static_cast<int>(frame) - 1;
+    f.index = csv.whole(row, cFrame, lineNo, 1) - 1;  // 1-based in the file
     f.time = csv.number(row, cTime, lineNo);
     f.confidence = clamp01(csv.number(row, cConf, lineNo));
     f.success = csv.number(row, cSuccess, lineNo) != 0.0;
     f.source = FrameSource::Imported;
-    const int faceId = cFace >= 0 ? static_cast<int>(csv.number(row, cFace, lineNo)) : 0;
+    const int faceId = cFace >= 0 ? csv.whole(row, cFace, lineNo, 0) : 0;
     if (f.success) {
       for (int i = 0; i < ibug::kCount; ++i)
         f.points.emplace_back(csv.number(row, cx[i], lineNo), csv.number(row, cy[i], lineNo));
@@ -183,7 +196,9 @@ Track parseOpenFace(const std::string& content, const std::string& file, const I
                             std::to_string(faceId) + " is not after the previous one",
                         file, lineNo, "column " + std::to_string(cFrame + 1) + " 'frame'");
     face.frames.push_back(std::move(f));
+    ++rows;
   }
+  if (rows == 0) throw FormatError("has a header but no data rows", file, lineNo);
   finishTrack(t, o);
   validateTrack(t, file);
   return t;
@@ -231,7 +246,8 @@ struct JsonReader : detail::JsonFields {
 
 }  // namespace
 
-Track parseMediaPipe(const std::string& text, const std::string& file, const ImportOptions& o) {
+namespace {
+Track parseMediaPipeBody(const std::string& text, const std::string& file, const ImportOptions& o) {
   const json j = detail::parseJson(text, file);
   const JsonReader rd{{file}};
   if (!j.is_object() || !j.contains("frames") || !j["frames"].is_array())
@@ -240,11 +256,11 @@ Track parseMediaPipe(const std::string& text, const std::string& file, const Imp
   t.tracker = "mediapipe";
   // The caller's size (--size, --video) wins over the file's: it is the real image size.
   int width = o.width, height = o.height;
-  if (width <= 0 && j.contains("width")) width = static_cast<int>(rd.number(j["width"], "width"));
-  if (height <= 0 && j.contains("height")) height = static_cast<int>(rd.number(j["height"], "height"));
+  if (width <= 0 && j.contains("width")) width = rd.wholeNumber(j["width"], "width", 0);
+  if (height <= 0 && j.contains("height")) height = rd.wholeNumber(j["height"], "height", 0);
   if (width <= 0 || height <= 0)
-    rd.fail("width", "MediaPipe coordinates are normalised: the file (or --size) must give "
-                     "'width' and 'height'");
+    rd.fail("width", "MediaPipe coordinates are normalised: the file (or the import options) "
+                     "must give 'width' and 'height'");
   t.video.width = width;
   t.video.height = height;
   const double fps = j.contains("fps") ? rd.number(j["fps"], "fps") : o.fps;
@@ -252,14 +268,17 @@ Track parseMediaPipe(const std::string& text, const std::string& file, const Imp
   const auto& map = mediapipeToIbug();
   const json& frames = j["frames"];
   int nFaces = 0;
+  std::vector<std::pair<int, double>> indexTime;  // per entry of "frames", read once
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const std::string p = "frames[" + std::to_string(i) + "]";
     const json& jf = frames[i];
     if (!jf.is_object()) rd.fail(p, "expected an object");
+    if (!jf.contains("frame") && i > static_cast<std::size_t>(kMaxIndex)) rd.fail(p, "too many frames");
     const int index =
-        jf.contains("frame") ? static_cast<int>(rd.number(jf["frame"], p + ".frame")) : static_cast<int>(i);
+        jf.contains("frame") ? rd.wholeNumber(jf["frame"], p + ".frame", 0, kMaxIndex) : static_cast<int>(i);
     double time = index / (fps > 0 ? fps : 30.0);
     if (jf.contains("timestamp_ms")) time = rd.number(jf["timestamp_ms"], p + ".timestamp_ms") / 1000.0;
+    indexTime.emplace_back(index, time);
     if (!jf.contains("face_landmarks") || !jf["face_landmarks"].is_array())
       rd.fail(p + ".face_landmarks", "missing (a list of faces, each a list of landmarks)");
     const json& facesJ = jf["face_landmarks"];
@@ -284,16 +303,14 @@ Track parseMediaPipe(const std::string& text, const std::string& file, const Imp
     }
   }
   // Frames where a face is absent are recorded as failures so that rates are right.
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const int index = frames[i].contains("frame") ? frames[i]["frame"].get<int>() : static_cast<int>(i);
+  for (const auto& [index, time] : indexTime) {
     for (int k = 0; k < nFaces; ++k) {
       FaceTrack& face = faceWithId(t, k);
       if (std::none_of(face.frames.begin(), face.frames.end(),
                        [&](const TrackFrame& f) { return f.index == index; })) {
         TrackFrame f;
         f.index = index;
-        f.time = index / (fps > 0 ? fps : 30.0);
-        if (frames[i].contains("timestamp_ms")) f.time = frames[i]["timestamp_ms"].get<double>() / 1000.0;
+        f.time = time;
         face.frames.push_back(f);
       }
     }
@@ -301,6 +318,12 @@ Track parseMediaPipe(const std::string& text, const std::string& file, const Imp
   finishTrack(t, o);
   validateTrack(t, file);
   return t;
+}
+
+}  // namespace
+
+Track parseMediaPipe(const std::string& text, const std::string& file, const ImportOptions& o) {
+  return detail::guardJson(file, [&] { return parseMediaPipeBody(text, file, o); });
 }
 
 Track importMediaPipe(const std::filesystem::path& path, const ImportOptions& o) {
@@ -349,15 +372,21 @@ std::vector<std::filesystem::path> listPtsSequence(const std::filesystem::path& 
     return out;
   }
   if (p.extension() == ".pts") return {p};
-  const std::string list = readTextFile(p);
+  const std::string list = readTextFile(p, kMaxLandmarkFileBytes);
   std::istringstream in(list);
   std::string raw;
+  long lineNo = 0;
   while (std::getline(in, raw)) {
+    ++lineNo;
     const auto line = text::trim(raw);
     if (line.empty() || line.front() == '#') continue;
-    std::filesystem::path f{std::string(line)};
-    if (f.is_relative()) f = p.parent_path() / f;
-    out.push_back(f);
+    try {
+      // Names inside the list's folder only: a list must not make the importer read
+      // /etc/passwd or /dev/zero.
+      out.push_back(resolveInside(p.parent_path(), std::string(line), p.string(), {}));
+    } catch (const FormatError& e) {
+      throw FormatError(e.message(), p.string(), lineNo);
+    }
   }
   if (out.empty()) throw FormatError("list names no .pts files", p);
   return out;
@@ -387,7 +416,8 @@ Track importPtsSequence(const std::vector<std::filesystem::path>& files, const I
 }
 
 // ---------------------------------------------------------------- face-api JSON
-Track parseFaceApi(const std::string& text, const std::string& file, const ImportOptions& o) {
+namespace {
+Track parseFaceApiBody(const std::string& text, const std::string& file, const ImportOptions& o) {
   const json j = detail::parseJson(text, file);
   const JsonReader rd{{file}};
   const json* framesP = &j;
@@ -398,8 +428,8 @@ Track parseFaceApi(const std::string& text, const std::string& file, const Impor
     if (!j.contains("frames")) rd.fail("frames", "missing");
     framesP = &j["frames"];
     if (j.contains("fps")) fps = rd.number(j["fps"], "fps");
-    if (j.contains("width")) t.video.width = static_cast<int>(rd.number(j["width"], "width"));
-    if (j.contains("height")) t.video.height = static_cast<int>(rd.number(j["height"], "height"));
+    if (j.contains("width")) t.video.width = rd.wholeNumber(j["width"], "width", 0);
+    if (j.contains("height")) t.video.height = rd.wholeNumber(j["height"], "height", 0);
   }
   const json& frames = *framesP;
   if (!frames.is_array()) rd.fail("frames", "not a list");
@@ -412,10 +442,11 @@ Track parseFaceApi(const std::string& text, const std::string& file, const Impor
     const std::string p = "frames[" + std::to_string(i) + "]";
     const json& jf = frames[i];
     const json* results = &jf;
+    if (i > static_cast<std::size_t>(kMaxIndex)) rd.fail(p, "too many frames");
     int index = static_cast<int>(i);
     double time = index * step;
     if (jf.is_object()) {
-      if (jf.contains("frame")) index = static_cast<int>(rd.number(jf["frame"], p + ".frame"));
+      if (jf.contains("frame")) index = rd.wholeNumber(jf["frame"], p + ".frame", 0, kMaxIndex);
       time = index * step;
       if (jf.contains("time")) time = rd.number(jf["time"], p + ".time");
       if (!jf.contains("faces")) rd.fail(p + ".faces", "missing");
@@ -450,8 +481,14 @@ Track parseFaceApi(const std::string& text, const std::string& file, const Impor
         const char* kb = d.contains("_box") ? "_box" : "box";
         if (d.contains(kb)) {
           const json& b = d[kb];
-          auto num = [&](const char* a, const char* b2) {
-            return rd.number(b.contains(a) ? b[a] : b[b2], fp + ".detection." + kb + "." + a);
+          const std::string bp = fp + ".detection." + kb;
+          if (!b.is_object()) rd.fail(bp, "expected an object with x, y, width and height");
+          // Either spelling (JSON.stringify's "_x" or plain "x"); neither is an error naming
+          // the field, never a look-up of a key that is not there.
+          auto num = [&](const char* a, const char* b2) -> double {
+            if (b.contains(a)) return rd.number(b[a], bp + "." + a);
+            if (b.contains(b2)) return rd.number(b[b2], bp + "." + b2);
+            rd.fail(bp + "." + b2, "missing");
           };
           f.box = Box{num("_x", "x"), num("_y", "y"), num("_width", "width"), num("_height", "height")};
         }
@@ -459,7 +496,7 @@ Track parseFaceApi(const std::string& text, const std::string& file, const Impor
       const Box box = f.box ? *f.box : Box::around(f.points);
       int id = -1;
       if (r.contains("id")) {
-        id = static_cast<int>(rd.number(r["id"], fp + ".id"));
+        id = rd.wholeNumber(r["id"], fp + ".id", 0, kMaxIndex);
       } else {
         double best = 0.2;
         for (const auto& [cand, b] : lastBox) {
@@ -486,6 +523,12 @@ Track parseFaceApi(const std::string& text, const std::string& file, const Impor
   finishTrack(t, o);
   validateTrack(t, file);
   return t;
+}
+
+}  // namespace
+
+Track parseFaceApi(const std::string& text, const std::string& file, const ImportOptions& o) {
+  return detail::guardJson(file, [&] { return parseFaceApiBody(text, file, o); });
 }
 
 Track importFaceApi(const std::filesystem::path& path, const ImportOptions& o) {

@@ -18,6 +18,7 @@
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
+#include "core/json_fields.h"
 #include "persona/core/files.h"
 
 extern char** environ;
@@ -41,14 +42,10 @@ bool PluginManifest::supports(const std::string& op) const {
   return std::find(operations.begin(), operations.end(), op) != operations.end();
 }
 
-PluginManifest readPluginManifest(const std::filesystem::path& path) {
+namespace {
+PluginManifest readPluginManifestBody(const std::filesystem::path& path) {
   const std::string file = path.string();
-  json j;
-  try {
-    j = json::parse(readTextFile(path));
-  } catch (const json::parse_error& e) {
-    throw FormatError(std::string("not valid JSON: ") + e.what(), file);
-  }
+  const json j = detail::parseJson(readTextFile(path, kMaxLandmarkFileBytes), file);
   auto fail = [&](const std::string& field, const std::string& what) -> void {
     throw FormatError(what, file, -1, field);
   };
@@ -62,9 +59,8 @@ PluginManifest readPluginManifest(const std::filesystem::path& path) {
   m.kind = j.value("kind", "tracker");
   if (m.kind != "tracker") fail("kind", "unknown plugin kind '" + m.kind + "' (expected tracker)");
   m.description = j.value("description", "");
-  if (!j.contains("protocol") || !j["protocol"].is_number_integer())
-    fail("protocol", "missing or not a whole number");
-  m.protocol = j["protocol"].get<int>();
+  if (!j.contains("protocol")) fail("protocol", "missing");
+  m.protocol = detail::JsonFields{file}.integer(j["protocol"], "protocol");
   if (m.protocol > kPluginProtocolVersion)
     throw VersionError("needs tracker protocol " + std::to_string(m.protocol) +
                            ", this engine speaks up to " + std::to_string(kPluginProtocolVersion),
@@ -104,6 +100,11 @@ PluginManifest readPluginManifest(const std::filesystem::path& path) {
     m.frameTimeout = j["frame_timeout"].get<double>();
   }
   return m;
+}
+}  // namespace
+
+PluginManifest readPluginManifest(const std::filesystem::path& path) {
+  return detail::guardJson(path.string(), [&] { return readPluginManifestBody(path); });
 }
 
 std::vector<std::filesystem::path> pluginSearchPath(const std::vector<std::filesystem::path>& extra) {
@@ -404,7 +405,7 @@ struct TrackerProcess::Impl {
     json j;
     try {
       j = json::parse(line);
-    } catch (const json::parse_error&) {
+    } catch (const json::exception&) {  // parse_error, or out_of_range for 1e400
       fail(frame, "malformed output (not a JSON line): '" + line.substr(0, 120) + "'");
     }
     if (!j.is_object()) fail(frame, "malformed output (not a JSON object): '" + line.substr(0, 120) + "'");
@@ -481,7 +482,7 @@ TrackerProcess::TrackerProcess(const PluginManifest& manifest, const PluginProce
   if (!ready.value("ready", false))
     impl_->fail(-1, "malformed output: expected a ready message, got '" + ready.dump().substr(0, 120) + "'");
   if (ready.contains("protocol") && ready["protocol"].is_number_integer() &&
-      ready["protocol"].get<int>() > kPluginProtocolVersion)
+      ready["protocol"].get<std::int64_t>() > kPluginProtocolVersion)
     impl_->fail(-1, "speaks protocol " + ready["protocol"].dump() + ", this engine up to " +
                         std::to_string(kPluginProtocolVersion));
   impl_->ready = ready.dump();

@@ -59,6 +59,12 @@ const TrackFrame* FaceTrack::find(int index) const {
 }
 
 void validateTrack(const Track& t, const std::string& file) {
+  // The video: a rate that can turn indices into times, and no negative size (0: unknown).
+  if (!(std::isfinite(t.video.fps) && t.video.fps > 0))
+    throw FormatError("must be a positive number of frames per second", file, -1, "video.fps");
+  if (t.video.width < 0) throw FormatError("must not be negative", file, -1, "video.width");
+  if (t.video.height < 0) throw FormatError("must not be negative", file, -1, "video.height");
+  if (t.video.frameCount < 0) throw FormatError("must not be negative", file, -1, "video.frame_count");
   for (std::size_t k = 0; k < t.faces.size(); ++k) {
     const FaceTrack& face = t.faces[k];
     for (std::size_t m = 0; m < k; ++m)
@@ -153,29 +159,29 @@ std::string serializeTrack(const Track& t) {
               {"frame_count", t.video.frameCount}}},
             {"faces", std::move(faces)}};
   if (!t.incomplete.empty()) j["incomplete"] = t.incomplete;
-  return j.dump() + "\n";
+  return detail::dumpJson(j) + "\n";
 }
 
-Track parseTrack(const std::string& text, const std::string& file) {
+namespace {
+Track parseTrackBody(const std::string& text, const std::string& file) {
   const json j = detail::parseJson(text, file, "not valid JSON (corrupt or truncated track?)");
   const Reader rd{file};
   if (!j.is_object() || !j.contains("format") || j["format"] != kFormat)
     throw FormatError("not a landmark track (format is not 'persona-track')", file);
-  const int version = rd.integer(rd.at(j, "version", ""), "version");
+  const int version = rd.integer(rd.at(j, "version", ""), "version", 1);
   if (version > Track::kFormatVersion)
     throw VersionError("written by a newer version (track format version " +
                            std::to_string(version) + ", this software reads up to " +
                            std::to_string(Track::kFormatVersion) + ")",
                        file, -1, "version");
-  if (version < 1) rd.fail("version", "must be at least 1");
   Track t;
   t.tracker = rd.string(rd.at(j, "tracker", ""), "tracker");
   const json& v = rd.at(j, "video", "");
   t.video.path = rd.string(rd.at(v, "path", "video."), "video.path");
   t.video.fps = rd.number(rd.at(v, "fps", "video."), "video.fps");
-  t.video.width = rd.integer(rd.at(v, "width", "video."), "video.width");
-  t.video.height = rd.integer(rd.at(v, "height", "video."), "video.height");
-  t.video.frameCount = rd.integer(rd.at(v, "frame_count", "video."), "video.frame_count");
+  t.video.width = rd.integer(rd.at(v, "width", "video."), "video.width", 0);
+  t.video.height = rd.integer(rd.at(v, "height", "video."), "video.height", 0);
+  t.video.frameCount = rd.integer(rd.at(v, "frame_count", "video."), "video.frame_count", 0);
   if (j.contains("incomplete")) t.incomplete = rd.string(j["incomplete"], "incomplete");
   const json& faces = rd.at(j, "faces", "");
   if (!faces.is_array()) rd.fail("faces", "not a list");
@@ -192,7 +198,7 @@ Track parseTrack(const std::string& text, const std::string& file) {
       const std::string p = fp + "frames[" + std::to_string(i) + "].";
       const json& jf = frames[i];
       TrackFrame f;
-      f.index = rd.integer(rd.at(jf, "index", p), p + "index");
+      f.index = rd.integer(rd.at(jf, "index", p), p + "index", 0);
       f.time = rd.number(rd.at(jf, "time", p), p + "time");
       const json& ok = rd.at(jf, "success", p);
       if (!ok.is_boolean()) rd.fail(p + "success", "not true/false");
@@ -230,6 +236,11 @@ Track parseTrack(const std::string& text, const std::string& file) {
   }
   validateTrack(t, file);
   return t;
+}
+}  // namespace
+
+Track parseTrack(const std::string& text, const std::string& file) {
+  return detail::guardJson(file, [&] { return parseTrackBody(text, file); });
 }
 
 Track readTrack(const std::filesystem::path& path) {

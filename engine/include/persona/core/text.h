@@ -15,6 +15,9 @@ std::vector<std::string_view> split(std::string_view s, char separator);
 // Whole-field numeric parses (locale-independent); "nan"/"inf" parse and are returned as such.
 std::optional<double> toDouble(std::string_view s);
 std::optional<long> toLong(std::string_view s);
+// True when s is well-formed UTF-8 (no stray continuation byte, overlong form, surrogate
+// or code point above U+10FFFF): names read from disk must be, to appear in JSON files.
+bool isValidUtf8(std::string_view s);
 // Shortest representation that reads back to the same double.
 std::string formatDouble(double v);
 
