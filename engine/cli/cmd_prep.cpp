@@ -32,6 +32,10 @@ int run(Command& c, const Options& o) {
   }
   if (db.empty()) throw InvalidArgument("give --db, or a --workspace that refers to a database");
   const ScanListing listing = listScans(db, o.landmarks);
+  if (listing.scans.empty())
+    throw DataError("holds no scans to preprocess (" + std::to_string(listing.skipped.size()) +
+                        " files skipped: excluded categories or names not bsNNN_CATEGORY_CODE_k)",
+                    db);
   const Preprocessor preprocessor;
   const WorkFolder work(o.out);
   const auto start = std::chrono::steady_clock::now();

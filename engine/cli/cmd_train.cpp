@@ -34,9 +34,23 @@ int run(Command& c, Options& o) {
   o.train.check();
   std::vector<std::string> errors;
   const WorkFolder folder(o.work);
+  // A folder whose prep run did not finish mixes this run's scans with missing ones (or an
+  // earlier run's): training on it would silently learn from part of the database.
+  const WorkState state = folder.state();
+  if (state == WorkState::Running)
+    throw DataError("the work folder is incomplete: its prep run never finished (killed, or "
+                    "still running); run persona prep on it again",
+                    folder.summaryFile());
+  if (state == WorkState::Cancelled)
+    throw DataError("the work folder is incomplete: its prep run was cancelled; run persona "
+                    "prep on it again",
+                    folder.summaryFile());
+  if (state == WorkState::Missing)
+    session.warn("warning: " + folder.summaryFile().string() +
+                 " is missing: cannot tell whether the work folder is one complete prep run");
   const auto results = folder.loadAll(&errors, session.progress("reading"));
   for (const auto& e : errors) session.warn("error: " + e);
-  if (results.empty()) throw IoError("no preprocessing results in the work folder", o.work);
+  if (results.empty()) throw DataError("no preprocessing results in the work folder", o.work);
   const TrainResult r = train(results, o.train, session.progress("training"));
   session.finishProgress();
   writeModel(o.out, r.model);
@@ -88,6 +102,7 @@ int run(Command& c, Options& o) {
                     {"acceptance_met", allMet},
                     {"notes", r.report.notes},
                     {"read_errors", errors},
+                    {"work_state", toString(state)},
                     {"seconds", r.report.seconds}});
   return errors.empty() ? kOk : kSomeFailed;
 }

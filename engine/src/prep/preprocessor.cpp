@@ -5,6 +5,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/core/image.h"
@@ -279,6 +280,7 @@ std::string serializePrepSummary(const PrepSummary& s) {
     skipped.push_back({{"scan", k.stem}, {"file", k.file.string()}, {"reason", k.reason}});
   const json j = {{"format", "persona-prep-summary"},
                   {"version", 1},
+                  {"state", s.running ? "running" : s.cancelled ? "cancelled" : "complete"},
                   {"cancelled", s.cancelled},
                   {"counts",
                    {{"scans", s.items.size()},
@@ -292,7 +294,7 @@ std::string serializePrepSummary(const PrepSummary& s) {
                   {"failed", failed},
                   {"skipped", skipped},
                   {"not_run", notRun}};
-  return j.dump(1) + "\n";
+  return detail::dumpJson(j, 1) + "\n";
 }
 
 PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& work,
@@ -301,6 +303,13 @@ PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& wor
   PrepSummary summary;
   summary.skipped = listing.skipped;
   summary.items.resize(listing.scans.size());
+  for (std::size_t k = 0; k < listing.scans.size(); ++k) summary.items[k].scan = listing.scans[k].id.stem();
+  // First "running": whoever reads the folder while (or after) this run is killed knows
+  // that the scan files are not one finished run.
+  ensureDirectory(work.root());
+  summary.running = true;
+  writeFileAtomic(work.summaryFile(), serializePrepSummary(summary));
+  summary.running = false;
   std::atomic<std::size_t> done{0};
   const std::size_t n = listing.scans.size();
   parallelFor(
@@ -342,7 +351,12 @@ PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& wor
       },
       threads);
   summary.cancelled = progress.cancelled();
-  ensureDirectory(work.root());
+  // A scan not run keeps no result of an earlier run: the folder holds this run only.
+  for (std::size_t k = 0; k < n; ++k)
+    if (summary.items[k].outcome == PrepItem::Outcome::NotRun) {
+      std::error_code ec;
+      std::filesystem::remove(work.scanFile(listing.scans[k].id), ec);
+    }
   writeFileAtomic(work.summaryFile(), serializePrepSummary(summary));
   if (summary.cancelled) throw Cancelled();
   return summary;

@@ -95,15 +95,16 @@ std::string serializeScanResult(const ScanResult& r) {
       {"holes", {{"in_hull", r.holesInHull}, {"filled", r.holesFilled}}},
       {"corrections", r.corrections},
   };
-  return j.dump(1) + "\n";
+  return detail::dumpJson(j, 1) + "\n";
 }
 
-ScanResult parseScanResult(const std::string& text, const std::string& file) {
+namespace {
+ScanResult parseScanResultBody(const std::string& text, const std::string& file) {
   const json j = detail::parseJson(text, file);
   const Reader rd{{file}};
   if (!j.is_object() || j.value("format", "") != kFormat)
     throw FormatError("not a preprocessing result (format is not 'persona-prep')", file);
-  const int version = static_cast<int>(rd.number(rd.at(j, "version", ""), "version"));
+  const int version = rd.integer(rd.at(j, "version", ""), "version", 1);
   if (version > ScanResult::kFormatVersion)
     throw VersionError("written by a newer version (format version " + std::to_string(version) +
                            ", this software reads up to " +
@@ -125,7 +126,7 @@ ScanResult parseScanResult(const std::string& text, const std::string& file) {
     r.flags.push_back({f.value("code", ""), f.value("message", ""), f.value("severe", false)});
   }
   const json& reg = rd.at(j, "registration", "");
-  r.registrationPoints = static_cast<int>(rd.number(rd.at(reg, "points", "registration."), "registration.points"));
+  r.registrationPoints = rd.integer(rd.at(reg, "points", "registration."), "registration.points", 0);
   r.registrationRms = rd.number(rd.at(reg, "rms", "registration."), "registration.rms");
   r.registrationResidual = rd.number(rd.at(reg, "residual", "registration."), "registration.residual");
   r.scan_from_image = rd.transform<2>(rd.at(reg, "scan_from_image", "registration."),
@@ -138,15 +139,14 @@ ScanResult parseScanResult(const std::string& text, const std::string& file) {
   r.maskRegistered = rd.pointList<3, Points3>(rd.at(j, "mask_registered", ""), "mask_registered");
   if (j.contains("missing_depth")) {  // added in version 1 files from the start of prep
     for (const auto& k : j["missing_depth"]) {
-      if (!k.is_number_integer()) rd.fail("missing_depth", "entries must be vertex indices");
-      r.missingDepth.push_back(k.get<int>());
+      r.missingDepth.push_back(rd.integer(k, "missing_depth", 0));
     }
   }
   r.mask_from_scan = rd.transform<3>(rd.at(j, "mask_from_scan", ""), "mask_from_scan");
   r.maskRms = rd.number(rd.at(j, "mask_rms", ""), "mask_rms");
   const json& holes = rd.at(j, "holes", "");
-  r.holesInHull = static_cast<int>(rd.number(rd.at(holes, "in_hull", "holes."), "holes.in_hull"));
-  r.holesFilled = static_cast<int>(rd.number(rd.at(holes, "filled", "holes."), "holes.filled"));
+  r.holesInHull = rd.integer(rd.at(holes, "in_hull", "holes."), "holes.in_hull", 0);
+  r.holesFilled = rd.integer(rd.at(holes, "filled", "holes."), "holes.filled", 0);
   for (const auto& c : rd.at(j, "corrections", "")) {
     if (!c.is_string()) rd.fail("corrections", "entries must be strings");
     r.corrections.push_back(c.get<std::string>());
@@ -157,14 +157,47 @@ ScanResult parseScanResult(const std::string& text, const std::string& file) {
     rd.fail("mask_registered", "size differs from 'mask'");
   return r;
 }
+}  // namespace
+
+ScanResult parseScanResult(const std::string& text, const std::string& file) {
+  return detail::guardJson(file, [&] { return parseScanResultBody(text, file); });
+}
 
 ScanResult readScanResult(const std::filesystem::path& path) {
-  return parseScanResult(readTextFile(path), path.string());
+  return parseScanResult(readTextFile(path, kMaxModelFileBytes), path.string());
 }
 
 void writeScanResult(const std::filesystem::path& path, const ScanResult& r) {
   ensureDirectory(path.parent_path());
   writeFileAtomic(path, serializeScanResult(r));
+}
+
+std::string_view toString(WorkState s) {
+  switch (s) {
+    case WorkState::Missing: return "missing";
+    case WorkState::Running: return "running";
+    case WorkState::Cancelled: return "cancelled";
+    case WorkState::Complete: return "complete";
+  }
+  return "missing";
+}
+
+WorkState WorkFolder::state() const {
+  const auto file = summaryFile();
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return WorkState::Missing;
+  const std::string name = file.string();
+  return detail::guardJson(name, [&] {
+    const json j = detail::parseJson(readTextFile(file, kMaxModelFileBytes), name);
+    if (!j.is_object() || j.value("format", "") != "persona-prep-summary")
+      throw FormatError("not a preprocessing summary (format is not 'persona-prep-summary')", name);
+    if (!j.contains("state")) return j.value("cancelled", false) ? WorkState::Cancelled : WorkState::Complete;
+    const std::string s = detail::JsonFields{name}.string(j["state"], "state");
+    if (s == "running") return WorkState::Running;
+    if (s == "cancelled") return WorkState::Cancelled;
+    if (s == "complete") return WorkState::Complete;
+    throw FormatError("unknown state '" + s + "'", name, -1, "state");
+  });
 }
 
 std::filesystem::path WorkFolder::scanFile(const ScanId& id) const {

@@ -354,7 +354,7 @@ ScanListing listScans(const std::filesystem::path& databaseDir,
   if (!std::filesystem::is_directory(databaseDir, ec))
     throw IoError("not a folder (or not readable)", databaseDir);
   std::map<std::string, ScanFiles> byStem;
-  std::map<std::string, std::filesystem::path> unparsable;
+  std::map<std::string, std::filesystem::path> unparsable, unreadableName;
   auto visit = [&](const std::filesystem::path& root, bool ptsOnly) {
     for (auto it = std::filesystem::recursive_directory_iterator(
              root, std::filesystem::directory_options::skip_permission_denied, ec);
@@ -368,6 +368,10 @@ ScanListing listScans(const std::filesystem::path& databaseDir,
       if (ptsOnly && ext != ".pts") continue;
       if (ext != ".bnt" && ext != ".lm2" && ext != ".lm3" && ext != ".png" && ext != ".pts")
         continue;
+      if (!text::isValidUtf8(stem)) {  // scan names go into JSON files: reported, not run
+        unreadableName.emplace(stem, path);
+        continue;
+      }
       auto found = byStem.find(stem);
       if (found == byStem.end()) {
         try {
@@ -409,6 +413,8 @@ ScanListing listScans(const std::filesystem::path& databaseDir,
   }
   for (const auto& [stem, path] : unparsable)
     out.skipped.push_back({stem, path, "file name does not follow bsNNN_CATEGORY_CODE_k"});
+  for (const auto& [stem, path] : unreadableName)
+    out.skipped.push_back({stem, path, "file name is not valid UTF-8"});
   std::sort(out.scans.begin(), out.scans.end(),
             [](const ScanFiles& a, const ScanFiles& b) { return a.id < b.id; });
   return out;

@@ -83,20 +83,25 @@ struct PrepItem {
 struct PrepSummary {
   std::vector<PrepItem> items;      // in listing order
   std::vector<SkippedScan> skipped;
+  bool running = false;  // written before the first scan: "state": "running"
   bool cancelled = false;
   int count(PrepItem::Outcome o) const;
 };
 
 // Preprocesses every scan of the listing on 'threads' workers (0: all cores), writing
-// WORK/scans/<bsNNN>/<stem>.json per scan and WORK/summary.json. A scan's failure is
-// recorded and the others go on (a stale result of a failed scan is removed). On Ctrl-C
-// (progress cancelled) the scans done so far are kept, the summary says "cancelled" and
-// Cancelled is thrown after it is written.
+// WORK/scans/<bsNNN>/<stem>.json per scan and WORK/summary.json. summary.json is written
+// (atomically) first with "state": "running" and last with "complete" or "cancelled", so a
+// killed run leaves "running", never an earlier run's summary over new scan files. A scan's
+// failure is recorded and the others go on (a stale result of a failed scan is removed).
+// On Ctrl-C (progress cancelled) the scans done so far are kept, the results of an earlier
+// run for the scans not run are removed, the summary says "cancelled" and Cancelled is
+// thrown after it is written.
 PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& work,
                                const Preprocessor& preprocessor, const Corrections& corrections = {},
                                unsigned threads = 0, const Progress& progress = {});
 
-// The summary file's content (format "persona-prep-summary", version 1).
+// The summary file's content (format "persona-prep-summary", version 1; "state" is
+// "running", "cancelled" or "complete").
 std::string serializePrepSummary(const PrepSummary& s);
 
 }  // namespace persona
