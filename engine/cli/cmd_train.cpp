@@ -38,13 +38,15 @@ int run(Command& c, Options& o) {
   // earlier run's): training on it would silently learn from part of the database.
   const WorkState state = folder.state();
   if (state == WorkState::Running)
-    throw DataError("the work folder is incomplete: its prep run never finished (killed, or "
-                    "still running); run persona prep on it again",
-                    folder.summaryFile());
+    throw DataError(
+        "the work folder is incomplete: its prep run never finished (killed, or "
+        "still running); run persona prep on it again",
+        folder.summaryFile());
   if (state == WorkState::Cancelled)
-    throw DataError("the work folder is incomplete: its prep run was cancelled; run persona "
-                    "prep on it again",
-                    folder.summaryFile());
+    throw DataError(
+        "the work folder is incomplete: its prep run was cancelled; run persona "
+        "prep on it again",
+        folder.summaryFile());
   if (state == WorkState::Missing)
     session.warn("warning: " + folder.summaryFile().string() +
                  " is missing: cannot tell whether the work folder is one complete prep run");

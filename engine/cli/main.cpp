@@ -17,8 +17,9 @@ std::string usageMessage(CLI::App& app, const persona::InvalidArgument& e) {
   std::string flag = "--";
   for (std::size_t i = 0; i < member.size(); ++i) {
     const unsigned char ch = static_cast<unsigned char>(member[i]);
-    const bool boundary = i > 0 && (std::isupper(ch) || (std::isdigit(ch) && std::isalpha(
-                                                             static_cast<unsigned char>(member[i - 1]))));
+    const bool boundary =
+        i > 0 && (std::isupper(ch) ||
+                  (std::isdigit(ch) && std::isalpha(static_cast<unsigned char>(member[i - 1]))));
     if (boundary && !(std::isupper(ch) && std::isdigit(static_cast<unsigned char>(member[i - 1]))))
       flag += '-';
     flag += static_cast<char>(std::tolower(ch));
@@ -51,7 +52,8 @@ int main(int argc, char** argv) {
       return kCancelled;
     } catch (const persona::InvalidArgument& e) {
       // Only values of the command line reach the engine's option checks.
-      std::cerr << "persona " << c->app->get_name() << ": " << usageMessage(*c->app, e) << std::endl;
+      std::cerr << "persona " << c->app->get_name() << ": " << usageMessage(*c->app, e)
+                << std::endl;
       return kUsage;
     } catch (const persona::Error& e) {
       // DataError, FormatError, IoError, PluginError: the command could not do its work.

@@ -34,9 +34,11 @@ std::string readAll(const std::filesystem::path& path, std::uintmax_t maxBytes) 
     ~Closer() { ::close(fd); }
   } closer{fd};
   struct stat st {};
-  if (::fstat(fd, &st) != 0) throw IoError(std::string("cannot stat: ") + std::strerror(errno), path);
+  if (::fstat(fd, &st) != 0)
+    throw IoError(std::string("cannot stat: ") + std::strerror(errno), path);
   if (!S_ISREG(st.st_mode))
-    throw IoError("is " + kindOf(st.st_mode) + ", not a regular file; cannot read it as data", path);
+    throw IoError("is " + kindOf(st.st_mode) + ", not a regular file; cannot read it as data",
+                  path);
   const auto size = static_cast<std::uintmax_t>(st.st_size);
   if (size > maxBytes)
     throw FormatError("is " + std::to_string(size) + " bytes, more than the " +
@@ -71,7 +73,8 @@ void requireRegularFile(const std::filesystem::path& path) {
   if (::stat(path.c_str(), &st) != 0)
     throw IoError(std::string("cannot open for reading: ") + std::strerror(errno), path);
   if (!S_ISREG(st.st_mode))
-    throw IoError("is " + kindOf(st.st_mode) + ", not a regular file; cannot read it as data", path);
+    throw IoError("is " + kindOf(st.st_mode) + ", not a regular file; cannot read it as data",
+                  path);
 }
 
 std::filesystem::path resolveInside(const std::filesystem::path& folder, const std::string& name,
@@ -81,9 +84,9 @@ std::filesystem::path resolveInside(const std::filesystem::path& folder, const s
     throw FormatError("file name holds a NUL byte", file, -1, field);
   const std::filesystem::path rel = std::filesystem::path(name).lexically_normal();
   if (rel.is_absolute() || rel.has_root_name())
-    throw FormatError("file name '" + name + "' is absolute; it must name a file inside " +
-                          folder.string(),
-                      file, -1, field);
+    throw FormatError(
+        "file name '" + name + "' is absolute; it must name a file inside " + folder.string(), file,
+        -1, field);
   if (!rel.empty() && *rel.begin() == "..")
     throw FormatError("file name '" + name + "' leads out of " + folder.string(), file, -1, field);
   return folder / rel;

@@ -27,7 +27,9 @@ const char* signatureKind(const std::string& bytes) {
 void checkSignature(const std::filesystem::path& path, const std::string& bytes) {
   std::string ext = path.extension().string();
   for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  const char* expected = ext == ".png" ? "PNG" : (ext == ".jpg" || ext == ".jpeg") ? "JPEG" : nullptr;
+  const char* expected = ext == ".png"                       ? "PNG"
+                         : (ext == ".jpg" || ext == ".jpeg") ? "JPEG"
+                                                             : nullptr;
   if (!expected) return;
   const char* found = signatureKind(bytes);
   if (!found || std::string(found) != expected)

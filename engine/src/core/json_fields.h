@@ -58,7 +58,8 @@ struct JsonFields {
     }
     if (j.is_number_integer()) {
       const auto v = j.get<std::int64_t>();
-      if (v < lo || v > hi) fail(field, "expected " + wholeRange(lo, hi) + ", found " + std::to_string(v));
+      if (v < lo || v > hi)
+        fail(field, "expected " + wholeRange(lo, hi) + ", found " + std::to_string(v));
       return static_cast<int>(v);
     }
     fail(field, "expected " + wholeRange(lo, hi) + ", found " + j.dump());

@@ -126,7 +126,8 @@ Model parseModelBody(const std::string& text, const std::string& file) {
   Model m;
   const json& p = r.at(j, "provenance", "");
   m.provenance.database = r.string(r.at(p, "database", "provenance."), "provenance.database");
-  m.provenance.scanCount = r.integer(r.at(p, "scan_count", "provenance."), "provenance.scan_count", 0);
+  m.provenance.scanCount =
+      r.integer(r.at(p, "scan_count", "provenance."), "provenance.scan_count", 0);
   m.provenance.subjectCount =
       r.integer(r.at(p, "subject_count", "provenance."), "provenance.subject_count", 0);
   const json& seed = r.at(p, "seed", "provenance.");

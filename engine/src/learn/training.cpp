@@ -14,12 +14,15 @@ namespace persona {
 void TrainOptions::check() const {
   PERSONA_CHECK_OPTION(restarts, restarts >= 1, "must be at least 1");
   PERSONA_CHECK_OPTION(pcaVariance, pcaVariance > 0.0 && pcaVariance <= 1.0, "must be in (0, 1]");
-  PERSONA_CHECK_OPTION(testFraction, testFraction >= 0.0 && testFraction < 1.0, "must be in [0, 1)");
+  PERSONA_CHECK_OPTION(testFraction, testFraction >= 0.0 && testFraction < 1.0,
+                       "must be in [0, 1)");
   PERSONA_CHECK_OPTION(validationFraction, validationFraction >= 0.0 && validationFraction < 1.0,
                        "must be in [0, 1)");
   PERSONA_CHECK_OPTION(minClassSamples, minClassSamples >= 1, "must be at least 1");
-  PERSONA_CHECK_OPTION(thresholds.l1, thresholds.l1 >= -1.0 && thresholds.l1 <= 1.0, "must be in [-1, 1]");
-  PERSONA_CHECK_OPTION(thresholds.l2, thresholds.l2 >= 0.0 && thresholds.l2 <= 1.0, "must be in [0, 1]");
+  PERSONA_CHECK_OPTION(thresholds.l1, thresholds.l1 >= -1.0 && thresholds.l1 <= 1.0,
+                       "must be in [-1, 1]");
+  PERSONA_CHECK_OPTION(thresholds.l2, thresholds.l2 >= 0.0 && thresholds.l2 <= 1.0,
+                       "must be in [0, 1]");
   PERSONA_CHECK_OPTION(maxEpochs, maxEpochs >= 1, "must be at least 1");
 }
 

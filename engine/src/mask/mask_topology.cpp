@@ -1,10 +1,9 @@
 #include "persona/mask/mask_topology.h"
 
+#include <Eigen/Dense>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
-
-#include <Eigen/Dense>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -197,7 +196,8 @@ std::vector<MaskTerm> parseTerms(const json& j, const std::string& file, const s
   for (const auto& t : j) {
     if (!t.is_array() || t.size() != 2 || !t[1].is_number())
       throw FormatError("expected [ibug, weight]", file, -1, field);
-    out.push_back({detail::JsonFields{file}.integer(t[0], field, 0, ibug::kCount - 1), t[1].get<double>()});
+    out.push_back(
+        {detail::JsonFields{file}.integer(t[0], field, 0, ibug::kCount - 1), t[1].get<double>()});
   }
   return out;
 }
@@ -224,8 +224,9 @@ MaskTopology MaskTopology::parse(const std::string& meshText, const std::string&
   const detail::JsonFields rd{labelsName};
   const int version = rd.integer(rd.at(j, "version", ""), "version", 1);
   if (version > kVersion)
-    throw VersionError("written by a newer version (format version " + std::to_string(version) + ")",
-                       labelsName, -1, "version");
+    throw VersionError(
+        "written by a newer version (format version " + std::to_string(version) + ")", labelsName,
+        -1, "version");
   if (!j.contains("vertices") || !j["vertices"].is_array())
     throw FormatError("missing or not a list", labelsName, -1, "vertices");
   std::vector<MaskVertex> vertices;
@@ -238,7 +239,8 @@ MaskTopology MaskTopology::parse(const std::string& meshText, const std::string&
     v.mpeg4 = e.value("mpeg4", "");
     const std::string source = e.value("source", "");
     if (source == "ibug") {
-      if (!e.contains("ibug")) throw FormatError("missing iBUG index", labelsName, -1, field + ".ibug");
+      if (!e.contains("ibug"))
+        throw FormatError("missing iBUG index", labelsName, -1, field + ".ibug");
       v.ibug = rd.integer(e["ibug"], field + ".ibug", 0, ibug::kCount - 1);
       v.x = v.y = {{v.ibug, 1.0}};
     } else if (source == "rule") {

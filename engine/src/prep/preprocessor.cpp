@@ -20,7 +20,8 @@ void PreprocessOptions::check() const {
   PERSONA_CHECK_OPTION(minRegistrationPoints, minRegistrationPoints >= 3,
                        "must be at least 3 (a 2D similarity needs 2, 3 to check it)");
   PERSONA_CHECK_OPTION(maxRegistrationResidual,
-                       maxRegistrationResidual > 0 && maxRegistrationResidual <= 1, "must be in (0, 1]");
+                       maxRegistrationResidual > 0 && maxRegistrationResidual <= 1,
+                       "must be in (0, 1]");
   PERSONA_CHECK_OPTION(maxMaskRms, maxMaskRms > 0, "must be positive");
   PERSONA_CHECK_OPTION(maxHolesLeft, maxHolesLeft >= 0, "must not be negative");
 }
@@ -48,7 +49,9 @@ ScanInputs readScanInputs(const ScanFiles& f) {
   in.lm2File = need(f, f.lm2, ".lm2", "2D landmark file (.lm2)").string();
   in.lm2 = readLm2(f.lm2);
   in.lm3 = readLm3(need(f, f.lm3, ".lm3", "3D landmark file (.lm3)")).points;
-  in.ptsFile = need(f, f.pts, ".pts", "iBUG landmark file (.pts; run a tracker or give a landmarks folder)").string();
+  in.ptsFile =
+      need(f, f.pts, ".pts", "iBUG landmark file (.pts; run a tracker or give a landmarks folder)")
+          .string();
   in.pts = readPts(f.pts, ibug::kCount);
   readImageSize(need(f, f.png, ".png", "image (.png)"), in.imageWidth, in.imageHeight);
   return in;
@@ -280,7 +283,9 @@ std::string serializePrepSummary(const PrepSummary& s) {
     skipped.push_back({{"scan", k.stem}, {"file", k.file.string()}, {"reason", k.reason}});
   const json j = {{"format", "persona-prep-summary"},
                   {"version", 1},
-                  {"state", s.running ? "running" : s.cancelled ? "cancelled" : "complete"},
+                  {"state", s.running     ? "running"
+                            : s.cancelled ? "cancelled"
+                                          : "complete"},
                   {"cancelled", s.cancelled},
                   {"counts",
                    {{"scans", s.items.size()},
@@ -303,7 +308,8 @@ PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& wor
   PrepSummary summary;
   summary.skipped = listing.skipped;
   summary.items.resize(listing.scans.size());
-  for (std::size_t k = 0; k < listing.scans.size(); ++k) summary.items[k].scan = listing.scans[k].id.stem();
+  for (std::size_t k = 0; k < listing.scans.size(); ++k)
+    summary.items[k].scan = listing.scans[k].id.stem();
   // First "running": whoever reads the folder while (or after) this run is killed knows
   // that the scan files are not one finished run.
   ensureDirectory(work.root());

@@ -126,7 +126,8 @@ ScanResult parseScanResultBody(const std::string& text, const std::string& file)
     r.flags.push_back({f.value("code", ""), f.value("message", ""), f.value("severe", false)});
   }
   const json& reg = rd.at(j, "registration", "");
-  r.registrationPoints = rd.integer(rd.at(reg, "points", "registration."), "registration.points", 0);
+  r.registrationPoints =
+      rd.integer(rd.at(reg, "points", "registration."), "registration.points", 0);
   r.registrationRms = rd.number(rd.at(reg, "rms", "registration."), "registration.rms");
   r.registrationResidual = rd.number(rd.at(reg, "residual", "registration."), "registration.residual");
   r.scan_from_image = rd.transform<2>(rd.at(reg, "scan_from_image", "registration."),
@@ -174,10 +175,14 @@ void writeScanResult(const std::filesystem::path& path, const ScanResult& r) {
 
 std::string_view toString(WorkState s) {
   switch (s) {
-    case WorkState::Missing: return "missing";
-    case WorkState::Running: return "running";
-    case WorkState::Cancelled: return "cancelled";
-    case WorkState::Complete: return "complete";
+    case WorkState::Missing:
+      return "missing";
+    case WorkState::Running:
+      return "running";
+    case WorkState::Cancelled:
+      return "cancelled";
+    case WorkState::Complete:
+      return "complete";
   }
   return "missing";
 }
@@ -191,7 +196,8 @@ WorkState WorkFolder::state() const {
     const json j = detail::parseJson(readTextFile(file, kMaxModelFileBytes), name);
     if (!j.is_object() || j.value("format", "") != "persona-prep-summary")
       throw FormatError("not a preprocessing summary (format is not 'persona-prep-summary')", name);
-    if (!j.contains("state")) return j.value("cancelled", false) ? WorkState::Cancelled : WorkState::Complete;
+    if (!j.contains("state"))
+      return j.value("cancelled", false) ? WorkState::Cancelled : WorkState::Complete;
     const std::string s = detail::JsonFields{name}.string(j["state"], "state");
     if (s == "running") return WorkState::Running;
     if (s == "cancelled") return WorkState::Cancelled;

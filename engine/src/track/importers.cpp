@@ -259,8 +259,9 @@ Track parseMediaPipeBody(const std::string& text, const std::string& file, const
   if (width <= 0 && j.contains("width")) width = rd.wholeNumber(j["width"], "width", 0);
   if (height <= 0 && j.contains("height")) height = rd.wholeNumber(j["height"], "height", 0);
   if (width <= 0 || height <= 0)
-    rd.fail("width", "MediaPipe coordinates are normalised: the file (or the import options) "
-                     "must give 'width' and 'height'");
+    rd.fail("width",
+            "MediaPipe coordinates are normalised: the file (or the import options) "
+            "must give 'width' and 'height'");
   t.video.width = width;
   t.video.height = height;
   const double fps = j.contains("fps") ? rd.number(j["fps"], "fps") : o.fps;
@@ -273,9 +274,10 @@ Track parseMediaPipeBody(const std::string& text, const std::string& file, const
     const std::string p = "frames[" + std::to_string(i) + "]";
     const json& jf = frames[i];
     if (!jf.is_object()) rd.fail(p, "expected an object");
-    if (!jf.contains("frame") && i > static_cast<std::size_t>(kMaxIndex)) rd.fail(p, "too many frames");
-    const int index =
-        jf.contains("frame") ? rd.wholeNumber(jf["frame"], p + ".frame", 0, kMaxIndex) : static_cast<int>(i);
+    if (!jf.contains("frame") && i > static_cast<std::size_t>(kMaxIndex))
+      rd.fail(p, "too many frames");
+    const int index = jf.contains("frame") ? rd.wholeNumber(jf["frame"], p + ".frame", 0, kMaxIndex)
+                                           : static_cast<int>(i);
     double time = index / (fps > 0 ? fps : 30.0);
     if (jf.contains("timestamp_ms")) time = rd.number(jf["timestamp_ms"], p + ".timestamp_ms") / 1000.0;
     indexTime.emplace_back(index, time);

@@ -83,7 +83,8 @@ int writeOverlay(const Track& track, const std::filesystem::path& videoIn,
                  const Progress& progress) {
   const std::filesystem::path video = videoIn.empty() ? std::filesystem::path(track.video.path) : videoIn;
   if (video.empty())
-    throw InvalidArgument("the track names no source video: give the video to draw on", {}, -1, "video");
+    throw InvalidArgument("the track names no source video: give the video to draw on", {}, -1,
+                          "video");
   auto reader = openVideo(video);
   const VideoInfo info = reader->info();
   const std::set<int> wanted(options.frames.begin(), options.frames.end());

@@ -64,7 +64,8 @@ void validateTrack(const Track& t, const std::string& file) {
     throw FormatError("must be a positive number of frames per second", file, -1, "video.fps");
   if (t.video.width < 0) throw FormatError("must not be negative", file, -1, "video.width");
   if (t.video.height < 0) throw FormatError("must not be negative", file, -1, "video.height");
-  if (t.video.frameCount < 0) throw FormatError("must not be negative", file, -1, "video.frame_count");
+  if (t.video.frameCount < 0)
+    throw FormatError("must not be negative", file, -1, "video.frame_count");
   for (std::size_t k = 0; k < t.faces.size(); ++k) {
     const FaceTrack& face = t.faces[k];
     for (std::size_t m = 0; m < k; ++m)

@@ -57,8 +57,8 @@ class Cancelled : public Error {
 // The one way an options struct's check() tests a member (the colmap CHECK_OPTION idea):
 //   PERSONA_CHECK_OPTION(restarts, restarts >= 1, "must be at least 1");
 // throws InvalidArgument("must be at least 1") with field "restarts" when the condition fails.
-#define PERSONA_CHECK_OPTION(member, condition, requirement)             \
-  do {                                                                   \
+#define PERSONA_CHECK_OPTION(member, condition, requirement)                            \
+  do {                                                                                  \
     if (!(condition)) throw ::persona::InvalidArgument((requirement), {}, -1, #member); \
   } while (false)
 

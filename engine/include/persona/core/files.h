@@ -13,10 +13,14 @@ namespace persona {
 // are opened (a directory, FIFO, socket or device given as a data file is an IoError naming
 // it, so a reader can never block on a pipe or stream /dev/zero until memory runs out), and
 // a file larger than `maxBytes`, the most its format allows, is a FormatError naming it.
-inline constexpr std::uintmax_t kMaxLandmarkFileBytes = std::uintmax_t{16} << 20;  // .pts .lm2 .lm3, lists
-inline constexpr std::uintmax_t kMaxModelFileBytes = std::uintmax_t{256} << 20;    // models, prep results
-inline constexpr std::uintmax_t kMaxDataFileBytes = std::uintmax_t{2} << 30;       // scans, images, tracks
-std::string readTextFile(const std::filesystem::path& path, std::uintmax_t maxBytes = kMaxDataFileBytes);
+// .pts, .lm2, .lm3, lists of file names, plugin manifests:
+inline constexpr std::uintmax_t kMaxLandmarkFileBytes = std::uintmax_t{16} << 20;
+// models, per-scan prep results, summaries:
+inline constexpr std::uintmax_t kMaxModelFileBytes = std::uintmax_t{256} << 20;
+// scans, images, tracks, importer inputs:
+inline constexpr std::uintmax_t kMaxDataFileBytes = std::uintmax_t{2} << 30;
+std::string readTextFile(const std::filesystem::path& path,
+                         std::uintmax_t maxBytes = kMaxDataFileBytes);
 std::string readBinaryFile(const std::filesystem::path& path,
                            std::uintmax_t maxBytes = kMaxDataFileBytes);
 // IoError naming the path unless it is an existing regular file (symbolic links followed),
