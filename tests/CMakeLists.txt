@@ -46,5 +46,14 @@ add_dependencies(test_cli_learn persona)
 persona_add_test(test_cli_learn_synth SOURCES cli/test_cli_learn_synth.cpp
   LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
 add_dependencies(test_cli_learn_synth persona)
+# Reliability findings of issue 12: hostile files, checked integers, error types, work folders.
+persona_add_test(test_robust SOURCES engine/test_robust.cpp
+  LIBS persona_learn persona_prep persona_track persona_synth nlohmann_json::nlohmann_json
+  LABELS engine)
+target_include_directories(test_robust PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)  # core/json_fields.h
+persona_add_test(test_cli_robust SOURCES cli/test_cli_robust.cpp
+  LIBS persona_learn persona_prep persona_scan nlohmann_json::nlohmann_json Qt6::Core
+  LABELS cli TIMEOUT 900)
+add_dependencies(test_cli_robust persona)
 persona_add_test(test_cloud_export SOURCES engine/test_cloud_export.cpp
                  LIBS persona_io persona_synth persona_pcl_io LABELS engine)
