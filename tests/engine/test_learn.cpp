@@ -401,7 +401,7 @@ class TestLearn : public QObject {
     for (std::size_t k = 0; k < direct.size(); ++k)
       for (std::size_t c = 0; c < direct[k].scores.size(); ++c)
         QVERIFY(std::abs(direct[k].scores[c] - viaPixels[k].scores[c]) < 1e-4);
-    QVERIFY_THROWS_EXCEPTION(InvalidArgument, fc.classifyImage(Points2(5), neutral));
+    QVERIFY_THROWS_EXCEPTION(DataError, fc.classifyImage(Points2(5), neutral));  // bad data, exit 3
   }
 
   void subjectWithoutNeutral() {
@@ -454,8 +454,8 @@ class TestLearn : public QObject {
     QVERIFY(anyNoteContains(r.report.notes, "outside the class table not used (CAU_A12A25)"));
     // Nothing at all to train: a clear error.
     auto neutralsOnly = without(data, [](const ScanResult& s) { return s.className != "N"; });
-    QVERIFY_THROWS_EXCEPTION(InvalidArgument, train(neutralsOnly, quickOptions()));
-    QVERIFY_THROWS_EXCEPTION(InvalidArgument, train(std::vector<ScanResult>{}, quickOptions()));
+    QVERIFY_THROWS_EXCEPTION(DataError, train(neutralsOnly, quickOptions()));
+    QVERIFY_THROWS_EXCEPTION(DataError, train(std::vector<ScanResult>{}, quickOptions()));
   }
 
   // --- the model file ---------------------------------------------------------------------

@@ -33,7 +33,7 @@ void checkSignature(const std::filesystem::path& path, const std::string& bytes)
   if (!expected) return;
   const char* found = signatureKind(bytes);
   if (!found || std::string(found) != expected)
-    throw FormatError(std::string("not a ") + expected + " file (" +
+    throw FormatError(std::string("cannot decode image: not a ") + expected + " file (" +
                           (found ? std::string("its bytes are a ") + found + " image"
                                  : std::string("no ") + expected + " signature") +
                           ")",
