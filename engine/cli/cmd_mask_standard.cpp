@@ -21,7 +21,7 @@ struct Options {
 
 // 68 lines "x y z"; blank lines and '#' comments ignored.
 Points3 readMeanFace(const std::filesystem::path& path) {
-  const std::string content = readTextFile(path);
+  const std::string content = readTextFile(path, kMaxLandmarkFileBytes);
   Points3 out;
   std::size_t begin = 0;
   long lineNo = 0;
