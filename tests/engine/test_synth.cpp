@@ -194,10 +194,11 @@ class TestSynth : public QObject {
   void badOptions() {
     SynthOptions o;
     o.subjects = 0;
-    persona::test::expectError([&] { o.check(); }, "--subjects");
+    // The engine names the member, never a CLI flag (the studio shows these messages).
+    persona::test::expectError([&] { o.check(); }, "subjects: must be 1..999");
     o = SynthOptions{};
     o.ptsNoise = -1;
-    persona::test::expectError([&] { o.check(); }, "--pts-noise");
+    persona::test::expectError([&] { o.check(); }, "ptsNoise");
   }
 };
 
