@@ -5,6 +5,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/core/image.h"
@@ -14,14 +15,15 @@
 
 namespace persona {
 
-void PreprocessOptions::Check() const {
-  contour.Check();
-  if (minRegistrationPoints < 3)
-    throw InvalidArgument("minRegistrationPoints must be >= 3 (a 2D similarity needs 2, 3 to check it)");
-  if (!(maxRegistrationResidual > 0 && maxRegistrationResidual <= 1))
-    throw InvalidArgument("maxRegistrationResidual must be in (0, 1]");
-  if (!(maxMaskRms > 0)) throw InvalidArgument("maxMaskRms must be > 0");
-  if (maxHolesLeft < 0) throw InvalidArgument("maxHolesLeft must be >= 0");
+void PreprocessOptions::check() const {
+  contour.check();
+  PERSONA_CHECK_OPTION(minRegistrationPoints, minRegistrationPoints >= 3,
+                       "must be at least 3 (a 2D similarity needs 2, 3 to check it)");
+  PERSONA_CHECK_OPTION(maxRegistrationResidual,
+                       maxRegistrationResidual > 0 && maxRegistrationResidual <= 1,
+                       "must be in (0, 1]");
+  PERSONA_CHECK_OPTION(maxMaskRms, maxMaskRms > 0, "must be positive");
+  PERSONA_CHECK_OPTION(maxHolesLeft, maxHolesLeft >= 0, "must not be negative");
 }
 
 // ---------------------------------------------------------------- reading
@@ -47,7 +49,9 @@ ScanInputs readScanInputs(const ScanFiles& f) {
   in.lm2File = need(f, f.lm2, ".lm2", "2D landmark file (.lm2)").string();
   in.lm2 = readLm2(f.lm2);
   in.lm3 = readLm3(need(f, f.lm3, ".lm3", "3D landmark file (.lm3)")).points;
-  in.ptsFile = need(f, f.pts, ".pts", "iBUG landmark file (.pts; run a tracker or give --landmarks)").string();
+  in.ptsFile =
+      need(f, f.pts, ".pts", "iBUG landmark file (.pts; run a tracker or give a landmarks folder)")
+          .string();
   in.pts = readPts(f.pts, ibug::kCount);
   readImageSize(need(f, f.png, ".png", "image (.png)"), in.imageWidth, in.imageHeight);
   return in;
@@ -74,7 +78,7 @@ MaskRegistration registerMaskToStandard(const Points3& mask, const MaskTopology&
 
 Preprocessor::Preprocessor(PreprocessOptions options, const MaskTopology& mask)
     : options_(std::move(options)), mask_(mask) {
-  options_.Check();
+  options_.check();
   for (int k : MaskTopology::kStablePoints)
     if (k >= mask_.vertexCount()) throw InvalidArgument("mask lacks a stable point");
 }
@@ -290,6 +294,9 @@ std::string serializePrepSummary(const PrepSummary& s) {
     skipped.push_back({{"scan", k.stem}, {"file", k.file.string()}, {"reason", k.reason}});
   const json j = {{"format", "persona-prep-summary"},
                   {"version", 1},
+                  {"state", s.running     ? "running"
+                            : s.cancelled ? "cancelled"
+                                          : "complete"},
                   {"cancelled", s.cancelled},
                   {"counts",
                    {{"scans", s.items.size()},
@@ -303,7 +310,7 @@ std::string serializePrepSummary(const PrepSummary& s) {
                   {"failed", failed},
                   {"skipped", skipped},
                   {"not_run", notRun}};
-  return j.dump(1) + "\n";
+  return detail::dumpJson(j, 1) + "\n";
 }
 
 PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& work,
@@ -312,6 +319,14 @@ PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& wor
   PrepSummary summary;
   summary.skipped = listing.skipped;
   summary.items.resize(listing.scans.size());
+  for (std::size_t k = 0; k < listing.scans.size(); ++k)
+    summary.items[k].scan = listing.scans[k].id.stem();
+  // First "running": whoever reads the folder while (or after) this run is killed knows
+  // that the scan files are not one finished run.
+  ensureDirectory(work.root());
+  summary.running = true;
+  writeFileAtomic(work.summaryFile(), serializePrepSummary(summary));
+  summary.running = false;
   std::atomic<std::size_t> done{0};
   const std::size_t n = listing.scans.size();
   parallelFor(
@@ -353,7 +368,12 @@ PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& wor
       },
       threads);
   summary.cancelled = progress.cancelled();
-  ensureDirectory(work.root());
+  // A scan not run keeps no result of an earlier run: the folder holds this run only.
+  for (std::size_t k = 0; k < n; ++k)
+    if (summary.items[k].outcome == PrepItem::Outcome::NotRun) {
+      std::error_code ec;
+      std::filesystem::remove(work.scanFile(listing.scans[k].id), ec);
+    }
   writeFileAtomic(work.summaryFile(), serializePrepSummary(summary));
   if (summary.cancelled) throw Cancelled();
   return summary;

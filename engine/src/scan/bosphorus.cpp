@@ -148,6 +148,10 @@ BntGrid readBnt(const std::filesystem::path& path) {
   return parseBnt(readBinaryFile(path), path.string());
 }
 
+std::filesystem::path bntImagePath(const std::filesystem::path& bnt, const BntGrid& grid) {
+  return resolveInside(bnt.parent_path(), grid.imageName, bnt.string(), "image name");
+}
+
 std::string serializeBnt(const BntGrid& g) {
   const std::size_t cells = g.size();
   if (g.rows <= 0 || g.cols <= 0 || g.rows > 65535 || g.cols > 65535)
@@ -305,10 +309,10 @@ Lm3File parseLm3(const std::string& content, const std::string& file) {
 }
 
 Bosphorus2 readLm2(const std::filesystem::path& path) {
-  return parseLm2(readTextFile(path), path.string());
+  return parseLm2(readTextFile(path, kMaxLandmarkFileBytes), path.string());
 }
 Lm3File readLm3(const std::filesystem::path& path) {
-  return parseLm3(readTextFile(path), path.string());
+  return parseLm3(readTextFile(path, kMaxLandmarkFileBytes), path.string());
 }
 
 std::string formatLm2(const Bosphorus2& points) {
@@ -350,7 +354,7 @@ ScanListing listScans(const std::filesystem::path& databaseDir,
   if (!std::filesystem::is_directory(databaseDir, ec))
     throw IoError("not a folder (or not readable)", databaseDir);
   std::map<std::string, ScanFiles> byStem;
-  std::map<std::string, std::filesystem::path> unparsable;
+  std::map<std::string, std::filesystem::path> unparsable, unreadableName;
   auto visit = [&](const std::filesystem::path& root, bool ptsOnly) {
     for (auto it = std::filesystem::recursive_directory_iterator(
              root, std::filesystem::directory_options::skip_permission_denied, ec);
@@ -364,6 +368,10 @@ ScanListing listScans(const std::filesystem::path& databaseDir,
       if (ptsOnly && ext != ".pts") continue;
       if (ext != ".bnt" && ext != ".lm2" && ext != ".lm3" && ext != ".png" && ext != ".pts")
         continue;
+      if (!text::isValidUtf8(stem)) {  // scan names go into JSON files: reported, not run
+        unreadableName.emplace(stem, path);
+        continue;
+      }
       auto found = byStem.find(stem);
       if (found == byStem.end()) {
         try {
@@ -405,6 +413,8 @@ ScanListing listScans(const std::filesystem::path& databaseDir,
   }
   for (const auto& [stem, path] : unparsable)
     out.skipped.push_back({stem, path, "file name does not follow bsNNN_CATEGORY_CODE_k"});
+  for (const auto& [stem, path] : unreadableName)
+    out.skipped.push_back({stem, path, "file name is not valid UTF-8"});
   std::sort(out.scans.begin(), out.scans.end(),
             [](const ScanFiles& a, const ScanFiles& b) { return a.id < b.id; });
   return out;

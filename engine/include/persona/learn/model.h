@@ -69,7 +69,7 @@ void writeModel(const std::filesystem::path& path, const Model& m);  // atomic
 // mask_from_image: image pixels, y flipped (flipImageY), mapped onto the reference by a 2D
 // similarity fitted on the six stable points MaskTopology::kStablePoints, the points that
 // preprocessing registers scans to K0 on (docs/architecture.md, "One registration
-// convention"). InvalidArgument for fewer than 68 points.
+// convention"). DataError for fewer than 68 points or stable points that coincide.
 Similarity2 registerToReference(const Points2& imagePoints, const Points2& reference);
 // All points of a frame in the mask frame: registerToReference() applied to each.
 Points2 toReferenceFrame(const Points2& imagePoints, const Points2& reference);

@@ -32,7 +32,7 @@ struct ContourOptions {
   double backMargin = 10.0;   // mm behind the outer brows still kept (thesis δ2)
   int rays = kContourPoints;  // rays, evenly spaced
   int minComponentCells = 200;
-  void Check() const;  // InvalidArgument for impossible values
+  void check() const;  // InvalidArgument for impossible values
 };
 
 struct FaceContour {
