@@ -324,10 +324,10 @@ class TestSynthPerformance : public QObject {
   void badOptions() {
     auto o = subject(0);
     o.subject = -1;
-    expectError([&] { SyntheticPerformer(shortScript(), o); }, "--subject");
+    expectError([&] { SyntheticPerformer(shortScript(), o); }, "subject");
     o = subject(0);
     o.headMotion = 45;
-    expectError([&] { SyntheticPerformer(shortScript(), o); }, "--head-motion");
+    expectError([&] { SyntheticPerformer(shortScript(), o); }, "headMotion");
     expectError([&] { SyntheticPerformer(shortScript(), subject(0)).frame(1000); },
                 "outside the performance");
   }

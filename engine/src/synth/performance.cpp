@@ -275,15 +275,13 @@ std::string serializePerformanceScript(const PerformanceScript& s) {
 }
 
 void PerformanceOptions::check() const {
-  auto require = [](bool ok, const char* option, const std::string& what) {
-    if (!ok) throw InvalidArgument(what, "", -1, option);
-  };
-  require(subject >= 0 && subject <= 999, "--subject", "must be 0..999");
-  require(take >= 0, "--take", "must be >= 0");
-  require(ptsNoise >= 0 && std::isfinite(ptsNoise), "--pts-noise", "must be >= 0");
-  require(headMotion >= 0 && headMotion <= 20, "--head-motion", "must be 0..20 degrees");
-  require(imageWidth >= 200 && imageWidth <= 4000, "--image-width", "must be 200..4000");
-  require(imageHeight >= 200 && imageHeight <= 4000, "--image-height", "must be 200..4000");
+  PERSONA_CHECK_OPTION(subject, subject >= 0 && subject <= 999, "must be 0..999");
+  PERSONA_CHECK_OPTION(take, take >= 0, "must be >= 0");
+  PERSONA_CHECK_OPTION(ptsNoise, ptsNoise >= 0 && std::isfinite(ptsNoise), "must be >= 0");
+  PERSONA_CHECK_OPTION(headMotion, headMotion >= 0 && headMotion <= 20, "must be 0..20 degrees");
+  PERSONA_CHECK_OPTION(imageWidth, imageWidth >= 200 && imageWidth <= 4000, "must be 200..4000");
+  PERSONA_CHECK_OPTION(imageHeight, imageHeight >= 200 && imageHeight <= 4000,
+                       "must be 200..4000");
 }
 
 // ------------------------------------------------------------------ the performer

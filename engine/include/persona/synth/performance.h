@@ -86,7 +86,7 @@ struct PerformanceOptions {
   double headMotion = 0.0;  // degrees: amplitude of slow head rotation (0: still)
   bool leakage = true;      // a little of two random AUs per event, as the generator draws
   int imageWidth = 480, imageHeight = 600;  // photo / video frame size
-  // Throws InvalidArgument naming the option.
+  // InvalidArgument naming the member (PERSONA_CHECK_OPTION).
   void check() const;
 };
 
