@@ -64,4 +64,10 @@ std::string formatDouble(double v) {
   return std::string(buf, r.ptr);
 }
 
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
 }  // namespace persona::text

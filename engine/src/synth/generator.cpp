@@ -1,7 +1,7 @@
 #include "persona/synth/generator.h"
 
-#include <chrono>
 #include <Eigen/Geometry>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -12,6 +12,7 @@
 #include "persona/core/parallel.h"
 #include "persona/core/pts.h"
 #include "persona/core/random.h"
+#include "persona/core/text.h"
 #include "persona/core/version.h"
 #include "render.h"
 
@@ -60,12 +61,6 @@ std::vector<ScanId> scanPlan(int subject, const SynthOptions& options) {
 }
 
 namespace {
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
-
 synth::Identity identityOf(const SynthOptions& o, int subject) {
   Rng rng(deriveSeed(o.seed, {static_cast<std::uint64_t>(subject), 0x1D}));
   return synth::sampleIdentity(rng);
@@ -80,7 +75,7 @@ Eigen::Matrix3d rotation(double yawDeg, double pitchDeg, double rollDeg) {
 }
 
 SyntheticScan makeScan(const SynthOptions& o, const SubjectModel& model, const ScanId& id) {
-  Rng rng(deriveSeed(o.seed, {static_cast<std::uint64_t>(id.subject), fnv1a(id.stem())}));
+  Rng rng(deriveSeed(o.seed, {static_cast<std::uint64_t>(id.subject), text::fnv1a64(id.stem())}));
   SyntheticScan out;
   out.id = id;
   const synth::Activation act = synth::sampleActivation(id, model.rig().identity(), rng);

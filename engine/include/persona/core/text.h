@@ -1,5 +1,6 @@
 #pragma once
 // Small text-parsing helpers shared by the readers of text formats.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,5 +18,7 @@ std::optional<double> toDouble(std::string_view s);
 std::optional<long> toLong(std::string_view s);
 // Shortest representation that reads back to the same double.
 std::string formatDouble(double v);
+// 64-bit FNV-1a hash of the bytes (stable across platforms; not cryptographic).
+std::uint64_t fnv1a64(std::string_view bytes);
 
 }  // namespace persona::text
