@@ -1,11 +1,13 @@
 #include "persona/learn/model.h"
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "persona/core/text.h"
 #include "persona/core/version.h"
-#include "core/json_fields.h"
 
 namespace persona {
 
@@ -103,6 +105,14 @@ std::string serializeModel(const Model& m) {
     });
   }
   j["components"] = comps;
+  json samples = json::array();
+  for (const auto& d : m.depthSamples)
+    samples.push_back({{"scan", d.scan},
+                       {"subject", d.subject},
+                       {"class", d.className},
+                       {"mouth_pca", vec(d.mouthPca)},
+                       {"dz", d.dz}});
+  j["depth_samples"] = samples;
   return j.dump(1) + "\n";
 }
 
@@ -194,7 +204,33 @@ Model parseModel(const std::string& text, const std::string& file) {
     t.models = r.texts(r.at(cl, "opencv", g), g + "opencv");
     m.components.push_back(std::move(cm));
   }
+  if (j.contains("depth_samples")) {
+    const json& ds = j["depth_samples"];
+    if (!ds.is_array()) r.fail("depth_samples", "not a list");
+    const ComponentModel* mouth = m.find("mouth");
+    for (std::size_t k = 0; k < ds.size(); ++k) {
+      const std::string f = "depth_samples[" + std::to_string(k) + "].";
+      DepthSample d;
+      d.scan = r.string(r.at(ds[k], "scan", f), f + "scan");
+      d.subject = r.integer(r.at(ds[k], "subject", f), f + "subject");
+      d.className = r.string(r.at(ds[k], "class", f), f + "class");
+      if (!mouth) r.fail(f + "mouth_pca", "the model has no mouth component");
+      d.mouthPca = r.vector(r.at(ds[k], "mouth_pca", f), f + "mouth_pca", mouth->pca.dimensions());
+      d.dz = r.numbers(r.at(ds[k], "dz", f), f + "dz");
+      if (!m.depthSamples.empty() && d.dz.size() != m.depthSamples.front().dz.size())
+        r.fail(f + "dz", "expected " + std::to_string(m.depthSamples.front().dz.size()) +
+                             " numbers, found " + std::to_string(d.dz.size()));
+      m.depthSamples.push_back(std::move(d));
+    }
+  }
   return m;
+}
+
+std::string modelIdentity(const Model& m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
+                static_cast<unsigned long long>(text::fnv1a64(serializeModel(m))));
+  return buf;
 }
 
 Model readModel(const std::filesystem::path& path) {
@@ -227,6 +263,14 @@ Similarity2 registerToReference(const Points2& image, const Points2& reference) 
   return procrustes(from, to).to_from_from;
 }
 
+Points2 registerImagePoints(const Points2& image, const Points2& reference) {
+  const Similarity2 t = registerToReference(image, reference);
+  Points2 out;
+  out.reserve(image.size());
+  for (const auto& p : image) out.push_back(t.apply(Point2(p.x(), -p.y())));
+  return out;
+}
+
 FrameClassifier::FrameClassifier(const Model& model, const std::string& source) : model_(model) {
   for (const auto& c : model_.components) {
     const Component* t = findComponent(c.component);
@@ -236,11 +280,15 @@ FrameClassifier::FrameClassifier(const Model& model, const std::string& source) 
   }
 }
 
+Eigen::VectorXd FrameClassifier::componentCoordinates(std::size_t k, const Points2& points,
+                                                      const Points2& neutral) const {
+  const ComponentModel& c = model_.components.at(k);
+  return c.pca.project(c.standardizer.apply(componentFeatures(*table_[k], points, neutral)));
+}
+
 void FrameClassifier::componentScores(std::size_t k, const Points2& points, const Points2& neutral,
                                       std::vector<double>& out) const {
-  const ComponentModel& c = model_.components.at(k);
-  const Eigen::VectorXd f = componentFeatures(*table_[k], points, neutral);
-  runtimes_[k].scores(c.pca.project(c.standardizer.apply(f)), out);
+  runtimes_[k].scores(componentCoordinates(k, points, neutral), out);
 }
 
 std::vector<ComponentResult> FrameClassifier::classifyRegistered(const Points2& points,
@@ -259,14 +307,8 @@ std::vector<ComponentResult> FrameClassifier::classifyRegistered(const Points2& 
 
 std::vector<ComponentResult> FrameClassifier::classifyImage(const Points2& pixels,
                                                             const Points2& neutralPixels) const {
-  auto toMask = [this](const Points2& px) {
-    const Similarity2 t = registerToReference(px, model_.reference);
-    Points2 out;
-    out.reserve(px.size());
-    for (const auto& p : px) out.push_back(t.apply(Point2(p.x(), -p.y())));
-    return out;
-  };
-  return classifyRegistered(toMask(pixels), toMask(neutralPixels));
+  return classifyRegistered(registerImagePoints(pixels, model_.reference),
+                            registerImagePoints(neutralPixels, model_.reference));
 }
 
 }  // namespace persona

@@ -4,6 +4,7 @@
 
 #include "persona/core/classes.h"
 #include "persona/core/random.h"
+#include "persona/mask/mask_topology.h"
 
 namespace persona {
 
@@ -86,10 +87,20 @@ std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions&
         res.id.replica = r;
         res.className = classes[c].name;
         res.status = ScanStatus::Accepted;
+        Points2 xy, depth;
         for (int i = 0; i < 68; ++i) {
-          const Point2 p = face[i] + scale * intensity * patterns[c][i] +
-                           Point2(normal(rng, 0, o.noise), normal(rng, 0, o.noise));
-          res.maskRegistered.emplace_back(p.x(), p.y(), 0.0);
+          const Point2 d = scale * intensity * patterns[c][i];
+          xy.push_back(face[i] + d + Point2(normal(rng, 0, o.noise), normal(rng, 0, o.noise)));
+          const double z = -o.depthFactor * d.norm();
+          depth.emplace_back(z, z);
+        }
+        if (o.fullMask) {
+          const MaskTopology& k0 = MaskTopology::standard();
+          const Points2 all = k0.derive2D(xy), z = k0.derive2D(depth);
+          for (std::size_t v = 0; v < all.size(); ++v)
+            res.maskRegistered.emplace_back(all[v].x(), all[v].y(), z[v].x());
+        } else {
+          for (const auto& p : xy) res.maskRegistered.emplace_back(p.x(), p.y(), 0.0);
         }
         // The scan frame is the mask frame here: identity registration.
         res.mask = res.maskRegistered;

@@ -8,6 +8,7 @@
 #include "persona/core/error.h"
 #include "persona/core/random.h"
 #include "persona/core/version.h"
+#include "persona/mask/mask_topology.h"
 
 namespace persona {
 
@@ -57,11 +58,17 @@ Dataset buildDataset(const std::vector<ScanResult>& results) {
   }
   for (const auto& [subject, scans] : bySubject) {
     Points2 mean(ibug::kCount, Point2::Zero());
+    std::vector<double> depth;
+    bool sameCount = true;
     int neutrals = 0;
     for (const ScanResult* s : scans)
       if (s->className == "N") {
         for (int i = 0; i < ibug::kCount; ++i)
           mean[i] += Point2(s->maskRegistered[i].x(), s->maskRegistered[i].y());
+        if (neutrals == 0) depth.assign(s->maskRegistered.size(), 0.0);
+        if (depth.size() != s->maskRegistered.size()) sameCount = false;
+        for (std::size_t v = 0; sameCount && v < depth.size(); ++v)
+          depth[v] += s->maskRegistered[v].z();
         ++neutrals;
       }
     if (neutrals == 0) {
@@ -71,12 +78,15 @@ Dataset buildDataset(const std::vector<ScanResult>& results) {
     }
     for (auto& p : mean) p /= neutrals;
     d.neutrals[subject] = mean;
+    for (auto& z : depth) z /= neutrals;
+    if (sameCount) d.neutralDepth[subject] = std::move(depth);
     for (const ScanResult* s : scans) {
       LabelledScan l;
       l.id = s->id;
       l.className = s->className;
       l.points = xyOf(s->maskRegistered);
       l.points.resize(ibug::kCount);
+      l.mask = s->maskRegistered;
       d.scans.push_back(std::move(l));
     }
   }
@@ -102,6 +112,40 @@ void shuffle(std::vector<T>& v, Rng& rng) {
     const auto j = static_cast<std::size_t>(uniform01(rng) * static_cast<double>(i));
     std::swap(v[i - 1], v[std::min(j, i - 1)]);
   }
+}
+// The depth samples of the training and validation subjects (thesis §4.2.3): z offsets of
+// each scan's registered mask from its subject's neutral, found by mouth PCA coordinates.
+void storeDepthSamples(const Dataset& data, const std::set<int>& testSet, Model& m,
+                       std::vector<std::string>& notes) {
+  const auto mouthIt = std::find_if(m.components.begin(), m.components.end(),
+                                    [](const ComponentModel& c) { return c.component == "mouth"; });
+  if (mouthIt == m.components.end()) return;
+  const ComponentModel& mouth = *mouthIt;
+  const Component& table = component(ComponentId::Mouth);
+  const std::size_t vertices = static_cast<std::size_t>(MaskTopology::standard().vertexCount());
+  int skipped = 0;
+  for (const auto& s : data.scans) {
+    if (testSet.count(s.id.subject)) continue;
+    const auto n = data.neutralDepth.find(s.id.subject);
+    if (n == data.neutralDepth.end() || n->second.size() != vertices || s.mask.size() != vertices) {
+      ++skipped;
+      continue;
+    }
+    DepthSample d;
+    d.scan = s.id.stem();
+    d.subject = s.id.subject;
+    d.className = s.className;
+    d.mouthPca = mouth.pca.project(mouth.standardizer.apply(
+        componentFeatures(table, s.points, data.neutrals.at(s.id.subject))));
+    d.dz.resize(vertices);
+    for (std::size_t v = 0; v < vertices; ++v)
+      d.dz[v] = std::round((s.mask[v].z() - n->second[v]) * 1e4) / 1e4;
+    m.depthSamples.push_back(std::move(d));
+  }
+  if (skipped)
+    notes.push_back(std::to_string(skipped) + " scans without a full control mask (" +
+                    std::to_string(vertices) +
+                    " vertices, and their subject's neutral's) give no depth sample");
 }
 }  // namespace
 
@@ -282,6 +326,7 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   if (m.components.empty())
     throw InvalidArgument("no component could be trained: " +
                           (rep.notes.empty() ? std::string("no usable scans") : rep.notes.back()));
+  storeDepthSamples(data, testSet, m, rep.notes);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

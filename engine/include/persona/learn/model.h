@@ -37,7 +37,22 @@ struct Provenance {
   std::vector<std::string> testSubjects;  // held out from training ("bs007", ...)
 };
 
+// One training scan's depth, so that 3D control masks built from 2D video frames get a
+// plausible z (thesis §4.2.3, Table 4.2): the z offsets of the scan's registered mask from
+// its subject's neutral, found by the scan's mouth PCA coordinates.
+struct DepthSample {
+  std::string scan;          // stem, e.g. "bs003_LFAU_12_0"
+  int subject = 0;           // Bosphorus subject number
+  std::string className;     // the scan's class ("LFAU_12", "N", "E_HAPPY")
+  Eigen::VectorXd mouthPca;  // its mouth features on the model's mouth PCA (model.find("mouth"))
+  // Per control-mask vertex (the standard mask's order, 95): z of the scan's registered mask
+  // minus the mean z of its subject's neutral masks, mm in the mask frame, rounded to 1e-4.
+  std::vector<double> dz;
+};
+
 struct Model {
+  // Version 1 throughout: depth_samples was added as an optional field (older readers
+  // ignore it, files without it read as a model without depth samples).
   static constexpr int kFormatVersion = 1;
   std::vector<ComponentModel> components;  // trained components only
   // Mean neutral shape of the training subjects, 68 iBUG points, x, y in the mask frame:
@@ -45,11 +60,17 @@ struct Model {
   Points2 reference;
   InterpretationThresholds thresholds;
   Provenance provenance;
+  // The training and validation subjects' scans (not the held-out test subjects'), in
+  // dataset order; empty when the masks had no derived vertices or the mouth was not trained.
+  std::vector<DepthSample> depthSamples;
 
   const ComponentModel* find(std::string_view component) const;
 };
 
 std::string serializeModel(const Model& m);
+// The model's identity: "fnv1a64:" and 16 hex digits of the FNV-1a hash of serializeModel(m)
+// (the same content gives the same identity whatever the file's name or formatting).
+std::string modelIdentity(const Model& m);
 // FormatError naming the file (and field) for malformed content; VersionError when the
 // file was written by a newer format version.
 Model parseModel(const std::string& text, const std::string& fileNameForErrors);
@@ -63,6 +84,8 @@ const std::vector<int>& stablePoints();
 // mask_from_image: (x, -y) of image pixels mapped onto the reference by a 2D similarity
 // fitted on the stable points. InvalidArgument for fewer than 68 points.
 Similarity2 registerToReference(const Points2& imagePoints, const Points2& reference);
+// All points of a frame (image pixels) in the mask frame by registerToReference.
+Points2 registerImagePoints(const Points2& imagePoints, const Points2& reference);
 
 struct ComponentResult {
   std::string component;
@@ -84,6 +107,10 @@ class FrameClassifier {
   // Image pixels (y down), each set registered to the reference first.
   std::vector<ComponentResult> classifyImage(const Points2& pixels,
                                              const Points2& neutralPixels) const;
+  // A component's PCA coordinates (index into model().components): its features,
+  // standardised and projected, as the classifier sees them.
+  Eigen::VectorXd componentCoordinates(std::size_t component, const Points2& points,
+                                       const Points2& neutral) const;
   // Scores of one component (index into model().components) into 'out'.
   void componentScores(std::size_t component, const Points2& points, const Points2& neutral,
                        std::vector<double>& out) const;

@@ -19,11 +19,18 @@ struct SyntheticLandmarkOptions {
   int neutralReplicas = 2;
   double noise = 0.3;       // mm, per coordinate
   double magnitude = 2.5;   // mm, typical displacement of a point moved by a class
+  // When set, maskRegistered holds the standard mask's 95 vertices instead of the 68 points:
+  // x, y of the derived ones by the mask's derivation rules, and a depth: each iBUG point
+  // moved by the class goes back by depthFactor × its displacement's length (0 for neutral
+  // scans), derived vertices by their x rule over those depths. Training then stores depth
+  // samples with non-zero Δz, as from a scan database.
+  bool fullMask = false;
+  double depthFactor = 0.8;
 };
 
 // One accepted ScanResult per class and subject (neutral: neutralReplicas of them), with id,
-// className, maskRegistered (68 points, z = 0), and mask = landmarks = maskRegistered
-// (the scan frame is the mask frame) set.
+// className, maskRegistered (68 points, z = 0; or 95 vertices with fullMask), and mask = landmarks
+// = maskRegistered (the scan frame is the mask frame) set.
 std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions& options);
 
 // The 68 iBUG points (x, y) of the mean neutral face, in mm (x = subject's left, y up).

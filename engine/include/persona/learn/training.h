@@ -36,11 +36,15 @@ struct LabelledScan {
   ScanId id;
   std::string className;
   Points2 points;  // maskRegistered x, y (mask frame), 68 points
+  Points3 mask;    // maskRegistered, every vertex (mask frame): depth samples come from it
 };
 
 struct Dataset {
   std::vector<LabelledScan> scans;   // usable scans, neutral replicas included (class "N")
   std::map<int, Points2> neutrals;   // per subject: mean of its neutral replicas
+  // Per subject: mean z of its neutral replicas' registered mask vertices (empty when
+  // the replicas' masks differ in vertex count).
+  std::map<int, std::vector<double>> neutralDepth;
   std::vector<std::string> notes;    // one line per thing dropped, and why
   int subjectCount() const { return static_cast<int>(neutrals.size()); }
 };
