@@ -37,6 +37,21 @@ struct JsonFields {
     if (!j.is_string()) fail(field, "not a string");
     return j.get<std::string>();
   }
+  // Checks j["format"] == format and returns j["version"]: FormatError "not a <what> file"
+  // for another format, VersionError for a version above maxVersion, FormatError below 1.
+  int formatVersion(const nlohmann::json& j, const char* format, int maxVersion,
+                    const std::string& what) const {
+    if (!j.is_object() || !j.contains("format") || j["format"] != format)
+      fail("format", "not a " + what + " file (expected format \"" + format + "\")");
+    const int version = integer(at(j, "version", ""), "version");
+    if (version > maxVersion)
+      throw VersionError(what + " written by a newer version of Persona Studio (format version " +
+                             std::to_string(version) + "; this software reads up to " +
+                             std::to_string(maxVersion) + ")",
+                         file, -1, "version");
+    if (version < 1) fail("version", "invalid format version " + std::to_string(version));
+    return version;
+  }
   std::vector<double> numbers(const nlohmann::json& j, const std::string& field) const {
     if (!j.is_array()) fail(field, "not a list");
     std::vector<double> out;

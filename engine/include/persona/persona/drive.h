@@ -1,0 +1,115 @@
+#pragma once
+// Driving an actor's Persona from a user's landmark track (method.md stage 3; thesis §4.3):
+// the user's neutral (per-point median of the first second, or a given frame), per frame and
+// component registration and classification, the mask of the Persona's class with the
+// smallest modified Hausdorff distance to the user's points, the composite → simple
+// fallback, no keyframe where nothing matches. Keyframes trace back to the actor's frames.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "persona/core/progress.h"
+#include "persona/learn/model.h"
+#include "persona/persona/build.h"
+#include "persona/persona/persona.h"
+#include "persona/track/track.h"
+
+namespace persona {
+
+struct DriveOptions {
+  int face = -1;  // the user's face id; -1: the track's only face
+  NeutralChoice neutral;
+  double neutralMaxSpread = 5.0;
+  DepthPolicy depth = DepthPolicy::PerClassSubject;  // for the user's own masks (K_U)
+  // How the user's points are compared with a Persona mask (both anchored on the
+  // component's anchor, x, y only):
+  //   Retargeted (default): the user's displacement from their neutral added to the actor's
+  //     neutral, so that the choice follows the expression and not the two faces' shapes;
+  //   Direct: the user's registered points as they are (the thesis).
+  enum class Match { Retargeted, Direct };
+  Match match = Match::Retargeted;
+  std::string personaPath, trackPath;  // recorded in the keyframes
+  void check() const;
+};
+std::string_view toString(DriveOptions::Match m);  // "retargeted", "direct"
+DriveOptions::Match matchFromString(std::string_view s);
+
+// One component of one user frame.
+struct DrivenComponent {
+  std::string component;
+  Interpretation::Kind kind = Interpretation::Kind::Unknown;
+  std::string label;         // the user's class ("" when unknown)
+  double score = 0.0;        // φ of c1
+  std::string matchedClass;  // the Persona class used ("" when nothing matched)
+  bool fallback = false;     // composite absent, its simple class c1 used
+  int maskIndex = -1;        // into the Persona class's masks; -1: no match
+  double distance = 0.0;     // MHD of the chosen mask to the user's points (mm)
+  Points3 mask;              // the chosen mask (95, K0 frame); empty when no match
+  SourceFrame source;        // the actor's frame of the chosen mask
+  Points3 userMask;          // K_U: the user's own mask by the same construction (thesis
+                             // §4.2.3); empty when the component is unknown
+  bool matched() const { return maskIndex >= 0; }
+};
+
+struct DrivenFrame {
+  int index = 0;
+  double time = 0.0;
+  bool tracked = false;                     // the user's face was found
+  std::vector<DrivenComponent> components;  // the model's components, in order (empty if untracked)
+  bool keyframe() const;                    // at least one component matched
+};
+
+struct DriveResult {
+  std::string modelIdentity, personaPath, trackPath, video;
+  int face = 0;
+  DriveOptions::Match match = DriveOptions::Match::Retargeted;
+  std::vector<std::string> components;  // the model's components, in order
+  NeutralInfo neutral;                  // the user's
+  std::vector<std::string> warnings;
+  std::vector<DrivenFrame> frames;  // every frame of the user's face, in order
+  int keyframeCount() const;
+};
+
+// InvalidArgument (one line) when the Persona was built with another model, or the face /
+// neutral is unusable.
+DriveResult drive(const FrameClassifier& classifier, const Persona& persona, const Track& userTrack,
+                  const DriveOptions& options, const Progress& progress = {});
+
+// Dense per-frame masks from the keyframes: per component, frames between two keyframes of
+// that component are linearly interpolated by frame index, frames before the first and after
+// the last hold the nearest keyframe, a component without any keyframe holds the actor's
+// neutral mask. blendWindow > 1 then averages each component's masks over a centred window of
+// that many frames (clipped at the ends), so class switches do not pop.
+struct DenseComponent {
+  Points3 mask;
+  bool keyframe = false;  // this frame is a keyframe of the component
+};
+struct DenseFrame {
+  int index = 0;
+  double time = 0.0;
+  std::vector<DenseComponent> components;  // DriveResult's component order
+  // The whole face: x, y of vertices 0..67 from the component owning the point (mouth for
+  // all points outside the eyes and brows), derived vertices re-derived by the standard
+  // mask's rules, z from the mouth's mask (K0's z plus Δz on the lower face).
+  Points3 face;
+};
+std::vector<DenseFrame> densify(const DriveResult& r, const Persona& persona, int blendWindow = 0);
+
+// Keyframes file (format "persona-keyframes", version 1; README.md): only keyframes, each
+// with its matched components. Atomic.
+std::string serializeKeyframes(const DriveResult& r);
+void writeKeyframes(const std::filesystem::path& path, const DriveResult& r);
+// The counts a reader needs back (for tests and summaries): FormatError / VersionError.
+struct KeyframesSummary {
+  int version = 0;
+  int frames = 0, keyframes = 0;
+  std::string modelIdentity;
+};
+KeyframesSummary readKeyframesSummary(const std::filesystem::path& path);
+
+// CSV, one row per frame of the dense output: frame, time, then per component its class,
+// score and whether the frame is a keyframe of it, then x, y, z of the face's 95 vertices.
+std::string denseCsv(const DriveResult& r, const std::vector<DenseFrame>& dense);
+
+}  // namespace persona

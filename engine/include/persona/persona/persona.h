@@ -1,0 +1,92 @@
+#pragma once
+// The Persona of an actor (method.md, stage 2; thesis §4.2.4, fig. 4.22): per facial
+// component and per class ("c1" simple or "c1/c2" composite), the 3D control masks the actor
+// made in that class, each with the video frame it came from. Stored as one versioned JSON
+// file (format "persona-persona", README.md "Persona file"), written atomically.
+//
+// Frames: every mask is in the standard mask K0's frame (mm, x = subject's left, y up,
+// z towards the viewer), with the standard mask's 95 vertices in its order.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "persona/core/landmarks.h"
+
+namespace persona {
+
+// Where a mask came from: the actor's video frame.
+struct SourceFrame {
+  std::string video;  // the track's video path (may be empty for imported tracks)
+  int face = 0;       // face id in the track
+  int frame = 0;      // frame index in the video
+  double time = 0.0;  // seconds
+};
+
+struct PersonaMask {
+  Points3 vertices;  // 95, K0 frame
+  SourceFrame source;
+  double score = 0.0;     // φ of the principal class c1 when the frame was classified
+  std::string depthScan;  // the database scan whose Δz the mask carries ("" for upper-face classes)
+};
+
+struct PersonaClass {
+  std::string label;               // "LFAU_12" or "LFAU_26/LFAU_27"
+  std::vector<PersonaMask> masks;  // in frame order
+  int framesClassified = 0;        // frames classified as this class (before pruning)
+  int pruned = 0;                  // masks removed by pruning
+  std::string depthSubject;  // lower-face classes: the database subject giving Δz ("bs004"), or ""
+};
+
+struct PersonaComponent {
+  std::string component;  // Component::name
+  // The distance l3 is a fraction of (mm, on the actor's neutral): the mouth-corner distance
+  // (48–54) for the mouth, the eye's own corner distance (36–39, 42–45) for eyes and brows.
+  double referenceDistance = 0.0;
+  std::vector<PersonaClass> classes;  // sorted by label
+  const PersonaClass* find(const std::string& label) const;
+};
+
+// The neutral the actor's frames were compared with.
+struct NeutralInfo {
+  std::string rule;         // "frame" or "first-second"
+  std::vector<int> frames;  // the frame indices it was taken from
+  Points2 points;           // 68 iBUG points, mask frame (per-point median for first-second)
+  Points3 mask;             // its 95-vertex mask (x, y by the derivation rules, z of K0)
+};
+
+struct PruneInfo {
+  bool applied = false;
+  double l3Fraction = 0.05;  // of each component's referenceDistance
+  int removed = 0;
+};
+
+struct Persona {
+  static constexpr int kFormatVersion = 1;
+  std::string modelIdentity;  // modelIdentity() of the model it was built with
+  std::string modelPath;      // as given when building (information only)
+  std::string trackPath;      // the actor's track file
+  std::string trackVideo;     // its video path
+  int face = 0;
+  std::string depthPolicy;  // "per-class-subject" or "nearest-scan"
+  NeutralInfo neutral;
+  PruneInfo prune;
+  int framesTotal = 0;                       // frames of the face in the track
+  int framesTracked = 0;                     // successful ones
+  int framesUsed = 0;                        // with at least one component classified (not unknown)
+  std::vector<PersonaComponent> components;  // in the model's component order
+  const PersonaComponent* find(const std::string& component) const;
+  int maskCount() const;
+};
+
+std::string serializePersona(const Persona& p);
+// FormatError naming the file and field for malformed content; VersionError for a file of a
+// newer format version.
+Persona parsePersona(const std::string& text, const std::string& fileNameForErrors);
+Persona readPersona(const std::filesystem::path& path);
+void writePersona(const std::filesystem::path& path, const Persona& p);  // atomic
+
+// persona::Error (one line) naming both identities when the Persona was built with another model.
+void checkSameModel(const Persona& p, const std::string& modelIdentity,
+                    const std::string& personaFile);
+
+}  // namespace persona

@@ -1,0 +1,88 @@
+#include <algorithm>
+
+#include "persona/core/error.h"
+#include "persona_internal.h"
+
+namespace persona::detail {
+
+const FaceTrack& selectFace(const Track& track, int id, const std::string& file) {
+  const std::string where = file.empty() ? std::string("the track") : file;
+  if (id >= 0) {
+    for (const auto& f : track.faces)
+      if (f.id == id) return f;
+    std::string ids;
+    for (const auto& f : track.faces) ids += (ids.empty() ? "" : ", ") + std::to_string(f.id);
+    throw InvalidArgument(where + " has no face " + std::to_string(id) +
+                          " (its faces: " + (ids.empty() ? std::string("none") : ids) + ")");
+  }
+  if (track.faces.size() == 1) return track.faces.front();
+  if (track.faces.empty()) throw InvalidArgument(where + " holds no face");
+  std::string list;
+  for (const auto& f : track.faces)
+    list += (list.empty() ? "" : ", ") + std::to_string(f.id) + " '" + f.label + "' (" +
+            std::to_string(f.successCount()) + " frames)";
+  throw InvalidArgument(where + " holds " + std::to_string(track.faces.size()) + " faces (" + list +
+                        "): choose one with --face");
+}
+
+Points3 Analysis::mask(std::size_t f, std::size_t k, std::string* depthScan) const {
+  const Component* c = findComponent(model->components[k].component);
+  if (c && c->region == FaceRegion::Lower && depth[f] >= 0) {
+    const DepthSample& s = model->depthSamples[static_cast<std::size_t>(depth[f])];
+    if (depthScan) *depthScan = s.scan;
+    return masks->lowerFaceMask(frames[f].registered, s);
+  }
+  if (depthScan) depthScan->clear();
+  return masks->upperFaceMask(frames[f].registered);
+}
+
+Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const Points2& neutral,
+                 const MaskBuilder& masks, DepthPolicy policy, const std::string& modelFile,
+                 const Progress& progress) {
+  const Model& model = classifier.model();
+  Analysis a;
+  a.model = &model;
+  a.masks = &masks;
+  std::size_t mouth = model.components.size();
+  for (std::size_t k = 0; k < model.components.size(); ++k)
+    if (model.components[k].component == "mouth") mouth = k;
+  std::vector<std::string> mouthClass(face.frames.size());
+  std::vector<Eigen::VectorXd> mouthPca(face.frames.size());
+  a.frames.resize(face.frames.size());
+  for (std::size_t f = 0; f < face.frames.size(); ++f) {
+    if (f % 256 == 0) {
+      progress.throwIfCancelled();
+      progress.report(static_cast<double>(f) / static_cast<double>(face.frames.size()),
+                      "classifying frames");
+    }
+    const TrackFrame& t = face.frames[f];
+    FrameAnalysis& fa = a.frames[f];
+    fa.index = t.index;
+    fa.time = t.time;
+    fa.tracked = t.success;
+    if (!t.success) continue;
+    fa.registered = registerImagePoints(t.points, model.reference);
+    fa.results.resize(model.components.size());
+    for (std::size_t k = 0; k < model.components.size(); ++k) {
+      ComponentScores& r = fa.results[k];
+      classifier.componentScores(k, fa.registered, neutral, r.scores);
+      r.interpretation = interpret(r.scores, model.components[k].classes, model.thresholds);
+      if (k == mouth && r.interpretation.kind != Interpretation::Kind::Unknown) {
+        fa.mouthPca = classifier.componentCoordinates(k, fa.registered, neutral);
+        mouthClass[f] =
+            model.components[k].classes[static_cast<std::size_t>(r.interpretation.first)];
+        mouthPca[f] = fa.mouthPca;
+      }
+    }
+  }
+  if (model.depthSamples.empty() && std::any_of(mouthClass.begin(), mouthClass.end(),
+                                                [](const std::string& s) { return !s.empty(); }))
+    throw Error((modelFile.empty() ? std::string("the model") : modelFile) +
+                " holds no depth samples of its training scans (trained by an older version, or on "
+                "masks without derived vertices): run persona train again");
+  a.depth = masks.chooseDepthSamples(mouthClass, mouthPca, policy);
+  progress.report(1.0, "classified");
+  return a;
+}
+
+}  // namespace persona::detail

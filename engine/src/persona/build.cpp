@@ -1,0 +1,378 @@
+#include "persona/persona/build.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "persona/core/error.h"
+#include "persona/geometry/hausdorff.h"
+#include "persona/mask/mask_topology.h"
+#include "persona/scan/bosphorus.h"
+#include "persona_internal.h"
+
+namespace persona {
+
+NeutralChoice NeutralChoice::parse(const std::string& text) {
+  NeutralChoice c;
+  if (text == "first-second") return c;
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < 0 || v > std::numeric_limits<int>::max())
+    throw InvalidArgument("--neutral must be 'first-second' or a frame index, not '" + text + "'");
+  c.kind = Kind::Frame;
+  c.frame = static_cast<int>(v);
+  return c;
+}
+
+namespace {
+double median(std::vector<double>& v) {
+  const std::size_t n = v.size();
+  std::nth_element(v.begin(), v.begin() + n / 2, v.end());
+  const double hi = v[n / 2];
+  if (n % 2) return hi;
+  const double lo = *std::max_element(v.begin(), v.begin() + n / 2);
+  return 0.5 * (lo + hi);
+}
+
+// "3, 5-9, 12"
+std::string frameList(const std::vector<int>& frames) {
+  std::string out;
+  for (std::size_t i = 0; i < frames.size();) {
+    std::size_t j = i;
+    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
+    if (!out.empty()) out += ", ";
+    out += std::to_string(frames[i]);
+    if (j > i) out += "-" + std::to_string(frames[j]);
+    i = j + 1;
+  }
+  return out;
+}
+}  // namespace
+
+NeutralEstimate estimateNeutral(const FaceTrack& face, const Points2& reference,
+                                const NeutralChoice& choice, double maxSpread) {
+  NeutralEstimate e;
+  const std::string who = "face " + std::to_string(face.id);
+  if (choice.kind == NeutralChoice::Kind::Frame) {
+    const TrackFrame* f = face.find(choice.frame);
+    if (!f)
+      throw InvalidArgument("neutral frame " + std::to_string(choice.frame) +
+                            " is not in the track of " + who);
+    if (!f->success)
+      throw InvalidArgument("neutral frame " + std::to_string(choice.frame) + " of " + who +
+                            " has no landmarks (the tracker failed on it)");
+    e.info.rule = "frame";
+    e.info.frames = {f->index};
+    e.info.points = registerImagePoints(f->points, reference);
+  } else {
+    if (face.frames.empty()) throw InvalidArgument(who + " has no frames");
+    const double end = face.frames.front().time + 1.0 - 1e-9;
+    std::vector<Points2> window;
+    for (const auto& f : face.frames) {
+      if (f.time >= end) break;
+      if (!f.success) continue;
+      window.push_back(registerImagePoints(f.points, reference));
+      e.info.frames.push_back(f.index);
+    }
+    if (window.empty())
+      throw InvalidArgument(
+          "the first second of " + who +
+          " has no tracked frame to take the neutral from; give a frame with --neutral FRAME");
+    e.info.rule = "first-second";
+    e.info.points.assign(ibug::kCount, Point2::Zero());
+    std::vector<double> xs(window.size()), ys(window.size());
+    for (int i = 0; i < ibug::kCount; ++i) {
+      for (std::size_t k = 0; k < window.size(); ++k) {
+        xs[k] = window[k][i].x();
+        ys[k] = window[k][i].y();
+      }
+      e.info.points[i] = Point2(median(xs), median(ys));
+    }
+    const double eyes =
+        (e.info.points[ibug::kRightEyeOuter] - e.info.points[ibug::kLeftEyeOuter]).norm();
+    for (std::size_t k = 0; k < window.size(); ++k) {
+      double worst = 0;
+      for (int i = 0; i < ibug::kCount; ++i)
+        worst = std::max(worst, (window[k][i] - e.info.points[i]).norm());
+      const double pct = eyes > 0 ? 100.0 * worst / eyes : 0.0;
+      e.spread = std::max(e.spread, pct);
+      if (pct > maxSpread) e.unsteadyFrames.push_back(e.info.frames[k]);
+    }
+    if (!e.unsteadyFrames.empty()) {
+      char b[160];
+      std::snprintf(
+          b, sizeof b,
+          "have points up to %.1f %% of the eye-corner distance from their median (limit %.1f %%)",
+          e.spread, maxSpread);
+      e.warning = "the first second of " + who + " is not a steady neutral: frames " +
+                  frameList(e.unsteadyFrames) + " " + b +
+                  "; give a neutral frame with --neutral FRAME";
+    }
+  }
+  return e;
+}
+
+std::string_view toString(DepthPolicy p) {
+  return p == DepthPolicy::PerClassSubject ? "per-class-subject" : "nearest-scan";
+}
+
+DepthPolicy depthPolicyFromString(std::string_view s) {
+  if (s == "per-class-subject") return DepthPolicy::PerClassSubject;
+  if (s == "nearest-scan") return DepthPolicy::NearestScan;
+  throw InvalidArgument("--depth must be 'per-class-subject' or 'nearest-scan', not '" +
+                        std::string(s) + "'");
+}
+
+// ------------------------------------------------------------------------ masks
+namespace {
+bool lowerGroup(int ibugIndex, bool allowNose) {
+  const ibug::Group g = ibug::groupOf(ibugIndex);
+  return g == ibug::Group::Jaw || g == ibug::Group::OuterLips || g == ibug::Group::InnerLips ||
+         (allowNose && g == ibug::Group::LowerNose);
+}
+}  // namespace
+
+MaskBuilder::MaskBuilder(const Model& model)
+    : model_(model), mapping_(classMappingFromString(model.provenance.classMapping)) {
+  for (const MaskVertex& v : MaskTopology::standard().vertices()) {
+    if (!v.derived()) {
+      lower_.push_back(lowerGroup(v.ibug, false));
+      continue;
+    }
+    bool all = true, some = false;
+    for (const auto* terms : {&v.x, &v.y})
+      for (const MaskTerm& t : *terms) {
+        all = all && lowerGroup(t.ibug, true);
+        some = some || lowerGroup(t.ibug, false);
+      }
+    lower_.push_back(all && some);
+  }
+}
+
+Points3 MaskBuilder::upperFaceMask(const Points2& registered) const {
+  const MaskTopology& k0 = MaskTopology::standard();
+  const Points2 xy = k0.derive2D(registered);
+  Points3 out(xy.size());
+  for (std::size_t v = 0; v < xy.size(); ++v)
+    out[v] = Point3(xy[v].x(), xy[v].y(), k0.neutral()[v].z());
+  return out;
+}
+
+Points3 MaskBuilder::lowerFaceMask(const Points2& registered, const DepthSample& sample) const {
+  Points3 out = upperFaceMask(registered);
+  if (sample.dz.size() != out.size())
+    throw InvalidArgument("depth sample " + sample.scan + " has " +
+                          std::to_string(sample.dz.size()) + " offsets, the control mask " +
+                          std::to_string(out.size()) + " vertices");
+  for (std::size_t v = 0; v < out.size(); ++v)
+    if (lower_[v]) out[v].z() += sample.dz[v];
+  return out;
+}
+
+std::vector<int> MaskBuilder::chooseDepthSamples(const std::vector<std::string>& mouthClass,
+                                                 const std::vector<Eigen::VectorXd>& mouthPca,
+                                                 DepthPolicy policy) const {
+  const Component& mouth = component(ComponentId::Mouth);
+  std::map<std::string, std::vector<int>> byClass;
+  for (std::size_t i = 0; i < model_.depthSamples.size(); ++i)
+    byClass[componentLabel(mouth, model_.depthSamples[i].className, mapping_)].push_back(
+        static_cast<int>(i));
+  std::map<std::string, std::vector<std::size_t>> frames;
+  for (std::size_t f = 0; f < mouthClass.size(); ++f)
+    if (!mouthClass[f].empty()) frames[mouthClass[f]].push_back(f);
+  std::vector<int> out(mouthClass.size(), -1);
+  auto dist = [&](std::size_t f, int s) {
+    return (mouthPca[f] - model_.depthSamples[s].mouthPca).squaredNorm();
+  };
+  auto nearest = [&](std::size_t f, const std::vector<int>& candidates, int subject) {
+    int best = -1;
+    double bd = 0;
+    for (int s : candidates) {
+      if (subject >= 0 && model_.depthSamples[s].subject != subject) continue;
+      const double d = dist(f, s);
+      if (best < 0 || d < bd) best = s, bd = d;
+    }
+    return std::make_pair(best, bd);
+  };
+  for (const auto& [label, fs] : frames) {
+    const auto it = byClass.find(label);
+    if (it == byClass.end())
+      throw InvalidArgument("the model has no depth sample of mouth class " + label +
+                            " (no training scan of it): cannot give its masks depth");
+    int subject = -1;
+    if (policy == DepthPolicy::PerClassSubject) {
+      // Per subject, the sum over the class's frames of the distance to its nearest scan.
+      std::map<int, double> cost, nearestOfFrame;
+      for (std::size_t f : fs) {
+        nearestOfFrame.clear();
+        for (int s : it->second) {
+          const double d = dist(f, s);
+          const auto [e, fresh] = nearestOfFrame.emplace(model_.depthSamples[s].subject, d);
+          if (!fresh) e->second = std::min(e->second, d);
+        }
+        for (const auto& [subj, d] : nearestOfFrame) cost[subj] += std::sqrt(d);
+      }
+      double best = 0;
+      for (const auto& [subj, c] : cost)
+        if (subject < 0 || c < best) subject = subj, best = c;
+    }
+    for (std::size_t f : fs) out[f] = nearest(f, it->second, subject).first;
+  }
+  return out;
+}
+
+std::vector<int> componentVertices(const Component& c) {
+  std::vector<int> v = c.points;
+  v.push_back(c.anchor);
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+double referenceDistance(const Component& c, const Points2& n) {
+  switch (c.id) {
+    case ComponentId::Mouth:
+      return (n[ibug::kMouthRight] - n[ibug::kMouthLeft]).norm();
+    case ComponentId::RightEye:
+    case ComponentId::RightBrow:
+      return (n[ibug::kRightEyeOuter] - n[ibug::kRightEyeInner]).norm();
+    case ComponentId::LeftEye:
+    case ComponentId::LeftBrow:
+      return (n[ibug::kLeftEyeInner] - n[ibug::kLeftEyeOuter]).norm();
+  }
+  return 0.0;
+}
+
+// ------------------------------------------------------------------------ pruning
+std::vector<PruneRemoval> pruneComponent(PersonaComponent& c, double l3, bool dryRun) {
+  const Component* table = findComponent(c.component);
+  if (!table) throw InvalidArgument("unknown component '" + c.component + "'");
+  const std::vector<int> vs = componentVertices(*table);
+  auto shape = [&](const PersonaMask& m) {
+    Points3 s;
+    for (int v : vs) s.push_back(m.vertices.at(static_cast<std::size_t>(v)));
+    return s;
+  };
+  std::vector<PruneRemoval> out;
+  for (PersonaClass& k : c.classes) {
+    std::vector<Points3> kept;
+    std::vector<std::size_t> keptIndex;
+    std::vector<PersonaMask> keep;
+    for (std::size_t i = 0; i < k.masks.size(); ++i) {
+      const Points3 s = shape(k.masks[i]);
+      bool removed = false;
+      for (std::size_t j = 0; j < kept.size(); ++j) {
+        const double d = modifiedHausdorff(s, kept[j]);
+        if (d < l3) {
+          out.push_back({c.component, k.label, static_cast<int>(i), k.masks[i].source,
+                         k.masks[keptIndex[j]].source, d, l3});
+          removed = true;
+          break;
+        }
+      }
+      if (removed) continue;
+      kept.push_back(s);
+      keptIndex.push_back(i);
+      keep.push_back(k.masks[i]);
+    }
+    if (!dryRun) {
+      k.pruned += static_cast<int>(k.masks.size() - keep.size());
+      k.masks = std::move(keep);
+    }
+  }
+  return out;
+}
+
+std::vector<PruneRemoval> prunePersona(Persona& p, double fraction, bool dryRun) {
+  if (!(fraction > 0.0) || !std::isfinite(fraction))
+    throw InvalidArgument("--l3 must be a positive fraction of the reference distance, e.g. 0.05");
+  std::vector<PruneRemoval> out;
+  for (PersonaComponent& c : p.components) {
+    auto r = pruneComponent(c, fraction * c.referenceDistance, dryRun);
+    out.insert(out.end(), r.begin(), r.end());
+  }
+  if (!dryRun) {
+    p.prune.applied = true;
+    p.prune.l3Fraction = fraction;
+    p.prune.removed += static_cast<int>(out.size());
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------------ build
+void BuildOptions::check() const {
+  if (prune && !(l3Fraction > 0.0)) throw InvalidArgument("--l3 must be positive");
+  if (!(neutralMaxSpread > 0.0)) throw InvalidArgument("--neutral-spread must be positive");
+}
+
+BuildResult buildPersona(const FrameClassifier& classifier, const Track& track,
+                         const BuildOptions& o, const Progress& progress) {
+  o.check();
+  const Model& model = classifier.model();
+  const FaceTrack& face = detail::selectFace(track, o.face, o.trackPath);
+  BuildResult out;
+  Persona& p = out.persona;
+  p.modelIdentity = modelIdentity(model);
+  p.modelPath = o.modelPath;
+  p.trackPath = o.trackPath;
+  p.trackVideo = track.video.path;
+  p.face = face.id;
+  p.depthPolicy = std::string(toString(o.depth));
+  const NeutralEstimate ne = estimateNeutral(face, model.reference, o.neutral, o.neutralMaxSpread);
+  if (!ne.warning.empty()) out.warnings.push_back(ne.warning);
+  const MaskBuilder masks(model);
+  p.neutral = ne.info;
+  p.neutral.mask = masks.upperFaceMask(ne.info.points);
+
+  const detail::Analysis a =
+      detail::analyse(classifier, face, ne.info.points, masks, o.depth, o.modelPath, progress);
+  p.framesTotal = static_cast<int>(face.frames.size());
+  p.framesTracked = face.successCount();
+  const auto& table = model.components;
+  std::vector<std::map<std::string, PersonaClass>> classes(table.size());
+  for (std::size_t f = 0; f < a.frames.size(); ++f) {
+    const detail::FrameAnalysis& fa = a.frames[f];
+    if (!fa.tracked) continue;
+    bool used = false;
+    for (std::size_t k = 0; k < table.size(); ++k) {
+      const detail::ComponentScores& r = fa.results[k];
+      if (r.interpretation.kind == Interpretation::Kind::Unknown) {
+        ++out.unknownFrames;
+        continue;
+      }
+      used = true;
+      PersonaClass& pc = classes[k][r.interpretation.label];
+      pc.label = r.interpretation.label;
+      ++pc.framesClassified;
+      PersonaMask m;
+      m.source = {track.video.path, face.id, fa.index, fa.time};
+      m.score = r.scores[static_cast<std::size_t>(r.interpretation.first)];
+      m.vertices = a.mask(f, k, &m.depthScan);
+      pc.masks.push_back(std::move(m));
+    }
+    p.framesUsed += used;
+  }
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    PersonaComponent c;
+    c.component = table[k].component;
+    c.referenceDistance = referenceDistance(*findComponent(c.component), p.neutral.points);
+    for (auto& [label, pc] : classes[k]) {
+      std::set<std::string> subjects;
+      for (const auto& m : pc.masks)
+        if (!m.depthScan.empty()) subjects.insert(m.depthScan.substr(0, m.depthScan.find('_')));
+      pc.depthSubject = subjects.size() == 1 ? *subjects.begin() : subjects.empty() ? "" : "mixed";
+      c.classes.push_back(std::move(pc));
+    }
+    if (c.classes.empty())
+      out.warnings.push_back(c.component + ": no frame was classified; the component has no class");
+    p.components.push_back(std::move(c));
+  }
+  p.prune.l3Fraction = o.l3Fraction;
+  if (o.prune) out.removed = prunePersona(p, o.l3Fraction);
+  return out;
+}
+
+}  // namespace persona

@@ -1,0 +1,47 @@
+#pragma once
+// What building and driving share: choosing a face, and per frame registration,
+// classification, mouth PCA coordinates and depth samples. Private to the persona layer.
+#include <string>
+#include <vector>
+
+#include "persona/core/progress.h"
+#include "persona/learn/model.h"
+#include "persona/persona/build.h"
+#include "persona/track/track.h"
+
+namespace persona::detail {
+
+// The face with this id (-1: the only face). InvalidArgument naming the track otherwise.
+const FaceTrack& selectFace(const Track& track, int id, const std::string& trackFile);
+
+struct ComponentScores {
+  std::vector<double> scores;
+  Interpretation interpretation;
+};
+
+struct FrameAnalysis {
+  int index = 0;
+  double time = 0.0;
+  bool tracked = false;
+  Points2 registered;                    // 68, mask frame
+  std::vector<ComponentScores> results;  // the model's components, in order (tracked frames)
+  Eigen::VectorXd mouthPca;              // when the mouth is known
+};
+
+struct Analysis {
+  const Model* model = nullptr;
+  const MaskBuilder* masks = nullptr;
+  std::vector<FrameAnalysis> frames;  // one per frame of the face
+  std::vector<int> depth;             // per frame: index into model->depthSamples, or -1
+  // The 3D mask of frame f for component k (Table 4.2); 'depthScan' gets the stem of the
+  // depth sample used ("" for upper-face components).
+  Points3 mask(std::size_t f, std::size_t k, std::string* depthScan = nullptr) const;
+};
+
+// InvalidArgument naming 'modelFile' when a lower-face class occurs and the model has no
+// depth samples. Reports progress per frame; throws Cancelled when asked to stop.
+Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const Points2& neutral,
+                 const MaskBuilder& masks, DepthPolicy policy, const std::string& modelFile,
+                 const Progress& progress);
+
+}  // namespace persona::detail
