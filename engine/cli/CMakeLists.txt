@@ -6,6 +6,8 @@ target_sources(persona PRIVATE track_options.cpp cmd_track.cpp cmd_import.cpp cm
 target_link_libraries(persona PRIVATE persona_track)
 target_sources(persona PRIVATE cmd_train.cpp cmd_classify.cpp cmd_bench_train.cpp)
 target_link_libraries(persona PRIVATE persona_learn)
+target_sources(persona PRIVATE cmd_persona.cpp cmd_bench_persona.cpp)
+target_link_libraries(persona PRIVATE persona_persona)
 target_include_directories(persona PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_sources(persona PRIVATE cmd_mask_standard.cpp cmd_prep.cpp cmd_bench.cpp)
 target_link_libraries(persona PRIVATE persona_prep persona_workspace)

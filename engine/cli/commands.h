@@ -20,6 +20,8 @@ void registerBenchTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& co
 void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerClassify(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerBenchPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -37,6 +39,8 @@ inline std::vector<Registrar> allCommands() {
       &registerTrain,
       &registerClassify,
       &registerBenchTrain,
+      &registerPersona,
+      &registerBenchPersona,
   };
 }
 
