@@ -1,6 +1,7 @@
 #include <algorithm>
 
 #include "persona/core/error.h"
+#include "persona/mask/mask_topology.h"
 #include "persona_internal.h"
 
 namespace persona::detail {
@@ -27,13 +28,11 @@ const FaceTrack& selectFace(const Track& track, int id, const std::string& file)
 
 Points3 Analysis::mask(std::size_t f, std::size_t k, std::string* depthScan) const {
   const Component* c = findComponent(model->components[k].component);
-  if (c && c->region == FaceRegion::Lower && depth[f] >= 0) {
-    const DepthSample& s = model->depthSamples[static_cast<std::size_t>(depth[f])];
-    if (depthScan) *depthScan = s.scan;
-    return masks->lowerFaceMask(frames[f].registered, s);
-  }
-  if (depthScan) depthScan->clear();
-  return masks->upperFaceMask(frames[f].registered);
+  const DepthSample* s = nullptr;
+  if (c && c->region == FaceRegion::Lower && depth[f] >= 0)
+    s = &model->depthSamples[static_cast<std::size_t>(depth[f])];
+  if (depthScan) *depthScan = s ? s->scan : std::string();
+  return masks->fromDerived(frames[f].derived, s);
 }
 
 Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const Points2& neutral,
@@ -62,6 +61,7 @@ Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const
     fa.tracked = t.success;
     if (!t.success) continue;
     fa.registered = registerImagePoints(t.points, model.reference);
+    fa.derived = MaskTopology::standard().derive2D(fa.registered);
     fa.results.resize(model.components.size());
     for (std::size_t k = 0; k < model.components.size(); ++k) {
       ComponentScores& r = fa.results[k];

@@ -68,8 +68,11 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const Points2& reference,
     e.info.frames = {f->index};
     e.info.points = registerImagePoints(f->points, reference);
   } else {
-    if (face.frames.empty()) throw InvalidArgument(who + " has no frames");
-    const double end = face.frames.front().time + 1.0 - 1e-9;
+    const auto first = std::find_if(face.frames.begin(), face.frames.end(),
+                                    [](const TrackFrame& f) { return f.success; });
+    if (first == face.frames.end())
+      throw InvalidArgument(who + " has no tracked frame to take the neutral from");
+    const double end = first->time + 1.0 - 1e-9;
     std::vector<Points2> window;
     for (const auto& f : face.frames) {
       if (f.time >= end) break;
@@ -77,10 +80,6 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const Points2& reference,
       window.push_back(registerImagePoints(f.points, reference));
       e.info.frames.push_back(f.index);
     }
-    if (window.empty())
-      throw InvalidArgument(
-          "the first second of " + who +
-          " has no tracked frame to take the neutral from; give a frame with --neutral FRAME");
     e.info.rule = "first-second";
     e.info.points.assign(ibug::kCount, Point2::Zero());
     std::vector<double> xs(window.size()), ys(window.size());
@@ -152,24 +151,25 @@ MaskBuilder::MaskBuilder(const Model& model)
   }
 }
 
-Points3 MaskBuilder::upperFaceMask(const Points2& registered) const {
+Points3 MaskBuilder::fromDerived(const Points2& xy, const DepthSample* sample) const {
   const MaskTopology& k0 = MaskTopology::standard();
-  const Points2 xy = k0.derive2D(registered);
+  if (sample && sample->dz.size() != xy.size())
+    throw InvalidArgument("depth sample " + sample->scan + " has " +
+                          std::to_string(sample->dz.size()) + " offsets, the control mask " +
+                          std::to_string(xy.size()) + " vertices");
   Points3 out(xy.size());
   for (std::size_t v = 0; v < xy.size(); ++v)
-    out[v] = Point3(xy[v].x(), xy[v].y(), k0.neutral()[v].z());
+    out[v] = Point3(xy[v].x(), xy[v].y(),
+                    k0.neutral()[v].z() + (sample && lower_[v] ? sample->dz[v] : 0.0));
   return out;
 }
 
+Points3 MaskBuilder::upperFaceMask(const Points2& registered) const {
+  return fromDerived(MaskTopology::standard().derive2D(registered), nullptr);
+}
+
 Points3 MaskBuilder::lowerFaceMask(const Points2& registered, const DepthSample& sample) const {
-  Points3 out = upperFaceMask(registered);
-  if (sample.dz.size() != out.size())
-    throw InvalidArgument("depth sample " + sample.scan + " has " +
-                          std::to_string(sample.dz.size()) + " offsets, the control mask " +
-                          std::to_string(out.size()) + " vertices");
-  for (std::size_t v = 0; v < out.size(); ++v)
-    if (lower_[v]) out[v].z() += sample.dz[v];
-  return out;
+  return fromDerived(MaskTopology::standard().derive2D(registered), &sample);
 }
 
 std::vector<int> MaskBuilder::chooseDepthSamples(const std::vector<std::string>& mouthClass,

@@ -24,6 +24,7 @@ struct FrameAnalysis {
   double time = 0.0;
   bool tracked = false;
   Points2 registered;                    // 68, mask frame
+  Points2 derived;                       // the 95 mask vertices' x, y (derivation rules)
   std::vector<ComponentScores> results;  // the model's components, in order (tracked frames)
   Eigen::VectorXd mouthPca;              // when the mouth is known
 };

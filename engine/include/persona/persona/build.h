@@ -34,11 +34,12 @@ struct NeutralEstimate {
   std::string warning;  // "" or one line naming the frames and the spread
 };
 
-// The per-point median of the successful frames of the first second (time < first + 1 s),
+// The per-point median of the successful frames of the face's first tracked second (time
+// below the first successful frame's time + 1 s),
 // or the given frame. 'maxSpreadPercent' is the point departure beyond which a frame of the
 // first second is reported as not neutral (tracker jitter stays near 1 %, a smile's mouth
 // corners move 5–10 %). InvalidArgument (one line) when the frame is absent or
-// failed, or the first second holds no successful frame.
+// failed, or the face has no successful frame.
 NeutralEstimate estimateNeutral(const FaceTrack& face, const Points2& reference,
                                 const NeutralChoice& choice, double maxSpreadPercent = 5.0);
 
@@ -68,6 +69,9 @@ class MaskBuilder {
   Points3 upperFaceMask(const Points2& registered68) const;
   // K0's z plus the sample's Δz on the lower-face vertices.
   Points3 lowerFaceMask(const Points2& registered68, const DepthSample& sample) const;
+  // The same from the 95 vertices' x, y already derived (MaskTopology::derive2D); 'sample'
+  // nullptr: K0's z only.
+  Points3 fromDerived(const Points2& derived, const DepthSample* sample) const;
 
   // Chooses a depth sample for each frame of a sequence: 'mouthClass[f]' the principal mouth
   // class c1 of frame f ("" when the mouth was unknown: no sample), 'mouthPca[f]' its mouth
