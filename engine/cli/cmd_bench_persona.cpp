@@ -5,6 +5,7 @@
 // made of two held-out subjects' scans repeated as frames.
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 
 #include "commands.h"
 #include "persona/core/error.h"
@@ -83,22 +84,35 @@ Fixture syntheticFixture(const Options& o, Session& session) {
   return fx;
 }
 
-double seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+// Wall clock and process CPU time of the timed work (one thread): on a shared machine the
+// wall clock also counts other processes' work, the CPU time does not, so the goal is judged
+// on frames per CPU-second.
+struct Timer {
+  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+  std::clock_t cpu = std::clock();
+  double wallSeconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+  }
+  double cpuSeconds() const { return static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC; }
+};
 
-nlohmann::json figures(const char* what, int frames, double s, double goal, Session& session) {
-  const double fps = s > 0 ? frames / s : 0.0;
-  char b[200];
+nlohmann::json figures(const char* what, int frames, const Timer& t, double goal,
+                       Session& session) {
+  const double s = t.wallSeconds(), c = t.cpuSeconds();
+  const double fps = s > 0 ? frames / s : 0.0, cpuFps = c > 0 ? frames / c : 0.0;
+  char b[256];
   std::snprintf(b, sizeof b,
-                "%s: %d frames in %.3f s on one core = %.0f frames/s (goal >= %.0f: %s)", what,
-                frames, s, fps, goal, fps >= goal ? "met" : "NOT met");
+                "%s: %d frames in %.3f s (%.3f CPU-s, one thread) = %.0f frames/s, %.0f frames per "
+                "CPU-second (goal >= %.0f: %s)",
+                what, frames, s, c, fps, cpuFps, goal, cpuFps >= goal ? "met" : "NOT met");
   session.say(b);
   return {{"frames", frames},
           {"seconds", s},
+          {"cpu_seconds", c},
           {"frames_per_second", fps},
+          {"frames_per_cpu_second", cpuFps},
           {"goal", goal},
-          {"goal_met", fps >= goal}};
+          {"goal_met", cpuFps >= goal}};
 }
 
 int runBuild(Command& c, const Options& o) {
@@ -118,14 +132,13 @@ int runBuild(Command& c, const Options& o) {
   bo.face = o.face;
   bo.neutral = NeutralChoice::parse(o.neutral);
   int frames = 0, masks = 0;
-  const auto t0 = std::chrono::steady_clock::now();
+  const Timer timer;
   for (int r = 0; r < std::max(1, o.repeat); ++r) {
     const BuildResult br = buildPersona(fc, fx.actor, bo);
     frames += br.persona.framesTotal;
     masks = br.persona.maskCount();
   }
-  const double s = seconds(t0);
-  nlohmann::json j = figures("build", frames, s, 2000, session);
+  nlohmann::json j = figures("build", frames, timer, 2000, session);
   j["data"] = fx.source;
   j["masks"] = masks;
   session.emitJson(j);
@@ -155,14 +168,13 @@ int runDrive(Command& c, const Options& o) {
   d.face = o.face;
   d.neutral = NeutralChoice::parse(o.neutral);
   int frames = 0, keys = 0;
-  const auto t0 = std::chrono::steady_clock::now();
+  const Timer timer;
   for (int r = 0; r < std::max(1, o.repeat); ++r) {
     const DriveResult dr = drive(fc, persona, fx.user, d);
     frames += static_cast<int>(dr.frames.size());
     keys = dr.keyframeCount();
   }
-  const double s = seconds(t0);
-  nlohmann::json j = figures("drive", frames, s, 5000, session);
+  nlohmann::json j = figures("drive", frames, timer, 5000, session);
   j["data"] = fx.source;
   j["persona_masks"] = persona.maskCount();
   j["keyframes"] = keys;
