@@ -104,7 +104,7 @@ std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions&
         }
         // The scan frame is the mask frame here: identity registration.
         res.mask = res.maskRegistered;
-        res.landmarks = res.maskRegistered;
+        res.landmarks.assign(res.maskRegistered.begin(), res.maskRegistered.begin() + ibug::kCount);
         out.push_back(std::move(res));
       }
     }

@@ -29,8 +29,8 @@ struct SyntheticLandmarkOptions {
 };
 
 // One accepted ScanResult per class and subject (neutral: neutralReplicas of them), with id,
-// className, maskRegistered (68 points, z = 0; or 95 vertices with fullMask), and mask = landmarks
-// = maskRegistered (the scan frame is the mask frame) set.
+// className, maskRegistered (68 points, z = 0; or 95 vertices with fullMask), mask =
+// maskRegistered and landmarks = its first 68 points (the scan frame is the mask frame) set.
 std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions& options);
 
 // The 68 iBUG points (x, y) of the mean neutral face, in mm (x = subject's left, y up).
