@@ -48,3 +48,11 @@ persona_add_test(test_cli_learn_synth SOURCES cli/test_cli_learn_synth.cpp
 add_dependencies(test_cli_learn_synth persona)
 persona_add_test(test_cloud_export SOURCES engine/test_cloud_export.cpp
                  LIBS persona_io persona_synth persona_pcl_io LABELS engine)
+persona_add_test(test_persona SOURCES engine/test_persona.cpp
+  LIBS persona_persona nlohmann_json::nlohmann_json LABELS engine TIMEOUT 600)
+persona_add_test(test_cli_persona SOURCES cli/test_cli_persona.cpp
+  LIBS persona_learn nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
+add_dependencies(test_cli_persona persona)
+persona_add_test(test_cli_persona_synth SOURCES cli/test_cli_persona_synth.cpp
+  LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
+add_dependencies(test_cli_persona_synth persona)
