@@ -27,14 +27,7 @@ struct Options {
 // A track of 'frames' frames cycling over a subject's scans (its first neutral scan first,
 // held for the first second so the first-second neutral is that scan), as image pixels.
 Track subjectTrack(const std::vector<ScanResult>& scans, int subject, int frames) {
-  std::vector<const ScanResult*> own;
-  for (const auto& s : scans)
-    if (s.id.subject == subject) {
-      if (s.className == "N" && own.empty())
-        own.insert(own.begin(), &s);
-      else
-        own.push_back(&s);
-    }
+  const std::vector<const ScanResult*> own = subjectScansNeutralFirst(scans, subject);
   Track t;
   t.tracker = "bench";
   t.video.fps = 30;

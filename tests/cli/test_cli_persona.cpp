@@ -29,7 +29,7 @@ class TestCliPersona : public QObject {
   fs::path importSubject(int subject, const std::string& name, int hold) {
     const fs::path dir = tmp_.path / name;
     fs::create_directories(dir);
-    const std::vector<const ScanResult*> own = persona::test::neutralFirst(scans_, subject);
+    const std::vector<const ScanResult*> own = subjectScansNeutralFirst(scans_, subject);
     int i = 0;
     auto write = [&](const ScanResult& s) {
       writePts(dir / ("f" + std::to_string(i++) + ".pts"), persona::test::scanPixels(s));

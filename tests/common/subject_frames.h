@@ -3,23 +3,11 @@
 // neutral scan first, points as image pixels (4 px per mm, y down).
 #include <vector>
 
-#include "persona/prep/scan_result.h"
+#include "persona/learn/synthetic.h"
 
 namespace persona::test {
 
-inline std::vector<const ScanResult*> neutralFirst(const std::vector<ScanResult>& scans,
-                                                   int subject) {
-  std::vector<const ScanResult*> own;
-  for (const auto& s : scans)
-    if (s.id.subject == subject) {
-      if (s.className == "N" && own.empty())
-        own.insert(own.begin(), &s);
-      else
-        own.push_back(&s);
-    }
-  return own;
-}
-
+// Image pixels of a scan's 68 points (subjectScansNeutralFirst gives the frame order).
 inline Points2 scanPixels(const ScanResult& s) {
   Points2 p;
   for (int k = 0; k < ibug::kCount; ++k)

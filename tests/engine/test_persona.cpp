@@ -20,7 +20,7 @@ using persona::test::expectError;
 namespace {
 // A track of a subject's scans, one per frame (its first neutral first), as image pixels.
 Track subjectTrack(const std::vector<ScanResult>& scans, int subject, int neutralFrames = 1) {
-  const std::vector<const ScanResult*> own = persona::test::neutralFirst(scans, subject);
+  const std::vector<const ScanResult*> own = subjectScansNeutralFirst(scans, subject);
   Track t;
   t.tracker = "test";
   t.video.path = "subject" + std::to_string(subject) + ".avi";

@@ -112,4 +112,17 @@ std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions&
   return out;
 }
 
+std::vector<const ScanResult*> subjectScansNeutralFirst(const std::vector<ScanResult>& results,
+                                                        int subject) {
+  std::vector<const ScanResult*> own;
+  for (const auto& s : results)
+    if (s.id.subject == subject) {
+      if (s.className == "N" && own.empty())
+        own.insert(own.begin(), &s);
+      else
+        own.push_back(&s);
+    }
+  return own;
+}
+
 }  // namespace persona

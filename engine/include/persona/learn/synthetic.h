@@ -33,6 +33,11 @@ struct SyntheticLandmarkOptions {
 // maskRegistered and landmarks = its first 68 points (the scan frame is the mask frame) set.
 std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions& options);
 
+// A subject's results in their order, its first neutral scan moved first: the frames of a
+// synthetic "video" of that subject (tests and benchmarks of the Persona stage).
+std::vector<const ScanResult*> subjectScansNeutralFirst(const std::vector<ScanResult>& results,
+                                                        int subject);
+
 // The 68 iBUG points (x, y) of the mean neutral face, in mm (x = subject's left, y up).
 const Points2& meanFace();
 
