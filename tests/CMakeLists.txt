@@ -81,3 +81,11 @@ add_dependencies(test_cli_synth_performance persona)
 persona_add_test(test_synth_performance_tracked SOURCES cli/test_synth_performance_tracked.cpp
                  LIBS persona_track LABELS "cli;slow" TIMEOUT 900)
 add_dependencies(test_synth_performance_tracked persona)
+persona_add_test(test_persona SOURCES engine/test_persona.cpp
+  LIBS persona_persona nlohmann_json::nlohmann_json LABELS engine TIMEOUT 600)
+persona_add_test(test_cli_persona SOURCES cli/test_cli_persona.cpp
+  LIBS persona_learn nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
+add_dependencies(test_cli_persona persona)
+persona_add_test(test_cli_persona_synth SOURCES cli/test_cli_persona_synth.cpp
+  LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
+add_dependencies(test_cli_persona_synth persona)

@@ -21,6 +21,8 @@ void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
 void registerClassify(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerSynthPerformance(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerBenchPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -39,6 +41,8 @@ inline std::vector<Registrar> allCommands() {
       &registerClassify,
       &registerBenchTrain,
       &registerSynthPerformance,
+      &registerPersona,
+      &registerBenchPersona,
   };
 }
 

@@ -109,7 +109,8 @@ class TestCliRobust : public QObject {
     // classify: a frame whose 68 points coincide is bad data (exit 3), naming the file.
     writePts(tmp_.path / "same.pts", Points2(68, Point2(5, 5)));
     Points2 face;
-    for (const auto& p : meanFace()) face.emplace_back(300 + 4 * p.x(), 350 - 4 * p.y());
+    for (const auto& p : persona::ibug::meanFace())
+      face.emplace_back(300 + 4 * p.x(), 350 - 4 * p.y());
     writePts(tmp_.path / "neutral.pts", face);
     const CliResult c =
         runCli({"classify", "--model", q(tmp_.path / "six.json"), "--pts",
@@ -134,7 +135,8 @@ class TestCliRobust : public QObject {
     expectOneLine(r, "leads out");
     // --out that is a directory.
     Points2 face;
-    for (const auto& p : meanFace()) face.emplace_back(300 + 4 * p.x(), 350 - 4 * p.y());
+    for (const auto& p : persona::ibug::meanFace())
+      face.emplace_back(300 + 4 * p.x(), 350 - 4 * p.y());
     writePts(d / "f.pts", face);
     r = runCli({"import", "--from", "pts", q(d / "f.pts"), "--out", q(d / "out")});
     QCOMPARE(r.exitCode, 3);

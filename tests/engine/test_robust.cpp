@@ -317,7 +317,7 @@ class TestRobust : public QObject {
     }
     const Points2 same(68, Point2(5, 5));
     try {
-      registerToReference(same, meanFace());
+      registerToReference(same, ibug::meanFace());
       QFAIL("68 identical points registered");
     } catch (const DataError&) {
     }

@@ -89,6 +89,14 @@ struct JsonFields {
     if (v < 1) fail("version", "must be at least 1");
     return v;
   }
+  // Checks j["format"] == format and returns its version(): FormatError "not a <what> file"
+  // for another format.
+  int formatVersion(const nlohmann::json& j, const char* format, int maxVersion,
+                    const std::string& what) const {
+    if (!j.is_object() || !j.contains("format") || j["format"] != format)
+      fail("format", "not a " + what + " file (expected format \"" + format + "\")");
+    return version(at(j, "version", ""), maxVersion, what);
+  }
   std::vector<double> numbers(const nlohmann::json& j, const std::string& field) const {
     if (!j.is_array()) fail(field, "not a list");
     std::vector<double> out;

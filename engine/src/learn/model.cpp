@@ -1,12 +1,14 @@
 #include "persona/learn/model.h"
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "persona/core/text.h"
 #include "persona/core/version.h"
 #include "persona/mask/mask_topology.h"
-#include "core/json_fields.h"
 
 namespace persona {
 
@@ -104,6 +106,14 @@ std::string serializeModel(const Model& m) {
     });
   }
   j["components"] = comps;
+  json samples = json::array();
+  for (const auto& d : m.depthSamples)
+    samples.push_back({{"scan", d.scan},
+                       {"subject", d.subject},
+                       {"class", d.className},
+                       {"mouth_pca", vec(d.mouthPca)},
+                       {"dz", d.dz}});
+  j["depth_samples"] = samples;
   return detail::dumpJson(j, 1) + "\n";
 }
 
@@ -197,12 +207,38 @@ Model parseModelBody(const std::string& text, const std::string& file) {
     t.models = r.texts(r.at(cl, "opencv", g), g + "opencv");
     m.components.push_back(std::move(cm));
   }
+  if (j.contains("depth_samples")) {
+    const json& ds = j["depth_samples"];
+    if (!ds.is_array()) r.fail("depth_samples", "not a list");
+    const ComponentModel* mouth = m.find("mouth");
+    for (std::size_t k = 0; k < ds.size(); ++k) {
+      const std::string f = "depth_samples[" + std::to_string(k) + "].";
+      DepthSample d;
+      d.scan = r.string(r.at(ds[k], "scan", f), f + "scan");
+      d.subject = r.integer(r.at(ds[k], "subject", f), f + "subject");
+      d.className = r.string(r.at(ds[k], "class", f), f + "class");
+      if (!mouth) r.fail(f + "mouth_pca", "the model has no mouth component");
+      d.mouthPca = r.vector(r.at(ds[k], "mouth_pca", f), f + "mouth_pca", mouth->pca.dimensions());
+      d.dz = r.numbers(r.at(ds[k], "dz", f), f + "dz");
+      if (!m.depthSamples.empty() && d.dz.size() != m.depthSamples.front().dz.size())
+        r.fail(f + "dz", "expected " + std::to_string(m.depthSamples.front().dz.size()) +
+                             " numbers, found " + std::to_string(d.dz.size()));
+      m.depthSamples.push_back(std::move(d));
+    }
+  }
   return m;
 }
 }  // namespace
 
 Model parseModel(const std::string& text, const std::string& file) {
   return detail::guardJson(file, [&] { return parseModelBody(text, file); });
+}
+
+std::string modelIdentity(const Model& m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
+                static_cast<unsigned long long>(text::fnv1a64(serializeModel(m))));
+  return buf;
 }
 
 Model readModel(const std::filesystem::path& path) {
@@ -262,6 +298,12 @@ FrameClassifier::FrameClassifier(const Model& model, const std::string& source) 
     table_.push_back(t);
     runtimes_.emplace_back(c.classifier, source.empty() ? c.component : source + ": " + c.component);
   }
+}
+
+Eigen::VectorXd FrameClassifier::componentCoordinates(std::size_t k, const Points2& points,
+                                                      const Points2& neutral) const {
+  const ComponentModel& c = model_.components.at(k);
+  return c.classifierInputs(componentFeatures(*table_[k], points, neutral));
 }
 
 void FrameClassifier::componentScores(std::size_t k, const Points2& points, const Points2& neutral,

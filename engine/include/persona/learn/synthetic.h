@@ -19,11 +19,23 @@ struct SyntheticLandmarkOptions {
   int neutralReplicas = 2;
   double noise = 0.3;       // mm, per coordinate
   double magnitude = 2.5;   // mm, typical displacement of a point moved by a class
+  // When set, maskRegistered holds the standard mask's 95 vertices instead of the 68 points:
+  // x, y of the derived ones by the mask's derivation rules, and a depth: each iBUG point
+  // moved by the class goes back by depthFactor × its displacement's length (0 for neutral
+  // scans), derived vertices by their x rule over those depths. Training then stores depth
+  // samples with non-zero Δz, as from a scan database.
+  bool fullMask = false;
+  double depthFactor = 0.8;
 };
 
 // One accepted ScanResult per class and subject (neutral: neutralReplicas of them), with id,
-// className, maskRegistered (68 points, z = 0), and mask = landmarks = maskRegistered
-// (the scan frame is the mask frame) set.
+// className, maskRegistered (68 points, z = 0; or 95 vertices with fullMask), mask =
+// maskRegistered and landmarks = its first 68 points (the scan frame is the mask frame) set.
 std::vector<ScanResult> syntheticLandmarkResults(const SyntheticLandmarkOptions& options);
+
+// A subject's results in their order, its first neutral scan moved first: the frames of a
+// synthetic "video" of that subject (tests and benchmarks of the Persona stage).
+std::vector<const ScanResult*> subjectScansNeutralFirst(const std::vector<ScanResult>& results,
+                                                        int subject);
 
 }  // namespace persona
