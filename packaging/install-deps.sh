@@ -18,6 +18,9 @@ packages=(
   qt6-base-dev libvtk9-dev xvfb xauth libgl1-mesa-dri
   # tracker plugin (face-api runs on Node) and the real test video
   nodejs npm opencv-doc
+  # fuzz targets (packaging/fuzz.sh): clang with libFuzzer and the sanitizer runtimes, which
+  # clang only recommends
+  clang libclang-rt-dev
   # independent reference numerics used to regenerate stored test data
   python3-numpy python3-sklearn
 )
