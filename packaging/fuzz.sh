@@ -107,7 +107,9 @@ for t in "${targets[@]}"; do
   if [ -e "${reproducers[0]}" ]; then
     if ! "$bin/$t" -runs=1 "${reproducers[@]}" >"$out/$t.regress.log" 2>&1; then
       echo "fuzz: $t: a reproducer in tests/data/fuzz/crashes/$t still crashes (see $out/$t.regress.log)"
-      tail -n 30 "$out/$t.regress.log"
+      grep -E 'ERROR|SUMMARY|persona-fuzz|runtime error|Assertion|Running:' "$out/$t.regress.log" |
+        head -n 20 || true
+      printf '%-18s %8s %10s %14s %9s  %s\n' "$t" - - - - "CRASH (reproducer)" >>"$out/summary.txt"
       failed+=("$t")
       continue
     fi
