@@ -1,6 +1,6 @@
 # persona-studio: Qt6 widgets + VTK views over the engine's public API.
 # Never link VTK::GUISupportQt / RenderingQt (they pull Qt5 into a Qt6 process); VTK draws
-# into a native child window instead (shared/docs/platform.md).
+# into a native child window instead (docs/platform.md).
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel FiltersCore RenderingCore
   RenderingOpenGL2 RenderingUI InteractionStyle)
@@ -39,3 +39,5 @@ add_executable(persona-studio src/main.cpp)
 target_link_libraries(persona-studio PRIVATE persona_studio_lib)
 persona_warnings(persona-studio)
 vtk_module_autoinit(TARGETS persona-studio MODULES ${_vtk_libs})
+include(GNUInstallDirs)
+install(TARGETS persona-studio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
