@@ -20,6 +20,7 @@ option(PERSONA_BUILD_TESTS "Build the test suite" ON)
 # Stand-alone benchmark programs (bench_studio_load, with the studio). The engine's speed
 # figures come from `persona bench ...`, which is always built.
 option(PERSONA_BUILD_BENCHMARKS "Build stand-alone benchmark programs (bench_studio_load)" ON)
+option(PERSONA_BUILD_FUZZERS "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -44,4 +45,7 @@ add_subdirectory(packaging)
 if(PERSONA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PERSONA_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
