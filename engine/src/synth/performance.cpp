@@ -647,6 +647,88 @@ void writePerformanceTruth(const std::filesystem::path& path, const SyntheticPer
   writeFileAtomic(path, serializePerformanceTruth(performer, frames));
 }
 
+PerformanceTruth parsePerformanceTruth(const std::string& text, const std::string& file) {
+  const json j = detail::parseJson(text, file, "not a performance truth file (corrupt JSON)");
+  return detail::guardJson(file, [&] {
+    const detail::JsonFields rd{file};
+    rd.formatVersion(j, "persona-performance-truth", 1, "performance truth");
+    PerformanceTruth t;
+    t.file = file;
+    t.subject = rd.integer(rd.at(j, "subject", ""), "subject", 0);
+    t.take = rd.integer(rd.at(j, "take", ""), "take", 0);
+    const json& seed = rd.at(j, "seed", "");
+    if (!seed.is_number_unsigned()) rd.fail("seed", "expected a whole number >= 0");
+    t.seed = seed.get<std::uint64_t>();
+    t.fps = rd.number(rd.at(j, "fps", ""), "fps");
+    if (t.fps <= 0) rd.fail("fps", "must be positive");
+    const int count = rd.integer(rd.at(j, "frame_count", ""), "frame_count", 0);
+    const std::size_t vertices = static_cast<std::size_t>(MaskTopology::standard().vertexCount());
+    const json& events = rd.at(j, "events", "");
+    if (!events.is_array()) rd.fail("events", "not a list");
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const std::string f = "events[" + std::to_string(i) + "].";
+      const json& e = events[i];
+      PerformanceTruth::Event ev;
+      ev.label = rd.string(rd.at(e, "label", f), f + "label");
+      ev.className = rd.string(rd.at(e, "class", f), f + "class");
+      ev.onset = rd.number(rd.at(e, "onset", f), f + "onset");
+      ev.apex = rd.number(rd.at(e, "apex", f), f + "apex");
+      ev.offset = rd.number(rd.at(e, "offset", f), f + "offset");
+      ev.end = rd.number(rd.at(e, "end", f), f + "end");
+      t.events.push_back(std::move(ev));
+    }
+    const json& frames = rd.at(j, "frames", "");
+    if (!frames.is_array()) rd.fail("frames", "not a list");
+    if (frames.size() != static_cast<std::size_t>(count))
+      rd.fail("frames", "holds " + std::to_string(frames.size()) + " frames, frame_count says " +
+                            std::to_string(count) + " (truncated?)");
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const std::string f = "frames[" + std::to_string(i) + "].";
+      const json& fj = frames[i];
+      PerformanceTruth::Frame fr;
+      fr.index = rd.integer(rd.at(fj, "index", f), f + "index");
+      if (fr.index != static_cast<int>(i))
+        rd.fail(f + "index", "expected " + std::to_string(i) + ", found " +
+                                 std::to_string(fr.index) + " (frames out of order)");
+      fr.time = rd.number(rd.at(fj, "time", f), f + "time");
+      fr.className = rd.string(rd.at(fj, "class", f), f + "class");
+      const json& m = rd.at(fj, "mask", f);
+      if (!m.is_array() || m.size() != vertices)
+        rd.fail(f + "mask", "expected " + std::to_string(vertices) + " vertices");
+      for (std::size_t v = 0; v < vertices; ++v) {
+        const std::string g = f + "mask[" + std::to_string(v) + "]";
+        const std::vector<double> xyz = rd.numbers(m[v], g);
+        if (xyz.size() != 3) rd.fail(g, "expected [x, y, z]");
+        fr.mask.emplace_back(xyz[0], xyz[1], xyz[2]);
+      }
+      t.frames.push_back(std::move(fr));
+    }
+    return t;
+  });
+}
+
+PerformanceTruth readPerformanceTruth(const std::filesystem::path& path) {
+  return parsePerformanceTruth(readTextFile(path), path.string());
+}
+
+void checkSameScript(const PerformanceTruth& a, const PerformanceTruth& b) {
+  auto fail = [&](const std::string& what) {
+    throw FormatError("not the same script as " + a.file + ": " + what, b.file);
+  };
+  if (a.fps != b.fps) fail("fps " + std::to_string(b.fps) + " vs " + std::to_string(a.fps));
+  if (a.frames.size() != b.frames.size())
+    fail(std::to_string(b.frames.size()) + " frames vs " + std::to_string(a.frames.size()));
+  if (a.events.size() != b.events.size())
+    fail(std::to_string(b.events.size()) + " events vs " + std::to_string(a.events.size()));
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    const auto& x = a.events[i];
+    const auto& y = b.events[i];
+    if (x.label != y.label || x.className != y.className || x.onset != y.onset ||
+        x.apex != y.apex || x.offset != y.offset || x.end != y.end)
+      fail("events[" + std::to_string(i) + "] differs ('" + y.label + "' vs '" + x.label + "')");
+  }
+}
+
 PerformanceVideo writePerformanceVideo(const std::filesystem::path& path,
                                        const SyntheticPerformer& performer, unsigned threads,
                                        const Progress& progress) {

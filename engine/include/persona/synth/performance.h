@@ -152,6 +152,35 @@ std::string serializePerformanceTruth(const SyntheticPerformer& performer,
 void writePerformanceTruth(const std::filesystem::path& path, const SyntheticPerformer& performer,
                            const std::vector<PerformanceFrame>& frames);
 
+// A truth file read back (the fields evaluation needs; `persona evaluate`).
+struct PerformanceTruth {
+  struct Event {
+    std::string label, className;
+    double onset = 0.0, apex = 0.0, offset = 0.0, end = 0.0;
+  };
+  struct Frame {
+    int index = 0;
+    double time = 0.0;
+    std::string className;  // as written: the strongest event's class, "N" or ""
+    Points3 mask;           // 95 vertices, K0 frame
+  };
+  std::string file;
+  int subject = 0, take = 0;
+  std::uint64_t seed = 0;
+  double fps = 0.0;
+  std::vector<Event> events;
+  std::vector<Frame> frames;  // frames[i].index == i
+};
+// FormatError naming the file and the field ("frames[3].mask"): another format, a newer
+// version (VersionError), frames out of order, frame_count not the number of frames, a mask
+// without the standard mask's vertex count, corrupt JSON.
+PerformanceTruth parsePerformanceTruth(const std::string& text, const std::string& file);
+PerformanceTruth readPerformanceTruth(const std::filesystem::path& path);
+// FormatError (one line, naming both files) unless `b` performs the same script as `a`:
+// the same fps, frame count and events (labels, classes, times), so frame i is the same
+// script position in both.
+void checkSameScript(const PerformanceTruth& a, const PerformanceTruth& b);
+
 // Renders every frame through the generator's photo renderer into a video file (.avi: MJPG,
 // .mp4: mp4v) at the script's frame rate, written under a temporary name and renamed when
 // done. On cancel (progress) it stops after the frames rendered so far, keeps them under the
