@@ -53,18 +53,19 @@ persona_add_engine_library(learn
   DEPENDS prep
   PRIVATE_LIBS opencv_core opencv_ml nlohmann_json::nlohmann_json)
 
-# Stage 2 and 3 of the method: building an actor's Persona from a track, pruning it, and
-# driving it from a user's track (keyframes).
-persona_add_engine_library(persona
-  SOURCES src/persona/persona.cpp src/persona/analysis.cpp src/persona/build.cpp
-          src/persona/drive.cpp
-  DEPENDS learn track
-  PRIVATE_LIBS nlohmann_json::nlohmann_json)
-
 persona_add_engine_library(synth
   SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
           src/synth/subject.cpp src/synth/performance.cpp
   DEPENDS prep track
+  PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
+# Stage 2 and 3 of the method: building an actor's Persona from a track, pruning it, and
+# driving it from a user's track (keyframes), and evaluating it on synthetic
+# performances (their truth files come from synth).
+persona_add_engine_library(persona
+  SOURCES src/persona/persona.cpp src/persona/analysis.cpp src/persona/build.cpp
+          src/persona/drive.cpp src/persona/evaluate.cpp
+  DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 # Point-cloud export through PCL's writers (pcl_io: its VTK libraries come in at link time

@@ -83,6 +83,11 @@ persona_add_test(test_synth_performance_tracked SOURCES cli/test_synth_performan
 add_dependencies(test_synth_performance_tracked persona)
 persona_add_test(test_persona SOURCES engine/test_persona.cpp
   LIBS persona_persona nlohmann_json::nlohmann_json LABELS engine TIMEOUT 600)
+persona_add_test(test_persona_evaluate SOURCES engine/test_persona_evaluate.cpp
+  LIBS persona_persona nlohmann_json::nlohmann_json LABELS engine)
+persona_add_test(test_cli_evaluate SOURCES cli/test_cli_evaluate.cpp LIBS persona_core Qt6::Core
+  LABELS cli)
+add_dependencies(test_cli_evaluate persona)
 persona_add_test(test_cli_persona SOURCES cli/test_cli_persona.cpp
   LIBS persona_learn nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
 add_dependencies(test_cli_persona persona)

@@ -1,5 +1,6 @@
 // persona build / prune / persona-info / drive: the actor's Persona from a track, and
 // keyframes for an avatar from a user's track (method stages 2 and 3).
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -8,6 +9,8 @@
 #include "persona/core/files.h"
 #include "persona/persona/build.h"
 #include "persona/persona/drive.h"
+#include "persona/persona/evaluate.h"
+#include "persona/synth/performance.h"
 
 namespace persona::cli {
 
@@ -185,25 +188,49 @@ struct DriveCli {
   double spread = 5.0;
 };
 
+// The drive options of drive and evaluate, checked.
+DriveOptions driveOptions(int face, const std::string& neutral, double spread,
+                          const std::string& match, const std::string& persona,
+                          const std::string& track) {
+  DriveOptions d;
+  d.face = face;
+  d.neutral = NeutralChoice::parse(neutral);
+  d.neutralMaxSpread = spread;
+  d.match = matchFromString(match);
+  d.personaPath = persona;
+  d.trackPath = track;
+  d.check();
+  return d;
+}
+
+// Reads the model, the Persona (made with that model) and the user's track, and drives,
+// for drive and evaluate.
+struct Driven {
+  Model model;
+  Persona persona;
+  DriveResult result;
+};
+Driven driveFiles(Session& session, const std::string& modelPath, const std::string& personaPath,
+                  const std::string& trackPath, const DriveOptions& d) {
+  Driven out;
+  out.model = readModel(modelPath);
+  out.persona = readPersona(personaPath);
+  checkSameModel(out.persona, modelIdentity(out.model), personaPath);
+  const FrameClassifier fc(out.model, modelPath);
+  const Track track = readTrack(trackPath);
+  out.result = drive(fc, out.persona, track, d, session.progress("driving"));
+  session.finishProgress();
+  for (const auto& w : out.result.warnings) session.warn("warning: " + w);
+  return out;
+}
+
 int runDrive(Command& c, const DriveCli& o) {
   Session session(c.common);
-  DriveOptions d;
-  d.face = o.face;
-  d.neutral = NeutralChoice::parse(o.neutral);
-  d.neutralMaxSpread = o.spread;
-  d.match = matchFromString(o.match);
-  d.personaPath = o.persona;
-  d.trackPath = o.track;
-  d.check();
+  const DriveOptions d = driveOptions(o.face, o.neutral, o.spread, o.match, o.persona, o.track);
   if (o.blend < 0) throw InvalidArgument("--blend must be 0 (off) or a number of frames");
-  const Model model = readModel(o.model);
-  const Persona persona = readPersona(o.persona);
-  checkSameModel(persona, modelIdentity(model), o.persona);
-  const FrameClassifier fc(model, o.model);
-  const Track track = readTrack(o.track);
-  const DriveResult r = drive(fc, persona, track, d, session.progress("driving"));
-  session.finishProgress();
-  for (const auto& w : r.warnings) session.warn("warning: " + w);
+  const Driven dr = driveFiles(session, o.model, o.persona, o.track, d);
+  const Persona& persona = dr.persona;
+  const DriveResult& r = dr.result;
   writeKeyframes(o.out, r);
   if (!o.csv.empty()) writeFileAtomic(o.csv, denseCsv(r, densify(r, persona, o.blend)));
   // Summary: per component, matched frames, fallbacks, classes used.
@@ -214,9 +241,9 @@ int runDrive(Command& c, const DriveCli& o) {
               " tracked, " + std::to_string(r.keyframeCount()) +
               " keyframes (match: " + std::string(toString(r.match)) + ")");
   for (std::size_t k = 0; k < r.components.size(); ++k) {
-    int known = 0, matched = 0, fallback = 0, switches = 0;
+    int known = 0, matched = 0, fallback = 0;
+    const int switches = classSwitches(r, k);
     std::map<std::string, int> used;
-    std::string last;
     for (const auto& f : r.frames) {
       if (!f.tracked) continue;
       const DrivenComponent& dc = f.components[k];
@@ -225,8 +252,6 @@ int runDrive(Command& c, const DriveCli& o) {
       ++matched;
       fallback += dc.fallback;
       ++used[dc.matchedClass];
-      if (!last.empty() && last != dc.matchedClass) ++switches;
-      last = dc.matchedClass;
     }
     std::string top;
     for (const auto& [cls, n] : used)
@@ -255,6 +280,64 @@ int runDrive(Command& c, const DriveCli& o) {
                     {"components", comps}});
   return kOk;
 }
+// ------------------------------------------------------------------ evaluate
+struct EvaluateCli {
+  std::string model, persona, track, userTruth, actorTruth, out, neutral = "first-second",
+                                                                 match = "retargeted";
+  int face = -1;
+  double spread = 5.0;
+};
+
+int runEvaluate(Command& c, const EvaluateCli& o) {
+  Session session(c.common);
+  const DriveOptions d = driveOptions(o.face, o.neutral, o.spread, o.match, o.persona, o.track);
+  // The truth files first: a wrong pair is found before any work.
+  const PerformanceTruth userTruth = readPerformanceTruth(o.userTruth);
+  const PerformanceTruth actorTruth = readPerformanceTruth(o.actorTruth);
+  checkSameScript(actorTruth, userTruth);
+  const Driven dr = driveFiles(session, o.model, o.persona, o.track, d);
+  const DriveResult& r = dr.result;
+  const EvaluationResult e =
+      evaluate(r, userTruth, actorTruth, classMappingFromString(dr.model.provenance.classMapping));
+  writeEvaluation(o.out, e);
+  auto line = [](const std::string& name, const EvaluationStats& s) {
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "%s: %d frames, accuracy %.1f %%, %d paired, MHD user %.3f mm, Persona %.3f mm, "
+                  "mean ratio %.3f (ratio of means %.3f)",
+                  name.c_str(), s.frames, 100 * s.accuracy(), s.paired, s.meanUser, s.meanPersona,
+                  s.meanRatio, s.ratioOfMeans);
+    return std::string(b);
+  };
+  for (const auto& k : e.classes)
+    if (k.stats.paired > 0) session.say("  " + line(k.component + " " + k.label, k.stats));
+  for (const auto& k : e.components)
+    session.say(line(k.component, k.stats) + ", coverage " +
+                std::to_string(static_cast<int>(std::lround(100 * k.coverage()))) + " %, " +
+                std::to_string(k.switches) + " class switches");
+  session.say(line("overall", e.overall));
+  session.say(std::to_string(e.keyframes) + " keyframes of " + std::to_string(e.tracked) +
+              " tracked frames; goal (mean ratio <= 0.5 overall, < 1 per class with >= " +
+              std::to_string(EvaluationResult::kMinClassFrames) + " paired frames) " +
+              (e.goalMet() ? "met" : "NOT met") + "; wrote " +
+              (std::filesystem::path(o.out) / "evaluation.json").string() + " and evaluation.html");
+  nlohmann::json j = nlohmann::json::parse(evaluationJson(e));
+  j.erase("rows");
+  j["out"] = o.out;
+  session.emitJson(j);
+  return kOk;
+}
+
+// --model and --persona of drive and evaluate.
+void addModelPersonaOptions(CLI::App* a, std::string& model, std::string& persona) {
+  a->add_option("--model", model, "Model file the Persona was built with")
+      ->required()
+      ->check(CLI::ExistingFile);
+  a->add_option("--persona", persona, "The actor's Persona (persona build)")
+      ->required()
+      ->check(CLI::ExistingFile);
+}
+
 void addFaceOptions(CLI::App* a, int& face, std::string& neutral, double& spread) {
   a->add_option("--face", face, "Face id in the track (default: its only face)");
   a->add_option("--neutral", neutral,
@@ -315,12 +398,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
     auto o = std::make_shared<DriveCli>();
     c->app = app.add_subcommand(
         "drive", "Keyframes for an avatar from a user's track and an actor's Persona");
-    c->app->add_option("--model", o->model, "Model file the Persona was built with")
-        ->required()
-        ->check(CLI::ExistingFile);
-    c->app->add_option("--persona", o->persona, "The actor's Persona (persona build)")
-        ->required()
-        ->check(CLI::ExistingFile);
+    addModelPersonaOptions(c->app, o->model, o->persona);
     c->app->add_option("--track", o->track, "The user's track")
         ->required()
         ->check(CLI::ExistingFile);
@@ -334,6 +412,33 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
                        "user's points, the thesis)");
     addCommonOptions(c->app, c->common);
     c->run = [o](Command& self) { return runDrive(self, *o); };
+    commands.push_back(std::move(c));
+  }
+  {
+    auto c = std::make_unique<Command>();
+    auto o = std::make_shared<EvaluateCli>();
+    c->app = app.add_subcommand(
+        "evaluate",
+        "Style transfer measured on synthetic performances: MHD of the Persona's and the user's "
+        "masks to the actor's own");
+    addModelPersonaOptions(c->app, o->model, o->persona);
+    c->app->add_option("--user-track", o->track, "The user's track (synth-performance --out-track)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    c->app
+        ->add_option("--user-truth", o->userTruth,
+                     "The user's truth file (synth-performance --truth)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    c->app->add_option("--actor-truth", o->actorTruth, "The actor's truth file, same script")
+        ->required()
+        ->check(CLI::ExistingFile);
+    c->app->add_option("--out", o->out, "Folder for evaluation.json and evaluation.html")
+        ->required();
+    addFaceOptions(c->app, o->face, o->neutral, o->spread);
+    c->app->add_option("--match", o->match, "retargeted or direct (as drive)");
+    addCommonOptions(c->app, c->common);
+    c->run = [o](Command& self) { return runEvaluate(self, *o); };
     commands.push_back(std::move(c));
   }
 }
