@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# The style-transfer study of README.md ("Evaluation on synthetic performances"): trains a
+# model on a synthetic database, then for each pair seed draws an actor and a user among the
+# subjects held out of it (numbers >= the database's subject count, same generator seed),
+# performs the default script with both, builds the actor's Persona, drives it with the user
+# and evaluates; prints per pair the headline ratio and at the end its mean and spread.
+#
+#   bash packaging/evaluation-study.sh [--persona BIN] [--work DIR] [--seed S]
+#        [--subjects N] [--pairs "1 2 3 ..."] [--pool P]
+#
+# Pair seed k draws two distinct subjects from N .. N+P-1 (default P = 100) with Python's
+# random.Random(k), so a pair is reproducible from its seed alone. Steps already done (the
+# database, the work folder, the model, a performance) are reused when their output exists.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+persona="$here/build/bin/persona"
+work="$here/build/evaluation-study"
+seed=1
+subjects=16
+pairs="1 2 3 4 5 6 7 8 9 10"
+pool=100
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --persona) persona="$2"; shift 2 ;;
+    --work) work="$2"; shift 2 ;;
+    --seed) seed="$2"; shift 2 ;;
+    --subjects) subjects="$2"; shift 2 ;;
+    --pairs) pairs="$2"; shift 2 ;;
+    --pool) pool="$2"; shift 2 ;;
+    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
+    *) echo "evaluation-study.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+
+mkdir -p "$work"
+db="$work/db"; prep="$work/work"; model="$work/model.json"
+[[ -f "$db/.done" ]] || { "$persona" synth --out "$db" --subjects "$subjects" --seed "$seed" --quiet && touch "$db/.done"; }
+[[ -f "$prep/.done" ]] || { "$persona" prep --db "$db" --out "$prep" -j 2 --quiet && touch "$prep/.done"; }
+[[ -f "$model" ]] || "$persona" train --work "$prep" --out "$model" --quiet
+
+perform() {  # subject → track and truth of the default script
+  local s="$1"
+  [[ -f "$work/perf/$s.truth.json" ]] && return 0
+  mkdir -p "$work/perf"
+  "$persona" synth-performance --subject "$s" --seed "$seed" --quiet \
+    --out-track "$work/perf/$s.track.json" --truth "$work/perf/$s.truth.json.tmp"
+  mv "$work/perf/$s.truth.json.tmp" "$work/perf/$s.truth.json"
+}
+
+results="$work/results.tsv"
+printf 'pair_seed\tactor\tuser\tmean_ratio\tratio_of_means\taccuracy\tkeyframe_coverage\tgoal_met\n' >"$results"
+for k in $pairs; do
+  read -r actor user < <(python3 -c "import random; r = random.Random($k); print(*r.sample(range($subjects, $subjects + $pool), 2))")
+  perform "$actor"
+  perform "$user"
+  p="$work/personas/$actor.persona.json"
+  mkdir -p "$work/personas"
+  [[ -f "$p" ]] || "$persona" build --model "$model" --track "$work/perf/$actor.track.json" \
+    --out "$p" --quiet >"$p.log" 2>&1
+  mkdir -p "$work/pairs"
+  out="$work/pairs/$k-a$actor-u$user"
+  "$persona" evaluate --model "$model" --persona "$p" --user-track "$work/perf/$user.track.json" \
+    --user-truth "$work/perf/$user.truth.json" --actor-truth "$work/perf/$actor.truth.json" \
+    --out "$out" --json --quiet >"$out.summary.json"
+  python3 - "$out.summary.json" "$k" "$actor" "$user" >>"$results" <<'EOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+o = j["overall"]
+print("\t".join([sys.argv[2], sys.argv[3], sys.argv[4], str(o["mean_ratio"]), str(o["ratio_of_means"]),
+                 str(o["accuracy"]), str(j["keyframe_coverage"]), str(j["goal"]["met"]).lower()]))
+EOF
+  tail -n 1 "$results"
+done
+
+python3 - "$results" "$work" <<'EOF'
+import csv, json, glob, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1]), delimiter="\t"))
+r = [float(x["mean_ratio"]) for x in rows]
+print(f"pairs {len(r)}: mean ratio {statistics.mean(r):.3f}, sd {statistics.stdev(r) if len(r) > 1 else 0:.3f}, "
+      f"min {min(r):.3f}, max {max(r):.3f}; goal met in {sum(x['goal_met'] == 'true' for x in rows)} of {len(r)}")
+comp = {}
+for f in sorted(glob.glob(sys.argv[2] + "/pairs/*.summary.json")):
+    for c in json.load(open(f))["components"]:
+        comp.setdefault(c["component"], []).append(c["mean_ratio"])
+for name, v in comp.items():
+    print(f"  {name}: mean ratio {statistics.mean(v):.3f}, sd {statistics.stdev(v) if len(v) > 1 else 0:.3f}")
+# Per class over the pairs (classes with >= 10 paired frames in a pair).
+per = {}
+for f in glob.glob(sys.argv[2] + "/pairs/*.summary.json"):
+    for c in json.load(open(f))["classes"]:
+        if c["paired"] >= 10:
+            per.setdefault((c["component"], c["class"]), []).append(c["mean_ratio"])
+for (comp, cls), v in sorted(per.items()):
+    print(f"  {comp} {cls}: mean ratio {statistics.mean(v):.3f} over {len(v)} pairs, "
+          f"{sum(x >= 1 for x in v)} pairs >= 1")
+EOF
