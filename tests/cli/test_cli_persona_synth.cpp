@@ -21,10 +21,12 @@ fs::path ptsList(const fs::path& db, const std::string& subject, const fs::path&
   for (const auto& e : fs::directory_iterator(db / subject))
     if (e.path().extension() == ".pts") files.push_back(e.path().filename().string());
   std::sort(files.begin(), files.end());
+  // List lines name files inside the list's folder (relative names, as the pts importer asks).
+  const fs::path dir = fs::relative(db / subject, out.parent_path());
   const std::string neutral = subject + "_N_N_0.pts";
-  std::string text = (db / subject / neutral).string() + "\n";
+  std::string text = (dir / neutral).string() + "\n";
   for (const auto& f : files)
-    if (f != neutral) text += (db / subject / f).string() + "\n";
+    if (f != neutral) text += (dir / f).string() + "\n";
   writeFileAtomic(out, text);
   return out;
 }

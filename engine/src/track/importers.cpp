@@ -305,7 +305,8 @@ Track parseMediaPipeBody(const std::string& text, const std::string& file, const
     }
   }
   // Frames where a face is absent are recorded as failures so that rates are right.
-  for (const auto& [index, time] : indexTime) {
+  for (const auto& [frameIndex, time] : indexTime) {
+    const int index = frameIndex;  // clang 14 cannot capture a structured binding
     for (int k = 0; k < nFaces; ++k) {
       FaceTrack& face = faceWithId(t, k);
       if (std::none_of(face.frames.begin(), face.frames.end(),
