@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "persona/core/error.h"
+#include "persona/core/landmarks.h"
 
 namespace persona::detail {
 
@@ -105,6 +106,29 @@ struct JsonFields {
       out.push_back(number(j[i], field + "[" + std::to_string(i) + "]"));
     return out;
   }
+  // D numbers as a vector ("expected D numbers").
+  template <int D>
+  Eigen::Matrix<double, D, 1> vector(const nlohmann::json& j, const std::string& field) const {
+    if (!j.is_array() || j.size() != D) fail(field, "expected " + std::to_string(D) + " numbers");
+    Eigen::Matrix<double, D, 1> v;
+    for (int k = 0; k < D; ++k) v[k] = number(j[k], field);
+    return v;
+  }
+  // A list of D-number points; with count > 0 exactly that many ("expected 95 vertices, found
+  // 94", `noun` naming what they are).
+  template <int D, typename Points>
+  Points pointList(const nlohmann::json& j, const std::string& field, std::size_t count = 0,
+                   const char* noun = "points") const {
+    if (!j.is_array()) fail(field, "not a list");
+    if (count > 0 && j.size() != count)
+      fail(field, "expected " + std::to_string(count) + " " + noun + ", found " +
+                      std::to_string(j.size()));
+    Points out;
+    out.reserve(j.size());
+    for (std::size_t i = 0; i < j.size(); ++i)
+      out.push_back(vector<D>(j[i], field + "[" + std::to_string(i) + "]"));
+    return out;
+  }
 };
 
 // Parses text as JSON; FormatError naming the file (with `what` before the parser's
@@ -135,6 +159,18 @@ auto guardJson(const std::string& file, Body&& body) -> decltype(body()) {
   } catch (const nlohmann::json::exception& e) {
     throw FormatError(std::string("malformed: ") + e.what(), file);
   }
+}
+
+// Points as JSON lists of numbers, as written (full precision).
+inline nlohmann::json pointsJson(const Points2& ps) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : ps) a.push_back({p.x(), p.y()});
+  return a;
+}
+inline nlohmann::json pointsJson(const Points3& ps) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : ps) a.push_back({p.x(), p.y(), p.z()});
+  return a;
 }
 
 }  // namespace persona::detail

@@ -247,11 +247,6 @@ namespace {
 constexpr const char* kFormat = "persona-keyframes";
 constexpr int kVersion = 1;
 
-json points3(const Points3& p) {
-  json a = json::array();
-  for (const auto& q : p) a.push_back({q.x(), q.y(), q.z()});
-  return a;
-}
 }  // namespace
 
 std::string serializeKeyframes(const DriveResult& r) {
@@ -276,7 +271,7 @@ std::string serializeKeyframes(const DriveResult& r) {
                          {"face", c.source.face},
                          {"frame", c.source.frame},
                          {"time", c.source.time}}},
-                       {"mask", points3(c.mask)}});
+                       {"mask", detail::pointsJson(c.mask)}});
     }
     keys.push_back({{"frame", f.index}, {"time", f.time}, {"components", comps}});
   }

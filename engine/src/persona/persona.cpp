@@ -16,44 +16,7 @@ using nlohmann::json;
 namespace {
 constexpr const char* kFormat = "persona-persona";
 
-json points2(const Points2& p) {
-  json a = json::array();
-  for (const auto& q : p) a.push_back({q.x(), q.y()});
-  return a;
-}
-json points3(const Points3& p) {
-  json a = json::array();
-  for (const auto& q : p) a.push_back({q.x(), q.y(), q.z()});
-  return a;
-}
-
 struct Reader : detail::JsonFields {
-  Points2 points2(const json& j, const std::string& field, std::size_t count) const {
-    if (!j.is_array()) fail(field, "not a list");
-    if (j.size() != count)
-      fail(field,
-           "expected " + std::to_string(count) + " points, found " + std::to_string(j.size()));
-    Points2 out;
-    for (std::size_t i = 0; i < j.size(); ++i) {
-      const auto v = numbers(j[i], field + "[" + std::to_string(i) + "]");
-      if (v.size() != 2) fail(field + "[" + std::to_string(i) + "]", "expected x, y");
-      out.emplace_back(v[0], v[1]);
-    }
-    return out;
-  }
-  Points3 points3(const json& j, const std::string& field, std::size_t count) const {
-    if (!j.is_array()) fail(field, "not a list");
-    if (j.size() != count)
-      fail(field,
-           "expected " + std::to_string(count) + " vertices, found " + std::to_string(j.size()));
-    Points3 out;
-    for (std::size_t i = 0; i < j.size(); ++i) {
-      const auto v = numbers(j[i], field + "[" + std::to_string(i) + "]");
-      if (v.size() != 3) fail(field + "[" + std::to_string(i) + "]", "expected x, y, z");
-      out.emplace_back(v[0], v[1], v[2]);
-    }
-    return out;
-  }
   bool boolean(const json& j, const std::string& field) const {
     if (!j.is_boolean()) fail(field, "not true or false");
     return j.get<bool>();
@@ -90,8 +53,8 @@ std::string serializePersona(const Persona& p) {
                 {"frames", p.framesTotal}, {"tracked", p.framesTracked}, {"used", p.framesUsed}};
   j["neutral"] = {{"rule", p.neutral.rule},
                   {"frames", p.neutral.frames},
-                  {"points", points2(p.neutral.points)},
-                  {"mask", points3(p.neutral.mask)}};
+                  {"points", detail::pointsJson(p.neutral.points)},
+                  {"mask", detail::pointsJson(p.neutral.mask)}};
   j["depth_policy"] = p.depthPolicy;
   j["pruning"] = {{"applied", p.prune.applied},
                   {"l3_fraction", p.prune.l3Fraction},
@@ -114,7 +77,7 @@ std::string serializePersona(const Persona& p) {
                          {"time", m.source.time},
                          {"score", m.score},
                          {"depth_scan", m.depthScan},
-                         {"vertices", points3(m.vertices)}});
+                         {"vertices", detail::pointsJson(m.vertices)}});
       }
       const double n = static_cast<double>(k.masks.size());
       classes.push_back({{"label", k.label},
@@ -163,10 +126,15 @@ Persona parsePersona(const std::string& text, const std::string& file) {
   p.framesUsed = r.integer(r.at(a, "used", "actor."), "actor.used");
   const json& n = r.at(j, "neutral", "");
   p.neutral.rule = r.string(r.at(n, "rule", "neutral."), "neutral.rule");
-  for (double f : r.numbers(r.at(n, "frames", "neutral."), "neutral.frames"))
-    p.neutral.frames.push_back(static_cast<int>(f));
-  p.neutral.points = r.points2(r.at(n, "points", "neutral."), "neutral.points", ibug::kCount);
-  p.neutral.mask = r.points3(r.at(n, "mask", "neutral."), "neutral.mask", vertices);
+  const json& nf = r.at(n, "frames", "neutral.");
+  if (!nf.is_array()) r.fail("neutral.frames", "not a list");
+  for (std::size_t i = 0; i < nf.size(); ++i)
+    p.neutral.frames.push_back(
+        r.wholeNumber(nf[i], "neutral.frames[" + std::to_string(i) + "]", 0));
+  p.neutral.points =
+      r.pointList<2, Points2>(r.at(n, "points", "neutral."), "neutral.points", ibug::kCount);
+  p.neutral.mask =
+      r.pointList<3, Points3>(r.at(n, "mask", "neutral."), "neutral.mask", vertices, "vertices");
   p.depthPolicy = r.string(r.at(j, "depth_policy", ""), "depth_policy");
   const json& pr = r.at(j, "pruning", "");
   p.prune.applied = r.boolean(r.at(pr, "applied", "pruning."), "pruning.applied");
@@ -208,7 +176,8 @@ Persona parsePersona(const std::string& text, const std::string& file) {
         pm.source.time = r.number(r.at(masks[mi], "time", h), h + "time");
         pm.score = r.number(r.at(masks[mi], "score", h), h + "score");
         pm.depthScan = r.string(r.at(masks[mi], "depth_scan", h), h + "depth_scan");
-        pm.vertices = r.points3(r.at(masks[mi], "vertices", h), h + "vertices", vertices);
+        pm.vertices = r.pointList<3, Points3>(r.at(masks[mi], "vertices", h), h + "vertices",
+                                              vertices, "vertices");
         k.masks.push_back(std::move(pm));
       }
       c.classes.push_back(std::move(k));

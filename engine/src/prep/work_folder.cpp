@@ -39,21 +39,6 @@ json similarity(const Similarity<D>& t) {
 // Reading with the field path in every error (shared helpers), plus the geometric shapes.
 struct Reader : detail::JsonFields {
   template <int D>
-  Eigen::Matrix<double, D, 1> vector(const json& j, const std::string& field) const {
-    if (!j.is_array() || j.size() != D) fail(field, "expected " + std::to_string(D) + " numbers");
-    Eigen::Matrix<double, D, 1> v;
-    for (int k = 0; k < D; ++k) v[k] = number(j[k], field);
-    return v;
-  }
-  template <int D, typename Points>
-  Points pointList(const json& j, const std::string& field) const {
-    if (!j.is_array()) fail(field, "not a list");
-    Points out;
-    for (std::size_t i = 0; i < j.size(); ++i)
-      out.push_back(vector<D>(j[i], field + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-  template <int D>
   Similarity<D> transform(const json& j, const std::string& field) const {
     Similarity<D> t;
     t.scale = number(at(j, "scale", field + "."), field + ".scale");
