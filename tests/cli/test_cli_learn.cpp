@@ -13,9 +13,7 @@ using namespace persona;
 namespace fs = std::filesystem;
 using persona::test::runCli;
 
-namespace {
-QString q(const fs::path& p) { return QString::fromStdString(p.string()); }
-}  // namespace
+using persona::test::q;
 
 class TestCliLearn : public QObject {
   Q_OBJECT

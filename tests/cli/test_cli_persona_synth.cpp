@@ -12,8 +12,9 @@ using namespace persona;
 namespace fs = std::filesystem;
 using persona::test::runCli;
 
+using persona::test::q;
+
 namespace {
-QString q(const fs::path& p) { return QString::fromStdString(p.string()); }
 
 // A list of a subject's .pts files, its first neutral scan first.
 fs::path ptsList(const fs::path& db, const std::string& subject, const fs::path& out) {

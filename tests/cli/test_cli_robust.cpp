@@ -21,8 +21,9 @@ namespace fs = std::filesystem;
 using persona::test::CliResult;
 using persona::test::runCli;
 
+using persona::test::q;
+
 namespace {
-QString q(const fs::path& p) { return QString::fromStdString(p.string()); }
 
 void writeWork(const fs::path& dir, int subjects) {
   SyntheticLandmarkOptions so;

@@ -52,6 +52,9 @@ struct CliResult {
   QJsonObject json() const { return QJsonDocument::fromJson(out.toUtf8()).object(); }
 };
 
+// A path as a command-line argument.
+inline QString q(const std::filesystem::path& p) { return QString::fromStdString(p.string()); }
+
 // The persona tool under test: PERSONA_CLI from CTest, or the build folder's.
 inline QString cliPath() {
   const QString cli = qEnvironmentVariable("PERSONA_CLI");
