@@ -17,6 +17,8 @@ packages=(
   # fuzz targets (packaging/fuzz.sh): clang with libFuzzer and the sanitizer runtimes, which
   # clang only recommends
   clang libclang-rt-dev
+  # the formatting check in .ci/run (packaging/check-format.sh)
+  clang-format
   # the Debian package check (packaging/check-deb.sh: dpkg-shlibdeps, JSON checks)
   dpkg-dev python3
   # independent reference numerics used to regenerate stored test data

@@ -60,8 +60,8 @@ std::string line(const char* what, const nlohmann::json& f, unsigned threads) {
 int runPrep(Command& c, const Options& o) {
   Session session(c.common);
   const unsigned threads = c.common.threads ? c.common.threads : defaultThreadCount();
-  const std::filesystem::path tmp = std::filesystem::temp_directory_path() /
-                                    ("persona-bench-prep-" + std::to_string(::getpid()));
+  const std::filesystem::path tmp =
+      std::filesystem::temp_directory_path() / ("persona-bench-prep-" + std::to_string(::getpid()));
   struct Cleanup {
     std::filesystem::path dir;
     ~Cleanup() {
@@ -89,15 +89,16 @@ int runPrep(Command& c, const Options& o) {
   const Timer t;
   const ScanListing listing = listScans(db);
   const Preprocessor preprocessor;
-  const PrepSummary summary =
-      preprocessDatabase(listing, WorkFolder(work), preprocessor, {}, threads, session.progress("prep"));
+  const PrepSummary summary = preprocessDatabase(listing, WorkFolder(work), preprocessor, {},
+                                                 threads, session.progress("prep"));
   out["prep"] = t.figures(summary.items.size());
   out["prep"]["failed"] = summary.count(PrepItem::Outcome::Failed);
   out["prep"]["rejected"] = summary.count(PrepItem::Outcome::Rejected);
   session.finishProgress();
   session.say(line("prep", out["prep"], threads));
   if (out.contains("synth")) {
-    const double total = out["synth"]["seconds"].get<double>() + out["prep"]["seconds"].get<double>();
+    const double total =
+        out["synth"]["seconds"].get<double>() + out["prep"]["seconds"].get<double>();
     const double scans = out["prep"]["scans"].get<double>();
     out["total_seconds"] = total;
     // The 3-minute goal: a 105-subject database generated and preprocessed, extrapolated.

@@ -54,18 +54,27 @@ nlohmann::json runOnce(Session& session, const Options& o, int every, const std:
                 label.c_str(), stats.frames, seconds, fps, stats.detectCalls, stats.landmarkCalls,
                 stats.decodeSeconds, stats.pluginSeconds, success);
   session.say(line);
-  return {{"frames", stats.frames}, {"seconds", seconds}, {"fps", fps},
-          {"detect_calls", stats.detectCalls}, {"landmark_calls", stats.landmarkCalls},
-          {"decode_seconds", stats.decodeSeconds}, {"plugin_seconds", stats.pluginSeconds},
-          {"face_frames", success}, {"every", every}};
+  return {{"frames", stats.frames},
+          {"seconds", seconds},
+          {"fps", fps},
+          {"detect_calls", stats.detectCalls},
+          {"landmark_calls", stats.landmarkCalls},
+          {"decode_seconds", stats.decodeSeconds},
+          {"plugin_seconds", stats.pluginSeconds},
+          {"face_frames", success},
+          {"every", every}};
 }
 
 int run(Command& c, const Options& o) {
   Session session(c.common);
-  nlohmann::json summary = {{"video", o.video}, {"plugin", o.plugin.name}, {"face", o.face},
+  nlohmann::json summary = {{"video", o.video},
+                            {"plugin", o.plugin.name},
+                            {"face", o.face},
                             {"cores", std::thread::hardware_concurrency()}};
-  summary["follow"] = runOnce(session, o, o.every, "following (every " + std::to_string(o.every) + ")");
-  if (!o.skipDetectAll) summary["detect_every_frame"] = runOnce(session, o, 1, "detection every frame");
+  summary["follow"] =
+      runOnce(session, o, o.every, "following (every " + std::to_string(o.every) + ")");
+  if (!o.skipDetectAll)
+    summary["detect_every_frame"] = runOnce(session, o, 1, "detection every frame");
   session.emitJson(summary);
   return kOk;
 }
@@ -75,12 +84,18 @@ int run(Command& c, const Options& o) {
 void registerBenchTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
-  c->app = benchGroup(app)->add_subcommand("track", "Tracking speed on a video (default Megamind.avi)");
-  c->app->add_option("--video", o->video, "Video to track")->capture_default_str()->check(CLI::ExistingFile);
-  c->app->add_option("--frames", o->frames, "Frames to use (0: all)")->check(CLI::NonNegativeNumber);
-  c->app->add_option("--every", o->every, "Re-detection interval when following")->capture_default_str()
+  c->app =
+      benchGroup(app)->add_subcommand("track", "Tracking speed on a video (default Megamind.avi)");
+  c->app->add_option("--video", o->video, "Video to track")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
+  c->app->add_option("--frames", o->frames, "Frames to use (0: all)")
+      ->check(CLI::NonNegativeNumber);
+  c->app->add_option("--every", o->every, "Re-detection interval when following")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  c->app->add_option("--face", o->face, "Face choice as for 'persona track'")->capture_default_str();
+  c->app->add_option("--face", o->face, "Face choice as for 'persona track'")
+      ->capture_default_str();
   c->app->add_flag("--follow-only", o->skipDetectAll, "Skip the detection-on-every-frame run");
   addPluginOptions(c->app, o->plugin);
   addCommonOptions(c->app, c->common);

@@ -42,7 +42,8 @@ int run(Command& c, const Options& o) {
   to.database = source;
   const auto t0 = std::chrono::steady_clock::now();
   const TrainResult r = train(results, to, session.progress("training"));
-  const double trainSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double trainSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   session.finishProgress();
 
   // Classification of frames: the dataset's scans against their subjects' neutrals.
@@ -62,7 +63,8 @@ int run(Command& c, const Options& o) {
     }
   }
   const double perFrameUs =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count() / frames;
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - c0).count() /
+      frames;
   // The full path with interpretation and result objects, as `persona classify` runs it.
   const int fullFrames = std::max(1, frames / 10);
   const auto f0 = std::chrono::steady_clock::now();
@@ -71,22 +73,24 @@ int run(Command& c, const Options& o) {
     checksum += fc.classifyRegistered(s.points, d.neutrals.at(s.id.subject)).size();
   }
   const double fullUs =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - f0).count() / fullFrames;
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - f0).count() /
+      fullFrames;
 
   char line[256];
   session.say("data: " + source + ", " + std::to_string(r.report.scans) + " scans; classifier " +
               o.classifier + ", " + std::to_string(o.restarts) + " restarts, " +
-              std::to_string(c.common.threads ? c.common.threads : defaultThreadCount()) + " threads");
+              std::to_string(c.common.threads ? c.common.threads : defaultThreadCount()) +
+              " threads");
   std::snprintf(line, sizeof line, "training, %zu components:   %8.2f s   (goal < 30 s: %s)",
                 r.model.components.size(), trainSeconds, trainSeconds < 30 ? "met" : "NOT met");
   session.say(line);
   for (const auto& e : r.report.components) {
-    std::snprintf(line, sizeof line, "  %-12s %8.2f s  held-out accuracy %.1f %%", e.component.c_str(),
-                  e.seconds, 100 * e.accuracy);
+    std::snprintf(line, sizeof line, "  %-12s %8.2f s  held-out accuracy %.1f %%",
+                  e.component.c_str(), e.seconds, 100 * e.accuracy);
     session.say(line);
   }
-  std::snprintf(line, sizeof line, "classify one frame (scores): %8.2f us  (goal < 50 us: %s)", perFrameUs,
-                perFrameUs < 50 ? "met" : "NOT met");
+  std::snprintf(line, sizeof line, "classify one frame (scores): %8.2f us  (goal < 50 us: %s)",
+                perFrameUs, perFrameUs < 50 ? "met" : "NOT met");
   session.say(line);
   std::snprintf(line, sizeof line, "classify one frame (+interpretation): %8.2f us", fullUs);
   session.say(line);
@@ -111,17 +115,22 @@ void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& co
   CLI::App* bench = benchGroup(app);
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
-  c->app = bench->add_subcommand("train", "Time training the five components and classifying a frame");
-  c->app->add_option("--work", o->work,
-                     "Preprocessing work folder (default: parametric landmark data)")
+  c->app =
+      bench->add_subcommand("train", "Time training the five components and classifying a frame");
+  c->app
+      ->add_option("--work", o->work,
+                   "Preprocessing work folder (default: parametric landmark data)")
       ->check(CLI::ExistingDirectory);
-  c->app->add_option("--subjects", o->subjects, "Subjects of the parametric data")->capture_default_str();
+  c->app->add_option("--subjects", o->subjects, "Subjects of the parametric data")
+      ->capture_default_str();
   c->app->add_option("--classifier", o->classifier, "mlp or svm")
       ->check(CLI::IsMember({"mlp", "svm"}))
       ->capture_default_str();
   c->app->add_option("--seed", o->seed, "Seed")->capture_default_str();
-  c->app->add_option("--restarts", o->restarts, "Random restarts per network")->capture_default_str();
-  c->app->add_option("--frames", o->frames, "Frames classified for the timing")->capture_default_str();
+  c->app->add_option("--restarts", o->restarts, "Random restarts per network")
+      ->capture_default_str();
+  c->app->add_option("--frames", o->frames, "Frames classified for the timing")
+      ->capture_default_str();
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };
   commands.push_back(std::move(c));

@@ -28,7 +28,8 @@ int run(Command& c, const Options& o) {
         throw DataError(e.message(), *file);  // name the frame that cannot be used
       }
     }
-  const auto results = o.registered ? fc.classifyRegistered(pts, neutral) : fc.classifyImage(pts, neutral);
+  const auto results =
+      o.registered ? fc.classifyRegistered(pts, neutral) : fc.classifyImage(pts, neutral);
   nlohmann::json comps = nlohmann::json::array();
   for (const auto& r : results) {
     const auto& in = r.interpretation;
@@ -54,7 +55,8 @@ int run(Command& c, const Options& o) {
                      {"second", in.second >= 0 ? r.classes[in.second] : ""},
                      {"scores", scores}});
   }
-  session.emitJson({{"model", o.model}, {"pts", o.pts}, {"neutral", o.neutral}, {"components", comps}});
+  session.emitJson(
+      {{"model", o.model}, {"pts", o.pts}, {"neutral", o.neutral}, {"components", comps}});
   return kOk;
 }
 }  // namespace
@@ -62,7 +64,8 @@ int run(Command& c, const Options& o) {
 void registerClassify(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
-  c->app = app.add_subcommand("classify", "Classify one 68-point landmark frame with a trained model");
+  c->app =
+      app.add_subcommand("classify", "Classify one 68-point landmark frame with a trained model");
   c->app->add_option("--model", o->model, "Model file (persona train --out)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -25,10 +25,14 @@ int run(Command& c, const Options& o) {
     image = readImage(png);
   }
   const CloudExportStats s = exportCloud(grid, o.noColor ? nullptr : &image, o.out);
-  session.say("export-cloud: " + std::to_string(s.points) + " points (" +
-              std::to_string(s.holes) + " holes) -> " + o.out);
-  session.emitJson({{"out", o.out}, {"points", s.points}, {"holes", s.holes}, {"colored", s.colored},
-                    {"rows", grid.rows}, {"cols", grid.cols}});
+  session.say("export-cloud: " + std::to_string(s.points) + " points (" + std::to_string(s.holes) +
+              " holes) -> " + o.out);
+  session.emitJson({{"out", o.out},
+                    {"points", s.points},
+                    {"holes", s.holes},
+                    {"colored", s.colored},
+                    {"rows", grid.rows},
+                    {"cols", grid.cols}});
   return kOk;
 }
 }  // namespace
@@ -36,8 +40,8 @@ int run(Command& c, const Options& o) {
 void registerExportCloud(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
-  c->app = app.add_subcommand("export-cloud",
-                              "Write a scan's depth grid as a point cloud (.pcd organised, or .ply)");
+  c->app = app.add_subcommand(
+      "export-cloud", "Write a scan's depth grid as a point cloud (.pcd organised, or .ply)");
   c->app->add_option("bnt", o->bnt, "Scan (.bnt)")->required()->check(CLI::ExistingFile);
   c->app->add_option("--out", o->out, "Point cloud file (.pcd or .ply)")->required();
   c->app->add_flag("--no-color", o->noColor, "Do not colour the points from the scan's photo");

@@ -55,14 +55,19 @@ int run(Command& c, const Options& o) {
   int frames = 0;
   for (const auto& s : trackStats(track)) {
     frames = std::max(frames, s.frames);
-    faces.push_back({{"id", s.id}, {"label", s.label}, {"frames", s.frames}, {"success", s.success}});
+    faces.push_back(
+        {{"id", s.id}, {"label", s.label}, {"frames", s.frames}, {"success", s.success}});
     session.say(s.label + ": " + std::to_string(s.success) + "/" + std::to_string(s.frames) +
                 " frames with landmarks");
   }
   session.say("wrote " + o.out + " (" + std::string(importKindName(kind)) + ", " +
               std::to_string(track.faces.size()) + " face(s))");
-  session.emitJson({{"from", o.from}, {"file", o.file}, {"out", o.out}, {"frames", frames},
-                    {"fps", track.video.fps}, {"faces", faces}});
+  session.emitJson({{"from", o.from},
+                    {"file", o.file},
+                    {"out", o.out},
+                    {"frames", frames},
+                    {"fps", track.video.fps},
+                    {"faces", faces}});
   return kOk;
 }
 }  // namespace
@@ -71,16 +76,26 @@ void registerImport(CLI::App& app, std::vector<std::unique_ptr<Command>>& comman
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
   c->app = app.add_subcommand("import", "Convert another tracker's landmarks into a track");
-  c->app->add_option("--from", o->from, "openface (CSV), mediapipe (JSON), pts (folder or list "
-                                        "of .pts files), faceapi (JSON)")
-      ->required()->check(CLI::IsMember({"openface", "mediapipe", "pts", "faceapi"}));
-  c->app->add_option("file", o->file, "The file (or .pts folder/list) to import")->required()
+  c->app
+      ->add_option("--from", o->from,
+                   "openface (CSV), mediapipe (JSON), pts (folder or list "
+                   "of .pts files), faceapi (JSON)")
+      ->required()
+      ->check(CLI::IsMember({"openface", "mediapipe", "pts", "faceapi"}));
+  c->app->add_option("file", o->file, "The file (or .pts folder/list) to import")
+      ->required()
       ->check(CLI::ExistingPath);
   c->app->add_option("--out", o->out, "Track file to write (.json)")->required();
-  c->app->add_option("--fps", o->fps, "Frame rate when the file has none (default: from "
-                                      "timestamps, else 30)")->check(CLI::NonNegativeNumber);
-  c->app->add_option("--size", o->size, "Image size WIDTHxHEIGHT for normalised coordinates (MediaPipe)");
-  c->app->add_option("--video", o->video, "The source video: its path, size and rate go into the track")
+  c->app
+      ->add_option("--fps", o->fps,
+                   "Frame rate when the file has none (default: from "
+                   "timestamps, else 30)")
+      ->check(CLI::NonNegativeNumber);
+  c->app->add_option("--size", o->size,
+                     "Image size WIDTHxHEIGHT for normalised coordinates (MediaPipe)");
+  c->app
+      ->add_option("--video", o->video,
+                   "The source video: its path, size and rate go into the track")
       ->check(CLI::ExistingFile);
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };

@@ -59,7 +59,8 @@ Points3 meanOfTruth(const std::filesystem::path& db, std::size_t& used) {
     if (j.is_discarded() || !j.contains("landmarks") || j["landmarks"].size() != 68)
       throw FormatError("not a synthetic truth file with 68 landmarks", truth);
     Points3 f;
-    for (const auto& p : j["landmarks"]) f.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+    for (const auto& p : j["landmarks"])
+      f.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
     faces.push_back(std::move(f));
   }
   if (faces.empty()) throw IoError("no neutral scan with a .truth.json file", db);
@@ -78,7 +79,8 @@ Points3 meanOfTruth(const std::filesystem::path& db, std::size_t& used) {
     Points3 sum(68, Point3::Zero());
     for (const auto& f : faces) {
       const auto fit = procrustes(f, mean);
-      for (int i = 0; i < 68; ++i) sum[i] += fit.to_from_from.apply(f[i]) / static_cast<double>(faces.size());
+      for (int i = 0; i < 68; ++i)
+        sum[i] += fit.to_from_from.apply(f[i]) / static_cast<double>(faces.size());
     }
     mean = sum;
   }
@@ -89,12 +91,14 @@ Points3 meanOfTruth(const std::filesystem::path& db, std::size_t& used) {
   return mean;
 }
 
-void writeMeanFace(const std::filesystem::path& path, const Points3& face, const std::string& source) {
+void writeMeanFace(const std::filesystem::path& path, const Points3& face,
+                   const std::string& source) {
   std::string out = "# Mean neutral face: " + source +
                     "\n# 68 iBUG points, one per line: x y z in mm (x = subject's left, y up, z "
                     "towards the camera).\n";
   for (const auto& p : face)
-    out += text::formatDouble(p.x()) + " " + text::formatDouble(p.y()) + " " + text::formatDouble(p.z()) + "\n";
+    out += text::formatDouble(p.x()) + " " + text::formatDouble(p.y()) + " " +
+           text::formatDouble(p.z()) + "\n";
   writeFileAtomic(path, out);
 }
 
@@ -135,13 +139,15 @@ int run(Command& c, const Options& o) {
 void registerMaskStandard(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
-  c->app = app.add_subcommand("mask-standard",
-                              "Generate the standard control mask K0 (mesh + vertex labels) from a mean face");
+  c->app = app.add_subcommand(
+      "mask-standard",
+      "Generate the standard control mask K0 (mesh + vertex labels) from a mean face");
   c->app->add_option("--mean-face", o->meanFace, "68 lines 'x y z' (mm, scan frame)")
       ->check(CLI::ExistingFile);
-  c->app->add_option("--truth", o->truthDb,
-                     "Synthetic database: K0 from the mean of its neutral scans' truth landmarks "
-                     "(also writes mean_face_ibug68.txt)")
+  c->app
+      ->add_option("--truth", o->truthDb,
+                   "Synthetic database: K0 from the mean of its neutral scans' truth landmarks "
+                   "(also writes mean_face_ibug68.txt)")
       ->check(CLI::ExistingDirectory);
   c->app->add_option("--out", o->out, "Folder for standard_mask.obj and standard_mask.json")
       ->required();

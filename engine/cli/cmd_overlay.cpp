@@ -2,8 +2,8 @@
 #include "commands.h"
 #include "persona/core/error.h"
 #include "persona/core/text.h"
-#include "track_options.h"
 #include "persona/track/overlay.h"
+#include "track_options.h"
 
 namespace persona::cli {
 
@@ -45,7 +45,9 @@ int run(Command& c, const Options& o) {
   session.finishProgress();
   const bool video = isVideoPath(o.out);
   session.say("wrote " + std::to_string(n) + " frame(s) to " + o.out);
-  session.emitJson({{"out", o.out}, {"kind", video ? "video" : "png"}, {"frames_written", n},
+  session.emitJson({{"out", o.out},
+                    {"kind", video ? "video" : "png"},
+                    {"frames_written", n},
                     {"smoothed", o.smooth}});
   return kOk;
 }
@@ -54,12 +56,15 @@ int run(Command& c, const Options& o) {
 void registerOverlay(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
-  c->app = app.add_subcommand("overlay", "Draw a track's landmarks over its video (PNG frames or a video)");
+  c->app = app.add_subcommand("overlay",
+                              "Draw a track's landmarks over its video (PNG frames or a video)");
   c->app->add_option("track", o->file, "Track file")->required()->check(CLI::ExistingFile);
-  c->app->add_option("--out", o->out, "Folder for frame_NNNNNN.png, or a video file (.avi, .mp4)")->required();
+  c->app->add_option("--out", o->out, "Folder for frame_NNNNNN.png, or a video file (.avi, .mp4)")
+      ->required();
   c->app->add_option("--video", o->video, "Source video (default: the one named in the track)")
       ->check(CLI::ExistingFile);
-  c->app->add_option("--frames", o->frames, "Frames to draw: N, A-B or A-B:STEP (repeatable; default all)");
+  c->app->add_option("--frames", o->frames,
+                     "Frames to draw: N, A-B or A-B:STEP (repeatable; default all)");
   addSmoothingOptions(c->app, o->smooth, o->filter, "Draw the");
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };

@@ -48,7 +48,8 @@ int run(Command& c, const Options& o) {
     cancelled = true;
   }
   session.finishProgress();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (cancelled) {
     session.warn("prep: cancelled; results so far are in " + work.root().string() +
                  " (summary.json lists the scans not run)");
@@ -65,7 +66,8 @@ int run(Command& c, const Options& o) {
               work.summaryFile().string());
   nlohmann::json failures = nlohmann::json::array();
   for (const auto& i : summary.items)
-    if (i.outcome == PrepItem::Outcome::Failed) failures.push_back({{"scan", i.scan}, {"error", i.error}});
+    if (i.outcome == PrepItem::Outcome::Failed)
+      failures.push_back({{"scan", i.scan}, {"error", i.error}});
   session.emitJson({{"scans", summary.items.size()},
                     {"accepted", accepted},
                     {"rejected", rejected},
@@ -81,17 +83,20 @@ int run(Command& c, const Options& o) {
 void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
-  c->app = app.add_subcommand(
-      "prep", "Preprocess a scan database: 2D->3D registration, hole filling, depth, contour, control masks");
+  c->app = app.add_subcommand("prep",
+                              "Preprocess a scan database: 2D->3D registration, hole filling, "
+                              "depth, contour, control masks");
   c->app->add_option("--db", o->db, "Database folder (Bosphorus layout)")
       ->check(CLI::ExistingDirectory);
-  c->app->add_option("--workspace", o->workspace,
-                     "Studio workspace whose manual corrections (landmarks, contours, accept/"
-                     "reject) are applied; its database is used when --db is left out")
+  c->app
+      ->add_option("--workspace", o->workspace,
+                   "Studio workspace whose manual corrections (landmarks, contours, accept/"
+                   "reject) are applied; its database is used when --db is left out")
       ->check(CLI::ExistingFile);
   c->app->add_option("--out", o->out, "Work folder to write (scans/, summary.json)")->required();
-  c->app->add_option("--landmarks", o->landmarks,
-                     "Folder with the .pts iBUG landmark files (default: beside the scans)")
+  c->app
+      ->add_option("--landmarks", o->landmarks,
+                   "Folder with the .pts iBUG landmark files (default: beside the scans)")
       ->check(CLI::ExistingDirectory);
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };

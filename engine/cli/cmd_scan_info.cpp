@@ -64,7 +64,8 @@ int run(Command& c, const Options& o) {
 void registerScanInfo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
-  c->app = app.add_subcommand("scan-info", "Read Bosphorus .bnt/.lm2/.lm3 files and summarise them");
+  c->app =
+      app.add_subcommand("scan-info", "Read Bosphorus .bnt/.lm2/.lm3 files and summarise them");
   c->app->add_option("files", o->files, "Files to read")->required()->check(CLI::ExistingFile);
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };

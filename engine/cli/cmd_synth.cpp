@@ -52,9 +52,11 @@ void registerSynth(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
       ->capture_default_str();
   sub->add_option("--hand-noise-3d", o->synth.handNoise3D, "Annotator noise in .lm3 (mm, sd)")
       ->capture_default_str();
-  sub->add_option("--cell-size", o->synth.cellSize, "Depth grid spacing (mm)")->capture_default_str();
+  sub->add_option("--cell-size", o->synth.cellSize, "Depth grid spacing (mm)")
+      ->capture_default_str();
   sub->add_option("--image-width", o->synth.imageWidth, "Photo width (px)")->capture_default_str();
-  sub->add_option("--image-height", o->synth.imageHeight, "Photo height (px)")->capture_default_str();
+  sub->add_option("--image-height", o->synth.imageHeight, "Photo height (px)")
+      ->capture_default_str();
   sub->add_option("--dropout", o->synth.dropoutRate, "Fraction of random hole cells")
       ->capture_default_str();
   sub->add_option("--missing-landmarks", o->synth.missingLandmarkRate,

@@ -39,8 +39,11 @@ int run(Command& c, const Options& o) {
 
   nlohmann::json faces = nlohmann::json::array();
   for (const auto& s : trackStats(track)) {
-    faces.push_back({{"id", s.id}, {"label", s.label}, {"success", s.success},
-                     {"success_rate", s.successRate}, {"detected", s.detected},
+    faces.push_back({{"id", s.id},
+                     {"label", s.label},
+                     {"success", s.success},
+                     {"success_rate", s.successRate},
+                     {"detected", s.detected},
                      {"followed", s.followed}});
     session.say(s.label + ": " + std::to_string(s.success) + "/" + std::to_string(s.frames) +
                 " frames with landmarks (" + std::to_string(s.detected) + " detected, " +
@@ -79,16 +82,25 @@ void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();
   c->app = app.add_subcommand("track", "Track facial landmarks in a video with a tracker plugin");
-  c->app->add_option("video", o->video, "Video file (decoded with OpenCV)")->required()->check(CLI::ExistingFile);
+  c->app->add_option("video", o->video, "Video file (decoded with OpenCV)")
+      ->required()
+      ->check(CLI::ExistingFile);
   c->app->add_option("--out", o->out, "Track file to write (.json)")->required();
-  c->app->add_option("--face", o->face, "Which face: largest, box=x,y,w,h (nearest to it) or "
-                                        "identity (one track per person)")
+  c->app
+      ->add_option("--face", o->face,
+                   "Which face: largest, box=x,y,w,h (nearest to it) or "
+                   "identity (one track per person)")
       ->capture_default_str();
-  c->app->add_option("--every", o->every, "Re-detect at least every N frames (1: detect on every frame)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  c->app->add_option("--max-frames", o->maxFrames, "Stop after N frames (0: all)")->check(CLI::NonNegativeNumber);
+  c->app
+      ->add_option("--every", o->every,
+                   "Re-detect at least every N frames (1: detect on every frame)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  c->app->add_option("--max-frames", o->maxFrames, "Stop after N frames (0: all)")
+      ->check(CLI::NonNegativeNumber);
   c->app->add_option("--min-score", o->minScore, "Ignore detections scored below this")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   addPluginOptions(c->app, o->plugin);
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };

@@ -64,11 +64,11 @@ int run(Command& c, Options& o) {
     reportDir = o.report;
   }
   for (const auto& n : r.report.notes) session.warn("note: " + n);
-  session.say("trained on " + std::to_string(r.report.scans) + " scans: " +
-              std::to_string(r.report.trainSubjects.size()) + " training, " +
+  session.say("trained on " + std::to_string(r.report.scans) +
+              " scans: " + std::to_string(r.report.trainSubjects.size()) + " training, " +
               std::to_string(r.report.validationSubjects.size()) + " validation, " +
-              std::to_string(r.report.testSubjects.size()) + " held-out subjects (" +
-              o.classifier + ", seed " + std::to_string(o.seed) + ")");
+              std::to_string(r.report.testSubjects.size()) + " held-out subjects (" + o.classifier +
+              ", seed " + std::to_string(o.seed) + ")");
   session.say("component    classes  PCA(thesis) variance  held-out   +accepted  level");
   bool allMet = true;
   nlohmann::json comps = nlohmann::json::array();
@@ -77,8 +77,8 @@ int run(Command& c, Options& o) {
     const bool met = e.accuracy >= level;
     allMet = allMet && met;
     char line[200];
-    std::snprintf(line, sizeof line, "%-12s %7zu  %3d (%2d)   %s   %s   %s  %s %s", e.component.c_str(),
-                  e.classes.size(), e.pcaDimensions, e.thesisPcaDimensions,
+    std::snprintf(line, sizeof line, "%-12s %7zu  %3d (%2d)   %s   %s   %s  %s %s",
+                  e.component.c_str(), e.classes.size(), e.pcaDimensions, e.thesisPcaDimensions,
                   pct(e.cumulativeVariance[e.pcaDimensions - 1]).c_str(), pct(e.accuracy).c_str(),
                   pct(e.acceptedAccuracy).c_str(), pct(level).c_str(), met ? "met" : "NOT met");
     session.say(line);
@@ -94,8 +94,8 @@ int run(Command& c, Options& o) {
   }
   char took[32];
   std::snprintf(took, sizeof took, "%.1f s", r.report.seconds);
-  session.say("model: " + o.out + (reportDir.empty() ? "" : "; report: " + reportDir + "/report.html") +
-              "; " + took);
+  session.say("model: " + o.out +
+              (reportDir.empty() ? "" : "; report: " + reportDir + "/report.html") + "; " + took);
   session.emitJson({{"model", o.out},
                     {"report", reportDir},
                     {"scans", r.report.scans},
@@ -121,30 +121,35 @@ void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
   c->app->add_option("--classifier", o->classifier, "mlp (the thesis's network) or svm")
       ->check(CLI::IsMember({"mlp", "svm"}))
       ->capture_default_str();
-  c->app->add_option("--component-classes", o->classes,
-                     "action: only classes whose AUs move the component's points, the others "
-                     "count as N; region: every class of the component's face region (the thesis)")
+  c->app
+      ->add_option("--component-classes", o->classes,
+                   "action: only classes whose AUs move the component's points, the others "
+                   "count as N; region: every class of the component's face region (the thesis)")
       ->check(CLI::IsMember({"region", "action"}))
       ->capture_default_str();
   c->app->add_option("--seed", o->seed, "Seed of every random choice")->capture_default_str();
   c->app->add_option("--restarts", o->train.restarts, "Random restarts per network (best kept)")
       ->capture_default_str();
   c->app->add_option("--report", o->report, "Folder for report.json and report.html");
-  c->app->add_option("--pca-variance", o->train.pcaVariance,
-                     "Explained variance that chooses each PCA dimension")
+  c->app
+      ->add_option("--pca-variance", o->train.pcaVariance,
+                   "Explained variance that chooses each PCA dimension")
       ->capture_default_str();
-  c->app->add_option("--test-fraction", o->train.testFraction,
-                     "Fraction of subjects held out for evaluation (0: none)")
+  c->app
+      ->add_option("--test-fraction", o->train.testFraction,
+                   "Fraction of subjects held out for evaluation (0: none)")
       ->capture_default_str();
-  c->app->add_option("--validation-fraction", o->train.validationFraction,
-                     "Fraction of the other subjects used for early stopping")
+  c->app
+      ->add_option("--validation-fraction", o->train.validationFraction,
+                   "Fraction of the other subjects used for early stopping")
       ->capture_default_str();
   c->app->add_option("--max-epochs", o->train.maxEpochs, "RPROP epochs per restart at most")
       ->capture_default_str();
   c->app->add_option("--l1", o->train.thresholds.l1, "Interpretation: unknown below this score")
       ->capture_default_str();
-  c->app->add_option("--l2", o->train.thresholds.l2,
-                     "Interpretation: composite when runner-up > l2 x best")
+  c->app
+      ->add_option("--l2", o->train.thresholds.l2,
+                   "Interpretation: composite when runner-up > l2 x best")
       ->capture_default_str();
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };

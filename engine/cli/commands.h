@@ -26,23 +26,12 @@ void registerBenchPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& 
 
 inline std::vector<Registrar> allCommands() {
   return {
-      &registerScanInfo,
-      &registerExportCloud,
-      &registerSynth,
-      &registerMaskStandard,
-      &registerPrep,
-      &registerBench,
-      &registerTrack,
-      &registerImport,
-      &registerTrackInfo,
-      &registerOverlay,
-      &registerBenchTrack,
-      &registerTrain,
-      &registerClassify,
-      &registerBenchTrain,
-      &registerSynthPerformance,
-      &registerPersona,
-      &registerBenchPersona,
+      &registerScanInfo,     &registerExportCloud,  &registerSynth,
+      &registerMaskStandard, &registerPrep,         &registerBench,
+      &registerTrack,        &registerImport,       &registerTrackInfo,
+      &registerOverlay,      &registerBenchTrack,   &registerTrain,
+      &registerClassify,     &registerBenchTrain,   &registerSynthPerformance,
+      &registerPersona,      &registerBenchPersona,
   };
 }
 

@@ -29,7 +29,8 @@ CLI::App* benchGroup(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands([](CLI::App* a) { return a->get_name() == "bench"; }))
     return sub;
   CLI::App* bench = app.add_subcommand(
-      "bench", "Benchmarks that print throughput figures (speed goals are checked here, not in tests)");
+      "bench",
+      "Benchmarks that print throughput figures (speed goals are checked here, not in tests)");
   bench->require_subcommand(1);
   return bench;
 }

@@ -23,9 +23,9 @@ enum Exit : int {
 
 // Options every subcommand takes.
 struct CommonOptions {
-  bool json = false;      // print a machine-readable summary on stdout
-  bool quiet = false;     // no progress bar
-  unsigned threads = 0;   // 0: all cores
+  bool json = false;     // print a machine-readable summary on stdout
+  bool quiet = false;    // no progress bar
+  unsigned threads = 0;  // 0: all cores
 };
 
 // A subcommand: registered on the app, run after parsing.

@@ -10,8 +10,9 @@ void addPluginOptions(CLI::App* sub, PluginChoice& c) {
       ->capture_default_str();
   sub->add_option("--plugins", c.dirs,
                   "Extra folder to search for plugins (also PERSONA_PLUGIN_PATH)");
-  sub->add_option("--set", c.settings, "Plugin setting KEY=VALUE (faceapi: detector=tiny|ssd, "
-                                       "detector_size=416, min_score=0.4)");
+  sub->add_option("--set", c.settings,
+                  "Plugin setting KEY=VALUE (faceapi: detector=tiny|ssd, "
+                  "detector_size=416, min_score=0.4)");
   sub->add_option("--timeout", c.timeout, "Seconds a plugin may take per frame (0: its manifest's)")
       ->check(CLI::NonNegativeNumber);
 }
@@ -33,10 +34,12 @@ std::unique_ptr<TrackerProcess> startPlugin(const PluginChoice& c,
 }
 
 void addSmoothingOptions(CLI::App* sub, bool& smooth, OneEuroOptions& f, const std::string& what) {
-  sub->add_flag("--smooth", smooth, what + " one-euro smoothed points (the track file is not changed)");
+  sub->add_flag("--smooth", smooth,
+                what + " one-euro smoothed points (the track file is not changed)");
   sub->add_option("--min-cutoff", f.minCutoff, "One-euro minimum cutoff (Hz; lower: smoother)")
       ->capture_default_str();
-  sub->add_option("--beta", f.beta, "One-euro speed coefficient (higher: less lag)")->capture_default_str();
+  sub->add_option("--beta", f.beta, "One-euro speed coefficient (higher: less lag)")
+      ->capture_default_str();
 }
 
 void parseFaceChoice(const std::string& s, TrackOptions& o) {
@@ -54,12 +57,14 @@ void parseFaceChoice(const std::string& s, TrackOptions& o) {
       if (ok) v[i] = *d;
     }
     if (!ok || v[2] <= 0 || v[3] <= 0)
-      throw InvalidArgument("expected box=x,y,w,h with a positive width and height, got '" + s + "'",
-                            {}, -1, "--face");
+      throw InvalidArgument(
+          "expected box=x,y,w,h with a positive width and height, got '" + s + "'", {}, -1,
+          "--face");
     o.choice = FaceChoice::NearestBox;
     o.box = {v[0], v[1], v[2], v[3]};
   } else {
-    throw InvalidArgument("expected largest, identity or box=x,y,w,h, got '" + s + "'", {}, -1, "--face");
+    throw InvalidArgument("expected largest, identity or box=x,y,w,h, got '" + s + "'", {}, -1,
+                          "--face");
   }
 }
 

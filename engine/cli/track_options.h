@@ -24,7 +24,8 @@ void addPluginOptions(CLI::App* sub, PluginChoice& choice);
 std::unique_ptr<TrackerProcess> startPlugin(const PluginChoice& choice,
                                             std::shared_ptr<std::atomic<bool>> cancel = nullptr);
 // --smooth, --min-cutoff, --beta: one-euro smoothing applied on the fly.
-void addSmoothingOptions(CLI::App* sub, bool& smooth, OneEuroOptions& filter, const std::string& what);
+void addSmoothingOptions(CLI::App* sub, bool& smooth, OneEuroOptions& filter,
+                         const std::string& what);
 // "largest", "identity" or "box=x,y,w,h" into options; InvalidArgument otherwise.
 void parseFaceChoice(const std::string& text, TrackOptions& options);
 

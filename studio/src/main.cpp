@@ -13,9 +13,14 @@ int main(int argc, char** argv) {
   QCommandLineParser cli;
   cli.setApplicationDescription(QStringLiteral("Review and correct preprocessed face scans."));
   const QCommandLineOption help = cli.addHelpOption();
-  cli.addPositionalArgument(QStringLiteral("workspace"), QStringLiteral("Workspace file (.persona-ws) to open or create"));
-  QCommandLineOption db(QStringLiteral("db"), QStringLiteral("Create the workspace on this scan database folder"), QStringLiteral("DIR"));
-  QCommandLineOption work(QStringLiteral("work"), QStringLiteral("Preprocessing work folder for a new workspace"), QStringLiteral("DIR"));
+  cli.addPositionalArgument(QStringLiteral("workspace"),
+                            QStringLiteral("Workspace file (.persona-ws) to open or create"));
+  QCommandLineOption db(QStringLiteral("db"),
+                        QStringLiteral("Create the workspace on this scan database folder"),
+                        QStringLiteral("DIR"));
+  QCommandLineOption work(QStringLiteral("work"),
+                          QStringLiteral("Preprocessing work folder for a new workspace"),
+                          QStringLiteral("DIR"));
   cli.addOptions({db, work});
   QStringList args;
   for (int i = 0; i < argc; ++i) args << QString::fromLocal8Bit(argv[i]);
@@ -25,7 +30,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (cli.isSet(help) || cli.isSet(QStringLiteral("help-all"))) {
-    std::printf("%s", qPrintable(cli.helpText().replace(QLatin1String("<executable_name>"), QLatin1String("persona-studio"))));
+    std::printf("%s", qPrintable(cli.helpText().replace(QLatin1String("<executable_name>"),
+                                                        QLatin1String("persona-studio"))));
     return 0;
   }
 

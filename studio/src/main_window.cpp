@@ -97,11 +97,14 @@ void MainWindow::createActions() {
     return a;
   };
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  add(file, tr("&New workspace…"), QStringLiteral("actionNew"), {QKeySequence::New}, &MainWindow::newWorkspaceDialog);
-  add(file, tr("&Open workspace…"), QStringLiteral("actionOpen"), {QKeySequence::Open}, &MainWindow::openWorkspaceDialog);
+  add(file, tr("&New workspace…"), QStringLiteral("actionNew"), {QKeySequence::New},
+      &MainWindow::newWorkspaceDialog);
+  add(file, tr("&Open workspace…"), QStringLiteral("actionOpen"), {QKeySequence::Open},
+      &MainWindow::openWorkspaceDialog);
   add(file, tr("&Reload scan database"), QStringLiteral("actionReload"), {QKeySequence(Qt::Key_F5)},
       [this] { session_->reloadDatabase(); });
-  add(file, tr("&Close workspace"), QStringLiteral("actionClose"), {}, [this] { session_->closeWorkspace(); });
+  add(file, tr("&Close workspace"), QStringLiteral("actionClose"), {},
+      [this] { session_->closeWorkspace(); });
   QMenu* sources = file->addMenu(tr("&Add to workspace"));
   auto addSource = [this, sources](const QString& text, persona::SourceKind kind, bool folder) {
     QAction* a = sources->addAction(text);
@@ -124,7 +127,8 @@ void MainWindow::createActions() {
   undo->setShortcuts(QKeySequence::Undo);
   QAction* redo = session_->undoStack()->createRedoAction(this, tr("&Redo"));
   redo->setObjectName(QStringLiteral("actionRedo"));
-  redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
+  redo->setShortcuts(
+      {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
   edit->addAction(undo);
   edit->addAction(redo);
   addAction(undo);
@@ -135,21 +139,23 @@ void MainWindow::createActions() {
 
   QMenu* review = menuBar()->addMenu(tr("&Review"));
   add(review, tr("&Accept scan"), QStringLiteral("actionAccept"),
-      {QKeySequence(Qt::CTRL | Qt::Key_Return), QKeySequence(Qt::CTRL | Qt::Key_Enter)}, [this] { review_->acceptScan(); });
+      {QKeySequence(Qt::CTRL | Qt::Key_Return), QKeySequence(Qt::CTRL | Qt::Key_Enter)},
+      [this] { review_->acceptScan(); });
   add(review, tr("&Reject scan (with the chosen reason)"), QStringLiteral("actionReject"),
       {QKeySequence(Qt::CTRL | Qt::Key_Backspace)}, [this] { review_->rejectScan(); });
   review->addSeparator();
-  add(review, tr("&Next scan"), QStringLiteral("actionNext"), {QKeySequence(Qt::CTRL | Qt::Key_Down)},
-      [this] { browser_->next(); });
-  add(review, tr("&Previous scan"), QStringLiteral("actionPrevious"), {QKeySequence(Qt::CTRL | Qt::Key_Up)},
-      [this] { browser_->previous(); });
-  add(review, tr("Next &unreviewed scan"), QStringLiteral("actionNextUnreviewed"), {QKeySequence(Qt::CTRL | Qt::Key_U)},
-      [this] { browser_->nextUnreviewed(); });
+  add(review, tr("&Next scan"), QStringLiteral("actionNext"),
+      {QKeySequence(Qt::CTRL | Qt::Key_Down)}, [this] { browser_->next(); });
+  add(review, tr("&Previous scan"), QStringLiteral("actionPrevious"),
+      {QKeySequence(Qt::CTRL | Qt::Key_Up)}, [this] { browser_->previous(); });
+  add(review, tr("Next &unreviewed scan"), QStringLiteral("actionNextUnreviewed"),
+      {QKeySequence(Qt::CTRL | Qt::Key_U)}, [this] { browser_->nextUnreviewed(); });
   review->addSeparator();
   add(review, tr("Re-run preprocessing on this &scan"), QStringLiteral("actionRerunScan"),
       {QKeySequence(Qt::CTRL | Qt::Key_P)}, [this] { session_->rerunPreprocessing(true); });
   add(review, tr("Re-run preprocessing on &all scans"), QStringLiteral("actionRerunAll"),
-      {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P)}, [this] { session_->rerunPreprocessing(false); });
+      {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P)},
+      [this] { session_->rerunPreprocessing(false); });
   add(review, tr("&Filter scans"), QStringLiteral("actionFilter"), {QKeySequence::Find}, [this] {
     browser_->filterEdit()->setFocus();
     browser_->filterEdit()->selectAll();
@@ -164,18 +170,20 @@ void MainWindow::createActions() {
   for (auto* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
-  add(help, tr("&Keyboard shortcuts"), QStringLiteral("actionShortcuts"), {QKeySequence::HelpContents},
-      &MainWindow::showShortcuts);
+  add(help, tr("&Keyboard shortcuts"), QStringLiteral("actionShortcuts"),
+      {QKeySequence::HelpContents}, &MainWindow::showShortcuts);
   add(help, tr("&About Persona Studio"), QStringLiteral("actionAbout"), {}, [this] {
     QMessageBox::about(this, tr("About Persona Studio"),
-                       tr("Persona Studio %1\nReview and correct preprocessed face scans.").arg(QStringLiteral(PERSONA_VERSION_STRING)));
+                       tr("Persona Studio %1\nReview and correct preprocessed face scans.")
+                           .arg(QStringLiteral(PERSONA_VERSION_STRING)));
   });
 }
 
 void MainWindow::updateTitle() {
   const auto* ws = session_->workspace();
-  setWindowTitle(ws ? tr("%1 — Persona Studio").arg(QString::fromStdString(ws->file().filename().string()))
-                    : tr("Persona Studio"));
+  setWindowTitle(
+      ws ? tr("%1 — Persona Studio").arg(QString::fromStdString(ws->file().filename().string()))
+         : tr("Persona Studio"));
 }
 
 bool MainWindow::openWorkspace(const QString& file) {
@@ -184,7 +192,8 @@ bool MainWindow::openWorkspace(const QString& file) {
   return true;
 }
 
-bool MainWindow::createWorkspace(const QString& file, const QString& database, const QString& workFolder) {
+bool MainWindow::createWorkspace(const QString& file, const QString& database,
+                                 const QString& workFolder) {
   if (!session_->createWorkspace(file, database, workFolder)) return false;
   QSettings().setValue(QStringLiteral("workspace/last"), file);
   return true;
@@ -192,13 +201,14 @@ bool MainWindow::createWorkspace(const QString& file, const QString& database, c
 
 void MainWindow::newWorkspaceDialog() {
   WorkspaceDialog d(this);
-  if (d.exec() == QDialog::Accepted) createWorkspace(d.workspaceFile(), d.databaseFolder(), d.workFolder());
+  if (d.exec() == QDialog::Accepted)
+    createWorkspace(d.workspaceFile(), d.databaseFolder(), d.workFolder());
 }
 
 void MainWindow::openWorkspaceDialog() {
-  const QString f = QFileDialog::getOpenFileName(this, tr("Open workspace"),
-                                                 QSettings().value(QStringLiteral("workspace/last")).toString(),
-                                                 tr("Persona workspaces (*.persona-ws);;All files (*)"));
+  const QString f = QFileDialog::getOpenFileName(
+      this, tr("Open workspace"), QSettings().value(QStringLiteral("workspace/last")).toString(),
+      tr("Persona workspaces (*.persona-ws);;All files (*)"));
   if (!f.isEmpty()) openWorkspace(f);
 }
 

@@ -94,9 +94,12 @@ void PhotoView::rebuildPoints() {
       const auto px = s->pixelOf(pts[i]);
       it->setPos(px.x(), px.y());
       it->setCorrected(corrected[i]);
-      it->setToolTip(kind == PointKind::Landmark
-                         ? QStringLiteral("landmark %1 · %2").arg(i).arg(QString::fromStdString(persona::ibug::pointName(static_cast<int>(i))))
-                         : QStringLiteral("contour point %1").arg(i));
+      it->setToolTip(
+          kind == PointKind::Landmark
+              ? QStringLiteral("landmark %1 · %2")
+                    .arg(i)
+                    .arg(QString::fromStdString(persona::ibug::pointName(static_cast<int>(i))))
+              : QStringLiteral("contour point %1").arg(i));
       scene_->addItem(it);
       items_.push_back(it);
     }

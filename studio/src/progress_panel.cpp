@@ -10,7 +10,10 @@
 namespace studio {
 
 ProgressPanel::ProgressPanel(TaskRunner* runner, QWidget* parent)
-    : QWidget(parent), label_(new QLabel(this)), bar_(new QProgressBar(this)), cancel_(new QPushButton(tr("Cancel"), this)) {
+    : QWidget(parent),
+      label_(new QLabel(this)),
+      bar_(new QProgressBar(this)),
+      cancel_(new QPushButton(tr("Cancel"), this)) {
   setObjectName(QStringLiteral("progressPanel"));
   cancel_->setObjectName(QStringLiteral("cancelButton"));
   bar_->setRange(0, 1000);

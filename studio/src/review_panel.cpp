@@ -2,13 +2,13 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QSettings>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QPushButton>
+#include <QSettings>
 #include <QVBoxLayout>
 
 #include "review_session.h"
@@ -30,7 +30,8 @@ ReviewPanel::ReviewPanel(ReviewSession* session, QWidget* parent)
       advance_(new QCheckBox(tr("Then go to the next unreviewed scan"), this)) {
   advance_->setObjectName(QStringLiteral("advanceAfterDecision"));
   advance_->setChecked(QSettings().value(QStringLiteral("review/advance"), false).toBool());
-  connect(advance_, &QCheckBox::toggled, this, [](bool on) { QSettings().setValue(QStringLiteral("review/advance"), on); });
+  connect(advance_, &QCheckBox::toggled, this,
+          [](bool on) { QSettings().setValue(QStringLiteral("review/advance"), on); });
   setObjectName(QStringLiteral("reviewPanel"));
   accept_->setObjectName(QStringLiteral("acceptButton"));
   reject_->setObjectName(QStringLiteral("rejectButton"));
@@ -42,8 +43,9 @@ ReviewPanel::ReviewPanel(ReviewSession* session, QWidget* parent)
   f.setBold(true);
   title_->setFont(f);
   reason_->setEditable(true);
-  reason_->addItems({tr("landmarks unusable"), tr("occlusion (hair, hand, glasses)"), tr("motion blur"),
-                     tr("large holes"), tr("wrong expression"), tr("bad registration")});
+  reason_->addItems({tr("landmarks unusable"), tr("occlusion (hair, hand, glasses)"),
+                     tr("motion blur"), tr("large holes"), tr("wrong expression"),
+                     tr("bad registration")});
   note_->setPlaceholderText(tr("Add a note and press Enter"));
   accept_->setToolTip(tr("Accept the scan for training (Ctrl+Return)"));
   reject_->setToolTip(tr("Reject the scan with the reason on the left (Ctrl+Backspace)"));
@@ -89,7 +91,8 @@ void ReviewPanel::resetScan() { session_->resetToAutomatic(); }
 
 void ReviewPanel::refresh() {
   const bool has = session_->scan() != nullptr;
-  for (QWidget* w : std::initializer_list<QWidget*>{accept_, reject_, reset_, reason_, note_}) w->setEnabled(has);
+  for (QWidget* w : std::initializer_list<QWidget*>{accept_, reject_, reset_, reason_, note_})
+    w->setEnabled(has);
   history_->clear();
   if (!has) {
     title_->setText(tr("No scan open"));
@@ -104,19 +107,26 @@ void ReviewPanel::refresh() {
   if (review.accepted && !*review.accepted) st += " — " + QString::fromStdString(review.reason);
   const auto* s = session_->scan();
   st += tr(" · %1 points, %2 holes").arg(s->valid.size()).arg(s->holes.size());
-  st += s->landmarkSource == persona::LandmarkSource::Preprocessing ? tr(" · landmarks from preprocessing")
-        : s->landmarkSource == persona::LandmarkSource::Tracker     ? tr(" · landmarks from the tracker (.pts)")
-                                                                    : tr(" · no automatic landmarks");
+  st += s->landmarkSource == persona::LandmarkSource::Preprocessing
+            ? tr(" · landmarks from preprocessing")
+        : s->landmarkSource == persona::LandmarkSource::Tracker
+            ? tr(" · landmarks from the tracker (.pts)")
+            : tr(" · no automatic landmarks");
   status_->setText(st);
   status_->setWordWrap(true);
   for (const auto& e : session_->currentEdits()) {
-    QString line = QStringLiteral("#%1 %2 %3").arg(e.id).arg(QString::fromStdString(e.at.substr(0, 19)),
-                                                           QString::fromStdString(std::string(persona::toString(e.kind))));
+    QString line = QStringLiteral("#%1 %2 %3")
+                       .arg(e.id)
+                       .arg(QString::fromStdString(e.at.substr(0, 19)),
+                            QString::fromStdString(std::string(persona::toString(e.kind))));
     if (e.point >= 0) line += QStringLiteral(" %1").arg(e.point);
-    if (e.kind == persona::EditKind::Decision) line += e.accepted ? tr(" accept") : tr(" reject: ") + QString::fromStdString(e.text);
+    if (e.kind == persona::EditKind::Decision)
+      line += e.accepted ? tr(" accept") : tr(" reject: ") + QString::fromStdString(e.text);
     if (e.kind == persona::EditKind::Note) line += ": " + QString::fromStdString(e.text);
     line += QStringLiteral(" · %1").arg(QString::fromStdString(e.author));
-    if (e.state != persona::EditState::Active) line += QStringLiteral(" (%1)").arg(QString::fromStdString(std::string(persona::toString(e.state))));
+    if (e.state != persona::EditState::Active)
+      line += QStringLiteral(" (%1)").arg(
+          QString::fromStdString(std::string(persona::toString(e.state))));
     auto* item = new QListWidgetItem(line, history_);
     if (e.state != persona::EditState::Active) item->setForeground(Qt::gray);
   }
@@ -131,9 +141,15 @@ void ReviewPanel::refreshSelection() {
     return;
   }
   QString t = p.kind == PointKind::Landmark
-                  ? tr("landmark %1 (%2)").arg(p.index).arg(QString::fromStdString(persona::ibug::pointName(p.index)))
+                  ? tr("landmark %1 (%2)")
+                        .arg(p.index)
+                        .arg(QString::fromStdString(persona::ibug::pointName(p.index)))
                   : tr("contour point %1").arg(p.index);
-  if (auto pos = session_->pointPosition(p)) t += QStringLiteral(" at %1, %2, %3 mm").arg(pos->x(), 0, 'f', 1).arg(pos->y(), 0, 'f', 1).arg(pos->z(), 0, 'f', 1);
+  if (auto pos = session_->pointPosition(p))
+    t += QStringLiteral(" at %1, %2, %3 mm")
+             .arg(pos->x(), 0, 'f', 1)
+             .arg(pos->y(), 0, 'f', 1)
+             .arg(pos->z(), 0, 'f', 1);
   selection_->setText(t);
 }
 

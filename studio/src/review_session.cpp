@@ -12,10 +12,14 @@ namespace studio {
 
 QString toDisplay(ReviewStatus s) {
   switch (s) {
-    case ReviewStatus::Automatic: return QStringLiteral("automatic");
-    case ReviewStatus::Corrected: return QStringLiteral("corrected");
-    case ReviewStatus::Accepted: return QStringLiteral("accepted");
-    case ReviewStatus::Rejected: return QStringLiteral("rejected");
+    case ReviewStatus::Automatic:
+      return QStringLiteral("automatic");
+    case ReviewStatus::Corrected:
+      return QStringLiteral("corrected");
+    case ReviewStatus::Accepted:
+      return QStringLiteral("accepted");
+    case ReviewStatus::Rejected:
+      return QStringLiteral("rejected");
   }
   return {};
 }
@@ -23,7 +27,9 @@ QString toDisplay(ReviewStatus s) {
 namespace {
 QString pointName(PointRef p) {
   if (p.kind == PointKind::Landmark)
-    return QStringLiteral("landmark %1 (%2)").arg(p.index).arg(QString::fromStdString(persona::ibug::pointName(p.index)));
+    return QStringLiteral("landmark %1 (%2)")
+        .arg(p.index)
+        .arg(QString::fromStdString(persona::ibug::pointName(p.index)));
   return QStringLiteral("contour point %1").arg(p.index);
 }
 std::filesystem::path toPath(const QString& s) { return std::filesystem::path(s.toStdString()); }
@@ -38,7 +44,8 @@ struct Listing {
 
 ReviewSession::ReviewSession(QObject* parent)
     : QObject(parent), tasks_(new TaskRunner(this)), undo_(new QUndoStack(this)) {
-  author_ = qEnvironmentVariable("USER", qEnvironmentVariable("LOGNAME", QStringLiteral("unknown")));
+  author_ =
+      qEnvironmentVariable("USER", qEnvironmentVariable("LOGNAME", QStringLiteral("unknown")));
 }
 
 ReviewSession::~ReviewSession() {
@@ -53,7 +60,8 @@ void ReviewSession::report(const std::exception& e, const QString& what) {
 bool ReviewSession::createWorkspace(const QString& file, const QString& database,
                                     const QString& workFolder) {
   return adopt(file, QStringLiteral("create"), [&] {
-    auto ws = std::make_unique<persona::Workspace>(persona::Workspace::create(toPath(file), author_.toStdString()));
+    auto ws = std::make_unique<persona::Workspace>(
+        persona::Workspace::create(toPath(file), author_.toStdString()));
     if (!database.isEmpty()) ws->addSource(persona::SourceKind::Database, toPath(database));
     if (!workFolder.isEmpty()) ws->addSource(persona::SourceKind::WorkFolder, toPath(workFolder));
     return ws;
@@ -62,7 +70,8 @@ bool ReviewSession::createWorkspace(const QString& file, const QString& database
 
 bool ReviewSession::openWorkspace(const QString& file) {
   return adopt(file, QStringLiteral("open"), [&] {
-    return std::make_unique<persona::Workspace>(persona::Workspace::open(toPath(file), author_.toStdString()));
+    return std::make_unique<persona::Workspace>(
+        persona::Workspace::open(toPath(file), author_.toStdString()));
   });
 }
 
@@ -77,10 +86,12 @@ bool ReviewSession::adopt(const QString& file, const QString& verb,
   }
   closeWorkspace();
   ws_ = std::move(ws);
-  emit message(Info, QStringLiteral("%1 workspace %2").arg(verb == QLatin1String("open") ? "opened" : "created", file));
+  emit message(Info, QStringLiteral("%1 workspace %2")
+                         .arg(verb == QLatin1String("open") ? "opened" : "created", file));
   for (const auto& src : ws_->sources())
-    emit message(Info, QStringLiteral("workspace %1: %2").arg(QString::fromUtf8(std::string(persona::toString(src.kind)).c_str()),
-                                                             QString::fromStdString(src.path.string())));
+    emit message(Info, QStringLiteral("workspace %1: %2")
+                           .arg(QString::fromUtf8(std::string(persona::toString(src.kind)).c_str()),
+                                QString::fromStdString(src.path.string())));
   rebuildUndoStack();
   emit workspaceChanged();
   reloadDatabase();
@@ -95,8 +106,11 @@ bool ReviewSession::addSource(persona::SourceKind kind, const QString& path) {
     report(e, QStringLiteral("cannot add %1").arg(path));
     return false;
   }
-  emit message(Info, QStringLiteral("added %1 %2").arg(QString::fromUtf8(std::string(persona::toString(kind)).c_str()), path));
-  if (kind == persona::SourceKind::Database || kind == persona::SourceKind::WorkFolder) reloadDatabase();
+  emit message(Info,
+               QStringLiteral("added %1 %2")
+                   .arg(QString::fromUtf8(std::string(persona::toString(kind)).c_str()), path));
+  if (kind == persona::SourceKind::Database || kind == persona::SourceKind::WorkFolder)
+    reloadDatabase();
   return true;
 }
 
@@ -123,8 +137,9 @@ void ReviewSession::rebuildUndoStack() {
   undo_->clear();
   try {
     auto describe = [](const persona::Edit& e) {
-      return QStringLiteral("%1 %2").arg(QString::fromStdString(std::string(persona::toString(e.kind))),
-                                          QString::fromStdString(e.scan));
+      return QStringLiteral("%1 %2").arg(
+          QString::fromStdString(std::string(persona::toString(e.kind))),
+          QString::fromStdString(e.scan));
     };
     const auto done = ws_->undoStack();
     const auto redo = ws_->redoStack();
@@ -183,21 +198,31 @@ void ReviewSession::reloadDatabase() {
         scan_.reset();
         current_ = -1;
         for (const auto& e : l.errors) emit message(Warning, QString::fromStdString(e));
-        emit message(Info, QStringLiteral("%1 scans (%2 skipped: rotations, occlusions, unknown names), %3 preprocessed")
-                               .arg(rows_.size()).arg(l.scans.skipped.size()).arg(l.results.size()));
+        emit message(
+            Info,
+            QStringLiteral(
+                "%1 scans (%2 skipped: rotations, occlusions, unknown names), %3 preprocessed")
+                .arg(rows_.size())
+                .arg(l.scans.skipped.size())
+                .arg(l.results.size()));
         emit rowsChanged();
         // Stay on the scan under review (it may have new preprocessing results).
-        if (const int row = rowOf(previous); row >= 0) selectScan(row);
-        else emit scanChanged();
+        if (const int row = rowOf(previous); row >= 0)
+          selectScan(row);
+        else
+          emit scanChanged();
       });
-  if (!started) emit message(Warning, QStringLiteral("another operation is running; try again when it ends"));
+  if (!started)
+    emit message(Warning, QStringLiteral("another operation is running; try again when it ends"));
 }
 
 bool ReviewSession::rerunPreprocessing(bool currentScanOnly) {
   if (!ws_) return false;
   const auto work = ws_->workFolder();
   if (work.empty()) {
-    emit message(Warning, QStringLiteral("the workspace has no work folder: add one (File > Add to workspace) first"));
+    emit message(Warning,
+                 QStringLiteral(
+                     "the workspace has no work folder: add one (File > Add to workspace) first"));
     return false;
   }
   if (currentScanOnly && !scan_) {
@@ -205,7 +230,8 @@ bool ReviewSession::rerunPreprocessing(bool currentScanOnly) {
     return false;
   }
   persona::ScanListing listing;
-  if (currentScanOnly) listing.scans.push_back(scan_->files);
+  if (currentScanOnly)
+    listing.scans.push_back(scan_->files);
   else
     for (const auto& r : rows_) listing.scans.push_back(r.files);
   persona::Corrections corrections;
@@ -216,8 +242,10 @@ bool ReviewSession::rerunPreprocessing(bool currentScanOnly) {
     return false;
   }
   const bool started = tasks_->start(
-      currentScanOnly ? QStringLiteral("Re-running preprocessing on %1").arg(QString::fromStdString(scan_->files.id.stem()))
-                      : QStringLiteral("Re-running preprocessing on %1 scans").arg(listing.scans.size()),
+      currentScanOnly
+          ? QStringLiteral("Re-running preprocessing on %1")
+                .arg(QString::fromStdString(scan_->files.id.stem()))
+          : QStringLiteral("Re-running preprocessing on %1 scans").arg(listing.scans.size()),
       [listing, corrections, work, currentScanOnly](const persona::Progress& progress) -> std::any {
         const persona::Preprocessor preprocessor;
         const persona::WorkFolder folder(work);
@@ -227,19 +255,22 @@ bool ReviewSession::rerunPreprocessing(bool currentScanOnly) {
           const auto& files = listing.scans.front();
           const auto c = corrections.find(files.id.stem());
           progress.report(0.1, files.id.stem());
-          const persona::ScanResult r = preprocessor.run(files, c == corrections.end() ? nullptr : &c->second);
+          const persona::ScanResult r =
+              preprocessor.run(files, c == corrections.end() ? nullptr : &c->second);
           persona::writeScanResult(folder.scanFile(files.id), r);
           persona::PrepItem item;
           item.scan = files.id.stem();
-          item.outcome = r.status == persona::ScanStatus::Accepted ? persona::PrepItem::Outcome::Accepted
-                                                                   : persona::PrepItem::Outcome::Rejected;
+          item.outcome = r.status == persona::ScanStatus::Accepted
+                             ? persona::PrepItem::Outcome::Accepted
+                             : persona::PrepItem::Outcome::Rejected;
           item.flags = r.flags;
           summary.items.push_back(item);
           progress.report(1.0, "done");
           return summary;
         }
         try {
-          return persona::preprocessDatabase(listing, folder, preprocessor, corrections, 0, progress);
+          return persona::preprocessDatabase(listing, folder, preprocessor, corrections, 0,
+                                             progress);
         } catch (const persona::Cancelled&) {
           summary.cancelled = true;  // the scans done so far are kept
           return summary;
@@ -250,14 +281,19 @@ bool ReviewSession::rerunPreprocessing(bool currentScanOnly) {
         using O = persona::PrepItem::Outcome;
         for (const auto& item : s.items)
           if (item.outcome == O::Failed)
-            emit message(Warning, QStringLiteral("%1: %2").arg(QString::fromStdString(item.scan), QString::fromStdString(item.error)));
+            emit message(Warning, QStringLiteral("%1: %2").arg(QString::fromStdString(item.scan),
+                                                               QString::fromStdString(item.error)));
         emit message(s.cancelled ? Warning : Info,
                      QStringLiteral("preprocessing %1: %2 accepted, %3 rejected, %4 failed")
-                         .arg(s.cancelled ? QStringLiteral("cancelled (results so far kept)") : QStringLiteral("done"))
-                         .arg(s.count(O::Accepted)).arg(s.count(O::Rejected)).arg(s.count(O::Failed)));
+                         .arg(s.cancelled ? QStringLiteral("cancelled (results so far kept)")
+                                          : QStringLiteral("done"))
+                         .arg(s.count(O::Accepted))
+                         .arg(s.count(O::Rejected))
+                         .arg(s.count(O::Failed)));
         reloadDatabase();
       });
-  if (!started) emit message(Warning, QStringLiteral("another operation is running; try again when it ends"));
+  if (!started)
+    emit message(Warning, QStringLiteral("another operation is running; try again when it ends"));
   return started;
 }
 
@@ -265,7 +301,8 @@ ReviewStatus ReviewSession::status(int row) const {
   if (row < 0 || row >= static_cast<int>(rows_.size())) return ReviewStatus::Automatic;
   const auto it = reviews_.find(rows_[static_cast<std::size_t>(row)].stem.toStdString());
   if (it == reviews_.end()) return ReviewStatus::Automatic;
-  if (it->second.accepted) return *it->second.accepted ? ReviewStatus::Accepted : ReviewStatus::Rejected;
+  if (it->second.accepted)
+    return *it->second.accepted ? ReviewStatus::Accepted : ReviewStatus::Rejected;
   return it->second.corrected() ? ReviewStatus::Corrected : ReviewStatus::Automatic;
 }
 
@@ -284,7 +321,9 @@ bool ReviewSession::selectScan(int row) {
     v->applyReview(ws_->review(r.stem.toStdString()));
     for (const auto& w : v->warnings) emit message(Warning, QString::fromStdString(w));
     if (v->landmarkSource == persona::LandmarkSource::None)
-      emit message(Warning, QStringLiteral("%1: no automatic landmarks (not preprocessed and no .pts file)").arg(r.stem));
+      emit message(Warning,
+                   QStringLiteral("%1: no automatic landmarks (not preprocessed and no .pts file)")
+                       .arg(r.stem));
     scan_ = std::move(v);
     current_ = row;
   } catch (const std::exception& e) {
@@ -312,7 +351,8 @@ void ReviewSession::selectPoint(PointRef p) {
 std::optional<persona::Point3> ReviewSession::pointPosition(PointRef p) const {
   if (!scan_ || p.index < 0) return std::nullopt;
   const auto& pts = p.kind == PointKind::Landmark ? scan_->landmarks : scan_->contour;
-  if (p.index >= static_cast<int>(pts.size()) || !pts[static_cast<std::size_t>(p.index)].allFinite())
+  if (p.index >= static_cast<int>(pts.size()) ||
+      !pts[static_cast<std::size_t>(p.index)].allFinite())
     return std::nullopt;
   return pts[static_cast<std::size_t>(p.index)];
 }
@@ -332,20 +372,24 @@ bool ReviewSession::commit(const QString& description, const std::function<std::
   }
   undo_->push(new EditCommand(this, id, description + " · " + QString::fromStdString(stem)));
   refresh(stem);
-  emit message(Info, QStringLiteral("saved: %1 of %2").arg(description, QString::fromStdString(stem)));
+  emit message(Info,
+               QStringLiteral("saved: %1 of %2").arg(description, QString::fromStdString(stem)));
   return true;
 }
 
 bool ReviewSession::movePoint(PointRef p, const persona::Point3& value) {
   if (!scan_ || !p.valid()) return false;
   const auto before = pointPosition(p);
-  const auto& autos = p.kind == PointKind::Landmark ? scan_->automaticLandmarks : scan_->automaticContour;
+  const auto& autos =
+      p.kind == PointKind::Landmark ? scan_->automaticLandmarks : scan_->automaticContour;
   std::optional<persona::Point3> automatic;
-  if (p.index < static_cast<int>(autos.size())) automatic = autos[static_cast<std::size_t>(p.index)];
+  if (p.index < static_cast<int>(autos.size()))
+    automatic = autos[static_cast<std::size_t>(p.index)];
   const std::string stem = scan_->files.id.stem();
   return commit(QStringLiteral("move %1").arg(pointName(p)), [&] {
-    return p.kind == PointKind::Landmark ? ws_->moveLandmark(stem, p.index, value, before, automatic)
-                                         : ws_->moveContourPoint(stem, p.index, value, before, automatic);
+    return p.kind == PointKind::Landmark
+               ? ws_->moveLandmark(stem, p.index, value, before, automatic)
+               : ws_->moveContourPoint(stem, p.index, value, before, automatic);
   });
 }
 
@@ -390,7 +434,8 @@ bool ReviewSession::resetToAutomatic() {
 bool ReviewSession::addNote(const QString& note) {
   if (!scan_ || note.trimmed().isEmpty()) return false;
   const std::string stem = scan_->files.id.stem();
-  return commit(QStringLiteral("note"), [&] { return ws_->addNote(stem, note.trimmed().toStdString()); });
+  return commit(QStringLiteral("note"),
+                [&] { return ws_->addNote(stem, note.trimmed().toStdString()); });
 }
 
 std::vector<persona::Edit> ReviewSession::currentEdits() const {
@@ -428,11 +473,15 @@ void ReviewSession::replay(std::int64_t id, bool undo) {
   try {
     const auto e = undo ? ws_->undo() : ws_->redo();
     if (!e) return;
-    if (e->id != id) emit message(Warning, QStringLiteral("%1 log out of step (edit %2, expected %3)").arg(verb).arg(e->id).arg(id));
+    if (e->id != id)
+      emit message(
+          Warning,
+          QStringLiteral("%1 log out of step (edit %2, expected %3)").arg(verb).arg(e->id).arg(id));
     refresh(e->scan);
-    emit message(Info, QStringLiteral("%1: %2 of %3").arg(undo ? "undone" : "redone",
-                                                        QString::fromStdString(std::string(persona::toString(e->kind))),
-                                                        QString::fromStdString(e->scan)));
+    emit message(Info, QStringLiteral("%1: %2 of %3")
+                           .arg(undo ? "undone" : "redone",
+                                QString::fromStdString(std::string(persona::toString(e->kind))),
+                                QString::fromStdString(e->scan)));
   } catch (const std::exception& e) {
     report(e, verb + QStringLiteral(" failed"));
   }

@@ -30,8 +30,8 @@ QString toDisplay(ReviewStatus s);
 struct ScanRow {
   persona::ScanFiles files;
   QString stem, subject, category, className;
-  std::optional<double> residual;             // registration residual from preprocessing
-  std::optional<persona::ScanStatus> prep;    // preprocessing's own verdict
+  std::optional<double> residual;           // registration residual from preprocessing
+  std::optional<persona::ScanStatus> prep;  // preprocessing's own verdict
 };
 
 class ReviewSession : public QObject {

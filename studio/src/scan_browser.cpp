@@ -18,7 +18,8 @@ namespace studio {
 // Text filter over scan, subject and class; status filter over the review status.
 class ScanFilter : public QSortFilterProxyModel {
  public:
-  ScanFilter(ReviewSession* session, QObject* parent) : QSortFilterProxyModel(parent), session_(session) {}
+  ScanFilter(ReviewSession* session, QObject* parent)
+      : QSortFilterProxyModel(parent), session_(session) {}
   void setText(const QString& t) {
     text_ = t.trimmed();
     invalidateFilter();
@@ -39,7 +40,8 @@ class ScanFilter : public QSortFilterProxyModel {
     if (status_ >= 0 && static_cast<int>(session_->status(row)) != status_) return false;
     if (text_.isEmpty()) return true;
     const ScanRow& r = session_->rows()[static_cast<std::size_t>(row)];
-    return r.stem.contains(text_, Qt::CaseInsensitive) || r.className.contains(text_, Qt::CaseInsensitive);
+    return r.stem.contains(text_, Qt::CaseInsensitive) ||
+           r.className.contains(text_, Qt::CaseInsensitive);
   }
 
  private:
@@ -63,7 +65,8 @@ ScanBrowser::ScanBrowser(ReviewSession* session, QWidget* parent)
   filter_->setClearButtonEnabled(true);
   status_->addItem(tr("All"), -1);
   status_->addItem(tr("Unreviewed"), -2);
-  for (auto s : {ReviewStatus::Automatic, ReviewStatus::Corrected, ReviewStatus::Accepted, ReviewStatus::Rejected})
+  for (auto s : {ReviewStatus::Automatic, ReviewStatus::Corrected, ReviewStatus::Accepted,
+                 ReviewStatus::Rejected})
     status_->addItem(toDisplay(s), static_cast<int>(s));
   filterModel_->setSourceModel(model_);
   filterModel_->setSortRole(ScanTableModel::SortRole);
@@ -113,7 +116,8 @@ void ScanBrowser::updateCount() {
   int reviewed = 0;
   const int n = static_cast<int>(session_->rows().size());
   for (int i = 0; i < n; ++i) reviewed += filterModel_->unreviewed(i) ? 0 : 1;
-  count_->setText(tr("%1 of %2 scans shown · %3 reviewed").arg(filterModel_->rowCount()).arg(n).arg(reviewed));
+  count_->setText(
+      tr("%1 of %2 scans shown · %3 reviewed").arg(filterModel_->rowCount()).arg(n).arg(reviewed));
 }
 
 void ScanBrowser::syncSelection() {
@@ -140,8 +144,9 @@ void ScanBrowser::step(int delta, bool unreviewedOnly) {
   for (r += delta; r >= 0 && r < n; r += delta) {
     const int source = filterModel_->mapToSource(filterModel_->index(r, 0)).row();
     if (!unreviewedOnly || filterModel_->unreviewed(source)) {
-      table_->selectionModel()->setCurrentIndex(filterModel_->index(r, 0),
-                                                QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+      table_->selectionModel()->setCurrentIndex(
+          filterModel_->index(r, 0),
+          QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
       return;
     }
   }

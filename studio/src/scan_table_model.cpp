@@ -13,9 +13,8 @@ ScanTableModel::ScanTableModel(ReviewSession* session, QObject* parent)
     beginResetModel();
     endResetModel();
   });
-  connect(session, &ReviewSession::rowStatusChanged, this, [this](int row) {
-    emit dataChanged(index(row, Status), index(row, Status));
-  });
+  connect(session, &ReviewSession::rowStatusChanged, this,
+          [this](int row) { emit dataChanged(index(row, Status), index(row, Status)); });
 }
 
 int ScanTableModel::rowCount(const QModelIndex& parent) const {
@@ -31,26 +30,37 @@ QVariant ScanTableModel::data(const QModelIndex& index, int role) const {
   const ReviewStatus status = session_->status(index.row());
   if (role == Qt::DisplayRole || role == SortRole) {
     switch (index.column()) {
-      case Scan: return r.stem;
-      case Subject: return r.subject;
-      case Category: return r.category;
-      case Class: return r.className;
-      case Status: return toDisplay(status);
+      case Scan:
+        return r.stem;
+      case Subject:
+        return r.subject;
+      case Category:
+        return r.category;
+      case Class:
+        return r.className;
+      case Status:
+        return toDisplay(status);
       case Residual:
         if (!r.residual) return role == SortRole ? QVariant(-1.0) : QVariant(QStringLiteral("–"));
-        return role == SortRole ? QVariant(*r.residual) : QVariant(QString::number(*r.residual, 'g', 3));
+        return role == SortRole ? QVariant(*r.residual)
+                                : QVariant(QString::number(*r.residual, 'g', 3));
       case Preprocessing:
         if (!r.prep) return QStringLiteral("not run");
         return QString::fromUtf8(std::string(persona::toString(*r.prep)).c_str());
-      default: return {};
+      default:
+        return {};
     }
   }
   if (role == Qt::ForegroundRole && index.column() == Status) {
     switch (status) {
-      case ReviewStatus::Accepted: return QBrush(QColor(20, 130, 40));
-      case ReviewStatus::Rejected: return QBrush(QColor(190, 30, 30));
-      case ReviewStatus::Corrected: return QBrush(QColor(170, 90, 0));
-      case ReviewStatus::Automatic: return {};
+      case ReviewStatus::Accepted:
+        return QBrush(QColor(20, 130, 40));
+      case ReviewStatus::Rejected:
+        return QBrush(QColor(190, 30, 30));
+      case ReviewStatus::Corrected:
+        return QBrush(QColor(170, 90, 0));
+      case ReviewStatus::Automatic:
+        return {};
     }
   }
   if (role == Qt::TextAlignmentRole && index.column() == Residual)
@@ -61,14 +71,22 @@ QVariant ScanTableModel::data(const QModelIndex& index, int role) const {
 QVariant ScanTableModel::headerData(int section, Qt::Orientation o, int role) const {
   if (o != Qt::Horizontal || role != Qt::DisplayRole) return {};
   switch (section) {
-    case Scan: return tr("Scan");
-    case Subject: return tr("Subject");
-    case Category: return tr("Category");
-    case Class: return tr("Class");
-    case Status: return tr("Status");
-    case Residual: return tr("Residual");
-    case Preprocessing: return tr("Prep");
-    default: return {};
+    case Scan:
+      return tr("Scan");
+    case Subject:
+      return tr("Subject");
+    case Category:
+      return tr("Category");
+    case Class:
+      return tr("Class");
+    case Status:
+      return tr("Status");
+    case Residual:
+      return tr("Residual");
+    case Preprocessing:
+      return tr("Prep");
+    default:
+      return {};
   }
 }
 

@@ -141,7 +141,8 @@ void updatePointSize(SceneView::Impl& impl, int height) {
 
 namespace {
 
-VtkWindow::VtkWindow(SceneView::Impl& impl, SceneView* owner) : QWidget(owner), impl_(impl), owner_(owner) {
+VtkWindow::VtkWindow(SceneView::Impl& impl, SceneView* owner)
+    : QWidget(owner), impl_(impl), owner_(owner) {
   setObjectName(QStringLiteral("vtkWindow"));
   setAttribute(Qt::WA_NativeWindow);
   setAttribute(Qt::WA_PaintOnScreen);
@@ -191,10 +192,9 @@ void VtkWindow::resizeEvent(QResizeEvent* e) {
 void VtkWindow::forward(QMouseEvent* e, unsigned long event) {
   if (!impl_.initialised) return;
   const qreal r = devicePixelRatioF();
-  impl_.interactor->SetEventInformationFlipY(static_cast<int>(e->position().x() * r),
-                                             static_cast<int>(e->position().y() * r),
-                                             (e->modifiers() & Qt::ControlModifier) ? 1 : 0,
-                                             (e->modifiers() & Qt::ShiftModifier) ? 1 : 0);
+  impl_.interactor->SetEventInformationFlipY(
+      static_cast<int>(e->position().x() * r), static_cast<int>(e->position().y() * r),
+      (e->modifiers() & Qt::ControlModifier) ? 1 : 0, (e->modifiers() & Qt::ShiftModifier) ? 1 : 0);
   impl_.interactor->InvokeEvent(event, e);
 }
 
@@ -205,19 +205,33 @@ void VtkWindow::mousePressEvent(QMouseEvent* e) {
     return;
   }
   switch (e->button()) {
-    case Qt::LeftButton: forward(e, vtkCommand::LeftButtonPressEvent); break;
-    case Qt::MiddleButton: forward(e, vtkCommand::MiddleButtonPressEvent); break;
-    case Qt::RightButton: forward(e, vtkCommand::RightButtonPressEvent); break;
-    default: break;
+    case Qt::LeftButton:
+      forward(e, vtkCommand::LeftButtonPressEvent);
+      break;
+    case Qt::MiddleButton:
+      forward(e, vtkCommand::MiddleButtonPressEvent);
+      break;
+    case Qt::RightButton:
+      forward(e, vtkCommand::RightButtonPressEvent);
+      break;
+    default:
+      break;
   }
 }
 
 void VtkWindow::mouseReleaseEvent(QMouseEvent* e) {
   switch (e->button()) {
-    case Qt::LeftButton: forward(e, vtkCommand::LeftButtonReleaseEvent); break;
-    case Qt::MiddleButton: forward(e, vtkCommand::MiddleButtonReleaseEvent); break;
-    case Qt::RightButton: forward(e, vtkCommand::RightButtonReleaseEvent); break;
-    default: break;
+    case Qt::LeftButton:
+      forward(e, vtkCommand::LeftButtonReleaseEvent);
+      break;
+    case Qt::MiddleButton:
+      forward(e, vtkCommand::MiddleButtonReleaseEvent);
+      break;
+    case Qt::RightButton:
+      forward(e, vtkCommand::RightButtonReleaseEvent);
+      break;
+    default:
+      break;
   }
 }
 
@@ -248,8 +262,8 @@ SceneView::SceneView(ReviewSession* session, QWidget* parent)
   impl_->mask->GetProperty()->SetLineWidth(1.5f);
   // Overlays sit slightly in front of the surface (towards the scanner) so the surface's
   // points do not hide them.
-  for (auto* a : {impl_->mask.Get(), impl_->hand.Get(), impl_->landmarks.Get(), impl_->contour.Get(),
-                  impl_->selected.Get()})
+  for (auto* a : {impl_->mask.Get(), impl_->hand.Get(), impl_->landmarks.Get(),
+                  impl_->contour.Get(), impl_->selected.Get()})
     a->SetPosition(0, 0, 1.5);
   for (auto* a : {impl_->cloud.Get(), impl_->holes.Get(), impl_->mask.Get(), impl_->hand.Get(),
                   impl_->landmarks.Get(), impl_->contour.Get(), impl_->selected.Get()}) {
@@ -339,7 +353,8 @@ void SceneView::rebuildScan() {
   rgb->SetNumberOfComponents(3);
   rgb->SetNumberOfTuples(static_cast<vtkIdType>(s->valid.size()));
   vtkNew<vtkCellArray> verts;
-  verts->AllocateExact(static_cast<vtkIdType>(s->valid.size()), static_cast<vtkIdType>(s->valid.size()));
+  verts->AllocateExact(static_cast<vtkIdType>(s->valid.size()),
+                       static_cast<vtkIdType>(s->valid.size()));
   const double span = s->zHigh - s->zLow;
   for (std::size_t k = 0; k < s->valid.size(); ++k) {
     const std::size_t c = s->valid[k];
@@ -378,7 +393,8 @@ void SceneView::rebuildScan() {
 void SceneView::rebuildPoints() {
   const persona::ScanView* s = session_->scan();
   if (!s) {
-    for (auto* a : {impl_->hand.Get(), impl_->landmarks.Get(), impl_->contour.Get(), impl_->mask.Get()})
+    for (auto* a :
+         {impl_->hand.Get(), impl_->landmarks.Get(), impl_->contour.Get(), impl_->mask.Get()})
       a->VisibilityOff();
     rebuildSelection();
     return;
@@ -470,7 +486,8 @@ bool SceneView::pickAt(QPoint pos) {
   const auto k = static_cast<std::size_t>(impl_->picker->GetPointId());
   if (k >= s->valid.size()) return false;
   if (!session_->selectedPoint().valid()) {
-    emit session_->message(ReviewSession::Warning, tr("select a landmark or contour point first (click it in the photo)"));
+    emit session_->message(ReviewSession::Warning,
+                           tr("select a landmark or contour point first (click it in the photo)"));
     return false;
   }
   return session_->movePointToCell(session_->selectedPoint(), s->valid[k]);
@@ -492,7 +509,8 @@ QImage SceneView::renderImage() {
   QImage out(dims[0], dims[1], QImage::Format_RGB888);
   const auto* src = static_cast<const unsigned char*>(img->GetScalarPointer());
   for (int row = 0; row < dims[1]; ++row)  // VTK rows go bottom-up
-    std::copy_n(src + static_cast<std::size_t>(dims[1] - 1 - row) * dims[0] * 3, dims[0] * 3, out.scanLine(row));
+    std::copy_n(src + static_cast<std::size_t>(dims[1] - 1 - row) * dims[0] * 3, dims[0] * 3,
+                out.scanLine(row));
   return out;
 }
 

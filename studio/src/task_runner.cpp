@@ -23,8 +23,12 @@ bool TaskRunner::start(const QString& title, Work work, Done done) {
   persona::Progress progress(
       [self](double f, const std::string& m) {
         const QString msg = QString::fromStdString(m);
-        QMetaObject::invokeMethod(self, [self, f, msg] { if (self) emit self->progress(f, msg); },
-                                  Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            self,
+            [self, f, msg] {
+              if (self) emit self->progress(f, msg);
+            },
+            Qt::QueuedConnection);
       },
       cancel_);
   // The outcome lives on the heap until the GUI thread has seen it.

@@ -18,11 +18,13 @@ QWidget* withBrowse(QLineEdit* edit, QWidget* parent, bool folder, bool save) {
   l->addWidget(edit, 1);
   l->addWidget(b);
   QObject::connect(b, &QPushButton::clicked, w, [edit, w, folder, save] {
-    QString p = folder ? QFileDialog::getExistingDirectory(w, QObject::tr("Choose a folder"), edit->text())
-                : save ? QFileDialog::getSaveFileName(w, QObject::tr("New workspace"), edit->text(),
-                                                      QObject::tr("Persona workspaces (*.persona-ws)"))
-                       : QString();
-    if (save && !p.isEmpty() && !p.endsWith(QLatin1String(".persona-ws"))) p += QLatin1String(".persona-ws");
+    QString p =
+        folder ? QFileDialog::getExistingDirectory(w, QObject::tr("Choose a folder"), edit->text())
+        : save ? QFileDialog::getSaveFileName(w, QObject::tr("New workspace"), edit->text(),
+                                              QObject::tr("Persona workspaces (*.persona-ws)"))
+               : QString();
+    if (save && !p.isEmpty() && !p.endsWith(QLatin1String(".persona-ws")))
+      p += QLatin1String(".persona-ws");
     if (!p.isEmpty()) edit->setText(p);
   });
   return w;
@@ -30,7 +32,10 @@ QWidget* withBrowse(QLineEdit* edit, QWidget* parent, bool folder, bool save) {
 }  // namespace
 
 WorkspaceDialog::WorkspaceDialog(QWidget* parent)
-    : QDialog(parent), file_(new QLineEdit(this)), database_(new QLineEdit(this)), work_(new QLineEdit(this)) {
+    : QDialog(parent),
+      file_(new QLineEdit(this)),
+      database_(new QLineEdit(this)),
+      work_(new QLineEdit(this)) {
   setWindowTitle(tr("New workspace"));
   auto* form = new QFormLayout;
   form->addRow(tr("Workspace file:"), withBrowse(file_, this, false, true));
@@ -41,7 +46,8 @@ WorkspaceDialog::WorkspaceDialog(QWidget* parent)
   layout->addLayout(form);
   layout->addWidget(buttons);
   auto validate = [this, buttons] {
-    buttons->button(QDialogButtonBox::Ok)->setEnabled(!file_->text().isEmpty() && !database_->text().isEmpty());
+    buttons->button(QDialogButtonBox::Ok)
+        ->setEnabled(!file_->text().isEmpty() && !database_->text().isEmpty());
   };
   connect(file_, &QLineEdit::textChanged, this, validate);
   connect(database_, &QLineEdit::textChanged, this, validate);

@@ -22,7 +22,8 @@ class TestCliLearn : public QObject {
 
  private slots:
   void initTestCase() {
-    dir_ = fs::temp_directory_path() / ("persona_cli_learn_" + std::to_string(QCoreApplication::applicationPid()));
+    dir_ = fs::temp_directory_path() /
+           ("persona_cli_learn_" + std::to_string(QCoreApplication::applicationPid()));
     fs::remove_all(dir_);
     SyntheticLandmarkOptions so;
     so.subjects = 15;
@@ -37,8 +38,10 @@ class TestCliLearn : public QObject {
   void cleanupTestCase() { fs::remove_all(dir_); }
 
   void trainWritesModelAndReport() {
-    const QStringList args{"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "model.json"), "--report",
-                           q(dir_ / "report"), "--restarts", "2", "--max-epochs", "200", "--json", "--seed", "5"};
+    const QStringList args{
+        "train",    "--work",           q(dir_ / "work"), "--out", q(dir_ / "model.json"),
+        "--report", q(dir_ / "report"), "--restarts",     "2",     "--max-epochs",
+        "200",      "--json",           "--seed",         "5"};
     const persona::test::CliResult r = runCli(args);
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const auto j = nlohmann::json::parse(r.out.toStdString());
@@ -64,7 +67,8 @@ class TestCliLearn : public QObject {
     // A smile of subject 1 and its neutral, as image pixels (x right, y down).
     auto pixels = [](const ScanResult& s) {
       Points2 p;
-      for (int i = 0; i < 68; ++i) p.emplace_back(300 + 4 * s.maskRegistered[i].x(), 350 - 4 * s.maskRegistered[i].y());
+      for (int i = 0; i < 68; ++i)
+        p.emplace_back(300 + 4 * s.maskRegistered[i].x(), 350 - 4 * s.maskRegistered[i].y());
       return p;
     };
     const ScanResult* smile = nullptr;
@@ -76,8 +80,9 @@ class TestCliLearn : public QObject {
     QVERIFY(smile && neutral);
     writePts(dir_ / "smile.pts", pixels(*smile));
     writePts(dir_ / "neutral.pts", pixels(*neutral));
-    const persona::test::CliResult r = runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),
-                           "--neutral", q(dir_ / "neutral.pts"), "--json"});
+    const persona::test::CliResult r =
+        runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),
+                "--neutral", q(dir_ / "neutral.pts"), "--json"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const auto j = nlohmann::json::parse(r.out.toStdString());
     QCOMPARE(j["components"].size(), std::size_t(5));
@@ -86,8 +91,9 @@ class TestCliLearn : public QObject {
     QCOMPARE(j["components"][0]["scores"].size(), std::size_t(27));
     QCOMPARE(j["components"][1]["first"].get<std::string>(), std::string("N"));
     // Human-readable form names the class and its score.
-    const persona::test::CliResult h = runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),
-                           "--neutral", q(dir_ / "neutral.pts")});
+    const persona::test::CliResult h =
+        runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),
+                "--neutral", q(dir_ / "neutral.pts")});
     QVERIFY(h.out.contains("mouth: ") && h.out.contains("LFAU_12"));
   }
 
@@ -95,37 +101,43 @@ class TestCliLearn : public QObject {
     auto text = nlohmann::json::parse(readTextFile(dir_ / "model.json"));
     text["version"] = 99;
     writeFileAtomic(dir_ / "newer.json", text.dump());
-    persona::test::CliResult r = runCli({"classify", "--model", q(dir_ / "newer.json"), "--pts", q(dir_ / "smile.pts"), "--neutral",
-                     q(dir_ / "neutral.pts")});
+    persona::test::CliResult r =
+        runCli({"classify", "--model", q(dir_ / "newer.json"), "--pts", q(dir_ / "smile.pts"),
+                "--neutral", q(dir_ / "neutral.pts")});
     QCOMPARE(r.exitCode, 3);
     QVERIFY2(r.err.contains("newer.json") && r.err.contains("newer version"), qPrintable(r.err));
     writeFileAtomic(dir_ / "corrupt.json", "{\"format\": \"persona-model\", \"vers");
-    r = runCli({"classify", "--model", q(dir_ / "corrupt.json"), "--pts", q(dir_ / "smile.pts"), "--neutral",
-                 q(dir_ / "neutral.pts")});
+    r = runCli({"classify", "--model", q(dir_ / "corrupt.json"), "--pts", q(dir_ / "smile.pts"),
+                "--neutral", q(dir_ / "neutral.pts")});
     QCOMPARE(r.exitCode, 3);
     QVERIFY2(r.err.contains("corrupt.json") && r.err.contains("corrupt JSON"), qPrintable(r.err));
     // Bad options are usage errors.
-    r = runCli({"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "x.json"), "--classifier", "knn"});
+    r = runCli(
+        {"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "x.json"), "--classifier", "knn"});
     QCOMPARE(r.exitCode, 2);
-    r = runCli({"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "x.json"), "--restarts", "0"});
+    r = runCli(
+        {"train", "--work", q(dir_ / "work"), "--out", q(dir_ / "x.json"), "--restarts", "0"});
     QCOMPARE(r.exitCode, 2);
     QVERIFY(r.err.contains("--restarts"));
   }
 
   void emptyWorkFolder() {
     ensureDirectory(dir_ / "empty");
-    persona::test::CliResult r = runCli({"train", "--work", q(dir_ / "empty"), "--out", q(dir_ / "x.json")});
+    persona::test::CliResult r =
+        runCli({"train", "--work", q(dir_ / "empty"), "--out", q(dir_ / "x.json")});
     QCOMPARE(r.exitCode, 3);
     QVERIFY2(r.err.contains("not a preprocessing work folder"), qPrintable(r.err));
     ensureDirectory(dir_ / "empty" / "scans");
     r = runCli({"train", "--work", q(dir_ / "empty"), "--out", q(dir_ / "x.json")});
     QCOMPARE(r.exitCode, 3);
-    QVERIFY2(r.err.contains("no preprocessing results") && r.err.contains("empty"), qPrintable(r.err));
+    QVERIFY2(r.err.contains("no preprocessing results") && r.err.contains("empty"),
+             qPrintable(r.err));
     QVERIFY(!fs::exists(dir_ / "x.json"));
   }
 
   void benchTrainPrintsTimings() {
-    const persona::test::CliResult r = runCli({"bench", "train", "--subjects", "6", "--restarts", "1", "--frames", "200", "--json"});
+    const persona::test::CliResult r = runCli(
+        {"bench", "train", "--subjects", "6", "--restarts", "1", "--frames", "200", "--json"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const auto j = nlohmann::json::parse(r.out.toStdString());
     QVERIFY(j["training_seconds"].get<double>() > 0);

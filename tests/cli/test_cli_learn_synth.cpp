@@ -3,8 +3,8 @@
 #include <QtTest>
 #include <nlohmann/json.hpp>
 
-#include "support/test_support.h"
 #include "persona/core/files.h"
+#include "support/test_support.h"
 
 using namespace persona;
 using persona::test::runCli;
@@ -16,11 +16,11 @@ class TestCliLearnSynth : public QObject {
  private slots:
   void synthPrepTrainClassify() {
     const auto db = tmp_.path / "db", work = tmp_.path / "work", model = tmp_.path / "model.json";
-    auto r = runCli({"synth", "--out", QString::fromStdString(db.string()), "--subjects", "12", "--seed", "4",
-                     "--quiet"});
+    auto r = runCli({"synth", "--out", QString::fromStdString(db.string()), "--subjects", "12",
+                     "--seed", "4", "--quiet"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
-    r = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out", QString::fromStdString(work.string()),
-                "--quiet"});
+    r = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
+                QString::fromStdString(work.string()), "--quiet"});
     QVERIFY2(r.exitCode == 0 || r.exitCode == 1, qPrintable(r.err));
     r = runCli({"train", "--work", QString::fromStdString(work.string()), "--out",
                 QString::fromStdString(model.string()), "--restarts", "2", "--json", "--quiet"});
@@ -37,8 +37,9 @@ class TestCliLearnSynth : public QObject {
     QVERIFY(m["provenance"]["scan_count"].get<int>() > 12 * 30);
     // The tracker's points of a wide-open mouth and of the neutral face, in image pixels.
     r = runCli({"classify", "--model", QString::fromStdString(model.string()), "--pts",
-                QString::fromStdString((db / "bs001" / "bs001_LFAU_27_0.pts").string()), "--neutral",
-                QString::fromStdString((db / "bs001" / "bs001_N_N_0.pts").string()), "--json"});
+                QString::fromStdString((db / "bs001" / "bs001_LFAU_27_0.pts").string()),
+                "--neutral", QString::fromStdString((db / "bs001" / "bs001_N_N_0.pts").string()),
+                "--json"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const auto c = nlohmann::json::parse(r.out.toStdString());
     const std::string mouth = c["components"][0]["first"].get<std::string>();

@@ -25,11 +25,13 @@ class TestCliPrep : public QObject {
     const std::filesystem::path db = tmp.filePath("db").toStdString();
     const std::filesystem::path work = tmp.filePath("work").toStdString();
     const analytic::Face face = analytic::makeFace();
-    auto scan = [&](const char* stem) { return analytic::writeScan(db, ScanId::parse(stem), face); };
+    auto scan = [&](const char* stem) {
+      return analytic::writeScan(db, ScanId::parse(stem), face);
+    };
     scan("bs001_N_N_0");
     scan("bs001_E_HAPPY_0");
     scan("bs001_YR_R10_0");  // excluded category: skipped with a reason
-    {  // truncated .bnt
+    {                        // truncated .bnt
       const auto s = scan("bs002_N_N_0");
       const std::string bytes = readBinaryFile(file(s, ".bnt"));
       writeFileAtomic(file(s, ".bnt"), std::string_view(bytes).substr(0, bytes.size() / 2));
@@ -49,7 +51,7 @@ class TestCliPrep : public QObject {
       analytic::writeScan(db, ScanId::parse("bs004_N_N_0"), bad);
     }
     std::filesystem::remove(file(scan("bs005_N_N_0"), ".lm2"));  // missing .lm2
-    {  // .pts with 67 points
+    {                                                            // .pts with 67 points
       const auto s = scan("bs006_N_N_0");
       Points2 pts = face.ibugPx;
       pts.pop_back();
@@ -63,8 +65,9 @@ class TestCliPrep : public QObject {
       analytic::writeScan(db, ScanId::parse("bs008_N_N_0"), empty);
     }
 
-    const persona::test::CliResult r = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
-                           QString::fromStdString(work.string()), "--json", "-j", "2"});
+    const persona::test::CliResult r =
+        runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
+                QString::fromStdString(work.string()), "--json", "-j", "2"});
     QCOMPARE(r.exitCode, 1);
     const auto j = nlohmann::json::parse(r.out.toStdString());
     QCOMPARE(j["scans"].get<int>(), 9);
@@ -100,7 +103,8 @@ class TestCliPrep : public QObject {
     QCOMPARE(summary["format"].get<std::string>(), std::string("persona-prep-summary"));
     QCOMPARE(summary["failed"].size(), std::size_t(7));
     QCOMPARE(summary["skipped"][0]["scan"].get<std::string>(), std::string("bs001_YR_R10_0"));
-    QVERIFY(summary["skipped"][0]["reason"].get<std::string>().find("excluded") != std::string::npos);
+    QVERIFY(summary["skipped"][0]["reason"].get<std::string>().find("excluded") !=
+            std::string::npos);
     QCOMPARE(summary["accepted"].size() + summary["rejected"].size(), std::size_t(2));
   }
 
@@ -108,21 +112,23 @@ class TestCliPrep : public QObject {
     QTemporaryDir tmp;
     const std::filesystem::path db = tmp.filePath("db").toStdString();
     const auto stem = analytic::writeScan(db, ScanId::parse("bs001_N_N_0"), analytic::makeFace());
-    const persona::test::CliResult r = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
-                           tmp.filePath("work"), "--quiet"});
+    const persona::test::CliResult r = runCli({"prep", "--db", QString::fromStdString(db.string()),
+                                               "--out", tmp.filePath("work"), "--quiet"});
     QCOMPARE(r.exitCode, 0);
     QVERIFY2(r.out.contains("1 accepted"), qPrintable(r.out + r.err));
     // Tracker output kept in another folder: --landmarks finds it, without it the scan fails.
     const std::filesystem::path lms = tmp.filePath("tracker").toStdString();
     ensureDirectory(lms);
     std::filesystem::rename(file(stem, ".pts"), lms / "bs001_N_N_0.pts");
-    const persona::test::CliResult without = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
-                                 tmp.filePath("work2"), "--quiet"});
+    const persona::test::CliResult without =
+        runCli({"prep", "--db", QString::fromStdString(db.string()), "--out", tmp.filePath("work2"),
+                "--quiet"});
     QCOMPARE(without.exitCode, 1);
-    QVERIFY2(without.err.contains("bs001_N_N_0.pts: missing iBUG landmark file"), qPrintable(without.err));
-    const persona::test::CliResult with = runCli({"prep", "--db", QString::fromStdString(db.string()), "--out",
-                              tmp.filePath("work3"), "--landmarks", QString::fromStdString(lms.string()),
-                              "--quiet"});
+    QVERIFY2(without.err.contains("bs001_N_N_0.pts: missing iBUG landmark file"),
+             qPrintable(without.err));
+    const persona::test::CliResult with =
+        runCli({"prep", "--db", QString::fromStdString(db.string()), "--out", tmp.filePath("work3"),
+                "--landmarks", QString::fromStdString(lms.string()), "--quiet"});
     QCOMPARE(with.exitCode, 0);
     const persona::test::CliResult usage = runCli({"prep", "--out", tmp.filePath("work")});
     QCOMPARE(usage.exitCode, 2);

@@ -41,13 +41,16 @@ class TestCliPrepWorkspace : public QObject {
     const ScanResult after = readScanResult(folder.scanFile(happy));
     QVERIFY(std::abs(after.landmarks[ibug::kMouthLeft].x() - moved.x()) < 1e-9);
     QVERIFY(std::abs(after.landmarks[ibug::kMouthLeft].y() - moved.y()) < 1e-9);
-    QVERIFY(after.corrections == std::vector<std::string>{"landmark " + std::to_string(ibug::kMouthLeft)});
+    QVERIFY(after.corrections ==
+            std::vector<std::string>{"landmark " + std::to_string(ibug::kMouthLeft)});
     // The mask vertex of that landmark follows it.
     QVERIFY((after.mask[ibug::kMouthLeft].head<2>() - moved.head<2>()).norm() < 1e-9);
     const ScanResult rejected = readScanResult(folder.scanFile(anger));
     QVERIFY(rejected.status == ScanStatus::Rejected);
     bool manual = false;
-    for (const auto& f : rejected.flags) manual |= f.code == "manual_reject" && QString::fromStdString(f.message).contains("lips occluded");
+    for (const auto& f : rejected.flags)
+      manual |=
+          f.code == "manual_reject" && QString::fromStdString(f.message).contains("lips occluded");
     QVERIFY(manual);
     // Other scans are untouched by the corrections.
     const ScanResult neutral = readScanResult(folder.scanFile(ScanId::parse("bs000_N_N_0")));

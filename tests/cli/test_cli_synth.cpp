@@ -56,7 +56,8 @@ class TestCliSynth : public QObject {
     QCOMPARE(l.scans.size(), std::size_t(35));
     QCOMPARE(l.skipped.size(), std::size_t(2));  // YR and O
     for (const auto& s : l.scans) {
-      QVERIFY(!s.bnt.empty() && !s.lm2.empty() && !s.lm3.empty() && !s.png.empty() && !s.pts.empty());
+      QVERIFY(!s.bnt.empty() && !s.lm2.empty() && !s.lm3.empty() && !s.png.empty() &&
+              !s.pts.empty());
       const BntGrid g = readBnt(s.bnt);
       QCOMPARE(QString::fromStdString(g.imageName), QString::fromStdString(s.id.stem() + ".png"));
       readLm2(s.lm2);

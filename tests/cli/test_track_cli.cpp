@@ -9,9 +9,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "persona/track/track.h"
 #include "support/fake_plugin.h"
 #include "support/test_support.h"
-#include "persona/track/track.h"
 
 namespace {
 const QString kData = QString(PERSONA_TEST_DATA) + "/track/";
@@ -22,7 +22,8 @@ using persona::test::runCli;
 // A small real video file (MJPG .avi) of grey frames.
 QString writeVideo(const QString& dir, int frames) {
   const QString path = dir + "/grey.avi";
-  cv::VideoWriter w(path.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, {400, 300});
+  cv::VideoWriter w(path.toStdString(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25,
+                    {400, 300});
   for (int i = 0; i < frames; ++i) w.write(cv::Mat(300, 400, CV_8UC3, cv::Scalar(90, 100, 110)));
   return path;
 }
@@ -36,10 +37,14 @@ class TestTrackCli : public QObject {
     QTest::addColumn<QString>("file");
     QTest::addColumn<int>("faces");
     QTest::addColumn<int>("success");
-    QTest::newRow("openface") << "openface" << "openface.csv" << 1 << 2;
-    QTest::newRow("mediapipe") << "mediapipe" << "mediapipe.json" << 1 << 2;
-    QTest::newRow("pts") << "pts" << "pts_seq" << 1 << 3;
-    QTest::newRow("faceapi") << "faceapi" << "faceapi.json" << 2 << 3;
+    QTest::newRow("openface") << "openface"
+                              << "openface.csv" << 1 << 2;
+    QTest::newRow("mediapipe") << "mediapipe"
+                               << "mediapipe.json" << 1 << 2;
+    QTest::newRow("pts") << "pts"
+                         << "pts_seq" << 1 << 3;
+    QTest::newRow("faceapi") << "faceapi"
+                             << "faceapi.json" << 2 << 3;
   }
   void importEachFormatThenInfo() {
     QFETCH(QString, kind);
@@ -58,8 +63,8 @@ class TestTrackCli : public QObject {
     QCOMPARE(j["tracker"].toString(), kind);
     QVERIFY(j["complete"].toBool());
     const QJsonObject f0 = j["faces"].toArray()[0].toObject();
-    for (const char* key : {"id", "label", "frames", "success", "success_rate", "detected", "followed",
-                            "imported", "mean_confidence", "jitter", "jitter_samples"})
+    for (const char* key : {"id", "label", "frames", "success", "success_rate", "detected",
+                            "followed", "imported", "mean_confidence", "jitter", "jitter_samples"})
       QVERIFY2(f0.contains(key), key);
     QCOMPARE(f0["success"].toInt(), success);
     QVERIFY(runCli({"track-info", out, "--smooth", "--json"}).json()["smoothed"].toBool());
@@ -67,19 +72,26 @@ class TestTrackCli : public QObject {
 
   void malformedImportNamesLineAndColumn() {
     QTemporaryDir dir;
-    const CliResult r = runCli({"import", "--from", "openface", kData + "openface_text_in_number.csv",
-                           "--out", dir.path() + "/t.json"});
+    const CliResult r =
+        runCli({"import", "--from", "openface", kData + "openface_text_in_number.csv", "--out",
+                dir.path() + "/t.json"});
     QCOMPARE(r.exitCode, 3);
-    QVERIFY2(r.err.contains("openface_text_in_number.csv:4:") && r.err.contains("'x_3'"), r.err.toUtf8().constData());
+    QVERIFY2(r.err.contains("openface_text_in_number.csv:4:") && r.err.contains("'x_3'"),
+             r.err.toUtf8().constData());
     QVERIFY(!QFile::exists(dir.path() + "/t.json"));
   }
 
   void badCommandLinesExit2() {
     QTemporaryDir dir;
     const QString video = writeVideo(dir.path(), 2);
-    QCOMPARE(runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "tallest"}).exitCode, 2);
-    QCOMPARE(runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "box=1,2,0,4"}).exitCode, 2);
-    QCOMPARE(runCli({"import", "--from", "dlib", kData + "openface.csv", "--out", "x.json"}).exitCode, 2);
+    QCOMPARE(
+        runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "tallest"}).exitCode, 2);
+    QCOMPARE(
+        runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "box=1,2,0,4"}).exitCode,
+        2);
+    QCOMPARE(
+        runCli({"import", "--from", "dlib", kData + "openface.csv", "--out", "x.json"}).exitCode,
+        2);
   }
 
   void trackWithAPluginAndOverlay() {
@@ -87,20 +99,24 @@ class TestTrackCli : public QObject {
     persona::test::writeFakePlugin(dir.path() + "/plugins", "fake", "ok", -1);
     const QString video = writeVideo(dir.path(), 6);
     const QString out = dir.path() + "/t.json";
-    const CliResult r = runCli({"track", video, "--out", out, "--plugins", dir.path() + "/plugins",
-                           "--plugin", "fake", "--face", "box=90,70,220,160", "--every", "4", "--json"});
+    const CliResult r =
+        runCli({"track", video, "--out", out, "--plugins", dir.path() + "/plugins", "--plugin",
+                "fake", "--face", "box=90,70,220,160", "--every", "4", "--json"});
     QVERIFY2(r.exitCode == 0, r.err.toUtf8().constData());
     const QJsonObject j = r.json();
     QCOMPARE(j["frames"].toInt(), 6);
     QCOMPARE(j["detect_calls"].toInt(), 2);
-    QCOMPARE(j["landmark_calls"].toInt(), 4 + 2);  // followed frames + refinement after each detection
+    QCOMPARE(j["landmark_calls"].toInt(),
+             4 + 2);  // followed frames + refinement after each detection
     QVERIFY(j["complete"].toBool());
-    for (const char* key : {"video", "out", "plugin", "faces", "scene_cuts", "lost", "seconds", "fps"})
+    for (const char* key :
+         {"video", "out", "plugin", "faces", "scene_cuts", "lost", "seconds", "fps"})
       QVERIFY2(j.contains(key), key);
     const persona::Track t = persona::readTrack(out.toStdString());
     QCOMPARE(t.video.frameCount, 6);
     QCOMPARE(t.faces[0].successCount(), 6);
-    const CliResult o = runCli({"overlay", out, "--out", dir.path() + "/frames", "--frames", "1-4:3", "--json"});
+    const CliResult o =
+        runCli({"overlay", out, "--out", dir.path() + "/frames", "--frames", "1-4:3", "--json"});
     QVERIFY2(o.exitCode == 0, o.err.toUtf8().constData());
     QCOMPARE(o.json()["frames_written"].toInt(), 2);
     QVERIFY(QFile::exists(dir.path() + "/frames/frame_000001.png"));
@@ -118,9 +134,11 @@ class TestTrackCli : public QObject {
     persona::test::writeFakePlugin(dir.path(), "crashy", "crash", 3);
     const QString video = writeVideo(dir.path(), 8);
     const QString out = dir.path() + "/t.json";
-    const CliResult r = runCli({"track", video, "--out", out, "--plugins", dir.path(), "--plugin", "crashy"});
+    const CliResult r =
+        runCli({"track", video, "--out", out, "--plugins", dir.path(), "--plugin", "crashy"});
     QCOMPARE(r.exitCode, 3);
-    QVERIFY2(r.err.contains("plugin 'crashy' at frame 3") && r.err.contains("crashed"), r.err.toUtf8().constData());
+    QVERIFY2(r.err.contains("plugin 'crashy' at frame 3") && r.err.contains("crashed"),
+             r.err.toUtf8().constData());
     const persona::Track t = persona::readTrack(out.toStdString());
     QCOMPARE(t.faces[0].frames.size(), std::size_t(3));
     QCOMPARE(t.faces[0].successCount(), 3);
@@ -135,8 +153,8 @@ class TestTrackCli : public QObject {
     const QString video = writeVideo(dir.path(), 8);
     const QString out = dir.path() + "/t.json";
     QProcess p;
-    p.start(persona::test::cliPath(),
-            {"track", video, "--out", out, "--plugins", dir.path(), "--plugin", "stuck", "--timeout", "60"});
+    p.start(persona::test::cliPath(), {"track", video, "--out", out, "--plugins", dir.path(),
+                                       "--plugin", "stuck", "--timeout", "60"});
     QVERIFY(p.waitForStarted());
     // Frames 0-2 take a fraction of a second; then the plugin hangs until we interrupt.
     QTest::qWait(3000);

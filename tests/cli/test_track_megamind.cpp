@@ -44,10 +44,12 @@ class TestTrackMegamind : public QObject {
     dir_ = QString(PERSONA_BINARY_DIR) + "/tests/megamind";
     QDir().mkpath(dir_);
     QByteArray err;
-    QVERIFY2(runTool({"track", kVideo, "--face", "identity", "--out", dir_ + "/follow.json", "-q"}, &err) == 0,
+    QVERIFY2(runTool({"track", kVideo, "--face", "identity", "--out", dir_ + "/follow.json", "-q"},
+                     &err) == 0,
              err.constData());
     QVERIFY2(runTool({"track", kVideo, "--face", "identity", "--every", "1", "--out",
-                     dir_ + "/reference.json", "-q"}, &err) == 0,
+                      dir_ + "/reference.json", "-q"},
+                     &err) == 0,
              err.constData());
     follow_ = readTrack((dir_ + "/follow.json").toStdString());
     reference_ = readTrack((dir_ + "/reference.json").toStdString());
@@ -105,10 +107,15 @@ class TestTrackMegamind : public QObject {
       }
       int invented = 0;
       for (const auto& [i, f] : fs) invented += !rs.count(i);
-      const QString what = QString("%1: %2 close-up frames, %3 tracked, %4/%5 inside the detected box, "
-                                   "%6 frames without a reference detection")
+      const QString what = QString(
+                               "%1: %2 close-up frames, %3 tracked, %4/%5 inside the detected box, "
+                               "%6 frames without a reference detection")
                                .arg(QString::fromStdString(ref.label))
-                               .arg(closeUps).arg(tracked).arg(inside).arg(common).arg(invented);
+                               .arg(closeUps)
+                               .arg(tracked)
+                               .arg(inside)
+                               .arg(common)
+                               .arg(invented);
       qInfo("%s", qPrintable(what));
       QVERIFY2(closeUps >= 80, qPrintable(what));
       QVERIFY2(tracked >= 0.85 * closeUps, qPrintable(what));
@@ -121,10 +128,12 @@ class TestTrackMegamind : public QObject {
     const QString out = QString(PERSONA_BINARY_DIR) + "/tests/megamind_overlay";
     QDir(out).removeRecursively();
     QByteArray err;
-    QVERIFY2(runTool({"overlay", dir_ + "/follow.json", "--out", out, "--frames", "60", "--frames", "120",
-                     "--frames", "155", "--frames", "210", "-q"}, &err) == 0,
+    QVERIFY2(runTool({"overlay", dir_ + "/follow.json", "--out", out, "--frames", "60", "--frames",
+                      "120", "--frames", "155", "--frames", "210", "-q"},
+                     &err) == 0,
              err.constData());
-    for (const char* f : {"frame_000060.png", "frame_000120.png", "frame_000155.png", "frame_000210.png"})
+    for (const char* f :
+         {"frame_000060.png", "frame_000120.png", "frame_000155.png", "frame_000210.png"})
       QVERIFY2(QFile(out + "/" + f).size() > 10000, f);
     qInfo("overlay frames in %s", qPrintable(out));
   }

@@ -28,7 +28,9 @@ inline double surfaceZ(double x, double y) {
   return domeZ(x, y) + 10.0 * std::exp(-(x * x / (2 * 49.0) + (y - 5) * (y - 5) / (2 * 196.0)));
 }
 // The measured region of the scanner: an ellipse, background outside.
-inline bool onFace(double x, double y) { return x * x / (85.0 * 85.0) + y * y / (105.0 * 105.0) < 1.0; }
+inline bool onFace(double x, double y) {
+  return x * x / (85.0 * 85.0) + y * y / (105.0 * 105.0) < 1.0;
+}
 
 struct Face {
   BntGrid grid;
@@ -47,7 +49,7 @@ struct Face {
 struct Options {
   double rollDegrees = 3.0;
   double pxPerMm = 2.4;
-  bool holes = true;   // a disc hole inside the mask hull, one outside, dropouts
+  bool holes = true;  // a disc hole inside the mask hull, one outside, dropouts
   std::uint64_t seed = 7;
 };
 
@@ -79,9 +81,9 @@ inline Face makeFace(const Options& o = {}) {
       f.grid.v[i] = px.y() / f.height;
       bool hole = !onFace(x, y);
       if (o.holes) {
-        hole = hole || std::hypot(x - 22, y + 12) < 5.0;   // inside the hull: a cheek dropout
-        hole = hole || std::hypot(x, y - 88) < 4.0;        // above the forehead row: outside
-        hole = hole || uniform01(rng) < 0.01;              // scattered dropouts
+        hole = hole || std::hypot(x - 22, y + 12) < 5.0;  // inside the hull: a cheek dropout
+        hole = hole || std::hypot(x, y - 88) < 4.0;       // above the forehead row: outside
+        hole = hole || uniform01(rng) < 0.01;             // scattered dropouts
       }
       if (hole) {
         f.grid.x[i] = f.grid.y[i] = f.grid.z[i] = f.grid.zmin;

@@ -66,7 +66,8 @@ class TestCloudExport : public QObject {
     for (const auto& p : back.points) QVERIFY(std::isfinite(p.z));
     // No temporary file is left beside it.
     int files = 0;
-    for (const auto& e : std::filesystem::directory_iterator(dir.path)) files += e.is_regular_file();
+    for (const auto& e : std::filesystem::directory_iterator(dir.path))
+      files += e.is_regular_file();
     QCOMPARE(files, 1);
   }
   void unknownFormat() {

@@ -34,7 +34,8 @@ TrainOptions quickOptions() {
   return o;
 }
 
-std::vector<ScanResult> without(std::vector<ScanResult> v, const std::function<bool(const ScanResult&)>& drop) {
+std::vector<ScanResult> without(std::vector<ScanResult> v,
+                                const std::function<bool(const ScanResult&)>& drop) {
   v.erase(std::remove_if(v.begin(), v.end(), drop), v.end());
   return v;
 }
@@ -77,48 +78,88 @@ class TestLearn : public QObject {
     QTest::addColumn<QString>("component");
     QTest::addColumn<QString>("cls");
     QTest::addColumn<QString>("label");
-    QTest::newRow("mouth smile") << "mouth" << "LFAU_12" << "LFAU_12";
-    QTest::newRow("eye ignores smile") << "left_eye" << "LFAU_12" << "N";
-    QTest::newRow("mouth ignores brow") << "mouth" << "UFAU_2" << "N";
-    QTest::newRow("brow raise") << "right_brow" << "UFAU_2" << "UFAU_2";
-    QTest::newRow("emotion on eye") << "right_eye" << "E_FEAR" << "E_FEAR";
-    QTest::newRow("emotion on mouth") << "mouth" << "E_HAPPY" << "E_HAPPY";
-    QTest::newRow("neutral") << "left_brow" << "N" << "N";
-    QTest::newRow("combined AU unused") << "mouth" << "CAU_A12A25" << "";
+    QTest::newRow("mouth smile") << "mouth"
+                                 << "LFAU_12"
+                                 << "LFAU_12";
+    QTest::newRow("eye ignores smile") << "left_eye"
+                                       << "LFAU_12"
+                                       << "N";
+    QTest::newRow("mouth ignores brow") << "mouth"
+                                        << "UFAU_2"
+                                        << "N";
+    QTest::newRow("brow raise") << "right_brow"
+                                << "UFAU_2"
+                                << "UFAU_2";
+    QTest::newRow("emotion on eye") << "right_eye"
+                                    << "E_FEAR"
+                                    << "E_FEAR";
+    QTest::newRow("emotion on mouth") << "mouth"
+                                      << "E_HAPPY"
+                                      << "E_HAPPY";
+    QTest::newRow("neutral") << "left_brow"
+                             << "N"
+                             << "N";
+    QTest::newRow("combined AU unused") << "mouth"
+                                        << "CAU_A12A25"
+                                        << "";
   }
   void componentLabels() {
     QFETCH(QString, component);
     QFETCH(QString, cls);
     QFETCH(QString, label);
-    QCOMPARE(QString::fromStdString(componentLabel(*findComponent(component.toStdString()), cls.toStdString())),
+    QCOMPARE(QString::fromStdString(
+                 componentLabel(*findComponent(component.toStdString()), cls.toStdString())),
              label);
   }
   void actionMapping_data() {
     QTest::addColumn<QString>("component");
     QTest::addColumn<QString>("cls");
     QTest::addColumn<QString>("label");
-    QTest::newRow("brow raise is not an eye class") << "right_eye" << "UFAU_1" << "N";
-    QTest::newRow("brow raise is a brow class") << "right_brow" << "UFAU_1" << "UFAU_1";
-    QTest::newRow("eyes closed is not a brow class") << "left_brow" << "UFAU_43" << "N";
-    QTest::newRow("eyes closed is an eye class") << "left_eye" << "UFAU_43" << "UFAU_43";
-    QTest::newRow("happiness (AU 6) on the eye") << "left_eye" << "E_HAPPY" << "E_HAPPY";
-    QTest::newRow("happiness not on the brow") << "left_brow" << "E_HAPPY" << "N";
-    QTest::newRow("sadness (AU 1+4) on the brow") << "right_brow" << "E_SADNESS" << "E_SADNESS";
-    QTest::newRow("sadness not on the eye") << "right_eye" << "E_SADNESS" << "N";
-    QTest::newRow("mouth keeps its region") << "mouth" << "LFAU_9" << "LFAU_9";
-    QTest::newRow("mouth ignores upper AUs") << "mouth" << "UFAU_4" << "N";
+    QTest::newRow("brow raise is not an eye class") << "right_eye"
+                                                    << "UFAU_1"
+                                                    << "N";
+    QTest::newRow("brow raise is a brow class") << "right_brow"
+                                                << "UFAU_1"
+                                                << "UFAU_1";
+    QTest::newRow("eyes closed is not a brow class") << "left_brow"
+                                                     << "UFAU_43"
+                                                     << "N";
+    QTest::newRow("eyes closed is an eye class") << "left_eye"
+                                                 << "UFAU_43"
+                                                 << "UFAU_43";
+    QTest::newRow("happiness (AU 6) on the eye") << "left_eye"
+                                                 << "E_HAPPY"
+                                                 << "E_HAPPY";
+    QTest::newRow("happiness not on the brow") << "left_brow"
+                                               << "E_HAPPY"
+                                               << "N";
+    QTest::newRow("sadness (AU 1+4) on the brow") << "right_brow"
+                                                  << "E_SADNESS"
+                                                  << "E_SADNESS";
+    QTest::newRow("sadness not on the eye") << "right_eye"
+                                            << "E_SADNESS"
+                                            << "N";
+    QTest::newRow("mouth keeps its region") << "mouth"
+                                            << "LFAU_9"
+                                            << "LFAU_9";
+    QTest::newRow("mouth ignores upper AUs") << "mouth"
+                                             << "UFAU_4"
+                                             << "N";
   }
   void actionMapping() {
     QFETCH(QString, component);
     QFETCH(QString, cls);
     QFETCH(QString, label);
     const Component& c = *findComponent(component.toStdString());
-    QCOMPARE(QString::fromStdString(componentLabel(c, cls.toStdString(), ClassMapping::Action)), label);
+    QCOMPARE(QString::fromStdString(componentLabel(c, cls.toStdString(), ClassMapping::Action)),
+             label);
     const auto classes = componentClasses(c, ClassMapping::Action);
-    QCOMPARE(std::find(classes.begin(), classes.end(), cls.toStdString()) != classes.end(), label == cls);
+    QCOMPARE(std::find(classes.begin(), classes.end(), cls.toStdString()) != classes.end(),
+             label == cls);
   }
   void actionUnits() {
-    const ExpressionClass fear{"E_FEAR", Category::Emotion, "FEAR", FaceRegion::Both, "fear (AU 1+2+4+5+20+26)"};
+    const ExpressionClass fear{"E_FEAR", Category::Emotion, "FEAR", FaceRegion::Both,
+                               "fear (AU 1+2+4+5+20+26)"};
     QCOMPARE(actionUnitsOf(fear), (std::vector<int>{1, 2, 4, 5, 20, 26}));
     QCOMPARE(actionUnitsOf(*findClass("E_HAPPY")), (std::vector<int>{6, 12, 25}));
     QCOMPARE(actionUnitsOf(*findClass("LFAU_12LW")), (std::vector<int>{12}));
@@ -160,7 +201,8 @@ class TestLearn : public QObject {
 
   // Standardisation and PCA against numpy/scikit-learn (tests/data/learn/make_pca_reference.py).
   void pcaMatchesScikitLearn() {
-    const auto ref = nlohmann::json::parse(readTextFile(std::string(PERSONA_TEST_DATA) + "/learn/pca_reference.json"));
+    const auto ref = nlohmann::json::parse(
+        readTextFile(std::string(PERSONA_TEST_DATA) + "/learn/pca_reference.json"));
     const Eigen::MatrixXd x = matrixOf(ref["x"]);
     const Standardizer s = Standardizer::fit(x);
     QVERIFY((s.mean - vectorOf(ref["mean"])).cwiseAbs().maxCoeff() < 1e-6);
@@ -182,7 +224,8 @@ class TestLearn : public QObject {
     for (int i = 0; i < axes; ++i) {
       QVERIFY2(std::abs(p.explainedVariance[i] - ev[i]) < 1e-6, qPrintable(QString::number(i)));
       QVERIFY(std::abs(p.explainedRatio[i] - evr[i]) < 1e-6);
-      QVERIFY2((p.basis.row(i) - comps.row(i)).cwiseAbs().maxCoeff() < 1e-6, qPrintable(QString::number(i)));
+      QVERIFY2((p.basis.row(i) - comps.row(i)).cwiseAbs().maxCoeff() < 1e-6,
+               qPrintable(QString::number(i)));
     }
     const Pca p5 = Pca::fitDimensions(z, 5);
     QVERIFY((p5.project(z) - proj.leftCols(5)).cwiseAbs().maxCoeff() < 1e-6);
@@ -201,13 +244,21 @@ class TestLearn : public QObject {
     QTest::addColumn<QVector<double>>("scores");
     QTest::addColumn<QString>("kind");
     QTest::addColumn<QString>("label");
-    QTest::newRow("simple") << QVector<double>{0.9, 0.2, -0.5} << "simple" << "A";
-    QTest::newRow("composite") << QVector<double>{0.5, 0.8, 0.49} << "composite" << "B/A";
-    QTest::newRow("runner-up exactly l2 x best is simple") << QVector<double>{1.0, 0.6, 0.0} << "simple" << "A";
-    QTest::newRow("unknown below l1") << QVector<double>{0.05, 0.09, -1.0} << "unknown" << "";
-    QTest::newRow("best exactly l1 is known") << QVector<double>{0.1, -1.0, -1.0} << "simple" << "A";
-    QTest::newRow("all negative") << QVector<double>{-0.2, -0.1, -0.9} << "unknown" << "";
-    QTest::newRow("tie goes to the lower index") << QVector<double>{0.3, 0.7, 0.7} << "composite" << "B/C";
+    QTest::newRow("simple") << QVector<double>{0.9, 0.2, -0.5} << "simple"
+                            << "A";
+    QTest::newRow("composite") << QVector<double>{0.5, 0.8, 0.49} << "composite"
+                               << "B/A";
+    QTest::newRow("runner-up exactly l2 x best is simple")
+        << QVector<double>{1.0, 0.6, 0.0} << "simple"
+        << "A";
+    QTest::newRow("unknown below l1") << QVector<double>{0.05, 0.09, -1.0} << "unknown"
+                                      << "";
+    QTest::newRow("best exactly l1 is known") << QVector<double>{0.1, -1.0, -1.0} << "simple"
+                                              << "A";
+    QTest::newRow("all negative") << QVector<double>{-0.2, -0.1, -0.9} << "unknown"
+                                  << "";
+    QTest::newRow("tie goes to the lower index") << QVector<double>{0.3, 0.7, 0.7} << "composite"
+                                                 << "B/C";
   }
   void interpretation() {
     QFETCH(QVector<double>, scores);
@@ -263,14 +314,16 @@ class TestLearn : public QObject {
     QCOMPARE(r.report.testSubjects.size(), std::size_t(8));
     // No subject in two of the sets.
     for (const auto& t : r.report.testSubjects) {
-      QVERIFY(std::find(r.report.trainSubjects.begin(), r.report.trainSubjects.end(), t) == r.report.trainSubjects.end());
-      QVERIFY(std::find(r.report.validationSubjects.begin(), r.report.validationSubjects.end(), t) ==
-              r.report.validationSubjects.end());
+      QVERIFY(std::find(r.report.trainSubjects.begin(), r.report.trainSubjects.end(), t) ==
+              r.report.trainSubjects.end());
+      QVERIFY(std::find(r.report.validationSubjects.begin(), r.report.validationSubjects.end(),
+                        t) == r.report.validationSubjects.end());
     }
     for (const auto& e : r.report.components) {
       const double level = e.component == "mouth" ? 0.6 : 0.9;
       qInfo("%s: held-out accuracy %.3f", e.component.c_str(), e.accuracy);
-      QVERIFY2(e.accuracy >= level, qPrintable(QString::fromStdString(e.component) + " " + QString::number(e.accuracy)));
+      QVERIFY2(e.accuracy >= level,
+               qPrintable(QString::fromStdString(e.component) + " " + QString::number(e.accuracy)));
       QVERIFY(e.acceptedAccuracy >= e.accuracy);
       int total = 0, diag = 0;
       for (std::size_t i = 0; i < e.confusion.size(); ++i)
@@ -289,12 +342,13 @@ class TestLearn : public QObject {
     const Dataset d = buildDataset(syntheticLandmarkResults(so));
     int agree = 0, n = 0;
     for (const auto& s : d.scans) {
-      if (std::find(r.report.testSubjects.begin(), r.report.testSubjects.end(), s.id.subjectName()) ==
-          r.report.testSubjects.end())
+      if (std::find(r.report.testSubjects.begin(), r.report.testSubjects.end(),
+                    s.id.subjectName()) == r.report.testSubjects.end())
         continue;
       const auto res = fc.classifyRegistered(s.points, d.neutrals.at(s.id.subject));
       QCOMPARE(res.size(), std::size_t(5));
-      agree += res[0].classes[res[0].interpretation.first] == componentLabel(component(ComponentId::Mouth), s.className);
+      agree += res[0].classes[res[0].interpretation.first] ==
+               componentLabel(component(ComponentId::Mouth), s.className);
       ++n;
     }
     QCOMPARE(static_cast<double>(agree) / n, r.report.components[0].accuracy);
@@ -310,7 +364,8 @@ class TestLearn : public QObject {
     QCOMPARE(r.model.provenance.classifier, std::string("svm"));
     for (const auto& e : r.report.components) {
       qInfo("svm %s: held-out accuracy %.3f", e.component.c_str(), e.accuracy);
-      QVERIFY2(e.accuracy >= (e.component == "mouth" ? 0.6 : 0.9), qPrintable(QString::fromStdString(e.component)));
+      QVERIFY2(e.accuracy >= (e.component == "mouth" ? 0.6 : 0.9),
+               qPrintable(QString::fromStdString(e.component)));
     }
     // Scores of an svm are about [-1, 1] too.
     const FrameClassifier fc(parseModel(serializeModel(r.model), "svm model"));
@@ -381,7 +436,8 @@ class TestLearn : public QObject {
     auto toPixels = [&](const Points2& pts) {
       Points2 out;
       for (const auto& p : pts) {
-        const Point2 q(std::cos(a) * p.x() - std::sin(a) * p.y(), std::sin(a) * p.x() + std::cos(a) * p.y());
+        const Point2 q(std::cos(a) * p.x() - std::sin(a) * p.y(),
+                       std::sin(a) * p.x() + std::cos(a) * p.y());
         out.emplace_back(240 + scale * q.x(), 300 - scale * q.y());
       }
       return out;
@@ -412,11 +468,13 @@ class TestLearn : public QObject {
   void subjectWithoutNeutral() {
     SyntheticLandmarkOptions so;
     so.subjects = 10;
-    const auto data = without(syntheticLandmarkResults(so),
-                              [](const ScanResult& r) { return r.id.subject == 3 && r.className == "N"; });
+    const auto data = without(syntheticLandmarkResults(so), [](const ScanResult& r) {
+      return r.id.subject == 3 && r.className == "N";
+    });
     const TrainResult r = train(data, quickOptions());
-    QVERIFY2(anyNoteContains(r.report.notes, "bs003: no accepted neutral scan; its 31 scans dropped"),
-             qPrintable(joined(r.report.notes)));
+    QVERIFY2(
+        anyNoteContains(r.report.notes, "bs003: no accepted neutral scan; its 31 scans dropped"),
+        qPrintable(joined(r.report.notes)));
     QCOMPARE(r.model.provenance.subjectCount, 9);
     QCOMPARE(r.report.components.size(), std::size_t(5));
   }
@@ -430,11 +488,13 @@ class TestLearn : public QObject {
     TrainOptions o = quickOptions();
     o.testFraction = 0.0;
     const TrainResult r = train(data, o);
-    QVERIFY2(anyNoteContains(r.report.notes, "mouth: class LFAU_28 has 1 training sample (2 needed); dropped"),
+    QVERIFY2(anyNoteContains(r.report.notes,
+                             "mouth: class LFAU_28 has 1 training sample (2 needed); dropped"),
              qPrintable(joined(r.report.notes)));
     const ComponentModel* mouth = r.model.find("mouth");
     QVERIFY(mouth);
-    QVERIFY(std::find(mouth->classes.begin(), mouth->classes.end(), "LFAU_28") == mouth->classes.end());
+    QVERIFY(std::find(mouth->classes.begin(), mouth->classes.end(), "LFAU_28") ==
+            mouth->classes.end());
     QCOMPARE(mouth->classes.size(), std::size_t(26));
   }
 
@@ -453,7 +513,8 @@ class TestLearn : public QObject {
     const TrainResult r = train(data, quickOptions());
     QCOMPARE(r.model.components.size(), std::size_t(1));
     QCOMPARE(r.model.components[0].component, std::string("mouth"));
-    QVERIFY2(anyNoteContains(r.report.notes, "left_eye: only class N has enough samples; component not trained"),
+    QVERIFY2(anyNoteContains(r.report.notes,
+                             "left_eye: only class N has enough samples; component not trained"),
              qPrintable(joined(r.report.notes)));
     QVERIFY(anyNoteContains(r.report.notes, "1 rejected scans not used"));
     QVERIFY(anyNoteContains(r.report.notes, "outside the class table not used (CAU_A12A25)"));
@@ -470,7 +531,8 @@ class TestLearn : public QObject {
     const TrainResult r = train(syntheticLandmarkResults(so), quickOptions());
     const std::string text = serializeModel(r.model);
     QCOMPARE(serializeModel(parseModel(text, "m.json")), text);
-    const auto dir = std::filesystem::temp_directory_path() / ("persona_test_learn_" + std::to_string(::getpid()));
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("persona_test_learn_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const auto path = dir / "model.json";
     writeModel(path, r.model);

@@ -1,12 +1,11 @@
 // Preprocessing: depth map and hole filling, contour, control mask rules, the per-scan
 // pipeline and the result files.
-#include <QtTest>
 #include <Eigen/Geometry>
+#include <QtTest>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "../common/analytic_face.h"
 #include "persona/core/error.h"
@@ -63,8 +62,9 @@ class TestPrep : public QObject {
   // Thesis Figure 4.8: a 4x4 map (y = 4 is the top row) with holes at (2, 3) and (2, 2).
   void holeFillingFigure48() {
     const double z[4][4] = {{10, 12, 11, 12}, {10, 0, 12, 14}, {10, 0, 11, 14}, {11, 10, 12, 13}};
-    BntGrid g = makeGrid(4, 4, 1.0, [](double, double) { return 0.0; },
-                         [](int r, int c) { return c == 1 && (r == 1 || r == 2); });
+    BntGrid g = makeGrid(
+        4, 4, 1.0, [](double, double) { return 0.0; },
+        [](int r, int c) { return c == 1 && (r == 1 || r == 2); });
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c)
         if (!g.isHole(g.index(r, c))) g.z[g.index(r, c)] = z[r][c];
@@ -115,15 +115,16 @@ class TestPrep : public QObject {
       }
     // Depth look-up on the filled grid: bilinear, exact for the plane on measured cells.
     QVERIFY(std::abs(*map.depthAt(Point2(3.25, -7.5)) - plane(3.25, -7.5)) < 1e-9);
-    QVERIFY(map.depthAt(Point2(49.5, -49.5)).has_value());  // corners partly measured
+    QVERIFY(map.depthAt(Point2(49.5, -49.5)).has_value());   // corners partly measured
     QVERIFY(!map.depthAt(Point2(52.5, -52.5)).has_value());  // all four corners holes
-    QVERIFY(!map.depthAt(Point2(-3, 0)).has_value());         // off the grid
+    QVERIFY(!map.depthAt(Point2(-3, 0)).has_value());        // off the grid
   }
 
   // A polygon inside a hole region that touches no measured cell leaves holes, reported.
   void holeFillingReportsUnreachable() {
     auto hole = [](int r, int c) { return r >= 10 && r < 40 && c >= 10 && c < 40; };
-    DepthMap map(makeGrid(50, 50, 1.0, [](double, double) { return 1.0; }, hole));
+    DepthMap map(makeGrid(
+        50, 50, 1.0, [](double, double) { return 1.0; }, hole));
     const HoleFillReport rep = map.fillHoles(box(20, -20, 30, -30));
     QVERIFY(rep.holesInRegion > 90);
     QCOMPARE(rep.filled, 0);
@@ -133,8 +134,8 @@ class TestPrep : public QObject {
   void depthMapOnIrregularPoint() {
     // The kd-tree look-up works for a rotated, offset raster too.
     const double a = 0.3;
-    BntGrid g = makeGrid(30, 30, 1.0, [](double, double) { return 0.0; },
-                         [](int, int) { return false; });
+    BntGrid g = makeGrid(
+        30, 30, 1.0, [](double, double) { return 0.0; }, [](int, int) { return false; });
     for (std::size_t i = 0; i < g.size(); ++i) {
       const double x = g.x[i], y = g.y[i];
       g.x[i] = 10 + std::cos(a) * x - std::sin(a) * y;
@@ -231,7 +232,8 @@ class TestPrep : public QObject {
     const std::vector<std::vector<int>> lower = {{65, 66, 67}, {40, 41}, {46, 47}};
     for (const auto& t : m.triangles()) {
       for (int k : t) ++used[k];
-      const Point3 n = (m.neutral()[t[1]] - m.neutral()[t[0]]).cross(m.neutral()[t[2]] - m.neutral()[t[0]]);
+      const Point3 n =
+          (m.neutral()[t[1]] - m.neutral()[t[0]]).cross(m.neutral()[t[2]] - m.neutral()[t[0]]);
       QVERIFY(n.z() > 0);
       for (std::size_t o = 0; o < upper.size(); ++o) {
         bool up = false, low = false;
@@ -239,8 +241,10 @@ class TestPrep : public QObject {
           up = up || std::count(upper[o].begin(), upper[o].end(), k);
           low = low || std::count(lower[o].begin(), lower[o].end(), k);
         }
-        QVERIFY2(!(up && low), qPrintable(QString("triangle %1 %2 %3 bridges an opening")
-                                              .arg(t[0]).arg(t[1]).arg(t[2])));
+        QVERIFY2(
+            !(up && low),
+            qPrintable(
+                QString("triangle %1 %2 %3 bridges an opening").arg(t[0]).arg(t[1]).arg(t[2])));
       }
     }
     for (int i = 0; i < m.vertexCount(); ++i) QVERIFY2(used[i] > 0, qPrintable(QString::number(i)));
@@ -249,7 +253,8 @@ class TestPrep : public QObject {
     for (int i = 0; i < m.vertexCount(); ++i)
       if (i != 30) QVERIFY(m.neutral()[i].z() < 0);
     // ... and its 68 points are the generator's input, resources/masks/mean_face_ibug68.txt.
-    const std::string text = readTextFile(PERSONA_SOURCE_DIR "/resources/masks/mean_face_ibug68.txt");
+    const std::string text =
+        readTextFile(PERSONA_SOURCE_DIR "/resources/masks/mean_face_ibug68.txt");
     std::istringstream in(text);
     std::string line;
     int i = 0;
@@ -332,7 +337,8 @@ class TestPrep : public QObject {
     }
     std::string newer = labels;
     newer.replace(newer.find("\"version\": 1"), 12, "\"version\": 9");
-    QVERIFY_THROWS_EXCEPTION(VersionError, MaskTopology::parse(mesh, "obj", newer, "m.obj", "m.json"));
+    QVERIFY_THROWS_EXCEPTION(VersionError,
+                             MaskTopology::parse(mesh, "obj", newer, "m.obj", "m.json"));
   }
 
   // The pipeline on an analytic scan: registration recovers the image similarity, the
@@ -351,7 +357,8 @@ class TestPrep : public QObject {
     QVERIFY((r.scan_from_image.rotation - truth.rotation).norm() < 1e-9);
     QVERIFY((r.scan_from_image.translation - truth.translation).norm() < 1e-6);
     double worst = 0;
-    for (int i = 0; i < ibug::kCount; ++i) worst = std::max(worst, (r.landmarks[i] - f.ibug3[i]).norm());
+    for (int i = 0; i < ibug::kCount; ++i)
+      worst = std::max(worst, (r.landmarks[i] - f.ibug3[i]).norm());
     QVERIFY2(worst < 0.5, qPrintable(QString("worst 3D landmark error %1 mm").arg(worst)));
     QVERIFY(r.holesInHull > 50);  // the cheek disc and dropouts
     QCOMPARE(r.holesFilled, r.holesInHull);
@@ -390,7 +397,8 @@ class TestPrep : public QObject {
     QCOMPARE(back.id.stem(), r.id.stem());
     QCOMPARE(back.className, std::string("E_HAPPY"));
     QCOMPARE(back.mask.size(), r.mask.size());
-    for (std::size_t i = 0; i < r.mask.size(); ++i) QCOMPARE(back.maskRegistered[i], r.maskRegistered[i]);
+    for (std::size_t i = 0; i < r.mask.size(); ++i)
+      QCOMPARE(back.maskRegistered[i], r.maskRegistered[i]);
     QCOMPARE(back.contour.size(), r.contour.size());
     QCOMPARE(back.mask_from_scan.scale, r.mask_from_scan.scale);
     QCOMPARE(back.holesFilled, r.holesFilled);
@@ -414,10 +422,13 @@ class TestPrep : public QObject {
       analytic::writeScan(db, ScanId::parse(stem), f);
     const WorkFolder work(tmp.filePath("work").toStdString());
     auto cancel = std::make_shared<std::atomic<bool>>(false);
-    const Progress progress([&](double fraction, const std::string&) {
-      if (fraction >= 0.5) cancel->store(true);  // the user presses Ctrl-C after two scans
-    }, cancel);
-    QVERIFY_THROWS_EXCEPTION(Cancelled, preprocessDatabase(listScans(db), work, Preprocessor(), {}, 1, progress));
+    const Progress progress(
+        [&](double fraction, const std::string&) {
+          if (fraction >= 0.5) cancel->store(true);  // the user presses Ctrl-C after two scans
+        },
+        cancel);
+    QVERIFY_THROWS_EXCEPTION(
+        Cancelled, preprocessDatabase(listScans(db), work, Preprocessor(), {}, 1, progress));
     const auto summary = nlohmann::json::parse(readTextFile(work.summaryFile()));
     QVERIFY(summary["cancelled"].get<bool>());
     QCOMPARE(summary["counts"]["accepted"].get<int>(), 2);

@@ -31,7 +31,8 @@ class TestPrepSynth : public QObject {
     so.ptsNoise = 0.0;  // a perfect tracker: what is left is prep's own error
     generateDatabase(db, so);
     const ScanListing listing = listScans(db);
-    const PrepSummary summary = preprocessDatabase(listing, WorkFolder(work), Preprocessor(), {}, 2);
+    const PrepSummary summary =
+        preprocessDatabase(listing, WorkFolder(work), Preprocessor(), {}, 2);
     QCOMPARE(summary.count(PrepItem::Outcome::Failed), 0);
     QVERIFY(!summary.skipped.empty());  // YR and O scans are listed and skipped
     const int accepted = summary.count(PrepItem::Outcome::Accepted);
@@ -49,8 +50,8 @@ class TestPrepSynth : public QObject {
       QVERIFY(std::isfinite(r.registrationRms) && r.registrationRms < 3.0);
       registrationRms.push_back(r.registrationRms);
       if (r.status != ScanStatus::Accepted) continue;
-      const auto truth = nlohmann::json::parse(
-          readTextFile(scanPathStem(db, id).string() + ".truth.json"));
+      const auto truth =
+          nlohmann::json::parse(readTextFile(scanPathStem(db, id).string() + ".truth.json"));
       for (int i = 0; i < ibug::kCount; ++i) {
         const auto& t = truth["landmarks"][i];
         errors.push_back((r.landmarks[i] - Point3(t[0], t[1], t[2])).norm());
@@ -83,16 +84,19 @@ class TestPrepSynth : public QObject {
             out = out || !band;
           }
         QVERIFY2(in && out, qPrintable(QString("%1: contour point (%2, %3) is not on the band edge")
-                                           .arg(item.scan.c_str()).arg(p.x()).arg(p.y())));
+                                           .arg(item.scan.c_str())
+                                           .arg(p.x())
+                                           .arg(p.y())));
       }
       ++contourChecked;
     }
     QVERIFY(contourChecked > 0);
     const double median = percentile(errors, 0.5), p95 = percentile(errors, 0.95);
-    qInfo("3D landmark error vs truth (%zu points of %d accepted scans): median %.3f mm, "
-          "95th percentile %.3f mm, max %.3f mm; registration rms median %.3f mm",
-          errors.size(), accepted, median, p95, percentile(errors, 1.0),
-          percentile(registrationRms, 0.5));
+    qInfo(
+        "3D landmark error vs truth (%zu points of %d accepted scans): median %.3f mm, "
+        "95th percentile %.3f mm, max %.3f mm; registration rms median %.3f mm",
+        errors.size(), accepted, median, p95, percentile(errors, 1.0),
+        percentile(registrationRms, 0.5));
     QVERIFY2(median < 1.0, qPrintable(QString("median error %1 mm").arg(median)));
     QVERIFY2(p95 < 2.5, qPrintable(QString("95th percentile %1 mm").arg(p95)));
     // The summary reports the residuals of every accepted scan.

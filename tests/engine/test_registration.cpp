@@ -90,14 +90,16 @@ class TestRegistration : public QObject {
       const Eigen::VectorXd f2 = componentFeatures(c, frameExpr, frameNeutral);
       const double maxDiff = (f2 - f3).cwiseAbs().maxCoeff();
       const double relative = rms(f2 - f3) / std::max(rms(f3), 1e-9);
-      qInfo("%s %-10s |f| rms %.2f mm, difference max %.3f mm, rms %.3f of |f|",
-            qPrintable(scan), c.name.c_str(), rms(f3), maxDiff, relative);
-      QVERIFY2(maxDiff < kMaxElement,
-               qPrintable(QString("%1: element differs by %2 mm").arg(c.name.c_str()).arg(maxDiff)));
+      qInfo("%s %-10s |f| rms %.2f mm, difference max %.3f mm, rms %.3f of |f|", qPrintable(scan),
+            c.name.c_str(), rms(f3), maxDiff, relative);
+      QVERIFY2(
+          maxDiff < kMaxElement,
+          qPrintable(QString("%1: element differs by %2 mm").arg(c.name.c_str()).arg(maxDiff)));
       // The relative bound only means something where the class moves the component.
       if (rms(f3) > 1.0)
-        QVERIFY2(relative < kMaxRelative,
-                 qPrintable(QString("%1: relative difference %2").arg(c.name.c_str()).arg(relative)));
+        QVERIFY2(
+            relative < kMaxRelative,
+            qPrintable(QString("%1: relative difference %2").arg(c.name.c_str()).arg(relative)));
     }
   }
 
@@ -124,8 +126,8 @@ class TestRegistration : public QObject {
     };
     const Component& mouth = component(ComponentId::Mouth);
     const Eigen::VectorXd f3 = componentFeatures(mouth, trainExpr, trainNeutral);
-    const Eigen::VectorXd wrong =
-        componentFeatures(mouth, registerOn(exprScan.pts, {48, 54, 8}), registerOn(neutralScan.pts, {48, 54, 8}));
+    const Eigen::VectorXd wrong = componentFeatures(mouth, registerOn(exprScan.pts, {48, 54, 8}),
+                                                    registerOn(neutralScan.pts, {48, 54, 8}));
     const double off = (wrong - f3).cwiseAbs().maxCoeff();
     QVERIFY2(off > 3 * kMaxElement, qPrintable(QString("only %1 mm apart").arg(off)));
   }

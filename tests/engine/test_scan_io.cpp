@@ -4,17 +4,17 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/core/pts.h"
 #include "persona/scan/bosphorus.h"
 #include "support/test_support.h"
-#include <set>
 
 using namespace persona;
-using persona::test::TempDir;
 using persona::test::expectError;
+using persona::test::TempDir;
 
 namespace {
 template <typename T>
@@ -99,12 +99,30 @@ class TestScanIo : public QObject {
     std::string b = handMadeBnt();
     const std::size_t header = 18 + std::string("bs042_N_N_0.png").size();
     switch (kind) {
-      case 0: b.resize(b.size() - 12); break;
-      case 1: b.resize(7); break;
-      case 2: { const std::uint32_t n = 31; std::memcpy(&b[header - 4], &n, 4); break; }
-      case 3: { const double nan = std::nan(""); std::memcpy(&b[header + 8 * 6 + 8 * 4], &nan, 8); break; }
-      case 4: b += "xx"; break;
-      case 5: { const std::uint16_t z = 0; std::memcpy(&b[0], &z, 2); break; }
+      case 0:
+        b.resize(b.size() - 12);
+        break;
+      case 1:
+        b.resize(7);
+        break;
+      case 2: {
+        const std::uint32_t n = 31;
+        std::memcpy(&b[header - 4], &n, 4);
+        break;
+      }
+      case 3: {
+        const double nan = std::nan("");
+        std::memcpy(&b[header + 8 * 6 + 8 * 4], &nan, 8);
+        break;
+      }
+      case 4:
+        b += "xx";
+        break;
+      case 5: {
+        const std::uint16_t z = 0;
+        std::memcpy(&b[0], &z, 2);
+        break;
+      }
     }
     TempDir dir;
     const auto file = dir.path / "bs001_N_N_0.bnt";
@@ -135,13 +153,14 @@ class TestScanIo : public QObject {
     QTest::newRow("unknown label")
         << "# 2D Landmark File\n\n1 landmarks\n\nLabels:\nLeft ear\n\n2D Image coordinates:\n1 2\n"
         << "a.lm:6: label: unknown landmark label 'Left ear'";
-    QTest::newRow("text in number")
-        << "# 2D Landmark File\n\n1 landmarks\n\nLabels:\nNose tip\n\n2D Image coordinates:\n1 abc\n"
-        << "a.lm:9: Nose tip: not a number: 'abc'";
-    QTest::newRow("truncated")
-        << "# 2D Landmark File\n\n2 landmarks\n\nLabels:\nNose tip\nChin middle\n\n2D Image coordinates:\n1 2\n"
-        << "truncated: expected coordinates";
-    QTest::newRow("not a landmark file") << "hello\n" << "expected '# 2D Landmark File'";
+    QTest::newRow("text in number") << "# 2D Landmark File\n\n1 landmarks\n\nLabels:\nNose "
+                                       "tip\n\n2D Image coordinates:\n1 abc\n"
+                                    << "a.lm:9: Nose tip: not a number: 'abc'";
+    QTest::newRow("truncated") << "# 2D Landmark File\n\n2 landmarks\n\nLabels:\nNose tip\nChin "
+                                  "middle\n\n2D Image coordinates:\n1 2\n"
+                               << "truncated: expected coordinates";
+    QTest::newRow("not a landmark file") << "hello\n"
+                                         << "expected '# 2D Landmark File'";
   }
   void badLandmarkFiles() {
     QFETCH(QString, text);
@@ -210,8 +229,7 @@ class TestScanIo : public QObject {
     expectError([&] { parsePts(short67, "s.pts"); }, "s.pts: n_points: has 67 points, expected 68");
     expectError([&] { parsePts("version: 1\nn_points: 1\n{\nnan 2\n}\n", "n.pts", 1); },
                 "n.pts:4: point 0: coordinate is not finite");
-    expectError([&] { parsePts("version: 1\nn_points: 2\n{\n1 2\n", "t.pts", 2); },
-                "missing '}'");
+    expectError([&] { parsePts("version: 1\nn_points: 2\n{\n1 2\n", "t.pts", 2); }, "missing '}'");
   }
 };
 

@@ -66,12 +66,15 @@ class TestSynth : public QObject {
       if (std::hypot(s.grid.x[k] - p.x(), s.grid.y[k] - p.y()) > 0.7) continue;  // a hole there
       ++checked;
       // The landmark lies on the scanned surface…
-      QVERIFY2(std::abs(s.grid.z[k] - p.z()) < 1.5,
-               qPrintable(QString("iBUG %1: z %2 vs surface %3").arg(i).arg(p.z()).arg(s.grid.z[k])));
+      QVERIFY2(
+          std::abs(s.grid.z[k] - p.z()) < 1.5,
+          qPrintable(QString("iBUG %1: z %2 vs surface %3").arg(i).arg(p.z()).arg(s.grid.z[k])));
       // …and the cell's U, V point at the landmark's pixel in the photo.
       const Point2 uv(s.grid.u[k] * s.image.width, s.grid.v[k] * s.image.height);
-      QVERIFY2((uv - s.truthImage[i]).norm() < 3.0,
-               qPrintable(QString("iBUG %1: UV pixel off by %2").arg(i).arg((uv - s.truthImage[i]).norm())));
+      QVERIFY2(
+          (uv - s.truthImage[i]).norm() < 3.0,
+          qPrintable(
+              QString("iBUG %1: UV pixel off by %2").arg(i).arg((uv - s.truthImage[i]).norm())));
     }
     QVERIFY(checked > 50);
     // The tracker's points are the truth plus noise of about --pts-noise px.
@@ -110,23 +113,40 @@ class TestSynth : public QObject {
     QTest::addColumn<QString>("cls");
     QTest::addColumn<QString>("measure");
     QTest::addColumn<double>("minChange");
-    QTest::newRow("12 corners up") << "LFAU_12_0" << "corner_y" << 3.0;
-    QTest::newRow("12 corners out") << "LFAU_12_0" << "mouth_width" << 3.0;
-    QTest::newRow("12L left only") << "LFAU_12L_0" << "corner_asymmetry" << 3.0;
-    QTest::newRow("12R right only") << "LFAU_12R_0" << "corner_asymmetry" << -1e9;
-    QTest::newRow("15 corners down") << "LFAU_15_0" << "corner_y_down" << 2.5;
-    QTest::newRow("18 narrows") << "LFAU_18_0" << "mouth_narrowing" << 5.0;
-    QTest::newRow("18 protrudes") << "LFAU_18_0" << "lips_z" << 3.0;
-    QTest::newRow("28 sucks in") << "LFAU_28_0" << "lips_z_back" << 3.0;
-    QTest::newRow("34 puffs cheeks") << "LFAU_34_0" << "cheek_z" << 4.0;
-    QTest::newRow("26 drops jaw") << "LFAU_26_0" << "jaw_drop" << 7.0;
-    QTest::newRow("27 drops jaw more") << "LFAU_27_0" << "jaw_drop" << 16.0;
-    QTest::newRow("1 inner brows up") << "UFAU_1_0" << "inner_brow_y" << 3.0;
-    QTest::newRow("2 outer brows up") << "UFAU_2_0" << "outer_brow_y" << 3.0;
-    QTest::newRow("4 brows down") << "UFAU_4_0" << "inner_brow_down" << 2.0;
-    QTest::newRow("4 brows together") << "UFAU_4_0" << "brows_together" << 2.0;
-    QTest::newRow("43 closes eyes") << "UFAU_43_0" << "eye_closing" << 5.0;
-    QTest::newRow("surprise opens mouth") << "E_SURPRISE_0" << "jaw_drop" << 6.0;
+    QTest::newRow("12 corners up") << "LFAU_12_0"
+                                   << "corner_y" << 3.0;
+    QTest::newRow("12 corners out") << "LFAU_12_0"
+                                    << "mouth_width" << 3.0;
+    QTest::newRow("12L left only") << "LFAU_12L_0"
+                                   << "corner_asymmetry" << 3.0;
+    QTest::newRow("12R right only") << "LFAU_12R_0"
+                                    << "corner_asymmetry" << -1e9;
+    QTest::newRow("15 corners down") << "LFAU_15_0"
+                                     << "corner_y_down" << 2.5;
+    QTest::newRow("18 narrows") << "LFAU_18_0"
+                                << "mouth_narrowing" << 5.0;
+    QTest::newRow("18 protrudes") << "LFAU_18_0"
+                                  << "lips_z" << 3.0;
+    QTest::newRow("28 sucks in") << "LFAU_28_0"
+                                 << "lips_z_back" << 3.0;
+    QTest::newRow("34 puffs cheeks") << "LFAU_34_0"
+                                     << "cheek_z" << 4.0;
+    QTest::newRow("26 drops jaw") << "LFAU_26_0"
+                                  << "jaw_drop" << 7.0;
+    QTest::newRow("27 drops jaw more") << "LFAU_27_0"
+                                       << "jaw_drop" << 16.0;
+    QTest::newRow("1 inner brows up") << "UFAU_1_0"
+                                      << "inner_brow_y" << 3.0;
+    QTest::newRow("2 outer brows up") << "UFAU_2_0"
+                                      << "outer_brow_y" << 3.0;
+    QTest::newRow("4 brows down") << "UFAU_4_0"
+                                  << "inner_brow_down" << 2.0;
+    QTest::newRow("4 brows together") << "UFAU_4_0"
+                                      << "brows_together" << 2.0;
+    QTest::newRow("43 closes eyes") << "UFAU_43_0"
+                                    << "eye_closing" << 5.0;
+    QTest::newRow("surprise opens mouth") << "E_SURPRISE_0"
+                                          << "jaw_drop" << 6.0;
   }
   void expressionsFollowFacs() {
     QFETCH(QString, cls);
@@ -157,8 +177,10 @@ class TestSynth : public QObject {
         QVERIFY2(change < -3.0, qPrintable(QString("subject %1: %2").arg(subject).arg(change)));
         continue;
       }
-      QVERIFY2(change > minChange,
-               qPrintable(QString("subject %1 %2 %3: change %4").arg(subject).arg(cls, measure).arg(change)));
+      QVERIFY2(
+          change > minChange,
+          qPrintable(
+              QString("subject %1 %2 %3: change %4").arg(subject).arg(cls, measure).arg(change)));
     }
   }
 

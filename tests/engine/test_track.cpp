@@ -24,7 +24,8 @@ const fs::path kData = fs::path(PERSONA_TEST_DATA) / "track";
 
 Points2 line68(double x0, double y0, double dx, double dy) {
   Points2 p;
-  for (int i = 0; i < 68; ++i) p.emplace_back(x0 + dx * i + 3 * std::sin(i), y0 + dy * i + 2 * std::cos(i));
+  for (int i = 0; i < 68; ++i)
+    p.emplace_back(x0 + dx * i + 3 * std::sin(i), y0 + dy * i + 2 * std::cos(i));
   return p;
 }
 
@@ -122,7 +123,9 @@ class TestTrack : public QObject {
       QVERIFY(QString(e.what()).contains("newer"));
     }
     QVERIFY(version);
-    QVERIFY(message([&] { parseTrack(text.substr(0, text.size() / 2), "cut.json"); }).contains("cut.json"));
+    QVERIFY(message([&] {
+              parseTrack(text.substr(0, text.size() / 2), "cut.json");
+            }).contains("cut.json"));
     std::string wrong = text;
     const auto p = wrong.find("\"points\":[");
     wrong.insert(p + 10, "1,2,");  // 69 points
@@ -168,12 +171,15 @@ class TestTrack : public QObject {
   void openFaceErrorsNameLineAndColumn_data() {
     QTest::addColumn<QString>("file");
     QTest::addColumn<QStringList>("mentions");
-    QTest::newRow("missing column") << "openface_missing_column.csv"
-                                    << QStringList{"openface_missing_column.csv:1:", "'y_5'", "missing"};
-    QTest::newRow("text in number") << "openface_text_in_number.csv"
-                                    << QStringList{"openface_text_in_number.csv:4:", "column 20 'x_3'", "abc"};
-    QTest::newRow("wrong point count") << "openface_wrong_point_count.csv"
-                                       << QStringList{"openface_wrong_point_count.csv:1:", "66", "68"};
+    QTest::newRow("missing column")
+        << "openface_missing_column.csv"
+        << QStringList{"openface_missing_column.csv:1:", "'y_5'", "missing"};
+    QTest::newRow("text in number")
+        << "openface_text_in_number.csv"
+        << QStringList{"openface_text_in_number.csv:4:", "column 20 'x_3'", "abc"};
+    QTest::newRow("wrong point count")
+        << "openface_wrong_point_count.csv"
+        << QStringList{"openface_wrong_point_count.csv:1:", "66", "68"};
   }
   void openFaceErrorsNameLineAndColumn() {
     QFETCH(QString, file);
@@ -222,10 +228,12 @@ class TestTrack : public QObject {
     QCOMPARE(mediapipeToIbug().size(), std::size_t(68));
     QVERIFY(std::abs(fr[1].time - 1 / 30.0) < 1e-4);
     const QString m = message([&] { importMediaPipe(kData / "mediapipe_wrong_point_count.json"); });
-    QVERIFY2(m.contains("mediapipe_wrong_point_count.json") && m.contains("478") && m.contains("400"),
-             qPrintable(m));
+    QVERIFY2(
+        m.contains("mediapipe_wrong_point_count.json") && m.contains("478") && m.contains("400"),
+        qPrintable(m));
     const Track sized = importMediaPipe(kData / "mediapipe.json", ImportOptions{0, 1000, 500});
-    QVERIFY(std::abs(sized.faces[0].frames[0].points[ibug::kChin].x() - 152) < 1e-6);  // 0.152 * 1000
+    QVERIFY(std::abs(sized.faces[0].frames[0].points[ibug::kChin].x() - 152) <
+            1e-6);  // 0.152 * 1000
     const QString noSize = message([&] { parseMediaPipe(R"({"frames": []})", "nosize.json"); });
     QVERIFY2(noSize.contains("width"), qPrintable(noSize));
   }
@@ -281,7 +289,8 @@ class TestTrack : public QObject {
       fr.success = i != 40;
       fr.confidence = 1;
       if (fr.success)
-        for (const auto& p : base) fr.points.push_back(p + Point2(normal(rng, 0, 1.5), normal(rng, 0, 1.5)));
+        for (const auto& p : base)
+          fr.points.push_back(p + Point2(normal(rng, 0, 1.5), normal(rng, 0, 1.5)));
       f.frames.push_back(fr);
     }
     t.faces.push_back(f);
@@ -326,7 +335,8 @@ class TestTrack : public QObject {
     img.rgb.assign(640 * 480 * 3, 0);
     drawTrackFrame(img, t, 1);  // frame 1 failed: nothing but the frame number
     const auto at = [&](const Point2& p) {
-      const auto* px = img.pixel(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+      const auto* px =
+          img.pixel(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
       return px[0] + px[1] + px[2];
     };
     const Points2& p = t.faces[0].frames[0].points;
@@ -386,7 +396,7 @@ class TestTrack : public QObject {
     const Track t = trackFrames(frames, plugin, o, {}, &stats);
     QVERIFY2(stats.error.empty(), stats.error.c_str());
     QCOMPARE(stats.frames, 12);
-    QCOMPARE(stats.detectCalls, 3);  // frames 0, 5, 10
+    QCOMPARE(stats.detectCalls, 3);        // frames 0, 5, 10
     QCOMPARE(stats.landmarkCalls, 9 + 3);  // 9 followed frames + a refinement after each detection
     QCOMPARE(t.faces.size(), std::size_t(1));
     QCOMPARE(t.faces[0].successCount(), 12);
@@ -397,7 +407,11 @@ class TestTrack : public QObject {
     const Box d = Box::around(t.faces[0].frames[0].points);
     const Box f = Box::around(t.faces[0].frames[4].points);
     QVERIFY2(std::abs(d.center().x() - f.center().x()) < 2 && std::abs(d.width - f.width) < 3,
-             qPrintable(QString("%1 %2 / %3 %4").arg(d.center().x()).arg(d.width).arg(f.center().x()).arg(f.width)));
+             qPrintable(QString("%1 %2 / %3 %4")
+                            .arg(d.center().x())
+                            .arg(d.width)
+                            .arg(f.center().x())
+                            .arg(f.width)));
   }
 
   void faceChoiceIsTrackerIndependent_data() {
@@ -478,7 +492,8 @@ class TestTrack : public QObject {
     test::writeFakePlugin(dir.path(), "fake-" + mode, mode, 3);
     PluginProcessOptions po;
     po.frameTimeout = 0.5;
-    TrackerProcess plugin(findPlugin(("fake-" + mode).toStdString(), {dir.path().toStdString()}), po);
+    TrackerProcess plugin(findPlugin(("fake-" + mode).toStdString(), {dir.path().toStdString()}),
+                          po);
     GreyFrames frames(8);
     TrackOptions o;
     o.every = mode == "wrong-count" ? 1 : 10;  // wrong-count misbehaves on a detect request

@@ -1,10 +1,11 @@
 // The studio workspace store: edits, undo/redo, corrections for `persona prep`, and
 // durability when the writing process is killed.
+#include <sqlite3.h>
+
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <cstdio>
-#include <sqlite3.h>
 #include <iostream>
 
 #include "persona/core/error.h"
@@ -40,9 +41,15 @@ int crashChild(const char* file) {
     const std::string scan = "bs" + std::to_string(100 + k % 7) + "_N_N_0";
     std::int64_t id = 0;
     switch (k % 4) {
-      case 0: id = ws.moveLandmark(scan, k % 68, pointFor(k), pointFor(k - 1), pointFor(0)); break;
-      case 1: id = ws.moveContourPoint(scan, k % 16, pointFor(k), std::nullopt, pointFor(1)); break;
-      case 2: id = ws.decide(scan, k % 8 != 2, k % 8 == 2 ? "blurred " + std::to_string(k) : ""); break;
+      case 0:
+        id = ws.moveLandmark(scan, k % 68, pointFor(k), pointFor(k - 1), pointFor(0));
+        break;
+      case 1:
+        id = ws.moveContourPoint(scan, k % 16, pointFor(k), std::nullopt, pointFor(1));
+        break;
+      case 2:
+        id = ws.decide(scan, k % 8 != 2, k % 8 == 2 ? "blurred " + std::to_string(k) : "");
+        break;
       default: {
         if (k % 12 == 3) {
           auto u = ws.undo();
@@ -111,7 +118,8 @@ class TestWorkspace : public QObject {
     QCOMPARE(e->value, second);
     QCOMPARE(ws.review("bs001_N_N_0").landmarks.at(30), second);
     QVERIFY_THROWS_EXCEPTION(InvalidArgument, ws.moveLandmark("bs001_N_N_0", 68, first, {}, {}));
-    QVERIFY_THROWS_EXCEPTION(InvalidArgument, ws.moveContourPoint("bs001_N_N_0", 16, first, {}, {}));
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument,
+                             ws.moveContourPoint("bs001_N_N_0", 16, first, {}, {}));
     QVERIFY_THROWS_EXCEPTION(InvalidArgument, ws.decide("bs001_N_N_0", false, ""));
   }
 
@@ -177,9 +185,9 @@ class TestWorkspace : public QObject {
     ws.decide("bs002_N_N_0", false, "hair over the forehead");
     ws.decide("bs002_N_N_0", true);  // changed her mind
     ws.decide("bs003_N_N_0", false, "eyes closed");
-    ws.addNote("bs004_N_N_0", "looks fine");                 // a note is not a correction
+    ws.addNote("bs004_N_N_0", "looks fine");  // a note is not a correction
     ws.moveLandmark("bs005_N_N_0", 1, Point3(0, 0, 0), {}, {});
-    ws.resetToAutomatic("bs005_N_N_0");                      // nothing left to apply
+    ws.resetToAutomatic("bs005_N_N_0");  // nothing left to apply
     const Corrections c = ws.corrections();
     QCOMPARE(c.size(), std::size_t(3));
     const auto& one = c.at("bs001_N_N_0");
@@ -219,8 +227,10 @@ class TestWorkspace : public QObject {
       while ((nl = pending.indexOf('\n')) >= 0) {
         const auto line = QString::fromUtf8(pending.left(nl)).split(' ');
         pending.remove(0, nl + 1);
-        if (line[0] == "edit") committed[line[1].toLongLong()] = line[2].toInt();
-        else if (line[1].toLongLong() > 0) undone.push_back(line[1].toLongLong());
+        if (line[0] == "edit")
+          committed[line[1].toLongLong()] = line[2].toInt();
+        else if (line[1].toLongLong() > 0)
+          undone.push_back(line[1].toLongLong());
       }
     }
     child.kill();  // SIGKILL, in the middle of whatever it was doing
@@ -232,7 +242,8 @@ class TestWorkspace : public QObject {
     for (const auto& [id, k] : committed) {
       const auto e = ws.edit(id);
       QVERIFY2(e, qPrintable(QString("committed edit %1 lost").arg(id)));
-      if (e->kind == EditKind::Landmark || e->kind == EditKind::Contour) QCOMPARE(e->value, pointFor(k));
+      if (e->kind == EditKind::Landmark || e->kind == EditKind::Contour)
+        QCOMPARE(e->value, pointFor(k));
       QCOMPARE(e->author, std::string("child"));
     }
     for (auto id : undone) QVERIFY(ws.edit(id)->state != EditState::Active);

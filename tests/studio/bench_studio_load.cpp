@@ -41,8 +41,7 @@ int main(int argc, char** argv) {
   auto* s = w.session();
   QSignalSpy rows(s, &studio::ReviewSession::rowsChanged);
   if (!w.createWorkspace(QString::fromStdString((root / "bench.persona-ws").string()),
-                         QString::fromStdString((root / "db").string()),
-                         QString()) ||
+                         QString::fromStdString((root / "db").string()), QString()) ||
       !rows.wait(30000) || s->rows().empty()) {
     std::fprintf(stderr, "bench_studio_load: could not open the benchmark database\n");
     return 3;
@@ -56,21 +55,24 @@ int main(int argc, char** argv) {
     t.start();
     const auto v = persona::loadScanView(files, {});
     engineBest = std::min(engineBest, t.nsecsElapsed() / 1e6);
-    if (k == 0) std::printf("scan %s: %zu grid cells, %zu surface points, %zu holes\n", files.id.stem().c_str(),
-                            v.grid.size(), v.valid.size(), v.holes.size());
+    if (k == 0)
+      std::printf("scan %s: %zu grid cells, %zu surface points, %zu holes\n",
+                  files.id.stem().c_str(), v.grid.size(), v.valid.size(), v.holes.size());
   }
   std::vector<double> shown;
   for (int row = 0; row < std::min(12, static_cast<int>(s->rows().size())); ++row) {
     QElapsedTimer t;
     t.start();
     s->selectScan(row);
-    w.sceneView()->renderImage();  // renders the new frame synchronously
+    w.sceneView()->renderImage();   // renders the new frame synchronously
     QApplication::processEvents();  // photo view and panels repaint
     shown.push_back(t.nsecsElapsed() / 1e6);
   }
   std::sort(shown.begin(), shown.end());
   std::printf("engine loadScanView: %.1f ms (best of 3)\n", engineBest);
-  std::printf("select scan to first frame shown: median %.1f ms, worst %.1f ms over %zu scans (goal < 500 ms)\n",
-              shown[shown.size() / 2], shown.back(), shown.size());
+  std::printf(
+      "select scan to first frame shown: median %.1f ms, worst %.1f ms over %zu scans (goal < 500 "
+      "ms)\n",
+      shown[shown.size() / 2], shown.back(), shown.size());
   return 0;
 }

@@ -8,13 +8,12 @@
 // its own workspace file; a slot that needs earlier edits makes them with the same helpers
 // the slots that test those edits use.
 #include <QAction>
-#include <QDockWidget>
-#include <QProcess>
-#include <QThread>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDockWidget>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QProcess>
 #include <QPushButton>
 #include <QScreen>
 #include <QSettings>
@@ -24,6 +23,7 @@
 #include <QTableView>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QThread>
 #include <QUndoStack>
 #include <QtTest>
 #include <memory>
@@ -33,8 +33,8 @@
 #include "main_window.h"
 #include "persona/mask/mask_topology.h"
 #include "persona/prep/work_folder.h"
-#include "persona/scan/contour.h"
 #include "persona/scan/bosphorus.h"
+#include "persona/scan/contour.h"
 #include "persona/synth/generator.h"
 #include "persona/workspace/workspace.h"
 #include "photo_view.h"
@@ -57,8 +57,10 @@ constexpr QRgb kBackground = qRgb(33, 35, 43);  // the 3D view's background (0.1
 // the fraction of pixels differing by more than 48 in some channel.
 std::pair<double, double> difference(const QImage& a, const QImage& b) {
   const QSize size(240, 200);
-  const QImage x = a.scaled(size, Qt::IgnoreAspectRatio, Qt::SmoothTransformation).convertToFormat(QImage::Format_RGB888);
-  const QImage y = b.scaled(size, Qt::IgnoreAspectRatio, Qt::SmoothTransformation).convertToFormat(QImage::Format_RGB888);
+  const QImage x = a.scaled(size, Qt::IgnoreAspectRatio, Qt::SmoothTransformation)
+                       .convertToFormat(QImage::Format_RGB888);
+  const QImage y = b.scaled(size, Qt::IgnoreAspectRatio, Qt::SmoothTransformation)
+                       .convertToFormat(QImage::Format_RGB888);
   double sum = 0;
   int bad = 0;
   for (int r = 0; r < size.height(); ++r) {
@@ -86,7 +88,8 @@ std::pair<double, int> content(const QImage& img) {
     for (int x = 0; x < img.width(); x += 2) {
       const QRgb c = img.pixel(x, y);
       if (std::abs(qRed(c) - qRed(kBackground)) + std::abs(qGreen(c) - qGreen(kBackground)) +
-              std::abs(qBlue(c) - qBlue(kBackground)) > 24)
+              std::abs(qBlue(c) - qBlue(kBackground)) >
+          24)
         ++fg;
       colours.insert(c & 0xF0F0F0);
     }
@@ -122,7 +125,9 @@ class TestStudio : public QObject {
     if (!QTest::qWaitForWindowActive(w.get())) return nullptr;
     return w;
   }
-  int rowOf(const std::string& stem) const { return w_->session()->rowOf(QString::fromStdString(stem)); }
+  int rowOf(const std::string& stem) const {
+    return w_->session()->rowOf(QString::fromStdString(stem));
+  }
   QPoint viewportPos(PointRef p) const {
     const auto px = w_->photoView()->pointPixel(p);
     return px ? w_->photoView()->mapFromScene(*px) : QPoint(-1, -1);
@@ -165,7 +170,8 @@ class TestStudio : public QObject {
     QCOMPARE(points.count(), 1);
 
     // Stored in the workspace, snapped to the surface cell under the pointer.
-    const auto expected = w_->session()->scan()->snapPixel({photo->mapToScene(to).x(), photo->mapToScene(to).y()});
+    const auto expected =
+        w_->session()->scan()->snapPixel({photo->mapToScene(to).x(), photo->mapToScene(to).y()});
     QVERIFY(expected);
     const auto review = w_->session()->currentReview();
     QVERIFY(review.landmarks.count(30));
@@ -177,7 +183,8 @@ class TestStudio : public QObject {
     QVERIFY(scan->landmarks[30] != scan->automaticLandmarks[30]);
     // The marker sits on the snapped cell, near where it was dropped.
     const QPoint now = viewportPos(nose);
-    QVERIFY2((now - to).manhattanLength() < 12, qPrintable(QString("marker at %1,%2").arg(now.x()).arg(now.y())));
+    QVERIFY2((now - to).manhattanLength() < 12,
+             qPrintable(QString("marker at %1,%2").arg(now.x()).arg(now.y())));
     QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Corrected);
     movedNose_ = *expected;
   }
@@ -203,7 +210,8 @@ class TestStudio : public QObject {
 
   // Selects the chin in the photo and Ctrl+clicks the middle of the 3D view.
   void pickChin() {
-    QTest::mouseClick(w_->photoView()->viewport(), Qt::LeftButton, {}, viewportPos({PointKind::Landmark, 8}));
+    QTest::mouseClick(w_->photoView()->viewport(), Qt::LeftButton, {},
+                      viewportPos({PointKind::Landmark, 8}));
     QCOMPARE(w_->session()->selectedPoint(), (PointRef{PointKind::Landmark, 8}));
     QWidget* vtk = w_->sceneView()->renderWidget();
     QTest::mouseClick(vtk, Qt::LeftButton, Qt::ControlModifier, vtk->rect().center());
@@ -211,7 +219,8 @@ class TestStudio : public QObject {
     QVERIFY(review.landmarks.count(8));
     const auto p = review.landmarks.at(8);
     // The view is frontal on the face: the centre is near the middle of the face.
-    QVERIFY2(std::abs(p.x()) < 25 && std::abs(p.y()) < 30, qPrintable(QString("%1 %2").arg(p.x()).arg(p.y())));
+    QVERIFY2(std::abs(p.x()) < 25 && std::abs(p.y()) < 30,
+             qPrintable(QString("%1 %2").arg(p.x()).arg(p.y())));
     const auto cell = w_->session()->scan()->nearestToXY(p.head<2>());
     QCOMPARE(w_->session()->scan()->cellPoint(*cell), p);  // a surface point
   }
@@ -262,7 +271,8 @@ class TestStudio : public QObject {
     stems_ = tiny::write(root_ / "db", root_ / "work");
     QCOMPARE(stems_.size(), std::size_t(6));
     // A scan the browser must leave out (a head rotation) and a stray file.
-    std::filesystem::copy_file(root_ / "db/bs001/bs001_N_N_0.bnt", root_ / "db/bs001/bs001_YR_R10_0.bnt");
+    std::filesystem::copy_file(root_ / "db/bs001/bs001_N_N_0.bnt",
+                               root_ / "db/bs001/bs001_YR_R10_0.bnt");
   }
 
   void init() {
@@ -270,7 +280,8 @@ class TestStudio : public QObject {
     case_ = std::make_unique<QTemporaryDir>();
     QVERIFY(case_->isValid());
     const std::filesystem::path dir = case_->path().toStdString();
-    std::filesystem::copy(pristineWork_.toStdString(), dir / "work", std::filesystem::copy_options::recursive);
+    std::filesystem::copy(pristineWork_.toStdString(), dir / "work",
+                          std::filesystem::copy_options::recursive);
     work_ = QString::fromStdString((dir / "work").string());
     ws_ = QString::fromStdString((dir / "review.persona-ws").string());
     w_ = makeWindow();
@@ -284,7 +295,8 @@ class TestStudio : public QObject {
   }
 
   void rejectsBadWorkspaceWithoutCrashing() {
-    const QString junk = QString::fromStdString((std::filesystem::path(case_->path().toStdString()) / "junk.persona-ws").string());
+    const QString junk = QString::fromStdString(
+        (std::filesystem::path(case_->path().toStdString()) / "junk.persona-ws").string());
     QFile f(junk);
     QVERIFY(f.open(QIODevice::WriteOnly));
     f.write(QByteArray(4096, 'x'));
@@ -295,7 +307,8 @@ class TestStudio : public QObject {
     QVERIFY(w_->logPanel()->toPlainText().contains("junk.persona-ws"));
     QVERIFY(!w_->session()->hasWorkspace());
     // A workspace whose database folder has gone: the load fails in the log, not a crash.
-    const QString gone = QString::fromStdString((std::filesystem::path(case_->path().toStdString()) / "gone.persona-ws").string());
+    const QString gone = QString::fromStdString(
+        (std::filesystem::path(case_->path().toStdString()) / "gone.persona-ws").string());
     QVERIFY(w_->createWorkspace(gone, QString::fromStdString((root_ / "no-such-db").string()), {}));
     QTRY_VERIFY(w_->logPanel()->errorCount() > before + 1);
     QVERIFY(w_->logPanel()->toPlainText().contains("no such scan database folder"));
@@ -355,11 +368,16 @@ class TestStudio : public QObject {
     QVERIFY2(fg > 0.15, qPrintable(QString("3D view nearly blank: %1 of pixels drawn").arg(fg)));
     QVERIFY2(colours > 40, qPrintable(QString("3D view has only %1 colours").arg(colours)));
     const QImage baseline(kBaseline);
-    QVERIFY2(!baseline.isNull(), qPrintable("no baseline " + kBaseline + "; the actual image is in " + kArtifacts));
+    QVERIFY2(!baseline.isNull(),
+             qPrintable("no baseline " + kBaseline + "; the actual image is in " + kArtifacts));
     const auto [mean, bad] = difference(img, baseline);
     QVERIFY2(mean < 8.0 && bad < 0.04,
-             qPrintable(QString("3D view differs from %1: mean %2, %3 of pixels; actual image in %4/scene_actual.png")
-                            .arg(kBaseline).arg(mean).arg(bad).arg(kArtifacts)));
+             qPrintable(QString("3D view differs from %1: mean %2, %3 of pixels; actual image in "
+                                "%4/scene_actual.png")
+                            .arg(kBaseline)
+                            .arg(mean)
+                            .arg(bad)
+                            .arg(kArtifacts)));
     // Screenshots for people use the normal layout.
     w_->sceneView()->renderWidget()->setMinimumSize(200, 200);
     w_->sceneView()->renderWidget()->setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX);
@@ -381,7 +399,8 @@ class TestStudio : public QObject {
     QCOMPARE(edits.size(), std::size_t(1));
     QCOMPARE(*edits[0].automatic, w_->session()->scan()->automaticLandmarks[30]);
     // A click without a drag only selects.
-    QTest::mouseClick(w_->photoView()->viewport(), Qt::LeftButton, {}, viewportPos({PointKind::Contour, 4}));
+    QTest::mouseClick(w_->photoView()->viewport(), Qt::LeftButton, {},
+                      viewportPos({PointKind::Contour, 4}));
     QCOMPARE(w_->session()->selectedPoint(), (PointRef{PointKind::Contour, 4}));
     QCOMPARE(w_->session()->workspace()->edits().size(), std::size_t(1));
   }
@@ -400,7 +419,8 @@ class TestStudio : public QObject {
     QCOMPARE(w_->session()->scan()->landmarks[30], w_->session()->scan()->automaticLandmarks[30]);
     QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Automatic);
     QVERIFY(w_->session()->workspace()->canRedo());
-    QTest::keyClick(w_.get(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);  // redo by keyboard
+    QTest::keyClick(w_.get(), Qt::Key_Z,
+                    Qt::ControlModifier | Qt::ShiftModifier);  // redo by keyboard
     QCOMPARE(w_->session()->scan()->landmarks[30], moved);
     QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Corrected);
     QVERIFY(!w_->session()->workspace()->canRedo());
@@ -435,7 +455,8 @@ class TestStudio : public QObject {
     const auto r = persona::readScanResult(persona::WorkFolder(work_.toStdString()).scanFile(id));
     for (int k : {8, 30}) {
       QVERIFY((r.landmarks[k].head<2>() - corrected.at(k).head<2>()).norm() < 1e-6);
-      QVERIFY(std::find(r.corrections.begin(), r.corrections.end(), "landmark " + std::to_string(k)) != r.corrections.end());
+      QVERIFY(std::find(r.corrections.begin(), r.corrections.end(),
+                        "landmark " + std::to_string(k)) != r.corrections.end());
     }
     // ...and the studio, still on the scan, shows them with the standard mask's triangles.
     QCOMPARE(session->currentRow(), rowOf("bs001_N_N_0"));
@@ -534,15 +555,19 @@ class TestStudio : public QObject {
     QSignalSpy cancelled(tasks, &TaskRunner::cancelled);
     QSignalSpy progress(tasks, &TaskRunner::progress);
     std::atomic<bool> ran{false};
-    QVERIFY(tasks->start("Counting", [&ran](const persona::Progress& p) -> std::any {
-      for (int k = 0;; ++k) {
-        p.report((k % 100) / 100.0, "working");
-        ran = true;
-        p.throwIfCancelled();
-        QThread::msleep(5);
-      }
-    }, nullptr));
-    QVERIFY(!tasks->start("Second", [](const persona::Progress&) { return std::any(); }, nullptr));
+    QVERIFY(tasks->start(
+        "Counting",
+        [&ran](const persona::Progress& p) -> std::any {
+          for (int k = 0;; ++k) {
+            p.report((k % 100) / 100.0, "working");
+            ran = true;
+            p.throwIfCancelled();
+            QThread::msleep(5);
+          }
+        },
+        nullptr));
+    QVERIFY(!tasks->start(
+        "Second", [](const persona::Progress&) { return std::any(); }, nullptr));
     auto* cancel = w_->findChild<QPushButton*>("cancelButton");
     QVERIFY(cancel);
     QTRY_VERIFY(cancel->isVisible());
@@ -593,7 +618,8 @@ class TestStudio : public QObject {
     QCOMPARE(w_->session()->scan()->contour.size(), std::size_t(persona::kContourPoints));
     QCOMPARE(w_->session()->workspace()->workFolder().string(), work_.toStdString());
     QVERIFY(w_->session()->addSource(persona::SourceKind::Persona, "/data/actor.persona"));
-    QCOMPARE(w_->session()->workspace()->sources(persona::SourceKind::Persona).size(), std::size_t(1));
+    QCOMPARE(w_->session()->workspace()->sources(persona::SourceKind::Persona).size(),
+             std::size_t(1));
   }
 
   void opensSyntheticDatabase() {

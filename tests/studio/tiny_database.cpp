@@ -18,7 +18,7 @@ using persona::Point3;
 
 namespace {
 constexpr double kHalfWidth = 80, kHalfHeight = 95;  // grid extent (mm)
-constexpr double kA = 76, kB = 92;                    // face ellipse semi-axes
+constexpr double kA = 76, kB = 92;                   // face ellipse semi-axes
 
 bool inHole(double x, double y) {
   const bool besideNose = x > -24 && x < -16 && y > -6 && y < 2;
@@ -53,7 +53,9 @@ std::vector<std::string> write(const std::filesystem::path& db, const std::files
       const persona::ScanId id = persona::ScanId::parse(stem);
       const auto dir = db / name;
       persona::ensureDirectory(dir);
-      const double smile = code.find("12") != std::string::npos || code.find("HAPPY") != std::string::npos ? 1.0 : 0.0;
+      const double smile =
+          code.find("12") != std::string::npos || code.find("HAPPY") != std::string::npos ? 1.0
+                                                                                          : 0.0;
 
       persona::BntGrid g;
       g.rows = rows;
@@ -112,8 +114,10 @@ std::vector<std::string> write(const std::filesystem::path& db, const std::files
       }
       auto onSurface = [&](const Point2& p) {
         // The nearest surface cell, as a reader of the grid would find it.
-        const int c = std::clamp(static_cast<int>(std::round((p.x() + kHalfWidth) / o.cell)), 0, cols - 1);
-        const int r = std::clamp(static_cast<int>(std::round((kHalfHeight - p.y()) / o.cell)), 0, rows - 1);
+        const int c =
+            std::clamp(static_cast<int>(std::round((p.x() + kHalfWidth) / o.cell)), 0, cols - 1);
+        const int r =
+            std::clamp(static_cast<int>(std::round((kHalfHeight - p.y()) / o.cell)), 0, rows - 1);
         const double x = -kHalfWidth + c * o.cell, y = kHalfHeight - r * o.cell;
         double z = surfaceZ(x, y, subject);
         if (std::isnan(z)) z = surfaceZ(0.9 * x, 0.9 * y, subject);
@@ -128,7 +132,8 @@ std::vector<std::string> write(const std::filesystem::path& db, const std::files
       }
       persona::writePts(dir / (stem + ".pts"), lm2px);
 
-      const int handFrom68[22] = {17, 19, 21, 22, 24, 26, 36, 39, 42, 45, -1, -2, 31, 30, 35, 48, 51, 54, 62, 66, 57, 8};
+      const int handFrom68[22] = {17, 19, 21, 22, 24, 26, 36, 39, 42, 45, -1,
+                                  -2, 31, 30, 35, 48, 51, 54, 62, 66, 57, 8};
       persona::Bosphorus2 h2;
       persona::Lm3File h3;
       for (int k = 0; k < persona::bosphorus::kCount; ++k) {
@@ -155,8 +160,9 @@ std::vector<std::string> write(const std::filesystem::path& db, const std::files
         res.contourCentroid = centroid;
         for (int k = 0; k < persona::kContourPoints; ++k) {
           const double a = k * (360.0 / persona::kContourPoints) * M_PI / 180.0;
-          res.contour.push_back(onSurface(Point2(centroid.x() + 0.9 * kA * s * std::cos(a) * 0.92,
-                                                 centroid.y() + 0.9 * kB * s * std::sin(a) * 0.85)));
+          res.contour.push_back(
+              onSurface(Point2(centroid.x() + 0.9 * kA * s * std::cos(a) * 0.92,
+                               centroid.y() + 0.9 * kB * s * std::sin(a) * 0.85)));
         }
         res.mask = lm3;
         // Derived vertices: cheeks and lower forehead.

@@ -14,7 +14,7 @@
 namespace tiny {
 
 struct Options {
-  double cell = 2.5;        // grid spacing in mm (0.75 gives ~42,000 surface points)
+  double cell = 2.5;         // grid spacing in mm (0.75 gives ~42,000 surface points)
   double pixelsPerMm = 2.0;  // photo resolution
   int subjects = 2;
   int preprocessedSubjects = 1;  // subjects 1..n get a ScanResult in the work folder

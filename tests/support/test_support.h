@@ -1,12 +1,13 @@
 #pragma once
 // Helpers shared by the test suites: temporary folders, error expectations, running the CLI.
+#include <unistd.h>
+
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
 #include <QtTest>
 #include <filesystem>
 #include <functional>
-#include <unistd.h>
 
 #include "persona/core/error.h"
 

@@ -1,18 +1,18 @@
 #include "persona/core/image.h"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <png.h>
 #include <zlib.h>
 
 #include <cctype>
 #include <csetjmp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
+#include "core/opencv_image.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
-#include "core/opencv_image.h"
 
 namespace persona {
 
@@ -46,9 +46,9 @@ RgbImage readImage(const std::filesystem::path& path) {
   checkSignature(path, bytes);
   cv::Mat bgr;
   try {
-    bgr = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1,
-                               const_cast<char*>(bytes.data())),
-                       cv::IMREAD_COLOR);
+    bgr = cv::imdecode(
+        cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
+        cv::IMREAD_COLOR);
   } catch (const cv::Exception& e) {
     throw FormatError(std::string("cannot decode image: ") + e.what(), path);
   }
@@ -74,7 +74,8 @@ struct PngBuffer {
   std::string error;
 };
 extern "C" void pngWrite(png_structp png, png_bytep data, png_size_t length) {
-  static_cast<PngBuffer*>(png_get_io_ptr(png))->bytes.append(reinterpret_cast<const char*>(data), length);
+  static_cast<PngBuffer*>(png_get_io_ptr(png))
+      ->bytes.append(reinterpret_cast<const char*>(data), length);
 }
 extern "C" void pngFlush(png_structp) {}
 extern "C" void pngError(png_structp png, png_const_charp message) {
@@ -119,7 +120,8 @@ void writePng(const std::filesystem::path& path, const RgbImage& image, int comp
     throw InvalidArgument("PNG compression must be 0..9", path);
   PngBuffer buf;
   if (!encodePng(image, compression, buf))
-    throw IoError("PNG encoding failed" + (buf.error.empty() ? std::string() : ": " + buf.error), path);
+    throw IoError("PNG encoding failed" + (buf.error.empty() ? std::string() : ": " + buf.error),
+                  path);
   writeFileAtomic(path, buf.bytes);
 }
 

@@ -36,7 +36,8 @@ struct JsonFields {
     throw FormatError(what, file, -1, field);
   }
   // j[key], or "missing" naming path + key.
-  const nlohmann::json& at(const nlohmann::json& j, const char* key, const std::string& path) const {
+  const nlohmann::json& at(const nlohmann::json& j, const char* key,
+                           const std::string& path) const {
     if (!j.is_object() || !j.contains(key)) fail(path + key, "missing");
     return j.at(key);
   }

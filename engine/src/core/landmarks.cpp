@@ -15,19 +15,23 @@ struct GroupRange {
   std::string_view name;
 };
 constexpr GroupRange kGroups[] = {
-    {Group::Jaw, 0, 16, "jaw"},           {Group::RightBrow, 17, 21, "right_brow"},
-    {Group::LeftBrow, 22, 26, "left_brow"}, {Group::NoseBridge, 27, 30, "nose_bridge"},
-    {Group::LowerNose, 31, 35, "lower_nose"}, {Group::RightEye, 36, 41, "right_eye"},
-    {Group::LeftEye, 42, 47, "left_eye"},   {Group::OuterLips, 48, 59, "outer_lips"},
+    {Group::Jaw, 0, 16, "jaw"},
+    {Group::RightBrow, 17, 21, "right_brow"},
+    {Group::LeftBrow, 22, 26, "left_brow"},
+    {Group::NoseBridge, 27, 30, "nose_bridge"},
+    {Group::LowerNose, 31, 35, "lower_nose"},
+    {Group::RightEye, 36, 41, "right_eye"},
+    {Group::LeftEye, 42, 47, "left_eye"},
+    {Group::OuterLips, 48, 59, "outer_lips"},
     {Group::InnerLips, 60, 67, "inner_lips"},
 };
 constexpr int kMirror[kCount] = {
-    16, 15, 14, 13, 12, 11, 10, 9,  8,  7,  6,  5,  4,  3,  2,  1,  0,   // jaw
-    26, 25, 24, 23, 22, 21, 20, 19, 18, 17,                              // brows
-    27, 28, 29, 30, 35, 34, 33, 32, 31,                                  // nose
-    45, 44, 43, 42, 47, 46, 39, 38, 37, 36, 41, 40,                      // eyes
-    54, 53, 52, 51, 50, 49, 48, 59, 58, 57, 56, 55,                      // outer lips
-    64, 63, 62, 61, 60, 67, 66, 65,                                      // inner lips
+    16, 15, 14, 13, 12, 11, 10, 9,  8,  7,  6,  5,  4, 3, 2, 1, 0,  // jaw
+    26, 25, 24, 23, 22, 21, 20, 19, 18, 17,                         // brows
+    27, 28, 29, 30, 35, 34, 33, 32, 31,                             // nose
+    45, 44, 43, 42, 47, 46, 39, 38, 37, 36, 41, 40,                 // eyes
+    54, 53, 52, 51, 50, 49, 48, 59, 58, 57, 56, 55,                 // outer lips
+    64, 63, 62, 61, 60, 67, 66, 65,                                 // inner lips
 };
 const GroupRange& rangeOf(int index) {
   if (index < 0 || index >= kCount)
@@ -59,32 +63,58 @@ int mirror(int index) {
 std::string_view mpeg4Of(int index) {
   rangeOf(index);
   switch (index) {
-    case 8: return "2.1";
-    case 17: return "4.6";
-    case 19: return "4.4";
-    case 21: return "4.2";
-    case 22: return "4.1";
-    case 24: return "4.3";
-    case 26: return "4.5";
-    case 30: return "9.3";
-    case 33: return "9.15";
-    case 36: return "3.12";
-    case 39: return "3.8";
-    case 42: return "3.11";
-    case 45: return "3.7";
-    case 48: return "8.4";
-    case 51: return "8.1";
-    case 54: return "8.3";
-    case 57: return "8.2";
-    case 60: return "2.5";
-    case 61: return "2.7";
-    case 62: return "2.2";
-    case 63: return "2.6";
-    case 64: return "2.4";
-    case 65: return "2.8";
-    case 66: return "2.3";
-    case 67: return "2.9";
-    default: return "";
+    case 8:
+      return "2.1";
+    case 17:
+      return "4.6";
+    case 19:
+      return "4.4";
+    case 21:
+      return "4.2";
+    case 22:
+      return "4.1";
+    case 24:
+      return "4.3";
+    case 26:
+      return "4.5";
+    case 30:
+      return "9.3";
+    case 33:
+      return "9.15";
+    case 36:
+      return "3.12";
+    case 39:
+      return "3.8";
+    case 42:
+      return "3.11";
+    case 45:
+      return "3.7";
+    case 48:
+      return "8.4";
+    case 51:
+      return "8.1";
+    case 54:
+      return "8.3";
+    case 57:
+      return "8.2";
+    case 60:
+      return "2.5";
+    case 61:
+      return "2.7";
+    case 62:
+      return "2.2";
+    case 63:
+      return "2.6";
+    case 64:
+      return "2.4";
+    case 65:
+      return "2.8";
+    case 66:
+      return "2.3";
+    case 67:
+      return "2.9";
+    default:
+      return "";
   }
 }
 
@@ -121,14 +151,17 @@ const Points2& meanFace() {
 namespace bosphorus {
 namespace {
 constexpr std::string_view kLabels[kCount] = {
-    "Outer left eyebrow",    "Middle left eyebrow",    "Inner left eyebrow",
-    "Inner right eyebrow",   "Middle right eyebrow",   "Outer right eyebrow",
-    "Outer left eye corner", "Inner left eye corner",  "Inner right eye corner",
-    "Outer right eye corner", "Nose saddle left",      "Nose saddle right",
-    "Left nose peak",        "Nose tip",               "Right nose peak",
-    "Left mouth corner",     "Upper lip outer middle", "Right mouth corner",
-    "Upper lip inner middle", "Lower lip inner middle", "Lower lip outer middle",
-    "Chin middle",
+    "Outer left eyebrow",     "Middle left eyebrow",
+    "Inner left eyebrow",     "Inner right eyebrow",
+    "Middle right eyebrow",   "Outer right eyebrow",
+    "Outer left eye corner",  "Inner left eye corner",
+    "Inner right eye corner", "Outer right eye corner",
+    "Nose saddle left",       "Nose saddle right",
+    "Left nose peak",         "Nose tip",
+    "Right nose peak",        "Left mouth corner",
+    "Upper lip outer middle", "Right mouth corner",
+    "Upper lip inner middle", "Lower lip inner middle",
+    "Lower lip outer middle", "Chin middle",
 };
 bool equalsIgnoringCase(std::string_view a, std::string_view b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {

@@ -63,9 +63,9 @@ Points2 parsePts(const std::string& content, const std::string& file, int expect
                           std::to_string(points.size()) + " points",
                       file);
   if (expectedCount > 0 && declared != expectedCount)
-    throw FormatError("has " + std::to_string(declared) + " points, expected " +
-                          std::to_string(expectedCount),
-                      file, -1, "n_points");
+    throw FormatError(
+        "has " + std::to_string(declared) + " points, expected " + std::to_string(expectedCount),
+        file, -1, "n_points");
   return points;
 }
 
@@ -75,7 +75,8 @@ Points2 readPts(const std::filesystem::path& path, int expectedCount) {
 
 std::string formatPts(const Points2& points) {
   std::string out = "version: 1\nn_points: " + std::to_string(points.size()) + "\n{\n";
-  for (const auto& p : points) out += text::formatDouble(p.x()) + " " + text::formatDouble(p.y()) + "\n";
+  for (const auto& p : points)
+    out += text::formatDouble(p.x()) + " " + text::formatDouble(p.y()) + "\n";
   out += "}\n";
   return out;
 }

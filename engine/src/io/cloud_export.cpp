@@ -40,7 +40,8 @@ CloudExportStats exportCloud(const BntGrid& grid, const RgbImage* image,
       p.r = p.g = p.b = 200;
       if (stats.colored) {
         const int px = std::clamp(static_cast<int>(grid.u[i] * image->width), 0, image->width - 1);
-        const int py = std::clamp(static_cast<int>(grid.v[i] * image->height), 0, image->height - 1);
+        const int py =
+            std::clamp(static_cast<int>(grid.v[i] * image->height), 0, image->height - 1);
         const std::uint8_t* rgb = image->pixel(px, py);
         p.r = rgb[0];
         p.g = rgb[1];

@@ -23,9 +23,12 @@ ClassifierKind classifierKindFromString(std::string_view s) {
 
 std::string_view toString(Interpretation::Kind k) {
   switch (k) {
-    case Interpretation::Kind::Unknown: return "unknown";
-    case Interpretation::Kind::Simple: return "simple";
-    case Interpretation::Kind::Composite: return "composite";
+    case Interpretation::Kind::Unknown:
+      return "unknown";
+    case Interpretation::Kind::Simple:
+      return "simple";
+    case Interpretation::Kind::Composite:
+      return "composite";
   }
   return "unknown";
 }
@@ -65,8 +68,8 @@ cv::Mat toFloatMat(const Eigen::MatrixXd& x) {
 }
 
 std::string writeModel(const cv::Ptr<cv::ml::StatModel>& model) {
-  cv::FileStorage fs(".json", cv::FileStorage::WRITE | cv::FileStorage::MEMORY |
-                                  cv::FileStorage::FORMAT_JSON);
+  cv::FileStorage fs(
+      ".json", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_JSON);
   model->write(fs);
   return fs.releaseAndGetString();
 }
@@ -74,8 +77,8 @@ std::string writeModel(const cv::Ptr<cv::ml::StatModel>& model) {
 template <typename T>
 cv::Ptr<T> readModel(const std::string& text, const std::string& source) {
   try {
-    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY |
-                                 cv::FileStorage::FORMAT_JSON);
+    cv::FileStorage fs(
+        text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_JSON);
     cv::Ptr<T> m = T::create();
     m->read(fs.root());
     if (!m->isTrained()) throw FormatError("stored classifier is not trained", source);
@@ -85,8 +88,8 @@ cv::Ptr<T> readModel(const std::string& text, const std::string& source) {
   }
 }
 
-constexpr int kMlpFlags =
-    cv::ml::ANN_MLP::UPDATE_WEIGHTS | cv::ml::ANN_MLP::NO_INPUT_SCALE | cv::ml::ANN_MLP::NO_OUTPUT_SCALE;
+constexpr int kMlpFlags = cv::ml::ANN_MLP::UPDATE_WEIGHTS | cv::ml::ANN_MLP::NO_INPUT_SCALE |
+                          cv::ml::ANN_MLP::NO_OUTPUT_SCALE;
 
 // An untrained network whose weights come from 'rng' (uniform in ±1/√fan-in) and whose
 // input scaling standardises each input with the training rows' mean and deviation.
@@ -104,8 +107,12 @@ cv::Ptr<cv::ml::ANN_MLP> seededMlp(int inputs, int hidden, int outputs, const Ei
   j["f_param2"] = 1.7159;
   j["min_val"] = -0.95;
   j["max_val"] = 0.95;
-  j["training_params"] = {{"train_method", "RPROP"}, {"dw0", 0.1},    {"dw_plus", 1.2},
-                          {"dw_minus", 0.5},         {"dw_min", FLT_EPSILON}, {"dw_max", 50.0},
+  j["training_params"] = {{"train_method", "RPROP"},
+                          {"dw0", 0.1},
+                          {"dw_plus", 1.2},
+                          {"dw_minus", 0.5},
+                          {"dw_min", FLT_EPSILON},
+                          {"dw_max", 50.0},
                           {"term_criteria", {{"iterations", 10}}}};
   nlohmann::ordered_json in = nlohmann::ordered_json::array();
   for (int c = 0; c < inputs; ++c) {
@@ -218,17 +225,20 @@ TrainedClassifier trainClassifier(const Eigen::MatrixXd& x, const std::vector<in
   if (static_cast<int>(labels.size()) != n || static_cast<int>(validation.size()) != n)
     throw InvalidArgument("classifier training: inconsistent sample, label and split sizes");
   if (classCount < 2) throw InvalidArgument("classifier training needs at least two classes");
-  if (x.cols() < 1 || n < 2) throw InvalidArgument("classifier training needs samples and features");
+  if (x.cols() < 1 || n < 2)
+    throw InvalidArgument("classifier training needs samples and features");
   for (int l : labels)
     if (l < 0 || l >= classCount)
       throw InvalidArgument("classifier training: label " + std::to_string(l) + " out of range");
   if (o.kind == ClassifierKind::Mlp && (o.hiddenUnits < 1 || o.restarts < 1))
     throw InvalidArgument("classifier training: hidden units and restarts must be at least 1");
 
-  const bool anyValidation = std::find(validation.begin(), validation.end(), true) != validation.end();
+  const bool anyValidation =
+      std::find(validation.begin(), validation.end(), true) != validation.end();
   std::vector<int> trainIdx, valIdx;
   for (int i = 0; i < n; ++i) (validation[i] ? valIdx : trainIdx).push_back(i);
-  if (trainIdx.empty()) throw InvalidArgument("classifier training: every sample is for validation");
+  if (trainIdx.empty())
+    throw InvalidArgument("classifier training: every sample is for validation");
   if (!anyValidation) valIdx = trainIdx;
 
   Eigen::MatrixXd trainRows(trainIdx.size(), x.cols());
@@ -259,7 +269,8 @@ TrainedClassifier trainClassifier(const Eigen::MatrixXd& x, const std::vector<in
         results.size(),
         [&](std::size_t r) {
           progress.throwIfCancelled();
-          results[r] = trainMlpRestart(s, trainRows, t.inputs, classCount, o, static_cast<int>(r), progress);
+          results[r] =
+              trainMlpRestart(s, trainRows, t.inputs, classCount, o, static_cast<int>(r), progress);
           progress.report(static_cast<double>(++done) / o.restarts,
                           "restart " + std::to_string(done.load()));
         },
@@ -288,7 +299,8 @@ TrainedClassifier trainClassifier(const Eigen::MatrixXd& x, const std::vector<in
         static_cast<std::size_t>(grid * classCount),
         [&](std::size_t task) {
           progress.throwIfCancelled();
-          const int g = static_cast<int>(task) / classCount, c = static_cast<int>(task) % classCount;
+          const int g = static_cast<int>(task) / classCount,
+                    c = static_cast<int>(task) % classCount;
           cv::Mat y(s.trainX.rows, 1, CV_32S);
           int positives = 0;
           for (int i = 0; i < y.rows; ++i) {
@@ -300,7 +312,8 @@ TrainedClassifier trainClassifier(const Eigen::MatrixXd& x, const std::vector<in
           svm->setKernel(cv::ml::SVM::RBF);
           svm->setC(kSvmGrid[g].c);
           svm->setGamma(kSvmGrid[g].gammaFactor * gamma0);
-          svm->setTermCriteria(cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10000, 1e-4));
+          svm->setTermCriteria(
+              cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 10000, 1e-4));
           if (positives == 0) throw InvalidArgument("svm: a class has no training sample");
           svm->train(cv::ml::TrainData::create(s.trainX, cv::ml::ROW_SAMPLE, y));
           // OpenCV documents no sign for the raw decision value: read it off the machine
@@ -365,7 +378,8 @@ ClassifierRuntime::ClassifierRuntime(const TrainedClassifier& t, const std::stri
   impl->inputs = t.inputs;
   impl->classes = t.classes;
   if (t.kind == ClassifierKind::Mlp) {
-    if (t.models.size() != 1) throw FormatError("an mlp classifier holds exactly one network", source);
+    if (t.models.size() != 1)
+      throw FormatError("an mlp classifier holds exactly one network", source);
     impl->mlp = readModel<cv::ml::ANN_MLP>(t.models[0], source);
     const cv::Mat sizes = impl->mlp->getLayerSizes();
     if (sizes.total() != 3 || sizes.at<int>(0) != t.inputs ||
@@ -403,8 +417,8 @@ void ClassifierRuntime::scores(const Eigen::VectorXd& x, std::vector<double>& ou
     for (int c = 0; c < impl_->classes; ++c) out[c] = o.at<float>(0, c);
   } else {
     for (int c = 0; c < impl_->classes; ++c)
-      out[c] = std::tanh(impl_->signs[c] *
-                         impl_->svms[c]->predict(sample, cv::noArray(), cv::ml::StatModel::RAW_OUTPUT));
+      out[c] = std::tanh(impl_->signs[c] * impl_->svms[c]->predict(sample, cv::noArray(),
+                                                                   cv::ml::StatModel::RAW_OUTPUT));
   }
 }
 

@@ -21,17 +21,21 @@ bool actsOn(const ExpressionClass& k, const Component& c, ClassMapping m) {
   if (!actsOnRegion(k.region, c.region)) return false;
   if (m == ClassMapping::Region || c.actingUnits.empty()) return true;
   for (int au : actionUnitsOf(k))
-    if (std::find(c.actingUnits.begin(), c.actingUnits.end(), au) != c.actingUnits.end()) return true;
+    if (std::find(c.actingUnits.begin(), c.actingUnits.end(), au) != c.actingUnits.end())
+      return true;
   return false;
 }
 }  // namespace
 
-std::string_view toString(ClassMapping m) { return m == ClassMapping::Region ? "region" : "action"; }
+std::string_view toString(ClassMapping m) {
+  return m == ClassMapping::Region ? "region" : "action";
+}
 
 ClassMapping classMappingFromString(std::string_view s) {
   if (s == "region") return ClassMapping::Region;
   if (s == "action") return ClassMapping::Action;
-  throw InvalidArgument("unknown class mapping '" + std::string(s) + "' (expected region or action)");
+  throw InvalidArgument("unknown class mapping '" + std::string(s) +
+                        "' (expected region or action)");
 }
 
 std::vector<int> actionUnitsOf(const ExpressionClass& k) {
@@ -65,8 +69,14 @@ const std::vector<Component>& components() {
   static const std::vector<int> kEyeUnits = {5, 6, 7, 9, 43, 44, 45, 46};
   static const std::vector<int> kBrowUnits = {1, 2, 4, 9};
   static const std::vector<Component> table = {
-      {ComponentId::Mouth, "mouth", kUpperLipTop, range(kMouthRight, 67, kUpperLipTop),
-       FaceRegion::Lower, 30, 11, {}},
+      {ComponentId::Mouth,
+       "mouth",
+       kUpperLipTop,
+       range(kMouthRight, 67, kUpperLipTop),
+       FaceRegion::Lower,
+       30,
+       11,
+       {}},
       {ComponentId::RightEye, "right_eye", kRightEyeInner, range(36, 41, kRightEyeInner),
        FaceRegion::Upper, 20, 5, kEyeUnits},
       {ComponentId::LeftEye, "left_eye", kLeftEyeInner, range(42, 47, kLeftEyeInner),
@@ -106,8 +116,8 @@ std::string componentLabel(const Component& c, std::string_view className, Class
 }
 
 const std::vector<std::pair<std::string, std::string>>& acceptedConfusions() {
-  static const std::vector<std::pair<std::string, std::string>> pairs = {
-      {"LFAU_26", "LFAU_27"}, {"LFAU_23", "LFAU_34"}};
+  static const std::vector<std::pair<std::string, std::string>> pairs = {{"LFAU_26", "LFAU_27"},
+                                                                         {"LFAU_23", "LFAU_34"}};
   return pairs;
 }
 

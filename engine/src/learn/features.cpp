@@ -57,8 +57,7 @@ Eigen::MatrixXd Standardizer::apply(const Eigen::MatrixXd& rows) const {
   if (rows.cols() != mean.size())
     throw InvalidArgument("standardisation expects " + std::to_string(mean.size()) +
                           " features, got " + std::to_string(rows.cols()));
-  return ((rows.rowwise() - mean.transpose()).array().rowwise() / sd.transpose().array())
-      .matrix();
+  return ((rows.rowwise() - mean.transpose()).array().rowwise() / sd.transpose().array()).matrix();
 }
 
 std::vector<double> Pca::cumulativeRatio() const {
@@ -78,10 +77,9 @@ Pca fitAll(const Eigen::MatrixXd& rows) {
   const Eigen::Index axes = std::min<Eigen::Index>(rows.rows() - 1, rows.cols());
   const Eigen::VectorXd s = svd.singularValues().head(axes);
   p.explainedVariance = s.array().square() / static_cast<double>(rows.rows() - 1);
-  const double total =
-      centred.array().square().sum() / static_cast<double>(rows.rows() - 1);
-  p.explainedRatio = total > 0 ? Eigen::VectorXd(p.explainedVariance / total)
-                               : Eigen::VectorXd::Zero(axes);
+  const double total = centred.array().square().sum() / static_cast<double>(rows.rows() - 1);
+  p.explainedRatio =
+      total > 0 ? Eigen::VectorXd(p.explainedVariance / total) : Eigen::VectorXd::Zero(axes);
   p.basis = svd.matrixV().leftCols(axes).transpose();
   for (Eigen::Index i = 0; i < p.basis.rows(); ++i) {
     Eigen::Index arg = 0;

@@ -41,7 +41,8 @@ struct Reader : detail::JsonFields {
   Eigen::VectorXd vector(const json& j, const std::string& field, Eigen::Index size = -1) const {
     const auto v = numbers(j, field);
     if (size >= 0 && static_cast<Eigen::Index>(v.size()) != size)
-      fail(field, "expected " + std::to_string(size) + " numbers, found " + std::to_string(v.size()));
+      fail(field,
+           "expected " + std::to_string(size) + " numbers, found " + std::to_string(v.size()));
     return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
   }
   Eigen::MatrixXd matrix(const json& j, const std::string& field, Eigen::Index cols) const {
@@ -66,10 +67,14 @@ std::string serializeModel(const Model& m) {
   j["format"] = kFormat;
   j["version"] = Model::kFormatVersion;
   const Provenance& p = m.provenance;
-  j["provenance"] = {{"database", p.database},       {"scan_count", p.scanCount},
-                     {"subject_count", p.subjectCount}, {"seed", p.seed},
-                     {"software_version", p.softwareVersion}, {"classifier", p.classifier},
-                     {"restarts", p.restarts},      {"pca_variance", p.pcaVariance},
+  j["provenance"] = {{"database", p.database},
+                     {"scan_count", p.scanCount},
+                     {"subject_count", p.subjectCount},
+                     {"seed", p.seed},
+                     {"software_version", p.softwareVersion},
+                     {"classifier", p.classifier},
+                     {"restarts", p.restarts},
+                     {"pca_variance", p.pcaVariance},
                      {"class_mapping", p.classMapping},
                      {"test_subjects", p.testSubjects}};
   j["thresholds"] = {{"l1", m.thresholds.l1}, {"l2", m.thresholds.l2}};
@@ -175,7 +180,8 @@ Model parseModelBody(const std::string& text, const std::string& file) {
     cm.trainingSamples = r.integer(r.at(c, "training_samples", f), f + "training_samples", 0);
     const Eigen::Index d = table->featureCount();
     const json& s = r.at(c, "standardizer", f);
-    cm.standardizer.mean = r.vector(r.at(s, "mean", f + "standardizer."), f + "standardizer.mean", d);
+    cm.standardizer.mean =
+        r.vector(r.at(s, "mean", f + "standardizer."), f + "standardizer.mean", d);
     cm.standardizer.sd = r.vector(r.at(s, "sd", f + "standardizer."), f + "standardizer.sd", d);
     if ((cm.standardizer.sd.array() <= 0).any()) r.fail(f + "standardizer.sd", "not positive");
     const json& pc = r.at(c, "pca", f);
@@ -184,7 +190,8 @@ Model parseModelBody(const std::string& text, const std::string& file) {
     if (cm.pca.basis.rows() < 1) r.fail(f + "pca.basis", "empty");
     cm.pca.explainedVariance =
         r.vector(r.at(pc, "explained_variance", f + "pca."), f + "pca.explained_variance");
-    cm.pca.explainedRatio = r.vector(r.at(pc, "explained_ratio", f + "pca."), f + "pca.explained_ratio");
+    cm.pca.explainedRatio =
+        r.vector(r.at(pc, "explained_ratio", f + "pca."), f + "pca.explained_ratio");
     const json& cl = r.at(c, "classifier", f);
     const std::string g = f + "classifier.";
     TrainedClassifier& t = cm.classifier;
@@ -245,7 +252,8 @@ Model readModel(const std::filesystem::path& path) {
   const std::string text = readTextFile(path, kMaxModelFileBytes);
   Model m = parseModel(text, path.string());
   // Parse the stored OpenCV classifiers now, so a corrupt one is reported on load.
-  for (const auto& c : m.components) ClassifierRuntime(c.classifier, path.string() + ": " + c.component);
+  for (const auto& c : m.components)
+    ClassifierRuntime(c.classifier, path.string() + ": " + c.component);
   return m;
 }
 
@@ -296,7 +304,8 @@ FrameClassifier::FrameClassifier(const Model& model, const std::string& source) 
     const Component* t = findComponent(c.component);
     if (!t) throw FormatError("unknown component '" + c.component + "'", source);
     table_.push_back(t);
-    runtimes_.emplace_back(c.classifier, source.empty() ? c.component : source + ": " + c.component);
+    runtimes_.emplace_back(c.classifier,
+                           source.empty() ? c.component : source + ": " + c.component);
   }
 }
 

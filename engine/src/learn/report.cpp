@@ -61,11 +61,20 @@ std::string esc(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -95,7 +104,8 @@ std::string varianceSvg(const TrainReport& r) {
       << num(100 * v, 0) << "%</text>";
   }
   for (std::size_t k = 1; k <= maxAxes; ++k)
-    s << "<text x='" << X(k) << "' y='" << t + ph + 14 << "' text-anchor='middle'>" << k << "</text>";
+    s << "<text x='" << X(k) << "' y='" << t + ph + 14 << "' text-anchor='middle'>" << k
+      << "</text>";
   s << "<text x='" << l + pw / 2 << "' y='" << h - 5
     << "' text-anchor='middle'>principal components kept</text>";
   for (std::size_t i = 0; i < r.components.size(); ++i) {
@@ -109,8 +119,8 @@ std::string varianceSvg(const TrainReport& r) {
       s << "<circle cx='" << X(c.pcaDimensions) << "' cy='"
         << Y(c.cumulativeVariance[c.pcaDimensions - 1]) << "' r='4' fill='" << col << "'/>";
     s << "<rect x='" << l + pw + 10 << "' y='" << t + 16 * i << "' width='10' height='10' fill='"
-      << col << "'/><text x='" << l + pw + 25 << "' y='" << t + 16 * i + 9 << "'>" << esc(c.component)
-      << " (" << c.pcaDimensions << ")</text>";
+      << col << "'/><text x='" << l + pw + 25 << "' y='" << t + 16 * i + 9 << "'>"
+      << esc(c.component) << " (" << c.pcaDimensions << ")</text>";
   }
   s << "</svg>";
   return s.str();
@@ -137,15 +147,17 @@ std::string accuracySvg(const TrainReport& r) {
       << Y(0) - Y(c.accuracy) << "' fill='#1f77b4'><title>strict " << pct(c.accuracy)
       << "</title></rect>";
     s << "<rect x='" << x0 + bw << "' y='" << Y(c.acceptedAccuracy) << "' width='" << bw
-      << "' height='" << Y(0) - Y(c.acceptedAccuracy) << "' fill='#aec7e8'><title>accepted confusions "
-      << pct(c.acceptedAccuracy) << "</title></rect>";
+      << "' height='" << Y(0) - Y(c.acceptedAccuracy)
+      << "' fill='#aec7e8'><title>accepted confusions " << pct(c.acceptedAccuracy)
+      << "</title></rect>";
     s << "<line x1='" << x0 - 4 << "' x2='" << x0 + 2 * bw + 4 << "' y1='" << Y(level) << "' y2='"
       << Y(level) << "' stroke='#d62728' stroke-dasharray='4 2'/>";
     s << "<text x='" << x0 + bw << "' y='" << t + ph + 14 << "' text-anchor='middle'>"
       << esc(c.component) << "</text>";
   }
   s << "<text x='" << l << "' y='" << h - 5
-    << "'>dark: strict; light: counting accepted confusions; dashed: thesis acceptance level</text>";
+    << "'>dark: strict; light: counting accepted confusions; dashed: thesis acceptance "
+       "level</text>";
   s << "</svg>";
   return s.str();
 }
@@ -168,7 +180,8 @@ std::string confusionTable(const ComponentEvaluation& c) {
         << (accepted ? ";outline:2px solid #2ca02c" : "") << "'>" << (v ? std::to_string(v) : "")
         << "</td>";
     }
-    s << "<td>" << (total ? pct(static_cast<double>(c.confusion[i][i]) / total) : "–") << "</td></tr>";
+    s << "<td>" << (total ? pct(static_cast<double>(c.confusion[i][i]) / total) : "–")
+      << "</td></tr>";
   }
   s << "</table>";
   return s.str();
@@ -188,12 +201,11 @@ std::string reportHtml(const TrainReport& r, const Model& m) {
     << m.provenance.subjectCount << " subjects; classifier <b>" << esc(m.provenance.classifier)
     << "</b>, seed " << m.provenance.seed << ", " << m.provenance.restarts
     << " restarts, PCA variance target " << pct(m.provenance.pcaVariance) << ", class mapping "
-    << esc(m.provenance.classMapping) << ", thresholds l1 = "
-    << m.thresholds.l1 << ", l2 = " << m.thresholds.l2 << "; software "
-    << esc(m.provenance.softwareVersion) << ". Split by subject: " << r.trainSubjects.size()
-    << " training, " << r.validationSubjects.size() << " validation (early stopping), "
-    << r.testSubjects.size() << " held out for this evaluation. Training took " << num(r.seconds)
-    << " s.</p>";
+    << esc(m.provenance.classMapping) << ", thresholds l1 = " << m.thresholds.l1
+    << ", l2 = " << m.thresholds.l2 << "; software " << esc(m.provenance.softwareVersion)
+    << ". Split by subject: " << r.trainSubjects.size() << " training, "
+    << r.validationSubjects.size() << " validation (early stopping), " << r.testSubjects.size()
+    << " held out for this evaluation. Training took " << num(r.seconds) << " s.</p>";
   s << "<h2>Held-out accuracy</h2><table><tr><th>component</th><th>classes</th><th>PCA dims "
        "(thesis)</th><th>variance kept</th><th>test scans</th><th>train acc.</th><th>validation "
        "acc.</th><th>held-out acc.</th><th>with accepted confusions</th><th>acceptance</th>"
@@ -202,8 +214,8 @@ std::string reportHtml(const TrainReport& r, const Model& m) {
     const double level = c.component == "mouth" ? 0.6 : 0.9;
     const double kept = c.pcaDimensions >= 1 ? c.cumulativeVariance[c.pcaDimensions - 1] : 0.0;
     s << "<tr><th>" << esc(c.component) << "</th><td>" << c.classes.size() << "</td><td>"
-      << c.pcaDimensions << " (" << c.thesisPcaDimensions << ")</td><td>" << pct(kept) << "</td><td>"
-      << c.testSamples << "</td><td>" << pct(c.trainingAccuracy) << "</td><td>"
+      << c.pcaDimensions << " (" << c.thesisPcaDimensions << ")</td><td>" << pct(kept)
+      << "</td><td>" << c.testSamples << "</td><td>" << pct(c.trainingAccuracy) << "</td><td>"
       << pct(c.validationAccuracy) << "</td><td class='" << (c.accuracy >= level ? "ok" : "bad")
       << "'>" << pct(c.accuracy) << "</td><td>" << pct(c.acceptedAccuracy) << "</td><td>≥ "
       << pct(level) << "</td><td>" << pct(c.unknownRate) << "</td><td>" << pct(c.compositeRate)
@@ -216,7 +228,8 @@ std::string reportHtml(const TrainReport& r, const Model& m) {
        "class. Green outlines: accepted confusions (";
   for (const auto& [a, b] : acceptedConfusions()) s << esc(a) << "/" << esc(b) << " ";
   s << ").</p>";
-  for (const auto& c : r.components) s << "<h3>" << esc(c.component) << "</h3>" << confusionTable(c);
+  for (const auto& c : r.components)
+    s << "<h3>" << esc(c.component) << "</h3>" << confusionTable(c);
   if (!r.notes.empty()) {
     s << "<h2>Dropped data</h2><ul>";
     for (const auto& n : r.notes) s << "<li>" << esc(n) << "</li>";

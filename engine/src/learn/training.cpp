@@ -265,7 +265,8 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
                           " held-out scans of dropped classes not evaluated");
     auto stack = [&](const std::vector<Eigen::VectorXd>& rows) {
       Eigen::MatrixXd x(static_cast<Eigen::Index>(rows.size()), comp.featureCount());
-      for (std::size_t i = 0; i < rows.size(); ++i) x.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+      for (std::size_t i = 0; i < rows.size(); ++i)
+        x.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
       return x;
     };
     ComponentModel cm;

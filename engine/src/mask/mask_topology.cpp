@@ -107,7 +107,9 @@ std::vector<MaskVertex> standardMaskVertices() {
 
 MaskTopology::MaskTopology(std::vector<MaskVertex> vertices, std::vector<Triangle> triangles,
                            Points3 neutral)
-    : vertices_(std::move(vertices)), triangles_(std::move(triangles)), neutral_(std::move(neutral)) {
+    : vertices_(std::move(vertices)),
+      triangles_(std::move(triangles)),
+      neutral_(std::move(neutral)) {
   validate("mask");
 }
 
@@ -130,19 +132,20 @@ void MaskTopology::validate(const std::string& where) const {
       for (const auto& t : *terms) {
         if (t.ibug < 0 || t.ibug >= ibug::kCount)
           throw FormatError("rule names iBUG point " + std::to_string(t.ibug), where, -1, field);
-        if (!std::isfinite(t.weight)) throw FormatError("rule weight is not finite", where, -1, field);
+        if (!std::isfinite(t.weight))
+          throw FormatError("rule weight is not finite", where, -1, field);
         sum += t.weight;
       }
       if (std::abs(sum - 1.0) > 1e-9)
-        throw FormatError("rule weights must sum to 1 (affine combination), sum is " +
-                              std::to_string(sum),
-                          where, -1, field);
+        throw FormatError(
+            "rule weights must sum to 1 (affine combination), sum is " + std::to_string(sum), where,
+            -1, field);
     }
   }
   if (static_cast<int>(neutral_.size()) != n)
-    throw FormatError("mesh has " + std::to_string(neutral_.size()) + " vertices, labels " +
-                          std::to_string(n),
-                      where, -1, "vertices");
+    throw FormatError(
+        "mesh has " + std::to_string(neutral_.size()) + " vertices, labels " + std::to_string(n),
+        where, -1, "vertices");
   for (const auto& t : triangles_)
     for (int k : t)
       if (k < 0 || k >= n) throw FormatError("triangle names vertex " + std::to_string(k), where);
@@ -156,7 +159,8 @@ int MaskTopology::indexOf(const std::string& name) const {
 
 Points2 MaskTopology::derive2D(const Points2& p) const {
   if (p.size() != static_cast<std::size_t>(ibug::kCount))
-    throw InvalidArgument("mask derivation needs the 68 iBUG points, got " + std::to_string(p.size()));
+    throw InvalidArgument("mask derivation needs the 68 iBUG points, got " +
+                          std::to_string(p.size()));
   Points2 out(vertices_.size());
   for (std::size_t i = 0; i < vertices_.size(); ++i) {
     double x = 0, y = 0;
@@ -302,11 +306,13 @@ void MaskTopology::save(const std::filesystem::path& meshPath,
                         const std::filesystem::path& labelsPath) const {
   MeshT mesh;
   std::vector<MeshT::VertexHandle> handles;
-  for (const auto& p : neutral_) handles.push_back(mesh.add_vertex(MeshT::Point(p.x(), p.y(), p.z())));
+  for (const auto& p : neutral_)
+    handles.push_back(mesh.add_vertex(MeshT::Point(p.x(), p.y(), p.z())));
   for (const auto& t : triangles_) {
     if (!mesh.add_face(handles[t[0]], handles[t[1]], handles[t[2]]).is_valid())
       throw InvalidArgument("mask triangle " + std::to_string(t[0]) + " " + std::to_string(t[1]) +
-                            " " + std::to_string(t[2]) + " is not manifold", meshPath);
+                                " " + std::to_string(t[2]) + " is not manifold",
+                            meshPath);
   }
   std::string ext = meshPath.extension().string();
   std::ostringstream out;
@@ -329,14 +335,16 @@ void MaskTopology::save(const std::filesystem::path& meshPath,
     }
     vs.push_back(e);
   }
-  const json j = {{"format", kFormat},
-                  {"version", kVersion},
-                  {"mesh", meshPath.filename().string()},
-                  {"frame", "mm, the scan frame of the mean face: x = subject's left, y up, z towards the viewer"},
-                  {"vertex_count", vertexCount()},
-                  {"triangle_count", triangles_.size()},
-                  {"stable_points", kStablePoints},
-                  {"vertices", vs}};
+  const json j = {
+      {"format", kFormat},
+      {"version", kVersion},
+      {"mesh", meshPath.filename().string()},
+      {"frame",
+       "mm, the scan frame of the mean face: x = subject's left, y up, z towards the viewer"},
+      {"vertex_count", vertexCount()},
+      {"triangle_count", triangles_.size()},
+      {"stable_points", kStablePoints},
+      {"vertices", vs}};
   writeFileAtomic(meshPath, out.str());
   writeFileAtomic(labelsPath, j.dump(1) + "\n");
 }
@@ -453,12 +461,13 @@ MaskTopology buildStandardMask(const Points3& meanFace) {
   cv::Rect2f box;
   {
     std::vector<cv::Point2f> cv2;
-    for (const auto& p : open) cv2.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    for (const auto& p : open)
+      cv2.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
     box = cv::boundingRect(cv2);
   }
-  cv::Subdiv2D subdiv(cv::Rect(static_cast<int>(std::floor(box.x)) - 10,
-                               static_cast<int>(std::floor(box.y)) - 10,
-                               static_cast<int>(box.width) + 21, static_cast<int>(box.height) + 21));
+  cv::Subdiv2D subdiv(
+      cv::Rect(static_cast<int>(std::floor(box.x)) - 10, static_cast<int>(std::floor(box.y)) - 10,
+               static_cast<int>(box.width) + 21, static_cast<int>(box.height) + 21));
   for (const auto& p : open)
     subdiv.insert(cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())));
   std::vector<cv::Vec6f> list;
@@ -483,8 +492,11 @@ MaskTopology buildStandardMask(const Points3& meanFace) {
     bool keep = true;
     for (const auto& o : openings()) {
       std::vector<cv::Point2f> poly;
-      for (int k : o.ring) poly.emplace_back(static_cast<float>(open[k].x()), static_cast<float>(open[k].y()));
-      if (cv::pointPolygonTest(poly, cv::Point2f(static_cast<float>(centroid.x()), static_cast<float>(centroid.y())), false) > 0)
+      for (int k : o.ring)
+        poly.emplace_back(static_cast<float>(open[k].x()), static_cast<float>(open[k].y()));
+      if (cv::pointPolygonTest(
+              poly, cv::Point2f(static_cast<float>(centroid.x()), static_cast<float>(centroid.y())),
+              false) > 0)
         keep = false;
       const auto has = [&](const std::vector<int>& set) {
         for (int k : tri)

@@ -150,7 +150,8 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
   }
   if (!outside.empty())
     flag(r, "landmarks_outside_image",
-         std::to_string(outside.size()) + " tracked points outside the image: " + listOf(outside), true);
+         std::to_string(outside.size()) + " tracked points outside the image: " + listOf(outside),
+         true);
   if (correction)
     for (const auto& [k, p] : correction->landmarks) {
       if (k < 0 || k >= ibug::kCount || !p.allFinite())
@@ -161,7 +162,8 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
     }
 
   // 3. Hole filling inside the hull of the mask's 2D vertices.
-  DepthMap map = depthMapOf(std::move(in.grid), in.bntFile.empty() ? in.id.stem() + ".bnt" : in.bntFile);
+  DepthMap map =
+      depthMapOf(std::move(in.grid), in.bntFile.empty() ? in.id.stem() + ".bnt" : in.bntFile);
   const Points2 mask2 = mask_.derive2D(xy);
   const HoleFillReport holes = map.fillHoles(mask2);
   r.holesInHull = holes.holesInRegion;
@@ -171,7 +173,8 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
          std::to_string(holes.left) + " holes inside the landmark hull could not be filled", true);
 
   // 4. Depth of the mask vertices (0..67 are the landmarks).
-  r.mask = mask_.build3D(mask2, [&](const Point2& p) { return map.depthAt(p); }, &r.missingDepth);
+  r.mask = mask_.build3D(
+      mask2, [&](const Point2& p) { return map.depthAt(p); }, &r.missingDepth);
   for (int k : r.missingDepth) r.mask[k].z() = map.nearestMeasuredDepth(mask2[k]);
   r.landmarks.assign(r.mask.begin(), r.mask.begin() + ibug::kCount);
   // A tracked point off the grid has no measured depth at all: the scan is rejected. A
@@ -203,7 +206,8 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
   r.contour = contour.points;
   if (correction && !correction->contour.empty()) {
     if (r.contour.size() != static_cast<std::size_t>(options_.contour.rays))
-      r.contour.assign(options_.contour.rays, Point3::Constant(std::numeric_limits<double>::quiet_NaN()));
+      r.contour.assign(options_.contour.rays,
+                       Point3::Constant(std::numeric_limits<double>::quiet_NaN()));
     for (const auto& [k, p] : correction->contour) {
       if (k < 0 || k >= options_.contour.rays || !p.allFinite())
         throw InvalidArgument("correction of contour point " + std::to_string(k) + " is invalid",
@@ -255,8 +259,8 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
 // ---------------------------------------------------------------- batch
 
 int PrepSummary::count(PrepItem::Outcome o) const {
-  return static_cast<int>(std::count_if(items.begin(), items.end(),
-                                        [o](const PrepItem& i) { return i.outcome == o; }));
+  return static_cast<int>(
+      std::count_if(items.begin(), items.end(), [o](const PrepItem& i) { return i.outcome == o; }));
 }
 
 std::string serializePrepSummary(const PrepSummary& s) {

@@ -3,15 +3,17 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
-#include "core/json_fields.h"
 
 namespace persona {
 
 using nlohmann::json;
 
-std::string_view toString(ScanStatus s) { return s == ScanStatus::Accepted ? "accepted" : "rejected"; }
+std::string_view toString(ScanStatus s) {
+  return s == ScanStatus::Accepted ? "accepted" : "rejected";
+}
 
 namespace {
 constexpr const char* kFormat = "persona-prep";
@@ -103,9 +105,12 @@ ScanResult parseScanResultBody(const std::string& text, const std::string& file)
   if (!cls.is_string()) rd.fail("class", "not a string");
   r.className = cls.get<std::string>();
   const json& status = rd.at(j, "status", "");
-  if (status == "accepted") r.status = ScanStatus::Accepted;
-  else if (status == "rejected") r.status = ScanStatus::Rejected;
-  else rd.fail("status", "must be 'accepted' or 'rejected'");
+  if (status == "accepted")
+    r.status = ScanStatus::Accepted;
+  else if (status == "rejected")
+    r.status = ScanStatus::Rejected;
+  else
+    rd.fail("status", "must be 'accepted' or 'rejected'");
   for (const auto& f : rd.at(j, "flags", "")) {
     if (!f.is_object()) rd.fail("flags", "entries must be objects");
     r.flags.push_back({f.value("code", ""), f.value("message", ""), f.value("severe", false)});
@@ -114,7 +119,8 @@ ScanResult parseScanResultBody(const std::string& text, const std::string& file)
   r.registrationPoints =
       rd.integer(rd.at(reg, "points", "registration."), "registration.points", 0);
   r.registrationRms = rd.number(rd.at(reg, "rms", "registration."), "registration.rms");
-  r.registrationResidual = rd.number(rd.at(reg, "residual", "registration."), "registration.residual");
+  r.registrationResidual =
+      rd.number(rd.at(reg, "residual", "registration."), "registration.residual");
   r.scan_from_image = rd.transform<2>(rd.at(reg, "scan_from_image", "registration."),
                                       "registration.scan_from_image");
   r.landmarksImage = rd.pointList<2, Points2>(rd.at(j, "landmarks_image", ""), "landmarks_image");

@@ -45,9 +45,8 @@ ScanId ScanId::parse(const std::string& stem, const std::string& file) {
   try {
     id.category = categoryFromTag(parts[1]);
   } catch (const InvalidArgument&) {
-    throw FormatError("scan name '" + stem + "' has unknown category '" + std::string(parts[1]) +
-                          "'",
-                      where);
+    throw FormatError(
+        "scan name '" + stem + "' has unknown category '" + std::string(parts[1]) + "'", where);
   }
   const auto replica = text::toLong(parts.back());
   if (!replica || *replica < 0)
@@ -73,9 +72,9 @@ namespace {
 template <typename T>
 T take(const std::string& bytes, std::size_t& pos, const std::string& file, const char* field) {
   if (pos + sizeof(T) > bytes.size())
-    throw FormatError("truncated: file ends inside " + std::string(field) + " at byte " +
-                          std::to_string(pos),
-                      file, -1, field);
+    throw FormatError(
+        "truncated: file ends inside " + std::string(field) + " at byte " + std::to_string(pos),
+        file, -1, field);
   T v;
   std::memcpy(&v, bytes.data() + pos, sizeof(T));
   pos += sizeof(T);
@@ -106,9 +105,9 @@ BntGrid parseBnt(const std::string& bytes, const std::string& file) {
     throw FormatError("empty grid (" + std::to_string(g.rows) + "x" + std::to_string(g.cols) + ")",
                       file, -1, "nrows/ncols");
   if (n != cells * 5)
-    throw FormatError("N = " + std::to_string(n) + " but nrows*ncols*5 = " +
-                          std::to_string(cells * 5) + " (" + std::to_string(g.rows) + "x" +
-                          std::to_string(g.cols) + ")",
+    throw FormatError("N = " + std::to_string(n) +
+                          " but nrows*ncols*5 = " + std::to_string(cells * 5) + " (" +
+                          std::to_string(g.rows) + "x" + std::to_string(g.cols) + ")",
                       file, -1, "N");
   const std::uint64_t need = pos + static_cast<std::uint64_t>(n) * 8;
   if (bytes.size() < need)
@@ -128,15 +127,16 @@ BntGrid parseBnt(const std::string& bytes, const std::string& file) {
       const int row = g.rows - 1 - fileRow;  // bottom-to-top on disk
       std::memcpy(plane.data() + static_cast<std::size_t>(row) * g.cols,
                   data + (static_cast<std::size_t>(p) * cells +
-                          static_cast<std::size_t>(fileRow) * g.cols) * 8,
+                          static_cast<std::size_t>(fileRow) * g.cols) *
+                             8,
                   static_cast<std::size_t>(g.cols) * 8);
     }
     for (std::size_t i = 0; i < cells; ++i) {
       if (!std::isfinite(plane[i])) {
         const int row = static_cast<int>(i / g.cols), col = static_cast<int>(i % g.cols);
         throw FormatError(std::string(std::isnan(plane[i]) ? "NaN" : "infinite") + " " +
-                              kPlaneNames[p] + " at row " + std::to_string(row) + " (from top), col " +
-                              std::to_string(col),
+                              kPlaneNames[p] + " at row " + std::to_string(row) +
+                              " (from top), col " + std::to_string(col),
                           file, -1, kPlaneNames[p]);
       }
     }
@@ -170,8 +170,9 @@ std::string serializeBnt(const BntGrid& g) {
   for (const auto* plane : {&g.x, &g.y, &g.z, &g.u, &g.v})
     for (int fileRow = 0; fileRow < g.rows; ++fileRow) {
       const int row = g.rows - 1 - fileRow;
-      out.append(reinterpret_cast<const char*>(plane->data() + static_cast<std::size_t>(row) * g.cols),
-                 static_cast<std::size_t>(g.cols) * 8);
+      out.append(
+          reinterpret_cast<const char*>(plane->data() + static_cast<std::size_t>(row) * g.cols),
+          static_cast<std::size_t>(g.cols) * 8);
     }
   return out;
 }
@@ -235,9 +236,9 @@ template <int D>
 Eigen::Matrix<double, D, 1> parseCoords(std::string_view line, Lines& in, std::string_view label) {
   const auto parts = text::splitBlanks(line);
   if (static_cast<int>(parts.size()) != D)
-    throw FormatError("expected " + std::to_string(D) + " coordinates, got '" + std::string(line) +
-                          "'",
-                      in.file, in.lineNo(), std::string(label));
+    throw FormatError(
+        "expected " + std::to_string(D) + " coordinates, got '" + std::string(line) + "'", in.file,
+        in.lineNo(), std::string(label));
   Eigen::Matrix<double, D, 1> p;
   for (int k = 0; k < D; ++k) {
     const auto v = text::toDouble(parts[k]);
@@ -384,11 +385,16 @@ ScanListing listScans(const std::filesystem::path& databaseDir,
         }
       }
       auto& f = found->second;
-      if (ext == ".bnt") f.bnt = path;
-      else if (ext == ".lm2") f.lm2 = path;
-      else if (ext == ".lm3") f.lm3 = path;
-      else if (ext == ".png") f.png = path;
-      else if (ext == ".pts" && (ptsOnly || landmarksDir.empty())) f.pts = path;
+      if (ext == ".bnt")
+        f.bnt = path;
+      else if (ext == ".lm2")
+        f.lm2 = path;
+      else if (ext == ".lm3")
+        f.lm3 = path;
+      else if (ext == ".png")
+        f.png = path;
+      else if (ext == ".pts" && (ptsOnly || landmarksDir.empty()))
+        f.pts = path;
     }
   };
   visit(databaseDir, false);
@@ -400,8 +406,9 @@ ScanListing listScans(const std::filesystem::path& databaseDir,
   ScanListing out;
   for (auto& [stem, files] : byStem) {
     if (isExcluded(files.id.category)) {
-      out.skipped.push_back({stem, files.bnt, "excluded category: " +
-                                                  std::string(exclusionReason(files.id.category))});
+      out.skipped.push_back(
+          {stem, files.bnt,
+           "excluded category: " + std::string(exclusionReason(files.id.category))});
       continue;
     }
     if (files.bnt.empty() && files.lm2.empty() && files.lm3.empty() && files.png.empty()) {

@@ -1,8 +1,8 @@
 #include "persona/scan/contour.h"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <numbers>
-#include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
 #include "persona/core/error.h"
@@ -51,8 +51,10 @@ FaceContour estimateContour(const DepthMap& map, const Point3& noseTip, double z
   int label = 0;
   double best = 1e300;
   const int searchRadius = 8;
-  for (int r = std::max(0, seed.y - searchRadius); r <= std::min(g.rows - 1, seed.y + searchRadius); ++r)
-    for (int c = std::max(0, seed.x - searchRadius); c <= std::min(g.cols - 1, seed.x + searchRadius); ++c) {
+  for (int r = std::max(0, seed.y - searchRadius); r <= std::min(g.rows - 1, seed.y + searchRadius);
+       ++r)
+    for (int c = std::max(0, seed.x - searchRadius);
+         c <= std::min(g.cols - 1, seed.x + searchRadius); ++c) {
       const int l = labels(r, c);
       const double d = std::hypot(r - seed.y, c - seed.x);
       if (l > 0 && d < best) {
@@ -89,8 +91,8 @@ FaceContour estimateContour(const DepthMap& map, const Point3& noseTip, double z
   if (m.m00 <= 0) return failed("no face contour found");
   const Point2 centroid(m.m10 / m.m00 - kPad, m.m01 / m.m00 - kPad);  // grid (col, row)
   const Point2 centroidXY = map.scanFromGrid(centroid);
-  out.centroid = Point3(centroidXY.x(), centroidXY.y(),
-                        map.depthAt(centroidXY).value_or(noseTip.z()));
+  out.centroid =
+      Point3(centroidXY.x(), centroidXY.y(), map.depthAt(centroidXY).value_or(noseTip.z()));
 
   // 6. Rays from the centroid, angles measured in the scan frame (x right, y up).
   const Eigen::Matrix2d gridFromScanStep = map.gridStep().inverse();
@@ -119,8 +121,7 @@ FaceContour estimateContour(const DepthMap& map, const Point3& noseTip, double z
       lastStart = runStart;
       lastEnd = runEnd;
     }
-    if (lastStart < 0)
-      return failed("ray " + std::to_string(k) + " meets no face contour");
+    if (lastStart < 0) return failed("ray " + std::to_string(k) + " meets no face contour");
     const Point2 hit = centroid + 0.5 * (lastStart + lastEnd) * dir;
     const Point2 xy = map.scanFromGrid(hit);
     std::optional<double> z = map.depthAt(xy);

@@ -22,7 +22,7 @@ struct DepthMap::Index {
 
 namespace {
 constexpr int kNeighbours[8][2] = {{-1, -1}, {-1, 0}, {-1, 1}, {0, -1},
-                                   {0, 1},   {1, -1},  {1, 0},  {1, 1}};
+                                   {0, 1},   {1, -1}, {1, 0},  {1, 1}};
 }
 
 DepthMap::DepthMap(BntGrid grid) : grid_(std::move(grid)), index_(std::make_unique<Index>()) {
@@ -46,8 +46,8 @@ DepthMap::DepthMap(BntGrid grid) : grid_(std::move(grid)), index_(std::make_uniq
         cloud.points[i] = pcl::PointXYZ(nan, nan, nan);
         continue;
       }
-      cloud.points[i] = pcl::PointXYZ(static_cast<float>(grid_.x[i]),
-                                      static_cast<float>(grid_.y[i]), 0.0f);
+      cloud.points[i] =
+          pcl::PointXYZ(static_cast<float>(grid_.x[i]), static_cast<float>(grid_.y[i]), 0.0f);
       indices->push_back(static_cast<pcl::index_t>(i));
       const Eigen::Vector3d a(c, r, 1.0);
       ata += a * a.transpose();
@@ -55,12 +55,12 @@ DepthMap::DepthMap(BntGrid grid) : grid_(std::move(grid)), index_(std::make_uniq
       atb.col(1) += a * grid_.y[i];
     }
   if (indices->size() < 3)
-    throw InvalidArgument("depth map needs at least 3 measured cells, found " +
-                          std::to_string(indices->size()), grid_.imageName);
+    throw InvalidArgument(
+        "depth map needs at least 3 measured cells, found " + std::to_string(indices->size()),
+        grid_.imageName);
   Eigen::FullPivLU<Eigen::Matrix3d> lu(ata);
   if (lu.rank() < 3)
-    throw InvalidArgument("the measured cells of the depth map lie on one line",
-                          grid_.imageName);
+    throw InvalidArgument("the measured cells of the depth map lie on one line", grid_.imageName);
   scanFromGrid_ = lu.solve(atb).transpose();
   const Eigen::Matrix2d step = scanFromGrid_.leftCols<2>();
   if (std::abs(step.determinant()) < 1e-12)
@@ -102,8 +102,7 @@ Point2 DepthMap::scanFromGrid(const Point2& colRow) const {
   if (c >= 0 && r >= 0 && c < grid_.cols && r < grid_.rows) {
     const std::size_t i = grid_.index(r, c);
     if (!grid_.isHole(i))
-      return Point2(grid_.x[i], grid_.y[i]) +
-             scanFromGrid_.leftCols<2>() * (colRow - Point2(c, r));
+      return Point2(grid_.x[i], grid_.y[i]) + scanFromGrid_.leftCols<2>() * (colRow - Point2(c, r));
   }
   return scanFromGrid_.leftCols<2>() * colRow + scanFromGrid_.col(2);
 }

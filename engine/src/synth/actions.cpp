@@ -15,12 +15,28 @@ const std::map<std::string, Recipe>& recipes() {
   static const std::map<std::string, Recipe> table = {
       {"N", {}},
       {"E_ANGER",
-       {{A::AU4, 1.0}, {A::AU5, 0.6}, {A::AU7, 0.8}, {A::AU23, 0.8}, {A::AU24, 0.3}, {A::AU17, 0.3}}},
+       {{A::AU4, 1.0},
+        {A::AU5, 0.6},
+        {A::AU7, 0.8},
+        {A::AU23, 0.8},
+        {A::AU24, 0.3},
+        {A::AU17, 0.3}}},
       {"E_DISGUST",
-       {{A::AU9, 1.0}, {A::AU10, 0.6}, {A::AU4, 0.4}, {A::AU6, 0.5}, {A::AU15, 0.4}, {A::AU16, 0.3}}},
+       {{A::AU9, 1.0},
+        {A::AU10, 0.6},
+        {A::AU4, 0.4},
+        {A::AU6, 0.5},
+        {A::AU15, 0.4},
+        {A::AU16, 0.3}}},
       {"E_FEAR",
-       {{A::AU1, 0.9}, {A::AU2, 0.6}, {A::AU4, 0.5}, {A::AU5, 1.0}, {A::AU7, 0.5}, {A::AU20, 0.9},
-        {A::AU25, 0.6}, {A::AU26, 0.3}}},
+       {{A::AU1, 0.9},
+        {A::AU2, 0.6},
+        {A::AU4, 0.5},
+        {A::AU5, 1.0},
+        {A::AU7, 0.5},
+        {A::AU20, 0.9},
+        {A::AU25, 0.6},
+        {A::AU26, 0.3}}},
       {"E_HAPPY", {{A::AU6, 0.9}, {A::AU12, 1.0}, {A::AU25, 0.5}}},
       {"E_SADNESS", {{A::AU1, 0.9}, {A::AU4, 0.6}, {A::AU15, 0.8}, {A::AU17, 0.4}}},
       {"E_SURPRISE", {{A::AU1, 1.0}, {A::AU2, 1.0}, {A::AU5, 0.8}, {A::AU26, 0.9}, {A::AU25, 0.3}}},
@@ -78,8 +94,8 @@ Activation sampleActivation(const Recipe& recipe, const Identity& identity, Rng&
   const double asym = identity.asymmetry + normal(rng, 0.0, 0.05);
   for (const Step& step : recipe) {
     const int a = static_cast<int>(step.au);
-    const double base = step.intensity * identity.strength[a] *
-                        std::clamp(normal(rng, 1.0, 0.12), 0.6, 1.4);
+    const double base =
+        step.intensity * identity.strength[a] * std::clamp(normal(rng, 1.0, 0.12), 0.6, 1.4);
     const double left = base * (1.0 + asym), right = base * (1.0 - asym);
     if (step.sides != Right) act[a][1] += left;
     if (step.sides != Left) act[a][0] += right;

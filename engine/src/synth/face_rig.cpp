@@ -261,8 +261,9 @@ double FaceRig::neutralZ(double x, double y) const {
   }
   z += A * std::exp(-0.5 * x * x / (sigma * sigma));
   const double alaX = 0.5 * (ibug_[35].x() - ibug_[31].x()) * 0.95, alaY = noseBaseY_ + 3.0 * s;
-  z += 5.5 * s * std::exp(-0.5 * (std::pow((std::abs(x) - alaX) / (4.5 * s), 2) +
-                                   std::pow((y - alaY) / (4.5 * s), 2)));
+  z += 5.5 * s *
+       std::exp(-0.5 * (std::pow((std::abs(x) - alaX) / (4.5 * s), 2) +
+                        std::pow((y - alaY) / (4.5 * s), 2)));
   // Eye sockets and eyeballs.
   for (const Eye& e : eyes_) {
     const double cx = 0.5 * (e.xi + e.xo), cy = 0.5 * (e.yi + e.yo);
@@ -305,8 +306,10 @@ double FaceRig::browWeight(int side, double x, double y, double innerness) const
   double by = browY_[side];
   const Point2& inner = ibug_[side == 0 ? 21 : 22];
   const Point2& outer = ibug_[side == 0 ? 17 : 26];
-  if (sgn * x <= sgn * inner.x()) by = inner.y();
-  else if (sgn * x >= sgn * outer.x()) by = outer.y();
+  if (sgn * x <= sgn * inner.x())
+    by = inner.y();
+  else if (sgn * x >= sgn * outer.x())
+    by = outer.y();
   else
     for (int i = first; i < first + 4; ++i) {
       const Point2 &a = ibug_[i], &b = ibug_[i + 1];
@@ -343,15 +346,19 @@ double FaceRig::eyeLid(const Eye& e, double x, double y, double up, double low) 
   if (up != 0.0 && yu - yc > 0.05) {
     const double delta = up * (yu - yc);
     double g = 0.0;
-    if (y >= yc && y < yu) g = (y - yc) / (yu - yc);
-    else if (y >= yu) g = 1.0 - smoothstep(yu + 3.0, yu + 12.0, y);
+    if (y >= yc && y < yu)
+      g = (y - yc) / (yu - yc);
+    else if (y >= yu)
+      g = 1.0 - smoothstep(yu + 3.0, yu + 12.0, y);
     dy -= delta * g;
   }
   if (low != 0.0 && yc - yl > 0.05) {
     const double delta = low * 0.45 * (yu - yl);
     double g = 0.0;
-    if (y <= yc && y > yl) g = (yc - y) / (yc - yl);
-    else if (y <= yl) g = smoothstep(yl - 8.0, yl - 1.0, y);
+    if (y <= yc && y > yl)
+      g = (yc - y) / (yc - yl);
+    else if (y <= yl)
+      g = smoothstep(yl - 8.0, yl - 1.0, y);
     dy += delta * g;
   }
   return dy;
@@ -411,7 +418,8 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     }
     case AU::AU10: {
-      const double w = (1.0 - lower()) * gauss(x, y, sgn * 8.0 * s, my + 4.0 * s, 12.0 * s, 7.0 * s);
+      const double w =
+          (1.0 - lower()) * gauss(x, y, sgn * 8.0 * s, my + 4.0 * s, 12.0 * s, 7.0 * s);
       d = Eigen::Vector3d(0.3 * sgn * w, 4.0 * st.x() * w + 1.0 * corner() * st.y(), 1.0 * w);
       break;
     }
@@ -450,16 +458,19 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     }
     case AU::AU20:
-      d = Eigen::Vector3d(6.0 * st.x() * sgn * cornerBroad(), -1.5 * cornerBroad(), -0.5 * cornerBroad());
+      d = Eigen::Vector3d(6.0 * st.x() * sgn * cornerBroad(), -1.5 * cornerBroad(),
+                          -0.5 * cornerBroad());
       d.y() -= 0.25 * st.y() * (y - my) * lips() * sideW;
       break;
     case AU::AU22:
-      d = Eigen::Vector3d(-0.2 * x * lips(), (2.5 * (1.0 - lower()) - 2.5 * lower()) * st.y() * lips(),
+      d = Eigen::Vector3d(-0.2 * x * lips(),
+                          (2.5 * (1.0 - lower()) - 2.5 * lower()) * st.y() * lips(),
                           5.0 * st.z() * lips()) *
           sideW;
       break;
     case AU::AU23:
-      d = Eigen::Vector3d(-1.5 * sgn * corner() * st.y(), -0.35 * st.x() * (y - my) * lipsTight() * sideW,
+      d = Eigen::Vector3d(-1.5 * sgn * corner() * st.y(),
+                          -0.35 * st.x() * (y - my) * lipsTight() * sideW,
                           -0.5 * lipsTight() * sideW);
       break;
     case AU::AU24:
@@ -480,7 +491,8 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
     case AU::AU27: {
       const double j = 24.0 * st.x() * lower() * jawSpan() * sideW;
       const double below = std::clamp((my - y) / 40.0, 0.0, 1.0);
-      d = Eigen::Vector3d(-4.0 * st.y() * sgn * corner(), -j * (0.85 + 0.15 * below) + 1.5 * (1.0 - lower()) * lips() * sideW,
+      d = Eigen::Vector3d(-4.0 * st.y() * sgn * corner(),
+                          -j * (0.85 + 0.15 * below) + 1.5 * (1.0 - lower()) * lips() * sideW,
                           -0.25 * j);
       break;
     }
@@ -541,9 +553,12 @@ Eigen::Vector3f FaceRig::albedo(double x, double y) const {
     if (y < ym + e.hu * sn && y > ym - e.hl * sn) {
       const double cx = 0.5 * (e.xi + e.xo), cy = ym + 0.5 * (e.hu - e.hl) * 0.5;
       const double r = std::hypot(x - cx, y - cy);
-      if (r < 2.2 * s) c = Eigen::Vector3d(0.05, 0.05, 0.06);
-      else if (r < 5.4 * s) c = id_.iris;
-      else c = Eigen::Vector3d(0.9, 0.88, 0.86);
+      if (r < 2.2 * s)
+        c = Eigen::Vector3d(0.05, 0.05, 0.06);
+      else if (r < 5.4 * s)
+        c = id_.iris;
+      else
+        c = Eigen::Vector3d(0.9, 0.88, 0.86);
     }
   }
   // Nostrils.

@@ -13,8 +13,32 @@ namespace persona::synth {
 
 // Action units the rig can perform (FACS numbers).
 enum class AU : int {
-  AU1, AU2, AU4, AU5, AU6, AU7, AU9, AU10, AU12, AU14, AU15, AU16, AU17, AU18, AU20, AU22,
-  AU23, AU24, AU25, AU26, AU27, AU28, AU34, AU43, AU44, Count
+  AU1,
+  AU2,
+  AU4,
+  AU5,
+  AU6,
+  AU7,
+  AU9,
+  AU10,
+  AU12,
+  AU14,
+  AU15,
+  AU16,
+  AU17,
+  AU18,
+  AU20,
+  AU22,
+  AU23,
+  AU24,
+  AU25,
+  AU26,
+  AU27,
+  AU28,
+  AU34,
+  AU43,
+  AU44,
+  Count
 };
 inline constexpr int kAUCount = static_cast<int>(AU::Count);
 int facsNumber(AU a);
@@ -26,7 +50,7 @@ using Activation = std::array<std::array<double, 2>, kAUCount>;
 
 struct Identity {
   double scale = 1.0;
-  double depth = 70.0;          // depth of the head dome (mm)
+  double depth = 70.0;  // depth of the head dome (mm)
   double eyeSpacing = 1.0, eyeHeight = 0.0, eyeSize = 1.0, eyeOpen = 1.0;
   double browRaise = 0.0, browArch = 1.0, browMobility = 1.0;
   double noseLength = 0.0, noseWidth = 1.0, noseProtrusion = 20.0;

@@ -93,7 +93,8 @@ SyntheticScan makeScan(const SynthOptions& o, const SubjectModel& model, const S
     out.truthLandmarks.push_back(q);
     out.truthImage.push_back(camera.project(q));
   }
-  for (const auto& p : rig.bosphorus()) out.truthBosphorus.push_back(model.pose(act, pose, p.x(), p.y()));
+  for (const auto& p : rig.bosphorus())
+    out.truthBosphorus.push_back(model.pose(act, pose, p.x(), p.y()));
 
   // What a tracker reports, and what annotators clicked.
   for (const auto& p : out.truthImage)
@@ -101,10 +102,11 @@ SyntheticScan makeScan(const SynthOptions& o, const SubjectModel& model, const S
   for (int i = 0; i < bosphorus::kCount; ++i) {
     const Eigen::Vector3d& q = out.truthBosphorus[i];
     const Eigen::Vector2d px = camera.project(q);
-    out.lm2[i] = Point2(px.x() + normal(rng, 0, o.handNoise2D), px.y() + normal(rng, 0, o.handNoise2D));
-    out.lm3.points[i] = Point3(q.x() + normal(rng, 0, o.handNoise3D),
-                               q.y() + normal(rng, 0, o.handNoise3D),
-                               q.z() + normal(rng, 0, o.handNoise3D));
+    out.lm2[i] =
+        Point2(px.x() + normal(rng, 0, o.handNoise2D), px.y() + normal(rng, 0, o.handNoise2D));
+    out.lm3.points[i] =
+        Point3(q.x() + normal(rng, 0, o.handNoise3D), q.y() + normal(rng, 0, o.handNoise3D),
+               q.z() + normal(rng, 0, o.handNoise3D));
   }
   // Some files lack labels (real files have 0..22 of them).
   if (uniform01(rng) < o.missingLandmarkRate) {
@@ -113,7 +115,8 @@ SyntheticScan makeScan(const SynthOptions& o, const SubjectModel& model, const S
   }
   if (uniform01(rng) < o.missingLandmarkRate) {
     const int drop = 1 + static_cast<int>(uniform01(rng) * 3);
-    for (int k = 0; k < drop; ++k) out.lm3.points[static_cast<int>(uniform01(rng) * 22) % 22].reset();
+    for (int k = 0; k < drop; ++k)
+      out.lm3.points[static_cast<int>(uniform01(rng) * 22) % 22].reset();
   }
   if (uniform01(rng) < 0.1) out.lm3.info = "synthetic scan " + id.stem() + "\nlandmarks checked";
   return out;

@@ -280,8 +280,7 @@ void PerformanceOptions::check() const {
   PERSONA_CHECK_OPTION(ptsNoise, ptsNoise >= 0 && std::isfinite(ptsNoise), "must be >= 0");
   PERSONA_CHECK_OPTION(headMotion, headMotion >= 0 && headMotion <= 20, "must be 0..20 degrees");
   PERSONA_CHECK_OPTION(imageWidth, imageWidth >= 200 && imageWidth <= 4000, "must be 200..4000");
-  PERSONA_CHECK_OPTION(imageHeight, imageHeight >= 200 && imageHeight <= 4000,
-                       "must be 200..4000");
+  PERSONA_CHECK_OPTION(imageHeight, imageHeight >= 200 && imageHeight <= 4000, "must be 200..4000");
 }
 
 // ------------------------------------------------------------------ the performer

@@ -11,7 +11,7 @@ namespace {
 constexpr double kZmin = -1e9;
 
 struct Vertex {
-  Eigen::Vector3d p;     // scan frame
+  Eigen::Vector3d p;  // scan frame
   Eigen::Vector3f color;
   float eye;
 };
@@ -121,8 +121,10 @@ void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& came
       const double x = x0_ + i * step_, y = y1_ - j * step_;
       const Eigen::Vector3d d = rig_.displacement(act, x, y);
       Eigen::Vector3d q(x + d.x(), y + d.y(), z0_[k] + d.z());
-      if (p.occludeEye) q = pose(act, p, x, y);
-      else q = p.apply(q);
+      if (p.occludeEye)
+        q = pose(act, p, x, y);
+      else
+        q = p.apply(q);
       verts[k] = {q, albedo_[k], static_cast<float>(eye_[k])};
     }
 
@@ -195,21 +197,21 @@ void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& came
     const Eigen::Vector2d a = camera.project(A.p), b = camera.project(B.p), c = camera.project(C.p);
     const double za = (camera.rotation * A.p).z(), zb = (camera.rotation * B.p).z(),
                  zc = (camera.rotation * C.p).z();
-    rasterTriangle(a, b, c, image.width, image.height,
-                   [&](int x, int y, double w0, double w1, double w2) {
-                     const std::size_t k = static_cast<std::size_t>(y) * image.width + x;
-                     const double z = w0 * za + w1 * zb + w2 * zc;
-                     if (z <= ibuf[k]) return;
-                     ibuf[k] = z;
-                     Eigen::Vector3f col = open ? cavity
-                                                : (static_cast<float>(w0) * A.color +
-                                                   static_cast<float>(w1) * B.color +
-                                                   static_cast<float>(w2) * C.color);
-                     col *= static_cast<float>(shade);
-                     std::uint8_t* px = image.pixel(x, y);
-                     for (int ch = 0; ch < 3; ++ch)
-                       px[ch] = static_cast<std::uint8_t>(std::clamp(col[ch] * 255.0f, 0.0f, 255.0f));
-                   });
+    rasterTriangle(
+        a, b, c, image.width, image.height, [&](int x, int y, double w0, double w1, double w2) {
+          const std::size_t k = static_cast<std::size_t>(y) * image.width + x;
+          const double z = w0 * za + w1 * zb + w2 * zc;
+          if (z <= ibuf[k]) return;
+          ibuf[k] = z;
+          Eigen::Vector3f col =
+              open ? cavity
+                   : (static_cast<float>(w0) * A.color + static_cast<float>(w1) * B.color +
+                      static_cast<float>(w2) * C.color);
+          col *= static_cast<float>(shade);
+          std::uint8_t* px = image.pixel(x, y);
+          for (int ch = 0; ch < 3; ++ch)
+            px[ch] = static_cast<std::uint8_t>(std::clamp(col[ch] * 255.0f, 0.0f, 255.0f));
+        });
   };
   for (int j = 0; j + 1 < ny_; ++j)
     for (int i = 0; i + 1 < nx_; ++i) {

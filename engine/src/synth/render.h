@@ -30,7 +30,7 @@ class SubjectModel {
     Eigen::Matrix3d head = Eigen::Matrix3d::Identity();  // rigid head rotation (YR scans)
     Eigen::Vector3d pivot = Eigen::Vector3d::Zero();     // ...about this point
     Eigen::Vector3d apply(const Eigen::Vector3d& q) const { return head * (q - pivot) + pivot; }
-    bool occludeEye = false;                             // O_EYE scans
+    bool occludeEye = false;  // O_EYE scans
   };
 
   // Deformed, posed scan-frame position of canonical (x, y).

@@ -76,9 +76,12 @@ struct Person {
   std::vector<TrackFrame> frames;  // successful frames only, in order
   void addDescriptor(const std::vector<float>& d) {
     if (d.empty()) return;
-    Eigen::VectorXf v = Eigen::Map<const Eigen::VectorXf>(d.data(), static_cast<Eigen::Index>(d.size()));
-    if (descriptors.size() < 2 * kKeep) descriptors.push_back(std::move(v));
-    else descriptors[kKeep + (seen % kKeep)] = std::move(v);
+    Eigen::VectorXf v =
+        Eigen::Map<const Eigen::VectorXf>(d.data(), static_cast<Eigen::Index>(d.size()));
+    if (descriptors.size() < 2 * kKeep)
+      descriptors.push_back(std::move(v));
+    else
+      descriptors[kKeep + (seen % kKeep)] = std::move(v);
     ++seen;
   }
 };
@@ -100,7 +103,8 @@ double descriptorDistance(const Person& p, const Eigen::VectorXf& d) {
 }
 double descriptorDistance(const Person& p, const std::vector<float>& d) {
   if (d.empty()) return 1e9;
-  return descriptorDistance(p, Eigen::Map<const Eigen::VectorXf>(d.data(), static_cast<Eigen::Index>(d.size())));
+  return descriptorDistance(
+      p, Eigen::Map<const Eigen::VectorXf>(d.data(), static_cast<Eigen::Index>(d.size())));
 }
 double personDistance(const Person& a, const Person& b) {
   if (a.descriptors.empty() || b.descriptors.empty()) return 1e9;
@@ -118,17 +122,18 @@ Box cropAround(const Points2& pts, double scale) {
 
 class Loop {
  public:
-  Loop(FrameReader& reader, LandmarkTracker& tracker, const TrackOptions& o, const Progress& progress,
-       TrackRunStats& stats)
+  Loop(FrameReader& reader, LandmarkTracker& tracker, const TrackOptions& o,
+       const Progress& progress, TrackRunStats& stats)
       : reader_(reader), tracker_(tracker), o_(o), progress_(progress), stats_(stats) {}
 
   Track run() {
     const VideoInfo info = reader_.info();
     const auto start = Clock::now();
     RgbImage frame;
-    const int total = o_.maxFrames > 0 ? (info.frameCount > 0 ? std::min(o_.maxFrames, info.frameCount)
-                                                              : o_.maxFrames)
-                                       : info.frameCount;
+    const int total =
+        o_.maxFrames > 0
+            ? (info.frameCount > 0 ? std::min(o_.maxFrames, info.frameCount) : o_.maxFrames)
+            : info.frameCount;
     fps_ = info.fps > 0 ? info.fps : 25.0;
     try {
       for (int index = 0;; ++index) {
@@ -164,7 +169,8 @@ class Loop {
   }
 
   bool sceneCut(const RgbImage& frame) {
-    const cv::Mat full(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.data()));
+    const cv::Mat full(frame.height, frame.width, CV_8UC3,
+                       const_cast<std::uint8_t*>(frame.rgb.data()));
     cv::Mat small, grey;
     cv::resize(full, small, cv::Size(64, 48), 0, 0, cv::INTER_AREA);
     cv::cvtColor(small, grey, cv::COLOR_RGB2GRAY);
@@ -235,7 +241,8 @@ class Loop {
           detectNow = true;
           break;
         }
-        done.push_back(makeFrame(index, pts[k], targets_[k].score * p, FrameSource::Followed, boxes[k]));
+        done.push_back(
+            makeFrame(index, pts[k], targets_[k].score * p, FrameSource::Followed, boxes[k]));
       }
       if (!detectNow) {
         for (std::size_t k = 0; k < targets_.size(); ++k) {
@@ -258,7 +265,8 @@ class Loop {
     // A detection whose landmarks fill only a small part of its box is not a face the
     // landmark net understood (e.g. a box around a whole head seen from behind).
     std::erase_if(faces, [&](const DetectedFace& f) {
-      if (f.score < o_.minScore || f.points.size() != static_cast<std::size_t>(ibug::kCount)) return true;
+      if (f.score < o_.minScore || f.points.size() != static_cast<std::size_t>(ibug::kCount))
+        return true;
       const Box lm = Box::around(f.points);
       return lm.width < o_.minFill * f.box.width || lm.height < o_.minFill * f.box.height;
     });
@@ -270,13 +278,14 @@ class Loop {
       t.points = t.reference = f.points;
       t.score = f.score;
       targets_.push_back(t);
-      persons_[person].frames.push_back(makeFrame(index, f.points, f.score, FrameSource::Detected, f.box));
+      persons_[person].frames.push_back(
+          makeFrame(index, f.points, f.score, FrameSource::Detected, f.box));
     };
     if (faces.empty()) return;
     if (o_.choice == FaceChoice::Largest) {
-      const auto it = std::max_element(faces.begin(), faces.end(), [](const auto& a, const auto& b) {
-        return a.box.area() < b.box.area();
-      });
+      const auto it = std::max_element(
+          faces.begin(), faces.end(),
+          [](const auto& a, const auto& b) { return a.box.area() < b.box.area(); });
       add(single(), *it);
     } else if (o_.choice == FaceChoice::NearestBox) {
       // Continue the face followed so far when it is still there, else the one nearest the box.
@@ -314,7 +323,8 @@ class Loop {
     const auto pts = followCrops(index, frame, boxes);
     for (std::size_t k = 0; k < targets_.size(); ++k) {
       Target& t = targets_[k];
-      if (pts[k].size() != static_cast<std::size_t>(ibug::kCount) || plausibility(t, pts[k]) <= 0) continue;
+      if (pts[k].size() != static_cast<std::size_t>(ibug::kCount) || plausibility(t, pts[k]) <= 0)
+        continue;
       t.points = t.reference = pts[k];
       persons_[static_cast<std::size_t>(t.person)].frames.back().points = pts[k];
     }
@@ -349,7 +359,8 @@ class Loop {
         }
       }
     }
-    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
+    std::sort(pairs.begin(), pairs.end(),
+              [](const Pair& a, const Pair& b) { return a.cost < b.cost; });
     std::vector<int> personOf(faces.size(), -1);
     std::vector<bool> taken(persons_.size(), false);
     for (const auto& pr : pairs) {

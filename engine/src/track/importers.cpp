@@ -28,10 +28,14 @@ ImportKind importKindFromName(const std::string& name) {
 
 std::string_view importKindName(ImportKind kind) {
   switch (kind) {
-    case ImportKind::OpenFace: return "openface";
-    case ImportKind::MediaPipe: return "mediapipe";
-    case ImportKind::Pts: return "pts";
-    case ImportKind::FaceApi: return "faceapi";
+    case ImportKind::OpenFace:
+      return "openface";
+    case ImportKind::MediaPipe:
+      return "mediapipe";
+    case ImportKind::Pts:
+      return "pts";
+    case ImportKind::FaceApi:
+      return "faceapi";
   }
   return "";
 }
@@ -170,7 +174,8 @@ Track parseOpenFace(const std::string& content, const std::string& file, const I
     if (row.size() != csv.header.size())
       throw FormatError("has " + std::to_string(row.size()) + " columns, the header has " +
                             std::to_string(csv.header.size()),
-                        file, lineNo, "column " + std::to_string(std::min(row.size(), csv.header.size()) + 1));
+                        file, lineNo,
+                        "column " + std::to_string(std::min(row.size(), csv.header.size()) + 1));
     TrackFrame f;
     f.index = csv.whole(row, cFrame, lineNo, 1) - 1;  // 1-based in the file
     f.time = csv.number(row, cTime, lineNo);
@@ -279,7 +284,8 @@ Track parseMediaPipeBody(const std::string& text, const std::string& file, const
     const int index = jf.contains("frame") ? rd.wholeNumber(jf["frame"], p + ".frame", 0, kMaxIndex)
                                            : static_cast<int>(i);
     double time = index / (fps > 0 ? fps : 30.0);
-    if (jf.contains("timestamp_ms")) time = rd.number(jf["timestamp_ms"], p + ".timestamp_ms") / 1000.0;
+    if (jf.contains("timestamp_ms"))
+      time = rd.number(jf["timestamp_ms"], p + ".timestamp_ms") / 1000.0;
     indexTime.emplace_back(index, time);
     if (!jf.contains("face_landmarks") || !jf["face_landmarks"].is_array())
       rd.fail(p + ".face_landmarks", "missing (a list of faces, each a list of landmarks)");
@@ -339,7 +345,8 @@ namespace {
 bool naturalLess(const std::string& a, const std::string& b) {
   std::size_t i = 0, j = 0;
   while (i < a.size() && j < b.size()) {
-    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) &&
+        std::isdigit(static_cast<unsigned char>(b[j]))) {
       std::size_t i2 = i, j2 = j;
       while (i2 < a.size() && std::isdigit(static_cast<unsigned char>(a[i2]))) ++i2;
       while (j2 < b.size() && std::isdigit(static_cast<unsigned char>(b[j2]))) ++j2;
@@ -463,12 +470,17 @@ Track parseFaceApiBody(const std::string& text, const std::string& file, const I
       if (!r.is_object() || !r.contains("landmarks")) rd.fail(fp + ".landmarks", "missing");
       const json& lm = r["landmarks"];
       const json* positions = nullptr;
-      if (lm.is_array()) positions = &lm;
-      else if (lm.is_object() && lm.contains("_positions")) positions = &lm["_positions"];
-      else if (lm.is_object() && lm.contains("positions")) positions = &lm["positions"];
-      if (!positions || !positions->is_array()) rd.fail(fp + ".landmarks", "expected a list of positions");
+      if (lm.is_array())
+        positions = &lm;
+      else if (lm.is_object() && lm.contains("_positions"))
+        positions = &lm["_positions"];
+      else if (lm.is_object() && lm.contains("positions"))
+        positions = &lm["positions"];
+      if (!positions || !positions->is_array())
+        rd.fail(fp + ".landmarks", "expected a list of positions");
       if (positions->size() != static_cast<std::size_t>(ibug::kCount))
-        rd.fail(fp + ".landmarks", "expected 68 points, found " + std::to_string(positions->size()));
+        rd.fail(fp + ".landmarks",
+                "expected 68 points, found " + std::to_string(positions->size()));
       TrackFrame f;
       f.index = index;
       f.time = time;
@@ -493,7 +505,8 @@ Track parseFaceApiBody(const std::string& text, const std::string& file, const I
             if (b.contains(b2)) return rd.number(b[b2], bp + "." + b2);
             rd.fail(bp + "." + b2, "missing");
           };
-          f.box = Box{num("_x", "x"), num("_y", "y"), num("_width", "width"), num("_height", "height")};
+          f.box =
+              Box{num("_x", "x"), num("_y", "y"), num("_width", "width"), num("_height", "height")};
         }
       }
       const Box box = f.box ? *f.box : Box::around(f.points);
@@ -540,10 +553,14 @@ Track importFaceApi(const std::filesystem::path& path, const ImportOptions& o) {
 
 Track importTrack(ImportKind kind, const std::filesystem::path& path, const ImportOptions& o) {
   switch (kind) {
-    case ImportKind::OpenFace: return importOpenFace(path, o);
-    case ImportKind::MediaPipe: return importMediaPipe(path, o);
-    case ImportKind::Pts: return importPtsSequence(listPtsSequence(path), o);
-    case ImportKind::FaceApi: return importFaceApi(path, o);
+    case ImportKind::OpenFace:
+      return importOpenFace(path, o);
+    case ImportKind::MediaPipe:
+      return importMediaPipe(path, o);
+    case ImportKind::Pts:
+      return importPtsSequence(listPtsSequence(path), o);
+    case ImportKind::FaceApi:
+      return importFaceApi(path, o);
   }
   throw InvalidArgument("unknown import format");
 }

@@ -14,13 +14,14 @@
 namespace persona {
 
 namespace {
-const cv::Scalar kColours[] = {{60, 230, 60}, {255, 90, 60}, {60, 160, 255}, {240, 220, 40},
-                               {230, 60, 230}, {40, 230, 230}};
+const cv::Scalar kColours[] = {{60, 230, 60},  {255, 90, 60},  {60, 160, 255},
+                               {240, 220, 40}, {230, 60, 230}, {40, 230, 230}};
 
 void polyline(cv::Mat& m, const Points2& p, int first, int last, bool closed, const cv::Scalar& c) {
   std::vector<cv::Point> pts;
   for (int i = first; i <= last; ++i)
-    pts.emplace_back(static_cast<int>(std::lround(p[i].x() * 4)), static_cast<int>(std::lround(p[i].y() * 4)));
+    pts.emplace_back(static_cast<int>(std::lround(p[i].x() * 4)),
+                     static_cast<int>(std::lround(p[i].y() * 4)));
   cv::polylines(m, pts, closed, c, 1, cv::LINE_AA, 2);
 }
 }  // namespace
@@ -44,7 +45,9 @@ void drawTrackFrame(RgbImage& image, const Track& track, int index) {
     polyline(m, p, 48, 59, true, c);
     polyline(m, p, 60, 67, true, c);
     for (const auto& q : p)
-      cv::circle(m, cv::Point(static_cast<int>(std::lround(q.x() * 4)), static_cast<int>(std::lround(q.y() * 4))),
+      cv::circle(m,
+                 cv::Point(static_cast<int>(std::lround(q.x() * 4)),
+                           static_cast<int>(std::lround(q.y() * 4))),
                  6, c, cv::FILLED, cv::LINE_AA, 2);
     const Box b = f->box ? *f->box : Box::around(p);
     const cv::Rect r(static_cast<int>(b.x), static_cast<int>(b.y), static_cast<int>(b.width),
@@ -65,11 +68,13 @@ void drawTrackFrame(RgbImage& image, const Track& track, int index) {
     char text[96];
     std::snprintf(text, sizeof text, "%s %.2f %s", face.label.c_str(), f->confidence,
                   std::string(toString(f->source)).c_str());
-    cv::putText(m, text, {r.x, std::max(12, r.y - 5)}, cv::FONT_HERSHEY_SIMPLEX, 0.45, c, 1, cv::LINE_AA);
+    cv::putText(m, text, {r.x, std::max(12, r.y - 5)}, cv::FONT_HERSHEY_SIMPLEX, 0.45, c, 1,
+                cv::LINE_AA);
   }
   char text[32];
   std::snprintf(text, sizeof text, "frame %d", index);
-  cv::putText(m, text, {8, image.height - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
+  cv::putText(m, text, {8, image.height - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1,
+              cv::LINE_AA);
 }
 
 bool isVideoPath(const std::filesystem::path& out) {
@@ -81,14 +86,16 @@ bool isVideoPath(const std::filesystem::path& out) {
 int writeOverlay(const Track& track, const std::filesystem::path& videoIn,
                  const std::filesystem::path& out, const OverlayOptions& options,
                  const Progress& progress) {
-  const std::filesystem::path video = videoIn.empty() ? std::filesystem::path(track.video.path) : videoIn;
+  const std::filesystem::path video =
+      videoIn.empty() ? std::filesystem::path(track.video.path) : videoIn;
   if (video.empty())
     throw InvalidArgument("the track names no source video: give the video to draw on", {}, -1,
                           "video");
   auto reader = openVideo(video);
   const VideoInfo info = reader->info();
   const std::set<int> wanted(options.frames.begin(), options.frames.end());
-  const int last = wanted.empty() ? (info.frameCount > 0 ? info.frameCount - 1 : 1 << 30) : *wanted.rbegin();
+  const int last =
+      wanted.empty() ? (info.frameCount > 0 ? info.frameCount - 1 : 1 << 30) : *wanted.rbegin();
   const bool asVideo = isVideoPath(out);
   std::unique_ptr<VideoFileWriter> writer;
   if (asVideo)

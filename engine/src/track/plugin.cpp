@@ -121,7 +121,8 @@ bool isWithin(const std::filesystem::path& path, const std::filesystem::path& di
 }  // namespace
 #endif
 
-std::vector<std::filesystem::path> pluginSearchPath(const std::vector<std::filesystem::path>& extra) {
+std::vector<std::filesystem::path> pluginSearchPath(
+    const std::vector<std::filesystem::path>& extra) {
   std::vector<std::filesystem::path> out = extra;
   if (const char* env = std::getenv("PERSONA_PLUGIN_PATH")) {
     std::string s = env;
@@ -178,8 +179,9 @@ PluginManifest findPlugin(const std::string& name, const std::vector<std::filesy
   for (const auto& p : all) found += (found.empty() ? "" : ", ") + p.name;
   std::string searched;
   for (const auto& d : path) searched += (searched.empty() ? "" : ", ") + d.string();
-  std::string msg = "no tracker plugin named '" + name + "' (found: " +
-                    (found.empty() ? "none" : found) + "; searched " + searched + ")";
+  std::string msg = "no tracker plugin named '" + name +
+                    "' (found: " + (found.empty() ? "none" : found) + "; searched " + searched +
+                    ")";
   for (const auto& pr : problems) msg += "; " + pr;
   throw InvalidArgument(msg);
 }
@@ -302,7 +304,8 @@ struct TrackerProcess::Impl {
   void spawn() {
     int in[2], out[2];
     if (::pipe2(in, O_CLOEXEC) != 0 || ::pipe2(out, O_CLOEXEC) != 0)
-      throw PluginError(manifest.name, -1, std::string("cannot create pipes: ") + std::strerror(errno));
+      throw PluginError(manifest.name, -1,
+                        std::string("cannot create pipes: ") + std::strerror(errno));
     char tmpl[] = "/tmp/persona-plugin-stderr-XXXXXX";
     errFd = ::mkostemp(tmpl, O_CLOEXEC);
     if (errFd >= 0) ::unlink(tmpl);
@@ -363,7 +366,8 @@ struct TrackerProcess::Impl {
       }
       if (n < 0 && errno == EINTR) continue;
       if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+        const auto left =
+            std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
         if (left.count() <= 0) timeout(frame);
         checkCancel();
         pollfd p{toChild, POLLOUT, 0};
@@ -403,7 +407,8 @@ struct TrackerProcess::Impl {
         return line;
       }
       if (buffer.size() > (64u << 20)) fail(frame, "malformed output: a line longer than 64 MiB");
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
       if (left.count() <= 0) timeout(frame);
       checkCancel();
       pollfd p{fromChild, POLLIN, 0};
@@ -426,9 +431,11 @@ struct TrackerProcess::Impl {
     } catch (const json::exception&) {  // parse_error, or out_of_range for 1e400
       fail(frame, "malformed output (not a JSON line): '" + line.substr(0, 120) + "'");
     }
-    if (!j.is_object()) fail(frame, "malformed output (not a JSON object): '" + line.substr(0, 120) + "'");
+    if (!j.is_object())
+      fail(frame, "malformed output (not a JSON object): '" + line.substr(0, 120) + "'");
     if (j.contains("error")) {
-      const std::string e = j["error"].is_string() ? j["error"].get<std::string>() : j["error"].dump();
+      const std::string e =
+          j["error"].is_string() ? j["error"].get<std::string>() : j["error"].dump();
       fail(frame, "reported an error: " + e, false);
     }
     return j;
@@ -441,12 +448,12 @@ struct TrackerProcess::Impl {
     return options.frameTimeout > 0 ? options.frameTimeout : manifest.frameTimeout;
   }
   Clock::time_point deadlineIn(double s) const {
-    return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+    return Clock::now() +
+           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
   }
 
   void checkAlive(int frame) {
-    if (dead)
-      throw PluginError(manifest.name, frame, "is no longer running (" + deathReason + ")");
+    if (dead) throw PluginError(manifest.name, frame, "is no longer running (" + deathReason + ")");
   }
 
   json request(int frame, const json& header, const std::string& payload) {
@@ -498,7 +505,8 @@ TrackerProcess::TrackerProcess(const PluginManifest& manifest, const PluginProce
   impl_->writeAll(-1, line.data(), line.size(), deadline);
   const json ready = impl_->readMessage(-1, deadline);
   if (!ready.value("ready", false))
-    impl_->fail(-1, "malformed output: expected a ready message, got '" + ready.dump().substr(0, 120) + "'");
+    impl_->fail(-1, "malformed output: expected a ready message, got '" +
+                        ready.dump().substr(0, 120) + "'");
   if (ready.contains("protocol") && ready["protocol"].is_number_integer() &&
       ready["protocol"].get<std::int64_t>() > kPluginProtocolVersion)
     impl_->fail(-1, "speaks protocol " + ready["protocol"].dump() + ", this engine up to " +
@@ -513,7 +521,8 @@ bool TrackerProcess::hasDescriptors() const { return impl_->manifest.descriptorS
 const PluginManifest& TrackerProcess::manifest() const { return impl_->manifest; }
 std::string TrackerProcess::readyInfo() const { return impl_->ready; }
 
-std::vector<DetectedFace> TrackerProcess::detect(int frame, const RgbImage& image, bool descriptors) {
+std::vector<DetectedFace> TrackerProcess::detect(int frame, const RgbImage& image,
+                                                 bool descriptors) {
   const json header = {{"op", "detect"},
                        {"frame", frame},
                        {"width", image.width},
@@ -521,7 +530,8 @@ std::vector<DetectedFace> TrackerProcess::detect(int frame, const RgbImage& imag
                        {"descriptors", descriptors && hasDescriptors()},
                        {"bytes", image.rgb.size()}};
   const json reply = impl_->request(
-      frame, header, std::string(reinterpret_cast<const char*>(image.rgb.data()), image.rgb.size()));
+      frame, header,
+      std::string(reinterpret_cast<const char*>(image.rgb.data()), image.rgb.size()));
   std::vector<DetectedFace> out;
   for (const json& f : reply["faces"]) {
     DetectedFace d;
@@ -530,20 +540,23 @@ std::vector<DetectedFace> TrackerProcess::detect(int frame, const RgbImage& imag
       impl_->fail(frame, "malformed output: a detected face has no 'box' [x, y, width, height]");
     double b[4];
     for (int k = 0; k < 4; ++k) {
-      if (!f["box"][k].is_number()) impl_->fail(frame, "malformed output: box entry is not a number");
+      if (!f["box"][k].is_number())
+        impl_->fail(frame, "malformed output: box entry is not a number");
       b[k] = f["box"][k].get<double>();
     }
     d.box = {b[0], b[1], b[2], b[3]};
     d.score = f.value("score", 1.0);
     if (f.contains("descriptor")) {
-      if (!f["descriptor"].is_array()) impl_->fail(frame, "malformed output: 'descriptor' is not a list");
+      if (!f["descriptor"].is_array())
+        impl_->fail(frame, "malformed output: 'descriptor' is not a list");
       for (const auto& v : f["descriptor"]) {
-        if (!v.is_number()) impl_->fail(frame, "malformed output: descriptor entry is not a number");
+        if (!v.is_number())
+          impl_->fail(frame, "malformed output: descriptor entry is not a number");
         d.descriptor.push_back(v.get<float>());
       }
       if (static_cast<int>(d.descriptor.size()) != impl_->manifest.descriptorSize)
-        impl_->fail(frame, "malformed output: descriptor has " + std::to_string(d.descriptor.size()) +
-                               " values, the manifest says " +
+        impl_->fail(frame, "malformed output: descriptor has " +
+                               std::to_string(d.descriptor.size()) + " values, the manifest says " +
                                std::to_string(impl_->manifest.descriptorSize));
     }
     out.push_back(std::move(d));
@@ -570,7 +583,8 @@ std::vector<Points2> TrackerProcess::landmarks(int frame, const RgbImage& image,
     return out;
   }
   // The engine crops: only the face regions travel over the pipe, at most cropSize wide.
-  const cv::Mat full(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+  const cv::Mat full(image.height, image.width, CV_8UC3,
+                     const_cast<std::uint8_t*>(image.rgb.data()));
   json crops = json::array();
   std::string payload;
   struct Map {
@@ -588,8 +602,9 @@ std::vector<Points2> TrackerProcess::landmarks(int frame, const RgbImage& image,
     cv::Mat sent = crop;
     if (longer > impl_->options.cropSize) {
       scale = static_cast<double>(impl_->options.cropSize) / longer;
-      cv::resize(crop, sent, cv::Size(std::max(1, static_cast<int>(std::lround(crop.cols * scale))),
-                                      std::max(1, static_cast<int>(std::lround(crop.rows * scale)))),
+      cv::resize(crop, sent,
+                 cv::Size(std::max(1, static_cast<int>(std::lround(crop.cols * scale))),
+                          std::max(1, static_cast<int>(std::lround(crop.rows * scale)))),
                  0, 0, cv::INTER_AREA);
       scale = static_cast<double>(sent.cols) / crop.cols;
     }
@@ -598,7 +613,8 @@ std::vector<Points2> TrackerProcess::landmarks(int frame, const RgbImage& image,
     payload.append(reinterpret_cast<const char*>(sent.data), sent.total() * 3);
     maps.push_back({static_cast<double>(x0), static_cast<double>(y0), scale});
   }
-  const json header = {{"op", "landmarks"}, {"frame", frame}, {"crops", crops}, {"bytes", payload.size()}};
+  const json header = {
+      {"op", "landmarks"}, {"frame", frame}, {"crops", crops}, {"bytes", payload.size()}};
   const json reply = impl_->request(frame, header, payload);
   if (reply["faces"].size() != boxes.size())
     impl_->fail(frame, "malformed output: " + std::to_string(reply["faces"].size()) +
@@ -606,7 +622,8 @@ std::vector<Points2> TrackerProcess::landmarks(int frame, const RgbImage& image,
   std::vector<Points2> out;
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     Points2 p = impl_->points(frame, reply["faces"][k], "a landmark answer");
-    for (auto& q : p) q = Point2(maps[k].x0 + q.x() / maps[k].scale, maps[k].y0 + q.y() / maps[k].scale);
+    for (auto& q : p)
+      q = Point2(maps[k].x0 + q.x() / maps[k].scale, maps[k].y0 + q.y() / maps[k].scale);
     out.push_back(std::move(p));
   }
   return out;

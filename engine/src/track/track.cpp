@@ -14,8 +14,7 @@ using nlohmann::json;
 
 Box Box::scaled(double factor) const {
   const Point2 c = center();
-  return {c.x() - width * factor / 2, c.y() - height * factor / 2, width * factor,
-          height * factor};
+  return {c.x() - width * factor / 2, c.y() - height * factor / 2, width * factor, height * factor};
 }
 
 double Box::iou(const Box& o) const {
@@ -40,16 +39,19 @@ Box Box::around(const Points2& points) {
 
 std::string_view toString(FrameSource s) {
   switch (s) {
-    case FrameSource::Detected: return "detected";
-    case FrameSource::Followed: return "followed";
-    case FrameSource::Imported: return "imported";
+    case FrameSource::Detected:
+      return "detected";
+    case FrameSource::Followed:
+      return "followed";
+    case FrameSource::Imported:
+      return "imported";
   }
   return "imported";
 }
 
 int FaceTrack::successCount() const {
-  return static_cast<int>(std::count_if(frames.begin(), frames.end(),
-                                        [](const TrackFrame& f) { return f.success; }));
+  return static_cast<int>(
+      std::count_if(frames.begin(), frames.end(), [](const TrackFrame& f) { return f.success; }));
 }
 
 const TrackFrame* FaceTrack::find(int index) const {
@@ -84,8 +86,8 @@ void validateTrack(const Track& t, const std::string& file) {
                           file, -1, field + ".index");
       last = f.index;
       if (f.success && f.points.size() != static_cast<std::size_t>(ibug::kCount))
-        throw FormatError("expected 68 points, found " + std::to_string(f.points.size()), file,
-                          -1, field + ".points");
+        throw FormatError("expected 68 points, found " + std::to_string(f.points.size()), file, -1,
+                          field + ".points");
       if (!f.success && !f.points.empty())
         throw FormatError("a failed frame has no points", file, -1, field + ".points");
       for (const auto& p : f.points)
@@ -99,7 +101,8 @@ void validateTrack(const Track& t, const std::string& file) {
         if (!(c >= 0.0 && c <= 1.0))
           throw FormatError("point confidence must be in [0, 1]", file, -1,
                             field + ".point_confidence");
-      if (!std::isfinite(f.time)) throw FormatError("time is not finite", file, -1, field + ".time");
+      if (!std::isfinite(f.time))
+        throw FormatError("time is not finite", file, -1, field + ".time");
     }
   }
 }
@@ -110,8 +113,8 @@ constexpr const char* kFormat = "persona-track";
 double rounded(double v, double unit) { return std::round(v / unit) * unit; }
 
 json boxJson(const Box& b) {
-  return json::array({rounded(b.x, 1e-3), rounded(b.y, 1e-3), rounded(b.width, 1e-3),
-                      rounded(b.height, 1e-3)});
+  return json::array(
+      {rounded(b.x, 1e-3), rounded(b.y, 1e-3), rounded(b.width, 1e-3), rounded(b.height, 1e-3)});
 }
 
 using Reader = detail::JsonFields;
@@ -141,9 +144,10 @@ std::string serializeTrack(const Track& t) {
         jf["point_confidence"] = pc;
       }
       if (f.pose)
-        jf["pose"] = {{"rotation", {f.pose->rotation.x(), f.pose->rotation.y(), f.pose->rotation.z()}},
-                      {"translation",
-                       {f.pose->translation.x(), f.pose->translation.y(), f.pose->translation.z()}}};
+        jf["pose"] = {
+            {"rotation", {f.pose->rotation.x(), f.pose->rotation.y(), f.pose->rotation.z()}},
+            {"translation",
+             {f.pose->translation.x(), f.pose->translation.y(), f.pose->translation.z()}}};
       if (f.box) jf["box"] = boxJson(*f.box);
       frames.push_back(std::move(jf));
     }
@@ -201,10 +205,14 @@ Track parseTrackBody(const std::string& text, const std::string& file) {
       f.success = ok.get<bool>();
       f.confidence = rd.number(rd.at(jf, "confidence", p), p + "confidence");
       const std::string src = rd.string(rd.at(jf, "source", p), p + "source");
-      if (src == "detected") f.source = FrameSource::Detected;
-      else if (src == "followed") f.source = FrameSource::Followed;
-      else if (src == "imported") f.source = FrameSource::Imported;
-      else rd.fail(p + "source", "unknown source '" + src + "'");
+      if (src == "detected")
+        f.source = FrameSource::Detected;
+      else if (src == "followed")
+        f.source = FrameSource::Followed;
+      else if (src == "imported")
+        f.source = FrameSource::Imported;
+      else
+        rd.fail(p + "source", "unknown source '" + src + "'");
       if (jf.contains("points")) {
         const auto xy = rd.numbers(jf["points"], p + "points");
         if (xy.size() % 2) rd.fail(p + "points", "odd number of coordinates");

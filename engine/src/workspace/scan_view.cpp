@@ -101,7 +101,8 @@ void ScanView::rederiveMask() {
   for (std::size_t i = ibug::kCount; i < mask.size(); ++i) {
     bool uses = false;
     for (const auto* terms : {&vertices[i].x, &vertices[i].y})
-      for (const auto& t : *terms) uses = uses || landmarkCorrected[static_cast<std::size_t>(t.ibug)];
+      for (const auto& t : *terms)
+        uses = uses || landmarkCorrected[static_cast<std::size_t>(t.ibug)];
     if (!uses) continue;
     const auto cell = nearestToXY(xy[i]);
     mask[i] = Point3(xy[i].x(), xy[i].y(), cell ? grid.z[*cell] : mask[i].z());
@@ -120,25 +121,33 @@ void findHoles(ScanView& v) {
   for (int r = 0; r < R; ++r) {
     int last = -1;
     for (int c = 0; c < C; ++c) {
-      if (valid(r, c)) last = c;
-      else left[g.index(r, c)] = last;
+      if (valid(r, c))
+        last = c;
+      else
+        left[g.index(r, c)] = last;
     }
     last = -1;
     for (int c = C - 1; c >= 0; --c) {
-      if (valid(r, c)) last = c;
-      else right[g.index(r, c)] = last;
+      if (valid(r, c))
+        last = c;
+      else
+        right[g.index(r, c)] = last;
     }
   }
   for (int c = 0; c < C; ++c) {
     int last = -1;
     for (int r = 0; r < R; ++r) {
-      if (valid(r, c)) last = r;
-      else up[g.index(r, c)] = last;
+      if (valid(r, c))
+        last = r;
+      else
+        up[g.index(r, c)] = last;
     }
     last = -1;
     for (int r = R - 1; r >= 0; --r) {
-      if (valid(r, c)) last = r;
-      else down[g.index(r, c)] = last;
+      if (valid(r, c))
+        last = r;
+      else
+        down[g.index(r, c)] = last;
     }
   }
   auto lerp = [&](std::size_t a, std::size_t b, double t) {
@@ -151,8 +160,8 @@ void findHoles(ScanView& v) {
       if (valid(r, c) || left[i] < 0 || right[i] < 0 || up[i] < 0 || down[i] < 0) continue;
       const Point3 h = lerp(g.index(r, left[i]), g.index(r, right[i]),
                             double(c - left[i]) / double(right[i] - left[i]));
-      const Point3 w = lerp(g.index(up[i], c), g.index(down[i], c),
-                            double(r - up[i]) / double(down[i] - up[i]));
+      const Point3 w =
+          lerp(g.index(up[i], c), g.index(down[i], c), double(r - up[i]) / double(down[i] - up[i]));
       v.holes.push_back(static_cast<std::uint32_t>(i));
       v.holePositions.push_back(0.5 * (h + w));
     }
@@ -169,7 +178,8 @@ void markHull(ScanView& v) {
   cv::convexHull(pts, hull);
   for (std::size_t k = 0; k < v.holes.size(); ++k) {
     const auto& p = v.holePositions[k];
-    v.holeInHull[k] = cv::pointPolygonTest(hull, cv::Point2f(float(p.x()), float(p.y())), false) >= 0;
+    v.holeInHull[k] =
+        cv::pointPolygonTest(hull, cv::Point2f(float(p.x()), float(p.y())), false) >= 0;
   }
 }
 
@@ -262,7 +272,8 @@ ScanView loadScanView(const ScanFiles& files, const std::filesystem::path& workF
       }
     });
   }
-  if (v.automaticContour.size() != static_cast<std::size_t>(kContourPoints)) v.automaticContour.clear();
+  if (v.automaticContour.size() != static_cast<std::size_t>(kContourPoints))
+    v.automaticContour.clear();
   if (v.result && static_cast<int>(v.result->mask.size()) == MaskTopology::standard().vertexCount())
     v.maskTriangles = MaskTopology::standard().triangles();
   v.applyReview({});

@@ -3,8 +3,8 @@
 #include <sqlite3.h>
 
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <system_error>
 
 #include "persona/core/error.h"
@@ -14,31 +14,44 @@ namespace persona {
 
 std::string_view toString(SourceKind k) {
   switch (k) {
-    case SourceKind::Database: return "database";
-    case SourceKind::WorkFolder: return "work";
-    case SourceKind::Model: return "model";
-    case SourceKind::Track: return "track";
-    case SourceKind::Persona: return "persona";
+    case SourceKind::Database:
+      return "database";
+    case SourceKind::WorkFolder:
+      return "work";
+    case SourceKind::Model:
+      return "model";
+    case SourceKind::Track:
+      return "track";
+    case SourceKind::Persona:
+      return "persona";
   }
   return "database";
 }
 
 std::string_view toString(EditKind k) {
   switch (k) {
-    case EditKind::Landmark: return "landmark";
-    case EditKind::Contour: return "contour";
-    case EditKind::Decision: return "decision";
-    case EditKind::Note: return "note";
-    case EditKind::Reset: return "reset";
+    case EditKind::Landmark:
+      return "landmark";
+    case EditKind::Contour:
+      return "contour";
+    case EditKind::Decision:
+      return "decision";
+    case EditKind::Note:
+      return "note";
+    case EditKind::Reset:
+      return "reset";
   }
   return "note";
 }
 
 std::string_view toString(EditState s) {
   switch (s) {
-    case EditState::Active: return "active";
-    case EditState::Undone: return "undone";
-    case EditState::Discarded: return "discarded";
+    case EditState::Active:
+      return "active";
+    case EditState::Undone:
+      return "undone";
+    case EditState::Discarded:
+      return "discarded";
   }
   return "active";
 }
@@ -46,7 +59,8 @@ std::string_view toString(EditState s) {
 namespace {
 
 template <typename E, int N>
-E parseEnum(const std::string& text, const E (&all)[N], const std::string& file, const char* field) {
+E parseEnum(const std::string& text, const E (&all)[N], const std::string& file,
+            const char* field) {
   for (E e : all)
     if (toString(e) == text) return e;
   throw FormatError("unknown value '" + text + "'", file, -1, field);
@@ -117,13 +131,16 @@ class Statement {
   Statement& bind(int i, int v) { return check(sqlite3_bind_int(stmt_, i, v)); }
   Statement& bind(int i, double v) { return check(sqlite3_bind_double(stmt_, i, v)); }
   Statement& bind(int i, const std::string& v) {
-    return check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    return check(
+        sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
   Statement& bindNull(int i) { return check(sqlite3_bind_null(stmt_, i)); }
   Statement& bindPoint(int first, const std::optional<Point3>& p) {
     for (int k = 0; k < 3; ++k) {
-      if (p) bind(first + k, (*p)[k]);
-      else bindNull(first + k);
+      if (p)
+        bind(first + k, (*p)[k]);
+      else
+        bindNull(first + k);
     }
     return *this;
   }
@@ -143,7 +160,8 @@ class Statement {
   double real(int c) const { return sqlite3_column_double(stmt_, c); }
   std::string text(int c) const {
     const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, c));
-    return t ? std::string(t, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c))) : std::string();
+    return t ? std::string(t, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c)))
+             : std::string();
   }
   std::optional<Point3> point(int c) const {
     if (isNull(c)) return std::nullopt;
@@ -233,7 +251,11 @@ struct Workspace::Impl {
 
   void log(std::int64_t edit, const char* action, const std::string& at) {
     Statement(db, "INSERT INTO history(edit, action, author, at) VALUES (?, ?, ?, ?)", file)
-        .bind(1, edit).bind(2, std::string(action)).bind(3, author).bind(4, at).run();
+        .bind(1, edit)
+        .bind(2, std::string(action))
+        .bind(3, author)
+        .bind(4, at)
+        .run();
   }
 
   std::int64_t insert(const Edit& e) {
@@ -248,21 +270,27 @@ struct Workspace::Impl {
         exec("UPDATE edits SET state = 'discarded' WHERE state = 'undone'");
       }
       Statement(db, "INSERT OR IGNORE INTO scans(stem, first_edit_at) VALUES (?, ?)", file)
-          .bind(1, e.scan).bind(2, at).run();
+          .bind(1, e.scan)
+          .bind(2, at)
+          .run();
       Statement s(db,
                   "INSERT INTO edits(scan, kind, point, x, y, z, before_x, before_y, before_z, "
                   "auto_x, auto_y, auto_z, accepted, text, author, at, state) VALUES "
                   "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'active')",
                   file);
       s.bind(1, e.scan).bind(2, std::string(toString(e.kind)));
-      if (e.point >= 0) s.bind(3, e.point);
-      else s.bindNull(3);
+      if (e.point >= 0)
+        s.bind(3, e.point);
+      else
+        s.bindNull(3);
       const bool positional = e.kind == EditKind::Landmark || e.kind == EditKind::Contour;
       s.bindPoint(4, positional ? std::optional<Point3>(e.value) : std::nullopt);
       s.bindPoint(7, e.before);
       s.bindPoint(10, e.automatic);
-      if (e.kind == EditKind::Decision) s.bind(13, e.accepted ? 1 : 0);
-      else s.bindNull(13);
+      if (e.kind == EditKind::Decision)
+        s.bind(13, e.accepted ? 1 : 0);
+      else
+        s.bindNull(13);
       s.bind(14, e.text).bind(15, author).bind(16, at);
       s.run();
       const std::int64_t id = sqlite3_last_insert_rowid(db);
@@ -277,7 +305,9 @@ struct Workspace::Impl {
       if (picked.empty()) return std::nullopt;
       Edit e = picked.front();
       Statement(db, "UPDATE edits SET state = ? WHERE id = ?", file)
-          .bind(1, std::string(newState)).bind(2, e.id).run();
+          .bind(1, std::string(newState))
+          .bind(2, e.id)
+          .run();
       log(e.id, action, nowUtc());
       e.state = parseEnum(newState, kEditStates, file, "edits.state");
       return e;
@@ -317,15 +347,21 @@ std::unique_ptr<Workspace::Impl> connect(const std::filesystem::path& file, std:
       impl->exec(kSchema);
       Statement(impl->db, "INSERT INTO schema_version(version, created_at) VALUES (?, ?)",
                 impl->file)
-          .bind(1, Workspace::kSchemaVersion).bind(2, nowUtc()).run();
+          .bind(1, Workspace::kSchemaVersion)
+          .bind(2, nowUtc())
+          .run();
     });
   } else {
-    Statement t(impl->db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = "
-                "'schema_version'", impl->file);
+    Statement t(impl->db,
+                "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = "
+                "'schema_version'",
+                impl->file);
     t.step();
-    if (t.integer(0) == 0) throw FormatError("not a workspace (no schema_version table)", impl->file);
+    if (t.integer(0) == 0)
+      throw FormatError("not a workspace (no schema_version table)", impl->file);
     Statement v(impl->db, "SELECT max(version) FROM schema_version", impl->file);
-    if (!v.step() || v.isNull(0)) throw FormatError("empty schema_version", impl->file, -1, "schema_version");
+    if (!v.step() || v.isNull(0))
+      throw FormatError("empty schema_version", impl->file, -1, "schema_version");
     const auto version = v.integer(0);
     if (version > Workspace::kSchemaVersion)
       throw VersionError("workspace schema version " + std::to_string(version) +
@@ -357,7 +393,10 @@ void Workspace::addSource(SourceKind kind, const std::filesystem::path& path) {
   impl_->transaction([&] {
     Statement(impl_->db, "INSERT OR IGNORE INTO sources(kind, path, added_at) VALUES (?, ?, ?)",
               impl_->file)
-        .bind(1, std::string(toString(kind))).bind(2, p).bind(3, nowUtc()).run();
+        .bind(1, std::string(toString(kind)))
+        .bind(2, p)
+        .bind(3, nowUtc())
+        .run();
   });
 }
 
@@ -365,7 +404,9 @@ void Workspace::removeSource(SourceKind kind, const std::filesystem::path& path)
   const std::string p = std::filesystem::absolute(path).lexically_normal().string();
   impl_->transaction([&] {
     Statement(impl_->db, "DELETE FROM sources WHERE kind = ? AND path = ?", impl_->file)
-        .bind(1, std::string(toString(kind))).bind(2, p).run();
+        .bind(1, std::string(toString(kind)))
+        .bind(2, p)
+        .run();
   });
 }
 
@@ -373,7 +414,8 @@ std::vector<WorkspaceSource> Workspace::sources() const {
   Statement s(impl_->db, "SELECT kind, path, added_at FROM sources ORDER BY id", impl_->file);
   std::vector<WorkspaceSource> out;
   while (s.step())
-    out.push_back({parseEnum(s.text(0), kSourceKinds, impl_->file, "sources.kind"), s.text(1), s.text(2)});
+    out.push_back(
+        {parseEnum(s.text(0), kSourceKinds, impl_->file, "sources.kind"), s.text(1), s.text(2)});
   return out;
 }
 
@@ -498,13 +540,19 @@ std::vector<Edit> Workspace::redoStack() const {
 namespace {
 void apply(ScanReview& r, const Edit& e) {
   switch (e.kind) {
-    case EditKind::Landmark: r.landmarks[e.point] = e.value; break;
-    case EditKind::Contour: r.contour[e.point] = e.value; break;
+    case EditKind::Landmark:
+      r.landmarks[e.point] = e.value;
+      break;
+    case EditKind::Contour:
+      r.contour[e.point] = e.value;
+      break;
     case EditKind::Decision:
       r.accepted = e.accepted;
       r.reason = e.accepted ? std::string() : e.text;
       break;
-    case EditKind::Note: r.notes.push_back(e.text); break;
+    case EditKind::Note:
+      r.notes.push_back(e.text);
+      break;
     case EditKind::Reset:
       r.landmarks.clear();
       r.contour.clear();

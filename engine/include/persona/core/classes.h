@@ -7,8 +7,17 @@
 
 namespace persona {
 
-enum class Category { Neutral, Emotion, LowerAU, UpperAU, CombinedAU, Yaw, Pitch, CrossRotation,
-                      Occlusion };
+enum class Category {
+  Neutral,
+  Emotion,
+  LowerAU,
+  UpperAU,
+  CombinedAU,
+  Yaw,
+  Pitch,
+  CrossRotation,
+  Occlusion
+};
 
 // The category's tag in file names: "N", "E", "LFAU", "UFAU", "CAU", "YR", "PR", "CR", "O".
 std::string_view categoryTag(Category c);
@@ -22,9 +31,9 @@ std::string_view exclusionReason(Category c);
 enum class FaceRegion { None, Lower, Upper, Both };
 
 struct ExpressionClass {
-  std::string name;         // "N", "E_HAPPY", "LFAU_12L", "UFAU_43"
+  std::string name;  // "N", "E_HAPPY", "LFAU_12L", "UFAU_43"
   Category category;
-  std::string code;         // "N", "HAPPY", "12L", "43"
+  std::string code;  // "N", "HAPPY", "12L", "43"
   FaceRegion region;
   std::string description;  // FACS name
 };

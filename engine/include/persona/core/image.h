@@ -13,7 +13,9 @@ struct RgbImage {
   std::vector<std::uint8_t> rgb;  // width * height * 3
 
   bool empty() const { return width == 0 || height == 0; }
-  std::uint8_t* pixel(int x, int y) { return rgb.data() + (static_cast<std::size_t>(y) * width + x) * 3; }
+  std::uint8_t* pixel(int x, int y) {
+    return rgb.data() + (static_cast<std::size_t>(y) * width + x) * 3;
+  }
   const std::uint8_t* pixel(int x, int y) const {
     return rgb.data() + (static_cast<std::size_t>(y) * width + x) * 3;
   }

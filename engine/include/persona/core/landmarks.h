@@ -36,8 +36,17 @@ inline constexpr int kMouthRight = 48, kUpperLipTop = 51, kMouthLeft = 54, kLowe
 inline constexpr int kInnerMouthRight = 60, kUpperLipInner = 62, kInnerMouthLeft = 64,
                      kLowerLipInner = 66;
 
-enum class Group { Jaw, RightBrow, LeftBrow, NoseBridge, LowerNose, RightEye, LeftEye, OuterLips,
-                   InnerLips };
+enum class Group {
+  Jaw,
+  RightBrow,
+  LeftBrow,
+  NoseBridge,
+  LowerNose,
+  RightEye,
+  LeftEye,
+  OuterLips,
+  InnerLips
+};
 Group groupOf(int index);
 std::string_view groupName(Group g);
 // Short descriptive name, e.g. "right_eye_outer" or "jaw_3".
@@ -57,11 +66,28 @@ namespace bosphorus {
 inline constexpr int kCount = 22;
 // Indices in file order (docs/formats.md). "left" is the image left.
 enum Landmark : int {
-  OuterLeftEyebrow, MiddleLeftEyebrow, InnerLeftEyebrow, InnerRightEyebrow, MiddleRightEyebrow,
-  OuterRightEyebrow, OuterLeftEyeCorner, InnerLeftEyeCorner, InnerRightEyeCorner,
-  OuterRightEyeCorner, NoseSaddleLeft, NoseSaddleRight, LeftNosePeak, NoseTip, RightNosePeak,
-  LeftMouthCorner, UpperLipOuterMiddle, RightMouthCorner, UpperLipInnerMiddle,
-  LowerLipInnerMiddle, LowerLipOuterMiddle, ChinMiddle
+  OuterLeftEyebrow,
+  MiddleLeftEyebrow,
+  InnerLeftEyebrow,
+  InnerRightEyebrow,
+  MiddleRightEyebrow,
+  OuterRightEyebrow,
+  OuterLeftEyeCorner,
+  InnerLeftEyeCorner,
+  InnerRightEyeCorner,
+  OuterRightEyeCorner,
+  NoseSaddleLeft,
+  NoseSaddleRight,
+  LeftNosePeak,
+  NoseTip,
+  RightNosePeak,
+  LeftMouthCorner,
+  UpperLipOuterMiddle,
+  RightMouthCorner,
+  UpperLipInnerMiddle,
+  LowerLipInnerMiddle,
+  LowerLipOuterMiddle,
+  ChinMiddle
 };
 // The label as written in .lm2/.lm3 files.
 std::string_view label(int index);

@@ -10,8 +10,8 @@
 namespace persona {
 
 struct CloudExportStats {
-  std::size_t points = 0;    // measured points written
-  std::size_t holes = 0;     // cells without a measurement
+  std::size_t points = 0;  // measured points written
+  std::size_t holes = 0;   // cells without a measurement
   bool colored = false;
 };
 

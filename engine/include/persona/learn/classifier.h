@@ -33,8 +33,8 @@ struct InterpretationThresholds {
 struct Interpretation {
   enum class Kind { Unknown, Simple, Composite };
   Kind kind = Kind::Unknown;
-  int first = -1;   // index of c1 (argmax), -1 when there are no scores
-  int second = -1;  // index of c2 (runner-up), -1 when there is none
+  int first = -1;     // index of c1 (argmax), -1 when there are no scores
+  int second = -1;    // index of c2 (runner-up), -1 when there is none
   std::string label;  // "" (unknown), "c1" or "c1/c2"
 };
 std::string_view toString(Interpretation::Kind k);  // "unknown", "simple", "composite"
@@ -47,7 +47,7 @@ Interpretation interpret(const std::vector<double>& scores, const std::vector<st
 struct ClassifierOptions {
   ClassifierKind kind = ClassifierKind::Mlp;
   int hiddenUnits = 20;
-  int restarts = 5;         // mlp: random initialisations; svm: ignored (fixed C, γ grid)
+  int restarts = 5;  // mlp: random initialisations; svm: ignored (fixed C, γ grid)
   std::uint64_t seed = 1;
   int maxEpochs = 600;      // mlp: RPROP epochs per restart at most
   int epochsPerCheck = 10;  // mlp: validation accuracy is checked every this many epochs
@@ -64,8 +64,8 @@ struct TrainedClassifier {
   std::vector<double> signs;        // svm: +1/-1 per class, orienting the decision value
   double validationAccuracy = 0.0;  // of the kept model, on the validation rows
   double trainingAccuracy = 0.0;
-  int chosenRestart = 0;            // mlp: which restart was kept; svm: which grid point
-  int epochs = 0;                   // mlp: epochs of the kept restart at its best check
+  int chosenRestart = 0;                  // mlp: which restart was kept; svm: which grid point
+  int epochs = 0;                         // mlp: epochs of the kept restart at its best check
   std::vector<double> restartAccuracies;  // validation accuracy of every restart/grid point
 };
 

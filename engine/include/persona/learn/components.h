@@ -28,13 +28,13 @@ ClassMapping classMappingFromString(std::string_view s);
 
 struct Component {
   ComponentId id;
-  std::string name;         // "mouth", "right_eye", "left_eye", "right_brow", "left_brow"
-  int anchor;               // iBUG index the component's points are translated to
-  std::vector<int> points;  // iBUG indices whose anchored x, y displacements are the features
-                            // (the anchor itself is left out: its displacement is always 0)
-  FaceRegion region;        // Lower (mouth) or Upper (eyes, brows)
-  int hiddenUnits;          // thesis: 30 for the mouth, 20 for the others
-  int thesisPcaDimensions;  // thesis: 11 for the mouth, 5 for the others (for reports)
+  std::string name;              // "mouth", "right_eye", "left_eye", "right_brow", "left_brow"
+  int anchor;                    // iBUG index the component's points are translated to
+  std::vector<int> points;       // iBUG indices whose anchored x, y displacements are the features
+                                 // (the anchor itself is left out: its displacement is always 0)
+  FaceRegion region;             // Lower (mouth) or Upper (eyes, brows)
+  int hiddenUnits;               // thesis: 30 for the mouth, 20 for the others
+  int thesisPcaDimensions;       // thesis: 11 for the mouth, 5 for the others (for reports)
   std::vector<int> actingUnits;  // FACS AUs that move these points (ClassMapping::Action);
                                  // empty: every AU of the region
 

@@ -35,8 +35,8 @@ struct Standardizer {
 // Principal component analysis by SVD of the centred data. Sign convention: in each basis
 // vector the entry of largest magnitude is positive (so results are reproducible).
 struct Pca {
-  Eigen::VectorXd mean;       // d
-  Eigen::MatrixXd basis;      // k x d, rows are unit principal axes, by decreasing variance
+  Eigen::VectorXd mean;   // d
+  Eigen::MatrixXd basis;  // k x d, rows are unit principal axes, by decreasing variance
   // Of ALL min(n-1, d) axes, not only the kept k: variance s²/(n-1) and its ratio to the total.
   Eigen::VectorXd explainedVariance;
   Eigen::VectorXd explainedRatio;

@@ -35,15 +35,15 @@ void scoreComponent(const ComponentModel& c, const ClassifierRuntime& runtime,
                     const Eigen::VectorXd& features, std::vector<double>& out);
 
 struct Provenance {
-  std::string database;         // the work folder (or data set) trained on
-  int scanCount = 0;            // scans used (train + validation + test)
+  std::string database;  // the work folder (or data set) trained on
+  int scanCount = 0;     // scans used (train + validation + test)
   int subjectCount = 0;
   std::uint64_t seed = 0;
   std::string softwareVersion;  // PERSONA_VERSION_STRING of the writer
   std::string classifier;       // "mlp" or "svm"
   int restarts = 0;
-  double pcaVariance = 0.0;     // explained-variance target used to choose PCA dimensions
-  std::string classMapping;     // "region" or "action" (ClassMapping)
+  double pcaVariance = 0.0;               // explained-variance target used to choose PCA dimensions
+  std::string classMapping;               // "region" or "action" (ClassMapping)
   std::vector<std::string> testSubjects;  // held out from training ("bs007", ...)
 };
 

@@ -17,8 +17,8 @@ struct SyntheticLandmarkOptions {
   int subjects = 20;
   std::uint64_t seed = 1;
   int neutralReplicas = 2;
-  double noise = 0.3;       // mm, per coordinate
-  double magnitude = 2.5;   // mm, typical displacement of a point moved by a class
+  double noise = 0.3;      // mm, per coordinate
+  double magnitude = 2.5;  // mm, typical displacement of a point moved by a class
   // When set, maskRegistered holds the standard mask's 95 vertices instead of the 68 points:
   // x, y of the derived ones by the mask's derivation rules, and a depth: each iBUG point
   // moved by the class goes back by depthFactor × its displacement's length (0 for neutral

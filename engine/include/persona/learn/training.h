@@ -40,12 +40,12 @@ struct LabelledScan {
 };
 
 struct Dataset {
-  std::vector<LabelledScan> scans;   // usable scans, neutral replicas included (class "N")
-  std::map<int, Points2> neutrals;   // per subject: mean of its neutral replicas
+  std::vector<LabelledScan> scans;  // usable scans, neutral replicas included (class "N")
+  std::map<int, Points2> neutrals;  // per subject: mean of its neutral replicas
   // Per subject: mean z of its neutral replicas' registered mask vertices (empty when
   // the replicas' masks differ in vertex count).
   std::map<int, std::vector<double>> neutralDepth;
-  std::vector<std::string> notes;    // one line per thing dropped, and why
+  std::vector<std::string> notes;  // one line per thing dropped, and why
   int subjectCount() const { return static_cast<int>(neutrals.size()); }
 };
 

@@ -32,10 +32,10 @@ struct MaskTerm {
 };
 
 struct MaskVertex {
-  std::string name;   // "jaw_3", "glabella", "forehead_left_outer"
-  std::string mpeg4;  // MPEG-4 feature point ("2.1"), or "" when none
-  int ibug = -1;      // the iBUG index for tracked vertices, -1 for derived ones
-  std::string rule;   // derived: the rule in words ("midpoint of 21 and 22")
+  std::string name;            // "jaw_3", "glabella", "forehead_left_outer"
+  std::string mpeg4;           // MPEG-4 feature point ("2.1"), or "" when none
+  int ibug = -1;               // the iBUG index for tracked vertices, -1 for derived ones
+  std::string rule;            // derived: the rule in words ("midpoint of 21 and 22")
   std::vector<MaskTerm> x, y;  // derived: the affine combinations
   bool derived() const { return ibug < 0; }
 };
@@ -52,8 +52,7 @@ class MaskTopology {
   static constexpr std::array<int, 6> kStablePoints = {39, 42, 30, 31, 35, 51};
 
   MaskTopology() = default;
-  MaskTopology(std::vector<MaskVertex> vertices, std::vector<Triangle> triangles,
-               Points3 neutral);
+  MaskTopology(std::vector<MaskVertex> vertices, std::vector<Triangle> triangles, Points3 neutral);
 
   // The standard mask compiled in from resources/masks/.
   static const MaskTopology& standard();
@@ -76,7 +75,8 @@ class MaskTopology {
   Points2 derive2D(const Points2& ibug68) const;
   // 3D vertices: x, y as given (one per vertex), z from 'depth'; a vertex without depth gets
   // NaN z and its index is appended to 'missing'.
-  Points3 build3D(const Points2& xy, const std::function<std::optional<double>(const Point2&)>& depth,
+  Points3 build3D(const Points2& xy,
+                  const std::function<std::optional<double>(const Point2&)>& depth,
                   std::vector<int>* missing = nullptr) const;
 
  private:

@@ -93,7 +93,7 @@ struct PrepItem {
 };
 
 struct PrepSummary {
-  std::vector<PrepItem> items;      // in listing order
+  std::vector<PrepItem> items;  // in listing order
   std::vector<SkippedScan> skipped;
   bool running = false;  // written before the first scan: "state": "running"
   bool cancelled = false;
@@ -109,8 +109,9 @@ struct PrepSummary {
 // run for the scans not run are removed, the summary says "cancelled" and Cancelled is
 // thrown after it is written.
 PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& work,
-                               const Preprocessor& preprocessor, const Corrections& corrections = {},
-                               unsigned threads = 0, const Progress& progress = {});
+                               const Preprocessor& preprocessor,
+                               const Corrections& corrections = {}, unsigned threads = 0,
+                               const Progress& progress = {});
 
 // The summary file's content (format "persona-prep-summary", version 1; "state" is
 // "running", "cancelled" or "complete").

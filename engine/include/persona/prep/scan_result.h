@@ -53,14 +53,14 @@ struct ScanResult {
 
   // Control mask: vertex i < 68 is iBUG point i; the rest follow the derivation rules of
   // the standard mask (same order as resources/masks/standard_mask.json).
-  Points3 mask;            // scan frame
+  Points3 mask;  // scan frame
   // Mask vertices (0..67 = landmarks) whose x, y fell off the grid or on an unfilled hole:
   // their z is that of the nearest measured cell, and the scan carries a flag (severe for
   // tracked points 0..67).
   std::vector<int> missingDepth;
   Points3 maskRegistered;  // mask frame, after Procrustes on the six stable points
   Similarity3 mask_from_scan;
-  double maskRms = 0.0;    // mm in the mask frame, over the six stable points
+  double maskRms = 0.0;  // mm in the mask frame, over the six stable points
 
   // Hole filling inside the hull of the mask's 2D points.
   int holesInHull = 0;

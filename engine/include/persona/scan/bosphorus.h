@@ -18,9 +18,9 @@ struct ScanId {
   std::string code;  // "N", "HAPPY", "12L", "R10", "EYE", "A22A25"
   int replica = 0;
 
-  std::string stem() const;           // "bs001_LFAU_12L_0"
-  std::string className() const;      // "LFAU_12L"; "N" for neutrals
-  std::string subjectName() const;    // "bs001"
+  std::string stem() const;         // "bs001_LFAU_12L_0"
+  std::string className() const;    // "LFAU_12L"; "N" for neutrals
+  std::string subjectName() const;  // "bs001"
   // Throws FormatError naming 'file' when the stem does not follow the convention.
   static ScanId parse(const std::string& stem, const std::string& file = {});
   bool operator<(const ScanId& o) const;
@@ -76,8 +76,8 @@ struct SkippedScan {
 };
 
 struct ScanListing {
-  std::vector<ScanFiles> scans;       // usable categories, sorted by id
-  std::vector<SkippedScan> skipped;   // excluded categories and unparsable names
+  std::vector<ScanFiles> scans;      // usable categories, sorted by id
+  std::vector<SkippedScan> skipped;  // excluded categories and unparsable names
 };
 
 // Finds scans below a database folder (the real layout has one folder per subject; any

@@ -37,10 +37,10 @@ struct ContourOptions {
 
 struct FaceContour {
   bool ok = false;
-  std::string failure;    // why ok is false, one line
-  Points3 points;         // ray k at angle k·360°/rays from +x, counter-clockwise (scan frame)
+  std::string failure;  // why ok is false, one line
+  Points3 points;       // ray k at angle k·360°/rays from +x, counter-clockwise (scan frame)
   Point3 centroid = Point3::Zero();  // of the edge pixels, scan frame (z by depth look-up)
-  int faceCells = 0;      // cells of the kept face region
+  int faceCells = 0;                 // cells of the kept face region
 };
 
 // noseTip: scan-frame x, y, z of the nose tip; zOuterBrow: depth of the outer brows.

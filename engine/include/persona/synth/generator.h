@@ -31,15 +31,15 @@ namespace persona {
 struct SynthOptions {
   int subjects = 105;
   std::uint64_t seed = 1;
-  double ptsNoise = 1.0;        // px, sd of the tracker noise in .pts files
-  double handNoise2D = 1.0;     // px, sd of annotator noise in .lm2
-  double handNoise3D = 0.6;     // mm, sd of annotator noise in .lm3
-  double cellSize = 0.85;       // mm between grid cells
+  double ptsNoise = 1.0;     // px, sd of the tracker noise in .pts files
+  double handNoise2D = 1.0;  // px, sd of annotator noise in .lm2
+  double handNoise3D = 0.6;  // mm, sd of annotator noise in .lm3
+  double cellSize = 0.85;    // mm between grid cells
   int imageWidth = 480;
   int imageHeight = 600;
-  double dropoutRate = 0.002;   // fraction of isolated random hole cells
+  double dropoutRate = 0.002;         // fraction of isolated random hole cells
   double missingLandmarkRate = 0.04;  // probability that a landmark file lacks labels
-  bool excludedScans = true;    // one YR and one O scan per subject (readers must skip them)
+  bool excludedScans = true;          // one YR and one O scan per subject (readers must skip them)
   int pngCompression = 1;
   unsigned threads = 0;
 
@@ -57,10 +57,10 @@ struct SyntheticScan {
   RgbImage image;
   Bosphorus2 lm2;
   Lm3File lm3;
-  Points2 pts;                 // with tracker noise
-  Points2 truthImage;          // 68 iBUG, noise-free pixels
-  Points3 truthLandmarks;      // 68 iBUG on the surface, scan frame
-  Points3 truthBosphorus;      // 22, noise-free
+  Points2 pts;                            // with tracker noise
+  Points2 truthImage;                     // 68 iBUG, noise-free pixels
+  Points3 truthLandmarks;                 // 68 iBUG on the surface, scan frame
+  Points3 truthBosphorus;                 // 22, noise-free
   std::map<std::string, double> actions;  // "AU12L" → intensity applied
 };
 

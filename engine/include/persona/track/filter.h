@@ -6,10 +6,10 @@
 namespace persona {
 
 struct OneEuroOptions {
-  double minCutoff = 1.0;  // Hz: lower = smoother when still
-  double beta = 0.05;      // speed coefficient (per pixel/s): higher = less lag when moving
+  double minCutoff = 1.0;         // Hz: lower = smoother when still
+  double beta = 0.05;             // speed coefficient (per pixel/s): higher = less lag when moving
   double derivativeCutoff = 1.0;  // Hz
-  void check() const;  // InvalidArgument when a value is not positive (beta: negative)
+  void check() const;             // InvalidArgument when a value is not positive (beta: negative)
 };
 
 // Every point coordinate of every face filtered through time. The filter restarts after a
@@ -19,8 +19,8 @@ Track smoothTrack(const Track& track, const OneEuroOptions& options = {});
 struct FaceStats {
   int id = 0;
   std::string label;
-  int frames = 0;        // frame entries of this face
-  int success = 0;       // entries with points
+  int frames = 0;            // frame entries of this face
+  int success = 0;           // entries with points
   double successRate = 0.0;  // success / frames (0 when no frames)
   int detected = 0, followed = 0, imported = 0;
   double meanConfidence = 0.0;  // over successful frames

@@ -25,15 +25,15 @@ class FrameReader {
 std::unique_ptr<FrameReader> openVideo(const std::filesystem::path& path);
 
 enum class FaceChoice {
-  Largest,  // at each detection, the largest face
+  Largest,     // at each detection, the largest face
   NearestBox,  // the face nearest to TrackOptions::box, then the one that continues it
-  Identity,  // every person, told apart by face descriptors: one track per person
+  Identity,    // every person, told apart by face descriptors: one track per person
 };
 
 struct TrackOptions {
   FaceChoice choice = FaceChoice::Largest;
-  Box box;           // for NearestBox, in video pixels
-  int every = 10;    // re-detect at least every N frames (1: detection on every frame)
+  Box box;                // for NearestBox, in video pixels
+  int every = 10;         // re-detect at least every N frames (1: detection on every frame)
   double minScore = 0.5;  // detections below this are ignored
   // Detections whose landmarks span less than this fraction of the box's width or height
   // are ignored.
@@ -56,20 +56,20 @@ struct TrackOptions {
   // this fraction of the most-present person's frames.
   int minPersonFrames = 10;
   double minPresence = 0.2;
-  int maxFrames = 0;  // 0: the whole video
+  int maxFrames = 0;   // 0: the whole video
   void check() const;  // InvalidArgument naming the option
 };
 
 struct TrackRunStats {
-  int frames = 0;         // frames processed
+  int frames = 0;  // frames processed
   int detectCalls = 0;
   int landmarkCalls = 0;
   int sceneCuts = 0;
-  int lost = 0;           // follow attempts rejected
-  double seconds = 0.0;   // wall time of the loop
+  int lost = 0;          // follow attempts rejected
+  double seconds = 0.0;  // wall time of the loop
   double decodeSeconds = 0.0;
   double pluginSeconds = 0.0;
-  std::string error;      // why tracking stopped early, empty when it finished
+  std::string error;  // why tracking stopped early, empty when it finished
   bool cancelled = false;
 };
 

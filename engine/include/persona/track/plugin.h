@@ -62,7 +62,8 @@ PluginManifest readPluginManifest(const std::filesystem::path& manifest);
 // <exe>/../share/persona/plugins next to the running executable (/proc/self/exe: the
 // installed plugins), and plugins/ of the source tree only when the running executable
 // lies inside the build tree the engine was built in.
-std::vector<std::filesystem::path> pluginSearchPath(const std::vector<std::filesystem::path>& extra = {});
+std::vector<std::filesystem::path> pluginSearchPath(
+    const std::vector<std::filesystem::path>& extra = {});
 // Every <dir>/<name>/plugin.json on the path (first one wins per name). Unreadable
 // manifests are reported in `problems` (when given) and skipped.
 std::vector<PluginManifest> discoverPlugins(const std::vector<std::filesystem::path>& searchPath,
@@ -93,8 +94,8 @@ class LandmarkTracker {
 };
 
 struct PluginProcessOptions {
-  double startupTimeout = 0;  // seconds; 0: the manifest's value
-  double frameTimeout = 0;    // seconds; 0: the manifest's value
+  double startupTimeout = 0;                    // seconds; 0: the manifest's value
+  double frameTimeout = 0;                      // seconds; 0: the manifest's value
   std::map<std::string, std::string> settings;  // passed to the plugin's init
   int cropSize = 160;  // landmark crops are scaled so their longer side is at most this
   // When set and raised (e.g. Progress::cancelFlag()), a wait for the plugin stops within

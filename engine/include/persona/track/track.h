@@ -45,11 +45,11 @@ enum class FrameSource {
 std::string_view toString(FrameSource s);
 
 struct TrackFrame {
-  int index = 0;            // 0-based frame number in the source video
-  double time = 0.0;        // seconds from the start of the video
-  bool success = false;     // false: no face found; points are then empty
-  double confidence = 0.0;  // per-frame confidence in [0, 1]
-  Points2 points;                   // 68 iBUG points when success, else empty
+  int index = 0;                        // 0-based frame number in the source video
+  double time = 0.0;                    // seconds from the start of the video
+  bool success = false;                 // false: no face found; points are then empty
+  double confidence = 0.0;              // per-frame confidence in [0, 1]
+  Points2 points;                       // 68 iBUG points when success, else empty
   std::vector<double> pointConfidence;  // empty, or one value in [0, 1] per point
   std::optional<HeadPose> pose;
   std::optional<Box> box;  // detector box (Detected) or crop region (Followed)
@@ -58,8 +58,8 @@ struct TrackFrame {
 
 // One person through the video. Frames are sorted by index, at most one per index.
 struct FaceTrack {
-  int id = 0;          // 0-based, unique within the track
-  std::string label;   // e.g. "person 1"
+  int id = 0;         // 0-based, unique within the track
+  std::string label;  // e.g. "person 1"
   std::vector<TrackFrame> frames;
 
   int successCount() const;

@@ -32,17 +32,17 @@ class ScanView {
  public:
   ScanFiles files;
   BntGrid grid;
-  RgbImage image;                       // empty when the scan has no photo
-  std::vector<std::uint32_t> valid;     // grid indices of surface cells
-  std::vector<std::uint8_t> colors;     // RGB per valid cell (grey when there is no photo)
-  std::vector<std::uint32_t> holes;     // background cells enclosed by the surface
-  Points3 holePositions;                // each hole interpolated from its row and column
-  std::vector<bool> holeInHull;         // inside the hull of the mask (filled by preprocessing)
-  Bosphorus2 hand2;                     // .lm2 (image pixels)
-  Bosphorus3 hand3;                     // .lm3 (scan frame)
-  std::optional<ScanResult> result;     // from the work folder, when preprocessed
+  RgbImage image;                    // empty when the scan has no photo
+  std::vector<std::uint32_t> valid;  // grid indices of surface cells
+  std::vector<std::uint8_t> colors;  // RGB per valid cell (grey when there is no photo)
+  std::vector<std::uint32_t> holes;  // background cells enclosed by the surface
+  Points3 holePositions;             // each hole interpolated from its row and column
+  std::vector<bool> holeInHull;      // inside the hull of the mask (filled by preprocessing)
+  Bosphorus2 hand2;                  // .lm2 (image pixels)
+  Bosphorus3 hand3;                  // .lm3 (scan frame)
+  std::optional<ScanResult> result;  // from the work folder, when preprocessed
   LandmarkSource landmarkSource = LandmarkSource::None;
-  std::vector<std::string> warnings;    // one line each, naming the file (unreadable parts)
+  std::vector<std::string> warnings;  // one line each, naming the file (unreadable parts)
 
   Points3 automaticLandmarks;  // 68 or empty
   Points3 automaticContour;    // kContourPoints or empty

@@ -50,14 +50,14 @@ struct Edit {
   std::int64_t id = 0;
   std::string scan;  // scan stem
   EditKind kind = EditKind::Note;
-  int point = -1;                    // Landmark / Contour
-  Point3 value = Point3::Zero();     // Landmark / Contour: the new position
-  std::optional<Point3> before;      // the value the edit replaced (what was shown)
-  std::optional<Point3> automatic;   // the automatic (preprocessing) value
-  bool accepted = false;             // Decision
-  std::string text;                  // Decision: reason; Note: the note
+  int point = -1;                   // Landmark / Contour
+  Point3 value = Point3::Zero();    // Landmark / Contour: the new position
+  std::optional<Point3> before;     // the value the edit replaced (what was shown)
+  std::optional<Point3> automatic;  // the automatic (preprocessing) value
+  bool accepted = false;            // Decision
+  std::string text;                 // Decision: reason; Note: the note
   std::string author;
-  std::string at;                    // ISO 8601 UTC, milliseconds
+  std::string at;  // ISO 8601 UTC, milliseconds
   EditState state = EditState::Active;
 };
 
