@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "persona/core/error.h"
+#include "persona/core/landmark_correspondence.h"
 
 namespace persona {
 namespace ibug {
@@ -175,6 +176,14 @@ std::string_view label(int index) {
   if (index < 0 || index >= kCount)
     throw InvalidArgument("Bosphorus landmark index out of range: " + std::to_string(index));
   return kLabels[index];
+}
+
+int ibugCounterpart(int index) {
+  // File order; "left" is the image left = the subject's right (iBUG's "right").
+  static constexpr int kIbug[kCount] = {17, 19, 21, 22, 24, 26, 36, 39, 42, 45, -1,
+                                        -1, 31, 30, 35, 48, 51, 54, 62, 66, 57, 8};
+  label(index);  // range check
+  return kIbug[index];
 }
 
 int indexOfLabel(std::string_view text) {
