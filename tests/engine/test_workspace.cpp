@@ -159,6 +159,38 @@ class TestWorkspace : public QObject {
     }
   }
 
+  void undoPerScan() {
+    QTemporaryDir d;
+    const std::string a = "bs001_N_N_0", b = "bs002_N_N_0";
+    Workspace ws = Workspace::create(wsPath(d), "ana");
+    const auto a1 = ws.moveLandmark(a, 30, pointFor(1), {}, {});
+    const auto b1 = ws.moveLandmark(b, 30, pointFor(2), {}, {});
+    const auto a2 = ws.decide(a, true);
+    const auto b2 = ws.addNote(b, "blurred");
+    // Undo of a scan takes its own newest edit, not the workspace's.
+    QCOMPARE(ws.undo(a)->id, a2);
+    QCOMPARE(ws.undo(a)->id, a1);
+    QVERIFY(!ws.canUndo(a));
+    QVERIFY(!ws.undo(a));
+    QVERIFY(ws.canRedo(a));
+    QVERIFY(!ws.canRedo(b));
+    QCOMPARE(ws.undoStack(b).size(), std::size_t(2));
+    QCOMPARE(ws.review(b).notes.size(), std::size_t(1));
+    // An edit of another scan keeps this scan's redo branch; one of this scan ends it.
+    ws.addNote(b, "second");
+    QCOMPARE(ws.redoStack(a).size(), std::size_t(2));
+    QCOMPARE(ws.checkIntegrity(), std::string("ok"));
+    QCOMPARE(ws.redo(a)->id, a1);
+    QCOMPARE(ws.review(a).landmarks.at(30), pointFor(1));
+    ws.addNote(a, "third");
+    QVERIFY(!ws.canRedo(a));
+    QVERIFY(ws.edit(a2)->state == EditState::Discarded);
+    QVERIFY(ws.edit(b1)->state == EditState::Active && ws.edit(b2)->state == EditState::Active);
+    // Without a scan: the newest active edit of any scan.
+    QCOMPARE(ws.undo()->scan, a);
+    QCOMPARE(ws.checkIntegrity(), std::string("ok"));
+  }
+
   void resetToAutomaticClearsPointsKeepsDecision() {
     QTemporaryDir d;
     Workspace ws = Workspace::create(wsPath(d), "ana");

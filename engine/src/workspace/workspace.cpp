@@ -261,13 +261,18 @@ struct Workspace::Impl {
   std::int64_t insert(const Edit& e) {
     return transaction([&] {
       const std::string at = nowUtc();
-      // A new edit ends the redo branch.
+      // A new edit ends its scan's redo branch.
       {
-        Statement undone(db, "SELECT id FROM edits WHERE state = 'undone' ORDER BY id", file);
+        Statement undone(db, "SELECT id FROM edits WHERE state = 'undone' AND scan = ? ORDER BY id",
+                         file);
+        undone.bind(1, e.scan);
         std::vector<std::int64_t> ids;
         while (undone.step()) ids.push_back(undone.integer(0));
         for (auto id : ids) log(id, "discard", at);
-        exec("UPDATE edits SET state = 'discarded' WHERE state = 'undone'");
+        Statement(db, "UPDATE edits SET state = 'discarded' WHERE state = 'undone' AND scan = ?",
+                  file)
+            .bind(1, e.scan)
+            .run();
       }
       Statement(db, "INSERT OR IGNORE INTO scans(stem, first_edit_at) VALUES (?, ?)", file)
           .bind(1, e.scan)
@@ -299,9 +304,11 @@ struct Workspace::Impl {
     });
   }
 
-  std::optional<Edit> move(const char* pickSql, const char* newState, const char* action) {
+  // 'pickSql' with a ? for the scan when 'scan' is not empty.
+  std::optional<Edit> move(const std::string& pickSql, const std::string& scan,
+                           const char* newState, const char* action) {
     return transaction([&]() -> std::optional<Edit> {
-      auto picked = query(pickSql);
+      auto picked = query(pickSql, scan, !scan.empty());
       if (picked.empty()) return std::nullopt;
       Edit e = picked.front();
       Statement(db, "UPDATE edits SET state = ? WHERE id = ?", file)
@@ -501,22 +508,23 @@ std::int64_t Workspace::resetToAutomatic(const std::string& scan) {
   return impl_->insert(e);
 }
 
-bool Workspace::canUndo() const {
-  Statement s(impl_->db, "SELECT count(*) FROM edits WHERE state = 'active'", impl_->file);
-  s.step();
-  return s.integer(0) > 0;
+namespace {
+// "WHERE state = '<state>'", and of one scan when 'scan' is not empty (bound as ?).
+std::string whereState(const char* state, const std::string& scan) {
+  return std::string("WHERE state = '") + state + "'" + (scan.empty() ? "" : " AND scan = ?");
 }
-bool Workspace::canRedo() const {
-  Statement s(impl_->db, "SELECT count(*) FROM edits WHERE state = 'undone'", impl_->file);
-  s.step();
-  return s.integer(0) > 0;
-}
+}  // namespace
 
-std::optional<Edit> Workspace::undo() {
-  return impl_->move("WHERE state = 'active' ORDER BY id DESC LIMIT 1", "undone", "undo");
+bool Workspace::canUndo(const std::string& scan) const { return !undoStack(scan).empty(); }
+bool Workspace::canRedo(const std::string& scan) const { return !redoStack(scan).empty(); }
+
+std::optional<Edit> Workspace::undo(const std::string& scan) {
+  return impl_->move(whereState("active", scan) + " ORDER BY id DESC LIMIT 1", scan, "undone",
+                     "undo");
 }
-std::optional<Edit> Workspace::redo() {
-  return impl_->move("WHERE state = 'undone' ORDER BY id ASC LIMIT 1", "active", "redo");
+std::optional<Edit> Workspace::redo(const std::string& scan) {
+  return impl_->move(whereState("undone", scan) + " ORDER BY id ASC LIMIT 1", scan, "active",
+                     "redo");
 }
 
 std::vector<Edit> Workspace::edits(const std::string& scan) const {
@@ -530,11 +538,11 @@ std::optional<Edit> Workspace::edit(std::int64_t id) const {
   return v.front();
 }
 
-std::vector<Edit> Workspace::undoStack() const {
-  return impl_->query("WHERE state = 'active' ORDER BY id");
+std::vector<Edit> Workspace::undoStack(const std::string& scan) const {
+  return impl_->query(whereState("active", scan) + " ORDER BY id", scan, !scan.empty());
 }
-std::vector<Edit> Workspace::redoStack() const {
-  return impl_->query("WHERE state = 'undone' ORDER BY id");
+std::vector<Edit> Workspace::redoStack(const std::string& scan) const {
+  return impl_->query(whereState("undone", scan) + " ORDER BY id", scan, !scan.empty());
 }
 
 namespace {
@@ -598,13 +606,12 @@ std::string Workspace::checkIntegrity() const {
   }
   Statement fk(impl_->db, "PRAGMA foreign_key_check", impl_->file);
   if (fk.step()) return "foreign key violation in table " + fk.text(0);
-  // The undo invariant: every undone edit is newer than every active one.
+  // The undo invariant: within a scan, every undone edit is newer than every active one.
   Statement inv(impl_->db,
-                "SELECT (SELECT min(id) FROM edits WHERE state = 'undone') < "
-                "(SELECT max(id) FROM edits WHERE state = 'active')",
+                "SELECT u.scan FROM edits u JOIN edits a ON a.scan = u.scan "
+                "WHERE u.state = 'undone' AND a.state = 'active' AND u.id < a.id LIMIT 1",
                 impl_->file);
-  if (inv.step() && !inv.isNull(0) && inv.integer(0) != 0)
-    return "an undone edit is older than an active one";
+  if (inv.step()) return "an undone edit of " + inv.text(0) + " is older than an active one";
   return "ok";
 }
 

@@ -6,10 +6,12 @@
 // synchronous=FULL) before the call returns, so killing the process at any moment loses no
 // edit whose call has returned.
 //
-// Undo/redo (persisted): edits are Active, Undone or Discarded. undo() marks the newest
-// Active edit Undone; redo() makes the oldest Undone edit Active again; a new edit discards
-// every Undone edit (the redo branch). Undone ids are therefore always greater than Active
-// ids. The effective correction of a scan replays its Active edits in id order.
+// Undo/redo (persisted), per scan: edits are Active, Undone or Discarded. undo(scan) marks
+// the scan's newest Active edit Undone; redo(scan) makes its oldest Undone edit Active again;
+// a new edit of a scan discards that scan's Undone edits (its redo branch) and no other's.
+// Within a scan, Undone ids are therefore always greater than Active ids. Without a scan,
+// undo() and redo() take the newest Active / oldest Undone edit of any scan (which keeps
+// that rule). The effective correction of a scan replays its Active edits in id order.
 //
 // Coordinates of landmark and contour edits are in the scan frame (mm, see scan_result.h).
 #include <cstdint>
@@ -106,18 +108,20 @@ class Workspace {
   std::int64_t addNote(const std::string& scan, const std::string& note);
   std::int64_t resetToAutomatic(const std::string& scan);
 
-  bool canUndo() const;
-  bool canRedo() const;
+  // 'scan' empty: any scan.
+  bool canUndo(const std::string& scan = {}) const;
+  bool canRedo(const std::string& scan = {}) const;
   // The edit that was undone / redone, or nullopt when there is nothing to do.
-  std::optional<Edit> undo();
-  std::optional<Edit> redo();
+  std::optional<Edit> undo(const std::string& scan = {});
+  std::optional<Edit> redo(const std::string& scan = {});
 
   // Every edit (all states) in id order; 'scan' empty = all scans.
   std::vector<Edit> edits(const std::string& scan = {}) const;
   std::optional<Edit> edit(std::int64_t id) const;
-  // Active edits of the undo stack, oldest first, and undone edits, next redo first.
-  std::vector<Edit> undoStack() const;
-  std::vector<Edit> redoStack() const;
+  // Active edits of the undo stack, oldest first, and undone edits, next redo first
+  // ('scan' empty: of every scan).
+  std::vector<Edit> undoStack(const std::string& scan = {}) const;
+  std::vector<Edit> redoStack(const std::string& scan = {}) const;
 
   ScanReview review(const std::string& scan) const;
   std::map<std::string, ScanReview> reviews() const;
