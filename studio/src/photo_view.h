@@ -1,14 +1,23 @@
 #pragma once
-// 2D view panel: the scan's photo with the same points as the 3D view (hand landmarks,
-// 68 landmarks, contour). Clicking a landmark or contour point selects it; dragging it and
-// letting go moves it: the new position snaps to the surface cell under the pointer.
-// Wheel zooms; the view fits the photo when a scan opens.
+// 2D view panel: the scan's photo with the same points as the 3D view (22 database
+// landmarks, 68 landmarks, contour). Clicking a landmark or contour point selects it;
+// dragging it and letting go moves it: the new position snaps to the surface cell under the
+// pointer. A corrected point keeps a hollow ghost at its automatic position, joined to it.
+//
+// Navigation: wheel zooms at the pointer, dragging the photo (left or middle button) pans,
+// Shift+drag zooms to the dragged region; fitPhoto() / actualSize(). The zoom factor stays
+// when another scan opens (the first scan, and every scan until the user zooms, is fitted).
+// Markers grow with the zoom (markerRadius(), screen pixels), so they do not overlap at the
+// fitted size and stay easy to hit when zoomed in.
+// Keys (with the photo focused): arrows nudge the selected point to the next surface cell in
+// that direction (Shift: about 10 photo pixels).
 #include <QGraphicsView>
 #include <optional>
 
 #include "point_ref.h"
 
 class QGraphicsPixmapItem;
+class QRubberBand;
 
 namespace studio {
 
@@ -21,7 +30,23 @@ class PhotoView : public QGraphicsView {
   explicit PhotoView(ReviewSession* session, QWidget* parent = nullptr);
   // Where a point is drawn, in photo pixels (= scene coordinates); nullopt if not shown.
   std::optional<QPointF> pointPixel(PointRef p) const;
+  // Where its automatic position's ghost is drawn; nullopt when the point is not corrected.
+  std::optional<QPointF> ghostPixel(PointRef p) const;
+  // The tooltip of database landmark 'index' (0..21), empty when it is not shown.
+  QString handToolTip(int index) const;
+  // Screen pixels per photo pixel, and that of the fitted view.
+  double zoom() const;
+  double fitZoom() const;
+  double markerRadius() const { return markerRadius_; }
+
+ public slots:
   void fitPhoto();
+  void actualSize();
+  void zoomToRect(const QRectF& sceneRect);
+  // Centres the selected point, zoomed in to at least 4× the fitted size.
+  void zoomToSelection();
+  // Draws a line from each database landmark to its iBUG counterpart.
+  void setShowCounterparts(bool on);
 
  protected:
   void mousePressEvent(QMouseEvent* e) override;
@@ -29,21 +54,36 @@ class PhotoView : public QGraphicsView {
   void mouseReleaseEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
   void resizeEvent(QResizeEvent* e) override;
+  void keyPressEvent(QKeyEvent* e) override;
 
  private:
   void rebuildScan();
   void rebuildPoints();
   void updateSelection();
+  void updateMarkerSize();
+  void setZoom(double z);
+  void nudge(QPointF direction);
   PointItem* itemAtView(QPoint pos) const;
 
   ReviewSession* session_;
   QGraphicsScene* scene_;
   QGraphicsPixmapItem* photo_ = nullptr;
+  // The photo's rectangle; the scene extends one photo size beyond it on each side so the
+  // photo can be panned at any zoom.
+  QRectF photoRect_;
   std::vector<PointItem*> items_;
+  std::vector<QGraphicsItem*> overlays_;  // ghosts, displacement and counterpart lines
   PointItem* dragging_ = nullptr;
   QPointF dragStart_;
   bool moved_ = false;
   bool userZoomed_ = false;
+  bool showCounterparts_ = false;
+  double markerRadius_ = 3.0;
+  // Panning (left drag on the photo, or middle drag) and Shift+drag region zoom.
+  bool panning_ = false;
+  QPoint panLast_;
+  QRubberBand* band_ = nullptr;
+  QPoint bandOrigin_;
 };
 
 }  // namespace studio
