@@ -1,6 +1,7 @@
 #include "scene_view.h"
 
 #include <vtkActor.h>
+#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
@@ -23,22 +24,28 @@
 
 #include <QAction>
 #include <QGuiApplication>
+#include <QHBoxLayout>
 #include <QLabel>
+#include <QMenu>
 #include <QMouseEvent>
+#include <QSpinBox>
 #include <QToolBar>
+#include <QToolButton>
+#include <QToolTip>
 #include <QVBoxLayout>
 #include <QWheelEvent>
 #include <algorithm>
 #include <array>
 #include <cmath>
 
+#include "depth_bar.h"
+#include "depth_ramp.h"
 #include "review_session.h"
 
 namespace studio {
 
 namespace {
 
-using Rgb = std::array<unsigned char, 3>;
 constexpr Rgb kHand{250, 210, 40}, kLandmark{40, 220, 80}, kCorrected{230, 40, 220},
     kContour{60, 120, 255}, kHole{230, 30, 30}, kFilled{40, 230, 230}, kSelected{255, 255, 255};
 
@@ -62,16 +69,6 @@ vtkSmartPointer<vtkPolyData> pointCloud(const persona::Points3& pts,
   data->SetVerts(verts);
   data->GetPointData()->SetScalars(rgb);
   return data;
-}
-
-// Blue → cyan → green → yellow → red over [0, 1].
-Rgb ramp(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  const double r = std::clamp(std::min(4 * t - 1.5, -4 * t + 4.5), 0.0, 1.0);
-  const double g = std::clamp(std::min(4 * t - 0.5, -4 * t + 3.5), 0.0, 1.0);
-  const double b = std::clamp(std::min(4 * t + 0.5, -4 * t + 2.5), 0.0, 1.0);
-  return {static_cast<unsigned char>(r * 255), static_cast<unsigned char>(g * 255),
-          static_cast<unsigned char>(b * 255)};
 }
 
 vtkSmartPointer<vtkActor> makeActor(double pointSize, bool spheres) {
@@ -108,7 +105,32 @@ class VtkWindow : public QWidget {
   void forward(QMouseEvent* e, unsigned long event);
   SceneView::Impl& impl_;
   SceneView* owner_;
+  QPoint pressAt_;
+  bool leftDown_ = false;
 };
+
+// Three unit lines from the origin: x red, y green, z blue.
+vtkSmartPointer<vtkPolyData> axesLines() {
+  auto data = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkUnsignedCharArray> rgb;
+  rgb->SetNumberOfComponents(3);
+  const Rgb colours[3] = {{235, 60, 60}, {60, 220, 60}, {70, 120, 255}};
+  for (int k = 0; k < 3; ++k) {
+    double end[3] = {0, 0, 0};
+    end[k] = 1.0;
+    const vtkIdType a = points->InsertNextPoint(0, 0, 0), b = points->InsertNextPoint(end);
+    const vtkIdType ids[2] = {a, b};
+    lines->InsertNextCell(2, ids);
+    rgb->InsertNextTypedTuple(colours[k].data());
+    rgb->InsertNextTypedTuple(colours[k].data());
+  }
+  data->SetPoints(points);
+  data->SetLines(lines);
+  data->GetPointData()->SetScalars(rgb);
+  return data;
+}
 
 }  // namespace
 
@@ -121,8 +143,11 @@ struct SceneView::Impl {
   vtkSmartPointer<vtkActor> cloud = makeActor(2, false), holes = makeActor(3, false),
                             hand = makeActor(9, true), landmarks = makeActor(8, true),
                             contour = makeActor(8, true), selected = makeActor(14, true),
-                            mask = makeActor(1, false);
+                            mask = makeActor(1, false), axes = makeActor(1, false);
+  vtkNew<vtkRenderer> axesRenderer;  // the corner with the orientation axes
+  vtkNew<vtkCallbackCommand> syncAxes;
   VtkWindow* widget = nullptr;
+  int pointSize = 0;  // 0: automatic
   bool initialised = false;
   bool depth = false;
   int cloudPoints = 0;
@@ -134,8 +159,25 @@ namespace {
 // Points about as large as a grid cell appears in the reset view, so the surface reads as a
 // surface at every grid density and window size.
 void updatePointSize(SceneView::Impl& impl, int height) {
-  const double size = std::round(0.9 * std::max(1, height) / std::max(1, impl.gridRows));
-  impl.cloud->GetProperty()->SetPointSize(static_cast<float>(std::clamp(size, 2.0, 6.0)));
+  const double size =
+      impl.pointSize > 0
+          ? impl.pointSize
+          : std::clamp(std::round(0.9 * std::max(1, height) / std::max(1, impl.gridRows)), 2.0,
+                       6.0);
+  impl.cloud->GetProperty()->SetPointSize(static_cast<float>(size));
+}
+
+// Before each render: the axes' camera looks along the main camera's direction.
+void syncAxesCamera(vtkObject*, unsigned long, void* client, void*) {
+  auto& impl = *static_cast<SceneView::Impl*>(client);
+  vtkCamera* main = impl.renderer->GetActiveCamera();
+  vtkCamera* cam = impl.axesRenderer->GetActiveCamera();
+  double d[3];
+  main->GetDirectionOfProjection(d);
+  cam->SetFocalPoint(0.35, 0.35, 0.35);
+  cam->SetPosition(0.35 - 4 * d[0], 0.35 - 4 * d[1], 0.35 - 4 * d[2]);
+  cam->SetViewUp(main->GetViewUp());
+  impl.axesRenderer->ResetCameraClippingRange();
 }
 }  // namespace
 
@@ -149,7 +191,7 @@ VtkWindow::VtkWindow(SceneView::Impl& impl, SceneView* owner)
   setAttribute(Qt::WA_NoSystemBackground);
   setAttribute(Qt::WA_OpaquePaintEvent);
   setFocusPolicy(Qt::StrongFocus);
-  setMouseTracking(false);
+  setMouseTracking(true);  // hover labels
   setMinimumSize(200, 200);
 }
 
@@ -185,6 +227,9 @@ void VtkWindow::resizeEvent(QResizeEvent* e) {
   const int w = static_cast<int>(width() * r), h = static_cast<int>(height() * r);
   impl_.window->SetSize(w, h);
   if (impl_.initialised) impl_.interactor->SetSize(w, h);
+  // The axes' corner is square: 16 % of the shorter side.
+  const double side = 0.16 * std::max(1, std::min(w, h));
+  impl_.axesRenderer->SetViewport(0.0, 0.0, side / std::max(1, w), side / std::max(1, h));
   updatePointSize(impl_, h);
   update();
 }
@@ -203,6 +248,10 @@ void VtkWindow::mousePressEvent(QMouseEvent* e) {
   if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ControlModifier)) {
     owner_->pickAt(e->position().toPoint());
     return;
+  }
+  if (e->button() == Qt::LeftButton) {
+    pressAt_ = e->position().toPoint();
+    leftDown_ = true;
   }
   switch (e->button()) {
     case Qt::LeftButton:
@@ -223,6 +272,10 @@ void VtkWindow::mouseReleaseEvent(QMouseEvent* e) {
   switch (e->button()) {
     case Qt::LeftButton:
       forward(e, vtkCommand::LeftButtonReleaseEvent);
+      // A click without a drag selects the point under the pointer.
+      if (leftDown_ && (e->position().toPoint() - pressAt_).manhattanLength() <= 3)
+        owner_->selectAt(e->position().toPoint());
+      leftDown_ = false;
       break;
     case Qt::MiddleButton:
       forward(e, vtkCommand::MiddleButtonReleaseEvent);
@@ -235,7 +288,16 @@ void VtkWindow::mouseReleaseEvent(QMouseEvent* e) {
   }
 }
 
-void VtkWindow::mouseMoveEvent(QMouseEvent* e) { forward(e, vtkCommand::MouseMoveEvent); }
+void VtkWindow::mouseMoveEvent(QMouseEvent* e) {
+  forward(e, vtkCommand::MouseMoveEvent);
+  if (e->buttons() == Qt::NoButton) {
+    const QString label = owner_->hoverAt(e->position().toPoint());
+    if (label.isEmpty())
+      QToolTip::hideText();
+    else
+      QToolTip::showText(e->globalPosition().toPoint(), label, this);
+  }
+}
 
 void VtkWindow::wheelEvent(QWheelEvent* e) {
   if (!impl_.initialised) return;
@@ -270,26 +332,101 @@ SceneView::SceneView(ReviewSession* session, QWidget* parent)
     a->VisibilityOff();
     impl_->renderer->AddActor(a);
   }
+  // Orientation axes in the lower left corner, drawn over the scene.
+  impl_->window->SetNumberOfLayers(2);
+  impl_->axesRenderer->SetLayer(1);
+  impl_->axesRenderer->SetViewport(0.0, 0.0, 0.16, 0.16);
+  impl_->axesRenderer->InteractiveOff();
+  impl_->axes->GetProperty()->SetLineWidth(2.5f);
+  setData(impl_->axes, axesLines());
+  impl_->axesRenderer->AddActor(impl_->axes);
+  impl_->window->AddRenderer(impl_->axesRenderer);
+  impl_->syncAxes->SetCallback(syncAxesCamera);
+  impl_->syncAxes->SetClientData(impl_.get());
+  impl_->renderer->AddObserver(vtkCommand::StartEvent, impl_->syncAxes);
   impl_->picker->SetTolerance(0.01);
   impl_->picker->PickFromListOn();
   impl_->picker->AddPickList(impl_->cloud);
 
+  // A vertical toolbar beside the view: it never runs out of room (no overflow menu)
+  // however narrow the pane is made.
   auto* bar = new QToolBar(this);
+  bar->setObjectName(QStringLiteral("sceneToolBar"));
+  bar->setOrientation(Qt::Vertical);
+  bar->setToolButtonStyle(Qt::ToolButtonTextOnly);
   bar->setIconSize(QSize(16, 16));
-  resetView_ = bar->addAction(tr("Reset view"), this, &SceneView::resetView);
+  // Toggles read as on: a filled, coloured button.
+  bar->setStyleSheet(QStringLiteral(
+      "QToolButton { padding: 2px 5px; }"
+      "QToolButton:checked { background: #2f6fc0; color: white; border: 1px solid #1d4f8f;"
+      " border-radius: 3px; }"));
+  resetView_ = bar->addAction(tr("Reset"), this, &SceneView::resetView);
   resetView_->setObjectName(QStringLiteral("actionResetView"));
-  resetView_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
+  resetView_->setText(tr("Reset 3D view"));
+  resetView_->setIconText(tr("Reset"));
+  resetView_->setToolTip(tr("Reset the 3D view to the scanner's viewpoint (R)"));
+  resetView_->setShortcut(QKeySequence(Qt::Key_R));
   resetView_->setShortcutContext(Qt::WindowShortcut);
-  depth_ = bar->addAction(tr("Colour by depth"));
+  depth_ = bar->addAction(tr("Depth"));
   depth_->setObjectName(QStringLiteral("actionDepthColour"));
+  depth_->setText(tr("Colour by depth"));
+  depth_->setIconText(tr("Depth"));
+  depth_->setToolTip(tr("Colour the surface by depth instead of the photo (Ctrl+D)"));
   depth_->setCheckable(true);
   depth_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_D));
   holes_ = bar->addAction(tr("Holes"));
+  holes_->setObjectName(QStringLiteral("actionHoles"));
+  holes_->setToolTip(tr("Show the holes: red, or cyan where preprocessing fills them"));
   holes_->setCheckable(true);
   holes_->setChecked(true);
   mask_ = bar->addAction(tr("Mask"));
+  mask_->setObjectName(QStringLiteral("actionMask"));
+  mask_->setToolTip(tr("Show the fitted control mask as a wireframe"));
   mask_->setCheckable(true);
   mask_->setChecked(true);
+  axes_ = bar->addAction(tr("Axes"));
+  axes_->setObjectName(QStringLiteral("actionAxes"));
+  axes_->setToolTip(
+      tr("Orientation axes in the corner: x red, y green, z blue (towards the "
+         "scanner)"));
+  axes_->setCheckable(true);
+  axes_->setChecked(true);
+  auto* viewMenu = new QMenu(this);
+  const std::pair<StandardView, std::pair<const char*, Qt::Key>> standard[] = {
+      {StandardView::Front, {QT_TR_NOOP("Front"), Qt::Key_5}},
+      {StandardView::Back, {QT_TR_NOOP("Back"), Qt::Key_0}},
+      {StandardView::Top, {QT_TR_NOOP("Top"), Qt::Key_8}},
+      {StandardView::Bottom, {QT_TR_NOOP("Bottom"), Qt::Key_2}},
+      {StandardView::Left, {QT_TR_NOOP("Left"), Qt::Key_4}},
+      {StandardView::Right, {QT_TR_NOOP("Right"), Qt::Key_6}}};
+  for (const auto& [view, spec] : standard) {
+    QAction* a = viewMenu->addAction(tr("%1 view").arg(tr(spec.first)));
+    a->setObjectName(QStringLiteral("actionView%1").arg(QString::fromLatin1(spec.first)));
+    a->setShortcuts({QKeySequence(spec.second), QKeySequence(Qt::KeypadModifier | spec.second)});
+    a->setShortcutContext(Qt::WindowShortcut);
+    connect(a, &QAction::triggered, this, [this, v = view] { setStandardView(v); });
+    views_.append(a);
+  }
+  auto* viewButton = new QToolButton(bar);
+  viewButton->setObjectName(QStringLiteral("standardViewsButton"));
+  viewButton->setText(tr("View"));
+  viewButton->setToolTip(tr("Standard views: 5 front, 0 back, 8 top, 2 bottom, 4 left, 6 right"));
+  viewButton->setMenu(viewMenu);
+  viewButton->setPopupMode(QToolButton::InstantPopup);
+  bar->addWidget(viewButton);
+  pointSize_ = new QSpinBox(bar);
+  pointSize_->setObjectName(QStringLiteral("pointSize"));
+  pointSize_->setRange(0, 12);
+  pointSize_->setSpecialValueText(tr("auto"));
+  pointSize_->setPrefix(tr("pt "));
+  pointSize_->setMaximumWidth(64);
+  pointSize_->setToolTip(tr("Size of the surface's points in pixels (auto: about one grid cell)"));
+  bar->addWidget(pointSize_);
+  connect(pointSize_, &QSpinBox::valueChanged, this, [this](int v) {
+    impl_->pointSize = v;
+    updatePointSize(*impl_, impl_->widget->height());
+    impl_->widget->update();
+  });
   connect(depth_, &QAction::toggled, this, [this](bool on) {
     impl_->depth = on;
     rebuildScan();
@@ -299,23 +436,35 @@ SceneView::SceneView(ReviewSession* session, QWidget* parent)
     impl_->widget->update();
   });
   connect(mask_, &QAction::toggled, this, [this] { rebuildPoints(); });
+  connect(axes_, &QAction::toggled, this, [this](bool on) {
+    impl_->axes->SetVisibility(on);
+    impl_->widget->update();
+  });
 
   auto* legend = new QLabel(
-      tr("<span style='color:#fad228'>●</span> 22 hand landmarks  "
+      tr("<span style='color:#fad228'>●</span> 22 database landmarks  "
          "<span style='color:#28dc50'>●</span> 68 landmarks  "
          "<span style='color:#e628dc'>●</span> corrected  "
          "<span style='color:#3c78ff'>●</span> contour  "
          "<span style='color:#e61e1e'>●</span> hole  "
-         "<span style='color:#28e6e6'>●</span> filled  · Ctrl+click: move the selected point here"),
+         "<span style='color:#28e6e6'>●</span> filled  · click: select · Ctrl+click: move the "
+         "selected point here"),
       this);
   legend->setWordWrap(true);
+  depthBar_ = new DepthBar(this);
+  depthBar_->hide();
 
   impl_->widget = new VtkWindow(*impl_, this);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->setSpacing(0);
-  layout->addWidget(bar);
-  layout->addWidget(impl_->widget, 1);
+  auto* row = new QHBoxLayout;
+  row->setContentsMargins(0, 0, 0, 0);
+  row->setSpacing(0);
+  row->addWidget(bar);
+  row->addWidget(impl_->widget, 1);
+  row->addWidget(depthBar_);
+  layout->addLayout(row, 1);
   layout->addWidget(legend);
 
   connect(session_, &ReviewSession::scanChanged, this, [this] {
@@ -341,6 +490,7 @@ void SceneView::rebuildScan() {
   impl_->holeCount = 0;
   if (!s) {
     for (auto* a : {impl_->cloud.Get(), impl_->holes.Get()}) a->VisibilityOff();
+    depthBar_->hide();
     rebuildPoints();
     return;
   }
@@ -361,7 +511,7 @@ void SceneView::rebuildScan() {
     const auto id = static_cast<vtkIdType>(k);
     points->SetPoint(id, s->grid.x[c], s->grid.y[c], s->grid.z[c]);
     if (impl_->depth) {
-      rgb->SetTypedTuple(id, ramp((s->grid.z[c] - s->zLow) / span).data());
+      rgb->SetTypedTuple(id, depthRamp((s->grid.z[c] - s->zLow) / span).data());
     } else {
       rgb->SetTypedTuple(id, s->colors.data() + 3 * k);
     }
@@ -371,6 +521,8 @@ void SceneView::rebuildScan() {
   data->SetVerts(verts);
   data->GetPointData()->SetScalars(rgb);
   setData(impl_->cloud, data);
+  depthBar_->setRange(s->zLow, s->zHigh);
+  depthBar_->setVisible(impl_->depth);
   impl_->gridRows = s->grid.rows;
   updatePointSize(*impl_, impl_->widget->height());
   impl_->cloud->SetVisibility(!s->valid.empty());
@@ -491,6 +643,127 @@ bool SceneView::pickAt(QPoint pos) {
     return false;
   }
   return session_->movePointToCell(session_->selectedPoint(), s->valid[k]);
+}
+
+std::optional<QPoint> SceneView::pointPosition(PointRef p) {
+  const auto world = session_->pointPosition(p);
+  if (!world || !impl_->initialised) return std::nullopt;
+  double offset[3];
+  impl_->landmarks->GetPosition(offset);  // the overlays sit in front of the surface
+  vtkRenderer* ren = impl_->renderer;
+  ren->SetWorldPoint(world->x() + offset[0], world->y() + offset[1], world->z() + offset[2], 1.0);
+  ren->WorldToDisplay();
+  double d[3];
+  ren->GetDisplayPoint(d);
+  if (d[2] < 0.0 || d[2] > 1.0) return std::nullopt;  // outside the clipping range
+  const qreal r = impl_->widget->devicePixelRatioF();
+  return QPoint(static_cast<int>(std::lround(d[0] / r)),
+                static_cast<int>(std::lround(impl_->widget->height() - 1 - d[1] / r)));
+}
+
+std::optional<PointRef> SceneView::pointAt(QPoint pos) {
+  const persona::ScanView* s = session_->scan();
+  if (!s) return std::nullopt;
+  std::optional<PointRef> best;
+  double bestD = 10.0;
+  auto scan = [&](PointKind kind, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const PointRef p{kind, static_cast<int>(i)};
+      const auto at = pointPosition(p);
+      if (!at) continue;
+      const double d = std::hypot(at->x() - pos.x(), at->y() - pos.y());
+      if (d < bestD) {  // a tie goes to the landmark (scanned first)
+        bestD = d;
+        best = p;
+      }
+    }
+  };
+  scan(PointKind::Landmark, s->landmarks.size());
+  scan(PointKind::Contour, s->contour.size());
+  return best;
+}
+
+bool SceneView::selectAt(QPoint pos) {
+  const auto p = pointAt(pos);
+  if (!p) return false;
+  session_->selectPoint(*p);
+  return true;
+}
+
+QString SceneView::hoverAt(QPoint pos) {
+  const auto p = pointAt(pos);
+  hover_ = !p ? QString()
+           : p->kind == PointKind::Landmark
+               ? tr("landmark %1 · %2")
+                     .arg(p->index)
+                     .arg(QString::fromStdString(persona::ibug::pointName(p->index)))
+               : tr("contour point %1").arg(p->index);
+  return hover_;
+}
+
+std::array<double, 3> SceneView::viewDirection() const {
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  double f[3], p[3];
+  cam->GetFocalPoint(f);
+  cam->GetPosition(p);
+  std::array<double, 3> d{p[0] - f[0], p[1] - f[1], p[2] - f[2]};
+  const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  for (double& v : d) v /= n > 0 ? n : 1.0;
+  return d;
+}
+
+double SceneView::cameraDistance() const {
+  return impl_->renderer->GetActiveCamera()->GetDistance();
+}
+
+double SceneView::surfacePointSize() const { return impl_->cloud->GetProperty()->GetPointSize(); }
+
+void SceneView::setStandardView(StandardView v) {
+  resetView();  // frames the scan from the front
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  double f[3];
+  cam->GetFocalPoint(f);
+  const double dist = cam->GetDistance();
+  double dir[3] = {0, 0, 1}, up[3] = {0, 1, 0};
+  switch (v) {
+    case StandardView::Front:
+      break;
+    case StandardView::Back:
+      dir[2] = -1;
+      break;
+    case StandardView::Top:
+      dir[1] = 1, dir[2] = 0, up[1] = 0, up[2] = -1;
+      break;
+    case StandardView::Bottom:
+      dir[1] = -1, dir[2] = 0, up[1] = 0, up[2] = 1;
+      break;
+    case StandardView::Left:  // the viewer's left (the subject's right, -x)
+      dir[0] = -1, dir[2] = 0;
+      break;
+    case StandardView::Right:
+      dir[0] = 1, dir[2] = 0;
+      break;
+  }
+  cam->SetPosition(f[0] + dist * dir[0], f[1] + dist * dir[1], f[2] + dist * dir[2]);
+  cam->SetViewUp(up);
+  impl_->renderer->ResetCameraClippingRange();
+  impl_->widget->update();
+}
+
+void SceneView::zoomToSelection() {
+  const auto p = session_->pointPosition(session_->selectedPoint());
+  if (!p) return;
+  vtkCamera* cam = impl_->renderer->GetActiveCamera();
+  double f[3], pos[3];
+  cam->GetFocalPoint(f);
+  cam->GetPosition(pos);
+  const double dist = cam->GetDistance();
+  const double d[3] = {(pos[0] - f[0]) / dist, (pos[1] - f[1]) / dist, (pos[2] - f[2]) / dist};
+  const double now = std::max(dist / 4, 20.0);
+  cam->SetFocalPoint(p->data());
+  cam->SetPosition(p->x() + now * d[0], p->y() + now * d[1], p->z() + now * d[2]);
+  impl_->renderer->ResetCameraClippingRange();
+  impl_->widget->update();
 }
 
 QImage SceneView::renderImage() {
