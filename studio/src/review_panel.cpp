@@ -11,6 +11,7 @@
 #include <QSettings>
 #include <QVBoxLayout>
 
+#include "edit_text.h"
 #include "review_session.h"
 
 namespace studio {
@@ -20,6 +21,7 @@ ReviewPanel::ReviewPanel(ReviewSession* session, QWidget* parent)
       session_(session),
       title_(new QLabel(this)),
       status_(new QLabel(this)),
+      prep_(new QLabel(this)),
       selection_(new QLabel(this)),
       accept_(new QPushButton(tr("Accept"), this)),
       reject_(new QPushButton(tr("Reject"), this)),
@@ -38,11 +40,20 @@ ReviewPanel::ReviewPanel(ReviewSession* session, QWidget* parent)
   reset_->setObjectName(QStringLiteral("resetButton"));
   reason_->setObjectName(QStringLiteral("rejectReason"));
   history_->setObjectName(QStringLiteral("editHistory"));
+  status_->setObjectName(QStringLiteral("reviewStatus"));
+  prep_->setObjectName(QStringLiteral("prepVerdict"));
+  selection_->setObjectName(QStringLiteral("selectedPoint"));
+  for (QLabel* l : {status_, prep_, selection_}) {
+    l->setWordWrap(true);
+    l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  }
   title_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   QFont f = title_->font();
   f.setBold(true);
   title_->setFont(f);
   reason_->setEditable(true);
+  reason_->setInsertPolicy(QComboBox::NoInsert);
+  reason_->lineEdit()->setPlaceholderText(tr("reason for rejecting"));
   reason_->addItems({tr("landmarks unusable"), tr("occlusion (hair, hand, glasses)"),
                      tr("motion blur"), tr("large holes"), tr("wrong expression"),
                      tr("bad registration")});
@@ -55,7 +66,8 @@ ReviewPanel::ReviewPanel(ReviewSession* session, QWidget* parent)
   decide->addWidget(reason_, 1);
   decide->addWidget(reject_);
   auto* form = new QFormLayout;
-  form->addRow(tr("Status:"), status_);
+  form->addRow(tr("Review:"), status_);
+  form->addRow(tr("Preprocessing:"), prep_);
   form->addRow(tr("Selected:"), selection_);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
@@ -74,6 +86,7 @@ ReviewPanel::ReviewPanel(ReviewSession* session, QWidget* parent)
   connect(note_, &QLineEdit::returnPressed, this, [this] {
     if (session_->addNote(note_->text())) note_->clear();
   });
+  connect(session_, &ReviewSession::scanChanged, this, &ReviewPanel::resetReason);
   connect(session_, &ReviewSession::scanChanged, this, &ReviewPanel::refresh);
   connect(session_, &ReviewSession::pointsChanged, this, &ReviewPanel::refresh);
   connect(session_, &ReviewSession::rowStatusChanged, this, &ReviewPanel::refresh);
@@ -89,6 +102,36 @@ void ReviewPanel::rejectScan() {
 }
 void ReviewPanel::resetScan() { session_->resetToAutomatic(); }
 
+void ReviewPanel::resetReason() {
+  // Each scan starts with its own reason (when it was rejected) or none.
+  const auto review = session_->currentReview();
+  reason_->setCurrentIndex(-1);
+  reason_->setEditText(review.accepted && !*review.accepted ? QString::fromStdString(review.reason)
+                                                            : QString());
+}
+
+namespace {
+// The preprocessing verdict in its own words (never "accepted"/"rejected", which are the
+// reviewer's) and its reasons: the scan's quality flags from the work folder.
+QString prepVerdict(const persona::ScanView& s) {
+  if (!s.result) return ReviewPanel::tr("not run (no result in the work folder)");
+  const auto& r = *s.result;
+  QString t =
+      r.status == persona::ScanStatus::Accepted
+          ? ReviewPanel::tr("<b>passed</b>")
+          : ReviewPanel::tr(
+                "<b style='color:#c0392b'>flagged</b> (left out of training unless you accept it)");
+  t += ReviewPanel::tr(" · registration residual ε² %1 (0–1), RMS %2 mm")
+           .arg(r.registrationResidual, 0, 'g', 3)
+           .arg(r.registrationRms, 0, 'f', 2);
+  for (const auto& f : r.flags)
+    t += QStringLiteral("<br>%1 %2")
+             .arg(f.severe ? QStringLiteral("✖") : QStringLiteral("•"),
+                  QString::fromStdString(f.message).toHtmlEscaped());
+  return t;
+}
+}  // namespace
+
 void ReviewPanel::refresh() {
   const bool has = session_->scan() != nullptr;
   for (QWidget* w : std::initializer_list<QWidget*>{accept_, reject_, reset_, reason_, note_})
@@ -97,13 +140,17 @@ void ReviewPanel::refresh() {
   if (!has) {
     title_->setText(tr("No scan open"));
     status_->clear();
+    prep_->clear();
     refreshSelection();
     return;
   }
   const ScanRow& row = session_->rows()[static_cast<std::size_t>(session_->currentRow())];
   title_->setText(row.stem);
   const auto review = session_->currentReview();
-  QString st = toDisplay(session_->status(session_->currentRow()));
+  const ReviewStatus rs = session_->status(session_->currentRow());
+  QString st = rs == ReviewStatus::Automatic   ? tr("no decision yet, automatic points")
+               : rs == ReviewStatus::Corrected ? tr("no decision yet, corrected points")
+                                               : toDisplay(rs);
   if (review.accepted && !*review.accepted) st += " — " + QString::fromStdString(review.reason);
   const auto* s = session_->scan();
   st += tr(" · %1 points, %2 holes").arg(s->valid.size()).arg(s->holes.size());
@@ -113,20 +160,11 @@ void ReviewPanel::refresh() {
             ? tr(" · landmarks from the tracker (.pts)")
             : tr(" · no automatic landmarks");
   status_->setText(st);
-  status_->setWordWrap(true);
+  prep_->setText(prepVerdict(*s));
+  // Numbered per scan; a move shows what it replaced and by how much.
+  int n = 0;
   for (const auto& e : session_->currentEdits()) {
-    QString line = QStringLiteral("#%1 %2 %3")
-                       .arg(e.id)
-                       .arg(QString::fromStdString(e.at.substr(0, 19)),
-                            QString::fromStdString(std::string(persona::toString(e.kind))));
-    if (e.point >= 0) line += QStringLiteral(" %1").arg(e.point);
-    if (e.kind == persona::EditKind::Decision)
-      line += e.accepted ? tr(" accept") : tr(" reject: ") + QString::fromStdString(e.text);
-    if (e.kind == persona::EditKind::Note) line += ": " + QString::fromStdString(e.text);
-    line += QStringLiteral(" · %1").arg(QString::fromStdString(e.author));
-    if (e.state != persona::EditState::Active)
-      line += QStringLiteral(" (%1)").arg(
-          QString::fromStdString(std::string(persona::toString(e.state))));
+    const QString line = describeEdit(e, ++n);
     auto* item = new QListWidgetItem(line, history_);
     if (e.state != persona::EditState::Active) item->setForeground(Qt::gray);
   }
@@ -145,11 +183,21 @@ void ReviewPanel::refreshSelection() {
                         .arg(p.index)
                         .arg(QString::fromStdString(persona::ibug::pointName(p.index)))
                   : tr("contour point %1").arg(p.index);
-  if (auto pos = session_->pointPosition(p))
-    t += QStringLiteral(" at %1, %2, %3 mm")
-             .arg(pos->x(), 0, 'f', 1)
-             .arg(pos->y(), 0, 'f', 1)
-             .arg(pos->z(), 0, 'f', 1);
+  const auto* s = session_->scan();
+  const auto pos = session_->pointPosition(p);
+  if (pos) t += tr(" at %1 mm").arg(formatMm(*pos));
+  // How far it is from where preprocessing (or the tracker) put it, in the photo and in mm.
+  const auto& autos = p.kind == PointKind::Landmark ? s->automaticLandmarks : s->automaticContour;
+  if (pos && p.index < static_cast<int>(autos.size()) &&
+      autos[static_cast<std::size_t>(p.index)].allFinite()) {
+    const auto& a = autos[static_cast<std::size_t>(p.index)];
+    const double mm = (*pos - a).norm();
+    const double px = (s->pixelOf(*pos) - s->pixelOf(a)).norm();
+    t += mm > 0 ? tr("<br>moved %1 px / %2 mm from the automatic position (the ring)")
+                      .arg(px, 0, 'f', 1)
+                      .arg(mm, 0, 'f', 1)
+                : tr("<br>at its automatic position");
+  }
   selection_->setText(t);
 }
 

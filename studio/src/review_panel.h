@@ -1,6 +1,8 @@
 #pragma once
-// Review panel: the scan under review, its status, accept / reject with a reason, reset to
-// automatic, notes, the selected point and the scan's edit history from the workspace.
+// Review panel: the scan under review, the reviewer's status and preprocessing's verdict
+// with its reasons, accept / reject with a reason (reset for each scan), reset to automatic,
+// notes, the selected point with its displacement from the automatic position, and the
+// scan's edit history (numbered per scan, moves with before and after).
 #include <QWidget>
 
 class QLabel;
@@ -22,6 +24,9 @@ class ReviewPanel : public QWidget {
   QPushButton* rejectButton() const { return reject_; }
   QComboBox* reasonBox() const { return reason_; }
   QListWidget* history() const { return history_; }
+  QLabel* statusLabel() const { return status_; }
+  QLabel* prepLabel() const { return prep_; }
+  QLabel* selectionLabel() const { return selection_; }
   QCheckBox* advanceBox() const { return advance_; }
 
  signals:
@@ -36,10 +41,12 @@ class ReviewPanel : public QWidget {
  private:
   void refresh();
   void refreshSelection();
+  void resetReason();
 
   ReviewSession* session_;
   QLabel* title_;
   QLabel* status_;
+  QLabel* prep_;
   QLabel* selection_;
   QPushButton* accept_;
   QPushButton* reject_;
