@@ -23,8 +23,11 @@ add_library(persona_studio_lib STATIC
   src/scene_view.h src/scene_view.cpp
   src/photo_view.h src/photo_view.cpp
   src/depth_ramp.h src/depth_bar.h src/depth_bar.cpp
+  src/view_actions.h src/view_actions.cpp
+  src/user_name.h src/user_name.cpp
+  src/workspace_history.h src/workspace_history.cpp
   src/edit_text.h src/edit_text.cpp
-  src/depth_ramp.h src/depth_bar.h src/depth_bar.cpp
+  src/history_panel.h src/history_panel.cpp
   src/review_panel.h src/review_panel.cpp
   src/log_panel.h src/log_panel.cpp
   src/progress_panel.h src/progress_panel.cpp

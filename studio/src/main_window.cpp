@@ -8,12 +8,15 @@
 #include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QScreen>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
-#include <QUndoStack>
+#include <QToolButton>
+#include <QUndoGroup>
 
 #include "help_dialog.h"
+#include "history_panel.h"
 #include "log_panel.h"
 #include "persona/core/version.h"
 #include "photo_view.h"
@@ -23,7 +26,9 @@
 #include "scan_browser.h"
 #include "scene_view.h"
 #include "task_runner.h"
+#include "view_actions.h"
 #include "workspace_dialog.h"
+#include "workspace_history.h"
 
 namespace studio {
 
@@ -49,19 +54,47 @@ MainWindow::MainWindow(QWidget* parent)
       progress_(new ProgressPanel(session_->tasks())) {
   setObjectName(QStringLiteral("mainWindow"));
   setWindowIcon(QIcon(QStringLiteral(":/icons/persona-studio.png")));
+  // The photo, where landmarks are corrected, is the large pane.
   auto* views = new QSplitter(Qt::Horizontal, this);
   views->setObjectName(QStringLiteral("viewSplitter"));
-  views->addWidget(scene_);
   views->addWidget(photo_);
+  views->addWidget(scene_);
   views->setStretchFactor(0, 3);
   views->setStretchFactor(1, 2);
+  views->setHandleWidth(7);
+  views->setStyleSheet(
+      QStringLiteral("QSplitter::handle { background: #5a6070; margin: 0 2px; }"
+                     "QSplitter::handle:hover { background: #2f6fc0; }"));
   setCentralWidget(views);
   dock(this, tr("Scans"), QStringLiteral("scansDock"), browser_, Qt::LeftDockWidgetArea);
   dock(this, tr("Review"), QStringLiteral("reviewDock"), review_, Qt::RightDockWidgetArea);
-  dock(this, tr("Log"), QStringLiteral("logDock"), log_, Qt::BottomDockWidgetArea);
+  // The workspace-wide history (undo is per scan), tabbed with the log.
+  QDockWidget* historyDock = dock(this, tr("History"), QStringLiteral("historyDock"),
+                                  history_ = new HistoryPanel(session_), Qt::BottomDockWidgetArea);
+  QDockWidget* logDock =
+      dock(this, tr("Log"), QStringLiteral("logDock"), log_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(historyDock, logDock);
   statusBar()->addPermanentWidget(progress_);
+  // The log collapses to a button in the status bar that counts warnings and errors.
+  auto* logButton = new QToolButton(this);
+  logButton->setObjectName(QStringLiteral("logButton"));
+  logButton->setDefaultAction(logDock->toggleViewAction());
+  logButton->setToolTip(tr("Show or hide the log"));
+  logButton->setAutoRaise(true);
+  statusBar()->addPermanentWidget(logButton);
+  connect(log_, &LogPanel::countsChanged, this, [logDock, logButton](int warnings, int errors) {
+    logDock->toggleViewAction()->setText(errors     ? tr("Log (%1 errors)").arg(errors)
+                                         : warnings ? tr("Log (%1 warnings)").arg(warnings)
+                                                    : tr("Log"));
+    logButton->setStyleSheet(errors ? QStringLiteral("color: #c0392b; font-weight: bold;")
+                                    : QString());
+  });
 
   connect(session_, &ReviewSession::message, this, [this](int level, const QString& text) {
+    // Errors and warnings look like what they are.
+    statusBar()->setStyleSheet(level == ReviewSession::Error     ? QStringLiteral("color: #c0392b;")
+                               : level == ReviewSession::Warning ? QStringLiteral("color: #b9770e;")
+                                                                 : QString());
     statusBar()->showMessage(level == ReviewSession::Error ? tr("Error: %1").arg(text) : text,
                              level == ReviewSession::Info ? 5000 : 15000);
   });
@@ -74,14 +107,45 @@ MainWindow::MainWindow(QWidget* parent)
   });
   connect(session_, &ReviewSession::workspaceChanged, this, &MainWindow::updateTitle);
   connect(review_, &ReviewPanel::advanceRequested, browser_, &ScanBrowser::nextUnreviewed);
+  viewActions_ = new ViewActions(session_, photo_, scene_, this);
   createActions();
   updateTitle();
 
-  resize(1600, 950);
   QSettings settings;
-  restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
-  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  if (!restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray()))
+    fitToScreen();
+  // Without a remembered layout, the default one is made for the size the window is shown at.
+  layoutPending_ = !restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
   views->restoreState(settings.value(QStringLiteral("window/views")).toByteArray());
+}
+
+void MainWindow::showEvent(QShowEvent* e) {
+  QMainWindow::showEvent(e);
+  if (layoutPending_) {
+    layoutPending_ = false;
+    defaultLayout();
+    photo_->setFocus();  // letter keys act on the views, not on the scan filter
+  }
+}
+
+void MainWindow::fitToScreen() {
+  // 1600×950, or 94 % of a smaller screen's free area.
+  const QRect free = screen() ? screen()->availableGeometry() : QRect(0, 0, 1600, 950);
+  resize(std::min(1600, free.width() * 94 / 100), std::min(950, free.height() * 94 / 100));
+}
+
+void MainWindow::defaultLayout() {
+  auto* scans = findChild<QDockWidget*>(QStringLiteral("scansDock"));
+  auto* review = findChild<QDockWidget*>(QStringLiteral("reviewDock"));
+  auto* log = findChild<QDockWidget*>(QStringLiteral("logDock"));
+  // Narrow screens: the review panel under the scan list, leaving the width to the views.
+  if (width() < 1500) splitDockWidget(scans, review, Qt::Vertical);
+  resizeDocks({scans}, {std::clamp(width() * 38 / 100, 380, 560)}, Qt::Horizontal);
+  // The photo three fifths of the views' width (the splitter scales these to its width).
+  if (auto* views = findChild<QSplitter*>(QStringLiteral("viewSplitter")))
+    views->setSizes({600, 400});
+  // The log is a few lines high (it grows on demand; the status bar's Log button hides it).
+  resizeDocks({log}, {std::max(60, height() / 10)}, Qt::Vertical);
 }
 
 MainWindow::~MainWindow() = default;
@@ -101,6 +165,8 @@ void MainWindow::createActions() {
       &MainWindow::newWorkspaceDialog);
   add(file, tr("&Open workspace…"), QStringLiteral("actionOpen"), {QKeySequence::Open},
       &MainWindow::openWorkspaceDialog);
+  recent_ = new WorkspaceHistory(session_, file->addMenu(tr("Open &recent")), this);
+  connect(recent_, &WorkspaceHistory::openRequested, this, &MainWindow::openWorkspace);
   add(file, tr("&Reload scan database"), QStringLiteral("actionReload"), {QKeySequence(Qt::Key_F5)},
       [this] { session_->reloadDatabase(); });
   add(file, tr("&Close workspace"), QStringLiteral("actionClose"), {},
@@ -122,10 +188,10 @@ void MainWindow::createActions() {
   add(file, tr("&Quit"), QStringLiteral("actionQuit"), {QKeySequence::Quit}, &QWidget::close);
 
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-  QAction* undo = session_->undoStack()->createUndoAction(this, tr("&Undo"));
+  QAction* undo = session_->undoGroup()->createUndoAction(this, tr("&Undo"));
   undo->setObjectName(QStringLiteral("actionUndo"));
   undo->setShortcuts(QKeySequence::Undo);
-  QAction* redo = session_->undoStack()->createRedoAction(this, tr("&Redo"));
+  QAction* redo = session_->undoGroup()->createRedoAction(this, tr("&Redo"));
   redo->setObjectName(QStringLiteral("actionRedo"));
   redo->setShortcuts(
       {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
@@ -162,16 +228,24 @@ void MainWindow::createActions() {
   });
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
-  view->addAction(scene_->resetViewAction());
-  view->addAction(scene_->depthColourAction());
-  addAction(scene_->resetViewAction());
-  addAction(scene_->depthColourAction());
+  for (QAction* a : viewActions_->actions()) view->addAction(a);
+  view->addSeparator();
+  for (QAction* a :
+       {scene_->resetViewAction(), scene_->depthColourAction(), scene_->axesAction()}) {
+    view->addAction(a);
+    addAction(a);
+  }
+  QMenu* standard = view->addMenu(tr("&Standard 3D views"));
+  for (QAction* a : scene_->standardViewActions()) {
+    standard->addAction(a);
+    addAction(a);
+  }
   view->addSeparator();
   for (auto* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   add(help, tr("&Keyboard shortcuts"), QStringLiteral("actionShortcuts"),
-      {QKeySequence::HelpContents}, &MainWindow::showShortcuts);
+      {QKeySequence::HelpContents, QKeySequence(Qt::Key_Question)}, &MainWindow::showShortcuts);
   add(help, tr("&About Persona Studio"), QStringLiteral("actionAbout"), {}, [this] {
     QMessageBox::about(this, tr("About Persona Studio"),
                        tr("Persona Studio %1\nReview and correct preprocessed face scans.")
@@ -189,6 +263,7 @@ void MainWindow::updateTitle() {
 bool MainWindow::openWorkspace(const QString& file) {
   if (!session_->openWorkspace(file)) return false;
   QSettings().setValue(QStringLiteral("workspace/last"), file);
+  recent_->remember(file);
   return true;
 }
 
@@ -196,6 +271,7 @@ bool MainWindow::createWorkspace(const QString& file, const QString& database,
                                  const QString& workFolder) {
   if (!session_->createWorkspace(file, database, workFolder)) return false;
   QSettings().setValue(QStringLiteral("workspace/last"), file);
+  recent_->remember(file);
   return true;
 }
 

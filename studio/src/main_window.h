@@ -12,6 +12,9 @@ class PhotoView;
 class ReviewPanel;
 class LogPanel;
 class ProgressPanel;
+class ViewActions;
+class WorkspaceHistory;
+class HistoryPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -25,6 +28,7 @@ class MainWindow : public QMainWindow {
   PhotoView* photoView() const { return photo_; }
   ReviewPanel* reviewPanel() const { return review_; }
   LogPanel* logPanel() const { return log_; }
+  HistoryPanel* historyPanel() const { return history_; }
 
   bool openWorkspace(const QString& file);
   bool createWorkspace(const QString& file, const QString& database, const QString& workFolder);
@@ -36,10 +40,13 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* e) override;
+  void showEvent(QShowEvent* e) override;
 
  private:
   void createActions();
   void updateTitle();
+  void fitToScreen();
+  void defaultLayout();
 
   ReviewSession* session_;
   ScanBrowser* browser_;
@@ -48,6 +55,10 @@ class MainWindow : public QMainWindow {
   ReviewPanel* review_;
   LogPanel* log_;
   ProgressPanel* progress_;
+  ViewActions* viewActions_ = nullptr;
+  bool layoutPending_ = false;
+  WorkspaceHistory* recent_ = nullptr;
+  HistoryPanel* history_ = nullptr;
 };
 
 }  // namespace studio

@@ -1,5 +1,6 @@
 #include "review_session.h"
 
+#include <QUndoGroup>
 #include <QUndoStack>
 
 #include "edit_command.h"
@@ -7,6 +8,7 @@
 #include "persona/prep/preprocessor.h"
 #include "persona/prep/work_folder.h"
 #include "task_runner.h"
+#include "user_name.h"
 
 namespace studio {
 
@@ -43,9 +45,13 @@ struct Listing {
 }  // namespace
 
 ReviewSession::ReviewSession(QObject* parent)
-    : QObject(parent), tasks_(new TaskRunner(this)), undo_(new QUndoStack(this)) {
-  author_ =
-      qEnvironmentVariable("USER", qEnvironmentVariable("LOGNAME", QStringLiteral("unknown")));
+    : QObject(parent),
+      tasks_(new TaskRunner(this)),
+      undo_(new QUndoGroup(this)),
+      idle_(new QUndoStack(this)) {
+  undo_->addStack(idle_);
+  undo_->setActiveStack(idle_);
+  author_ = userName();
 }
 
 ReviewSession::~ReviewSession() {
@@ -59,6 +65,14 @@ void ReviewSession::report(const std::exception& e, const QString& what) {
 
 bool ReviewSession::createWorkspace(const QString& file, const QString& database,
                                     const QString& workFolder) {
+  // Refused before the workspace file exists (it would otherwise be left behind).
+  std::error_code ec;
+  if (!database.isEmpty() && !std::filesystem::is_directory(toPath(database), ec)) {
+    emit message(Error,
+                 QStringLiteral("cannot create workspace %1: no such scan database folder %2")
+                     .arg(file, database));
+    return false;
+  }
   return adopt(file, QStringLiteral("create"), [&] {
     auto ws = std::make_unique<persona::Workspace>(
         persona::Workspace::create(toPath(file), author_.toStdString()));
@@ -118,9 +132,7 @@ void ReviewSession::closeWorkspace() {
   if (!ws_) return;
   tasks_->cancel();
   tasks_->wait();
-  replaying_ = true;
-  undo_->clear();
-  replaying_ = false;
+  clearUndoStacks();
   ws_.reset();
   rows_.clear();
   reviews_.clear();
@@ -132,9 +144,30 @@ void ReviewSession::closeWorkspace() {
   emit workspaceChanged();
 }
 
-void ReviewSession::rebuildUndoStack() {
+QUndoStack* ReviewSession::undoStack() const {
+  return undo_->activeStack() ? undo_->activeStack() : idle_;
+}
+
+QUndoStack* ReviewSession::stackOf(const std::string& stem) {
+  auto& stack = stacks_[stem];
+  if (!stack) {
+    stack = new QUndoStack(this);
+    undo_->addStack(stack);
+  }
+  return stack;
+}
+
+void ReviewSession::clearUndoStacks() {
   replaying_ = true;
-  undo_->clear();
+  undo_->setActiveStack(idle_);
+  for (auto& [stem, stack] : stacks_) delete stack;
+  stacks_.clear();
+  replaying_ = false;
+}
+
+void ReviewSession::rebuildUndoStack() {
+  clearUndoStacks();
+  replaying_ = true;
   try {
     auto describe = [](const persona::Edit& e) {
       return QStringLiteral("%1 %2").arg(
@@ -143,9 +176,9 @@ void ReviewSession::rebuildUndoStack() {
     };
     const auto done = ws_->undoStack();
     const auto redo = ws_->redoStack();
-    for (const auto& e : done) undo_->push(new EditCommand(this, e.id, describe(e)));
-    for (const auto& e : redo) undo_->push(new EditCommand(this, e.id, describe(e)));
-    for (std::size_t k = 0; k < redo.size(); ++k) undo_->undo();
+    for (const auto& e : done) stackOf(e.scan)->push(new EditCommand(this, e.id, describe(e)));
+    for (const auto& e : redo) stackOf(e.scan)->push(new EditCommand(this, e.id, describe(e)));
+    for (const auto& e : redo) stackOf(e.scan)->undo();
   } catch (const std::exception& e) {
     report(e, QStringLiteral("cannot read the undo log"));
   }
@@ -197,12 +230,13 @@ void ReviewSession::reloadDatabase() {
         const QString previous = scan_ ? QString::fromStdString(scan_->files.id.stem()) : QString();
         scan_.reset();
         current_ = -1;
+        undo_->setActiveStack(idle_);
         for (const auto& e : l.errors) emit message(Warning, QString::fromStdString(e));
         emit message(
             Info,
-            QStringLiteral(
-                "%1 scans (%2 skipped: rotations, occlusions, unknown names), %3 preprocessed")
-                .arg(rows_.size())
+            QStringLiteral("%1 (%2 skipped: rotations, occlusions, unknown names), %3 preprocessed")
+                .arg(rows_.size() == 1 ? QStringLiteral("1 scan")
+                                       : QStringLiteral("%1 scans").arg(rows_.size()))
                 .arg(l.scans.skipped.size())
                 .arg(l.results.size()));
         emit rowsChanged();
@@ -326,6 +360,7 @@ bool ReviewSession::selectScan(int row) {
                        .arg(r.stem));
     scan_ = std::move(v);
     current_ = row;
+    undo_->setActiveStack(stackOf(r.stem.toStdString()));
   } catch (const std::exception& e) {
     report(e, QStringLiteral("cannot load %1").arg(r.stem));
     return false;
@@ -370,7 +405,8 @@ bool ReviewSession::commit(const QString& description, const std::function<std::
     report(e, QStringLiteral("edit not saved"));
     return false;
   }
-  undo_->push(new EditCommand(this, id, description + " · " + QString::fromStdString(stem)));
+  stackOf(stem)->push(
+      new EditCommand(this, id, description + " · " + QString::fromStdString(stem)));
   refresh(stem);
   emit message(Info,
                QStringLiteral("saved: %1 of %2").arg(description, QString::fromStdString(stem)));
@@ -471,7 +507,10 @@ void ReviewSession::replay(std::int64_t id, bool undo) {
   if (!ws_) return;
   const QString verb = undo ? QStringLiteral("undo") : QStringLiteral("redo");
   try {
-    const auto e = undo ? ws_->undo() : ws_->redo();
+    // Undo is per scan: the scan of the command's edit.
+    const auto target = ws_->edit(id);
+    if (!target) return;
+    const auto e = undo ? ws_->undo(target->scan) : ws_->redo(target->scan);
     if (!e) return;
     if (e->id != id)
       emit message(

@@ -1,7 +1,8 @@
 #pragma once
 // The studio's logic without widgets: the open workspace, the scan database listing, the
 // scan under review and every edit (each committed to the workspace when made and pushed
-// on a QUndoStack that mirrors the workspace's persisted undo log). Panels observe it
+// on its scan's QUndoStack, which mirrors that scan's persisted undo log: undo is per scan,
+// the group's active stack is the open scan's). Panels observe it
 // through signals and act through its methods; errors become message(), never a throw.
 #include <QObject>
 #include <QPointF>
@@ -19,6 +20,7 @@
 #include "point_ref.h"
 
 class QUndoStack;
+class QUndoGroup;
 
 namespace studio {
 
@@ -43,7 +45,9 @@ class ReviewSession : public QObject {
   ~ReviewSession() override;
 
   TaskRunner* tasks() const { return tasks_; }
-  QUndoStack* undoStack() const { return undo_; }
+  // The open scan's undo stack (an empty one when no scan is open), and the group of all.
+  QUndoStack* undoStack() const;
+  QUndoGroup* undoGroup() const { return undo_; }
   bool hasWorkspace() const { return ws_ != nullptr; }
   const persona::Workspace* workspace() const { return ws_.get(); }
   QString author() const { return author_; }
@@ -107,6 +111,8 @@ class ReviewSession : public QObject {
   void refresh(const std::string& stem);
   void replay(std::int64_t id, bool undo);
   void rebuildUndoStack();
+  QUndoStack* stackOf(const std::string& stem);
+  void clearUndoStacks();
   void report(const std::exception& e, const QString& what);
 
   QString author_;
@@ -117,7 +123,9 @@ class ReviewSession : public QObject {
   int current_ = -1;
   PointRef selected_;
   TaskRunner* tasks_;
-  QUndoStack* undo_;
+  QUndoGroup* undo_;
+  std::map<std::string, QUndoStack*> stacks_;
+  QUndoStack* idle_;  // active while no scan is open
   bool replaying_ = false;
 };
 

@@ -1,5 +1,6 @@
 #include "scan_browser.h"
 
+#include <QAction>
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -61,6 +62,7 @@ ScanBrowser::ScanBrowser(ReviewSession* session, QWidget* parent)
       count_(new QLabel(this)) {
   setObjectName(QStringLiteral("scanBrowser"));
   filter_->setObjectName(QStringLiteral("scanFilter"));
+  count_->setObjectName(QStringLiteral("scanCount"));
   filter_->setPlaceholderText(tr("Filter: scan or class (e.g. bs001, LFAU_12)"));
   filter_->setClearButtonEnabled(true);
   status_->addItem(tr("All"), -1);
@@ -81,6 +83,24 @@ ScanBrowser::ScanBrowser(ReviewSession* session, QWidget* parent)
   table_->verticalHeader()->setDefaultSectionSize(20);
   table_->horizontalHeader()->setStretchLastSection(true);
   table_->setAlternatingRowColors(true);
+  // Subject and category repeat the start of the scan's and the class's names: hidden at
+  // first so the other columns fit; the header's context menu shows or hides any column.
+  auto* header = table_->horizontalHeader();
+  header->setContextMenuPolicy(Qt::ActionsContextMenu);
+  for (int c = 0; c < ScanTableModel::ColumnCount; ++c) {
+    auto* a =
+        new QAction(model_->headerData(c, Qt::Horizontal, Qt::DisplayRole).toString(), header);
+    a->setObjectName(QStringLiteral("showColumn%1").arg(c));
+    a->setCheckable(true);
+    const bool shown = c != ScanTableModel::Subject && c != ScanTableModel::Category;
+    a->setChecked(shown);
+    table_->setColumnHidden(c, !shown);
+    connect(a, &QAction::toggled, this, [this, c](bool on) {
+      table_->setColumnHidden(c, !on);
+      table_->resizeColumnToContents(c);
+    });
+    header->addAction(a);
+  }
 
   auto* top = new QHBoxLayout;
   top->addWidget(filter_, 1);
@@ -91,13 +111,11 @@ ScanBrowser::ScanBrowser(ReviewSession* session, QWidget* parent)
   layout->addWidget(table_, 1);
   layout->addWidget(count_);
 
-  connect(filter_, &QLineEdit::textChanged, this, [this](const QString& t) {
-    filterModel_->setText(t);
-    updateCount();
-  });
+  // Filtering changes which rows are shown, never which scan is open.
+  connect(filter_, &QLineEdit::textChanged, this,
+          [this](const QString& t) { refilter([this, t] { filterModel_->setText(t); }); });
   connect(status_, &QComboBox::currentIndexChanged, this, [this] {
-    filterModel_->setStatus(status_->currentData().toInt());
-    updateCount();
+    refilter([this] { filterModel_->setStatus(status_->currentData().toInt()); });
   });
   connect(table_->selectionModel(), &QItemSelectionModel::currentRowChanged, this,
           [this](const QModelIndex& current) {
@@ -106,18 +124,30 @@ ScanBrowser::ScanBrowser(ReviewSession* session, QWidget* parent)
           });
   connect(session_, &ReviewSession::scanChanged, this, &ScanBrowser::syncSelection);
   connect(session_, &ReviewSession::rowsChanged, this, &ScanBrowser::updateCount);
+  connect(session_, &ReviewSession::rowsChanged, table_, &QTableView::resizeColumnsToContents);
   connect(session_, &ReviewSession::rowStatusChanged, this, &ScanBrowser::updateCount);
   updateCount();
 }
 
 QSortFilterProxyModel* ScanBrowser::proxy() const { return filterModel_; }
 
+void ScanBrowser::refilter(const std::function<void()>& change) {
+  syncing_ = true;
+  change();
+  syncing_ = false;
+  syncSelection();
+  updateCount();
+}
+
 void ScanBrowser::updateCount() {
   int reviewed = 0;
   const int n = static_cast<int>(session_->rows().size());
   for (int i = 0; i < n; ++i) reviewed += filterModel_->unreviewed(i) ? 0 : 1;
   count_->setText(
-      tr("%1 of %2 scans shown · %3 reviewed").arg(filterModel_->rowCount()).arg(n).arg(reviewed));
+      (n == 1 ? tr("%1 of %2 scan shown · %3 reviewed") : tr("%1 of %2 scans shown · %3 reviewed"))
+          .arg(filterModel_->rowCount())
+          .arg(n)
+          .arg(reviewed));
 }
 
 void ScanBrowser::syncSelection() {
@@ -127,7 +157,9 @@ void ScanBrowser::syncSelection() {
     table_->selectionModel()->clearSelection();
   } else {
     const QModelIndex p = filterModel_->mapFromSource(model_->index(row, 0));
-    if (p.isValid()) {
+    if (!p.isValid()) {
+      table_->selectionModel()->clear();  // the open scan is filtered out: it stays open
+    } else {
       table_->selectionModel()->setCurrentIndex(
           p, QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
       table_->scrollTo(p);

@@ -1,7 +1,9 @@
 #pragma once
 // Scan browser panel: the database as a filterable, sortable table with keyboard
-// navigation (next / previous / next unreviewed). Selecting a row opens the scan.
+// navigation (next / previous / next unreviewed). Selecting a row opens the scan; filtering
+// only changes which rows are shown (the open scan stays open, selected when shown).
 #include <QWidget>
+#include <functional>
 
 class QLineEdit;
 class QComboBox;
@@ -32,6 +34,7 @@ class ScanBrowser : public QWidget {
  private:
   void step(int delta, bool unreviewedOnly);
   void syncSelection();
+  void refilter(const std::function<void()>& change);
   void updateCount();
 
   ReviewSession* session_;

@@ -45,8 +45,10 @@ QVariant ScanTableModel::data(const QModelIndex& index, int role) const {
         return role == SortRole ? QVariant(*r.residual)
                                 : QVariant(QString::number(*r.residual, 'g', 3));
       case Preprocessing:
+        // Preprocessing's verdict, worded apart from the reviewer's accepted / rejected.
         if (!r.prep) return QStringLiteral("not run");
-        return QString::fromUtf8(std::string(persona::toString(*r.prep)).c_str());
+        return *r.prep == persona::ScanStatus::Accepted ? QStringLiteral("passed")
+                                                        : QStringLiteral("flagged");
       default:
         return {};
     }
@@ -69,6 +71,17 @@ QVariant ScanTableModel::data(const QModelIndex& index, int role) const {
 }
 
 QVariant ScanTableModel::headerData(int section, Qt::Orientation o, int role) const {
+  if (o == Qt::Horizontal && role == Qt::ToolTipRole) {
+    if (section == Status)
+      return tr("The reviewer's status: automatic, corrected, accepted, rejected");
+    if (section == Residual)
+      return tr(
+          "Registration residual ε² of the 22 database landmarks, normalised to 0–1 "
+          "(no unit; preprocessing flags the scan above its limit)");
+    if (section == Preprocessing)
+      return tr("Preprocessing's verdict: passed, flagged (a severe quality flag) or not run");
+    return {};
+  }
   if (o != Qt::Horizontal || role != Qt::DisplayRole) return {};
   switch (section) {
     case Scan:
@@ -82,7 +95,7 @@ QVariant ScanTableModel::headerData(int section, Qt::Orientation o, int role) co
     case Status:
       return tr("Status");
     case Residual:
-      return tr("Residual");
+      return tr("Residual (0–1)");
     case Preprocessing:
       return tr("Prep");
     default:

@@ -11,24 +11,36 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QGraphicsItem>
+#include <QHeaderView>
+#include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QMenu>
 #include <QProcess>
 #include <QPushButton>
 #include <QScreen>
+#include <QScrollBar>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QSortFilterProxyModel>
+#include <QSpinBox>
 #include <QSplitter>
 #include <QTableView>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QTextBlock>
 #include <QThread>
+#include <QToolBar>
+#include <QToolButton>
 #include <QUndoStack>
+#include <QWidgetAction>
 #include <QtTest>
 #include <memory>
 
+#include "depth_bar.h"
 #include "help_dialog.h"
+#include "history_panel.h"
 #include "log_panel.h"
 #include "main_window.h"
 #include "persona/mask/mask_topology.h"
@@ -44,6 +56,7 @@
 #include "scene_view.h"
 #include "task_runner.h"
 #include "tiny_database.h"
+#include "user_name.h"
 
 using namespace studio;
 
@@ -149,6 +162,7 @@ class TestStudio : public QObject {
   void openReview(bool select = true) {
     QVERIFY(w_->createWorkspace(ws_, db_, work_));
     QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
+    w_->photoView()->setFocus();  // letter keys go to the views, not into a text field
     if (!select) return;
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
     QVERIFY(w_->session()->scan());
@@ -246,7 +260,9 @@ class TestStudio : public QObject {
     QTest::keyClick(w_.get(), Qt::Key_Return, Qt::ControlModifier);  // accept
     QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Accepted);
     QCOMPARE(w_->session()->currentRow(), rowOf("bs002_LFAU_12_0"));
-    w_->session()->undoStack()->undo();  // back to two decisions
+    // Undo is per scan: back on bs002_E_HAPPY_0 to undo its acceptance (two decisions left).
+    QVERIFY(w_->session()->selectScan(rowOf("bs002_E_HAPPY_0")));
+    w_->session()->undoStack()->undo();
     w_->reviewPanel()->advanceBox()->setChecked(false);
   }
 
@@ -306,10 +322,16 @@ class TestStudio : public QObject {
     QVERIFY(w_->logPanel()->errorCount() > before);
     QVERIFY(w_->logPanel()->toPlainText().contains("junk.persona-ws"));
     QVERIFY(!w_->session()->hasWorkspace());
-    // A workspace whose database folder has gone: the load fails in the log, not a crash.
+    // A workspace whose database folder has gone since: the load fails in the log, no crash.
     const QString gone = QString::fromStdString(
         (std::filesystem::path(case_->path().toStdString()) / "gone.persona-ws").string());
-    QVERIFY(w_->createWorkspace(gone, QString::fromStdString((root_ / "no-such-db").string()), {}));
+    const auto moved = std::filesystem::path(case_->path().toStdString()) / "db-moved";
+    std::filesystem::create_directory(moved);
+    QVERIFY(w_->createWorkspace(gone, QString::fromStdString(moved.string()), {}));
+    QTRY_VERIFY(w_->session()->rows().empty() && !w_->session()->tasks()->busy());
+    w_->session()->closeWorkspace();
+    std::filesystem::remove(moved);
+    QVERIFY(w_->openWorkspace(gone));
     QTRY_VERIFY(w_->logPanel()->errorCount() > before + 1);
     QVERIFY(w_->logPanel()->toPlainText().contains("no such scan database folder"));
     QCOMPARE(w_->session()->rows().size(), std::size_t(0));
@@ -494,10 +516,13 @@ class TestStudio : public QObject {
 
   void shortcutsAreListed() {
     HelpDialog d(w_->actions());
-    QStringList keys;
-    for (int r = 0; r < d.table()->rowCount(); ++r) keys << d.table()->item(r, 0)->text();
-    for (const char* k : {"Ctrl+Z", "Ctrl+Return", "Ctrl+U", "Ctrl+Down", "F1"})
-      QVERIFY2(keys.join(' ').contains(k), k);
+    QSet<QString> keys;
+    for (int r = 0; r < d.table()->rowCount(); ++r)
+      for (const QString& k : d.table()->item(r, 0)->text().split(", ")) keys.insert(k);
+    for (const char* k :
+         {"Ctrl+Z", "Ctrl+Return", "Ctrl+U", "Ctrl+Down", "F1",     "?", "Esc", "Q", "J", "K", "Z",
+          "R",      "F",           "1",      "C",         "Ctrl+0", "8", "5",   "0", "4", "6", "2"})
+      QVERIFY2(keys.contains(k), k);
   }
 
   void restartFindsEdits() {
@@ -521,17 +546,22 @@ class TestStudio : public QObject {
     QCOMPARE(w_->session()->scan()->landmarks[30], nose);
     QCOMPARE(w_->session()->scan()->landmarks[8], chin);
     QVERIFY(w_->session()->scan()->landmarkCorrected[8]);
-    // The undo history came back too: undo the rejection, the acceptance, the pick.
+    // The undo history came back too, per scan: this scan's nose, chin and acceptance...
     auto* stack = w_->session()->undoStack();
-    // 4 active edits and the acceptance undone before the restart, still redoable.
-    QCOMPARE(stack->count(), 5);
-    QCOMPARE(stack->index(), 4);
-    QVERIFY(stack->canRedo());
-    stack->undo();
-    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Automatic);
-    stack->undo();
-    stack->undo();
+    QCOMPARE(stack->count(), 3);
+    QCOMPARE(stack->index(), 3);
+    // ...and bs002_E_HAPPY_0's acceptance, undone before the restart and still redoable.
+    QVERIFY(w_->session()->selectScan(rowOf("bs002_E_HAPPY_0")));
+    QCOMPARE(w_->session()->undoStack()->count(), 1);
+    QCOMPARE(w_->session()->undoStack()->index(), 0);
+    QVERIFY(w_->session()->undoStack()->canRedo());
+    // Undo the acceptance and the pick of bs001_N_N_0; the other scans keep their decisions.
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    stack = w_->session()->undoStack();
+    stack->undo();
+    stack->undo();
+    QCOMPARE(w_->session()->currentRow(), rowOf("bs001_N_N_0"));
+    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
     QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Corrected);
     QVERIFY(!w_->session()->scan()->landmarkCorrected[8]);
     QCOMPARE(w_->session()->workspace()->checkIntegrity(), std::string("ok"));
@@ -645,6 +675,458 @@ class TestStudio : public QObject {
     QVERIFY(!scan->holes.empty());
     QVERIFY(content(w_->sceneView()->renderImage()).first > 0.15);
     grabMainWindow("main_window_synth.png");
+  }
+
+  // ---- part 1 as a new user found it (issue 11)
+
+  // A window as the user gets it: default layout, no fixed size for the 3D view.
+  void showDefaultWindow(QSize size) {
+    w_->close();
+    QSettings().clear();
+    w_ = std::make_unique<MainWindow>();
+    w_->resize(size);
+    w_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
+    w_->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(w_.get()));
+  }
+
+  void photoIsTheLargePaneWithScaleAwareMarkers() {
+    showDefaultWindow({1700, 1000});
+    if (QTest::currentTestFailed()) return;
+    openReview();
+    if (QTest::currentTestFailed()) return;
+    auto* photo = w_->photoView();
+    auto* views = w_->findChild<QSplitter*>("viewSplitter");
+    QCOMPARE(views->widget(0), static_cast<QWidget*>(photo));
+    QVERIFY(views->handleWidth() >= 5);
+    QVERIFY2(
+        photo->width() > w_->sceneView()->width(),
+        qPrintable(
+            QString("photo %1 px, 3D %2 px").arg(photo->width()).arg(w_->sceneView()->width())));
+    // Fitted: small markers; zoomed in: larger ones, still on their points.
+    QCOMPARE(photo->zoom(), photo->fitZoom());
+    const double small = photo->markerRadius();
+    QVERIFY(small <= 3.0);
+    const PointRef nose{PointKind::Landmark, 30};
+    const QPointF noseScene = *photo->pointPixel(nose);
+    // Shift+drag around the nose zooms to that region.
+    const QPoint c = viewportPos(nose);
+    QTest::mousePress(photo->viewport(), Qt::LeftButton, Qt::ShiftModifier, c - QPoint(30, 30));
+    QTest::mouseMove(photo->viewport(), c + QPoint(30, 30));
+    QTest::mouseRelease(photo->viewport(), Qt::LeftButton, Qt::ShiftModifier, c + QPoint(30, 30));
+    QVERIFY2(photo->zoom() > 3 * photo->fitZoom(),
+             qPrintable(QString("zoom %1, fitted %2").arg(photo->zoom()).arg(photo->fitZoom())));
+    QVERIFY(photo->markerRadius() > small + 1.5);
+    const QPoint centre = photo->viewport()->rect().center();
+    QVERIFY((photo->mapFromScene(noseScene) - centre).manhattanLength() < 20);
+    QVERIFY(w_->session()->workspace()->edits().empty());  // navigating is not editing
+  }
+
+  void ghostAndDisplacementOfACorrection() {
+    if (!prepare({&TestStudio::dragNose})) return;
+    const PointRef nose{PointKind::Landmark, 30};
+    auto* photo = w_->photoView();
+    const auto* scan = w_->session()->scan();
+    const auto ghost = photo->ghostPixel(nose);
+    QVERIFY(ghost);
+    const auto autoPx = scan->pixelOf(scan->automaticLandmarks[30]);
+    QVERIFY((persona::Point2(ghost->x(), ghost->y()) - autoPx).norm() < 1e-6);
+    QVERIFY(!photo->ghostPixel({PointKind::Landmark, 8}));  // not corrected: no ghost
+    const double mm = (scan->landmarks[30] - scan->automaticLandmarks[30]).norm();
+    const double px = (scan->pixelOf(scan->landmarks[30]) - autoPx).norm();
+    const QString sel = w_->reviewPanel()->selectionLabel()->text();
+    QVERIFY2(sel.contains(QString("moved %1 px / %2 mm").arg(px, 0, 'f', 1).arg(mm, 0, 'f', 1)),
+             qPrintable(sel));
+    // The history entry says what the move replaced and by how much, numbered in this scan.
+    auto* history = w_->reviewPanel()->history();
+    QCOMPARE(history->count(), 1);
+    const QString line = history->item(0)->text();
+    QVERIFY2(line.startsWith("1. ") && line.contains("→") &&
+                 line.contains(QString::fromStdString(persona::ibug::pointName(30))) &&
+                 line.contains(QString("moved %1 mm").arg(mm, 0, 'f', 1)),
+             qPrintable(line));
+    // Undo removes the ghost with the correction.
+    w_->session()->undoStack()->undo();
+    QVERIFY(!photo->ghostPixel(nose));
+  }
+
+  void databaseLandmarksAreNamedAndCompared() {
+    openReview();
+    if (QTest::currentTestFailed()) return;
+    auto* photo = w_->photoView();
+    const QString tip = photo->handToolTip(persona::bosphorus::NoseTip);
+    QVERIFY2(tip.contains("Nose tip") && tip.contains("iBUG 30") && tip.contains(" px away") &&
+                 tip.contains(" mm"),
+             qPrintable(tip));
+    QVERIFY(photo->handToolTip(persona::bosphorus::NoseSaddleLeft).contains("no iBUG counterpart"));
+    auto lines = [photo] {
+      int n = 0;
+      for (auto* it : photo->scene()->items()) n += it->data(0).toString() == "counterpart" ? 1 : 0;
+      return n;
+    };
+    QCOMPARE(lines(), 0);
+    QTest::keyClick(w_.get(), Qt::Key_C);  // compare the 22 with the 68
+    QCOMPARE(lines(), 20);                 // all but the two nose saddle points
+    QTest::keyClick(w_.get(), Qt::Key_C);
+    QCOMPARE(lines(), 0);
+  }
+
+  void preprocessingVerdictAndReasonsAreShown() {
+    // This slot's work folder: one scan flagged by preprocessing with a severe reason.
+    const auto id = persona::ScanId::parse("bs001_LFAU_12_0");
+    const auto file = persona::WorkFolder(work_.toStdString()).scanFile(id);
+    auto r = persona::readScanResult(file);
+    r.status = persona::ScanStatus::Rejected;
+    r.flags.push_back({"registration_residual", "registration residual 0.41 above 0.30", true});
+    persona::writeScanResult(file, r);
+    openReview(false);
+    if (QTest::currentTestFailed()) return;
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_LFAU_12_0")));
+    auto* model = w_->browser()->proxy()->sourceModel();
+    const int row = rowOf("bs001_LFAU_12_0");
+    QCOMPARE(model->index(row, 6).data().toString(), QString("flagged"));
+    QCOMPARE(model->index(row, 4).data().toString(), QString("automatic"));
+    const QString prep = w_->reviewPanel()->prepLabel()->text();
+    QVERIFY2(prep.contains("flagged") && prep.contains("registration residual 0.41 above 0.30"),
+             qPrintable(prep));
+    QVERIFY(!w_->reviewPanel()->statusLabel()->text().contains("accepted"));
+    // A scan that passed says so, in the panel as in the column.
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+    QCOMPARE(model->index(rowOf("bs001_N_N_0"), 6).data().toString(), QString("passed"));
+    QVERIFY(w_->reviewPanel()->prepLabel()->text().contains("passed"));
+    QVERIFY(w_->session()->selectScan(rowOf("bs002_N_N_0")));
+    QVERIFY(w_->reviewPanel()->prepLabel()->text().startsWith("not run"));
+    QCOMPARE(model->index(rowOf("bs002_N_N_0"), 6).data().toString(), QString("not run"));
+  }
+
+  void photoPansFitsAndKeepsItsScale() {
+    openReview();
+    if (QTest::currentTestFailed()) return;
+    auto* photo = w_->photoView();
+    QTest::keyClick(w_.get(), Qt::Key_1);  // 100 %
+    QCOMPARE(photo->zoom(), 1.0);
+    // Dragging the photo (not a marker) pans it.
+    photo->setFocus();
+    QTest::keyClick(w_.get(), Qt::Key_Escape);
+    const QPointF before = photo->mapToScene(photo->viewport()->rect().center());
+    const QPoint from(15, 15);  // a corner, away from the face's markers
+    QTest::mousePress(photo->viewport(), Qt::LeftButton, {}, from);
+    for (int k = 1; k <= 5; ++k) QTest::mouseMove(photo->viewport(), from + QPoint(8 * k, 6 * k));
+    QTest::mouseRelease(photo->viewport(), Qt::LeftButton, {}, from + QPoint(40, 30));
+    const QPointF after = photo->mapToScene(photo->viewport()->rect().center());
+    QVERIFY2((before - after).manhattanLength() > 30, qPrintable(QString("%1,%2 -> %3,%4")
+                                                                     .arg(before.x())
+                                                                     .arg(before.y())
+                                                                     .arg(after.x())
+                                                                     .arg(after.y())));
+    QVERIFY(w_->session()->workspace()->edits().empty());
+    // The zoom stays when the next scan opens.
+    const double z = photo->zoom();
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_E_HAPPY_0")));
+    QCOMPARE(photo->zoom(), z);
+    // Ctrl+0 resets both views: the photo fitted, the 3D view frontal.
+    w_->sceneView()->setStandardView(SceneView::StandardView::Top);
+    QTest::keyClick(w_.get(), Qt::Key_0, Qt::ControlModifier);
+    QCOMPARE(photo->zoom(), photo->fitZoom());
+    QVERIFY(std::abs(w_->sceneView()->viewDirection()[2] - 1.0) < 1e-6);
+    QTest::keyClick(w_.get(), Qt::Key_1);
+    QTest::keyClick(w_.get(), Qt::Key_F);  // fit
+    QCOMPARE(photo->zoom(), photo->fitZoom());
+  }
+
+  void keyboardEditing() {
+    openReview();
+    if (QTest::currentTestFailed()) return;
+    auto* session = w_->session();
+    QVERIFY(!session->selectedPoint().valid());
+    QTest::keyClick(w_.get(), Qt::Key_J);
+    QCOMPARE(session->selectedPoint(), (PointRef{PointKind::Landmark, 0}));
+    QTest::keyClick(w_.get(), Qt::Key_K);  // wraps to the last contour point
+    QCOMPARE(session->selectedPoint(), (PointRef{PointKind::Contour, persona::kContourPoints - 1}));
+    QTest::keyClick(w_.get(), Qt::Key_Escape);
+    QVERIFY(!session->selectedPoint().valid());
+    for (int k = 0; k < 31; ++k) QTest::keyClick(w_.get(), Qt::Key_J);
+    QCOMPARE(session->selectedPoint(), (PointRef{PointKind::Landmark, 30}));
+    // Right arrow in the photo: the nose tip moves to the next surface cell to the right.
+    const auto before = session->scan()->landmarks[30];
+    w_->photoView()->setFocus();
+    QTest::keyClick(w_->photoView(), Qt::Key_Right);
+    const auto after = session->scan()->landmarks[30];
+    QVERIFY2(after.x() > before.x() && std::abs(after.y() - before.y()) < 3.0,
+             qPrintable(QString("%1 -> %2").arg(before.x()).arg(after.x())));
+    QCOMPARE(session->workspace()->edits().size(), std::size_t(1));
+    QCOMPARE(session->currentReview().landmarks.at(30), after);
+    QTest::keyClick(w_.get(), Qt::Key_Q);  // q deselects too
+    QVERIFY(!session->selectedPoint().valid());
+    QTest::keyClick(w_->photoView(), Qt::Key_Right);  // nothing selected: nothing moves
+    QCOMPARE(session->workspace()->edits().size(), std::size_t(1));
+  }
+
+  void pickAndHoverIn3D() {
+    openReview();
+    if (QTest::currentTestFailed()) return;
+    auto* scene = w_->sceneView();
+    QWidget* vtk = scene->renderWidget();
+    scene->renderImage();
+    const PointRef chin{PointKind::Landmark, 8};
+    const auto at = scene->pointPosition(chin);
+    QVERIFY(at && vtk->rect().contains(*at));
+    QCOMPARE(scene->hoverAt(*at),
+             QString("landmark 8 · %1").arg(QString::fromStdString(persona::ibug::pointName(8))));
+    QTest::mouseMove(vtk, *at);
+    QTRY_VERIFY(scene->hoverText().startsWith("landmark 8"));
+    // A click without a drag selects; a drag orbits and selects nothing.
+    QTest::mouseClick(vtk, Qt::LeftButton, {}, *at);
+    QCOMPARE(w_->session()->selectedPoint(), chin);
+    QVERIFY(w_->session()->workspace()->edits().empty());
+    QTest::keyClick(w_.get(), Qt::Key_Escape);
+    QTest::mousePress(vtk, Qt::LeftButton, {}, *at);
+    QTest::mouseMove(vtk, *at + QPoint(40, 0));
+    QTest::mouseRelease(vtk, Qt::LeftButton, {}, *at + QPoint(40, 0));
+    QVERIFY(!w_->session()->selectedPoint().valid());
+    // Z zooms both views on the selection.
+    QTest::mouseClick(vtk, Qt::LeftButton, {}, *scene->pointPosition(chin));
+    if (!w_->session()->selectedPoint().valid()) w_->session()->selectPoint(chin);
+    const double dist = scene->cameraDistance();
+    QTest::keyClick(w_.get(), Qt::Key_Z);
+    QVERIFY(scene->cameraDistance() < dist / 2);
+    QVERIFY(w_->photoView()->zoom() >= 4 * w_->photoView()->fitZoom() - 1e-9);
+  }
+
+  void controlsOfThe3DView() {
+    openReview();
+    if (QTest::currentTestFailed()) return;
+    auto* scene = w_->sceneView();
+    scene->renderImage();
+    // Point size: automatic, then what the box says.
+    QCOMPARE(scene->pointSizeBox()->value(), 0);
+    scene->pointSizeBox()->setValue(9);
+    QCOMPARE(scene->surfacePointSize(), 9.0);
+    scene->pointSizeBox()->setValue(0);
+    QVERIFY(scene->surfacePointSize() <= 6.0);
+    // The depth scale appears with depth colouring, labelled with the scan's range.
+    QVERIFY(!scene->depthBar()->isVisible());
+    scene->depthColourAction()->trigger();
+    QVERIFY(scene->depthBar()->isVisible());
+    QCOMPARE(scene->depthBar()->low(), w_->session()->scan()->zLow);
+    QCOMPARE(scene->depthBar()->high(), w_->session()->scan()->zHigh);
+    scene->depthColourAction()->trigger();
+    QVERIFY(!scene->depthBar()->isVisible());
+    // Standard views by keypad digits, r resets.
+    const std::pair<Qt::Key, std::array<double, 3>> views[] = {
+        {Qt::Key_8, {0, 1, 0}}, {Qt::Key_2, {0, -1, 0}}, {Qt::Key_4, {-1, 0, 0}},
+        {Qt::Key_6, {1, 0, 0}}, {Qt::Key_0, {0, 0, -1}}, {Qt::Key_5, {0, 0, 1}}};
+    for (const auto& [key, dir] : views) {
+      QTest::keyClick(w_.get(), key);
+      const auto d = scene->viewDirection();
+      for (int k = 0; k < 3; ++k)
+        QVERIFY2(std::abs(d[k] - dir[k]) < 1e-6, qPrintable(QString::number(key)));
+    }
+    QTest::keyClick(w_.get(), Qt::Key_8);
+    QTest::keyClick(w_.get(), Qt::Key_R);
+    QVERIFY(std::abs(scene->viewDirection()[2] - 1.0) < 1e-6);
+    // The axes draw in the lower left corner and go with their toggle.
+    auto corner = [scene] {
+      const QImage img = scene->renderImage();
+      return img.copy(0, img.height() * 84 / 100, img.width() * 16 / 100, img.height() * 16 / 100);
+    };
+    const QImage with = corner();
+    scene->axesAction()->trigger();
+    const QImage without = corner();
+    scene->axesAction()->trigger();
+    QVERIFY(difference(with, without).second > 0.005);
+  }
+
+  void layoutFitsA1280x720Screen() {
+    // A new window (no remembered layout) opens within the screen.
+    const QRect free = w_->screen()->availableGeometry();
+    QVERIFY(w_->width() <= free.width() && w_->height() <= free.height());
+    showDefaultWindow({1280, 720});
+    if (QTest::currentTestFailed()) return;
+    openReview();
+    if (QTest::currentTestFailed()) return;
+    QTest::qWait(100);
+    QCOMPARE(w_->size(), QSize(1280, 720));
+    QVERIFY2(w_->minimumSizeHint().width() <= 1280 && w_->minimumSizeHint().height() <= 720,
+             qPrintable(QString("%1x%2")
+                            .arg(w_->minimumSizeHint().width())
+                            .arg(w_->minimumSizeHint().height())));
+    // The photo is the large pane here too.
+    QVERIFY(w_->photoView()->width() > w_->sceneView()->width());
+    auto* log = w_->findChild<QDockWidget*>("logDock");
+    QVERIFY2(log->height() <= 720 * 15 / 100, qPrintable(QString::number(log->height())));
+    // Every shown column of the scan list is fully visible: scan, class, status, residual,
+    // prep (subject and category, which repeat the scan's and class's names, are in the
+    // header's menu).
+    auto* table = w_->browser()->table();
+    QCOMPARE(table->horizontalHeader()->count() - table->horizontalHeader()->hiddenSectionCount(),
+             5);
+    for (int c = 0; c < table->model()->columnCount(); ++c) {
+      if (table->isColumnHidden(c)) continue;
+      const int right = table->horizontalHeader()->sectionViewportPosition(c) +
+                        table->horizontalHeader()->sectionSize(c);
+      QVERIFY2(right <= table->viewport()->width() + 1,
+               qPrintable(QString("column %1 ends at %2 of %3")
+                              .arg(c)
+                              .arg(right)
+                              .arg(table->viewport()->width())));
+    }
+    auto* showSubject = table->horizontalHeader()->findChild<QAction*>("showColumn1");
+    QVERIFY(showSubject);
+    showSubject->trigger();
+    QVERIFY(!table->isColumnHidden(1));
+    // The 3D toolbar keeps every button (none in an overflow menu), with a tooltip each.
+    auto* bar = w_->sceneView()->findChild<QToolBar*>("sceneToolBar");
+    for (QAction* a : bar->actions()) {
+      if (a->isSeparator()) continue;
+      QWidget* b = bar->widgetForAction(a);
+      QVERIFY2(b && b->isVisible(), qPrintable(a->text()));
+      const QString tip = qobject_cast<QWidgetAction*>(a) ? b->toolTip() : a->toolTip();
+      QVERIFY2(!tip.isEmpty() && tip != a->text(), qPrintable(a->text()));
+    }
+    // The log collapses into the status bar's button.
+    auto* logButton = w_->findChild<QToolButton*>("logButton");
+    QVERIFY(logButton && logButton->isVisible());
+    QTest::mouseClick(logButton, Qt::LeftButton);
+    QVERIFY(!log->isVisible());
+  }
+
+  void labelsSayWhatTheyMean() {
+    // The author without $USER is the login name, never "unknown".
+    const QByteArray user = qgetenv("USER"), logname = qgetenv("LOGNAME");
+    qunsetenv("USER");
+    qunsetenv("LOGNAME");
+    const QString name = userName();
+    qputenv("USER", user);
+    qputenv("LOGNAME", logname);
+    QVERIFY(!name.isEmpty() && name != "unknown");
+    auto* model = w_->browser()->proxy()->sourceModel();
+    QVERIFY(model->headerData(5, Qt::Horizontal).toString().contains("0–1"));
+    QVERIFY(!model->headerData(5, Qt::Horizontal, Qt::ToolTipRole).toString().isEmpty());
+    // Edits are numbered per scan.
+    if (!prepare({&TestStudio::dragNose})) return;
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_E_HAPPY_0")));
+    QVERIFY(w_->session()->addNote("second scan"));
+    QCOMPARE(w_->reviewPanel()->history()->count(), 1);
+    QVERIFY(w_->reviewPanel()->history()->item(0)->text().startsWith("1. "));
+    // One scan is "1 scan".
+    const auto dir = std::filesystem::path(case_->path().toStdString());
+    tiny::Options one;
+    one.subjects = 1;
+    one.preprocessedSubjects = 0;
+    one.codes = {"N_N_0"};
+    tiny::write(dir / "one", {}, one);
+    QVERIFY(w_->createWorkspace(QString::fromStdString((dir / "one.persona-ws").string()),
+                                QString::fromStdString((dir / "one").string()), {}));
+    QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), std::size_t(1), 20000);
+    auto* count = w_->browser()->findChild<QLabel*>("scanCount");
+    QVERIFY(count);
+    QVERIFY2(count->text().startsWith("1 of 1 scan shown"), qPrintable(count->text()));
+  }
+
+  void filteringKeepsTheOpenScan() {
+    openReview();
+    if (QTest::currentTestFailed()) return;
+    const int open = w_->session()->currentRow();
+    auto* filter = w_->browser()->filterEdit();
+    filter->setFocus();
+    QTest::keyClicks(filter, "LFAU");  // bs001_N_N_0 is filtered out
+    QCOMPARE(w_->session()->currentRow(), open);
+    QCOMPARE(w_->browser()->table()->model()->rowCount(), 2);
+    filter->clear();
+    QCOMPARE(w_->session()->currentRow(), open);
+    QVERIFY(w_->browser()->table()->selectionModel()->isRowSelected(
+        w_->browser()
+            ->proxy()
+            ->mapFromSource(w_->browser()->proxy()->sourceModel()->index(open, 0))
+            .row(),
+        {}));
+    // The reject reason belongs to the scan it was given for.
+    w_->reviewPanel()->reasonBox()->setCurrentText("motion blur");
+    QVERIFY(w_->session()->selectScan(rowOf("bs001_E_HAPPY_0")));
+    QCOMPARE(w_->reviewPanel()->reasonBox()->currentText(), QString());
+    QTest::mouseClick(w_->reviewPanel()->rejectButton(), Qt::LeftButton);  // no reason: refused
+    QCOMPARE(w_->session()->status(rowOf("bs001_E_HAPPY_0")), ReviewStatus::Automatic);
+  }
+
+  void restartReopensTheLastScanAndRemembersWorkspaces() {
+    openReview();
+    if (QTest::currentTestFailed()) return;
+    QVERIFY(w_->session()->selectScan(rowOf("bs002_LFAU_12_0")));
+    w_->close();
+    w_ = makeWindow();
+    QVERIFY(w_);
+    auto* recent = w_->findChild<QMenu*>("recentMenu");
+    QVERIFY(recent);
+    QCOMPARE(recent->actions().size(), 1);
+    QCOMPARE(recent->actions().front()->data().toString(), ws_);
+    recent->actions().front()->trigger();
+    QTRY_COMPARE_WITH_TIMEOUT(w_->session()->currentRow(), rowOf("bs002_LFAU_12_0"), 20000);
+  }
+
+  void missingDatabaseIsRefused() {
+    const QString gone = QString::fromStdString(
+        (std::filesystem::path(case_->path().toStdString()) / "gone.persona-ws").string());
+    const int before = w_->logPanel()->errorCount();
+    QVERIFY(
+        !w_->createWorkspace(gone, QString::fromStdString((root_ / "no-such-db").string()), {}));
+    QVERIFY(!QFileInfo::exists(gone));
+    QVERIFY(!w_->session()->hasWorkspace());
+    QVERIFY(QSettings().value("workspace/last").toString().isEmpty());
+    QCOMPARE(w_->logPanel()->errorCount(), before + 1);
+    QVERIFY(w_->logPanel()->toPlainText().contains("no-such-db"));
+    // Styled as an error: red.
+    QTextBlock last = w_->logPanel()->document()->lastBlock();
+    const QColor c = last.begin().fragment().charFormat().foreground().color();
+    QVERIFY2(c.red() > 150 && c.green() < 100, qPrintable(c.name()));
+  }
+
+  void undoIsPerScan() {
+    if (!prepare({&TestStudio::dragNose})) return;
+    auto* session = w_->session();
+    QVERIFY(session->selectScan(rowOf("bs001_E_HAPPY_0")));
+    QVERIFY(session->addNote("other scan"));
+    // Ctrl+Z undoes this scan's note and stays here; again does nothing to the other scan.
+    QTest::keyClick(w_.get(), Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(session->currentReview().notes.empty());
+    QCOMPARE(session->currentRow(), rowOf("bs001_E_HAPPY_0"));
+    QTest::keyClick(w_.get(), Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(session->currentRow(), rowOf("bs001_E_HAPPY_0"));
+    QCOMPARE(session->status(rowOf("bs001_N_N_0")), ReviewStatus::Corrected);
+    QCOMPARE(session->workspace()->review("bs001_N_N_0").landmarks.at(30), movedNose_);
+    // The workspace-wide history has both, newest first; activating an entry opens its scan.
+    auto* list = w_->historyPanel()->list();
+    QCOMPARE(list->count(), 2);
+    QVERIFY2(list->item(0)->text().startsWith("bs001_E_HAPPY_0 · 1. ") &&
+                 list->item(0)->text().endsWith("(undone)"),
+             qPrintable(list->item(0)->text()));
+    QVERIFY(list->item(1)->text().startsWith("bs001_N_N_0 · 1. "));
+    emit list->itemActivated(list->item(1));
+    QCOMPARE(session->currentRow(), rowOf("bs001_N_N_0"));
+    // Redo on the first scan is still its own: nothing to redo there.
+    QVERIFY(!session->undoStack()->canRedo());
+    QCOMPARE(session->workspace()->checkIntegrity(), std::string("ok"));
+  }
+
+  void screenshotsOfTheReviewView() {
+    // The default layouts at both sizes, a corrected point selected (ring and line drawn).
+    for (const QSize size : {QSize(1700, 1000), QSize(1280, 720)}) {
+      showDefaultWindow(size);
+      if (QTest::currentTestFailed()) return;
+      if (!QFileInfo::exists(ws_)) {
+        if (!prepare({&TestStudio::dragNose})) return;
+      } else {
+        QVERIFY(w_->openWorkspace(ws_));
+        QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
+        QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
+      }
+      w_->session()->selectPoint({PointKind::Landmark, 30});
+      QVERIFY(w_->photoView()->ghostPixel({PointKind::Landmark, 30}));
+      const QString name = QString("review_%1x%2.png").arg(size.width()).arg(size.height());
+      grabMainWindow(name);
+      QCOMPARE(QImage(kScreenshots + "/" + name).size(), size * w_->devicePixelRatio());
+    }
   }
 
   void cleanupTestCase() { w_.reset(); }
