@@ -9,6 +9,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QScreen>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
@@ -67,7 +68,14 @@ MainWindow::MainWindow(QWidget* parent)
                      "QSplitter::handle:hover { background: #2f6fc0; }"));
   setCentralWidget(views);
   dock(this, tr("Scans"), QStringLiteral("scansDock"), browser_, Qt::LeftDockWidgetArea);
-  dock(this, tr("Review"), QStringLiteral("reviewDock"), review_, Qt::RightDockWidgetArea);
+  // The review panel scrolls when its dock is short (under the scan list on a 720-px screen)
+  // rather than clipping its wrapped lines.
+  auto* reviewScroll = new QScrollArea;
+  reviewScroll->setWidget(review_);
+  reviewScroll->setWidgetResizable(true);
+  reviewScroll->setFrameShape(QFrame::NoFrame);
+  reviewScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  dock(this, tr("Review"), QStringLiteral("reviewDock"), reviewScroll, Qt::RightDockWidgetArea);
   // The workspace-wide history (undo is per scan), tabbed with the log.
   QDockWidget* historyDock = dock(this, tr("History"), QStringLiteral("historyDock"),
                                   history_ = new HistoryPanel(session_), Qt::BottomDockWidgetArea);
