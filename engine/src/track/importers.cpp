@@ -188,10 +188,13 @@ Track parseOpenFace(const std::string& content, const std::string& file, const I
         f.points.emplace_back(csv.number(row, cx[i], lineNo), csv.number(row, cy[i], lineNo));
       if (hasPose) {
         HeadPose p;
+        Eigen::Vector3d tr;
         for (int k = 0; k < 3; ++k) {
           p.rotation[k] = csv.number(row, cPose[k], lineNo);
-          p.translation[k] = csv.number(row, cPose[3 + k], lineNo);
+          tr[k] = csv.number(row, cPose[3 + k], lineNo);
         }
+        p.translation = tr;
+        p.source = "openface";
         f.pose = p;
       }
     }
@@ -229,6 +232,16 @@ const std::vector<int>& mediapipeToIbug() {
       // inner lips 60-67 (corners 78, 308; upper 13; lower 14)
       78, 82, 13, 312, 308, 317, 14, 87};
   return map;
+}
+
+Points2 ibugFromMediaPipe(const Points2& mesh) {
+  if (mesh.size() != 478 && mesh.size() != 468)
+    throw InvalidArgument("a MediaPipe face mesh has 478 (or 468) points, not " +
+                          std::to_string(mesh.size()));
+  Points2 out;
+  out.reserve(ibug::kCount);
+  for (int m : mediapipeToIbug()) out.push_back(mesh[static_cast<std::size_t>(m)]);
+  return out;
 }
 
 namespace {
@@ -271,7 +284,7 @@ Track parseMediaPipeBody(const std::string& text, const std::string& file, const
   t.video.height = height;
   const double fps = j.contains("fps") ? rd.number(j["fps"], "fps") : o.fps;
   t.video.fps = fps;
-  const auto& map = mediapipeToIbug();
+  t.meshScheme = kMediaPipeMeshScheme;  // the 478 (or 468) points are kept as each frame's mesh
   const json& frames = j["frames"];
   int nFaces = 0;
   std::vector<std::pair<int, double>> indexTime;  // per entry of "frames", read once
@@ -303,10 +316,11 @@ Track parseMediaPipeBody(const std::string& text, const std::string& file, const
       f.success = true;
       f.confidence = 1.0;
       f.source = FrameSource::Imported;
-      for (int m : map) {
+      for (std::size_t m = 0; m < lm.size(); ++m) {
         const Point2 q = rd.point(lm[m], fp + "[" + std::to_string(m) + "]");
-        f.points.emplace_back(q.x() * width, q.y() * height);
+        f.mesh.emplace_back(q.x() * width, q.y() * height);
       }
+      f.points = ibugFromMediaPipe(f.mesh);
       faceWithId(t, static_cast<int>(k)).frames.push_back(std::move(f));
     }
   }

@@ -103,6 +103,22 @@ void validateTrack(const Track& t, const std::string& file) {
                             field + ".point_confidence");
       if (!std::isfinite(f.time))
         throw FormatError("time is not finite", file, -1, field + ".time");
+      if (!f.mesh.empty()) {
+        if (!f.success) throw FormatError("a failed frame has no mesh", file, -1, field + ".mesh");
+        if (t.meshScheme != kMediaPipeMeshScheme)
+          throw FormatError("mesh points need mesh_scheme '" + std::string(kMediaPipeMeshScheme) +
+                                "' (found '" + t.meshScheme + "')",
+                            file, -1, field + ".mesh");
+        if (f.mesh.size() != 478 && f.mesh.size() != 468)
+          throw FormatError(
+              "expected 478 (or 468) mesh points, found " + std::to_string(f.mesh.size()), file, -1,
+              field + ".mesh");
+        for (const auto& p : f.mesh)
+          if (!p.allFinite()) throw FormatError("point is not finite", file, -1, field + ".mesh");
+      }
+      if (f.pose && !(f.pose->rotation.allFinite() &&
+                      (!f.pose->translation || f.pose->translation->allFinite())))
+        throw FormatError("pose is not finite", file, -1, field + ".pose");
     }
   }
 }
@@ -115,6 +131,15 @@ double rounded(double v, double unit) { return std::round(v / unit) * unit; }
 json boxJson(const Box& b) {
   return json::array(
       {rounded(b.x, 1e-3), rounded(b.y, 1e-3), rounded(b.width, 1e-3), rounded(b.height, 1e-3)});
+}
+
+json pointsJson(const Points2& points) {
+  json xy = json::array();
+  for (const auto& p : points) {
+    xy.push_back(rounded(p.x(), 1e-3));
+    xy.push_back(rounded(p.y(), 1e-3));
+  }
+  return xy;
 }
 
 using Reader = detail::JsonFields;
@@ -130,24 +155,20 @@ std::string serializeTrack(const Track& t) {
                  {"success", f.success},
                  {"confidence", rounded(f.confidence, 1e-4)},
                  {"source", toString(f.source)}};
-      if (f.success) {
-        json pts = json::array();
-        for (const auto& p : f.points) {
-          pts.push_back(rounded(p.x(), 1e-3));
-          pts.push_back(rounded(p.y(), 1e-3));
-        }
-        jf["points"] = pts;
-      }
+      if (f.success) jf["points"] = pointsJson(f.points);
+      if (!f.mesh.empty()) jf["mesh"] = pointsJson(f.mesh);
       if (!f.pointConfidence.empty()) {
         json pc = json::array();
         for (double c : f.pointConfidence) pc.push_back(rounded(c, 1e-4));
         jf["point_confidence"] = pc;
       }
-      if (f.pose)
-        jf["pose"] = {
-            {"rotation", {f.pose->rotation.x(), f.pose->rotation.y(), f.pose->rotation.z()}},
-            {"translation",
-             {f.pose->translation.x(), f.pose->translation.y(), f.pose->translation.z()}}};
+      if (f.pose) {
+        json pose = {
+            {"rotation", {f.pose->rotation.x(), f.pose->rotation.y(), f.pose->rotation.z()}}};
+        if (const auto& tr = f.pose->translation) pose["translation"] = {tr->x(), tr->y(), tr->z()};
+        if (!f.pose->source.empty()) pose["source"] = f.pose->source;
+        jf["pose"] = std::move(pose);
+      }
       if (f.box) jf["box"] = boxJson(*f.box);
       frames.push_back(std::move(jf));
     }
@@ -163,6 +184,7 @@ std::string serializeTrack(const Track& t) {
               {"height", t.video.height},
               {"frame_count", t.video.frameCount}}},
             {"faces", std::move(faces)}};
+  if (!t.meshScheme.empty()) j["mesh_scheme"] = t.meshScheme;
   if (!t.incomplete.empty()) j["incomplete"] = t.incomplete;
   return detail::dumpJson(j) + "\n";
 }
@@ -183,6 +205,7 @@ Track parseTrackBody(const std::string& text, const std::string& file) {
   t.video.height = rd.integer(rd.at(v, "height", "video."), "video.height", 0);
   t.video.frameCount = rd.integer(rd.at(v, "frame_count", "video."), "video.frame_count", 0);
   if (j.contains("incomplete")) t.incomplete = rd.string(j["incomplete"], "incomplete");
+  if (j.contains("mesh_scheme")) t.meshScheme = rd.string(j["mesh_scheme"], "mesh_scheme");
   const json& faces = rd.at(j, "faces", "");
   if (!faces.is_array()) rd.fail("faces", "not a list");
   for (std::size_t k = 0; k < faces.size(); ++k) {
@@ -213,21 +236,31 @@ Track parseTrackBody(const std::string& text, const std::string& file) {
         f.source = FrameSource::Imported;
       else
         rd.fail(p + "source", "unknown source '" + src + "'");
-      if (jf.contains("points")) {
-        const auto xy = rd.numbers(jf["points"], p + "points");
-        if (xy.size() % 2) rd.fail(p + "points", "odd number of coordinates");
-        for (std::size_t m = 0; m + 1 < xy.size(); m += 2) f.points.emplace_back(xy[m], xy[m + 1]);
-      } else if (f.success) {
+      auto readPoints = [&](const char* key, Points2& out) {
+        const auto xy = rd.numbers(jf[key], p + key);
+        if (xy.size() % 2) rd.fail(p + key, "odd number of coordinates");
+        for (std::size_t m = 0; m + 1 < xy.size(); m += 2) out.emplace_back(xy[m], xy[m + 1]);
+      };
+      if (jf.contains("points"))
+        readPoints("points", f.points);
+      else if (f.success)
         rd.fail(p + "points", "missing");
-      }
+      if (jf.contains("mesh")) readPoints("mesh", f.mesh);
       if (jf.contains("point_confidence"))
         f.pointConfidence = rd.numbers(jf["point_confidence"], p + "point_confidence");
       if (jf.contains("pose")) {
-        const auto r = rd.numbers(rd.at(jf["pose"], "rotation", p + "pose."), p + "pose.rotation");
-        const auto tr =
-            rd.numbers(rd.at(jf["pose"], "translation", p + "pose."), p + "pose.translation");
-        if (r.size() != 3 || tr.size() != 3) rd.fail(p + "pose", "expected 3 numbers each");
-        f.pose = HeadPose{{r[0], r[1], r[2]}, {tr[0], tr[1], tr[2]}};
+        const json& jp = jf["pose"];
+        const auto r = rd.numbers(rd.at(jp, "rotation", p + "pose."), p + "pose.rotation");
+        if (r.size() != 3) rd.fail(p + "pose.rotation", "expected 3 numbers");
+        HeadPose pose;
+        pose.rotation = {r[0], r[1], r[2]};
+        if (jp.contains("translation")) {
+          const auto tr = rd.numbers(jp["translation"], p + "pose.translation");
+          if (tr.size() != 3) rd.fail(p + "pose.translation", "expected 3 numbers");
+          pose.translation = Eigen::Vector3d(tr[0], tr[1], tr[2]);
+        }
+        if (jp.contains("source")) pose.source = rd.string(jp["source"], p + "pose.source");
+        f.pose = std::move(pose);
       }
       if (jf.contains("box")) {
         const auto b = rd.numbers(jf["box"], p + "box");

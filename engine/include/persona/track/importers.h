@@ -37,6 +37,9 @@ Track parseMediaPipe(const std::string& text, const std::string& file,
                      const ImportOptions& options = {});
 // The MediaPipe Face Mesh index used for each iBUG point (68 entries).
 const std::vector<int>& mediapipeToIbug();
+// The 68 iBUG points of a MediaPipe face mesh (478 or 468 points, MediaPipe's numbering)
+// by that map; InvalidArgument for another number of points.
+Points2 ibugFromMediaPipe(const Points2& mesh);
 
 // ibug .pts sequence: the files in order, one frame each (frame index = position).
 Track importPtsSequence(const std::vector<std::filesystem::path>& files,

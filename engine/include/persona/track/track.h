@@ -30,11 +30,17 @@ struct Box {
 };
 
 // Head pose in the tracker's camera frame: rotation as Euler angles (radians, x-y-z as
-// OpenFace writes them), translation in millimetres.
+// OpenFace writes them: x pitch, y yaw, z roll), translation in millimetres when the
+// tracker gives one.
 struct HeadPose {
   Eigen::Vector3d rotation = Eigen::Vector3d::Zero();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector3d> translation;
+  std::string source;  // who estimated it: "openface", "human", ...; empty: not recorded
 };
+
+// The dense point scheme a tracker may add to the 68 iBUG points: MediaPipe's face mesh
+// (468 points, or 478 with the iris points 468-477), the numbering mediapipeToIbug() maps.
+inline constexpr const char* kMediaPipeMeshScheme = "mediapipe478";
 
 // How a frame's points were obtained.
 enum class FrameSource {
@@ -53,6 +59,8 @@ struct TrackFrame {
   std::vector<double> pointConfidence;  // empty, or one value in [0, 1] per point
   std::optional<HeadPose> pose;
   std::optional<Box> box;  // detector box (Detected) or crop region (Followed)
+  // The tracker's own dense points (Track::meshScheme), video pixels; empty when it has none.
+  Points2 mesh;
   FrameSource source = FrameSource::Imported;
 };
 
@@ -79,13 +87,16 @@ struct Track {
   static constexpr int kFormatVersion = 1;
   VideoInfo video;
   std::string tracker;  // "faceapi", "openface", "mediapipe", "pts", ...
+  // Scheme of the frames' `mesh` points (kMediaPipeMeshScheme); empty when no frame has one.
+  std::string meshScheme;
   std::vector<FaceTrack> faces;
   // Set when tracking stopped early (plugin failure, cancel); the frames done are kept.
   std::string incomplete;
 };
 
 // Checks the invariants (68 points on success frames, sorted unique indices, confidences
-// in [0,1], finite numbers). FormatError naming `file` and the face/frame at fault.
+// in [0,1], finite numbers, mesh points only with a known scheme and on success frames).
+// FormatError naming `file` and the face/frame at fault.
 void validateTrack(const Track& track, const std::string& file);
 
 std::string serializeTrack(const Track& track);
