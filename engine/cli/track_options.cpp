@@ -12,7 +12,8 @@ void addPluginOptions(CLI::App* sub, PluginChoice& c) {
                   "Extra folder to search for plugins (also PERSONA_PLUGIN_PATH)");
   sub->add_option("--set", c.settings,
                   "Plugin setting KEY=VALUE (faceapi: detector=tiny|ssd, "
-                  "detector_size=416, min_score=0.4)");
+                  "detector_size=416, min_score=0.4; human: min_score=0.3, max_faces=5, "
+                  "iris=true, rotation=true)");
   sub->add_option("--timeout", c.timeout, "Seconds a plugin may take per frame (0: its manifest's)")
       ->check(CLI::NonNegativeNumber);
 }

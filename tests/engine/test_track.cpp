@@ -414,6 +414,68 @@ class TestTrack : public QObject {
                             .arg(f.width)));
   }
 
+  // A mediapipe478 plugin: the engine maps the 478 points by the importer's MediaPipe map
+  // (the fake puts iBUG point i at mesh index mediapipeToIbug()[i]), keeps the mesh and the
+  // plugin's pose in the track, and re-detects when a landmark crop holds no face.
+  void meshSchemePluginIsMappedAndKept() {
+    QTemporaryDir dir;
+    QStringList map;
+    for (int m : mediapipeToIbug()) map << QString::number(m);
+    test::writeFakePlugin(dir.path(), "mesh", "mesh", 3, 1, map.join(','));
+    const PluginManifest manifest = findPlugin("mesh", {dir.path().toStdString()});
+    QCOMPARE(manifest.points, 478);
+    TrackerProcess plugin(manifest);
+    QCOMPARE(plugin.meshScheme(), std::string(kMediaPipeMeshScheme));
+    GreyFrames frames(8);
+    TrackOptions o;
+    o.every = 100;
+    TrackRunStats stats;
+    const Track t = trackFrames(frames, plugin, o, {}, &stats);
+    QVERIFY2(stats.error.empty(), stats.error.c_str());
+    QCOMPARE(stats.lost, 1);         // frame 3's empty answer
+    QCOMPARE(stats.detectCalls, 2);  // frame 0 and frame 3
+    QCOMPARE(t.meshScheme, std::string(kMediaPipeMeshScheme));
+    QCOMPARE(t.faces[0].successCount(), 8);
+    // The same faces through the ibug68 fake: the mapped points are its 68 points.
+    QTemporaryDir dir2;
+    test::writeFakePlugin(dir2.path(), "fake", "ok", -1);
+    TrackerProcess ibugPlugin(findPlugin("fake", {dir2.path().toStdString()}));
+    GreyFrames frames2(8);
+    const Track ref = trackFrames(frames2, ibugPlugin, o);
+    QVERIFY(t.faces[0].frames[3].source == FrameSource::Detected);
+    for (int i : {0, 1, 2}) {  // before the re-detection, both follow the same way
+      const TrackFrame& f = t.faces[0].frames[static_cast<std::size_t>(i)];
+      const TrackFrame& r = ref.faces[0].frames[static_cast<std::size_t>(i)];
+      QCOMPARE(f.mesh.size(), std::size_t(478));
+      QCOMPARE(f.points.size(), std::size_t(68));
+      for (int k = 0; k < 68; ++k)
+        QVERIFY2(
+            (f.points[static_cast<std::size_t>(k)] - r.points[static_cast<std::size_t>(k)]).norm() <
+                1e-6,
+            qPrintable(QString("frame %1 point %2").arg(i).arg(k)));
+      QVERIFY(f.pose.has_value());
+      QVERIFY((f.pose->rotation - Eigen::Vector3d(0.1, 0.2, 0.3)).norm() < 1e-12);
+      QVERIFY(!f.pose->translation.has_value());
+      QCOMPARE(f.pose->source, std::string("mesh"));
+    }
+    // Mesh, scheme and pose survive the file; a mesh without its scheme is refused.
+    QTemporaryDir out;
+    const auto file = std::filesystem::path(out.path().toStdString()) / "t.json";
+    writeTrack(file, t);
+    const Track back = readTrack(file);
+    QCOMPARE(back.meshScheme, t.meshScheme);
+    QCOMPARE(back.faces[0].frames[5].mesh.size(), std::size_t(478));
+    QVERIFY((back.faces[0].frames[5].mesh[100] - t.faces[0].frames[5].mesh[100]).norm() < 1e-3);
+    QCOMPARE(back.faces[0].frames[5].pose->source, std::string("mesh"));
+    QVERIFY(!back.faces[0].frames[5].pose->translation.has_value());
+    Track noScheme = t;
+    noScheme.meshScheme.clear();
+    const QString m = message([&] { validateTrack(noScheme, "t.json"); });
+    QVERIFY2(
+        m.contains("t.json") && m.contains("faces[0].frames[0].mesh") && m.contains("mesh_scheme"),
+        qPrintable(m));
+  }
+
   void faceChoiceIsTrackerIndependent_data() {
     QTest::addColumn<QString>("face");
     QTest::addColumn<int>("faces");

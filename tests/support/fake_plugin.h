@@ -12,25 +12,32 @@ namespace persona::test {
 // "wrong-count", "startup-crash"; failAt: the frame at which it misbehaves. Mode
 // "two-faces" detects two faces with 4-d descriptors, listed in alternating order: a small
 // one on the left (descriptor [1,0,0,0]) and a larger one on the right ([0,1,0,0]).
+// Mode "mesh" speaks scheme mediapipe478: 478 points with the shape's point i at mesh index
+// meshMap[i] (the others at the box centre) and a pose of rotation [0.1, 0.2, 0.3]; at frame
+// failAt its landmark answer is {} (no face in the crop).
 inline void writeFakePlugin(const QString& root, const QString& name, const QString& mode,
-                            int failAt, int protocol = 1) {
+                            int failAt, int protocol = 1, const QString& meshMap = {}) {
   QDir().mkpath(root + "/" + name);
   QFile manifest(root + "/" + name + "/plugin.json");
   manifest.open(QIODevice::WriteOnly);
+  const bool mesh = mode == "mesh";
   manifest.write(QString(R"({"name": "%1", "kind": "tracker", "protocol": %4,
- "command": ["node", "fake.js", "%2", "%3"], "operations": ["detect", "landmarks"],
- "outputs": {"scheme": "ibug68", "points": 68, "descriptor": %5},
+ "command": ["node", "fake.js", "%2", "%3", "%6"], "operations": ["detect", "landmarks"],
+ "outputs": {"scheme": "%7", "points": %8, "descriptor": %5},
  "startup_timeout": 20, "frame_timeout": 20})")
                      .arg(name, mode)
                      .arg(failAt)
                      .arg(protocol)
                      .arg(mode == "two-faces" ? 4 : 0)
+                     .arg(meshMap, mesh ? "mediapipe478" : "ibug68")
+                     .arg(mesh ? 478 : 68)
                      .toUtf8());
   manifest.close();
   QFile script(root + "/" + name + "/fake.js");
   script.open(QIODevice::WriteOnly);
   script.write(R"JS('use strict';
 const mode = process.argv[2], failAt = Number(process.argv[3]);
+const meshMap = (process.argv[4] || '').split(',').filter((v) => v).map(Number);
 // A fixed face-like shape of 68 points spanning 0.8 of the box (x, y, w, h): the engine crops
 // 1.25 x the previous points, so followed faces keep their size.
 function shape(x, y, w, h) {
@@ -41,6 +48,14 @@ function shape(x, y, w, h) {
   }
   return out;
 }
+function meshShape(x, y, w, h) {
+  const s = shape(x, y, w, h), out = [];
+  for (let i = 0; i < 478; i++) out.push(x + w / 2, y + h / 2);
+  meshMap.forEach((m, i) => { out[2 * m] = s[2 * i]; out[2 * m + 1] = s[2 * i + 1]; });
+  return out;
+}
+const points = (x, y, w, h) => (mode === 'mesh' ? meshShape : shape)(x, y, w, h);
+const pose = mode === 'mesh' ? { pose: { rotation: [0.1, 0.2, 0.3] } } : {};
 const send = (o) => process.stdout.write(JSON.stringify(o) + '\n');
 function misbehave(frame) {
   if (frame !== failAt) return false;
@@ -64,10 +79,12 @@ function handle(req, payload) {
       return send({ frame: req.frame, faces: req.frame % 2 ? [left, right] : [right, left] });
     }
     const s = Math.min(req.width, req.height) / 2, x = req.width / 4, y = req.height / 4;
-    return send({ frame: req.frame, faces: [{ box: [x, y, s, s], score: 0.9, points: shape(x, y, s, s) }] });
+    return send({ frame: req.frame, faces: [{ box: [x, y, s, s], score: 0.9, points: points(x, y, s, s), ...pose }] });
   }
+  if (req.op === 'landmarks' && mode === 'mesh' && req.frame === failAt)
+    return send({ frame: req.frame, faces: req.crops.map(() => ({})) });
   if (req.op === 'landmarks')
-    return send({ frame: req.frame, faces: req.crops.map((c) => ({ points: shape(0, 0, c.width, c.height) })) });
+    return send({ frame: req.frame, faces: req.crops.map((c) => ({ points: points(0, 0, c.width, c.height), ...pose })) });
   send({ frame: req.frame, error: 'unknown op' });
 }
 let buf = Buffer.alloc(0), pending = null;

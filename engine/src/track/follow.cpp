@@ -158,6 +158,7 @@ class Loop {
     stats_.seconds = seconds(start);
     Track t = finish(info);
     t.tracker = tracker_.name();
+    t.meshScheme = tracker_.meshScheme();
     if (!stats_.error.empty())
       t.incomplete = stats_.error + " (frames 0-" + std::to_string(stats_.frames - 1) + " kept)";
     return t;
@@ -200,13 +201,15 @@ class Loop {
     return std::max(0.05, 1.0 - residual / kMaxResidual);
   }
 
-  TrackFrame makeFrame(int index, const Points2& pts, double confidence, FrameSource src,
+  TrackFrame makeFrame(int index, const FaceLandmarks& lm, double confidence, FrameSource src,
                        const Box& box) const {
     TrackFrame f;
     f.index = index;
     f.time = index / fps_;
     f.success = true;
-    f.points = pts;
+    f.points = lm.points;
+    f.mesh = lm.mesh;
+    f.pose = lm.pose;
     f.confidence = std::clamp(confidence, 0.0, 1.0);
     f.source = src;
     f.box = box;
@@ -214,7 +217,8 @@ class Loop {
   }
 
   // Landmarks of every target on a crop around its current points (boxes: the crops).
-  std::vector<Points2> followCrops(int index, const RgbImage& frame, std::vector<Box>& boxes) {
+  std::vector<FaceLandmarks> followCrops(int index, const RgbImage& frame,
+                                         std::vector<Box>& boxes) {
     boxes.clear();
     for (const auto& t : targets_) boxes.push_back(cropAround(t.points, o_.cropScale));
     const auto t0 = Clock::now();
@@ -233,8 +237,8 @@ class Loop {
       const auto pts = followCrops(index, frame, boxes);
       std::vector<TrackFrame> done;
       for (std::size_t k = 0; k < targets_.size() && !detectNow; ++k) {
-        const double p = pts[k].size() == static_cast<std::size_t>(ibug::kCount)
-                             ? plausibility(targets_[k], pts[k])
+        const double p = pts[k].points.size() == static_cast<std::size_t>(ibug::kCount)
+                             ? plausibility(targets_[k], pts[k].points)
                              : 0.0;
         if (p <= 0) {
           ++stats_.lost;
@@ -246,7 +250,7 @@ class Loop {
       }
       if (!detectNow) {
         for (std::size_t k = 0; k < targets_.size(); ++k) {
-          targets_[k].points = pts[k];
+          targets_[k].points = pts[k].points;
           persons_[targets_[k].person].frames.push_back(std::move(done[k]));
         }
         return;
@@ -278,8 +282,7 @@ class Loop {
       t.points = t.reference = f.points;
       t.score = f.score;
       targets_.push_back(t);
-      persons_[person].frames.push_back(
-          makeFrame(index, f.points, f.score, FrameSource::Detected, f.box));
+      persons_[person].frames.push_back(makeFrame(index, f, f.score, FrameSource::Detected, f.box));
     };
     if (faces.empty()) return;
     if (o_.choice == FaceChoice::Largest) {
@@ -323,10 +326,14 @@ class Loop {
     const auto pts = followCrops(index, frame, boxes);
     for (std::size_t k = 0; k < targets_.size(); ++k) {
       Target& t = targets_[k];
-      if (pts[k].size() != static_cast<std::size_t>(ibug::kCount) || plausibility(t, pts[k]) <= 0)
+      if (pts[k].points.size() != static_cast<std::size_t>(ibug::kCount) ||
+          plausibility(t, pts[k].points) <= 0)
         continue;
-      t.points = t.reference = pts[k];
-      persons_[static_cast<std::size_t>(t.person)].frames.back().points = pts[k];
+      t.points = t.reference = pts[k].points;
+      TrackFrame& f = persons_[static_cast<std::size_t>(t.person)].frames.back();
+      f.points = pts[k].points;
+      f.mesh = pts[k].mesh;
+      if (pts[k].pose) f.pose = pts[k].pose;
     }
   }
 

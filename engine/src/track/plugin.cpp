@@ -20,6 +20,7 @@
 
 #include "core/json_fields.h"
 #include "persona/core/files.h"
+#include "persona/track/importers.h"
 
 extern char** environ;
 
@@ -83,9 +84,17 @@ PluginManifest readPluginManifestBody(const std::filesystem::path& path) {
   if (j.contains("outputs")) {
     const json& o = j["outputs"];
     if (!o.is_object()) fail("outputs", "not an object");
-    if (o.value("scheme", "ibug68") != "ibug68") fail("outputs.scheme", "only ibug68 is supported");
-    m.points = o.value("points", 68);
-    if (m.points != ibug::kCount) fail("outputs.points", "must be 68");
+    if (o.contains("scheme") && !o["scheme"].is_string()) fail("outputs.scheme", "not a string");
+    m.scheme = o.value("scheme", "ibug68");
+    const bool mesh = m.scheme == kMediaPipeMeshScheme;
+    if (m.scheme != "ibug68" && !mesh)
+      fail("outputs.scheme", "unknown scheme '" + m.scheme + "' (ibug68 or mediapipe478)");
+    if (o.contains("points") && !o["points"].is_number_integer())
+      fail("outputs.points", "not a whole number");
+    m.points = o.value("points", mesh ? 478 : ibug::kCount);
+    if (!mesh && m.points != ibug::kCount) fail("outputs.points", "must be 68 for ibug68");
+    if (mesh && m.points != 478 && m.points != 468)
+      fail("outputs.points", "must be 478 or 468 for mediapipe478");
     m.descriptorSize = o.value("descriptor", 0);
     if (m.descriptorSize < 0) fail("outputs.descriptor", "must not be negative");
   }
@@ -98,6 +107,11 @@ PluginManifest readPluginManifestBody(const std::filesystem::path& path) {
     if (!j["frame_timeout"].is_number() || j["frame_timeout"].get<double>() <= 0)
       fail("frame_timeout", "must be a positive number of seconds");
     m.frameTimeout = j["frame_timeout"].get<double>();
+  }
+  if (j.contains("crop_size")) {
+    if (!j["crop_size"].is_number_integer() || j["crop_size"].get<int>() < 32)
+      fail("crop_size", "must be a whole number of pixels, at least 32");
+    m.cropSize = j["crop_size"].get<int>();
   }
   return m;
 }
@@ -471,13 +485,55 @@ struct TrackerProcess::Impl {
     return reply;
   }
 
+  // A face's points (and mesh and pose, when the plugin sends them), in the pixels of the
+  // image it saw. With `mayBeEmpty` (landmark answers) a face without points is a crop in
+  // which the plugin found no face.
+  FaceLandmarks face(int frame, const json& face, const char* what, bool mayBeEmpty = false) {
+    if (!face.is_object())
+      fail(frame, std::string("malformed output: ") + what + " is not an object");
+    FaceLandmarks out;
+    if (mayBeEmpty && (!face.contains("points") || face["points"].empty())) return out;
+    Points2 pts = points(frame, face, what);
+    if (manifest.scheme == kMediaPipeMeshScheme) {
+      out.points = ibugFromMediaPipe(pts);
+      out.mesh = std::move(pts);
+    } else {
+      out.points = std::move(pts);
+    }
+    if (face.contains("pose")) out.pose = pose(frame, face["pose"], what);
+    return out;
+  }
+
+  HeadPose pose(int frame, const json& j, const char* what) {
+    const std::string bad = std::string("malformed output: ") + what + "'s pose ";
+    auto three = [&](const char* key) {
+      const json& v = j[key];
+      if (!v.is_array() || v.size() != 3) fail(frame, bad + key + " is not 3 numbers");
+      Eigen::Vector3d r;
+      for (int k = 0; k < 3; ++k) {
+        if (!v[k].is_number() || !std::isfinite(v[k].get<double>()))
+          fail(frame, bad + key + " is not 3 numbers");
+        r[k] = v[k].get<double>();
+      }
+      return r;
+    };
+    if (!j.is_object() || !j.contains("rotation")) fail(frame, bad + "has no rotation");
+    HeadPose p;
+    p.rotation = three("rotation");
+    if (j.contains("translation")) p.translation = three("translation");
+    p.source = manifest.name;
+    return p;
+  }
+
   Points2 points(int frame, const json& face, const char* what) {
     if (!face.is_object() || !face.contains("points") || !face["points"].is_array())
       fail(frame, std::string("malformed output: ") + what + " has no 'points' list");
     const json& p = face["points"];
-    if (p.size() != 2 * ibug::kCount)
+    const std::size_t n = static_cast<std::size_t>(manifest.points);
+    if (p.size() != 2 * n)
       fail(frame, std::string("malformed output: ") + what + " has " + std::to_string(p.size()) +
-                      " coordinates, expected 136 (68 points)");
+                      " coordinates, expected " + std::to_string(2 * n) + " (" + std::to_string(n) +
+                      " points)");
     Points2 out;
     for (std::size_t i = 0; i < p.size(); i += 2) {
       if (!p[i].is_number() || !p[i + 1].is_number())
@@ -518,6 +574,9 @@ TrackerProcess::~TrackerProcess() = default;
 
 std::string TrackerProcess::name() const { return impl_->manifest.name; }
 bool TrackerProcess::hasDescriptors() const { return impl_->manifest.descriptorSize > 0; }
+std::string TrackerProcess::meshScheme() const {
+  return impl_->manifest.scheme == kMediaPipeMeshScheme ? impl_->manifest.scheme : std::string();
+}
 const PluginManifest& TrackerProcess::manifest() const { return impl_->manifest; }
 std::string TrackerProcess::readyInfo() const { return impl_->ready; }
 
@@ -535,7 +594,7 @@ std::vector<DetectedFace> TrackerProcess::detect(int frame, const RgbImage& imag
   std::vector<DetectedFace> out;
   for (const json& f : reply["faces"]) {
     DetectedFace d;
-    d.points = impl_->points(frame, f, "a detected face");
+    static_cast<FaceLandmarks&>(d) = impl_->face(frame, f, "a detected face");
     if (!f.contains("box") || !f["box"].is_array() || f["box"].size() != 4)
       impl_->fail(frame, "malformed output: a detected face has no 'box' [x, y, width, height]");
     double b[4];
@@ -564,19 +623,19 @@ std::vector<DetectedFace> TrackerProcess::detect(int frame, const RgbImage& imag
   return out;
 }
 
-std::vector<Points2> TrackerProcess::landmarks(int frame, const RgbImage& image,
-                                               const std::vector<Box>& boxes) {
+std::vector<FaceLandmarks> TrackerProcess::landmarks(int frame, const RgbImage& image,
+                                                     const std::vector<Box>& boxes) {
   if (!impl_->manifest.supports("landmarks")) {
     // A detect-only plugin: detect and keep, per box, the face that overlaps it most.
     const auto faces = detect(frame, image, false);
-    std::vector<Points2> out;
+    std::vector<FaceLandmarks> out;
     for (const Box& b : boxes) {
       double best = 0;
-      Points2 pick;
+      FaceLandmarks pick;
       for (const auto& f : faces)
         if (double v = b.iou(f.box); v > best) {
           best = v;
-          pick = f.points;
+          pick = f;
         }
       out.push_back(pick);
     }
@@ -600,8 +659,10 @@ std::vector<Points2> TrackerProcess::landmarks(int frame, const RgbImage& image,
     const int longer = std::max(crop.cols, crop.rows);
     double scale = 1.0;
     cv::Mat sent = crop;
-    if (longer > impl_->options.cropSize) {
-      scale = static_cast<double>(impl_->options.cropSize) / longer;
+    const int cropSize =
+        impl_->options.cropSize > 0 ? impl_->options.cropSize : impl_->manifest.cropSize;
+    if (longer > cropSize) {
+      scale = static_cast<double>(cropSize) / longer;
       cv::resize(crop, sent,
                  cv::Size(std::max(1, static_cast<int>(std::lround(crop.cols * scale))),
                           std::max(1, static_cast<int>(std::lround(crop.rows * scale)))),
@@ -619,12 +680,13 @@ std::vector<Points2> TrackerProcess::landmarks(int frame, const RgbImage& image,
   if (reply["faces"].size() != boxes.size())
     impl_->fail(frame, "malformed output: " + std::to_string(reply["faces"].size()) +
                            " answers for " + std::to_string(boxes.size()) + " crops");
-  std::vector<Points2> out;
+  std::vector<FaceLandmarks> out;
   for (std::size_t k = 0; k < boxes.size(); ++k) {
-    Points2 p = impl_->points(frame, reply["faces"][k], "a landmark answer");
-    for (auto& q : p)
-      q = Point2(maps[k].x0 + q.x() / maps[k].scale, maps[k].y0 + q.y() / maps[k].scale);
-    out.push_back(std::move(p));
+    FaceLandmarks f = impl_->face(frame, reply["faces"][k], "a landmark answer", true);
+    for (Points2* p : {&f.points, &f.mesh})
+      for (auto& q : *p)
+        q = Point2(maps[k].x0 + q.x() / maps[k].scale, maps[k].y0 + q.y() / maps[k].scale);
+    out.push_back(std::move(f));
   }
   return out;
 }

@@ -5,13 +5,17 @@
 //    "command": ["node", "tracker.js"],            // run in the plugin's folder
 //    "operations": ["detect", "landmarks"],
 //    "outputs": {"scheme": "ibug68", "points": 68, "descriptor": 128},
-//    "startup_timeout": 120, "frame_timeout": 20}  // seconds, optional
+//    "startup_timeout": 120, "frame_timeout": 20,  // seconds, optional
+//    "crop_size": 160}                             // optional, landmark crops' longer side
+// A plugin whose scheme is "mediapipe478" sends MediaPipe's face mesh (478 or 468 points);
+// the engine maps it to iBUG 68 with mediapipeToIbug() and keeps the mesh.
 // The wire protocol (README.md, "Tracker plugin protocol"): newline-terminated JSON
 // messages; a request that carries pixels is followed by exactly `bytes` raw RGB bytes.
 #include <atomic>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,10 +49,12 @@ struct PluginManifest {
   int protocol = 0;
   std::vector<std::string> command;
   std::vector<std::string> operations;
-  int points = 68;
-  int descriptorSize = 0;  // 0: no face descriptors
+  std::string scheme = "ibug68";  // or kMediaPipeMeshScheme
+  int points = 68;                // points per face on the wire (68; 478 or 468 for a mesh)
+  int descriptorSize = 0;         // 0: no face descriptors
   double startupTimeout = 120.0;
   double frameTimeout = 20.0;
+  int cropSize = 160;  // landmark crops are scaled so their longer side is at most this
 
   bool supports(const std::string& op) const;
 };
@@ -72,11 +78,17 @@ std::vector<PluginManifest> discoverPlugins(const std::vector<std::filesystem::p
 PluginManifest findPlugin(const std::string& name,
                           const std::vector<std::filesystem::path>& searchPath);
 
+// A tracker's answer for one face, in frame pixels.
+struct FaceLandmarks {
+  Points2 points;  // 68 iBUG points; empty when a landmark crop held no face
+  Points2 mesh;    // the tracker's dense points (LandmarkTracker::meshScheme()), or empty
+  std::optional<HeadPose> pose;  // when the tracker estimates one
+};
+
 // A face found by a detector, in frame pixels.
-struct DetectedFace {
+struct DetectedFace : FaceLandmarks {
   Box box;
   double score = 0.0;
-  Points2 points;                 // 68 iBUG points
   std::vector<float> descriptor;  // empty unless asked for and supported
 };
 
@@ -86,18 +98,20 @@ class LandmarkTracker {
   virtual ~LandmarkTracker() = default;
   virtual std::string name() const = 0;
   virtual bool hasDescriptors() const = 0;
+  // Scheme of FaceLandmarks::mesh (kMediaPipeMeshScheme), empty when the tracker has none.
+  virtual std::string meshScheme() const { return {}; }
   // Faces in the whole frame.
   virtual std::vector<DetectedFace> detect(int frame, const RgbImage& image, bool descriptors) = 0;
-  // 68 points for each box (frame pixels in, frame pixels out).
-  virtual std::vector<Points2> landmarks(int frame, const RgbImage& image,
-                                         const std::vector<Box>& boxes) = 0;
+  // The points for each box (frame pixels in, frame pixels out), one answer per box.
+  virtual std::vector<FaceLandmarks> landmarks(int frame, const RgbImage& image,
+                                               const std::vector<Box>& boxes) = 0;
 };
 
 struct PluginProcessOptions {
   double startupTimeout = 0;                    // seconds; 0: the manifest's value
   double frameTimeout = 0;                      // seconds; 0: the manifest's value
   std::map<std::string, std::string> settings;  // passed to the plugin's init
-  int cropSize = 160;  // landmark crops are scaled so their longer side is at most this
+  int cropSize = 0;  // landmark crops' longer side at most this; 0: the manifest's value
   // When set and raised (e.g. Progress::cancelFlag()), a wait for the plugin stops within
   // a tenth of a second with persona::Cancelled; the plugin is then stopped.
   std::shared_ptr<std::atomic<bool>> cancel;
@@ -115,9 +129,10 @@ class TrackerProcess : public LandmarkTracker {
 
   std::string name() const override;
   bool hasDescriptors() const override;
+  std::string meshScheme() const override;
   std::vector<DetectedFace> detect(int frame, const RgbImage& image, bool descriptors) override;
-  std::vector<Points2> landmarks(int frame, const RgbImage& image,
-                                 const std::vector<Box>& boxes) override;
+  std::vector<FaceLandmarks> landmarks(int frame, const RgbImage& image,
+                                       const std::vector<Box>& boxes) override;
   const PluginManifest& manifest() const;
   // What the plugin said about itself in its ready message (e.g. backend, versions).
   std::string readyInfo() const;
