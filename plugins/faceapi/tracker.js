@@ -3,6 +3,8 @@
 // stdin: newline-terminated JSON requests, each followed by `bytes` raw RGB bytes.
 // stdout: one JSON line per request. Errors go to stderr and as {"frame", "error"}.
 'use strict';
+// The protocol's framing, shared by the bundled plugins (installed next to them).
+const { send, serve } = require('../lib/protocol.js');
 const path = require('path');
 let tf;
 let faceapi;
@@ -23,7 +25,6 @@ const settings = {
   min_score: 0.4,
 };
 
-function send(obj) { process.stdout.write(JSON.stringify(obj) + '\n'); }
 const round = (v) => Math.round(v * 1000) / 1000;
 const flat = (positions, dx = 0, dy = 0) => {
   const out = new Array(positions.length * 2);
@@ -95,56 +96,4 @@ async function landmarks(request, pixels) {
   return { frame: request.frame, faces };
 }
 
-// ---- framing: header line, then `bytes` bytes. Chunks are joined once per message, so a
-// large frame arriving in many pipe reads costs one copy.
-let chunks = [];
-let total = 0;
-let pending = null;   // parsed header waiting for its payload
-let busy = Promise.resolve();
-
-function joined() {
-  if (chunks.length > 1) chunks = [Buffer.concat(chunks, total)];
-  return chunks.length ? chunks[0] : Buffer.alloc(0);
-}
-function consume(n) {
-  const all = joined();
-  const rest = all.subarray(n);
-  chunks = rest.length ? [rest] : [];
-  total = rest.length;
-  return all.subarray(0, n);
-}
-
-function pump() {
-  for (;;) {
-    if (!pending) {
-      const nl = joined().indexOf(10);
-      if (nl < 0) return;
-      const line = consume(nl + 1).toString('utf8').trim();
-      if (!line) continue;
-      try { pending = JSON.parse(line); } catch (e) {
-        send({ frame: -1, error: `request is not JSON: ${line.slice(0, 80)}` }); continue;
-      }
-      pending.bytes = pending.bytes || 0;
-    }
-    if (total < pending.bytes) return;
-    const request = pending;
-    const payload = new Uint8Array(consume(request.bytes));  // copy: the chunk may be reused
-    pending = null;
-    busy = busy.then(() => handle(request, payload));
-  }
-}
-
-async function handle(request, payload) {
-  try {
-    if (request.op === 'init') await init(request);
-    else if (request.op === 'detect') send(await detect(request, payload));
-    else if (request.op === 'landmarks') send(await landmarks(request, payload));
-    else throw new Error(`unknown operation '${request.op}'`);
-  } catch (e) {
-    process.stderr.write(`faceapi plugin: ${e.stack || e}\n`);
-    send({ frame: request.frame === undefined ? -1 : request.frame, error: String(e.message || e) });
-  }
-}
-
-process.stdin.on('data', (chunk) => { chunks.push(chunk); total += chunk.length; pump(); });
-process.stdin.on('end', () => { busy.then(() => process.exit(0)); });
+serve('faceapi', { init, detect, landmarks });
