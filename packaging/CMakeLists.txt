@@ -37,6 +37,8 @@ foreach(_manifest IN LISTS _persona_plugin_manifests)
           PATTERN "*.min.js.html" EXCLUDE
           PATTERN ".git*" EXCLUDE)
 endforeach()
+# Code the bundled plugins share (the protocol's framing): plugins/lib/, next to them.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/plugins/lib/ DESTINATION ${PERSONA_INSTALL_DATADIR}/plugins/lib)
 
 install(FILES ${PROJECT_SOURCE_DIR}/resources/masks/README.md
               ${PROJECT_SOURCE_DIR}/resources/masks/standard_mask.obj
@@ -88,7 +90,7 @@ and ordinary video, and drives an avatar from anyone else's video so that it mov
 the actor does.\n\n\
 This package holds the persona command-line tool (synthetic scan database, \
 preprocessing, training, classification, landmark tracking of videos)${_persona_studio_part} \
-and the face-api tracker plugin with its JavaScript packages, which runs on Node.js.")
+and the face-api and human tracker plugins with their JavaScript packages, which run on Node.js.")
 # Depends: dpkg-shlibdeps on the programs (packaging/CPackProjectConfig.cmake); Node.js
 # runs the tracker plugin, which only `persona track` needs.
 set(CPACK_PERSONA_PROGRAMS ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/persona)

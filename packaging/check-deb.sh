@@ -2,7 +2,7 @@
 # Builds the Debian package from build/ with CPack, unpacks it into a temporary root
 # (dpkg-deb -x, no root rights needed) and runs the packaged persona from there: synth ->
 # prep -> train -> classify on two subjects, and a few frames of tracking through the
-# packaged face-api plugin (with its shipped npm packages: no network needed).
+# packaged face-api and human plugins (with their shipped npm packages: no network needed).
 # Usage: bash packaging/check-deb.sh [BUILD_DIR]   (default build/, built by build.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,6 +24,7 @@ root=$tmp/root
 dpkg-deb -x "$deb" "$root"
 persona=$root/usr/bin/persona
 for f in "$persona" "$root/usr/share/persona/plugins/faceapi/plugin.json" \
+         "$root/usr/share/persona/plugins/human/plugin.json" \
          "$root/usr/share/doc/persona-studio/README.md"; do
   [ -f "$f" ] || { echo "check-deb: the package lacks ${f#"$root"}" >&2; exit 3; }
 done
@@ -41,8 +42,10 @@ run classify --model "$work/model.json" --pts "$work/db/bs000/bs000_E_HAPPY_0.pt
   --neutral "$work/db/bs000/bs000_N_N_0.pts" >/dev/null
 
 video=/usr/share/doc/opencv-doc/examples/data/Megamind.avi
-run track "$video" --out "$work/megamind.track.json" --max-frames 5 --json -q > "$work/track.json"
-python3 - "$work/track.json" "$root/usr/share/persona/plugins/faceapi" <<'EOF'
+for plugin in faceapi human; do
+  run track "$video" --plugin "$plugin" --out "$work/megamind.$plugin.json" --max-frames 5 \
+    --json -q > "$work/track.$plugin.json"
+  python3 - "$work/track.$plugin.json" "$root/usr/share/persona/plugins/$plugin" <<'EOF'
 import json, os, sys
 summary = json.load(open(sys.argv[1]))
 used, packaged = os.path.realpath(summary["plugin_dir"]), os.path.realpath(sys.argv[2])
@@ -51,4 +54,5 @@ if used != packaged:
 if summary["frames"] != 5 or not summary["complete"]:
     sys.exit(f"check-deb: track did not finish its 5 frames: {summary}")
 EOF
+done
 echo "check-deb: the packaged persona ran synth, prep, train, classify and track from $deb"

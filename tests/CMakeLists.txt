@@ -21,6 +21,9 @@ add_dependencies(test_track_cli persona)
 persona_add_test(test_track_megamind SOURCES cli/test_track_megamind.cpp
   LIBS persona_track LABELS "cli;slow" TIMEOUT 900)
 add_dependencies(test_track_megamind persona)
+persona_add_test(test_track_human SOURCES cli/test_track_human.cpp
+  LIBS persona_track LABELS "cli;slow" TIMEOUT 900)
+add_dependencies(test_track_human persona)
 persona_add_test(test_workspace SOURCES engine/test_workspace.cpp LIBS persona_workspace SQLite::SQLite3
                  LABELS engine)
 # A small synthetic scan database written with the engine's writers (workspace and studio tests).

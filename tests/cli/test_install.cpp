@@ -53,6 +53,12 @@ class TestInstall : public QObject {
           share / "persona" / "plugins" / "faceapi" / "package-lock.json",
           share / "persona" / "plugins" / "faceapi" / "node_modules" / "@vladmandic" / "face-api" /
               "model" / "face_landmark_68_model.bin",
+          share / "persona" / "plugins" / "lib" / "protocol.js",
+          share / "persona" / "plugins" / "human" / "plugin.json",
+          share / "persona" / "plugins" / "human" / "tracker.js",
+          share / "persona" / "plugins" / "human" / "package-lock.json",
+          share / "persona" / "plugins" / "human" / "node_modules" / "@vladmandic" / "human" /
+              "models" / "facemesh.bin",
           share / "persona" / "masks" / "standard_mask.obj",
           share / "persona" / "masks" / "mean_face_ibug68.txt",
           share / "doc" / "persona-studio" / "README.md"})
