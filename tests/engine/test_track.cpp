@@ -46,7 +46,7 @@ Track sampleTrack() {
     if (fr.success) {
       fr.points = line68(100.125 + i, 50.5, 1.5, 0.25);
       fr.pointConfidence.assign(68, 0.5);
-      fr.pose = HeadPose{{0.1, -0.2, 0.3}, {10, 20, 400}};
+      fr.pose = HeadPose{{0.1, -0.2, 0.3}, Eigen::Vector3d(10, 20, 400), "openface"};
       fr.box = Box{90, 40, 120, 130};
     }
     f.frames.push_back(fr);
@@ -103,7 +103,8 @@ class TestTrack : public QObject {
     QVERIFY(b.success && !r.faces[0].frames[1].success);
     QVERIFY(r.faces[0].frames[1].points.empty());
     for (int i = 0; i < 68; ++i) QVERIFY((a.points[i] - b.points[i]).norm() < 1e-3);
-    QVERIFY(b.pose && std::abs(b.pose->translation.z() - 400) < 1e-9);
+    QVERIFY(b.pose && b.pose->translation && std::abs(b.pose->translation->z() - 400) < 1e-9);
+    QCOMPARE(b.pose->source, std::string("openface"));
     QVERIFY(b.box && std::abs(b.box->height - 130) < 1e-9);
     QCOMPARE(b.pointConfidence.size(), std::size_t(68));
   }
@@ -164,7 +165,8 @@ class TestTrack : public QObject {
       }
     QVERIFY(fr[2].pose);
     QCOMPARE(fr[2].pose->rotation.y(), -0.2);
-    QCOMPARE(fr[2].pose->translation.z(), 450.0);
+    QCOMPARE(fr[2].pose->translation->z(), 450.0);
+    QCOMPARE(fr[2].pose->source, std::string("openface"));
     QCOMPARE(fr[0].confidence, 0.98);
   }
 
