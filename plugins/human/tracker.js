@@ -119,8 +119,8 @@ function points(face) {
   return out;
 }
 
-// Human's angles in radians: pitch about x (positive: head tilted down), yaw about y,
-// roll about z; the engine stores them as pose.rotation [pitch, yaw, roll].
+// Human's angles in radians (face.rotation.angle: pitch about x, yaw about y, roll about z,
+// signs as human gives them); the engine stores them as pose.rotation [pitch, yaw, roll].
 function pose(face) {
   const a = face.rotation && face.rotation.angle;
   if (!a || ![a.pitch, a.yaw, a.roll].every(Number.isFinite)) return undefined;
