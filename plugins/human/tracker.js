@@ -133,8 +133,12 @@ async function detect(request, pixels) {
     const face = { box: f.box.map(round), score: round(f.score), points: points(f) };
     const p = pose(f);
     if (p) face.pose = p;
-    if (request.descriptors && f.embedding && f.embedding.length)
-      face.descriptor = Array.from(f.embedding, (v) => Math.round(v * 1e5) / 1e5);
+    if (request.descriptors && f.embedding && f.embedding.length) {
+      // Unit length, so that the engine's Euclidean identity threshold means the same as
+      // for face-api's descriptors.
+      const norm = Math.hypot(...f.embedding) || 1;
+      face.descriptor = Array.from(f.embedding, (v) => Math.round(v / norm * 1e5) / 1e5);
+    }
     return face;
   }) };
 }
