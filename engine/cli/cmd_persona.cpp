@@ -105,7 +105,8 @@ struct BuildCli {
   std::string model, track, out, neutral = "first-second", depth = "per-class-subject";
   int face = -1;
   double l3 = 0.05, spread = 5.0;
-  bool noPrune = false;
+  bool noPrune = false, noMerge = false;
+  int smooth = 5;
 };
 
 int runBuild(Command& c, const BuildCli& o) {
@@ -117,6 +118,8 @@ int runBuild(Command& c, const BuildCli& o) {
   bo.depth = depthPolicyFromString(o.depth);
   bo.prune = !o.noPrune;
   bo.l3Fraction = o.l3;
+  bo.mergePruned = !o.noMerge;
+  bo.smoothWindow = o.smooth;
   bo.trackPath = o.track;
   bo.modelPath = o.model;
   bo.check();
@@ -368,6 +371,12 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
     c->app->add_option("--l3", o->l3,
                        "Prune masks nearer than this fraction of the mouth-/eye-corner distance");
     c->app->add_flag("--no-prune", o->noPrune, "Keep every mask");
+    c->app->add_flag("--no-merge", o->noMerge,
+                     "Drop pruned masks (the thesis) instead of averaging each into the mask kept "
+                     "against it");
+    c->app->add_option("--smooth", o->smooth,
+                       "Average the actor's points over a centred window of this many frames "
+                       "(odd, default 5; 1: no smoothing)");
     addCommonOptions(c->app, c->common);
     c->run = [o](Command& self) { return runBuild(self, *o); };
     commands.push_back(std::move(c));

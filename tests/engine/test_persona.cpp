@@ -63,6 +63,10 @@ class TestPersona : public QObject {
     BuildOptions o;
     o.neutral = NeutralChoice::parse("0");
     o.trackPath = "actor.track.json";
+    // The test track jumps to another scan every frame, and the tests check each mask
+    // against its own frame's points: no temporal smoothing (buildSmoothsPoints checks it).
+    o.smoothWindow = 1;
+    o.mergePruned = false;  // likewise: kept masks stay their frame's (merging is tested below)
     return o;
   }
 
@@ -193,6 +197,54 @@ class TestPersona : public QObject {
     QCOMPARE(c.classes[0].masks.size(), std::size_t(2));
     QCOMPARE(c.classes[0].masks[1].source.frame, 2);
     QCOMPARE(c.classes[0].pruned, 2);
+    QVERIFY(c.classes[0].masks[0].vertices == base);  // without merge: the kept frame's mask
+    QVERIFY(c.classes[0].masks[1].vertices == shifted(3.0));
+    // Merging: the kept mask of frame 0 becomes the mean of frames 0, 1 and 3 (x + 0.25/3);
+    // the distinct mask of frame 2 has no member and stays as it was.
+    PersonaComponent merged = dry;
+    QCOMPARE(pruneComponent(merged, 0.5, false, true).size(), std::size_t(2));
+    QCOMPARE(merged.classes[0].masks.size(), std::size_t(2));
+    QCOMPARE(merged.classes[0].masks[0].source.frame, 0);
+    for (std::size_t v = 0; v < base.size(); ++v) {
+      QVERIFY(std::abs(merged.classes[0].masks[0].vertices[v].x() - (base[v].x() + 0.25 / 3)) <
+              1e-12);
+      QCOMPARE(merged.classes[0].masks[0].vertices[v].y(), base[v].y());
+    }
+    QVERIFY(merged.classes[0].masks[1].vertices == shifted(3.0));
+  }
+
+  void buildSmoothsPoints() {
+    // smoothWindow 3: a mask's x, y are those of the mean of its frame's and its two
+    // neighbours' registered points; at the ends of a run of tracked frames the window
+    // shrinks symmetrically (the first frame keeps its own points).
+    Track t = subjectTrack(scans_, actor_);
+    BuildOptions o = buildOptions();
+    o.smoothWindow = 3;
+    o.prune = false;
+    const Persona p = buildPersona(*fc_, t, o).persona;
+    const auto& frames = t.faces[0].frames;
+    const MaskTopology& k0 = MaskTopology::standard();
+    int checked = 0;
+    for (const auto& c : p.components)
+      for (const auto& k : c.classes)
+        for (const auto& m : k.masks) {
+          const int f = m.source.frame;
+          Points2 mean(ibug::kCount, Point2::Zero());
+          const int lo = f == 0 ? 0 : f - 1,
+                    hi = f == 0 ? 0 : std::min<int>(f + 1, frames.size() - 1);
+          const int r = std::min(f - lo, hi - f);
+          for (int g = f - r; g <= f + r; ++g) {
+            const Points2 reg = toReferenceFrame(frames[g].points, model_.reference);
+            for (int i = 0; i < ibug::kCount; ++i) mean[i] += reg[i] / (2.0 * r + 1);
+          }
+          const Points2 xy = k0.derive2D(mean);
+          for (int v = 0; v < k0.vertexCount(); ++v)
+            QVERIFY((m.vertices[v].head<2>() - xy[v]).norm() < 1e-9);
+          ++checked;
+        }
+    QVERIFY(checked > 20);
+    o.smoothWindow = 4;
+    expectError([&] { buildPersona(*fc_, t, o); }, "--smooth");
   }
 
   void pruningBoundary() {

@@ -37,7 +37,7 @@ Points3 Analysis::mask(std::size_t f, std::size_t k, std::string* depthScan) con
 
 Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const Points2& neutral,
                  const MaskBuilder& masks, DepthPolicy policy, const std::string& modelFile,
-                 const Progress& progress) {
+                 const Progress& progress, int smoothWindow) {
   const Model& model = classifier.model();
   Analysis a;
   a.model = &model;
@@ -48,6 +48,36 @@ Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const
   std::vector<std::string> mouthClass(face.frames.size());
   std::vector<Eigen::VectorXd> mouthPca(face.frames.size());
   a.frames.resize(face.frames.size());
+  std::vector<Points2> registered(face.frames.size());
+  for (std::size_t f = 0; f < face.frames.size(); ++f)
+    if (face.frames[f].success)
+      registered[f] = toReferenceFrame(face.frames[f].points, model.reference);
+  if (smoothWindow > 1) {
+    // Centred moving average within each run of consecutive tracked frames.
+    const std::ptrdiff_t h = smoothWindow / 2, n = static_cast<std::ptrdiff_t>(registered.size());
+    std::vector<Points2> smooth = registered;
+    for (std::ptrdiff_t f = 0; f < n; ++f) {
+      if (registered[static_cast<std::size_t>(f)].empty()) continue;
+      std::ptrdiff_t lo = f, hi = f;
+      while (lo > f - h && lo > 0 && !registered[static_cast<std::size_t>(lo - 1)].empty() &&
+             face.frames[static_cast<std::size_t>(lo - 1)].index ==
+                 face.frames[static_cast<std::size_t>(lo)].index - 1)
+        --lo;
+      while (hi < f + h && hi + 1 < n && !registered[static_cast<std::size_t>(hi + 1)].empty() &&
+             face.frames[static_cast<std::size_t>(hi + 1)].index ==
+                 face.frames[static_cast<std::size_t>(hi)].index + 1)
+        ++hi;
+      const std::ptrdiff_t r = std::min(f - lo, hi - f);  // symmetric, so no lag
+      Points2& out = smooth[static_cast<std::size_t>(f)];
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        Point2 sum = Point2::Zero();
+        for (std::ptrdiff_t g = f - r; g <= f + r; ++g)
+          sum += registered[static_cast<std::size_t>(g)][i];
+        out[i] = sum / static_cast<double>(2 * r + 1);
+      }
+    }
+    registered = std::move(smooth);
+  }
   for (std::size_t f = 0; f < face.frames.size(); ++f) {
     if (f % 256 == 0) {
       progress.throwIfCancelled();
@@ -60,7 +90,7 @@ Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const
     fa.time = t.time;
     fa.tracked = t.success;
     if (!t.success) continue;
-    fa.registered = toReferenceFrame(t.points, model.reference);
+    fa.registered = std::move(registered[f]);
     fa.derived = MaskTopology::standard().derive2D(fa.registered);
     fa.results.resize(model.components.size());
     for (std::size_t k = 0; k < model.components.size(); ++k) {

@@ -247,7 +247,7 @@ double referenceDistance(const Component& c, const Points2& n) {
 }
 
 // ------------------------------------------------------------------------ pruning
-std::vector<PruneRemoval> pruneComponent(PersonaComponent& c, double l3, bool dryRun) {
+std::vector<PruneRemoval> pruneComponent(PersonaComponent& c, double l3, bool dryRun, bool merge) {
   const Component* table = findComponent(c.component);
   if (!table) throw InvalidArgument("unknown component '" + c.component + "'");
   const std::vector<int> vs = componentVertices(*table);
@@ -261,6 +261,7 @@ std::vector<PruneRemoval> pruneComponent(PersonaComponent& c, double l3, bool dr
     std::vector<Points3> kept;
     std::vector<std::size_t> keptIndex;
     std::vector<PersonaMask> keep;
+    std::vector<int> members;  // per kept mask: itself and the masks merged into it
     for (std::size_t i = 0; i < k.masks.size(); ++i) {
       const Points3 s = shape(k.masks[i]);
       bool removed = false;
@@ -269,6 +270,11 @@ std::vector<PruneRemoval> pruneComponent(PersonaComponent& c, double l3, bool dr
         if (d < l3) {
           out.push_back({c.component, k.label, static_cast<int>(i), k.masks[i].source,
                          k.masks[keptIndex[j]].source, d, l3});
+          if (merge) {
+            Points3& sum = keep[j].vertices;
+            for (std::size_t v = 0; v < sum.size(); ++v) sum[v] += k.masks[i].vertices[v];
+            ++members[j];
+          }
           removed = true;
           break;
         }
@@ -277,7 +283,11 @@ std::vector<PruneRemoval> pruneComponent(PersonaComponent& c, double l3, bool dr
       kept.push_back(s);
       keptIndex.push_back(i);
       keep.push_back(k.masks[i]);
+      members.push_back(1);
     }
+    for (std::size_t j = 0; j < keep.size(); ++j)
+      if (members[j] > 1)
+        for (Point3& v : keep[j].vertices) v /= static_cast<double>(members[j]);
     if (!dryRun) {
       k.pruned += static_cast<int>(k.masks.size() - keep.size());
       k.masks = std::move(keep);
@@ -286,18 +296,19 @@ std::vector<PruneRemoval> pruneComponent(PersonaComponent& c, double l3, bool dr
   return out;
 }
 
-std::vector<PruneRemoval> prunePersona(Persona& p, double fraction, bool dryRun) {
+std::vector<PruneRemoval> prunePersona(Persona& p, double fraction, bool dryRun, bool merge) {
   if (!(fraction > 0.0) || !std::isfinite(fraction))
     throw InvalidArgument("--l3 must be a positive fraction of the reference distance, e.g. 0.05");
   std::vector<PruneRemoval> out;
   for (PersonaComponent& c : p.components) {
-    auto r = pruneComponent(c, fraction * c.referenceDistance, dryRun);
+    auto r = pruneComponent(c, fraction * c.referenceDistance, dryRun, merge);
     out.insert(out.end(), r.begin(), r.end());
   }
   if (!dryRun) {
     p.prune.applied = true;
     p.prune.l3Fraction = fraction;
     p.prune.removed += static_cast<int>(out.size());
+    p.prune.merge = p.prune.merge || merge;
   }
   return out;
 }
@@ -306,6 +317,8 @@ std::vector<PruneRemoval> prunePersona(Persona& p, double fraction, bool dryRun)
 void BuildOptions::check() const {
   if (prune && !(l3Fraction > 0.0)) throw InvalidArgument("--l3 must be positive");
   if (!(neutralMaxSpread > 0.0)) throw InvalidArgument("--neutral-spread must be positive");
+  if (smoothWindow < 1 || smoothWindow % 2 == 0)
+    throw InvalidArgument("--smooth must be an odd number of frames (1: no smoothing)");
 }
 
 BuildResult buildPersona(const FrameClassifier& classifier, const Track& track,
@@ -327,8 +340,8 @@ BuildResult buildPersona(const FrameClassifier& classifier, const Track& track,
   p.neutral = ne.info;
   p.neutral.mask = masks.upperFaceMask(ne.info.points);
 
-  const detail::Analysis a =
-      detail::analyse(classifier, face, ne.info.points, masks, o.depth, o.modelPath, progress);
+  const detail::Analysis a = detail::analyse(classifier, face, ne.info.points, masks, o.depth,
+                                             o.modelPath, progress, o.smoothWindow);
   p.framesTotal = static_cast<int>(face.frames.size());
   p.framesTracked = face.successCount();
   const auto& table = model.components;
@@ -371,7 +384,7 @@ BuildResult buildPersona(const FrameClassifier& classifier, const Track& track,
     p.components.push_back(std::move(c));
   }
   p.prune.l3Fraction = o.l3Fraction;
-  if (o.prune) out.removed = prunePersona(p, o.l3Fraction);
+  if (o.prune) out.removed = prunePersona(p, o.l3Fraction, false, o.mergePruned);
   return out;
 }
 

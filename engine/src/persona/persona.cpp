@@ -58,7 +58,8 @@ std::string serializePersona(const Persona& p) {
   j["depth_policy"] = p.depthPolicy;
   j["pruning"] = {{"applied", p.prune.applied},
                   {"l3_fraction", p.prune.l3Fraction},
-                  {"removed", p.prune.removed}};
+                  {"removed", p.prune.removed},
+                  {"merge", p.prune.merge}};
   json comps = json::array();
   for (const auto& c : p.components) {
     json classes = json::array();
@@ -140,6 +141,9 @@ Persona parsePersona(const std::string& text, const std::string& file) {
   p.prune.applied = r.boolean(r.at(pr, "applied", "pruning."), "pruning.applied");
   p.prune.l3Fraction = r.number(r.at(pr, "l3_fraction", "pruning."), "pruning.l3_fraction");
   p.prune.removed = r.integer(r.at(pr, "removed", "pruning."), "pruning.removed");
+  // Optional: files written before merging existed dropped their pruned masks.
+  if (pr.is_object() && pr.contains("merge"))
+    p.prune.merge = r.boolean(pr["merge"], "pruning.merge");
   const json& comps = r.at(j, "components", "");
   if (!comps.is_array()) r.fail("components", "not a list");
   for (std::size_t ci = 0; ci < comps.size(); ++ci) {

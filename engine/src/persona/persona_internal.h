@@ -41,8 +41,10 @@ struct Analysis {
 
 // InvalidArgument naming 'modelFile' when a lower-face class occurs and the model has no
 // depth samples. Reports progress per frame; throws Cancelled when asked to stop.
+// smoothWindow > 1 (odd): the registered points are first averaged over a centred window of
+// that many frames within each run of consecutive tracked frames (clipped at its ends).
 Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const Points2& neutral,
                  const MaskBuilder& masks, DepthPolicy policy, const std::string& modelFile,
-                 const Progress& progress);
+                 const Progress& progress, int smoothWindow = 1);
 
 }  // namespace persona::detail

@@ -108,9 +108,14 @@ struct PruneRemoval {
 // (max of both directions; 3D, over componentVertices) to a mask kept before it in the same
 // class is strictly below l3 (a distance equal to l3 keeps it). 'l3Fraction' > 0 of each
 // component's referenceDistance; InvalidArgument otherwise. dryRun: report, change nothing.
-std::vector<PruneRemoval> prunePersona(Persona& p, double l3Fraction, bool dryRun = false);
+// merge: each kept mask then becomes the vertex-wise mean of itself and the masks removed
+// against it (its source, score and depth scan stay those of the kept frame), so a kept mask
+// stands for its near-duplicates instead of being one noisy member of them.
+std::vector<PruneRemoval> prunePersona(Persona& p, double l3Fraction, bool dryRun = false,
+                                       bool merge = false);
 // The same for one component's classes with an absolute l3 (mm).
-std::vector<PruneRemoval> pruneComponent(PersonaComponent& c, double l3, bool dryRun = false);
+std::vector<PruneRemoval> pruneComponent(PersonaComponent& c, double l3, bool dryRun = false,
+                                         bool merge = false);
 
 struct BuildOptions {
   int face = -1;  // face id; -1: the track's only face (InvalidArgument when it has several)
@@ -119,6 +124,11 @@ struct BuildOptions {
   DepthPolicy depth = DepthPolicy::PerClassSubject;
   bool prune = true;
   double l3Fraction = 0.05;
+  bool mergePruned = true;  // prunePersona's merge (method.md departure 13)
+  // Temporal smoothing of the actor's registered points before classification and mask
+  // construction: a centred moving average over this many frames (odd; clipped at the ends
+  // of each run of tracked frames); 1: none (the thesis). Method.md departure 14.
+  int smoothWindow = 5;
   std::string trackPath, modelPath;  // recorded in the Persona
   void check() const;
 };

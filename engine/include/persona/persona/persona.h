@@ -58,6 +58,9 @@ struct PruneInfo {
   bool applied = false;
   double l3Fraction = 0.05;  // of each component's referenceDistance
   int removed = 0;
+  // Each kept mask holds the mean of the masks pruned into it (build's default; method.md
+  // §6, departure 13); false: removed masks are dropped (the thesis).
+  bool merge = false;
 };
 
 struct Persona {
