@@ -2,13 +2,17 @@
 // track and of driving it (tracking excluded), on one core (goals: >= 2,000 and >= 5,000).
 // Without inputs both run on parametric landmark data: a model trained on synthetic subjects
 // (learn/synthetic.h, with full masks so depth samples exist), an actor's and a user's track
-// made of two held-out subjects' scans repeated as frames.
+// made of two held-out subjects' scans repeated as frames. Then the same on all cores: one run
+// per hardware thread in parallel (wall clock).
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <functional>
+#include <vector>
 
 #include "commands.h"
 #include "persona/core/error.h"
+#include "persona/core/parallel.h"
 #include "persona/learn/synthetic.h"
 #include "persona/learn/training.h"
 #include "persona/persona/build.h"
@@ -108,6 +112,30 @@ nlohmann::json figures(const char* what, int frames, const Timer& t, double goal
           {"goal_met", cpuFps >= goal}};
 }
 
+// All cores: the same work once per hardware thread, the runs in parallel (independent tracks,
+// as a studio or a batch would build several Personas at once); the figure is wall clock.
+// 'run' does one run and returns its frames.
+nlohmann::json allCores(const char* what, int repeat, const std::function<int()>& run,
+                        Session& session) {
+  const unsigned threads = defaultThreadCount();
+  const std::size_t runs = static_cast<std::size_t>(threads) * std::max(1, repeat);
+  std::vector<int> frames(runs, 0);
+  const Timer timer;
+  parallelFor(
+      runs, [&](std::size_t i) { frames[i] = run(); }, threads);
+  const double s = timer.wallSeconds();
+  long total = 0;
+  for (int f : frames) total += f;
+  const double fps = s > 0 ? static_cast<double>(total) / s : 0.0;
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "%s, all %u cores: %ld frames in %.3f s (%zu runs in parallel) = %.0f frames/s "
+                "wall clock",
+                what, threads, total, s, runs, fps);
+  session.say(b);
+  return {{"threads", threads}, {"frames", total}, {"seconds", s}, {"frames_per_second", fps}};
+}
+
 int runBuild(Command& c, const Options& o) {
   Session session(c.common);
   Fixture fx;
@@ -132,6 +160,9 @@ int runBuild(Command& c, const Options& o) {
     masks = br.persona.maskCount();
   }
   nlohmann::json j = figures("build", frames, timer, 2000, session);
+  j["all_cores"] = allCores(
+      "build", o.repeat, [&] { return buildPersona(fc, fx.actor, bo).persona.framesTotal; },
+      session);
   j["data"] = fx.source;
   j["masks"] = masks;
   session.emitJson(j);
@@ -168,6 +199,9 @@ int runDrive(Command& c, const Options& o) {
     keys = dr.keyframeCount();
   }
   nlohmann::json j = figures("drive", frames, timer, 5000, session);
+  j["all_cores"] = allCores(
+      "drive", o.repeat,
+      [&] { return static_cast<int>(drive(fc, persona, fx.user, d).frames.size()); }, session);
   j["data"] = fx.source;
   j["persona_masks"] = persona.maskCount();
   j["keyframes"] = keys;
