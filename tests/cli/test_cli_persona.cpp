@@ -223,11 +223,16 @@ class TestCliPersona : public QObject {
     auto j = nlohmann::json::parse(r.out.toStdString());
     QCOMPARE(j["frames"].get<int>(), 300);
     QVERIFY(j["frames_per_second"].get<double>() > 0);
+    // All cores: one 300-frame run per hardware thread.
+    const int threads = j["all_cores"]["threads"].get<int>();
+    QVERIFY(threads >= 1);
+    QCOMPARE(j["all_cores"]["frames"].get<int>(), 300 * threads);
     r = runCli({"bench", "drive", "--frames", "300", "--subjects", "8", "--json"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     j = nlohmann::json::parse(r.out.toStdString());
     QCOMPARE(j["frames"].get<int>(), 300);
     QVERIFY(j["keyframes"].get<int>() > 0);
+    QCOMPARE(j["all_cores"]["frames"].get<int>(), 300 * j["all_cores"]["threads"].get<int>());
   }
 };
 
