@@ -10,6 +10,7 @@ namespace persona::cli {
 namespace {
 struct Options {
   std::string out;
+  std::string crop = "bosphorus";
   SynthOptions synth;
   bool force = false;
 };
@@ -17,6 +18,7 @@ struct Options {
 int run(Command& c, Options& o) {
   Session session(c.common);
   o.synth.threads = c.common.threads;
+  o.synth.crop = synthCropFromString(o.crop);
   const std::filesystem::path out(o.out);
   std::error_code ec;
   if (std::filesystem::exists(out / "database.json", ec) && !o.force)
@@ -56,6 +58,17 @@ void registerSynth(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
       ->capture_default_str();
   sub->add_option("--image-width", o->synth.imageWidth, "Photo width (px)")->capture_default_str();
   sub->add_option("--image-height", o->synth.imageHeight, "Photo height (px)")
+      ->capture_default_str();
+  sub->add_option("--crop", o->crop,
+                  "Photo framing: bosphorus (tight as the real photos: forehead to chin, cheeks "
+                  "cut, jaw points 0-2/14-16 mostly outside) or wide (the whole head)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"bosphorus", "wide"}));
+  sub->add_option("--head-rotation", o->synth.headRotation,
+                  "Per-scan head rotation, sd in degrees of yaw and pitch (roll 0.6x; 0: none)")
+      ->capture_default_str();
+  sub->add_option("--depth-noise", o->synth.depthNoise,
+                  "Scanner depth noise on measured cells, mm sd (plus banding; 0: none)")
       ->capture_default_str();
   sub->add_option("--dropout", o->synth.dropoutRate, "Fraction of random hole cells")
       ->capture_default_str();

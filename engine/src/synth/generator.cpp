@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "actions.h"
+#include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/core/parallel.h"
@@ -21,7 +22,28 @@ namespace persona {
 
 using synth::SubjectModel;
 
+std::string_view toString(SynthCrop c) { return c == SynthCrop::Bosphorus ? "bosphorus" : "wide"; }
+
+SynthCrop synthCropFromString(std::string_view s) {
+  if (s == "bosphorus") return SynthCrop::Bosphorus;
+  if (s == "wide") return SynthCrop::Wide;
+  throw InvalidArgument("unknown crop '" + std::string(s) + "' (expected bosphorus or wide)", {},
+                        -1, "--crop");
+}
+
+Points2 readTruthImageLandmarks(const std::filesystem::path& truthFile) {
+  const std::string file = truthFile.string();
+  const nlohmann::json j = detail::parseJson(readTextFile(truthFile, kMaxModelFileBytes), file);
+  const detail::JsonFields rd{file};
+  if (!j.is_object() || j.value("format", "") != "persona-synth-truth")
+    throw FormatError("not a synthetic scan truth file (format is not 'persona-synth-truth')",
+                      file);
+  return rd.pointList<2, Points2>(rd.at(j, "landmarks_image", ""), "landmarks_image", ibug::kCount);
+}
+
 void SynthOptions::check() const {
+  PERSONA_CHECK_OPTION(headRotation, headRotation >= 0 && headRotation <= 15, "must be 0..15 deg");
+  PERSONA_CHECK_OPTION(depthNoise, depthNoise >= 0 && depthNoise <= 2, "must be 0..2 mm");
   PERSONA_CHECK_OPTION(subjects, subjects >= 1 && subjects <= 999, "must be 1..999");
   PERSONA_CHECK_OPTION(ptsNoise, ptsNoise >= 0 && std::isfinite(ptsNoise), "must be >= 0");
   PERSONA_CHECK_OPTION(handNoise2D, handNoise2D >= 0 && std::isfinite(handNoise2D), "must be >= 0");
@@ -74,15 +96,24 @@ SyntheticScan makeScan(const SynthOptions& o, const SubjectModel& model, const S
   if (id.category == Category::Yaw) {
     const double deg = std::stod(id.code.substr(1));
     pose = synth::headPose(id.code[0] == 'L' ? -deg : deg, 0, 0);
+  } else if (o.headRotation > 0) {  // nobody sits perfectly straight (drawn only when asked)
+    const double yaw = normal(rng, 0, o.headRotation), pitch = normal(rng, 0, o.headRotation),
+                 roll = normal(rng, 0, 0.6 * o.headRotation);
+    pose = synth::headPose(yaw, pitch, roll);
   }
   pose.occludeEye = id.category == Category::Occlusion;
-  const SubjectModel::Camera camera = synth::sampleCamera(o.imageWidth, o.imageHeight, rng);
+  const SubjectModel::Camera camera =
+      o.crop == SynthCrop::Bosphorus
+          ? synth::sampleBosphorusCamera(o.imageWidth, o.imageHeight, rng)
+          : synth::sampleCamera(o.imageWidth, o.imageHeight, rng);
 
   synth::RenderSettings settings;
   settings.cellSize = o.cellSize;
   settings.imageWidth = o.imageWidth;
   settings.imageHeight = o.imageHeight;
   settings.dropoutRate = o.dropoutRate;
+  settings.depthNoise = o.depthNoise;
+  settings.holesOutsidePhoto = o.crop == SynthCrop::Bosphorus;
   model.render(act, pose, camera, settings, rng, out.grid, out.image);
   out.grid.imageName = id.stem() + ".png";
 
@@ -201,7 +232,10 @@ SynthSummary generateDatabase(const std::filesystem::path& dir, const SynthOptio
                        {"subjects", o.subjects},
                        {"scans", jobs.size()},
                        {"options",
-                        {{"pts_noise", o.ptsNoise},
+                        {{"crop", toString(o.crop)},
+                         {"head_rotation", o.headRotation},
+                         {"depth_noise", o.depthNoise},
+                         {"pts_noise", o.ptsNoise},
                          {"hand_noise_2d", o.handNoise2D},
                          {"hand_noise_3d", o.handNoise3D},
                          {"cell_size", o.cellSize},

@@ -253,16 +253,22 @@ void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& came
     for (int c = 0; c < grid.cols; ++c) {
       const std::size_t k = grid.index(r, c);
       const double x = gx0 + c * cs, y = gy1 - r * cs;
-      Eigen::Vector3d q(x, y, -60.0);
-      if (!hole[k]) {
-        q.z() = zbuf[k];
+      Eigen::Vector3d q(x, y, hole[k] ? -60.0 : zbuf[k]);
+      const Eigen::Vector2d uv = camera.project(q);
+      const bool unseen =
+          settings.holesOutsidePhoto &&
+          (uv.x() < 0 || uv.y() < 0 || uv.x() > image.width || uv.y() > image.height);
+      if (!hole[k] && !unseen) {
+        double z = zbuf[k];
+        if (settings.depthNoise > 0)  // white noise and structured-light banding along y
+          z += normal(rng, 0, settings.depthNoise) +
+               0.5 * settings.depthNoise * std::sin(y * 6.283185307179586 / 3.5);
         grid.x[k] = x;
         grid.y[k] = y;
-        grid.z[k] = zbuf[k];
+        grid.z[k] = z;
       } else {
         grid.x[k] = grid.y[k] = grid.z[k] = kZmin;
       }
-      const Eigen::Vector2d uv = camera.project(q);
       grid.u[k] = std::clamp(uv.x() / image.width, 0.0, 1.0);
       grid.v[k] = std::clamp(uv.y() / image.height, 0.0, 1.0);
     }

@@ -12,6 +12,8 @@ struct RenderSettings {
   double cellSize = 0.85;
   int imageWidth = 480, imageHeight = 600;
   double dropoutRate = 0.002;
+  double depthNoise = 0.0;         // mm (SynthOptions::depthNoise)
+  bool holesOutsidePhoto = false;  // cells the camera does not see are not scanned
 };
 
 // A subject's face sampled on a canonical vertex grid, reused for all its scans.

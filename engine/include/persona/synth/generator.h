@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "persona/core/image.h"
@@ -27,6 +28,14 @@
 #include "persona/scan/bosphorus.h"
 
 namespace persona {
+
+// Photo framing. Bosphorus: as tight as the real database's photos (forehead to chin, the
+// cheeks cut at the sides: jaw points 0-2 and 14-16 fall outside the photo and the scanned
+// area on most scans); the scanner sees only what the camera sees, so grid cells outside the
+// photo are holes. Wide: the whole head with margins (the generator before real scans).
+enum class SynthCrop { Bosphorus, Wide };
+std::string_view toString(SynthCrop c);             // "bosphorus", "wide"
+SynthCrop synthCropFromString(std::string_view s);  // InvalidArgument for anything else
 
 struct SynthOptions {
   int subjects = 105;
@@ -37,6 +46,13 @@ struct SynthOptions {
   double cellSize = 0.85;    // mm between grid cells
   int imageWidth = 480;
   int imageHeight = 600;
+  SynthCrop crop = SynthCrop::Bosphorus;
+  // Sd in degrees of a per-scan head rotation about the neck, as real subjects sit: yaw and
+  // pitch this much, roll 0.6 of it (not for YR scans, which have their own yaw). 0: none.
+  double headRotation = 2.0;
+  // Scanner depth noise on measured cells, mm: white noise of this sd plus horizontal
+  // structured-light banding of half its amplitude (period 3.5 mm along y). 0: none.
+  double depthNoise = 0.15;
   double dropoutRate = 0.002;         // fraction of isolated random hole cells
   double missingLandmarkRate = 0.04;  // probability that a landmark file lacks labels
   bool excludedScans = true;          // one YR and one O scan per subject (readers must skip them)
@@ -63,6 +79,10 @@ struct SyntheticScan {
   Points3 truthBosphorus;                 // 22, noise-free
   std::map<std::string, double> actions;  // "AU12L" → intensity applied
 };
+
+// The noise-free 68 image points of a generated scan's truth file (<stem>.truth.json,
+// "landmarks_image"); FormatError naming the file and field otherwise.
+Points2 readTruthImageLandmarks(const std::filesystem::path& truthFile);
 
 // One scan, in memory (what generateDatabase writes).
 SyntheticScan generateScan(const SynthOptions& options, const ScanId& id);
