@@ -6,7 +6,10 @@
 
 #include "commands.h"
 #include "persona/core/error.h"
+#include "persona/core/files.h"
+#include "persona/core/pts.h"
 #include "persona/prep/preprocessor.h"
+#include "persona/synth/generator.h"
 #include "persona/workspace/workspace.h"
 
 namespace persona::cli {
@@ -14,7 +17,34 @@ namespace persona::cli {
 namespace {
 struct Options {
   std::string db, out, landmarks, workspace;
+  std::string landmarksFrom = "pts";
 };
+
+// --landmarks-from truth: the generator's noise-free points of each scan (its .truth.json)
+// written as .pts into WORK/truth_landmarks/, which then serves as the landmark folder (so the
+// work folder shows what prep used). A scan without a readable truth file is reported and
+// then fails in prep for its missing .pts.
+std::filesystem::path truthLandmarks(Session& session, const std::filesystem::path& db,
+                                     const std::filesystem::path& work) {
+  const std::filesystem::path dir = work / "truth_landmarks";
+  std::filesystem::remove_all(dir);
+  ensureDirectory(dir);
+  int written = 0;
+  for (const auto& f : listScans(db).scans) {
+    const std::filesystem::path any = !f.bnt.empty() ? f.bnt : !f.png.empty() ? f.png : f.lm2;
+    if (any.empty()) continue;
+    const std::filesystem::path truth = std::filesystem::path(any).replace_extension(".truth.json");
+    try {
+      writePts(dir / (f.id.stem() + ".pts"), readTruthImageLandmarks(truth));
+      ++written;
+    } catch (const Error& e) {
+      session.warn("error: " + std::string(e.what()));
+    }
+  }
+  session.say("prep: generator truth landmarks of " + std::to_string(written) + " scans in " +
+              dir.string());
+  return dir;
+}
 
 int run(Command& c, const Options& o) {
   Session session(c.common);
@@ -31,7 +61,14 @@ int run(Command& c, const Options& o) {
                 o.workspace);
   }
   if (db.empty()) throw InvalidArgument("give --db, or a --workspace that refers to a database");
-  const ScanListing listing = listScans(db, o.landmarks);
+  std::filesystem::path landmarks = o.landmarks;
+  if (o.landmarksFrom == "truth") {
+    if (!o.landmarks.empty())
+      throw InvalidArgument("give either --landmarks or --landmarks-from truth", {}, -1,
+                            "--landmarks-from");
+    landmarks = truthLandmarks(session, db, o.out);
+  }
+  const ScanListing listing = listScans(db, landmarks);
   if (listing.scans.empty())
     throw DataError("holds no scans to preprocess (" + std::to_string(listing.skipped.size()) +
                         " files skipped: excluded categories or names not bsNNN_CATEGORY_CODE_k)",
@@ -64,6 +101,12 @@ int run(Command& c, const Options& o) {
               " accepted, " + std::to_string(rejected) + " rejected, " + std::to_string(failed) +
               " failed, " + std::to_string(summary.skipped.size()) + " skipped -> " +
               work.summaryFile().string());
+  int fallback = 0;
+  for (const auto& i : summary.items) fallback += i.contourFallback.empty() ? 0 : 1;
+  if (fallback)
+    session.say(std::to_string(fallback) +
+                " scans with unused points (jaw line) outside the photo or the scanned area: "
+                "flagged, moved onto the face contour (summary.json, \"contour_fallback\")");
   nlohmann::json failures = nlohmann::json::array();
   for (const auto& i : summary.items)
     if (i.outcome == PrepItem::Outcome::Failed)
@@ -74,6 +117,8 @@ int run(Command& c, const Options& o) {
                     {"failed", failed},
                     {"skipped", summary.skipped.size()},
                     {"failures", failures},
+                    {"contour_fallback_scans", fallback},
+                    {"landmarks_from", o.landmarksFrom},
                     {"seconds", seconds},
                     {"summary", work.summaryFile().string()}});
   return failed ? kSomeFailed : kOk;
@@ -98,6 +143,12 @@ void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands
       ->add_option("--landmarks", o->landmarks,
                    "Folder with the .pts iBUG landmark files (default: beside the scans)")
       ->check(CLI::ExistingDirectory);
+  c->app
+      ->add_option("--landmarks-from", o->landmarksFrom,
+                   "pts: the .pts files (a tracker's, see 'persona landmarks'); truth: a synthetic "
+                   "database's generator truth (<stem>.truth.json), for comparison")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"pts", "truth"}));
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };
   commands.push_back(std::move(c));

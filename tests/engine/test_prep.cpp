@@ -372,6 +372,52 @@ class TestPrep : public QObject {
     QVERIFY((r.maskRegistered[30] - MaskTopology::standard().neutral()[30]).norm() < 6.0);
   }
 
+  // Real photos cut the jaw line: points no component uses, outside the photo, are flagged
+  // and moved onto the face contour (the scan is accepted); a mouth point outside still
+  // rejects the scan.
+  void jawPointsOutsideThePhotoAreFlaggedNotRejected() {
+    const analytic::Face f = analytic::makeFace();
+    ScanInputs in = inputsOf(f, "bs001_LFAU_12_0");
+    for (int k : {0, 1, 2}) in.pts[k].x() = -15.0 - k;  // beyond the left edge of the photo
+    for (int k : {14, 15, 16}) in.pts[k].x() = in.imageWidth + 10.0 + k;
+    const Preprocessor prep;
+    const ScanResult r = prep.run(in);
+    for (const auto& fl : r.flags) qWarning("%s: %s", fl.code.c_str(), fl.message.c_str());
+    QVERIFY(r.status == ScanStatus::Accepted);
+    auto has = [&](const ScanResult& s, const char* code) {
+      return std::any_of(s.flags.begin(), s.flags.end(),
+                         [&](const QualityFlag& q) { return q.code == code; });
+    };
+    QVERIFY(has(r, "unused_landmarks_outside_image"));
+    QVERIFY(!has(r, "landmarks_outside_image"));
+    QCOMPARE(r.contourFallback, (std::vector<int>{0, 1, 2, 14, 15, 16}));
+    // Moved onto the contour: no farther from its centroid than the contour there, and on the
+    // surface.
+    double maxContour = 0;
+    for (const auto& c : r.contour)
+      maxContour = std::max(maxContour, (c - r.contourCentroid).head<2>().norm());
+    for (int k : r.contourFallback) {
+      QVERIFY((r.landmarks[k] - r.contourCentroid).head<2>().norm() <= maxContour + 1e-6);
+      QVERIFY(std::abs(r.landmarks[k].z() -
+                       analytic::surfaceZ(r.landmarks[k].x(), r.landmarks[k].y())) < 1.5);
+    }
+    // The vertices derived from them follow (temple_right is "x of 0, y of 17").
+    const int temple = MaskTopology::standard().indexOf("temple_right");
+    QVERIFY(temple > 0);
+    QCOMPARE(r.mask[temple].x(), r.landmarks[0].x());
+    // The result file keeps the list.
+    QTemporaryDir tmp;
+    const std::filesystem::path file = tmp.filePath("r.json").toStdString();
+    writeScanResult(file, r);
+    QCOMPARE(readScanResult(file).contourFallback, r.contourFallback);
+
+    ScanInputs mouth = inputsOf(f, "bs001_LFAU_12_0");
+    mouth.pts[48].x() = -5.0;  // a point the mouth component uses
+    const ScanResult m = prep.run(mouth);
+    QVERIFY(m.status == ScanStatus::Rejected);
+    QVERIFY(has(m, "landmarks_outside_image"));
+  }
+
   void correctionsOverride() {
     const analytic::Face f = analytic::makeFace();
     const ScanInputs in = inputsOf(f, "bs001_N_N_0");

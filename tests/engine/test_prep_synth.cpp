@@ -40,7 +40,7 @@ class TestPrepSynth : public QObject {
              qPrintable(QString("%1 of %2 accepted").arg(accepted).arg(summary.items.size())));
 
     std::vector<double> errors, registrationRms;
-    int contourChecked = 0;
+    int contourChecked = 0, fallbackPoints = 0;
     for (const auto& item : summary.items) {
       const ScanId id = ScanId::parse(item.scan);
       const ScanResult r = readScanResult(WorkFolder(work).scanFile(id));
@@ -52,7 +52,14 @@ class TestPrepSynth : public QObject {
       if (r.status != ScanStatus::Accepted) continue;
       const auto truth =
           nlohmann::json::parse(readTextFile(scanPathStem(db, id).string() + ".truth.json"));
+      // Jaw points outside the photo (the Bosphorus framing cuts the cheeks) were moved onto
+      // the face contour by design: their truth lies beyond the scanned area, so they are
+      // counted, not measured.
+      fallbackPoints += static_cast<int>(r.contourFallback.size());
       for (int i = 0; i < ibug::kCount; ++i) {
+        if (std::find(r.contourFallback.begin(), r.contourFallback.end(), i) !=
+            r.contourFallback.end())
+          continue;
         const auto& t = truth["landmarks"][i];
         errors.push_back((r.landmarks[i] - Point3(t[0], t[1], t[2])).norm());
       }
@@ -94,9 +101,10 @@ class TestPrepSynth : public QObject {
     const double median = percentile(errors, 0.5), p95 = percentile(errors, 0.95);
     qInfo(
         "3D landmark error vs truth (%zu points of %d accepted scans): median %.3f mm, "
-        "95th percentile %.3f mm, max %.3f mm; registration rms median %.3f mm",
+        "95th percentile %.3f mm, max %.3f mm; registration rms median %.3f mm; %d jaw points "
+        "outside the photo moved onto the contour",
         errors.size(), accepted, median, p95, percentile(errors, 1.0),
-        percentile(registrationRms, 0.5));
+        percentile(registrationRms, 0.5), fallbackPoints);
     QVERIFY2(median < 1.0, qPrintable(QString("median error %1 mm").arg(median)));
     QVERIFY2(p95 < 2.5, qPrintable(QString("95th percentile %1 mm").arg(p95)));
     // The summary reports the residuals of every accepted scan.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
@@ -15,8 +16,19 @@
 
 namespace persona {
 
+std::vector<int> PreprocessOptions::defaultUnusedPoints() {
+  std::vector<int> v;
+  for (int i = ibug::kJawFirst; i <= ibug::kJawLast; ++i) v.push_back(i);
+  return v;
+}
+
 void PreprocessOptions::check() const {
   contour.check();
+  for (int k : unusedPoints) {
+    PERSONA_CHECK_OPTION(unusedPoints, k >= 0 && k < ibug::kCount, "must be iBUG indices 0..67");
+    for (int s : MaskTopology::kStablePoints)
+      PERSONA_CHECK_OPTION(unusedPoints, k != s, "must not hold a stable point");
+  }
   PERSONA_CHECK_OPTION(minRegistrationPoints, minRegistrationPoints >= 3,
                        "must be at least 3 (a 2D similarity needs 2, 3 to check it)");
   PERSONA_CHECK_OPTION(maxRegistrationResidual,
@@ -99,6 +111,27 @@ DepthMap depthMapOf(BntGrid grid, const std::string& file) {
     throw FormatError(e.message(), file);
   }
 }
+// Where the ray from the contour's centroid through p leaves the face contour (radius
+// interpolated between the two nearest rays), when p lies beyond it; p itself otherwise.
+Point2 ontoContour(const Points3& contour, const Point3& centroid, const Point2& p) {
+  const int n = static_cast<int>(contour.size());
+  const Point2 c = centroid.head<2>();
+  const Point2 d = p - c;
+  const double len = d.norm();
+  if (n < 3 || len < 1e-9) return p;
+  constexpr double kTwoPi = 6.283185307179586;
+  double a = std::atan2(d.y(), d.x());
+  if (a < 0) a += kTwoPi;
+  const double t = a / (kTwoPi / n);
+  const int k0 = static_cast<int>(std::floor(t)) % n, k1 = (k0 + 1) % n;
+  const double f = t - std::floor(t);
+  const double radius =
+      (1 - f) * (contour[k0].head<2>() - c).norm() + f * (contour[k1].head<2>() - c).norm();
+  return len <= radius ? p : Point2(c + d / len * radius);
+}
+bool contains(const std::vector<int>& v, int k) {
+  return std::find(v.begin(), v.end(), k) != v.end();
+}
 std::string listOf(const std::vector<int>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size() && i < 8; ++i) s += (i ? ", " : "") + std::to_string(v[i]);
@@ -140,32 +173,54 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
 
   // 2. Tracked points into the scan frame, then manual corrections.
   r.landmarksImage = in.pts;
-  std::vector<int> outside;
+  // Points no component uses (the jaw line) may lie outside: only flagged (see unusedPoints).
+  std::vector<int> outside, unusedOutside;
   Points2 xy(ibug::kCount);
   for (int i = 0; i < ibug::kCount; ++i) {
     const Point2& p = in.pts[i];
     if (p.x() < 0 || p.y() < 0 || p.x() > in.imageWidth || p.y() > in.imageHeight)
-      outside.push_back(i);
+      (contains(options_.unusedPoints, i) ? unusedOutside : outside).push_back(i);
     xy[i] = r.scan_from_image.apply(flipImageY(p));
   }
   if (!outside.empty())
     flag(r, "landmarks_outside_image",
          std::to_string(outside.size()) + " tracked points outside the image: " + listOf(outside),
          true);
+  if (!unusedOutside.empty())
+    flag(r, "unused_landmarks_outside_image",
+         std::to_string(unusedOutside.size()) +
+             " tracked points that no component uses outside the image (kept within the face "
+             "contour): " +
+             listOf(unusedOutside),
+         false);
+  std::vector<int> corrected;
   if (correction)
     for (const auto& [k, p] : correction->landmarks) {
       if (k < 0 || k >= ibug::kCount || !p.allFinite())
         throw InvalidArgument("correction of landmark " + std::to_string(k) + " is invalid",
                               in.id.stem());
       xy[k] = p;
+      corrected.push_back(k);
       r.corrections.push_back("landmark " + std::to_string(k));
     }
 
-  // 3. Hole filling inside the hull of the mask's 2D vertices.
+  // 3. Hole filling inside the hull of the mask's 2D vertices, leaving out the unused points
+  // outside the photo and the vertices derived from them: filling out to them would fill
+  // the background beyond the scanned area, and the face contour would follow it.
   DepthMap map =
       depthMapOf(std::move(in.grid), in.bntFile.empty() ? in.id.stem() + ".bnt" : in.bntFile);
   const Points2 mask2 = mask_.derive2D(xy);
-  const HoleFillReport holes = map.fillHoles(mask2);
+  Points2 hull;
+  for (int v = 0; v < mask_.vertexCount(); ++v) {
+    const MaskVertex& mv = mask_.vertices()[v];
+    bool leftOut = mv.ibug >= 0 && contains(unusedOutside, mv.ibug) && !contains(corrected, v);
+    for (const auto* terms : {&mv.x, &mv.y})
+      for (const MaskTerm& t : *terms)
+        leftOut = leftOut ||
+                  (mv.derived() && contains(unusedOutside, t.ibug) && !contains(corrected, t.ibug));
+    if (!leftOut) hull.push_back(mask2[v]);
+  }
+  const HoleFillReport holes = map.fillHoles(hull);
   r.holesInHull = holes.holesInRegion;
   r.holesFilled = holes.filled;
   if (holes.left > options_.maxHolesLeft)
@@ -180,19 +235,24 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
   // A tracked point off the grid has no measured depth at all: the scan is rejected. A
   // derived vertex off it (a forehead or temple beyond the scanned area) keeps the depth of
   // the nearest measured cell and is only reported.
-  std::vector<int> trackedOff, derivedOff;
-  for (int k : r.missingDepth) (k < ibug::kCount ? trackedOff : derivedOff).push_back(k);
+  // An unused point (the jaw line) off it is only flagged and moved onto the face contour
+  // below.
+  std::vector<int> trackedOff, unusedOff;
+  for (int k : r.missingDepth)
+    if (k < ibug::kCount)
+      (contains(options_.unusedPoints, k) ? unusedOff : trackedOff).push_back(k);
   if (!trackedOff.empty())
     flag(r, "landmarks_off_grid",
          std::to_string(trackedOff.size()) +
              " tracked points off the grid (depth of the nearest measured cell used): " +
              listOf(trackedOff),
          true);
-  if (!derivedOff.empty())
-    flag(r, "mask_vertices_off_grid",
-         std::to_string(derivedOff.size()) +
-             " derived mask vertices off the grid (depth of the nearest measured cell used): " +
-             listOf(derivedOff),
+  if (!unusedOff.empty())
+    flag(r, "unused_landmarks_off_grid",
+         std::to_string(unusedOff.size()) +
+             " tracked points that no component uses off the grid (kept within the face "
+             "contour): " +
+             listOf(unusedOff),
          false);
 
   // 5. Face contour.
@@ -224,6 +284,38 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
     flag(r, "contour_failed", "face contour: " + contour.failure, true);
     r.contour.clear();
   }
+
+  // 5b. The fallback for unused points outside the photo or off the grid: onto the face
+  // contour along the ray from its centroid (when beyond it), and the mask rebuilt so that the
+  // vertices derived from them (temples, cheeks, chin) follow. Manually corrected points stay.
+  if (contour.ok) {
+    bool moved = false;
+    for (int k : options_.unusedPoints)
+      if ((contains(unusedOutside, k) || contains(unusedOff, k)) && !contains(corrected, k)) {
+        const Point2 q = ontoContour(r.contour, r.contourCentroid, xy[k]);
+        moved = moved || q != xy[k];
+        xy[k] = q;
+        r.contourFallback.push_back(k);
+      }
+    std::sort(r.contourFallback.begin(), r.contourFallback.end());
+    if (moved) {
+      r.missingDepth.clear();
+      const Points2 moved2 = mask_.derive2D(xy);
+      r.mask = mask_.build3D(
+          moved2, [&](const Point2& p) { return map.depthAt(p); }, &r.missingDepth);
+      for (int k : r.missingDepth) r.mask[k].z() = map.nearestMeasuredDepth(moved2[k]);
+      r.landmarks.assign(r.mask.begin(), r.mask.begin() + ibug::kCount);
+    }
+  }
+  std::vector<int> derivedOff;
+  for (int k : r.missingDepth)
+    if (k >= ibug::kCount) derivedOff.push_back(k);
+  if (!derivedOff.empty())
+    flag(r, "mask_vertices_off_grid",
+         std::to_string(derivedOff.size()) +
+             " derived mask vertices off the grid (depth of the nearest measured cell used): " +
+             listOf(derivedOff),
+         false);
 
   // 6. Registration to K0 on the six stable points.
   {
@@ -269,12 +361,19 @@ std::string serializePrepSummary(const PrepSummary& s) {
        skipped = json::array(), notRun = json::array();
   for (const auto& i : s.items) {
     switch (i.outcome) {
-      case PrepItem::Outcome::Accepted:
-        accepted.push_back({{"scan", i.scan},
-                            {"registration_rms", i.registrationRms},
-                            {"registration_residual", i.registrationResidual},
-                            {"mask_rms", i.maskRms}});
+      case PrepItem::Outcome::Accepted: {
+        json a = {{"scan", i.scan},
+                  {"registration_rms", i.registrationRms},
+                  {"registration_residual", i.registrationResidual},
+                  {"mask_rms", i.maskRms}};
+        // Flags that do not reject (unused points outside the photo, derived vertices off
+        // the grid) are listed so that a real database's quirks stay visible.
+        json notes = json::array();
+        for (const auto& f : i.flags) notes.push_back({{"code", f.code}, {"message", f.message}});
+        if (!notes.empty()) a["flags"] = notes;
+        accepted.push_back(std::move(a));
         break;
+      }
       case PrepItem::Outcome::Rejected: {
         json reasons = json::array();
         for (const auto& f : i.flags)
@@ -294,6 +393,13 @@ std::string serializePrepSummary(const PrepSummary& s) {
         break;
     }
   }
+  // How often each unused point (the jaw line) lay outside the photo or off the grid.
+  std::map<std::string, int> fallbackPoints;
+  int fallbackScans = 0;
+  for (const auto& i : s.items) {
+    if (!i.contourFallback.empty()) ++fallbackScans;
+    for (int k : i.contourFallback) ++fallbackPoints[std::to_string(k)];
+  }
   for (const auto& k : s.skipped)
     skipped.push_back({{"scan", k.stem}, {"file", k.file.string()}, {"reason", k.reason}});
   const json j = {{"format", "persona-prep-summary"},
@@ -309,6 +415,7 @@ std::string serializePrepSummary(const PrepSummary& s) {
                     {"failed", failed.size()},
                     {"skipped", skipped.size()},
                     {"not_run", notRun.size()}}},
+                  {"contour_fallback", {{"scans", fallbackScans}, {"points", fallbackPoints}}},
                   {"accepted", accepted},
                   {"rejected", rejected},
                   {"failed", failed},
@@ -355,6 +462,7 @@ PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& wor
           item.registrationResidual = r.registrationResidual;
           item.maskRms = r.maskRms;
           item.holesLeft = r.holesInHull - r.holesFilled;
+          item.contourFallback = r.contourFallback;
         } catch (const Cancelled&) {
           return;
         } catch (const Error& e) {

@@ -77,6 +77,7 @@ std::string serializeScanResult(const ScanResult& r) {
       {"mask", points(r.mask)},
       {"mask_registered", points(r.maskRegistered)},
       {"missing_depth", r.missingDepth},
+      {"contour_fallback", r.contourFallback},
       {"mask_from_scan", similarity<3>(r.mask_from_scan)},
       {"mask_rms", r.maskRms},
       {"holes", {{"in_hull", r.holesInHull}, {"filled", r.holesFilled}}},
@@ -134,6 +135,9 @@ ScanResult parseScanResultBody(const std::string& text, const std::string& file)
       r.missingDepth.push_back(rd.integer(k, "missing_depth", 0));
     }
   }
+  if (j.contains("contour_fallback"))  // written since prep accepts real scans
+    for (const auto& k : j["contour_fallback"])
+      r.contourFallback.push_back(rd.integer(k, "contour_fallback", 0, ibug::kCount - 1));
   r.mask_from_scan = rd.transform<3>(rd.at(j, "mask_from_scan", ""), "mask_from_scan");
   r.maskRms = rd.number(rd.at(j, "mask_rms", ""), "mask_rms");
   const json& holes = rd.at(j, "holes", "");

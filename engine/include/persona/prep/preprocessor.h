@@ -34,7 +34,16 @@ struct PreprocessOptions {
   double maxRegistrationResidual = 0.02;  // normalised ε² above which the scan is rejected
   double maxMaskRms = 6.0;                // mm: K0 fit on the six stable points
   int maxHolesLeft = 0;                   // unfilled holes inside the hull tolerated
-  void check() const;                     // InvalidArgument for impossible values
+  // Tracked points that may lie outside the photo or off the scanned area without rejecting
+  // the scan: the jaw line 0..16, which no classifier component uses (learn/components.h;
+  // tests/engine/test_learn.cpp checks that none does). Tight real photos cut it (forehead to
+  // chin, cheeks at the sides). Such points are moved onto the face contour along the ray
+  // from the contour's centroid, and mask vertices derived from them follow (ScanResult::
+  // contourFallback); the flags "unused_landmarks_outside_image" and
+  // "unused_landmarks_off_grid" report them. Every other point outside stays a rejection.
+  std::vector<int> unusedPoints = defaultUnusedPoints();
+  static std::vector<int> defaultUnusedPoints();
+  void check() const;  // InvalidArgument for impossible values
 };
 
 // A control mask registered to the standard mask K0 (thesis §4.1.4): the similarity
@@ -90,6 +99,7 @@ struct PrepItem {
   std::string error;               // failed: one line naming the file and the fault
   double registrationRms = 0, registrationResidual = 0, maskRms = 0;
   int holesLeft = 0;
+  std::vector<int> contourFallback;  // ScanResult::contourFallback
 };
 
 struct PrepSummary {

@@ -58,6 +58,10 @@ struct ScanResult {
   // their z is that of the nearest measured cell, and the scan carries a flag (severe for
   // tracked points 0..67).
   std::vector<int> missingDepth;
+  // Tracked points that no classifier component uses (PreprocessOptions::unusedPoints, the
+  // jaw line) which lay outside the photo or off the scanned area: moved onto the face
+  // contour (docs/method.md, "Points outside the photo"), and the scan only flagged.
+  std::vector<int> contourFallback;
   Points3 maskRegistered;  // mask frame, after Procrustes on the six stable points
   Similarity3 mask_from_scan;
   double maskRms = 0.0;  // mm in the mask frame, over the six stable points
