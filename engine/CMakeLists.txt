@@ -28,8 +28,8 @@ persona_add_engine_library(mask
 persona_add_engine_library(track
   SOURCES src/track/track.cpp src/track/importers.cpp src/track/filter.cpp
           src/track/plugin.cpp src/track/follow.cpp src/track/overlay.cpp
-          src/track/video_writer.cpp
-  DEPENDS geometry
+          src/track/video_writer.cpp src/track/scan_landmarks.cpp
+  DEPENDS geometry scan
   PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_videoio)
 target_compile_definitions(persona_track PRIVATE
   PERSONA_SOURCE_PLUGINS_DIR="${PROJECT_SOURCE_DIR}/plugins"

@@ -18,6 +18,9 @@ persona_add_test(test_track SOURCES engine/test_track.cpp support/fake_plugin.h
 persona_add_test(test_track_cli SOURCES cli/test_track_cli.cpp support/fake_plugin.h
   LIBS persona_track opencv_core opencv_videoio LABELS cli)
 add_dependencies(test_track_cli persona)
+persona_add_test(test_cli_landmarks SOURCES cli/test_cli_landmarks.cpp support/fake_plugin.h
+  LIBS persona_prep Qt6::Core LABELS cli)
+add_dependencies(test_cli_landmarks persona)
 persona_add_test(test_track_megamind SOURCES cli/test_track_megamind.cpp
   LIBS persona_track LABELS "cli;slow" TIMEOUT 900)
 add_dependencies(test_track_megamind persona)

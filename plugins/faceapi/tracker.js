@@ -47,7 +47,8 @@ async function init(request) {
   const warm = tf.zeros([112, 112, 3], 'int32');
   await faceapi.detectFaceLandmarks(warm);
   warm.dispose();
-  send({ ready: true, protocol: PROTOCOL, name: 'faceapi', backend: tf.getBackend(),
+  send({ ready: true, protocol: PROTOCOL, name: 'faceapi', version: `face-api ${faceapi.version}`,
+    backend: tf.getBackend(),
     face_api: faceapi.version, tfjs: tf.version_core, settings });
 }
 

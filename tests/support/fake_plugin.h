@@ -9,7 +9,8 @@
 namespace persona::test {
 
 // Writes <root>/<name>/plugin.json and fake.js. mode: "ok", "crash", "hang", "malformed",
-// "wrong-count", "startup-crash"; failAt: the frame at which it misbehaves. Mode
+// "wrong-count", "startup-crash"; failAt: the frame at which it misbehaves. Mode "no-face"
+// never detects a face (only its landmark operation answers). Mode
 // "two-faces" detects two faces with 4-d descriptors, listed in alternating order: a small
 // one on the left (descriptor [1,0,0,0]) and a larger one on the right ([0,1,0,0]).
 inline void writeFakePlugin(const QString& root, const QString& name, const QString& mode,
@@ -53,7 +54,7 @@ function misbehave(frame) {
 function handle(req, payload) {
   if (req.op === 'init') {
     if (mode === 'startup-crash') { process.stderr.write('cannot load models\n'); process.exit(5); }
-    return send({ ready: true, protocol: 1, name: 'fake' });
+    return send({ ready: true, protocol: 1, name: 'fake', version: 'fake 1' });
   }
   if (misbehave(req.frame)) return;
   if (req.op === 'detect') {
@@ -63,6 +64,7 @@ function handle(req, payload) {
       const left = face(20, 100, 80, [1, 0, 0, 0]), right = face(220, 80, 120, [0, 1, 0, 0]);
       return send({ frame: req.frame, faces: req.frame % 2 ? [left, right] : [right, left] });
     }
+    if (mode === 'no-face') return send({ frame: req.frame, faces: [] });
     const s = Math.min(req.width, req.height) / 2, x = req.width / 4, y = req.height / 4;
     return send({ frame: req.frame, faces: [{ box: [x, y, s, s], score: 0.9, points: shape(x, y, s, s) }] });
   }

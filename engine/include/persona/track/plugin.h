@@ -86,6 +86,8 @@ class LandmarkTracker {
   virtual ~LandmarkTracker() = default;
   virtual std::string name() const = 0;
   virtual bool hasDescriptors() const = 0;
+  // What the tracker says about itself (JSON object; "version" when it gives one).
+  virtual std::string readyInfo() const { return "{}"; }
   // Faces in the whole frame.
   virtual std::vector<DetectedFace> detect(int frame, const RgbImage& image, bool descriptors) = 0;
   // 68 points for each box (frame pixels in, frame pixels out).
@@ -120,7 +122,7 @@ class TrackerProcess : public LandmarkTracker {
                                  const std::vector<Box>& boxes) override;
   const PluginManifest& manifest() const;
   // What the plugin said about itself in its ready message (e.g. backend, versions).
-  std::string readyInfo() const;
+  std::string readyInfo() const override;
 
  private:
   struct Impl;
