@@ -49,7 +49,7 @@ persona_add_engine_library(workspace
 persona_add_engine_library(learn
   SOURCES src/learn/components.cpp src/learn/features.cpp src/learn/classifier.cpp
           src/learn/model.cpp src/learn/training.cpp src/learn/report.cpp
-          src/learn/synthetic.cpp
+          src/learn/synthetic.cpp src/learn/augment.cpp
   DEPENDS prep
   PRIVATE_LIBS opencv_core opencv_ml nlohmann_json::nlohmann_json)
 

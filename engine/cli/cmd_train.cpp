@@ -15,6 +15,8 @@ namespace {
 struct Options {
   std::string work, out, report, classifier = "mlp", classes = "action";
   std::uint64_t seed = 1;
+  std::string label;
+  std::vector<std::string> compare;  // LABEL=REPORT.json
   TrainOptions train;
 };
 
@@ -53,7 +55,16 @@ int run(Command& c, Options& o) {
   const auto results = folder.loadAll(&errors, session.progress("reading"));
   for (const auto& e : errors) session.warn("error: " + e);
   if (results.empty()) throw DataError("no preprocessing results in the work folder", o.work);
-  const TrainResult r = train(results, o.train, session.progress("training"));
+  std::vector<ComparedRun> compared;
+  for (const auto& c : o.compare) {
+    const auto eq = c.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InvalidArgument("expected LABEL=REPORT.json, got '" + c + "'", {}, -1, "--compare");
+    compared.push_back(readComparedReport(c.substr(0, eq), c.substr(eq + 1)));
+  }
+  TrainResult r = train(results, o.train, session.progress("training"));
+  r.report.label = o.label;
+  r.report.compared = compared;
   session.finishProgress();
   writeModel(o.out, r.model);
   std::string reportDir;
@@ -151,6 +162,24 @@ void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
       ->add_option("--l2", o->train.thresholds.l2,
                    "Interpretation: composite when runner-up > l2 x best")
       ->capture_default_str();
+  c->app
+      ->add_option("--augment", o->train.augment.copies,
+                   "Augmented copies of each training scan: head rotation re-projected through "
+                   "its 3D points, scale/position jitter, tracker noise (0: none)")
+      ->capture_default_str();
+  c->app
+      ->add_option("--augment-rotation", o->train.augment.rotation,
+                   "Augmentation: sd of yaw and pitch in degrees (roll half)")
+      ->capture_default_str();
+  c->app
+      ->add_option("--augment-noise", o->train.augment.noise,
+                   "Augmentation: tracker noise sd per coordinate, fraction of the outer-eye "
+                   "distance (default: face-api's measured still-video jitter)")
+      ->capture_default_str();
+  c->app->add_option("--label", o->label, "This run's name in the report's comparison table");
+  c->app->add_option("--compare", o->compare,
+                     "LABEL=REPORT.json of another run, shown beside this one in report.html "
+                     "(repeatable)");
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };
   commands.push_back(std::move(c));

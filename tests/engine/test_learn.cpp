@@ -6,10 +6,12 @@
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/core/random.h"
+#include "persona/learn/augment.h"
 #include "persona/learn/components.h"
 #include "persona/learn/synthetic.h"
 #include "persona/learn/training.h"
 #include "persona/mask/mask_topology.h"
+#include "persona/prep/preprocessor.h"
 
 using namespace persona;
 
@@ -74,6 +76,46 @@ class TestLearn : public QObject {
     QCOMPARE(ec.size(), std::size_t(1 + 6 + 5));
     QVERIFY(std::find(ec.begin(), ec.end(), "LFAU_12") == ec.end());
   }
+  // Preprocessing lets the points it calls unused (the jaw line) lie outside the photo: no
+  // component may use them, as features, as anchor, or among the stable points.
+  void unusedPointsFeedNoComponent() {
+    const std::vector<int> unused = PreprocessOptions::defaultUnusedPoints();
+    QVERIFY(!unused.empty());
+    auto isUnused = [&](int k) {
+      return std::find(unused.begin(), unused.end(), k) != unused.end();
+    };
+    for (const auto& c : components()) {
+      QVERIFY2(!isUnused(c.anchor), c.name.c_str());
+      for (int p : c.points)
+        QVERIFY2(!isUnused(p),
+                 qPrintable(QString::fromStdString(c.name) + " uses point " + QString::number(p)));
+    }
+    for (int s : MaskTopology::kStablePoints) QVERIFY(!isUnused(s));
+  }
+
+  // Augmentation: deterministic per stream, copies differ from the scan by a few percent of
+  // the eye distance, and without rotation, jitter or noise a copy is the scan itself.
+  void augmentationPerturbsALittle() {
+    const Points3& k0 = MaskTopology::standard().neutral();
+    Points2 xy;
+    for (int i = 0; i < ibug::kCount; ++i) xy.push_back(k0[i].head<2>());
+    AugmentOptions none;
+    none.rotation = none.scale = none.shift = none.noise = 0;
+    Rng rng(3);
+    const Points2 same = augmentPoints(k0, xy, none, rng);
+    for (int i = 0; i < ibug::kCount; ++i) QVERIFY((same[i] - xy[i]).norm() < 1e-9);
+    const AugmentOptions o;
+    Rng a(5), b(5);
+    const Points2 pa = augmentPoints(k0, xy, o, a), pb = augmentPoints(k0, xy, o, b);
+    const double eyes = (xy[ibug::kLeftEyeOuter] - xy[ibug::kRightEyeOuter]).norm();
+    double mean = 0;
+    for (int i = 0; i < ibug::kCount; ++i) {
+      QCOMPARE(pa[i], pb[i]);
+      mean += (pa[i] - xy[i]).norm() / eyes / ibug::kCount;
+    }
+    QVERIFY2(mean > 0.001 && mean < 0.06, qPrintable(QString::number(mean)));
+  }
+
   void componentLabels_data() {
     QTest::addColumn<QString>("component");
     QTest::addColumn<QString>("cls");

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/json_fields.h"
+#include "persona/core/files.h"
 #include "persona/learn/training.h"
 
 namespace persona {
@@ -53,7 +54,39 @@ std::string reportJson(const TrainReport& r, const Model& m) {
                   {"components", comps},
                   {"notes", r.notes},
                   {"seconds", r.seconds}};
-  return detail::dumpJson(j, 2) + "\n";
+  json out = j;
+  out["label"] = r.label;
+  json compared = json::array();
+  for (const auto& c : r.compared)
+    compared.push_back({{"label", c.label},
+                        {"database", c.database},
+                        {"accuracy", c.accuracy},
+                        {"unknown_rate", c.unknownRate}});
+  out["compared"] = compared;
+  return detail::dumpJson(out, 2) + "\n";
+}
+
+ComparedRun readComparedReport(const std::string& label, const std::string& file) {
+  const json j = detail::parseJson(readTextFile(file, kMaxModelFileBytes), file);
+  const detail::JsonFields rd{file};
+  if (!j.is_object() || j.value("format", "") != "persona-train-report")
+    throw FormatError("not a training report (format is not 'persona-train-report')", file);
+  ComparedRun c;
+  c.label = label;
+  const json& db = rd.at(j, "database", "");
+  if (db.is_string()) c.database = db.get<std::string>();
+  const json& comps = rd.at(j, "components", "");
+  if (!comps.is_array()) rd.fail("components", "not a list");
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    const std::string at = "components[" + std::to_string(i) + "].";
+    const json& name = rd.at(comps[i], "component", at);
+    if (!name.is_string()) rd.fail(at + "component", "not a string");
+    c.accuracy[name.get<std::string>()] =
+        rd.number(rd.at(comps[i], "accuracy", at), at + "accuracy");
+    c.unknownRate[name.get<std::string>()] =
+        rd.number(rd.at(comps[i], "unknown_rate", at), at + "unknown_rate");
+  }
+  return c;
 }
 
 namespace {
@@ -222,6 +255,30 @@ std::string reportHtml(const TrainReport& r, const Model& m) {
       << "</td></tr>";
   }
   s << "</table>" << accuracySvg(r);
+  if (!r.compared.empty()) {
+    // Side by side: the same held-out evaluation of runs on other training data.
+    s << "<h2>Held-out accuracy by training data</h2><p>Each run trained and tested on its own "
+         "work folder (generator truth, tracker points, tracker points with augmentation; "
+         "README, \"Scan databases from a tracker\"). Unknown rate in brackets.</p>"
+         "<table><tr><th>component</th>";
+    for (const auto& c : r.compared) s << "<th>" << esc(c.label) << "</th>";
+    s << "<th>" << esc(r.label.empty() ? "this run" : r.label) << "</th></tr>";
+    for (const auto& c : r.components) {
+      s << "<tr><th>" << esc(c.component) << "</th>";
+      for (const auto& o : r.compared) {
+        const auto a = o.accuracy.find(c.component);
+        const auto u = o.unknownRate.find(c.component);
+        s << "<td>" << (a == o.accuracy.end() ? std::string("–") : pct(a->second))
+          << (u == o.unknownRate.end() ? std::string() : " (" + pct(u->second) + ")") << "</td>";
+      }
+      s << "<td>" << pct(c.accuracy) << " (" << pct(c.unknownRate) << ")</td></tr>";
+    }
+    s << "</table><p>Work folders: ";
+    for (const auto& o : r.compared)
+      s << esc(o.label) << " <code>" << esc(o.database) << "</code>; ";
+    s << esc(r.label.empty() ? "this run" : r.label) << " <code>" << esc(m.provenance.database)
+      << "</code>.</p>";
+  }
   s << "<h2>PCA: cumulative explained variance</h2>" << varianceSvg(r)
     << "<p>Dots mark the dimension kept.</p>";
   s << "<h2>Confusion matrices (held-out subjects)</h2><p>Rows: true class; columns: arg-max "

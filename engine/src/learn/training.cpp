@@ -7,6 +7,7 @@
 
 #include "persona/core/error.h"
 #include "persona/core/random.h"
+#include "persona/core/text.h"
 #include "persona/core/version.h"
 #include "persona/mask/mask_topology.h"
 
@@ -25,6 +26,7 @@ void TrainOptions::check() const {
   PERSONA_CHECK_OPTION(thresholds.l2, thresholds.l2 >= 0.0 && thresholds.l2 <= 1.0,
                        "must be in [0, 1]");
   PERSONA_CHECK_OPTION(maxEpochs, maxEpochs >= 1, "must be at least 1");
+  augment.check();
 }
 
 Dataset buildDataset(const std::vector<ScanResult>& results) {
@@ -250,14 +252,26 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
         droppedTest += test;
         continue;
       }
-      Eigen::VectorXd f = componentFeatures(comp, s.points, data.neutrals.at(s.id.subject));
+      const Points2& neutral = data.neutrals.at(s.id.subject);
+      Eigen::VectorXd f = componentFeatures(comp, s.points, neutral);
       if (test) {
         testF.push_back(std::move(f));
         testY.push_back(it->second);
       } else {
+        const bool val = valSet.count(s.id.subject) > 0;
         trainF.push_back(std::move(f));
         trainY.push_back(it->second);
-        isVal.push_back(valSet.count(s.id.subject) > 0);
+        isVal.push_back(val);
+        if (!val && o.augment.copies > 0) {
+          // The same copies for every component: the stream is the scan's.
+          Rng rng(deriveSeed(o.seed, {0x6175676d, text::fnv1a64(s.id.stem())}));
+          for (int a = 0; a < o.augment.copies; ++a) {
+            trainF.push_back(
+                componentFeatures(comp, augmentPoints(s.mask, s.points, o.augment, rng), neutral));
+            trainY.push_back(it->second);
+            isVal.push_back(false);
+          }
+        }
       }
     }
     if (droppedTest)
@@ -326,6 +340,11 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
     m.components.push_back(std::move(cm));
     sub.report(1.0, comp.name);
   }
+  if (o.augment.copies > 0)
+    rep.notes.push_back(std::to_string(o.augment.copies) +
+                        " augmented copies of each training scan (rotation sd " +
+                        std::to_string(o.augment.rotation).substr(0, 4) + " deg, noise sd " +
+                        std::to_string(o.augment.noise).substr(0, 6) + " of the eye distance)");
   if (m.components.empty())
     throw DataError("no component could be trained: " +
                     (rep.notes.empty() ? std::string("no usable scans") : rep.notes.back()));

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "persona/core/progress.h"
+#include "persona/learn/augment.h"
 #include "persona/learn/model.h"
 #include "persona/prep/scan_result.h"
 
@@ -26,6 +27,8 @@ struct TrainOptions {
   ClassMapping classMapping = ClassMapping::Action;  // which classes each component learns
   InterpretationThresholds thresholds;
   int maxEpochs = 600;
+  // Augmented copies of the training subjects' scans (not of validation or held-out ones).
+  AugmentOptions augment;
   unsigned threads = 0;
   std::string database;  // recorded in the model's provenance
   void check() const;    // InvalidArgument naming the bad option
@@ -73,7 +76,19 @@ struct ComponentEvaluation {
   double seconds = 0.0;  // training time of this component
 };
 
+// Another training run's held-out figures, shown beside this one's (train --compare), e.g.
+// the same database trained on generator truth, on tracker points, and augmented.
+struct ComparedRun {
+  std::string label;     // "truth", "tracker", "tracker + augmentation"
+  std::string database;  // its work folder, as its report records it
+  std::map<std::string, double> accuracy, unknownRate;  // by component
+};
+// Reads a persona-train-report JSON (report.json); FormatError naming the file and field.
+ComparedRun readComparedReport(const std::string& label, const std::string& reportJsonFile);
+
 struct TrainReport {
+  std::string label;                  // this run's name in comparisons ("" : "this run")
+  std::vector<ComparedRun> compared;  // shown beside this run in the report
   std::vector<ComponentEvaluation> components;
   std::vector<std::string> notes;  // dropped data and skipped components
   std::vector<std::string> trainSubjects, validationSubjects, testSubjects;
