@@ -38,7 +38,7 @@ SubjectModel::Camera sampleCamera(int imageWidth, int imageHeight, Rng& rng) {
 SubjectModel::Camera sampleBosphorusCamera(int imageWidth, int imageHeight, Rng& rng) {
   SubjectModel::Camera camera;
   camera.rotation = rotation(normal(rng, 0, 1.0), normal(rng, 0, 1.0), normal(rng, 0, 1.5));
-  camera.pixelsPerMm = imageWidth / 126.0 * uniform(rng, 0.95, 1.05);
+  camera.pixelsPerMm = imageWidth / 132.0 * uniform(rng, 0.95, 1.05);
   camera.principal =
       Eigen::Vector2d(imageWidth * 0.5 + normal(rng, 0, 4), imageHeight * 0.49 + normal(rng, 0, 4));
   return camera;
