@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # One command: install everything, build, and run the main job on built-in default data:
-# generate a synthetic FACS scan database, preprocess it into control masks, train the
-# action-unit classifiers on it, track the landmarks of Debian's Megamind.avi, build the
-# first character's Persona and drive it with the second character's track.
+# generate a synthetic FACS scan database, track its photos with face-api, preprocess it into
+# control masks, train the action-unit classifiers on it, track the landmarks of Debian's
+# Megamind.avi, build the first character's Persona and drive it with the second character's track.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/build.sh
 out=build/demo
 rm -rf "$out"
 ./build/bin/persona synth --out "$out/db" --subjects 16 --seed 1
+# As in the thesis, the training landmarks are a tracker's points on the scan photos: face-api's
+# replace the generator's .pts (README, "Scan databases from a tracker").
+./build/bin/persona landmarks --db "$out/db" --overwrite
 ./build/bin/persona prep --db "$out/db" --out "$out/work"
 ./build/bin/persona train --work "$out/work" --out "$out/model.json" --report "$out/report"
 video=/usr/share/doc/opencv-doc/examples/data/Megamind.avi

@@ -162,6 +162,7 @@ void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
       ->add_option("--l2", o->train.thresholds.l2,
                    "Interpretation: composite when runner-up > l2 x best")
       ->capture_default_str();
+  o->train.augment.copies = 4;  // the default path: tracker points on photos, augmented
   c->app
       ->add_option("--augment", o->train.augment.copies,
                    "Augmented copies of each training scan: head rotation re-projected through "

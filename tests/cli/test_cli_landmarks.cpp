@@ -91,19 +91,20 @@ class TestCliLandmarks : public QObject {
     QVERIFY2(r.exitCode == 0, r.err.toUtf8().constData());
     QCOMPARE(r.json()["lm2_crop"].toInt(), 4);
     QCOMPARE(sourceOf(record(db), "bs002_N_N_0"), QString("lm2_crop"));
-    // The fake answers a shape spanning its crop: the points lie around the .lm2 points.
+    // The fake answers a ring spanning its crop, centred on it: the crop was cut around the
+    // .lm2 points, so the ring's centre lies inside their box.
     const Points2 p = readPts(pts[0]);
     const Bosphorus2 lm2 = readLm2(std::filesystem::path(pts[0]).replace_extension(".lm2"));
-    Point2 mean = Point2::Zero(), hand = Point2::Zero();
-    int n = 0;
+    Point2 mean = Point2::Zero();
     for (const auto& x : p) mean += x / 68.0;
+    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
     for (const auto& h : lm2)
       if (h) {
-        hand += *h;
-        ++n;
+        x0 = std::min(x0, h->x()), x1 = std::max(x1, h->x());
+        y0 = std::min(y0, h->y()), y1 = std::max(y1, h->y());
       }
-    hand /= n;
-    QVERIFY2((mean - hand).norm() < 40, qPrintable(QString("%1 px").arg((mean - hand).norm())));
+    QVERIFY2(mean.x() > x0 && mean.x() < x1 && mean.y() > y0 && mean.y() < y1,
+             qPrintable(QString("ring centre %1, %2").arg(mean.x()).arg(mean.y())));
   }
 
   void unreadablePhotoIsReportedAndTheRestGoesOn() {

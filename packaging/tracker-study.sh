@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The training-data study of README.md ("Scan databases from a tracker"): one synthetic
+# database with Bosphorus framing, preprocessed twice (generator truth landmarks, and the
+# tracker's points from `persona landmarks`), trained three times (truth; tracker; tracker
+# with augmentation), the last report showing all three side by side.
+#
+#   bash packaging/tracker-study.sh [--persona BIN] [--work DIR] [--subjects N] [--seed S]
+#        [--plugin NAME] [--augment N] [--restarts N]
+#
+# Steps already done (database, tracker landmarks, work folders) are reused when their output
+# exists; the trainings always run.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+persona="$here/build/bin/persona"
+work="$here/build/tracker-study"
+subjects=16
+seed=1
+plugin=faceapi
+augment=4
+restarts=5
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --persona) persona="$2"; shift 2 ;;
+    --work) work="$2"; shift 2 ;;
+    --subjects) subjects="$2"; shift 2 ;;
+    --seed) seed="$2"; shift 2 ;;
+    --plugin) plugin="$2"; shift 2 ;;
+    --augment) augment="$2"; shift 2 ;;
+    --restarts) restarts="$2"; shift 2 ;;
+    *) echo "tracker-study: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+mkdir -p "$work"
+db="$work/db"
+if [[ ! -f "$db/database.json" ]]; then
+  "$persona" synth --out "$db" --subjects "$subjects" --seed "$seed" --quiet
+fi
+if ! grep -q '"complete": true' "$db/landmarks.json" 2>/dev/null; then
+  # The generator's own .pts (truth plus noise) are replaced by the tracker's.
+  "$persona" landmarks --db "$db" --plugin "$plugin" --overwrite --quiet
+fi
+[[ -f "$work/work-truth/summary.json" ]] ||
+  "$persona" prep --db "$db" --out "$work/work-truth" --landmarks-from truth --quiet
+[[ -f "$work/work-tracker/summary.json" ]] ||
+  "$persona" prep --db "$db" --out "$work/work-tracker" --quiet
+"$persona" train --work "$work/work-truth" --out "$work/truth.model.json" \
+  --report "$work/report-truth" --augment 0 --label truth --restarts "$restarts" --quiet
+"$persona" train --work "$work/work-tracker" --out "$work/tracker.model.json" \
+  --report "$work/report-tracker" --augment 0 --label tracker --restarts "$restarts" --quiet
+"$persona" train --work "$work/work-tracker" --out "$work/augmented.model.json" \
+  --report "$work/report" --augment "$augment" --label "tracker + augmentation" --restarts "$restarts" \
+  --compare "truth=$work/report-truth/report.json" \
+  --compare "tracker=$work/report-tracker/report.json" --quiet
+echo "tracker-study: side by side in $work/report/report.html"
