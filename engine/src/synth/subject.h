@@ -17,8 +17,8 @@ SubjectModel::Pose headPose(double yawDeg, double pitchDeg, double rollDeg);
 
 // The photo camera: near-frontal with a little random rotation, scale and offset.
 SubjectModel::Camera sampleCamera(int imageWidth, int imageHeight, Rng& rng);
-// The same camera framed as tight as a Bosphorus photo: 126 mm across (±5 %), so the cheeks
-// are cut at |x| ≈ 63 mm, and from the forehead (≈ +80 mm) to just below the chin.
+// The same camera framed as tight as a Bosphorus photo: 132 mm across (±5 %), so the cheeks
+// are cut at |x| ≈ 66 mm, and from the forehead (≈ +80 mm) to just below the chin.
 SubjectModel::Camera sampleBosphorusCamera(int imageWidth, int imageHeight, Rng& rng);
 
 }  // namespace persona::synth
