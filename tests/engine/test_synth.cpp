@@ -19,6 +19,11 @@ SynthOptions options(std::uint64_t seed = 7) {
   SynthOptions o;
   o.seed = seed;
   o.subjects = 3;
+  // These checks compare a scan's truth points with its neutral's and with the surface: the
+  // per-scan head rotation (mm at the face, more than an AU moves a brow) and the depth
+  // noise are left out; the framing stays the default.
+  o.headRotation = 0;
+  o.depthNoise = 0;
   return o;
 }
 // Nearest grid cell to scan-frame (x, y).
