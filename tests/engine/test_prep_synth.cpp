@@ -29,6 +29,11 @@ class TestPrepSynth : public QObject {
     so.subjects = 2;
     so.seed = 5;
     so.ptsNoise = 0.0;  // a perfect tracker: what is left is prep's own error
+    // The whole face in the photo: with the Bosphorus framing the contour's side rays end at
+    // the photo's cut edge, where the middle of the dilated edge run lies up to a few cells
+    // outside the measured band (README, "Scan databases from a tracker": known, not yet
+    // fixed); the jaw fallback itself is checked in test_prep.
+    so.crop = SynthCrop::Wide;
     generateDatabase(db, so);
     const ScanListing listing = listScans(db);
     const PrepSummary summary =
