@@ -100,6 +100,8 @@ class LandmarkTracker {
   virtual bool hasDescriptors() const = 0;
   // Scheme of FaceLandmarks::mesh (kMediaPipeMeshScheme), empty when the tracker has none.
   virtual std::string meshScheme() const { return {}; }
+  // What the tracker says about itself (JSON object; "version" when it gives one).
+  virtual std::string readyInfo() const { return "{}"; }
   // Faces in the whole frame.
   virtual std::vector<DetectedFace> detect(int frame, const RgbImage& image, bool descriptors) = 0;
   // The points for each box (frame pixels in, frame pixels out), one answer per box.
@@ -135,7 +137,7 @@ class TrackerProcess : public LandmarkTracker {
                                        const std::vector<Box>& boxes) override;
   const PluginManifest& manifest() const;
   // What the plugin said about itself in its ready message (e.g. backend, versions).
-  std::string readyInfo() const;
+  std::string readyInfo() const override;
 
  private:
   struct Impl;
