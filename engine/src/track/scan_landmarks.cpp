@@ -74,7 +74,8 @@ void trackOne(const ScanFiles& f, int index, LandmarkTracker& tracker, const Sca
       throw IoError("missing image (.png)", ptsPathOf(f).replace_extension(".png"));
     const RgbImage photo = readImage(f.png);
     Points2 points;
-    if (const DetectedFace* face = bestFace(tracker.detect(index, photo, false), o.minScore)) {
+    const std::vector<DetectedFace> faces = tracker.detect(index, photo, false);
+    if (const DetectedFace* face = bestFace(faces, o.minScore)) {
       points = face->points;
       item.source = LandmarkSource::Detected;
       item.score = face->score;
@@ -95,10 +96,10 @@ void trackOne(const ScanFiles& f, int index, LandmarkTracker& tracker, const Sca
       const Point2 c = b.center();
       const Box crop{c.x() - side / 2, c.y() - side / 2, side, side};
       const auto answers = tracker.landmarks(index, photo, {crop});
-      if (answers.size() != 1 || answers[0].size() != static_cast<std::size_t>(ibug::kCount))
+      if (answers.size() != 1 || answers[0].points.size() != static_cast<std::size_t>(ibug::kCount))
         throw DataError("no face detected, and the tracker gave no 68 points on the .lm2 crop",
                         f.png);
-      points = answers[0];
+      points = answers[0].points;
       item.source = LandmarkSource::Lm2Crop;
     }
     writePts(item.pts, points);
