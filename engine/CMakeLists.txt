@@ -12,7 +12,7 @@ persona_add_engine_library(core
   PUBLIC_LIBS Threads::Threads)
 
 persona_add_engine_library(geometry
-  SOURCES src/geometry/procrustes.cpp src/geometry/hausdorff.cpp
+  SOURCES src/geometry/procrustes.cpp src/geometry/hausdorff.cpp src/geometry/raster.cpp
   DEPENDS core)
 
 persona_add_engine_library(scan
@@ -55,7 +55,7 @@ persona_add_engine_library(learn
 
 persona_add_engine_library(synth
   SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
-          src/synth/subject.cpp src/synth/performance.cpp
+          src/synth/subject.cpp src/synth/performance.cpp src/synth/head_mesh.cpp
   DEPENDS prep track
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
@@ -67,6 +67,19 @@ persona_add_engine_library(persona
           src/persona/drive.cpp src/persona/evaluate.cpp
   DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
+# Avatars: a triangle mesh bound to the control mask, deformed by masks (radial basis
+# functions), rendered through the one software renderer (persona/geometry/raster.h); the
+# default avatar is made from the generator's parametric face (synth); the preview video of
+# a drive (persona) is drawn here.
+persona_add_engine_library(avatar
+  SOURCES src/avatar/avatar.cpp src/avatar/deformer.cpp src/avatar/render.cpp
+          src/avatar/default_avatar.cpp src/avatar/preview.cpp
+  DEPENDS persona
+  PRIVATE_LIBS OpenMeshCore nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
+target_compile_definitions(persona_avatar PRIVATE
+  PERSONA_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
+  PERSONA_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}")
 
 # Point-cloud export through PCL's writers (pcl_io: its VTK libraries come in at link time
 # only, none of their headers).

@@ -43,6 +43,11 @@ install(FILES ${PROJECT_SOURCE_DIR}/resources/masks/README.md
               ${PROJECT_SOURCE_DIR}/resources/masks/standard_mask.json
               ${PROJECT_SOURCE_DIR}/resources/masks/mean_face_ibug68.txt
         DESTINATION ${PERSONA_INSTALL_DATADIR}/masks)
+# The default avatar, found by the engine at <prefix>/share/persona/avatars/.
+install(FILES ${PROJECT_SOURCE_DIR}/resources/avatars/README.md
+              ${PROJECT_SOURCE_DIR}/resources/avatars/default.ply
+              ${PROJECT_SOURCE_DIR}/resources/avatars/default.binding.json
+        DESTINATION ${PERSONA_INSTALL_DATADIR}/avatars)
 
 if(TARGET persona-studio)
   install(FILES ${PROJECT_SOURCE_DIR}/resources/persona-studio.desktop

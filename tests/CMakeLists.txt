@@ -94,3 +94,8 @@ add_dependencies(test_cli_persona persona)
 persona_add_test(test_cli_persona_synth SOURCES cli/test_cli_persona_synth.cpp
   LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
 add_dependencies(test_cli_persona_synth persona)
+# Issue 10: avatars (deformation, rendering, bad meshes and bindings).
+persona_add_test(test_avatar SOURCES engine/test_avatar.cpp LIBS persona_avatar LABELS engine)
+persona_add_test(test_cli_preview SOURCES cli/test_cli_preview.cpp
+  LIBS persona_learn persona_prep LABELS cli TIMEOUT 900)
+add_dependencies(test_cli_preview persona)

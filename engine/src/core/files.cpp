@@ -4,12 +4,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <map>
 
 #include "persona/core/error.h"
+#include "persona/core/paths.h"
 
 namespace persona {
 namespace detail {
@@ -138,6 +140,15 @@ std::string_view resource(const std::string& name) {
   auto it = table.find(name);
   if (it == table.end()) throw InvalidArgument("no such built-in resource", name);
   return it->second;
+}
+
+bool isWithinDirectory(const std::filesystem::path& path, const std::filesystem::path& dir) {
+  std::error_code ec;
+  const auto p = std::filesystem::weakly_canonical(path, ec);
+  if (ec) return false;
+  const auto d = std::filesystem::weakly_canonical(dir, ec);
+  if (ec || d.empty()) return false;
+  return std::mismatch(d.begin(), d.end(), p.begin(), p.end()).first == d.end();
 }
 
 }  // namespace persona

@@ -1,6 +1,7 @@
 #include "persona/persona/drive.h"
 
 #include <algorithm>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "core/json_fields.h"
@@ -60,6 +61,7 @@ DriveResult drive(const FrameClassifier& classifier, const Persona& persona, con
                  o.personaPath.empty() ? std::string("the Persona") : o.personaPath);
   const FaceTrack& face = detail::selectFace(userTrack, o.face, o.trackPath);
   r.personaPath = o.personaPath;
+  r.personaIdentity = personaIdentity(persona);
   r.trackPath = o.trackPath;
   r.video = userTrack.video.path;
   r.face = face.id;
@@ -271,7 +273,8 @@ std::string serializeKeyframes(const DriveResult& r) {
                          {"face", c.source.face},
                          {"frame", c.source.frame},
                          {"time", c.source.time}}},
-                       {"mask", detail::pointsJson(c.mask)}});
+                       {"mask", detail::pointsJson(c.mask)},
+                       {"user_mask", detail::pointsJson(c.userMask)}});
     }
     keys.push_back({{"frame", f.index}, {"time", f.time}, {"components", comps}});
   }
@@ -279,7 +282,7 @@ std::string serializeKeyframes(const DriveResult& r) {
   j["format"] = kFormat;
   j["version"] = kVersion;
   j["model"] = {{"identity", r.modelIdentity}};
-  j["persona"] = {{"path", r.personaPath}};
+  j["persona"] = {{"path", r.personaPath}, {"identity", r.personaIdentity}};
   j["user"] = {{"track", r.trackPath},
                {"video", r.video},
                {"face", r.face},
@@ -307,10 +310,123 @@ KeyframesSummary readKeyframesSummary(const std::filesystem::path& path) {
   s.version = r.formatVersion(j, kFormat, kVersion, "keyframes");
   s.modelIdentity = r.string(r.at(r.at(j, "model", ""), "identity", "model."), "model.identity");
   s.frames = r.integer(r.at(r.at(j, "user", ""), "frames", "user."), "user.frames");
+  s.trackPath = r.string(r.at(r.at(j, "user", ""), "track", "user."), "user.track");
   const json& k = r.at(j, "keyframes", "");
   if (!k.is_array()) r.fail("keyframes", "not a list");
   s.keyframes = static_cast<int>(k.size());
   return s;
+}
+
+DriveResult readKeyframes(const std::filesystem::path& path, const Track& userTrack) {
+  const std::string file = path.string();
+  return detail::guardJson(file, [&] {
+    const json j = detail::parseJson(readTextFile(path), file,
+                                     "not a keyframes file (corrupt or truncated JSON)");
+    const detail::JsonFields r{file};
+    r.formatVersion(j, kFormat, kVersion, "keyframes");
+    DriveResult d;
+    d.modelIdentity = r.string(r.at(r.at(j, "model", ""), "identity", "model."), "model.identity");
+    const json& p = r.at(j, "persona", "");
+    d.personaPath = r.string(r.at(p, "path", "persona."), "persona.path");
+    if (p.contains("identity")) d.personaIdentity = r.string(p["identity"], "persona.identity");
+    const json& u = r.at(j, "user", "");
+    d.trackPath = r.string(r.at(u, "track", "user."), "user.track");
+    d.video = r.string(r.at(u, "video", "user."), "user.video");
+    d.face = r.integer(r.at(u, "face", "user."), "user.face");
+    const int frames = r.integer(r.at(u, "frames", "user."), "user.frames", 0);
+    d.match = matchFromString(r.string(r.at(j, "match", ""), "match"));
+    const json& comps = r.at(j, "components", "");
+    if (!comps.is_array()) r.fail("components", "not a list");
+    for (std::size_t k = 0; k < comps.size(); ++k) {
+      d.components.push_back(r.string(comps[k], "components[" + std::to_string(k) + "]"));
+      if (!findComponent(d.components.back()))
+        r.fail("components[" + std::to_string(k) + "]", "not a facial component");
+    }
+    const json& nj = r.at(j, "neutral", "");
+    d.neutral.rule = r.string(r.at(nj, "rule", "neutral."), "neutral.rule");
+    const FaceTrack* face = nullptr;
+    for (const auto& f : userTrack.faces)
+      if (f.id == d.face) face = &f;
+    if (!face)
+      throw FormatError("the user's track has no face " + std::to_string(d.face) +
+                            " (the keyframes were driven from another track?)",
+                        file, -1, "user.face");
+    if (static_cast<int>(face->frames.size()) != frames)
+      throw FormatError("the keyframes cover " + std::to_string(frames) +
+                            " frames, the user's track has " + std::to_string(face->frames.size()) +
+                            " (the keyframes were driven from another track?)",
+                        file, -1, "user.frames");
+    std::map<int, std::size_t> at;
+    for (const auto& tf : face->frames) {
+      DrivenFrame f;
+      f.index = tf.index;
+      f.time = tf.time;
+      f.tracked = tf.success;
+      f.components.resize(d.components.size());
+      for (std::size_t k = 0; k < d.components.size(); ++k)
+        f.components[k].component = d.components[k];
+      at[f.index] = d.frames.size();
+      d.frames.push_back(std::move(f));
+    }
+    const int nv = MaskTopology::standard().vertexCount();
+    const json& keys = r.at(j, "keyframes", "");
+    if (!keys.is_array()) r.fail("keyframes", "not a list");
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const std::string kf = "keyframes[" + std::to_string(i) + "]";
+      const int index = r.integer(r.at(keys[i], "frame", kf + "."), kf + ".frame", 0);
+      const auto it = at.find(index);
+      if (it == at.end() || !d.frames[it->second].tracked)
+        r.fail(kf + ".frame",
+               "frame " + std::to_string(index) + " is not a tracked frame of the user's track");
+      DrivenFrame& f = d.frames[it->second];
+      const json& cs = r.at(keys[i], "components", kf + ".");
+      if (!cs.is_array()) r.fail(kf + ".components", "not a list");
+      for (std::size_t c = 0; c < cs.size(); ++c) {
+        const std::string cf = kf + ".components[" + std::to_string(c) + "]";
+        const std::string name = r.string(r.at(cs[c], "component", cf + "."), cf + ".component");
+        const auto pos = std::find(d.components.begin(), d.components.end(), name);
+        if (pos == d.components.end()) r.fail(cf + ".component", "not one of \"components\"");
+        DrivenComponent& dc = f.components[static_cast<std::size_t>(pos - d.components.begin())];
+        dc.label = r.string(r.at(cs[c], "class", cf + "."), cf + ".class");
+        const std::string kind = r.string(r.at(cs[c], "kind", cf + "."), cf + ".kind");
+        dc.kind = kind == "composite" ? Interpretation::Kind::Composite
+                                      : (kind == "simple" ? Interpretation::Kind::Simple
+                                                          : Interpretation::Kind::Unknown);
+        dc.score = r.number(r.at(cs[c], "score", cf + "."), cf + ".score");
+        dc.matchedClass = r.string(r.at(cs[c], "matched_class", cf + "."), cf + ".matched_class");
+        dc.maskIndex = r.integer(r.at(cs[c], "mask_index", cf + "."), cf + ".mask_index", 0);
+        dc.distance = r.number(r.at(cs[c], "distance", cf + "."), cf + ".distance");
+        const json& src = r.at(cs[c], "source", cf + ".");
+        dc.source.video = r.string(r.at(src, "video", cf + ".source."), cf + ".source.video");
+        dc.source.face = r.integer(r.at(src, "face", cf + ".source."), cf + ".source.face");
+        dc.source.frame = r.integer(r.at(src, "frame", cf + ".source."), cf + ".source.frame", 0);
+        dc.source.time = r.number(r.at(src, "time", cf + ".source."), cf + ".source.time");
+        dc.mask = r.pointList<3, Points3>(r.at(cs[c], "mask", cf + "."), cf + ".mask",
+                                          static_cast<std::size_t>(nv), "vertices");
+        if (cs[c].contains("user_mask") && !cs[c]["user_mask"].empty())
+          dc.userMask = r.pointList<3, Points3>(cs[c]["user_mask"], cf + ".user_mask",
+                                                static_cast<std::size_t>(nv), "vertices");
+      }
+    }
+    return d;
+  });
+}
+
+void checkKeyframesPersona(const DriveResult& k, const Persona& p, const std::string& keyframesFile,
+                           const std::string& personaFile) {
+  const std::string id = personaIdentity(p);
+  if (k.personaIdentity.empty())
+    throw FormatError(
+        "records no Persona identity (written before keyframes did): drive again "
+        "to show it against " +
+            personaFile,
+        keyframesFile, -1, "persona.identity");
+  if (k.personaIdentity != id)
+    throw FormatError("driven from another Persona (" + k.personaIdentity + ", " +
+                          (k.personaPath.empty() ? std::string("?") : k.personaPath) + "), not " +
+                          personaFile + " (" + id + ")",
+                      keyframesFile, -1, "persona.identity");
+  checkSameModel(p, k.modelIdentity, keyframesFile);
 }
 
 std::string denseCsv(const DriveResult& r, const std::vector<DenseFrame>& dense) {

@@ -1,11 +1,13 @@
 #include "persona/persona/persona.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "persona/core/text.h"
 #include "persona/learn/components.h"
 #include "persona/mask/mask_topology.h"
 
@@ -185,6 +187,13 @@ Persona parsePersona(const std::string& text, const std::string& file) {
     p.components.push_back(std::move(c));
   }
   return p;
+}
+
+std::string personaIdentity(const Persona& p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
+                static_cast<unsigned long long>(text::fnv1a64(serializePersona(p))));
+  return buf;
 }
 
 Persona readPersona(const std::filesystem::path& path) {

@@ -216,11 +216,16 @@ double FaceRig::lowerFace(double x, double y) const {
   return 1.0 - smoothstep(seam - tau, seam + tau, y);
 }
 
-bool FaceRig::onHead(double x, double y) const {
+double FaceRig::headRadius2(double x, double y) const {
   const double s = id_.scale;
   const double ax = 84.0 * s * id_.jawWidth, by = 125.0 * s, yc = 10.0 * s;
   const double rx = x / ax, ry = (y - yc) / by;
-  if (rx * rx + ry * ry >= 0.999) return false;
+  return rx * rx + ry * ry;
+}
+
+bool FaceRig::onHead(double x, double y) const {
+  const double s = id_.scale;
+  if (headRadius2(x, y) >= 0.999) return false;
   if (y < -125.0 * s) return false;
   // Below the jaw only the neck remains.
   if (std::abs(x) < jaw_.back().x()) {
@@ -240,9 +245,7 @@ bool FaceRig::onHead(double x, double y) const {
 
 double FaceRig::neutralZ(double x, double y) const {
   const double s = id_.scale;
-  const double ax = 84.0 * s * id_.jawWidth, by = 125.0 * s, yc = 10.0 * s;
-  const double rx = x / ax, ry = (y - yc) / by;
-  const double r2 = std::min(0.999, rx * rx + ry * ry);
+  const double r2 = std::min(0.999, headRadius2(x, y));
   double z = id_.depth * std::pow(1.0 - std::pow(r2, 1.2), 1.0 / 2.4);
   // Nose ridge: from the bridge to the tip, then down steeply to the base.
   const double P = id_.noseProtrusion * s;

@@ -74,6 +74,8 @@ class FaceRig {
   // Neutral surface height (scan frame; nose tip ≈ 0) and whether (x, y) is on the head.
   double neutralZ(double x, double y) const;
   bool onHead(double x, double y) const;
+  // (x, y) on the head's outline ellipse: 0 at its centre, 1 on the outline.
+  double headRadius2(double x, double y) const;
   // Displacement at canonical (x, y) for AU a at intensity 1 on the given side.
   Eigen::Vector3d field(AU a, int side, double x, double y) const;
   Eigen::Vector3d displacement(const Activation& act, double x, double y) const;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "persona/geometry/raster.h"
+
 namespace persona::synth {
 
 namespace {
@@ -16,32 +18,7 @@ struct Vertex {
   float eye;
 };
 
-template <typename Fn>
-void rasterTriangle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                    int width, int height, Fn&& fn) {
-  const double minX = std::max(0.0, std::ceil(std::min({a.x(), b.x(), c.x()}) - 0.5));
-  const double maxX = std::min(width - 1.0, std::floor(std::max({a.x(), b.x(), c.x()}) - 0.5));
-  const double minY = std::max(0.0, std::ceil(std::min({a.y(), b.y(), c.y()}) - 0.5));
-  const double maxY = std::min(height - 1.0, std::floor(std::max({a.y(), b.y(), c.y()}) - 0.5));
-  if (minX > maxX || minY > maxY) return;
-  const double area = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-  if (std::abs(area) < 1e-12) return;
-  for (int py = static_cast<int>(minY); py <= static_cast<int>(maxY); ++py)
-    for (int px = static_cast<int>(minX); px <= static_cast<int>(maxX); ++px) {
-      const double qx = px + 0.5, qy = py + 0.5;
-      const double w0 = ((b.x() - qx) * (c.y() - qy) - (c.x() - qx) * (b.y() - qy)) / area;
-      const double w1 = ((c.x() - qx) * (a.y() - qy) - (a.x() - qx) * (c.y() - qy)) / area;
-      const double w2 = 1.0 - w0 - w1;
-      if (w0 < -1e-9 || w1 < -1e-9 || w2 < -1e-9) continue;
-      fn(px, py, w0, w1, w2);
-    }
-}
 }  // namespace
-
-Eigen::Vector2d SubjectModel::Camera::project(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d q = rotation * p;
-  return principal + pixelsPerMm * flipImageY(q.head<2>());
-}
 
 SubjectModel::SubjectModel(const Identity& identity) : rig_(identity) {
   nx_ = static_cast<int>(std::round(192.0 / step_)) + 1;
@@ -146,21 +123,7 @@ void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& came
   std::vector<float>& cellEye = scratch.cellEye;
   cellEye.assign(cells, 0.0f);
 
-  image.width = settings.imageWidth;
-  image.height = settings.imageHeight;
-  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
-  std::vector<double>& ibuf = scratch.ibuf;
-  ibuf.assign(static_cast<std::size_t>(image.width) * image.height,
-              -std::numeric_limits<double>::infinity());
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      std::uint8_t* px = image.pixel(x, y);
-      const double t = static_cast<double>(y) / image.height;
-      px[0] = static_cast<std::uint8_t>(70 + 30 * t);
-      px[1] = static_cast<std::uint8_t>(80 + 30 * t);
-      px[2] = static_cast<std::uint8_t>(95 + 25 * t);
-    }
-  const Eigen::Vector3d light = Eigen::Vector3d(-0.35, 0.45, 1.0).normalized();
+  RasterTarget photo(image, scratch.ibuf, settings.imageWidth, settings.imageHeight);
   const Eigen::Vector3f cavity(0.22f, 0.07f, 0.08f);
 
   auto drawTriangle = [&](std::size_t ka, std::size_t kb, std::size_t kc, bool seamQuad) {
@@ -191,27 +154,10 @@ void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& came
                      });
     }
     // Photo.
-    const Eigen::Vector3d camN = camera.rotation * nrm / len;
-    if (camN.z() <= 0.0) return;
-    const double shade = 0.35 + 0.65 * std::max(0.0, camN.dot(light));
-    const Eigen::Vector2d a = camera.project(A.p), b = camera.project(B.p), c = camera.project(C.p);
-    const double za = (camera.rotation * A.p).z(), zb = (camera.rotation * B.p).z(),
-                 zc = (camera.rotation * C.p).z();
-    rasterTriangle(
-        a, b, c, image.width, image.height, [&](int x, int y, double w0, double w1, double w2) {
-          const std::size_t k = static_cast<std::size_t>(y) * image.width + x;
-          const double z = w0 * za + w1 * zb + w2 * zc;
-          if (z <= ibuf[k]) return;
-          ibuf[k] = z;
-          Eigen::Vector3f col =
-              open ? cavity
-                   : (static_cast<float>(w0) * A.color + static_cast<float>(w1) * B.color +
-                      static_cast<float>(w2) * C.color);
-          col *= static_cast<float>(shade);
-          std::uint8_t* px = image.pixel(x, y);
-          for (int ch = 0; ch < 3; ++ch)
-            px[ch] = static_cast<std::uint8_t>(std::clamp(col[ch] * 255.0f, 0.0f, 255.0f));
-        });
+    if (open)
+      photo.drawTriangle(camera, A.p, B.p, C.p, cavity, cavity, cavity);
+    else
+      photo.drawTriangle(camera, A.p, B.p, C.p, A.color, B.color, C.color);
   };
   for (int j = 0; j + 1 < ny_; ++j)
     for (int i = 0; i + 1 < nx_; ++i) {

@@ -4,6 +4,7 @@
 
 #include "face_rig.h"
 #include "persona/core/image.h"
+#include "persona/geometry/raster.h"
 #include "persona/scan/bosphorus.h"
 
 namespace persona::synth {
@@ -20,12 +21,7 @@ class SubjectModel {
   explicit SubjectModel(const Identity& identity);
   const FaceRig& rig() const { return rig_; }
 
-  struct Camera {
-    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-    double pixelsPerMm = 2.6;
-    Eigen::Vector2d principal{240, 290};
-    Eigen::Vector2d project(const Eigen::Vector3d& p) const;
-  };
+  using Camera = OrthoCamera;
   struct Pose {
     Eigen::Matrix3d head = Eigen::Matrix3d::Identity();  // rigid head rotation (YR scans)
     Eigen::Vector3d pivot = Eigen::Vector3d::Zero();     // ...about this point

@@ -62,6 +62,7 @@ struct DrivenFrame {
 
 struct DriveResult {
   std::string modelIdentity, personaPath, trackPath, video;
+  std::string personaIdentity;  // personaIdentity() of the Persona driven
   int face = 0;
   DriveOptions::Match match = DriveOptions::Match::Retargeted;
   std::vector<std::string> components;  // the model's components, in order
@@ -105,8 +106,19 @@ struct KeyframesSummary {
   int version = 0;
   int frames = 0, keyframes = 0;
   std::string modelIdentity;
+  std::string trackPath;  // the user's track it was driven from
 };
 KeyframesSummary readKeyframesSummary(const std::filesystem::path& path);
+// A keyframes file read back in full, with the frames of the user's face in `userTrack` (the
+// track it was driven from: the file lists keyframes only): every frame of that face, tracked
+// as the track says, the keyframes' matched components (mask, K_U, source) filled in.
+// FormatError / VersionError naming the file and field; FormatError when the track's face
+// does not have the file's frame count or lacks a keyframe's frame.
+DriveResult readKeyframes(const std::filesystem::path& path, const Track& userTrack);
+// persona::Error (one line, naming both files) unless the keyframes were driven from this
+// Persona: the same Persona identity (and model identity).
+void checkKeyframesPersona(const DriveResult& keyframes, const Persona& persona,
+                           const std::string& keyframesFile, const std::string& personaFile);
 
 // CSV, one row per frame of the dense output: frame, time, then per component its class,
 // score and whether the frame is a keyframe of it, then x, y, z of the face's 95 vertices.

@@ -85,6 +85,10 @@ Persona parsePersona(const std::string& text, const std::string& fileNameForErro
 Persona readPersona(const std::filesystem::path& path);
 void writePersona(const std::filesystem::path& path, const Persona& p);  // atomic
 
+// "fnv1a64:<16 hex digits>" of the Persona's serialized text: recorded in the keyframes
+// driven from it, so that keyframes cannot be shown against another Persona.
+std::string personaIdentity(const Persona& p);
+
 // persona::Error (one line) naming both identities when the Persona was built with another model.
 void checkSameModel(const Persona& p, const std::string& modelIdentity,
                     const std::string& personaFile);

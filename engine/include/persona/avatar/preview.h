@@ -1,0 +1,48 @@
+#pragma once
+// The side-by-side preview of a drive (`persona preview`): per user frame the user's video
+// frame with landmarks and per-component classes, the actor's source frame the Persona
+// chose (with its class), the avatar deformed by the dense per-frame mask, optionally the
+// avatar driven by the user's own mask K_U, and a timeline strip of classes and gaps.
+#include <filesystem>
+#include <vector>
+
+#include "persona/avatar/default_avatar.h"
+#include "persona/core/progress.h"
+#include "persona/persona/drive.h"
+#include "persona/persona/persona.h"
+#include "persona/track/track.h"
+
+namespace persona::avatar {
+
+struct PreviewOptions {
+  bool avatarOnly = false;       // only the avatar pane(s) and the timeline
+  bool compareUserMask = false;  // also the avatar driven by K_U, beside the Persona's
+  int paneHeight = 320;          // every pane is scaled to this height (px)
+  int blend = 0;                 // densify()'s blend window
+  std::vector<int> frames;       // user frame indices to draw; empty: all
+  void check() const;            // InvalidArgument naming the member
+};
+
+struct PreviewInputs {
+  const Persona* persona = nullptr;
+  const DriveResult* keyframes = nullptr;  // readKeyframes(), checked against the Persona
+  const Track* userTrack = nullptr;
+  std::filesystem::path userVideo;
+  std::filesystem::path actorVideo;  // empty: the video named in the Persona
+  const BoundAvatar* avatar = nullptr;
+};
+
+struct PreviewSummary {
+  int frames = 0;  // frames written
+  int width = 0, height = 0;
+  bool cancelled = false;  // stopped by the progress: the frames so far are kept
+  double seconds = 0.0;
+};
+
+// Writes to a video file (by extension, as `overlay`: .avi, .mp4, .mov, .mkv; atomic) or to
+// a folder of frame_NNNNNN.png. IoError naming the file for an unreadable video, before
+// anything is written.
+PreviewSummary writePreview(const PreviewInputs& in, const std::filesystem::path& out,
+                            const PreviewOptions& options = {}, const Progress& progress = {});
+
+}  // namespace persona::avatar

@@ -1,0 +1,225 @@
+// persona preview, avatar-make / avatar-bind / avatar-render on the command line. A Persona
+// built from one synthetic performance (rendered to video) is driven by another; the preview
+// frames are written to build/tests/preview/ for a person to look at and compared with a
+// committed baseline. Bad input: keyframes of another Persona, an unreadable user video.
+#include <QtTest>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "persona/core/files.h"
+#include "persona/core/image.h"
+#include "persona/learn/synthetic.h"
+#include "persona/prep/work_folder.h"
+#include "support/test_support.h"
+
+using namespace persona;
+namespace fs = std::filesystem;
+using persona::test::q;
+using persona::test::runCli;
+
+namespace {
+const fs::path kOut = fs::path(PERSONA_BINARY_DIR) / "tests" / "preview";
+const fs::path kBaseline = fs::path(PERSONA_TEST_DATA) / "preview" / "baseline_000040.png";
+
+// Mean and spread of a rectangle's grey values.
+void stats(const RgbImage& im, int x0, int y0, int w, int h, double& mean, double& sd) {
+  double s = 0, s2 = 0;
+  for (int y = y0; y < y0 + h; ++y)
+    for (int x = x0; x < x0 + w; ++x) {
+      const auto* p = im.pixel(x, y);
+      const double g = (p[0] + p[1] + p[2]) / 3.0;
+      s += g;
+      s2 += g * g;
+    }
+  const double n = double(w) * h;
+  mean = s / n;
+  sd = std::sqrt(std::max(0.0, s2 / n - mean * mean));
+}
+
+RgbImage crop(const RgbImage& im, int x0, int y0, int w, int h) {
+  RgbImage out;
+  out.width = w;
+  out.height = h;
+  out.rgb.resize(std::size_t(w) * h * 3);
+  for (int y = 0; y < h; ++y)
+    std::copy_n(im.pixel(x0, y0 + y), std::size_t(w) * 3, out.rgb.data() + std::size_t(y) * w * 3);
+  return out;
+}
+
+// Near-white pixels (label text) in the top band of a pane.
+int whiteInBand(const RgbImage& im, int x0, int w) {
+  int n = 0;
+  for (int y = 4; y < 20; ++y)
+    for (int x = x0; x < x0 + w; ++x) {
+      const auto* p = im.pixel(x, y);
+      n += p[0] > 230 && p[1] > 230 && p[2] > 230;
+    }
+  return n;
+}
+}  // namespace
+
+class TestCliPreview : public QObject {
+  Q_OBJECT
+  persona::test::TempDir tmp_;
+  fs::path model_, persona_, keyframes_;
+
+  fs::path p(const std::string& name) const { return tmp_.path / name; }
+
+  void perform(int subject, const std::string& stem) {
+    const auto r = runCli({"synth-performance", "--subject", QString::number(subject), "--script",
+                           q(p("script.json")), "--out-track", q(p(stem + ".track.json")),
+                           "--video", q(p(stem + ".avi")), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  }
+
+ private slots:
+  void initTestCase() {
+    SyntheticLandmarkOptions so;
+    so.subjects = 10;
+    so.magnitude = 1.5;
+    so.fullMask = true;
+    const WorkFolder work(p("work"));
+    for (const auto& s : syntheticLandmarkResults(so)) {
+      ensureDirectory(work.scanFile(s.id).parent_path());
+      writeScanResult(work.scanFile(s.id), s);
+    }
+    model_ = p("model.json");
+    auto r = runCli({"train", "--work", q(p("work")), "--out", q(model_), "--restarts", "1",
+                     "--max-epochs", "200", "--seed", "3", "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    writeFileAtomic(
+        p("script.json"),
+        R"({"fps": 10, "events": [)"
+        R"({"class": "LFAU_12", "onset": 1.0, "apex": 1.3, "offset": 1.8, "end": 2.0},)"
+        R"({"class": "LFAU_27", "onset": 2.2, "apex": 2.6, "offset": 3.0, "end": 3.3},)"
+        R"({"class": "E_SURPRISE", "onset": 3.5, "apex": 3.8, "offset": 4.2, "end": 4.5}]})");
+    perform(3, "actor");
+    perform(6, "user");
+    persona_ = p("actor.persona.json");
+    r = runCli({"build", "--model", q(model_), "--track", q(p("actor.track.json")), "--out",
+                q(persona_), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    keyframes_ = p("user.keyframes.json");
+    r = runCli({"drive", "--model", q(model_), "--persona", q(persona_), "--track",
+                q(p("user.track.json")), "--out", q(keyframes_), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  }
+
+  void help() {
+    const auto r = runCli({"preview", "--help"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(r.out.contains("--compare-user-mask") && r.out.contains("--avatar-only"));
+  }
+
+  void previewFramesForAPerson() {
+    fs::remove_all(kOut);
+    const auto r = runCli({"preview", "--persona", q(persona_), "--keyframes", q(keyframes_),
+                           "--user-video", q(p("user.avi")), "--out", q(kOut), "--frames", "40-40",
+                           "--height", "240", "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const auto j = nlohmann::json::parse(r.out.toStdString());
+    QCOMPARE(j["frames_written"].get<int>(), 1);
+    QVERIFY(j["keyframes"].get<int>() > 0);
+    const RgbImage im = readImage(kOut / "frame_000040.png");
+    QCOMPARE(im.width, j["width"].get<int>());
+    // Panes: user and actor videos are 480 × 600 (→ 192 × 240), the avatar 240 × 240.
+    const int paneW = 192, avatarX = 2 * paneW;
+    const struct {
+      const char* name;
+      int x, w;
+    } panes[] = {{"user", 0, paneW}, {"actor", paneW, paneW}, {"avatar", avatarX, 240}};
+    for (const auto& pane : panes) {
+      double mean = 0, sd = 0;
+      stats(im, pane.x, 24, pane.w, 200, mean, sd);
+      QVERIFY2(sd > 12.0, qPrintable(QString("%1 pane is blank (sd %2)").arg(pane.name).arg(sd)));
+      QVERIFY2(whiteInBand(im, pane.x, pane.w) > 20,
+               qPrintable(QString("%1 pane has no label").arg(pane.name)));
+      writePng(kOut / (std::string(pane.name) + "_000040.png"), crop(im, pane.x, 0, pane.w, 240));
+    }
+    // The same as the committed baseline, at a tolerance (video decoding, float rounding).
+    QVERIFY2(fs::exists(kBaseline), "baseline missing: copy build/tests/preview/frame_000040.png");
+    const RgbImage base = readImage(kBaseline);
+    QCOMPARE(base.width, im.width);
+    QCOMPARE(base.height, im.height);
+    double diff = 0;
+    int far = 0;
+    for (std::size_t i = 0; i < im.rgb.size(); ++i) {
+      const int d = std::abs(int(im.rgb[i]) - int(base.rgb[i]));
+      diff += d;
+      far += d > 60;
+    }
+    diff /= double(im.rgb.size());
+    QVERIFY2(diff < 6.0 && far < int(im.rgb.size() / 50),
+             qPrintable(
+                 QString("mean difference %1, %2 values off by more than 60").arg(diff).arg(far)));
+  }
+
+  void videoAvatarOnlyAndCompare() {
+    auto r = runCli({"preview", "--persona", q(persona_), "--keyframes", q(keyframes_),
+                     "--user-video", q(p("user.avi")), "--out", q(p("prev.mp4")), "--frames",
+                     "30-34", "--height", "128", "--compare-user-mask", "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    auto j = nlohmann::json::parse(r.out.toStdString());
+    QCOMPARE(j["frames_written"].get<int>(), 5);
+    QCOMPARE(j["width"].get<int>(), 2 * 102 + 2 * 128);
+    QVERIFY(fs::file_size(p("prev.mp4")) > 1000);
+    r = runCli({"preview", "--persona", q(persona_), "--keyframes", q(keyframes_), "--user-video",
+                q(p("user.avi")), "--out", q(p("only")), "--frames", "30-31", "--height", "128",
+                "--avatar-only", "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    j = nlohmann::json::parse(r.out.toStdString());
+    QCOMPARE(j["width"].get<int>(), 128);
+    QVERIFY(fs::exists(p("only") / "frame_000031.png"));
+  }
+
+  void keyframesOfAnotherPersona() {
+    const fs::path other = p("other.persona.json");
+    auto r = runCli({"build", "--model", q(model_), "--track", q(p("user.track.json")), "--out",
+                     q(other), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"preview", "--persona", q(other), "--keyframes", q(keyframes_), "--user-video",
+                q(p("user.avi")), "--out", q(p("bad.mp4"))});
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("driven from another Persona") && r.err.contains("other.persona.json"),
+             qPrintable(r.err));
+    QCOMPARE(r.err.trimmed().count('\n'), 0);
+    QVERIFY(!fs::exists(p("bad.mp4")));
+  }
+
+  void unreadableUserVideo() {
+    writeFileAtomic(p("broken.avi"), "not a video at all");
+    auto r = runCli({"preview", "--persona", q(persona_), "--keyframes", q(keyframes_),
+                     "--user-video", q(p("broken.avi")), "--out", q(p("bad2.mp4"))});
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("broken.avi"), qPrintable(r.err));
+    QCOMPARE(r.err.trimmed().count('\n'), 0);
+    QVERIFY(!fs::exists(p("bad2.mp4")));
+    for (const auto& e : fs::directory_iterator(tmp_.path))
+      QVERIFY2(e.path().filename().string().find("bad2") == std::string::npos,
+               qPrintable(QString::fromStdString(e.path().string())));
+  }
+
+  void avatarCommands() {
+    auto r =
+        runCli({"avatar-make", "--out", q(p("av")), "--name", "coarse", "--step", "3", "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY(fs::exists(p("av/coarse.ply")) && fs::exists(p("av/coarse.binding.json")));
+    r = runCli({"avatar-render", "--avatar", q(p("av/coarse.ply")), "--out", q(p("av/rest.png")),
+                "--size", "128", "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QCOMPARE(readImage(p("av/rest.png")).width, 128);
+    // A quad mesh: exit 3, one line naming the file, no binding written.
+    writeFileAtomic(p("quad.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+    writeFileAtomic(p("picks.json"),
+                    R"({"format": "persona-avatar-points", "version": 1, "points": {}})");
+    r = runCli({"avatar-bind", "--mesh", q(p("quad.obj")), "--points", q(p("picks.json")), "--out",
+                q(p("quad.binding.json"))});
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("quad.obj") && r.err.contains("not a triangle mesh"),
+             qPrintable(r.err));
+    QVERIFY(!fs::exists(p("quad.binding.json")));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCliPreview)
+#include "test_cli_preview.moc"
