@@ -3,7 +3,7 @@
 // to a PNG without a display.
 #include <nlohmann/json.hpp>
 
-#include "commands.h"
+#include "commands_avatar.h"
 #include "persona/avatar/default_avatar.h"
 #include "persona/avatar/render.h"
 #include "persona/core/error.h"

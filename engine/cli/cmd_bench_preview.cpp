@@ -3,7 +3,7 @@
 #include <chrono>
 #include <filesystem>
 
-#include "commands.h"
+#include "commands_avatar.h"
 #include "persona/avatar/preview.h"
 #include "persona/avatar/render.h"
 #include "persona/core/error.h"

@@ -1,5 +1,5 @@
 // persona preview: the side-by-side video of a drive (user, actor, avatar, timeline).
-#include "commands.h"
+#include "commands_avatar.h"
 #include "persona/avatar/preview.h"
 #include "persona/core/error.h"
 #include "persona/core/text.h"

@@ -23,9 +23,6 @@ void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& co
 void registerSynthPerformance(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBenchPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
-void registerAvatar(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
-void registerPreview(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
-void registerBenchPreview(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -34,8 +31,7 @@ inline std::vector<Registrar> allCommands() {
       &registerTrack,        &registerImport,       &registerTrackInfo,
       &registerOverlay,      &registerBenchTrack,   &registerTrain,
       &registerClassify,     &registerBenchTrain,   &registerSynthPerformance,
-      &registerPersona,      &registerBenchPersona, &registerAvatar,
-      &registerPreview,      &registerBenchPreview,
+      &registerPersona,      &registerBenchPersona,
   };
 }
 

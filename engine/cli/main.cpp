@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "commands_avatar.h"
 #include "common.h"
 #include "persona/core/error.h"
 #include "persona/core/version.h"
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   std::vector<std::unique_ptr<Command>> commands;
   for (Registrar r : allCommands()) r(app, commands);
+  for (Registrar r : avatarCommands()) r(app, commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -61,7 +61,9 @@ class TestAvatar : public QObject {
 
   void mouthCornerMovesNeighboursSmoothlyAndNotTheBack() {
     Points3 mask = MaskTopology::standard().neutral();
-    mask[54] += Eigen::Vector3d(4.0, 2.0, 0.0);  // the left mouth corner, outwards and up
+    // The left mouth corner (its outer and inner lip points), outwards and up.
+    mask[54] += Eigen::Vector3d(4.0, 2.0, 0.0);
+    mask[64] += Eigen::Vector3d(4.0, 2.0, 0.0);
     const avatar::Vertices v = deformer_->deform(mask);
     const avatar::Vertices d = v - ba_.avatar.vertices;
     const Points3 c = avatar::controlPositions(ba_.avatar, ba_.binding);

@@ -165,21 +165,32 @@ HeadMesh parametricHead(const HeadMeshOptions& o) {
     const Eigen::Vector3f dark(0.22f, 0.07f, 0.08f);
     const int a = b.add({m.x() - hw, m.y() + 10.0, z}, dark);
     const int c = b.add({m.x() + hw, m.y() + 10.0, z}, dark);
-    const int d = b.add({m.x() - hw, m.y() - 45.0, z}, dark);
-    const int e = b.add({m.x() + hw, m.y() - 45.0, z}, dark);
+    const int d = b.add({m.x() - hw, m.y() - 28.0, z}, dark);
+    const int e = b.add({m.x() + hw, m.y() - 28.0, z}, dark);
     b.t.push_back({a, d, c});
     b.t.push_back({c, d, e});
   }
-  h.rigid.push_back({rigidFirst, static_cast<int>(b.v.size()) - rigidFirst});
-  h.vertices.resize(static_cast<Eigen::Index>(b.v.size()), 3);
-  h.colours.resize(static_cast<Eigen::Index>(b.v.size()), 3);
+  // Keep only vertices in a triangle (grid points inside the eye openings are in none).
+  std::vector<int> remap(b.v.size(), -1);
+  for (const auto& t : b.t)
+    for (int k : t) remap[static_cast<std::size_t>(k)] = 0;
+  int used = 0, newRigidFirst = 0;
   for (std::size_t i = 0; i < b.v.size(); ++i) {
-    h.vertices.row(static_cast<Eigen::Index>(i)) = b.v[i].transpose();
-    h.colours.row(static_cast<Eigen::Index>(i)) = b.c[i].transpose();
+    if (static_cast<int>(i) == rigidFirst) newRigidFirst = used;
+    if (remap[i] == 0) remap[i] = used++;
+  }
+  h.rigid.push_back({newRigidFirst, used - newRigidFirst});
+  h.vertices.resize(used, 3);
+  h.colours.resize(used, 3);
+  for (std::size_t i = 0; i < b.v.size(); ++i) {
+    if (remap[i] < 0) continue;
+    h.vertices.row(remap[i]) = b.v[i].transpose();
+    h.colours.row(remap[i]) = b.c[i].transpose();
   }
   h.triangles.resize(static_cast<Eigen::Index>(b.t.size()), 3);
   for (std::size_t i = 0; i < b.t.size(); ++i)
-    for (int k = 0; k < 3; ++k) h.triangles(static_cast<Eigen::Index>(i), k) = b.t[i][k];
+    for (int k = 0; k < 3; ++k)
+      h.triangles(static_cast<Eigen::Index>(i), k) = remap[static_cast<std::size_t>(b.t[i][k])];
   return h;
 }
 
