@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -21,8 +22,15 @@ class VideoReader : public FrameReader {
  public:
   explicit VideoReader(const std::filesystem::path& path) : path_(path) {
     requireRegularFile(path);  // a FIFO or device would block or never end
-    if (!capture_.open(path.string(), cv::CAP_ANY) || !capture_.isOpened())
-      throw IoError("cannot open as a video (OpenCV videoio)", path);
+    {
+      // The backends tried in turn log each failure on stderr (GStreamer, image sequence):
+      // the one-line IoError below says it instead.
+      const auto level = cv::utils::logging::getLogLevel();
+      cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+      const bool opened = capture_.open(path.string(), cv::CAP_ANY) && capture_.isOpened();
+      cv::utils::logging::setLogLevel(level);
+      if (!opened) throw IoError("cannot open as a video (OpenCV videoio)", path);
+    }
     info_.path = path.string();
     info_.fps = capture_.get(cv::CAP_PROP_FPS);
     info_.width = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
