@@ -10,6 +10,7 @@
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/core/text.h"
+#include "persona/mask/mask_topology.h"
 #include "persona/track/follow.h"
 #include "persona/track/overlay.h"
 #include "persona/track/video_writer.h"
@@ -77,7 +78,7 @@ PreviewSummary writePreview(const PreviewInputs& in, const std::filesystem::path
     ai = actor->info();
   }
 
-  const std::vector<DenseFrame> dense = densify(kf, *in.persona, o.blend);
+  std::vector<DenseFrame> dense = densify(kf, *in.persona, o.blend);
   std::vector<DenseFrame> denseUser;
   if (o.compareUserMask) {
     DriveResult ku = kf;
@@ -89,6 +90,24 @@ PreviewSummary writePreview(const PreviewInputs& in, const std::filesystem::path
           c.maskIndex = -1;
       }
     denseUser = densify(ku, *in.persona, o.blend);
+  }
+
+  // The avatar follows each face's motion from its own rest, not its shape: the Persona's
+  // masks relative to the actor's neutral, K_U relative to the mean of the user's own dense
+  // masks (the keyframes do not carry the user's neutral mask), each added to K0.
+  const Points3& k0 = MaskTopology::standard().neutral();
+  auto retarget = [&](std::vector<DenseFrame>& frames, const Points3& rest) {
+    for (auto& f : frames)
+      for (std::size_t v = 0; v < f.face.size() && v < rest.size(); ++v)
+        f.face[v] = k0[v] + (f.face[v] - rest[v]);
+  };
+  retarget(dense, in.persona->neutral.mask);
+  if (o.compareUserMask && !denseUser.empty()) {
+    Points3 mean(k0.size(), Point3::Zero());
+    for (const auto& f : denseUser)
+      for (std::size_t v = 0; v < mean.size(); ++v) mean[v] += f.face[v];
+    for (auto& m : mean) m /= static_cast<double>(denseUser.size());
+    retarget(denseUser, mean);
   }
 
   // The actor pane's frame per user frame, from the mouth (else the first component).
