@@ -1,27 +1,10 @@
 #!/usr/bin/env bash
-# One command: install everything, build, and run the main job on built-in default data:
-# generate a synthetic FACS scan database, preprocess it into control masks, train the
-# action-unit classifiers on it, track the landmarks of Debian's Megamind.avi, build the
-# first character's Persona and drive it with the second character's track.
+# One command: install everything, build, and run the main job on built-in default data
+# (`persona demo`, README.md "The main job"): a synthetic FACS scan database, its
+# preprocessing and classifiers, the landmarks of Debian's Megamind.avi, the first
+# character's Persona driven by the second, and a synthetic actor/user pair evaluated.
+# Re-running reuses every stage whose inputs did not change (`persona demo --force` redoes all).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/build.sh
-out=build/demo
-rm -rf "$out"
-./build/bin/persona synth --out "$out/db" --subjects 16 --seed 1
-./build/bin/persona prep --db "$out/db" --out "$out/work"
-./build/bin/persona train --work "$out/work" --out "$out/model.json" --report "$out/report"
-video=/usr/share/doc/opencv-doc/examples/data/Megamind.avi
-./build/bin/persona track "$video" --out "$out/megamind.track.json" --face identity
-./build/bin/persona track-info "$out/megamind.track.json"
-./build/bin/persona overlay "$out/megamind.track.json" --out "$out/overlay" --frames 120-120:1
-# Method stages 2 and 3 on real video: the first character's Persona, driven by the second.
-./build/bin/persona build --model "$out/model.json" --track "$out/megamind.track.json" --face 0 \
-  --out "$out/actor.persona.json"
-./build/bin/persona persona-info "$out/actor.persona.json"
-./build/bin/persona drive --model "$out/model.json" --persona "$out/actor.persona.json" \
-  --track "$out/megamind.track.json" --face 1 --out "$out/user.keyframes.json" \
-  --csv "$out/user.keyframes.csv" --blend 5
-echo "setup: done. In $out: db/ (synthetic scans), work/ (preprocessing, summary.json),"
-echo "  model.json and report/report.html (classifiers), megamind.track.json and overlay/,"
-echo "  actor.persona.json (person 1's Persona) and user.keyframes.json/.csv (person 2 driving it)."
+./build/bin/persona demo --out build/demo
