@@ -105,3 +105,6 @@ persona_add_test(test_avatar SOURCES engine/test_avatar.cpp LIBS persona_avatar 
 persona_add_test(test_cli_preview SOURCES cli/test_cli_preview.cpp
   LIBS persona_learn persona_prep LABELS cli TIMEOUT 900)
 add_dependencies(test_cli_preview persona)
+persona_add_test(test_cli_demo SOURCES cli/test_cli_demo.cpp
+  LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
+add_dependencies(test_cli_demo persona)

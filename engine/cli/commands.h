@@ -24,6 +24,7 @@ void registerSynthPerformance(CLI::App& app, std::vector<std::unique_ptr<Command
 void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBenchPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerLandmarks(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerDemo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -33,6 +34,7 @@ inline std::vector<Registrar> allCommands() {
       &registerOverlay,      &registerBenchTrack,   &registerTrain,
       &registerClassify,     &registerBenchTrain,   &registerSynthPerformance,
       &registerPersona,      &registerBenchPersona, &registerLandmarks,
+      &registerDemo,
   };
 }
 
