@@ -222,6 +222,18 @@ std::vector<Stage> plan(const Options& o, const std::vector<std::string>& childC
                {keyframes, dense},
                deps({"build"}, o.userTrack.empty()),
                driveExt});
+  if (o.userTrack.empty()) {
+    // What the keyframes are for: the default avatar moving, beside the user's video and the
+    // actor frames the Persona chose (the user's frames come from --video).
+    const std::string preview = (d / "preview.mp4").string();
+    s.push_back({"preview",
+                 "the user, the actor frames chosen and the avatar, side by side",
+                 with({"preview", "--persona", persona, "--keyframes", keyframes, "--user-video",
+                       o.video, "--blend", std::to_string(o.blend), "--out", preview}),
+                 {preview},
+                 {"drive"},
+                 {o.video}});
+  }
   // The synthetic pair: two subjects outside the training database perform the same
   // script; the actor's Persona is driven by the user and measured against the actor's truth.
   const fs::path pd = d / "pair";
@@ -390,7 +402,8 @@ int run(Command& c, const Options& o) {
   session.say("  db/ (synthetic scans), work/ (preprocessing), model.json, report/report.html");
   if (o.actorTrack.empty() || o.userTrack.empty())
     session.say("  video.track.json and overlay/ (landmarks of " + o.video + ")");
-  session.say("  actor.persona.json, user.keyframes.json, user.keyframes.csv");
+  session.say("  actor.persona.json, user.keyframes.json, user.keyframes.csv" +
+              std::string(o.userTrack.empty() ? ", preview.mp4 (user | actor | avatar)" : ""));
   session.say("  pair/ (synthetic actor and user), pair/evaluation/evaluation.html");
   session.say("  logs/ (each stage's output), stages/ (what a re-run may reuse)");
   const nlohmann::json h = headline(d, session);
