@@ -3,8 +3,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/install-deps.sh
-# Tracker plugins that come with a package.json install their npm dependencies.
-for manifest in plugins/*/package-lock.json; do
+# Tracker plugins that come with a package.json install their npm dependencies, and so do the
+# test tools (tests/gltf-validator: the Khronos glTF-Validator the export tests run).
+for manifest in plugins/*/package-lock.json tests/*/package-lock.json; do
   [ -e "$manifest" ] || continue
   dir=$(dirname "$manifest")
   if [ ! -d "$dir/node_modules" ] || [ "$manifest" -nt "$dir/node_modules/.package-lock.json" ]; then
