@@ -75,6 +75,10 @@ struct JsonFields {
     if (!v) fail(field, "expected " + wholeRange(lo, hi) + ", found " + j.dump());
     return *v;
   }
+  bool boolean(const nlohmann::json& j, const std::string& field) const {
+    if (!j.is_boolean()) fail(field, "not true or false");
+    return j.get<bool>();
+  }
   std::string string(const nlohmann::json& j, const std::string& field) const {
     if (!j.is_string()) fail(field, "not a string");
     return j.get<std::string>();

@@ -1,6 +1,7 @@
 #include "persona/core/text.h"
 
 #include <charconv>
+#include <cstdio>
 
 namespace persona::text {
 
@@ -102,6 +103,13 @@ std::uint64_t fnv1a64(std::string_view bytes) {
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
   return h;
+}
+
+std::string contentIdentity(std::string_view bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
+                static_cast<unsigned long long>(fnv1a64(bytes)));
+  return buf;
 }
 
 }  // namespace persona::text

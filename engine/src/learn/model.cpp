@@ -241,12 +241,7 @@ Model parseModel(const std::string& text, const std::string& file) {
   return detail::guardJson(file, [&] { return parseModelBody(text, file); });
 }
 
-std::string modelIdentity(const Model& m) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
-                static_cast<unsigned long long>(text::fnv1a64(serializeModel(m))));
-  return buf;
-}
+std::string modelIdentity(const Model& m) { return text::contentIdentity(serializeModel(m)); }
 
 Model readModel(const std::filesystem::path& path) {
   const std::string text = readTextFile(path, kMaxModelFileBytes);

@@ -60,8 +60,10 @@ DriveResult drive(const FrameClassifier& classifier, const Persona& persona, con
                  o.personaPath.empty() ? std::string("the Persona") : o.personaPath);
   const FaceTrack& face = detail::selectFace(userTrack, o.face, o.trackPath);
   r.personaPath = o.personaPath;
+  r.personaIdentity = personaIdentity(persona);
   r.trackPath = o.trackPath;
   r.video = userTrack.video.path;
+  r.fps = userTrack.video.fps;
   r.face = face.id;
   r.match = o.match;
   const NeutralEstimate ne = estimateNeutral(face, model.reference, o.neutral, o.neutralMaxSpread);
@@ -161,83 +163,107 @@ DriveResult drive(const FrameClassifier& classifier, const Persona& persona, con
 }
 
 // ------------------------------------------------------------------------ dense output
-std::vector<DenseFrame> densify(const DriveResult& r, const Persona& persona, int blendWindow) {
+DenseWeights denseWeights(const DriveResult& r, int blendWindow) {
   const std::size_t n = r.frames.size(), nc = r.components.size();
-  std::vector<DenseFrame> out(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    out[i].index = r.frames[i].index;
-    out[i].time = r.frames[i].time;
-    out[i].components.resize(nc);
-  }
+  DenseWeights out(n, std::vector<std::vector<KeyframeWeight>>(nc));
   for (std::size_t k = 0; k < nc; ++k) {
     std::vector<std::size_t> keys;
     for (std::size_t i = 0; i < n; ++i)
       if (r.frames[i].tracked && r.frames[i].components[k].matched()) keys.push_back(i);
+    if (keys.empty()) continue;
+    std::vector<std::vector<KeyframeWeight>> w(n);
     std::size_t next = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      DenseComponent& d = out[i].components[k];
-      if (keys.empty()) {
-        d.mask = persona.neutral.mask;
-        continue;
-      }
       while (next < keys.size() && keys[next] < i) ++next;
       if (next < keys.size() && keys[next] == i) {
-        d.mask = r.frames[i].components[k].mask;
-        d.keyframe = true;
+        w[i] = {{i, 1.0}};
       } else if (next == 0) {
-        d.mask = r.frames[keys.front()].components[k].mask;
+        w[i] = {{keys.front(), 1.0}};
       } else if (next == keys.size()) {
-        d.mask = r.frames[keys.back()].components[k].mask;
+        w[i] = {{keys.back(), 1.0}};
       } else {
         const std::size_t a = keys[next - 1], b = keys[next];
         const double t = static_cast<double>(r.frames[i].index - r.frames[a].index) /
                          static_cast<double>(r.frames[b].index - r.frames[a].index);
-        const Points3& ma = r.frames[a].components[k].mask;
-        const Points3& mb = r.frames[b].components[k].mask;
-        d.mask.resize(ma.size());
-        for (std::size_t v = 0; v < ma.size(); ++v) d.mask[v] = (1.0 - t) * ma[v] + t * mb[v];
+        w[i] = {{a, 1.0 - t}, {b, t}};
       }
     }
     if (blendWindow > 1) {
       const std::ptrdiff_t h = blendWindow / 2;
-      std::vector<Points3> blended(n);
       for (std::size_t i = 0; i < n; ++i) {
         const std::ptrdiff_t lo = std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(i) - h);
         const std::ptrdiff_t hi = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(n) - 1,
                                                            static_cast<std::ptrdiff_t>(i) + h);
-        Points3 m(out[i].components[k].mask.size(), Point3::Zero());
+        const double share = 1.0 / static_cast<double>(hi - lo + 1);
+        std::vector<KeyframeWeight>& mixed = out[i][k];
         for (std::ptrdiff_t j = lo; j <= hi; ++j)
-          for (std::size_t v = 0; v < m.size(); ++v)
-            m[v] += out[static_cast<std::size_t>(j)].components[k].mask[v];
-        for (auto& p : m) p /= static_cast<double>(hi - lo + 1);
-        blended[i] = std::move(m);
+          for (const KeyframeWeight& kw : w[static_cast<std::size_t>(j)]) {
+            auto it = std::find_if(mixed.begin(), mixed.end(),
+                                   [&](const KeyframeWeight& m) { return m.frame == kw.frame; });
+            if (it == mixed.end()) it = mixed.insert(mixed.end(), KeyframeWeight{kw.frame, 0.0});
+            it->weight += share * kw.weight;
+          }
+        std::sort(mixed.begin(), mixed.end(), [](const KeyframeWeight& x, const KeyframeWeight& y) {
+          return x.frame < y.frame;
+        });
       }
-      for (std::size_t i = 0; i < n; ++i) out[i].components[k].mask = std::move(blended[i]);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) out[i][k] = std::move(w[i]);
     }
   }
-  // The whole face: each iBUG point from the component that owns it.
+  return out;
+}
+
+Points3 composeFace(const std::vector<std::string>& components,
+                    const std::vector<const Points3*>& masks, const Points3& neutral) {
   const MaskTopology& k0 = MaskTopology::standard();
+  const std::size_t nc = components.size();
   std::vector<int> owner(ibug::kCount, -1);
   std::size_t mouth = nc;
   for (std::size_t k = 0; k < nc; ++k)
-    if (r.components[k] == "mouth") mouth = k;
+    if (components[k] == "mouth") mouth = k;
   for (std::size_t k = 0; k < nc; ++k) {
     if (k == mouth) continue;
-    for (int v : componentVertices(*findComponent(r.components[k])))
+    for (int v : componentVertices(*findComponent(components[k])))
       if (owner[v] < 0) owner[v] = static_cast<int>(k);
   }
+  const Points3& base = mouth < nc ? *masks[mouth] : neutral;
+  Points2 xy68(ibug::kCount);
+  for (int v = 0; v < ibug::kCount; ++v) {
+    const Points3& src = owner[v] >= 0 ? *masks[static_cast<std::size_t>(owner[v])] : base;
+    xy68[v] = src[static_cast<std::size_t>(v)].head<2>();
+  }
+  const Points2 xy = k0.derive2D(xy68);
+  Points3 face(xy.size());
+  for (std::size_t v = 0; v < xy.size(); ++v) face[v] = Point3(xy[v].x(), xy[v].y(), base[v].z());
+  return face;
+}
+
+std::vector<DenseFrame> densify(const DriveResult& r, const Persona& persona, int blendWindow) {
+  const std::size_t n = r.frames.size(), nc = r.components.size();
+  const DenseWeights weights = denseWeights(r, blendWindow);
+  std::vector<DenseFrame> out(n);
+  std::vector<const Points3*> masks(nc);
   for (std::size_t i = 0; i < n; ++i) {
-    const Points3& base = mouth < nc ? out[i].components[mouth].mask : persona.neutral.mask;
-    Points2 xy68(ibug::kCount);
-    for (int v = 0; v < ibug::kCount; ++v) {
-      const Points3& src =
-          owner[v] >= 0 ? out[i].components[static_cast<std::size_t>(owner[v])].mask : base;
-      xy68[v] = src[static_cast<std::size_t>(v)].head<2>();
+    out[i].index = r.frames[i].index;
+    out[i].time = r.frames[i].time;
+    out[i].components.resize(nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+      DenseComponent& d = out[i].components[k];
+      d.keyframe = r.frames[i].tracked && r.frames[i].components[k].matched();
+      if (weights[i][k].empty()) {
+        d.mask = persona.neutral.mask;
+      } else {
+        d.mask.assign(r.frames[weights[i][k].front().frame].components[k].mask.size(),
+                      Point3::Zero());
+        for (const KeyframeWeight& w : weights[i][k]) {
+          const Points3& m = r.frames[w.frame].components[k].mask;
+          for (std::size_t v = 0; v < d.mask.size(); ++v) d.mask[v] += w.weight * m[v];
+        }
+      }
+      masks[k] = &d.mask;
     }
-    const Points2 xy = k0.derive2D(xy68);
-    out[i].face.resize(xy.size());
-    for (std::size_t v = 0; v < xy.size(); ++v)
-      out[i].face[v] = Point3(xy[v].x(), xy[v].y(), base[v].z());
+    out[i].face = composeFace(r.components, masks, persona.neutral.mask);
   }
   return out;
 }
@@ -279,16 +305,30 @@ std::string serializeKeyframes(const DriveResult& r) {
   j["format"] = kFormat;
   j["version"] = kVersion;
   j["model"] = {{"identity", r.modelIdentity}};
-  j["persona"] = {{"path", r.personaPath}};
-  j["user"] = {{"track", r.trackPath},
-               {"video", r.video},
-               {"face", r.face},
-               {"frames", r.frames.size()},
-               {"tracked", tracked}};
+  j["persona"] = {{"path", r.personaPath}, {"identity", r.personaIdentity}};
+  j["user"] = {{"track", r.trackPath}, {"video", r.video},          {"fps", r.fps},
+               {"face", r.face},       {"frames", r.frames.size()}, {"tracked", tracked}};
   j["match"] = toString(r.match);
   j["components"] = r.components;
   j["neutral"] = {{"rule", r.neutral.rule}, {"frames", r.neutral.frames}};
   j["warnings"] = r.warnings;
+  // Every frame of the user's face, with its classes, so that readers can rebuild the dense
+  // output and its CSV without the track.
+  json frames = json::array();
+  for (const auto& f : r.frames) {
+    json o = {{"frame", f.index}, {"time", f.time}, {"tracked", f.tracked}};
+    if (f.tracked) {
+      json classes = json::array(), scores = json::array();
+      for (const auto& c : f.components) {
+        classes.push_back(c.label);
+        scores.push_back(c.score);
+      }
+      o["classes"] = classes;
+      o["scores"] = scores;
+    }
+    frames.push_back(std::move(o));
+  }
+  j["frames"] = frames;
   j["keyframe_count"] = keys.size();
   j["keyframes"] = keys;
   return j.dump(1) + "\n";
@@ -311,6 +351,159 @@ KeyframesSummary readKeyframesSummary(const std::filesystem::path& path) {
   if (!k.is_array()) r.fail("keyframes", "not a list");
   s.keyframes = static_cast<int>(k.size());
   return s;
+}
+
+namespace {
+Interpretation::Kind kindFromLabel(const std::string& label) {
+  if (label.empty()) return Interpretation::Kind::Unknown;
+  return label.find('/') == std::string::npos ? Interpretation::Kind::Simple
+                                              : Interpretation::Kind::Composite;
+}
+
+DriveResult parseKeyframesBody(const std::string& text, const std::string& file) {
+  const json j = detail::parseJson(text, file, "not a keyframes file (corrupt or truncated JSON)");
+  const detail::JsonFields r{file};
+  r.formatVersion(j, kFormat, kVersion, "keyframes");
+  const json& p = r.at(j, "persona", "");
+  if (!j.contains("frames") || !p.is_object() || !p.contains("identity"))
+    throw FormatError(
+        "written before keyframes files recorded their frames and Persona; run persona drive "
+        "again",
+        file, -1, "frames");
+  const std::size_t vertices = static_cast<std::size_t>(MaskTopology::standard().vertexCount());
+  DriveResult d;
+  d.modelIdentity = r.string(r.at(r.at(j, "model", ""), "identity", "model."), "model.identity");
+  d.personaPath = r.string(r.at(p, "path", "persona."), "persona.path");
+  d.personaIdentity = r.string(r.at(p, "identity", "persona."), "persona.identity");
+  const json& u = r.at(j, "user", "");
+  d.trackPath = r.string(r.at(u, "track", "user."), "user.track");
+  d.video = r.string(r.at(u, "video", "user."), "user.video");
+  d.fps = r.number(r.at(u, "fps", "user."), "user.fps");
+  if (d.fps < 0) r.fail("user.fps", "must not be negative");
+  d.face = r.integer(r.at(u, "face", "user."), "user.face", 0);
+  const std::string match = r.string(r.at(j, "match", ""), "match");
+  if (match != toString(DriveOptions::Match::Retargeted) &&
+      match != toString(DriveOptions::Match::Direct))
+    r.fail("match", "'" + match + "' is neither retargeted nor direct");
+  d.match = matchFromString(match);
+  const json& comps = r.at(j, "components", "");
+  if (!comps.is_array()) r.fail("components", "not a list");
+  for (std::size_t k = 0; k < comps.size(); ++k) {
+    const std::string f = "components[" + std::to_string(k) + "]";
+    d.components.push_back(r.string(comps[k], f));
+    if (!findComponent(d.components.back()))
+      r.fail(f, "unknown component '" + d.components.back() + "'");
+  }
+  const json& n = r.at(j, "neutral", "");
+  detail::readNeutralRule(r, n, d.neutral);
+  const json& w = r.at(j, "warnings", "");
+  if (!w.is_array()) r.fail("warnings", "not a list");
+  for (std::size_t i = 0; i < w.size(); ++i)
+    d.warnings.push_back(r.string(w[i], "warnings[" + std::to_string(i) + "]"));
+
+  const json& frames = r.at(j, "frames", "");
+  if (!frames.is_array()) r.fail("frames", "not a list");
+  const int count = r.integer(r.at(u, "frames", "user."), "user.frames", 0);
+  if (static_cast<std::size_t>(count) != frames.size())
+    r.fail("frames", "expected " + std::to_string(count) + " frames (user.frames), found " +
+                         std::to_string(frames.size()));
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const std::string f = "frames[" + std::to_string(i) + "].";
+    DrivenFrame df;
+    df.index = r.integer(r.at(frames[i], "frame", f), f + "frame", 0);
+    df.time = r.number(r.at(frames[i], "time", f), f + "time");
+    df.tracked = r.boolean(r.at(frames[i], "tracked", f), f + "tracked");
+    if (i > 0 && df.index <= d.frames.back().index)
+      r.fail(f + "frame", "frames are not in increasing order");
+    if (df.tracked) {
+      const json& classes = r.at(frames[i], "classes", f);
+      const std::vector<double> scores = r.numbers(r.at(frames[i], "scores", f), f + "scores");
+      if (!classes.is_array() || classes.size() != d.components.size() ||
+          scores.size() != d.components.size())
+        r.fail(f + "classes", "expected one class and score per component (" +
+                                  std::to_string(d.components.size()) + ")");
+      for (std::size_t k = 0; k < d.components.size(); ++k) {
+        DrivenComponent c;
+        c.component = d.components[k];
+        c.label = r.string(classes[k], f + "classes[" + std::to_string(k) + "]");
+        c.kind = kindFromLabel(c.label);
+        c.score = scores[k];
+        df.components.push_back(std::move(c));
+      }
+    }
+    d.frames.push_back(std::move(df));
+  }
+
+  const json& keys = r.at(j, "keyframes", "");
+  if (!keys.is_array()) r.fail("keyframes", "not a list");
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const std::string f = "keyframes[" + std::to_string(i) + "].";
+    const int index = r.integer(r.at(keys[i], "frame", f), f + "frame", 0);
+    while (at < d.frames.size() && d.frames[at].index < index) ++at;
+    if (at == d.frames.size() || d.frames[at].index != index || !d.frames[at].tracked)
+      r.fail(f + "frame", "frame " + std::to_string(index) + " is not a tracked frame of frames");
+    DrivenFrame& df = d.frames[at];
+    const json& cs = r.at(keys[i], "components", f);
+    if (!cs.is_array() || cs.empty()) r.fail(f + "components", "not a non-empty list");
+    for (std::size_t ci = 0; ci < cs.size(); ++ci) {
+      const std::string g = f + "components[" + std::to_string(ci) + "].";
+      const std::string name = r.string(r.at(cs[ci], "component", g), g + "component");
+      const auto it = std::find(d.components.begin(), d.components.end(), name);
+      if (it == d.components.end()) r.fail(g + "component", "not in components: '" + name + "'");
+      DrivenComponent& c = df.components[static_cast<std::size_t>(it - d.components.begin())];
+      if (c.matched()) r.fail(g + "component", "'" + name + "' listed twice");
+      if (r.string(r.at(cs[ci], "class", g), g + "class") != c.label)
+        r.fail(g + "class", "differs from the frame's class '" + c.label + "'");
+      const std::string kind = r.string(r.at(cs[ci], "kind", g), g + "kind");
+      if (kind != toString(c.kind) || c.kind == Interpretation::Kind::Unknown)
+        r.fail(g + "kind", "'" + kind + "' does not fit the class '" + c.label + "'");
+      c.matchedClass = r.string(r.at(cs[ci], "matched_class", g), g + "matched_class");
+      c.fallback = r.boolean(r.at(cs[ci], "fallback", g), g + "fallback");
+      c.distance = r.number(r.at(cs[ci], "distance", g), g + "distance");
+      c.maskIndex = r.integer(r.at(cs[ci], "mask_index", g), g + "mask_index", 0);
+      const json& src = r.at(cs[ci], "source", g);
+      c.source.video = r.string(r.at(src, "video", g + "source."), g + "source.video");
+      c.source.face = r.integer(r.at(src, "face", g + "source."), g + "source.face", 0);
+      c.source.frame = r.integer(r.at(src, "frame", g + "source."), g + "source.frame", 0);
+      c.source.time = r.number(r.at(src, "time", g + "source."), g + "source.time");
+      c.mask = r.pointList<3, Points3>(r.at(cs[ci], "mask", g), g + "mask", vertices, "vertices");
+    }
+  }
+  const int declared = r.integer(r.at(j, "keyframe_count", ""), "keyframe_count", 0);
+  if (static_cast<std::size_t>(declared) != keys.size())
+    r.fail("keyframe_count",
+           "says " + std::to_string(declared) + ", the file lists " + std::to_string(keys.size()));
+  return d;
+}
+}  // namespace
+
+DriveResult parseKeyframes(const std::string& text, const std::string& file) {
+  return detail::guardJson(file, [&] { return parseKeyframesBody(text, file); });
+}
+
+DriveResult readKeyframes(const std::filesystem::path& path) {
+  return parseKeyframes(readTextFile(path), path.string());
+}
+
+void checkSamePersona(const DriveResult& k, const Persona& p, const std::string& keyframesFile,
+                      const std::string& personaFile) {
+  const std::string identity = personaIdentity(p);
+  if (k.personaIdentity != identity)
+    throw Error(keyframesFile + ": keyframes were driven from another Persona (theirs " +
+                k.personaIdentity + ", " + personaFile + " is " + identity +
+                "); run persona drive again with this Persona");
+  for (const auto& f : k.frames)
+    for (const auto& c : f.components) {
+      if (!c.matched()) continue;
+      const PersonaComponent* pc = p.find(c.component);
+      const PersonaClass* cls = pc ? pc->find(c.matchedClass) : nullptr;
+      if (!cls || static_cast<std::size_t>(c.maskIndex) >= cls->masks.size())
+        throw FormatError("frame " + std::to_string(f.index) + " " + c.component + ": no mask " +
+                              std::to_string(c.maskIndex) + " of class '" + c.matchedClass +
+                              "' in " + personaFile,
+                          keyframesFile, -1, "keyframes");
+    }
 }
 
 std::string denseCsv(const DriveResult& r, const std::vector<DenseFrame>& dense) {

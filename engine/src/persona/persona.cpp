@@ -6,8 +6,10 @@
 #include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "persona/core/text.h"
 #include "persona/learn/components.h"
 #include "persona/mask/mask_topology.h"
+#include "persona_internal.h"
 
 namespace persona {
 
@@ -16,12 +18,7 @@ using nlohmann::json;
 namespace {
 constexpr const char* kFormat = "persona-persona";
 
-struct Reader : detail::JsonFields {
-  bool boolean(const json& j, const std::string& field) const {
-    if (!j.is_boolean()) fail(field, "not true or false");
-    return j.get<bool>();
-  }
-};
+using Reader = detail::JsonFields;
 }  // namespace
 
 const PersonaClass* PersonaComponent::find(const std::string& label) const {
@@ -110,7 +107,7 @@ Persona parsePersona(const std::string& text, const std::string& file) {
     throw FormatError(
         std::string("not a Persona file (corrupt or truncated JSON: ") + e.what() + ")", file);
   }
-  const Reader r{{file}};
+  const Reader r{file};
   r.formatVersion(j, kFormat, Persona::kFormatVersion, "Persona");
   const std::size_t vertices = static_cast<std::size_t>(MaskTopology::standard().vertexCount());
   Persona p;
@@ -125,12 +122,7 @@ Persona parsePersona(const std::string& text, const std::string& file) {
   p.framesTracked = r.integer(r.at(a, "tracked", "actor."), "actor.tracked");
   p.framesUsed = r.integer(r.at(a, "used", "actor."), "actor.used");
   const json& n = r.at(j, "neutral", "");
-  p.neutral.rule = r.string(r.at(n, "rule", "neutral."), "neutral.rule");
-  const json& nf = r.at(n, "frames", "neutral.");
-  if (!nf.is_array()) r.fail("neutral.frames", "not a list");
-  for (std::size_t i = 0; i < nf.size(); ++i)
-    p.neutral.frames.push_back(
-        r.wholeNumber(nf[i], "neutral.frames[" + std::to_string(i) + "]", 0));
+  detail::readNeutralRule(r, n, p.neutral);
   p.neutral.points =
       r.pointList<2, Points2>(r.at(n, "points", "neutral."), "neutral.points", ibug::kCount);
   p.neutral.mask =
@@ -194,6 +186,8 @@ Persona readPersona(const std::filesystem::path& path) {
 void writePersona(const std::filesystem::path& path, const Persona& p) {
   writeFileAtomic(path, serializePersona(p));
 }
+
+std::string personaIdentity(const Persona& p) { return text::contentIdentity(serializePersona(p)); }
 
 void checkSameModel(const Persona& p, const std::string& identity, const std::string& file) {
   if (p.modelIdentity != identity)

@@ -4,12 +4,22 @@
 #include <string>
 #include <vector>
 
+#include "core/json_fields.h"
 #include "persona/core/progress.h"
 #include "persona/learn/model.h"
 #include "persona/persona/build.h"
 #include "persona/track/track.h"
 
 namespace persona::detail {
+
+// The "rule" and "frames" of a "neutral" object, as Persona and keyframes files hold them.
+inline void readNeutralRule(const JsonFields& r, const nlohmann::json& n, NeutralInfo& out) {
+  out.rule = r.string(r.at(n, "rule", "neutral."), "neutral.rule");
+  const nlohmann::json& frames = r.at(n, "frames", "neutral.");
+  if (!frames.is_array()) r.fail("neutral.frames", "not a list");
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    out.frames.push_back(r.wholeNumber(frames[i], "neutral.frames[" + std::to_string(i) + "]", 0));
+}
 
 // The face with this id (-1: the only face). InvalidArgument naming the track otherwise.
 const FaceTrack& selectFace(const Track& track, int id, const std::string& trackFile);

@@ -23,5 +23,7 @@ bool isValidUtf8(std::string_view s);
 std::string formatDouble(double v);
 // 64-bit FNV-1a hash of the bytes (stable across platforms; not cryptographic).
 std::uint64_t fnv1a64(std::string_view bytes);
+// A file content's identity: "fnv1a64:" and the 16 hex digits of fnv1a64(bytes).
+std::string contentIdentity(std::string_view bytes);
 
 }  // namespace persona::text

@@ -62,6 +62,8 @@ struct DrivenFrame {
 
 struct DriveResult {
   std::string modelIdentity, personaPath, trackPath, video;
+  std::string personaIdentity;  // personaIdentity() of the Persona driven
+  double fps = 0.0;             // the user's video (0 when the track does not say)
   int face = 0;
   DriveOptions::Match match = DriveOptions::Match::Retargeted;
   std::vector<std::string> components;  // the model's components, in order
@@ -81,6 +83,18 @@ DriveResult drive(const FrameClassifier& classifier, const Persona& persona, con
 // the last hold the nearest keyframe, a component without any keyframe holds the actor's
 // neutral mask. blendWindow > 1 then averages each component's masks over a centred window of
 // that many frames (clipped at the ends), so class switches do not pop.
+//
+// denseWeights() says how: per frame and component, the keyframes (indices into
+// DriveResult::frames, each a keyframe of that component) whose chosen masks the dense mask
+// mixes, with weights summing to 1, in frame order; none when the component has no keyframe.
+// densify() computes its masks from them, and glTF exports animate morph weights with them.
+struct KeyframeWeight {
+  std::size_t frame = 0;
+  double weight = 0.0;
+};
+using DenseWeights = std::vector<std::vector<std::vector<KeyframeWeight>>>;  // [frame][component]
+DenseWeights denseWeights(const DriveResult& r, int blendWindow = 0);
+
 struct DenseComponent {
   Points3 mask;
   bool keyframe = false;  // this frame is a keyframe of the component
@@ -89,15 +103,23 @@ struct DenseFrame {
   int index = 0;
   double time = 0.0;
   std::vector<DenseComponent> components;  // DriveResult's component order
-  // The whole face: x, y of vertices 0..67 from the component owning the point (mouth for
-  // all points outside the eyes and brows), derived vertices re-derived by the standard
-  // mask's rules, z from the mouth's mask (K0's z plus Δz on the lower face).
+  // The whole face (composeFace() of the components' masks).
   Points3 face;
 };
 std::vector<DenseFrame> densify(const DriveResult& r, const Persona& persona, int blendWindow = 0);
 
-// Keyframes file (format "persona-keyframes", version 1; README.md): only keyframes, each
-// with its matched components. Atomic.
+// The whole face from one 95-vertex mask per component (in `components`' order): x, y of
+// vertices 0..67 from the component owning the point (mouth for all points outside the eyes
+// and brows), derived vertices re-derived by the standard mask's rules, z from the mouth's
+// mask (K0's z plus Δz on the lower face); `neutral` stands in for a missing mouth. Linear in
+// the masks: a face made of one component's mask and the neutral elsewhere is that
+// component's share of the displacement.
+Points3 composeFace(const std::vector<std::string>& components,
+                    const std::vector<const Points3*>& masks, const Points3& neutral);
+
+// Keyframes file (format "persona-keyframes", version 1; README.md): the Persona's identity,
+// every frame of the user's face with its per-component classes and scores, and the
+// keyframes, each with its matched components and their masks. Atomic.
 std::string serializeKeyframes(const DriveResult& r);
 void writeKeyframes(const std::filesystem::path& path, const DriveResult& r);
 // The counts a reader needs back (for tests and summaries): FormatError / VersionError.
@@ -107,6 +129,16 @@ struct KeyframesSummary {
   std::string modelIdentity;
 };
 KeyframesSummary readKeyframesSummary(const std::filesystem::path& path);
+// The keyframes file read back as the DriveResult it was written from (the users' own masks
+// K_U are not stored, so they stay empty): FormatError naming the file and field for
+// malformed or truncated content, VersionError for a newer version, FormatError saying to
+// drive again for a file written before keyframes recorded their frames and Persona.
+DriveResult parseKeyframes(const std::string& text, const std::string& fileNameForErrors);
+DriveResult readKeyframes(const std::filesystem::path& path);
+// persona::Error (one line) naming both identities when the keyframes were driven from
+// another Persona (or another pruning of it).
+void checkSamePersona(const DriveResult& keyframes, const Persona& p,
+                      const std::string& keyframesFile, const std::string& personaFile);
 
 // CSV, one row per frame of the dense output: frame, time, then per component its class,
 // score and whether the frame is a keyframe of it, then x, y, z of the face's 95 vertices.

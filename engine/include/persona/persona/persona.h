@@ -85,6 +85,11 @@ Persona parsePersona(const std::string& text, const std::string& fileNameForErro
 Persona readPersona(const std::filesystem::path& path);
 void writePersona(const std::filesystem::path& path, const Persona& p);  // atomic
 
+// The Persona's identity: contentIdentity() of serializePersona(p), so the same Persona content
+// gives the same identity whatever its file name; pruning again gives another. Keyframes
+// record it (drive.h), so that they are never used with another Persona.
+std::string personaIdentity(const Persona& p);
+
 // persona::Error (one line) naming both identities when the Persona was built with another model.
 void checkSameModel(const Persona& p, const std::string& modelIdentity,
                     const std::string& personaFile);
