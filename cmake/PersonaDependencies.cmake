@@ -9,6 +9,8 @@ find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs videoio ml ca
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
+# glTF writing (engine layer export): Debian builds tinygltf as a shared library.
+find_package(TinyGLTF REQUIRED)
 
 # Qt6 first: PCL's VTK import looks for Qt5 (for VTK::GUISupportQt), and Qt5 must not
 # create the versionless Qt:: targets that Qt6 owns.

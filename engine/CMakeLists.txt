@@ -68,6 +68,15 @@ persona_add_engine_library(persona
   DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
+# Exports of keyframes for animation tools: glTF 2.0 scenes of a mesh driven by the control
+# mask (tinygltf, Debian's shared library) and MPEG-4 FAP files. Meshes come through the
+# MeshDeformer interface, so this layer needs no avatar code.
+persona_add_engine_library(export
+  SOURCES src/export/gltf.cpp src/export/mesh_deformer.cpp src/export/keyframe_export.cpp
+          src/export/fap.cpp
+  DEPENDS persona
+  PRIVATE_LIBS TinyGLTF::TinyGLTF)
+
 # Point-cloud export through PCL's writers (pcl_io: its VTK libraries come in at link time
 # only, none of their headers).
 persona_add_engine_library(io

@@ -94,3 +94,5 @@ add_dependencies(test_cli_persona persona)
 persona_add_test(test_cli_persona_synth SOURCES cli/test_cli_persona_synth.cpp
   LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
 add_dependencies(test_cli_persona_synth persona)
+persona_add_test(test_export SOURCES engine/test_export.cpp
+  LIBS persona_export nlohmann_json::nlohmann_json LABELS engine)
