@@ -96,3 +96,6 @@ persona_add_test(test_cli_persona_synth SOURCES cli/test_cli_persona_synth.cpp
 add_dependencies(test_cli_persona_synth persona)
 persona_add_test(test_export SOURCES engine/test_export.cpp
   LIBS persona_export nlohmann_json::nlohmann_json LABELS engine)
+persona_add_test(test_cli_export SOURCES cli/test_cli_export.cpp
+  LIBS persona_learn nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
+add_dependencies(test_cli_export persona)
