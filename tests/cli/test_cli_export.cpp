@@ -199,12 +199,12 @@ class TestCliExport : public QObject {
     for (int v = 42; v < 48; ++v) ens0 += y(n, v) / 6;
     QVERIFY(std::abs(s["fapu"]["MNS0"].get<double>() - mns0) < 1e-9);
     QVERIFY(std::abs(s["fapu"]["ENS0"].get<double>() - ens0) < 1e-9);
-    int checked = 0;
+    int checked = 0, moving = 0;
     for (const auto& key : k["keyframes"]) {
       const int frame = key["frame"].get<int>();
       std::size_t row = 0;
       while (row < k["frames"].size() && k["frames"][row]["frame"].get<int>() != frame) ++row;
-      const auto& values = lines[2 + 2 * row + 1];
+      const auto& values = lines[2 + 2 * row];  // after the header and the frame's flags
       QCOMPARE(std::stoi(values[0]), frame);
       for (const auto& c : key["components"]) {
         const auto& m = c["mask"];
@@ -216,16 +216,19 @@ class TestCliExport : public QObject {
               qPrintable(
                   QString("frame %1: %2 vs %3").arg(frame).arg(valueOf(values, 3)).arg(expect)));
           ++checked;
+          moving += std::abs(expect) >= 2;
         }
         if (c["component"] == "left_brow") {
           // raise_l_i_eyebrow: the left inner brow (4.1, vertex 22) up, in ENS0/1024.
           const double expect = (y(m, 22) - y(n, 22)) / (ens0 / 1024);
           QVERIFY(std::abs(valueOf(values, 31) - expect) <= 0.5 + 1e-6);
           ++checked;
+          moving += std::abs(expect) >= 2;
         }
       }
     }
     QVERIFY(checked > 0);
+    QVERIFY(moving > 0);  // keyframes away from the neutral were among them
   }
 
   void csvIsDrivesCsv() {
