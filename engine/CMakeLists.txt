@@ -81,6 +81,15 @@ target_compile_definitions(persona_avatar PRIVATE
   PERSONA_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
   PERSONA_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}")
 
+# Exports of keyframes for animation tools: glTF 2.0 scenes of a mesh driven by the control
+# mask (tinygltf, Debian's shared library) and MPEG-4 FAP files. Meshes come through the
+# MeshDeformer interface, so this layer needs no avatar code.
+persona_add_engine_library(export
+  SOURCES src/export/gltf.cpp src/export/mesh_deformer.cpp src/export/keyframe_export.cpp
+          src/export/fap.cpp
+  DEPENDS persona
+  PRIVATE_LIBS TinyGLTF::TinyGLTF)
+
 # Point-cloud export through PCL's writers (pcl_io: its VTK libraries come in at link time
 # only, none of their headers).
 persona_add_engine_library(io

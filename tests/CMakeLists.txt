@@ -108,3 +108,8 @@ add_dependencies(test_cli_preview persona)
 persona_add_test(test_cli_demo SOURCES cli/test_cli_demo.cpp
   LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
 add_dependencies(test_cli_demo persona)
+persona_add_test(test_export SOURCES engine/test_export.cpp
+  LIBS persona_export nlohmann_json::nlohmann_json LABELS engine)
+persona_add_test(test_cli_export SOURCES cli/test_cli_export.cpp
+  LIBS persona_learn nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
+add_dependencies(test_cli_export persona)

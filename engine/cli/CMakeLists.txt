@@ -15,6 +15,8 @@ target_sources(persona PRIVATE cmd_avatar.cpp cmd_preview.cpp cmd_bench_preview.
 target_link_libraries(persona PRIVATE persona_avatar)
 target_sources(persona PRIVATE cmd_export_cloud.cpp)
 target_sources(persona PRIVATE cmd_synth_performance.cpp cmd_demo.cpp)
+target_sources(persona PRIVATE cmd_export.cpp)
+target_link_libraries(persona PRIVATE persona_export)
 target_link_libraries(persona PRIVATE persona_io)
 persona_warnings(persona)
 include(GNUInstallDirs)

@@ -89,8 +89,9 @@ int run(Command& c, const Options& o) {
     const Persona persona = readPersona(o.persona);
     const KeyframesSummary ks = readKeyframesSummary(o.keyframes);
     const Track track = readTrack(ks.trackPath);
-    const DriveResult kf = readKeyframes(o.keyframes, track);
-    checkKeyframesPersona(kf, persona, o.keyframes, o.persona);
+    const DriveResult kf = readKeyframes(o.keyframes);
+    checkKeyframesTrack(kf, track, o.keyframes);
+    checkSamePersona(kf, persona, o.keyframes, o.persona);
     const double load = since(t);
     const double previewCpu0 = cpuNow();
     const std::filesystem::path out =

@@ -22,8 +22,9 @@ int run(Command& c, Options o) {
   if (trackPath.empty())
     throw InvalidArgument("the keyframes name no user track: give --track", {}, -1, "track");
   const Track track = readTrack(trackPath);
-  const DriveResult kf = readKeyframes(o.keyframes, track);
-  checkKeyframesPersona(kf, persona, o.keyframes, o.persona);
+  const DriveResult kf = readKeyframes(o.keyframes);
+  checkKeyframesTrack(kf, track, o.keyframes);
+  checkSamePersona(kf, persona, o.keyframes, o.persona);
   const avatar::BoundAvatar ba = avatar::loadBoundAvatar(o.avatar, o.binding);
   if (!o.frames.empty()) {
     const auto dash = o.frames.find('-');

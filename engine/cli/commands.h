@@ -25,6 +25,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
 void registerBenchPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerLandmarks(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerDemo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerExport(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -34,7 +35,7 @@ inline std::vector<Registrar> allCommands() {
       &registerOverlay,      &registerBenchTrack,   &registerTrain,
       &registerClassify,     &registerBenchTrain,   &registerSynthPerformance,
       &registerPersona,      &registerBenchPersona, &registerLandmarks,
-      &registerDemo,
+      &registerDemo,         &registerExport,
   };
 }
 

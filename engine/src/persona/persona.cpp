@@ -10,6 +10,7 @@
 #include "persona/core/text.h"
 #include "persona/learn/components.h"
 #include "persona/mask/mask_topology.h"
+#include "persona_internal.h"
 
 namespace persona {
 
@@ -18,12 +19,7 @@ using nlohmann::json;
 namespace {
 constexpr const char* kFormat = "persona-persona";
 
-struct Reader : detail::JsonFields {
-  bool boolean(const json& j, const std::string& field) const {
-    if (!j.is_boolean()) fail(field, "not true or false");
-    return j.get<bool>();
-  }
-};
+using Reader = detail::JsonFields;
 }  // namespace
 
 const PersonaClass* PersonaComponent::find(const std::string& label) const {
@@ -113,7 +109,7 @@ Persona parsePersona(const std::string& text, const std::string& file) {
     throw FormatError(
         std::string("not a Persona file (corrupt or truncated JSON: ") + e.what() + ")", file);
   }
-  const Reader r{{file}};
+  const Reader r{file};
   r.formatVersion(j, kFormat, Persona::kFormatVersion, "Persona");
   const std::size_t vertices = static_cast<std::size_t>(MaskTopology::standard().vertexCount());
   Persona p;
@@ -128,12 +124,7 @@ Persona parsePersona(const std::string& text, const std::string& file) {
   p.framesTracked = r.integer(r.at(a, "tracked", "actor."), "actor.tracked");
   p.framesUsed = r.integer(r.at(a, "used", "actor."), "actor.used");
   const json& n = r.at(j, "neutral", "");
-  p.neutral.rule = r.string(r.at(n, "rule", "neutral."), "neutral.rule");
-  const json& nf = r.at(n, "frames", "neutral.");
-  if (!nf.is_array()) r.fail("neutral.frames", "not a list");
-  for (std::size_t i = 0; i < nf.size(); ++i)
-    p.neutral.frames.push_back(
-        r.wholeNumber(nf[i], "neutral.frames[" + std::to_string(i) + "]", 0));
+  detail::readNeutralRule(r, n, p.neutral);
   p.neutral.points =
       r.pointList<2, Points2>(r.at(n, "points", "neutral."), "neutral.points", ibug::kCount);
   p.neutral.mask =
@@ -193,13 +184,6 @@ Persona parsePersona(const std::string& text, const std::string& file) {
   return p;
 }
 
-std::string personaIdentity(const Persona& p) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx",
-                static_cast<unsigned long long>(text::fnv1a64(serializePersona(p))));
-  return buf;
-}
-
 Persona readPersona(const std::filesystem::path& path) {
   return parsePersona(readTextFile(path), path.string());
 }
@@ -207,6 +191,8 @@ Persona readPersona(const std::filesystem::path& path) {
 void writePersona(const std::filesystem::path& path, const Persona& p) {
   writeFileAtomic(path, serializePersona(p));
 }
+
+std::string personaIdentity(const Persona& p) { return text::contentIdentity(serializePersona(p)); }
 
 void checkSameModel(const Persona& p, const std::string& identity, const std::string& file) {
   if (p.modelIdentity != identity)
