@@ -68,19 +68,6 @@ persona_add_engine_library(persona
   DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
-# Avatars: a triangle mesh bound to the control mask, deformed by masks (radial basis
-# functions), rendered through the one software renderer (persona/geometry/raster.h); the
-# default avatar is made from the generator's parametric face (synth); the preview video of
-# a drive (persona) is drawn here.
-persona_add_engine_library(avatar
-  SOURCES src/avatar/avatar.cpp src/avatar/deformer.cpp src/avatar/render.cpp
-          src/avatar/default_avatar.cpp src/avatar/preview.cpp
-  DEPENDS persona
-  PRIVATE_LIBS OpenMeshCore nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
-target_compile_definitions(persona_avatar PRIVATE
-  PERSONA_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
-  PERSONA_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}")
-
 # Exports of keyframes for animation tools: glTF 2.0 scenes of a mesh driven by the control
 # mask (tinygltf, Debian's shared library) and MPEG-4 FAP files. Meshes come through the
 # MeshDeformer interface, so this layer needs no avatar code.
@@ -89,6 +76,19 @@ persona_add_engine_library(export
           src/export/fap.cpp
   DEPENDS persona
   PRIVATE_LIBS TinyGLTF::TinyGLTF)
+
+# Avatars: a triangle mesh bound to the control mask, deformed by masks (radial basis
+# functions), rendered through the one software renderer (persona/geometry/raster.h); the
+# default avatar is made from the generator's parametric face (synth); the preview video of
+# a drive (persona) is drawn here.
+persona_add_engine_library(avatar
+  SOURCES src/avatar/avatar.cpp src/avatar/deformer.cpp src/avatar/render.cpp
+          src/avatar/default_avatar.cpp src/avatar/preview.cpp src/avatar/mesh_deformer.cpp
+  DEPENDS persona export
+  PRIVATE_LIBS OpenMeshCore nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
+target_compile_definitions(persona_avatar PRIVATE
+  PERSONA_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
+  PERSONA_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}")
 
 # Point-cloud export through PCL's writers (pcl_io: its VTK libraries come in at link time
 # only, none of their headers).

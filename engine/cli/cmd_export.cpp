@@ -3,6 +3,8 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "persona/avatar/default_avatar.h"
+#include "persona/avatar/mesh_deformer.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/export/fap.h"
@@ -13,6 +15,7 @@ namespace persona::cli {
 namespace {
 struct ExportCli {
   std::string persona, keyframes, format, out, mesh = "standard-mask", morph = "persona-masks";
+  std::string avatar, binding;
   int blend = 0;
   bool allMasks = false;
 };
@@ -34,9 +37,9 @@ std::string formatOf(const ExportCli& o) {
 int runExport(Command& c, const ExportCli& o) {
   Session session(c.common);
   const std::string format = formatOf(o);
-  if (o.mesh != "standard-mask")
-    throw InvalidArgument("--mesh must be standard-mask (the control mask K0), not '" + o.mesh +
-                          "'");
+  if (o.mesh != "standard-mask" && o.mesh != "avatar")
+    throw InvalidArgument("--mesh must be standard-mask (the control mask K0) or avatar, not '" +
+                          o.mesh + "'");
   if (o.blend < 0) throw InvalidArgument("--blend must be 0 (off) or a number of frames");
   KeyframeSceneOptions so;
   so.mode = morphModeFromString(o.morph);
@@ -76,7 +79,16 @@ int runExport(Command& c, const ExportCli& o) {
            std::to_string(supportedFaps().size()) + " MPEG-4 FAPs at " + std::to_string(fps) +
            " frames/s";
   } else {
-    const StandardMaskDeformer mesh(persona.neutral.mask);
+    std::unique_ptr<MeshDeformer> deformer;
+    if (o.mesh == "avatar") {
+      const avatar::BoundAvatar ba = avatar::loadBoundAvatar(o.avatar, o.binding);
+      deformer = std::make_unique<avatar::AvatarMeshDeformer>(
+          ba.avatar, ba.binding, persona.neutral.mask,
+          "avatar " + std::filesystem::path(ba.meshPath).filename().string());
+    } else {
+      deformer = std::make_unique<StandardMaskDeformer>(persona.neutral.mask);
+    }
+    const MeshDeformer& mesh = *deformer;
     const KeyframeScene ks =
         keyframeScene(keys, persona, mesh, so, session.progress("deforming the mesh"));
     session.finishProgress();
@@ -114,7 +126,12 @@ void registerExport(CLI::App& app, std::vector<std::unique_ptr<Command>>& comman
                      "gltf, glb, fap or csv (default: from the extension of --out)");
   c->app->add_option("--out", o->out, "File to write")->required();
   c->app->add_option("--mesh", o->mesh,
-                     "glTF: the mesh the mask drives: standard-mask (K0, 95 vertices)");
+                     "glTF: the mesh the mask drives: standard-mask (K0, 95 vertices) or avatar "
+                     "(--avatar, default: the default avatar)");
+  c->app->add_option("--avatar", o->avatar,
+                     "--mesh avatar: avatar mesh (default: the default avatar)");
+  c->app->add_option("--binding", o->binding,
+                     "--mesh avatar: its binding (default: MESH's .binding.json)");
   c->app->add_option("--morph", o->morph,
                      "glTF: persona-masks (a morph target per Persona mask, weights animated) or "
                      "per-frame (a target per frame)");

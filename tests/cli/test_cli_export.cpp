@@ -164,6 +164,30 @@ class TestCliExport : public QObject {
       }
   }
 
+  // The default avatar as the mesh: the validator accepts it, and the accessors hold the
+  // avatar's vertices and triangles and, per Persona-mask target, a displacement per vertex.
+  void avatarGltfPassesTheValidator() {
+    const fs::path file = tmp_.path / "avatar.glb";
+    const auto r = runCli({"export", "--persona", q(persona_), "--keyframes", q(keys_), "--out",
+                           q(file), "--mesh", "avatar", "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const auto s = nlohmann::json::parse(r.out.toStdString());
+    const int vertices = s["mesh"]["vertices"].get<int>();
+    QVERIFY2(vertices > 10000, "the default avatar, not the 95-vertex mask");
+    const nlohmann::json report = validate(file);
+    QVERIFY2(report["issues"]["numErrors"].get<int>() == 0,
+             qPrintable(QString::fromStdString(report["issues"]["messages"].dump())));
+    const nlohmann::json j = gltfJson(file);
+    const auto& acc = j["accessors"];
+    const auto& prim = j["meshes"][0]["primitives"][0];
+    QCOMPARE(acc[prim["attributes"]["POSITION"].get<int>()]["count"].get<int>(), vertices);
+    QCOMPARE(acc[prim["indices"].get<int>()]["count"].get<int>(),
+             3 * s["mesh"]["triangles"].get<int>());
+    QCOMPARE(static_cast<int>(prim["targets"].size()), s["targets"].get<int>());
+    for (const auto& t : prim["targets"])
+      QCOMPARE(acc[t["POSITION"].get<int>()]["count"].get<int>(), vertices);
+  }
+
   void fapReadsBack() {
     // Without blending, a keyframe's dense face holds its components' chosen masks.
     const fs::path file = tmp_.path / "user.fap";
