@@ -49,9 +49,9 @@ persona_add_engine_library(workspace
 persona_add_engine_library(learn
   SOURCES src/learn/components.cpp src/learn/features.cpp src/learn/classifier.cpp
           src/learn/model.cpp src/learn/training.cpp src/learn/report.cpp
-          src/learn/synthetic.cpp
+          src/learn/synthetic.cpp src/learn/pose.cpp
   DEPENDS prep
-  PRIVATE_LIBS opencv_core opencv_ml nlohmann_json::nlohmann_json)
+  PRIVATE_LIBS opencv_core opencv_ml opencv_calib3d nlohmann_json::nlohmann_json)
 
 persona_add_engine_library(synth
   SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp

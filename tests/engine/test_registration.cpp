@@ -8,6 +8,7 @@
 #include "persona/learn/components.h"
 #include "persona/learn/features.h"
 #include "persona/learn/model.h"
+#include "persona/learn/pose.h"
 #include "persona/mask/mask_topology.h"
 #include "persona/prep/preprocessor.h"
 #include "persona/synth/generator.h"
@@ -96,6 +97,49 @@ class TestRegistration : public QObject {
           maxDiff < kMaxElement,
           qPrintable(QString("%1: element differs by %2 mm").arg(c.name.c_str()).arg(maxDiff)));
       // The relative bound only means something where the class moves the component.
+      if (rms(f3) > 1.0)
+        QVERIFY2(
+            relative < kMaxRelative,
+            qPrintable(QString("%1: relative difference %2").arg(c.name.c_str()).arg(relative)));
+    }
+  }
+
+  void registrationByHeadPoseGivesTheSameFeatures_data() {
+    trainingAndClassificationGiveTheSameFeatures_data();
+  }
+
+  void registrationByHeadPoseGivesTheSameFeatures() {
+    // The 3D path (persona/learn/pose.h: pose by solvePnP on the stable points, frontalised,
+    // then the same 2D similarity) on these near-frontal scans gives the training features
+    // within the same tolerances as the 2D path: one convention, not a second one.
+    QFETCH(QString, scan);
+    const SynthOptions o = options();
+    const Preprocessor prep;
+    const SyntheticScan neutralScan = generateScan(o, ScanId::parse("bs000_N_N_0"));
+    const SyntheticScan exprScan = generateScan(o, ScanId::parse(scan.toStdString()));
+    const Points2 trainExpr = first68(prep.run(inputsOf(exprScan)).maskRegistered);
+    const Points2 trainNeutral = first68(prep.run(inputsOf(neutralScan)).maskRegistered);
+    auto register3D = [&](const SyntheticScan& s) {
+      const auto pose =
+          estimateHeadPose(s.pts, PinholeCamera::forImage(s.image.width, s.image.height, s.pts));
+      if (!pose) qFatal("no pose for %s", s.id.stem().c_str());
+      const Eigen::Vector3d ypr = pose->yawPitchRollDegrees();
+      qInfo("%s: yaw %.1f pitch %.1f roll %.1f deg", s.id.stem().c_str(), ypr.x(), ypr.y(),
+            ypr.z());
+      return toReferenceFrame3D(s.pts, *pose, trainNeutral);
+    };
+    const Points2 frameExpr = register3D(exprScan);
+    const Points2 frameNeutral = register3D(neutralScan);
+    for (const Component& c : components()) {
+      const Eigen::VectorXd f3 = componentFeatures(c, trainExpr, trainNeutral);
+      const Eigen::VectorXd fp = componentFeatures(c, frameExpr, frameNeutral);
+      const double maxDiff = (fp - f3).cwiseAbs().maxCoeff();
+      const double relative = rms(fp - f3) / std::max(rms(f3), 1e-9);
+      qInfo("%s %-10s |f| rms %.2f mm, 3D-path difference max %.3f mm, rms %.3f of |f|",
+            qPrintable(scan), c.name.c_str(), rms(f3), maxDiff, relative);
+      QVERIFY2(
+          maxDiff < kMaxElement,
+          qPrintable(QString("%1: element differs by %2 mm").arg(c.name.c_str()).arg(maxDiff)));
       if (rms(f3) > 1.0)
         QVERIFY2(
             relative < kMaxRelative,

@@ -274,13 +274,13 @@ void scoreComponent(const ComponentModel& c, const ClassifierRuntime& runtime,
   runtime.scores(c.classifierInputs(features), out);
 }
 
-Similarity2 registerToReference(const Points2& image, const Points2& reference) {
-  if (image.size() < static_cast<std::size_t>(ibug::kCount) ||
+Similarity2 registerUprightToReference(const Points2& upright, const Points2& reference) {
+  if (upright.size() < static_cast<std::size_t>(ibug::kCount) ||
       reference.size() < static_cast<std::size_t>(ibug::kCount))
-    throw DataError("registration needs 68 landmarks, got " + std::to_string(image.size()));
+    throw DataError("registration needs 68 landmarks, got " + std::to_string(upright.size()));
   Points2 from, to;
   for (int i : MaskTopology::kStablePoints) {
-    from.push_back(flipImageY(image[i]));
+    from.push_back(upright[i]);
     to.push_back(reference[i]);
   }
   try {
@@ -291,12 +291,26 @@ Similarity2 registerToReference(const Points2& image, const Points2& reference) 
   }
 }
 
-Points2 toReferenceFrame(const Points2& image, const Points2& reference) {
-  const Similarity2 t = registerToReference(image, reference);
+Similarity2 registerToReference(const Points2& image, const Points2& reference) {
+  Points2 upright;
+  upright.reserve(image.size());
+  for (const auto& p : image) upright.push_back(flipImageY(p));
+  return registerUprightToReference(upright, reference);
+}
+
+Points2 uprightToReferenceFrame(const Points2& upright, const Points2& reference) {
+  const Similarity2 t = registerUprightToReference(upright, reference);
   Points2 out;
-  out.reserve(image.size());
-  for (const auto& p : image) out.push_back(t.apply(flipImageY(p)));
+  out.reserve(upright.size());
+  for (const auto& p : upright) out.push_back(t.apply(p));
   return out;
+}
+
+Points2 toReferenceFrame(const Points2& image, const Points2& reference) {
+  Points2 upright;
+  upright.reserve(image.size());
+  for (const auto& p : image) upright.push_back(flipImageY(p));
+  return uprightToReferenceFrame(upright, reference);
 }
 
 FrameClassifier::FrameClassifier(const Model& model, const std::string& source) : model_(model) {

@@ -94,6 +94,10 @@ void writeModel(const std::filesystem::path& path, const Model& m);  // atomic
 Similarity2 registerToReference(const Points2& imagePoints, const Points2& reference);
 // All points of a frame in the mask frame: registerToReference() applied to each.
 Points2 toReferenceFrame(const Points2& imagePoints, const Points2& reference);
+// The same fit for points already y up (flipImageY applied, or frontalize()d by a head pose:
+// persona/learn/pose.h), and all of them mapped by it.
+Similarity2 registerUprightToReference(const Points2& uprightPoints, const Points2& reference);
+Points2 uprightToReferenceFrame(const Points2& uprightPoints, const Points2& reference);
 
 struct ComponentResult {
   std::string component;

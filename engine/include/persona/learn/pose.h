@@ -1,0 +1,62 @@
+#pragma once
+// Head pose of a video frame and registration in 3D (docs/method.md §5, "Head pose and 3D
+// registration"; method limitation 2): the pose is found from the six stable points
+// (MaskTopology::kStablePoints) against the standard mask K0, and a frame is brought to a
+// frontal view by rotating K0 by that pose, before the one 2D similarity on the stable points
+// to the model's reference (docs/architecture.md, "One registration convention").
+#include <Eigen/Core>
+#include <optional>
+
+#include "persona/core/landmarks.h"
+
+namespace persona {
+
+// Rotation and translation of the head in the camera, in OpenCV's camera axes (x right,
+// y down, z away from the camera) for a head model in the same axes (K0 with y and z
+// negated): camera = rotation · head + translation. A frontal, upright face has the
+// identity rotation. This is the convention of OpenFace's pose_R* (Euler x-y-z) and of the
+// track file's "pose" field.
+struct HeadRotation {
+  Eigen::Matrix3d camera_from_head = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // mm (K0's scale), camera frame
+  double rms = 0.0;  // reprojection RMS on the stable points, pixels (estimated poses)
+  // Euler angles as the track file stores them: rotation = Rx(a) · Ry(b) · Rz(c), radians.
+  Eigen::Vector3d eulerXYZ() const;
+  static HeadRotation fromEulerXYZ(const Eigen::Vector3d& angles,
+                                   const Eigen::Vector3d& translation = Eigen::Vector3d::Zero());
+  // Yaw (about the camera's vertical axis), pitch (about x) and roll (about z) in degrees,
+  // for reports: the x-y-z Euler angles b, a, c.
+  Eigen::Vector3d yawPitchRollDegrees() const;
+};
+
+// The pinhole camera assumed for a video frame of this size: focal length = the larger
+// side in pixels (about 53° of horizontal view on a landscape frame), principal point at
+// the centre. Sizes of 0 (a track that does not know its video) fall back to a frame three
+// times the points' bounding box, centred on them.
+struct PinholeCamera {
+  double focal = 1.0, cx = 0.0, cy = 0.0;
+  static PinholeCamera forImage(int width, int height, const Points2& points);
+};
+
+// Head pose of 68 iBUG image points (pixels, y down) by OpenCV's solvePnP (iterative
+// Levenberg-Marquardt from the EPnP solution) on the six stable points against K0's
+// vertices. 'previous' seeds the solver (a track's last frame), which makes it faster and
+// steadier. nullopt when the points are too few, not finite, or the solver fails.
+std::optional<HeadRotation> estimateHeadPose(const Points2& imagePoints,
+                                             const PinholeCamera& camera,
+                                             const HeadRotation* previous = nullptr);
+
+// The frame's 68 points seen frontally, y up, in K0's millimetres up to a 2D similarity:
+// each point's depth is taken from K0 rotated by the pose, the point is lifted to 3D under a
+// scaled orthographic camera fitted on the stable points, and rotated back by the inverse
+// pose. With the identity rotation this is exactly the y flip followed by a similarity,
+// so that registerToReference() on the result equals the 2D registration.
+Points2 frontalize(const Points2& imagePoints, const HeadRotation& pose);
+
+// All points of a frame in the mask frame, registered in 3D: frontalize() by the pose, then
+// the 2D similarity on the stable points to 'reference' (the model's reference). DataError as
+// registerToReference() for fewer than 68 points or coinciding stable points.
+Points2 toReferenceFrame3D(const Points2& imagePoints, const HeadRotation& pose,
+                           const Points2& reference);
+
+}  // namespace persona
