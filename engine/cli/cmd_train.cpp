@@ -90,7 +90,19 @@ int run(Command& c, Options& o) {
                      {"accepted_accuracy", e.acceptedAccuracy},
                      {"acceptance_level", level},
                      {"met", met},
-                     {"test_samples", e.testSamples}});
+                     {"test_samples", e.testSamples},
+                     {"unknown_rate", e.unknownRate},
+                     {"uncalibrated_unknown_rate", e.uncalibratedUnknownRate}});
+  }
+  {
+    char b[200];
+    std::snprintf(b, sizeof b, "interpretation: l1 = %.3f (requested %.3f, unknown target %.0f %%)",
+                  r.model.thresholds.l1, o.train.thresholds.l1, 100.0 * o.train.unknownTarget);
+    std::string line = b;
+    for (const auto& e : r.report.components)
+      line += "; " + e.component + " unknown " + pct(e.unknownRate) + " (was " +
+              pct(e.uncalibratedUnknownRate) + ")";
+    session.say(line);
   }
   char took[32];
   std::snprintf(took, sizeof took, "%.1f s", r.report.seconds);
@@ -101,6 +113,7 @@ int run(Command& c, Options& o) {
                     {"scans", r.report.scans},
                     {"test_subjects", r.report.testSubjects.size()},
                     {"components", comps},
+                    {"l1", r.model.thresholds.l1},
                     {"acceptance_met", allMet},
                     {"notes", r.report.notes},
                     {"read_errors", errors},
@@ -150,6 +163,11 @@ void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
   c->app
       ->add_option("--l2", o->train.thresholds.l2,
                    "Interpretation: composite when runner-up > l2 x best")
+      ->capture_default_str();
+  c->app
+      ->add_option("--unknown-target", o->train.unknownTarget,
+                   "Lower l1 until at most this fraction of each component's validation samples "
+                   "is unknown (0: keep --l1)")
       ->capture_default_str();
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };

@@ -58,6 +58,20 @@ Interpretation interpret(const std::vector<double>& scores, const std::vector<st
   return r;
 }
 
+double calibrateUnknownThreshold(const std::vector<std::vector<double>>& bestScores,
+                                 double requested, double target) {
+  double l1 = requested;
+  if (!(target > 0.0)) return l1;
+  for (std::vector<double> v : bestScores) {
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    // Unknown is φ(c1) < l1: with l1 = v[j], at most j of the n samples lie below it.
+    const auto j = static_cast<std::size_t>(std::floor(target * static_cast<double>(v.size())));
+    l1 = std::min(l1, v[std::min(j, v.size() - 1)]);
+  }
+  return std::max(l1, -1.0);
+}
+
 namespace {
 
 cv::Mat toFloatMat(const Eigen::MatrixXd& x) {

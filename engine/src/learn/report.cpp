@@ -31,6 +31,8 @@ std::string reportJson(const TrainReport& r, const Model& m) {
                      {"accepted_accuracy", c.acceptedAccuracy},
                      {"unknown_rate", c.unknownRate},
                      {"composite_rate", c.compositeRate},
+                     {"uncalibrated_unknown_rate", c.uncalibratedUnknownRate},
+                     {"uncalibrated_composite_rate", c.uncalibratedCompositeRate},
                      {"confusion", c.confusion},
                      {"seconds", c.seconds}});
   }

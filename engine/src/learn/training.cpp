@@ -24,6 +24,8 @@ void TrainOptions::check() const {
                        "must be in [-1, 1]");
   PERSONA_CHECK_OPTION(thresholds.l2, thresholds.l2 >= 0.0 && thresholds.l2 <= 1.0,
                        "must be in [0, 1]");
+  PERSONA_CHECK_OPTION(unknownTarget, unknownTarget >= 0.0 && unknownTarget < 1.0,
+                       "must be in [0, 1)");
   PERSONA_CHECK_OPTION(maxEpochs, maxEpochs >= 1, "must be at least 1");
 }
 
@@ -207,6 +209,10 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   rep.scans = static_cast<int>(data.scans.size());
 
   const auto& table = components();
+  // Per trained component: the best score of each calibration sample, and the held-out
+  // samples' scores and classes, to interpret them once l1 is calibrated.
+  std::vector<std::vector<double>> calibrationBest;
+  std::vector<std::vector<std::vector<double>>> heldOutScores;
   for (std::size_t k = 0; k < table.size(); ++k) {
     const Component& comp = table[k];
     const Progress sub = progress.sub(static_cast<double>(k) / table.size(),
@@ -301,25 +307,29 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
     ev.chosenRestart = cm.classifier.chosenRestart;
     ev.epochs = cm.classifier.epochs;
     ev.confusion.assign(classes.size(), std::vector<int>(classes.size(), 0));
+    ClassifierRuntime rt(cm.classifier, comp.name);
+    std::vector<double> sc;
+    calibrationBest.emplace_back();
+    const bool anyValidation = std::find(isVal.begin(), isVal.end(), true) != isVal.end();
+    for (std::size_t i = 0; i < trainF.size(); ++i)
+      if (isVal[i] || !anyValidation) {
+        scoreComponent(cm, rt, trainF[i], sc);
+        calibrationBest.back().push_back(*std::max_element(sc.begin(), sc.end()));
+      }
+    heldOutScores.emplace_back();
     if (!testF.empty()) {
-      ClassifierRuntime rt(cm.classifier, comp.name);
-      int ok = 0, lenient = 0, unknown = 0, composite = 0;
-      std::vector<double> sc;
+      int ok = 0, lenient = 0;
       for (std::size_t i = 0; i < testF.size(); ++i) {
         scoreComponent(cm, rt, testF[i], sc);
-        const Interpretation in = interpret(sc, classes, o.thresholds);
-        const int p = in.first;
+        const int p = interpret(sc, classes, o.thresholds).first;
         ++ev.confusion[testY[i]][p];
         ok += p == testY[i];
         lenient += acceptedConfusion(classes[testY[i]], classes[p]);
-        unknown += in.kind == Interpretation::Kind::Unknown;
-        composite += in.kind == Interpretation::Kind::Composite;
+        heldOutScores.back().push_back(sc);
       }
       const double n = static_cast<double>(testF.size());
       ev.accuracy = ok / n;
       ev.acceptedAccuracy = lenient / n;
-      ev.unknownRate = unknown / n;
-      ev.compositeRate = composite / n;
     }
     ev.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
     rep.components.push_back(std::move(ev));
@@ -329,6 +339,25 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   if (m.components.empty())
     throw DataError("no component could be trained: " +
                     (rep.notes.empty() ? std::string("no usable scans") : rep.notes.back()));
+  m.thresholds.l1 = calibrateUnknownThreshold(calibrationBest, o.thresholds.l1, o.unknownTarget);
+  // The held-out interpretation rates, with the model's (calibrated) and the requested l1.
+  for (std::size_t k = 0; k < rep.components.size(); ++k) {
+    ComponentEvaluation& ev = rep.components[k];
+    const auto& scores = heldOutScores[k];
+    if (scores.empty()) continue;
+    int unknown[2] = {0, 0}, composite[2] = {0, 0};
+    for (const auto& sc : scores)
+      for (int t = 0; t < 2; ++t) {
+        const Interpretation in = interpret(sc, ev.classes, t ? o.thresholds : m.thresholds);
+        unknown[t] += in.kind == Interpretation::Kind::Unknown;
+        composite[t] += in.kind == Interpretation::Kind::Composite;
+      }
+    const double n = static_cast<double>(scores.size());
+    ev.unknownRate = unknown[0] / n;
+    ev.compositeRate = composite[0] / n;
+    ev.uncalibratedUnknownRate = unknown[1] / n;
+    ev.uncalibratedCompositeRate = composite[1] / n;
+  }
   storeDepthSamples(data, testSet, m, rep.notes);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

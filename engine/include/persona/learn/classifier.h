@@ -43,6 +43,11 @@ std::string_view toString(Interpretation::Kind k);  // "unknown", "simple", "com
 // simple "c1". Ties go to the lower index. 'classes' names the scores (same size).
 Interpretation interpret(const std::vector<double>& scores, const std::vector<std::string>& classes,
                          const InterpretationThresholds& t = {});
+// The calibrated l1 (docs/method.md §4): 'requested' lowered to the largest value at which at
+// most 'target' of the samples of every component are unknown, given each sample's best score
+// φ(c1) per component ('bestScores[k]'); never below -1. 'target' 0 (or no samples): requested.
+double calibrateUnknownThreshold(const std::vector<std::vector<double>>& bestScores,
+                                 double requested, double target);
 
 struct ClassifierOptions {
   ClassifierKind kind = ClassifierKind::Mlp;

@@ -25,6 +25,11 @@ struct TrainOptions {
   // it", read at the level of action units (a brow raise does not act on the eyes).
   ClassMapping classMapping = ClassMapping::Action;  // which classes each component learns
   InterpretationThresholds thresholds;
+  // Calibration of the unknown rule (docs/method.md §4, "Interpretation"): the model's l1 is
+  // lowered from thresholds.l1 to the largest value at which at most this fraction of every
+  // component's validation samples (training samples when there are none) is unknown.
+  // 0: thresholds.l1 as given (the thesis's rule).
+  double unknownTarget = 0.05;
   int maxEpochs = 600;
   unsigned threads = 0;
   std::string database;  // recorded in the model's provenance
@@ -70,6 +75,8 @@ struct ComponentEvaluation {
   std::vector<std::vector<int>> confusion;  // [truth][predicted]
   // Interpretation with the model's thresholds, on the held-out subjects:
   double unknownRate = 0.0, compositeRate = 0.0;
+  // The same with the requested thresholds, before calibration (TrainOptions::unknownTarget).
+  double uncalibratedUnknownRate = 0.0, uncalibratedCompositeRate = 0.0;
   double seconds = 0.0;  // training time of this component
 };
 
