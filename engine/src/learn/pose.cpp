@@ -1,6 +1,8 @@
 #include "persona/learn/pose.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -70,10 +72,53 @@ PinholeCamera PinholeCamera::forImage(int width, int height, const Points2& poin
   return c;
 }
 
+namespace {
+std::optional<HeadRotation> orthographicPose(const Points2& image, const PinholeCamera& camera) {
+  const Points3& k0 = MaskTopology::standard().neutral();
+  constexpr int n = static_cast<int>(MaskTopology::kStablePoints.size());
+  Eigen::Matrix<double, 2, n> p;
+  Eigen::Matrix<double, 3, n> x;
+  for (int k = 0; k < n; ++k) {
+    const auto i =
+        static_cast<std::size_t>(MaskTopology::kStablePoints[static_cast<std::size_t>(k)]);
+    p.col(k) = flipImageY(image[i]);
+    x.col(k) = k0[i];
+  }
+  const Eigen::Vector2d pc = p.rowwise().mean();
+  const Eigen::Vector3d xc = x.rowwise().mean();
+  p.colwise() -= pc;
+  x.colwise() -= xc;
+  // flipImageY(p) ≈ M · X + c by least squares, then M ≈ s · (two orthonormal rows).
+  const Eigen::Matrix3d xx = x * x.transpose();
+  if (std::abs(xx.determinant()) < 1e-9) return std::nullopt;
+  const Eigen::Matrix<double, 2, 3> m = p * x.transpose() * xx.inverse();
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 2, 3>> svd(
+      m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const double s = svd.singularValues().mean();
+  if (!(s > 0) || !std::isfinite(s)) return std::nullopt;
+  Eigen::Matrix3d r;
+  r.topRows<2>() = svd.matrixU() * svd.matrixV().leftCols<2>().transpose();
+  r.row(2) = r.row(0).cross(r.row(1));
+  HeadRotation h;
+  h.camera_from_head = kCvFromMask * r * kCvFromMask;
+  // Where K0's origin projects (image pixels), and the distance at which the camera's focal
+  // length gives the fitted scale.
+  const Eigen::Vector2d origin = flipImageY(pc - s * (r * xc).head<2>());
+  const double z = camera.focal / s;
+  h.translation = Eigen::Vector3d((origin.x() - camera.cx) / s, (origin.y() - camera.cy) / s, z);
+  double sum = 0;
+  for (int k = 0; k < n; ++k) sum += (s * (r * x.col(k)).head<2>() - p.col(k)).squaredNorm();
+  h.rms = std::sqrt(sum / n);
+  if (!h.camera_from_head.allFinite()) return std::nullopt;
+  return h;
+}
+}  // namespace
+
 std::optional<HeadRotation> estimateHeadPose(const Points2& image, const PinholeCamera& camera,
-                                             const HeadRotation* previous) {
+                                             const HeadRotation* previous, PoseFit fit) {
   if (image.size() < static_cast<std::size_t>(ibug::kCount) || !finitePoints(image))
     return std::nullopt;
+  if (fit == PoseFit::Orthographic) return orthographicPose(image, camera);
   const Points3& k0 = MaskTopology::standard().neutral();
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> pixels;

@@ -1,5 +1,5 @@
 #pragma once
-// Head pose of a video frame and registration in 3D (docs/method.md §5, "Head pose and 3D
+// Head pose of a video frame and registration in 3D (docs/method.md §4, "Head pose and 3D
 // registration"; method limitation 2): the pose is found from the six stable points
 // (MaskTopology::kStablePoints) against the standard mask K0, and a frame is brought to a
 // frontal view by rotating K0 by that pose, before the one 2D similarity on the stable points
@@ -38,13 +38,27 @@ struct PinholeCamera {
   static PinholeCamera forImage(int width, int height, const Points2& points);
 };
 
-// Head pose of 68 iBUG image points (pixels, y down) by OpenCV's solvePnP (iterative
-// Levenberg-Marquardt from the EPnP solution) on the six stable points against K0's
-// vertices. 'previous' seeds the solver (a track's last frame), which makes it faster and
-// steadier. nullopt when the points are too few, not finite, or the solver fails.
+// How the head pose is fitted to the six stable points.
+enum class PoseFit {
+  // Scaled orthographic camera, closed form: the affine map of K0's stable vertices onto the
+  // points by least squares, made a scaled rotation by its SVD. Needs no focal length; exact on
+  // the generator's (orthographic) renders, and on video off by about the face's depth over
+  // its distance from the camera (a few percent at arm's length). The default.
+  Orthographic,
+  // OpenCV's solvePnP (SQPnP, or iterative Levenberg-Marquardt from 'previous') with the
+  // pinhole camera: right when the camera's focal length is known, biased when it is only
+  // guessed from the image size.
+  Perspective,
+};
+
+// Head pose of 68 iBUG image points (pixels, y down) on the six stable points against K0's
+// vertices. The orthographic fit's translation is the perspective one a camera of 'camera's
+// focal length would see for the fitted scale. nullopt when the points are too few, not
+// finite, degenerate, or the solver fails.
 std::optional<HeadRotation> estimateHeadPose(const Points2& imagePoints,
                                              const PinholeCamera& camera,
-                                             const HeadRotation* previous = nullptr);
+                                             const HeadRotation* previous = nullptr,
+                                             PoseFit fit = PoseFit::Orthographic);
 
 // The frame's 68 points seen frontally, y up, in K0's millimetres up to a 2D similarity:
 // each point's depth is taken from K0 rotated by the pose, the point is lifted to 3D under a
