@@ -63,7 +63,8 @@ persona_add_engine_library(synth
 # driving it from a user's track (keyframes), and evaluating it on synthetic
 # performances (their truth files come from synth).
 persona_add_engine_library(persona
-  SOURCES src/persona/persona.cpp src/persona/analysis.cpp src/persona/build.cpp
+  SOURCES src/persona/persona.cpp src/persona/analysis.cpp src/persona/build.cpp src/persona/neutral.cpp
+          src/persona/classify_track.cpp
           src/persona/drive.cpp src/persona/evaluate.cpp
   DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)

@@ -94,3 +94,8 @@ add_dependencies(test_cli_persona persona)
 persona_add_test(test_cli_persona_synth SOURCES cli/test_cli_persona_synth.cpp
   LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
 add_dependencies(test_cli_persona_synth persona)
+persona_add_test(test_pose SOURCES engine/test_pose.cpp
+  LIBS persona_persona LABELS engine TIMEOUT 600)
+persona_add_test(test_cli_real_video SOURCES cli/test_cli_real_video.cpp
+  LIBS persona_persona nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
+add_dependencies(test_cli_real_video persona)

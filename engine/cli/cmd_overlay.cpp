@@ -2,6 +2,7 @@
 #include "commands.h"
 #include "persona/core/error.h"
 #include "persona/core/text.h"
+#include "persona/persona/classify_track.h"
 #include "persona/track/overlay.h"
 #include "track_options.h"
 
@@ -12,6 +13,7 @@ struct Options {
   std::string file;
   std::string out;
   std::string video;
+  std::string classes;
   std::vector<std::string> frames;
   bool smooth = false;
   OneEuroOptions filter;
@@ -41,6 +43,7 @@ int run(Command& c, const Options& o) {
   if (o.smooth) track = smoothTrack(track, o.filter);
   OverlayOptions oo;
   for (const auto& f : o.frames) parseFrames(f, oo.frames);
+  if (!o.classes.empty()) oo.captions = readClassificationCaptions(o.classes);
   const int n = writeOverlay(track, o.video, o.out, oo, session.progress("overlay"));
   session.finishProgress();
   const bool video = isVideoPath(o.out);
@@ -48,6 +51,7 @@ int run(Command& c, const Options& o) {
   session.emitJson({{"out", o.out},
                     {"kind", video ? "video" : "png"},
                     {"frames_written", n},
+                    {"classes", o.classes},
                     {"smoothed", o.smooth}});
   return kOk;
 }
@@ -65,6 +69,10 @@ void registerOverlay(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
       ->check(CLI::ExistingFile);
   c->app->add_option("--frames", o->frames,
                      "Frames to draw: N, A-B or A-B:STEP (repeatable; default all)");
+  c->app
+      ->add_option("--classes", o->classes,
+                   "Also draw the mouth and brow classes of a persona classify-track file")
+      ->check(CLI::ExistingFile);
   addSmoothingOptions(c->app, o->smooth, o->filter, "Draw the");
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };

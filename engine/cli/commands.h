@@ -23,6 +23,7 @@ void registerBenchTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& co
 void registerSynthPerformance(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerBenchPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerRealVideo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -31,7 +32,7 @@ inline std::vector<Registrar> allCommands() {
       &registerTrack,        &registerImport,       &registerTrackInfo,
       &registerOverlay,      &registerBenchTrack,   &registerTrain,
       &registerClassify,     &registerBenchTrain,   &registerSynthPerformance,
-      &registerPersona,      &registerBenchPersona,
+      &registerPersona,      &registerBenchPersona, &registerRealVideo,
   };
 }
 

@@ -18,100 +18,18 @@ namespace persona {
 NeutralChoice NeutralChoice::parse(const std::string& text) {
   NeutralChoice c;
   if (text == "first-second") return c;
+  if (text == "auto") {
+    c.kind = Kind::Auto;
+    return c;
+  }
   char* end = nullptr;
   const long v = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || v < 0 || v > std::numeric_limits<int>::max())
-    throw InvalidArgument("--neutral must be 'first-second' or a frame index, not '" + text + "'");
+    throw InvalidArgument("--neutral must be 'auto', 'first-second' or a frame index, not '" +
+                          text + "'");
   c.kind = Kind::Frame;
   c.frame = static_cast<int>(v);
   return c;
-}
-
-namespace {
-double median(std::vector<double>& v) {
-  const std::size_t n = v.size();
-  std::nth_element(v.begin(), v.begin() + n / 2, v.end());
-  const double hi = v[n / 2];
-  if (n % 2) return hi;
-  const double lo = *std::max_element(v.begin(), v.begin() + n / 2);
-  return 0.5 * (lo + hi);
-}
-
-// "3, 5-9, 12"
-std::string frameList(const std::vector<int>& frames) {
-  std::string out;
-  for (std::size_t i = 0; i < frames.size();) {
-    std::size_t j = i;
-    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
-    if (!out.empty()) out += ", ";
-    out += std::to_string(frames[i]);
-    if (j > i) out += "-" + std::to_string(frames[j]);
-    i = j + 1;
-  }
-  return out;
-}
-}  // namespace
-
-NeutralEstimate estimateNeutral(const FaceTrack& face, const Points2& reference,
-                                const NeutralChoice& choice, double maxSpread) {
-  NeutralEstimate e;
-  const std::string who = "face " + std::to_string(face.id);
-  if (choice.kind == NeutralChoice::Kind::Frame) {
-    const TrackFrame* f = face.find(choice.frame);
-    if (!f)
-      throw InvalidArgument("neutral frame " + std::to_string(choice.frame) +
-                            " is not in the track of " + who);
-    if (!f->success)
-      throw InvalidArgument("neutral frame " + std::to_string(choice.frame) + " of " + who +
-                            " has no landmarks (the tracker failed on it)");
-    e.info.rule = "frame";
-    e.info.frames = {f->index};
-    e.info.points = toReferenceFrame(f->points, reference);
-  } else {
-    const auto first = std::find_if(face.frames.begin(), face.frames.end(),
-                                    [](const TrackFrame& f) { return f.success; });
-    if (first == face.frames.end())
-      throw InvalidArgument(who + " has no tracked frame to take the neutral from");
-    const double end = first->time + 1.0 - 1e-9;
-    std::vector<Points2> window;
-    for (const auto& f : face.frames) {
-      if (f.time >= end) break;
-      if (!f.success) continue;
-      window.push_back(toReferenceFrame(f.points, reference));
-      e.info.frames.push_back(f.index);
-    }
-    e.info.rule = "first-second";
-    e.info.points.assign(ibug::kCount, Point2::Zero());
-    std::vector<double> xs(window.size()), ys(window.size());
-    for (int i = 0; i < ibug::kCount; ++i) {
-      for (std::size_t k = 0; k < window.size(); ++k) {
-        xs[k] = window[k][i].x();
-        ys[k] = window[k][i].y();
-      }
-      e.info.points[i] = Point2(median(xs), median(ys));
-    }
-    const double eyes =
-        (e.info.points[ibug::kRightEyeOuter] - e.info.points[ibug::kLeftEyeOuter]).norm();
-    for (std::size_t k = 0; k < window.size(); ++k) {
-      double worst = 0;
-      for (int i = 0; i < ibug::kCount; ++i)
-        worst = std::max(worst, (window[k][i] - e.info.points[i]).norm());
-      const double pct = eyes > 0 ? 100.0 * worst / eyes : 0.0;
-      e.spread = std::max(e.spread, pct);
-      if (pct > maxSpread) e.unsteadyFrames.push_back(e.info.frames[k]);
-    }
-    if (!e.unsteadyFrames.empty()) {
-      char b[160];
-      std::snprintf(
-          b, sizeof b,
-          "have points up to %.1f %% of the eye-corner distance from their median (limit %.1f %%)",
-          e.spread, maxSpread);
-      e.warning = "the first second of " + who + " is not a steady neutral: frames " +
-                  frameList(e.unsteadyFrames) + " " + b +
-                  "; give a neutral frame with --neutral FRAME";
-    }
-  }
-  return e;
 }
 
 std::string_view toString(DepthPolicy p) {

@@ -27,6 +27,11 @@ void polyline(cv::Mat& m, const Points2& p, int first, int last, bool closed, co
 }  // namespace
 
 void drawTrackFrame(RgbImage& image, const Track& track, int index) {
+  drawTrackFrame(image, track, index, {});
+}
+
+void drawTrackFrame(RgbImage& image, const Track& track, int index,
+                    const OverlayCaptions& captions) {
   if (image.empty()) return;
   cv::Mat m(image.height, image.width, CV_8UC3, image.rgb.data());
   for (std::size_t k = 0; k < track.faces.size(); ++k) {
@@ -70,6 +75,11 @@ void drawTrackFrame(RgbImage& image, const Track& track, int index) {
                   std::string(toString(f->source)).c_str());
     cv::putText(m, text, {r.x, std::max(12, r.y - 5)}, cv::FONT_HERSHEY_SIMPLEX, 0.45, c, 1,
                 cv::LINE_AA);
+    const auto cap = captions.find({face.id, index});
+    if (cap != captions.end())
+      for (std::size_t l = 0; l < cap->second.size(); ++l)
+        cv::putText(m, cap->second[l], {r.x, r.y + r.height + 16 + 16 * static_cast<int>(l)},
+                    cv::FONT_HERSHEY_SIMPLEX, 0.45, c, 1, cv::LINE_AA);
   }
   char text[32];
   std::snprintf(text, sizeof text, "frame %d", index);
@@ -110,7 +120,7 @@ int writeOverlay(const Track& track, const std::filesystem::path& videoIn,
       throw Cancelled();
     }
     if (!wanted.empty() && !wanted.count(index)) continue;
-    drawTrackFrame(frame, track, index);
+    drawTrackFrame(frame, track, index, options.captions);
     if (asVideo) {
       writer->write(frame);
     } else {

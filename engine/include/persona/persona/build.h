@@ -16,10 +16,11 @@ namespace persona {
 
 // Which frames give a person's neutral.
 struct NeutralChoice {
-  enum class Kind { Frame, FirstSecond };
+  // Auto: the robust rule of persona/persona/neutral.h (estimateAutoNeutral).
+  enum class Kind { Frame, FirstSecond, Auto };
   Kind kind = Kind::FirstSecond;
   int frame = 0;  // Kind::Frame: the frame index
-  // "first-second" or a frame index ("12"); InvalidArgument naming the value otherwise.
+  // "first-second", "auto" or a frame index ("12"); InvalidArgument naming the value otherwise.
   static NeutralChoice parse(const std::string& text);
 };
 
@@ -32,12 +33,20 @@ struct NeutralEstimate {
   std::vector<int> unsteadyFrames;
   double spread = 0.0;  // largest point departure over the window, % of the eye-corner distance
   std::string warning;  // "" or one line naming the frames and the spread
+  // Auto only (NeutralChoice::Kind::Auto): how sure the rule is, in [0, 1], and whether the
+  // chosen frames look like a neutral at all (neutral.h); a warning line when not.
+  double confidence = 1.0;
+  bool plausible = true;
+  // The chosen frames' mean point motion per frame, inner-lip gap and RMS distance to the
+  // face's median shape, % of the eye-corner distance (auto; the gap for every rule).
+  double motion = 0.0, lipGap = 0.0, distance = 0.0;
 };
 
 // The per-point median of the successful frames of the face's first tracked second (time
-// below the first successful frame's time + 1 s),
-// or the given frame. 'maxSpreadPercent' is the point departure beyond which a frame of the
-// first second is reported as not neutral (tracker jitter stays near 1 %, a smile's mouth
+// below the first successful frame's time + 1 s), the given frame, or the auto rule
+// (neutral.h), on frames registered in 2D (toReferenceFrame); neutral.h has the same with
+// frames registered by head pose. 'maxSpreadPercent' is the point departure beyond which a frame of
+// the first second is reported as not neutral (tracker jitter stays near 1 %, a smile's mouth
 // corners move 5–10 %). InvalidArgument (one line) when the frame is absent or
 // failed, or the face has no successful frame.
 NeutralEstimate estimateNeutral(const FaceTrack& face, const Points2& reference,

@@ -1,6 +1,9 @@
 #pragma once
 // Landmarks drawn over the video frames, so that a person can check a track by eye.
 #include <filesystem>
+#include <map>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "persona/core/image.h"
@@ -13,8 +16,15 @@ namespace persona {
 // in one colour per face, the face's label, and its box (dashed when followed).
 void drawTrackFrame(RgbImage& image, const Track& track, int index);
 
+// Extra text lines drawn under a face's box, per (face id, frame index): e.g. the classes
+// that `persona classify-track` found (`overlay --classes`).
+using OverlayCaptions = std::map<std::pair<int, int>, std::vector<std::string>>;
+void drawTrackFrame(RgbImage& image, const Track& track, int index,
+                    const OverlayCaptions& captions);
+
 struct OverlayOptions {
   std::vector<int> frames;  // frame indices to write; empty: all
+  OverlayCaptions captions;
 };
 
 // Reads `video` (the track's source video when empty) and writes the drawn frames: to a

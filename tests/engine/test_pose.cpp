@@ -1,0 +1,253 @@
+// Head pose and 3D registration (persona/learn/pose.h) and neutral estimation
+// (persona/persona/neutral.h): the pose of points projected from K0 is recovered, the identity
+// pose gives exactly the 2D registration, a turned head's neutral mouth reads as N only when
+// registered by its pose, and the auto neutral finds a held neutral or says there is none.
+#include <QtTest>
+#include <cmath>
+#include <cstdio>
+
+#include "persona/learn/pose.h"
+#include "persona/learn/synthetic.h"
+#include "persona/learn/training.h"
+#include "persona/mask/mask_topology.h"
+#include "persona/persona/classify_track.h"
+#include "persona/persona/neutral.h"
+#include "persona/synth/performance.h"
+
+using namespace persona;
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+// K0's 68 iBUG vertices seen at 'pose' by a 640×480 pinhole camera (focal 640), or by an
+// orthographic one (2.35 px/mm, as the generator's photos).
+Points2 projectK0(const HeadRotation& pose, bool perspective = true) {
+  const Points3& k0 = MaskTopology::standard().neutral();
+  Points2 out;
+  for (int i = 0; i < ibug::kCount; ++i) {
+    const Eigen::Vector3d x =
+        pose.camera_from_head * Eigen::Vector3d(k0[i].x(), -k0[i].y(), -k0[i].z()) +
+        pose.translation;
+    if (perspective)
+      out.emplace_back(320 + 640 * x.x() / x.z(), 240 + 640 * x.y() / x.z());
+    else
+      out.emplace_back(320 + 2.35 * x.x(), 240 + 2.35 * x.y());
+  }
+  return out;
+}
+
+Points2 k0Reference() {
+  Points2 r;
+  for (int i = 0; i < ibug::kCount; ++i)
+    r.emplace_back(MaskTopology::standard().neutral()[i].x(),
+                   MaskTopology::standard().neutral()[i].y());
+  return r;
+}
+
+double rms(const Points2& a, const Points2& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]).squaredNorm();
+  return std::sqrt(s / double(a.size()));
+}
+
+const PinholeCamera kCamera{640, 320, 240};
+
+// A performance: neutral until 'onset', then one event of 'className' held to the end.
+std::vector<PerformanceFrame> perform(const std::string& className, double onset, double duration,
+                                      double headMotion, Track* track) {
+  char text[400];
+  std::snprintf(text, sizeof text,
+                R"({"duration": %.2f, "events": [{"class": "%s", "onset": %.2f, "apex": %.2f, )"
+                R"("offset": %.2f, "end": %.2f}]})",
+                duration, className.c_str(), onset, onset + 0.3, duration - 0.2, duration - 0.1);
+  PerformanceOptions o;
+  o.subject = 2;
+  o.seed = 5;
+  o.headMotion = headMotion;
+  o.ptsNoise = 0.3;
+  SyntheticPerformer p(parsePerformanceScript(text, "script"), o);
+  std::vector<PerformanceFrame> frames = performFrames(p, 1);
+  if (track) *track = performanceTrack(p, frames, "");
+  return frames;
+}
+}  // namespace
+
+class TestPose : public QObject {
+  Q_OBJECT
+  Model model_;
+  std::unique_ptr<FrameClassifier> fc_;
+
+ private slots:
+  void initTestCase() {
+    SyntheticLandmarkOptions so;
+    so.subjects = 10;
+    so.magnitude = 1.5;
+    TrainOptions to;
+    to.restarts = 1;
+    to.maxEpochs = 200;
+    to.seed = 3;
+    model_ = train(syntheticLandmarkResults(so), to).model;
+    fc_ = std::make_unique<FrameClassifier>(model_);
+  }
+
+  void eulerAnglesRoundTrip() {
+    const Eigen::Vector3d a(0.2, -0.35, 0.1);
+    const HeadRotation h = HeadRotation::fromEulerXYZ(a);
+    QVERIFY((h.eulerXYZ() - a).norm() < 1e-12);
+    QCOMPARE(h.yawPitchRollDegrees().x(), a.y() / kDeg);
+  }
+
+  void poseOfProjectedK0IsRecovered() {
+    for (const Eigen::Vector3d& deg :
+         {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 20, 5), Eigen::Vector3d(-8, -25, -10)}) {
+      const HeadRotation truth = HeadRotation::fromEulerXYZ(deg * kDeg, {15, -10, 650});
+      auto error = [&](const std::optional<HeadRotation>& got) {
+        if (!got) qFatal("no pose");
+        return (got->eulerXYZ() / kDeg - deg).cwiseAbs().maxCoeff();
+      };
+      // Each fit is exact on its own camera model; the orthographic one stays near on a
+      // perspective view at 650 mm.
+      const double ortho = error(estimateHeadPose(projectK0(truth, false), kCamera));
+      const auto persp = estimateHeadPose(projectK0(truth), kCamera, nullptr, PoseFit::Perspective);
+      const double perspective = error(persp);
+      const double mixed = error(estimateHeadPose(projectK0(truth), kCamera));
+      qInfo(
+          "truth %+.0f %+.0f %+.0f deg: error orthographic %.4f, perspective %.4f, "
+          "orthographic fit of a perspective view %.2f deg",
+          deg.x(), deg.y(), deg.z(), ortho, perspective, mixed);
+      QVERIFY(ortho < 0.01 && perspective < 0.5 && mixed < 3.0);
+      // Seeded by the previous frame's pose, the solver lands on the same pose.
+      const auto seeded =
+          estimateHeadPose(projectK0(truth), kCamera, &*persp, PoseFit::Perspective);
+      QVERIFY(seeded && (seeded->eulerXYZ() - persp->eulerXYZ()).norm() < 1e-4);
+    }
+    QVERIFY(!estimateHeadPose(Points2(10, Point2::Zero()), kCamera));
+  }
+
+  void identityPoseIsThe2DRegistration() {
+    // One convention: with the identity rotation the 3D path is the 2D path, exactly.
+    const Points2 image = projectK0(HeadRotation::fromEulerXYZ({0.05, 0.1, 0.02}, {0, 0, 600}));
+    const Points2 ref = model_.reference;
+    QVERIFY(rms(toReferenceFrame3D(image, HeadRotation{}, ref), toReferenceFrame(image, ref)) <
+            1e-9);
+  }
+
+  void frontalizingUndoesTheTurn() {
+    // K0 turned by 20° yaw: registered by its pose it is K0 again (exactly under an
+    // orthographic camera; up to the orthographic approximation of a perspective view at
+    // 600 mm), registered in 2D it is not.
+    const HeadRotation pose =
+        HeadRotation::fromEulerXYZ(Eigen::Vector3d(5, 20, 3) * kDeg, {0, 0, 600});
+    const Points2 ref = k0Reference();
+    for (bool perspective : {false, true}) {
+      const Points2 image = projectK0(pose, perspective);
+      const double d3 = rms(toReferenceFrame3D(image, pose, ref), ref);
+      const double d2 = rms(toReferenceFrame(image, ref), ref);
+      qInfo("%s: RMS to K0: 3D %.3f mm, 2D %.3f mm", perspective ? "perspective" : "orthographic",
+            d3, d2);
+      QVERIFY(d3 < (perspective ? 1.5 : 1e-6));
+      QVERIFY(d2 > 4 * d3 && d2 > 3.0);
+    }
+  }
+
+  void turnedNeutralMouthIsNeutral() {
+    // A neutral face with head motion of 20° amplitude: the most turned frame against the
+    // most frontal one as the neutral.
+    Track track;
+    const auto frames = perform("LFAU_12", 40.0, 41.0, 20.0, &track);
+    std::size_t frontal = 0, turned = 0;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      if (frames[i].time > 39.0) break;
+      if (frames[i].head.norm() < frames[frontal].head.norm()) frontal = i;
+      if (std::abs(frames[i].head.x()) > std::abs(frames[turned].head.x())) turned = i;
+    }
+    qInfo("frontal frame %zu (yaw %.1f), turned frame %zu (yaw %.1f, pitch %.1f, roll %.1f)",
+          frontal, frames[frontal].head.x(), turned, frames[turned].head.x(),
+          frames[turned].head.y(), frames[turned].head.z());
+    QVERIFY(std::abs(frames[turned].head.x()) >= 17.0);
+    const FaceTrack& face = track.faces.front();
+    const std::size_t mouth = 0;
+    QCOMPARE(model_.components[mouth].component, std::string("mouth"));
+    auto mouthClass = [&](Registration mode) {
+      const RegisteredFace reg = registerFace(face, track.video, model_.reference, mode);
+      std::vector<double> scores;
+      fc_->componentScores(mouth, reg.points[turned], reg.points[frontal], scores);
+      const Interpretation in = interpret(scores, model_.components[mouth].classes);
+      return model_.components[mouth].classes[static_cast<std::size_t>(in.first)];
+    };
+    const std::string c3 = mouthClass(Registration::Pose3D);
+    const std::string c2 = mouthClass(Registration::Image2D);
+    qInfo("turned neutral mouth: 3D registration %s, 2D registration %s", c3.c_str(), c2.c_str());
+    QCOMPARE(c3, std::string("N"));
+    QVERIFY2(c2 != "N", "2D registration also reads the turned mouth as N: the test shows nothing");
+  }
+
+  void autoNeutralFindsTheHeldNeutral() {
+    // Smiling from 0.3 s to 4.6 s, then neutral: the first second is not neutral, auto finds
+    // the neutral end.
+    char text[] =
+        R"({"duration": 12.0, "events": [{"class": "E_HAPPY", "onset": 1.0, "apex": 1.3, )"
+        R"("offset": 4.5, "end": 4.8}]})";
+    PerformanceOptions o;
+    o.subject = 4;
+    o.seed = 5;
+    SyntheticPerformer p(parsePerformanceScript(text, "script"), o);
+    const auto frames = performFrames(p, 1);
+    Track track = performanceTrack(p, frames, "");
+    // Drop the neutral first second, as a video that starts mid-smile.
+    FaceTrack& face = track.faces.front();
+    for (auto& f : face.frames)
+      if (f.time < 1.4) {
+        f.success = false;
+        f.points.clear();
+      }
+    const RegisteredFace reg =
+        registerFace(face, track.video, model_.reference, Registration::Pose3D);
+    const NeutralEstimate a = estimateNeutral(face, reg, NeutralChoice::parse("auto"));
+    qInfo("auto: frames %d-%d, confidence %.2f, gap %.1f %%, motion %.2f %%", a.info.frames.front(),
+          a.info.frames.back(), a.confidence, a.lipGap, a.motion);
+    for (int f : a.info.frames)
+      QCOMPARE(frames[static_cast<std::size_t>(f)].className, std::string("N"));
+    QVERIFY(a.plausible && a.warning.empty());
+    QVERIFY(a.confidence > 0.3);
+    const NeutralEstimate first = estimateNeutral(face, reg, NeutralChoice::parse("first-second"));
+    QVERIFY(!first.warning.empty() || first.spread > 0);
+    QCOMPARE(frames[static_cast<std::size_t>(first.info.frames.front())].className,
+             std::string("E_HAPPY"));
+  }
+
+  void noPlausibleNeutralIsSaidAloud() {
+    // The jaw dropped throughout (the neutral first second removed): a warning naming the face
+    // and the frame used.
+    Track track;
+    perform("LFAU_26", 1.0, 6.0, 0.0, &track);
+    FaceTrack& face = track.faces.front();
+    face.id = 3;
+    for (auto& f : face.frames)
+      if (f.time < 1.5 || f.time > 5.7) {
+        f.success = false;
+        f.points.clear();
+      }
+    const RegisteredFace reg =
+        registerFace(face, track.video, model_.reference, Registration::Pose3D);
+    const NeutralEstimate a = estimateNeutral(face, reg, NeutralChoice::parse("auto"));
+    qInfo("%s", a.warning.c_str());
+    QVERIFY(!a.plausible);
+    QVERIFY(a.warning.find("face 3 has no plausible neutral frame") != std::string::npos);
+    const std::string used =
+        "using frame " + std::to_string(a.info.frames[a.info.frames.size() / 2]);
+    QVERIFY(a.warning.find(used) != std::string::npos);
+    QVERIFY(a.confidence < 0.2);
+  }
+
+  void mouthAndBrowCallsFollowTheActionUnits() {
+    QVERIFY(classOpensMouth("LFAU_26") && classOpensMouth("E_SURPRISE/N") &&
+            !classOpensMouth("LFAU_12") && !classOpensMouth("N"));
+    QVERIFY(classRaisesBrows("UFAU_1") && classRaisesBrows("E_FEAR") &&
+            !classRaisesBrows("UFAU_4"));
+    QVERIFY(classClosesEyes("UFAU_43") && !classClosesEyes("UFAU_44") && !classClosesEyes(""));
+  }
+};
+
+QTEST_APPLESS_MAIN(TestPose)
+#include "test_pose.moc"
