@@ -206,9 +206,9 @@ class TestCliPersona : public QObject {
              qPrintable(r.err));
     QVERIFY(!fs::exists(tmp_.path / "67.persona.json"));
 
-    // Bad options.
+    // Bad options ("auto" is a neutral rule now, issues 8 and 9: a word that is none).
     r = runCli({"build", "--model", q(model_), "--track", q(actor_), "--out",
-                q(tmp_.path / "x.json"), "--neutral", "auto"});
+                q(tmp_.path / "x.json"), "--neutral", "sometimes"});
     QCOMPARE(r.exitCode, 2);
     QVERIFY(r.err.contains("--neutral"));
     r = runCli({"build", "--model", q(model_), "--track", q(actor_), "--out",

@@ -88,7 +88,8 @@ class TestCliRealVideo : public QObject {
     QCOMPARE(fr["pose"]["source"].get<std::string>(), std::string("estimated"));
     QCOMPARE(fr["components"].size(), std::size_t(5));
     QCOMPARE(fr["components"][0]["scores"].size(), f["components"][0]["classes"].size());
-    const auto rows = text::split(readTextFile(csv), '\n');
+    const std::string csvText = readTextFile(csv);
+    const auto rows = text::split(csvText, '\n');
     QCOMPARE(int(rows.size()), frames_ + 2);  // header, one row per frame, the final newline
     QVERIFY(std::string(rows[0]).rfind("face,frame,time,tracked,yaw,pitch,roll", 0) == 0);
 
