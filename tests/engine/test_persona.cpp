@@ -286,7 +286,8 @@ class TestPersona : public QObject {
     expectError(
         [&] { estimateNeutral(still.faces[0], model_.reference, NeutralChoice::parse("9999")); },
         "9999");
-    expectError([&] { NeutralChoice::parse("auto"); }, "--neutral");
+    expectError([&] { NeutralChoice::parse("sometimes"); }, "--neutral");
+    QVERIFY(NeutralChoice::parse("auto").kind == NeutralChoice::Kind::Auto);  // a rule now
   }
 
   void driveChoosesMasksOfTheClass() {
