@@ -49,9 +49,9 @@ persona_add_engine_library(workspace
 persona_add_engine_library(learn
   SOURCES src/learn/components.cpp src/learn/features.cpp src/learn/classifier.cpp
           src/learn/model.cpp src/learn/training.cpp src/learn/report.cpp
-          src/learn/synthetic.cpp src/learn/augment.cpp
+          src/learn/synthetic.cpp src/learn/augment.cpp src/learn/pose.cpp
   DEPENDS prep
-  PRIVATE_LIBS opencv_core opencv_ml nlohmann_json::nlohmann_json)
+  PRIVATE_LIBS opencv_core opencv_ml opencv_calib3d nlohmann_json::nlohmann_json)
 
 persona_add_engine_library(synth
   SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
@@ -63,7 +63,8 @@ persona_add_engine_library(synth
 # driving it from a user's track (keyframes), and evaluating it on synthetic
 # performances (their truth files come from synth).
 persona_add_engine_library(persona
-  SOURCES src/persona/persona.cpp src/persona/analysis.cpp src/persona/build.cpp
+  SOURCES src/persona/persona.cpp src/persona/analysis.cpp src/persona/build.cpp src/persona/neutral.cpp
+          src/persona/classify_track.cpp
           src/persona/drive.cpp src/persona/evaluate.cpp
   DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)

@@ -26,6 +26,7 @@ void registerBenchPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& 
 void registerLandmarks(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerDemo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerExport(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerRealVideo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -35,7 +36,7 @@ inline std::vector<Registrar> allCommands() {
       &registerOverlay,      &registerBenchTrack,   &registerTrain,
       &registerClassify,     &registerBenchTrain,   &registerSynthPerformance,
       &registerPersona,      &registerBenchPersona, &registerLandmarks,
-      &registerDemo,         &registerExport,
+      &registerDemo,         &registerExport,       &registerRealVideo,
   };
 }
 

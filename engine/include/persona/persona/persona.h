@@ -59,7 +59,7 @@ struct PruneInfo {
   double l3Fraction = 0.05;  // of each component's referenceDistance
   int removed = 0;
   // Each kept mask holds the mean of the masks pruned into it (build's default; method.md
-  // §6, departure 13); false: removed masks are dropped (the thesis).
+  // §6, departure 15); false: removed masks are dropped (the thesis).
   bool merge = false;
 };
 
