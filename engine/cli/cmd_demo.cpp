@@ -382,8 +382,10 @@ int run(Command& c, const Options& o) {
     const int rc = runSelf(s.args, log);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (rc == kCancelled || session.cancelled())
-      throw Cancelled("stage '" + s.name + "' was cancelled; finished stages are kept");
+    if (rc == kCancelled || session.cancelled()) {
+      session.warn("stage '" + s.name + "' was cancelled; the finished stages are kept");
+      throw Cancelled();
+    }
     // 1: a batch stage (prep) finished with some items failed; the rest is usable.
     if (rc != kOk && rc != kSomeFailed)
       throw DataError("stage '" + s.name + "' failed (exit " + std::to_string(rc) +

@@ -114,7 +114,8 @@ int runPose(Command& c, const PoseCli& o) {
       }
       if (f.pose && !o.replace) {
         ++kept;
-        previous = HeadRotation::fromEulerXYZ(f.pose->rotation, f.pose->translation);
+        previous = HeadRotation::fromEulerXYZ(
+            f.pose->rotation, f.pose->translation.value_or(Eigen::Vector3d::Zero()));
         continue;
       }
       previous = estimateHeadPose(

@@ -96,7 +96,8 @@ RegisteredFace registerFace(const FaceTrack& face, const VideoInfo& video, const
     }
     if (mode == Registration::Pose3D) {
       if (t.pose) {
-        r.pose[f] = HeadRotation::fromEulerXYZ(t.pose->rotation, t.pose->translation);
+        r.pose[f] = HeadRotation::fromEulerXYZ(
+            t.pose->rotation, t.pose->translation.value_or(Eigen::Vector3d::Zero()));
       } else {
         r.pose[f] = estimateHeadPose(
             t.points, PinholeCamera::forImage(video.width, video.height, t.points), previous);
