@@ -52,7 +52,7 @@ struct SynthOptions {
   double headRotation = 0.0;  // `--crop bosphorus` studies use 2
   // Scanner depth noise on measured cells, mm: white noise of this sd plus horizontal
   // structured-light banding of half its amplitude (period 3.5 mm along y). 0: none.
-  double depthNoise = 0.0;  // `--crop bosphorus` studies use 0.15
+  double depthNoise = 0.0;            // `--crop bosphorus` studies use 0.15
   double dropoutRate = 0.002;         // fraction of isolated random hole cells
   double missingLandmarkRate = 0.04;  // probability that a landmark file lacks labels
   bool excludedScans = true;          // one YR and one O scan per subject (readers must skip them)
