@@ -270,10 +270,16 @@ std::vector<Stage> plan(const Options& o, const std::vector<std::string>& childC
   return s;
 }
 
-std::string stageKey(const Stage& s, const std::map<std::string, std::string>& keys) {
+// Computed when the stages before it have run: an upstream stage that ran again has outputs
+// of another modification time, so what reads them runs again too.
+std::string stageKey(const Stage& s, const std::map<std::string, std::string>& keys,
+                     const std::map<std::string, const Stage*>& byName) {
   std::string text = std::string("persona ") + PERSONA_VERSION_STRING + "\n";
   for (const auto& a : s.args) text += a + "\n";
-  for (const auto& a : s.after) text += "after " + a + " " + keys.at(a) + "\n";
+  for (const auto& a : s.after) {
+    text += "after " + a + " " + keys.at(a) + "\n";
+    for (const auto& out : byName.at(a)->outputs) text += "input " + fileIdentity(out) + "\n";
+  }
   for (const auto& e : s.externals) text += "file " + fileIdentity(e) + "\n";
   return "fnv1a64:" + hex(text::fnv1a64(text));
 }
@@ -325,14 +331,23 @@ nlohmann::json headline(const fs::path& d, Session& session) {
                 " tracked user frames (coverage " + pct(tracked > 0 ? count / tracked : 0.0) + ")");
   }
   const nlohmann::json ev = readJsonOr(d / "pair" / "evaluation" / "evaluation.json");
-  if (ev.is_object() && ev.contains("headline")) {
-    const double ratio = ev["headline"].value("mean_ratio", -1.0);
+  // evaluation.json names its headline statistic ("headline": "mean_ratio") in "overall".
+  if (ev.is_object() && ev.contains("headline") && ev["headline"].is_string() &&
+      ev.contains("overall") && ev["overall"].is_object() &&
+      ev["overall"].contains(ev["headline"].get<std::string>()) &&
+      ev["overall"][ev["headline"].get<std::string>()].is_number()) {
+    const double ratio = ev["overall"][ev["headline"].get<std::string>()].get<double>();
     const bool met = ev.contains("goal") && ev["goal"].value("met", false);
     h["style_ratio"] = ratio;
     h["style_goal_met"] = met;
     h["pair_keyframe_coverage"] = ev.value("keyframe_coverage", 0.0);
-    session.say("style transfer on the synthetic pair (" + ev.value("actor_subject", "?") +
-                " as the actor, " + ev.value("user_subject", "?") +
+    // Subjects are numbers of the generator (or names, for other truth files).
+    auto subject = [&](const char* key) {
+      const nlohmann::json& v = ev.contains(key) ? ev[key] : nlohmann::json("?");
+      return v.is_string() ? v.get<std::string>() : v.dump();
+    };
+    session.say("style transfer on the synthetic pair (subject " + subject("actor_subject") +
+                " as the actor, subject " + subject("user_subject") +
                 " as the user): mean MHD(K_P,K_A)/MHD(K_U,K_A) = " + num(ratio) +
                 " (goal <= 0.5 and < 1 per class: " + (met ? "met" : "not met") +
                 "), keyframe coverage " + pct(ev.value("keyframe_coverage", 0.0)));
@@ -353,12 +368,14 @@ int run(Command& c, const Options& o) {
 
   const std::vector<Stage> stages = plan(o, childCommon);
   std::map<std::string, std::string> keys;
+  std::map<std::string, const Stage*> byName;
+  for (const Stage& s : stages) byName[s.name] = &s;
   nlohmann::json report = nlohmann::json::array();
   const auto start = std::chrono::steady_clock::now();
   int index = 0;
   for (const Stage& s : stages) {
     ++index;
-    const std::string key = stageKey(s, keys);
+    const std::string key = stageKey(s, keys, byName);
     keys[s.name] = key;
     const std::string head = "[" + std::to_string(index) + "/" + std::to_string(stages.size()) +
                              "] " + s.name + ": " + s.what;

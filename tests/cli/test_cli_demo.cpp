@@ -85,8 +85,7 @@ class TestCliDemo : public QObject {
       QVERIFY2(fs::is_regular_file(out_ / f), f);
     // The headline figures are the stages' own: read them back from their files.
     const auto ev = nlohmann::json::parse(readTextFile(out_ / "pair/evaluation/evaluation.json"));
-    QCOMPARE(j["headline"]["style_ratio"].get<double>(),
-             ev["headline"]["mean_ratio"].get<double>());
+    QCOMPARE(j["headline"]["style_ratio"].get<double>(), ev["overall"]["mean_ratio"].get<double>());
     const auto kf = nlohmann::json::parse(readTextFile(out_ / "user.keyframes.json"));
     QCOMPARE(j["headline"]["keyframes"].get<double>(), kf["keyframe_count"].get<double>());
     QVERIFY(j["headline"]["keyframe_coverage"].get<double>() > 0.5);

@@ -61,8 +61,11 @@ class TestCliPersonaSynth : public QObject {
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
 
     const fs::path persona = tmp_.path / "actor.persona.json";
+    // Each frame of this track is another scan, not the next instant of a video: smoothing
+    // over time (build's default 5 frames) would blend unrelated expressions into neutral-like
+    // frames, so it is off here (--smooth 1).
     r = runCli({"build", "--model", q(model), "--track", q(actor), "--out", q(persona), "--neutral",
-                "0", "--json"});
+                "0", "--smooth", "1", "--json"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     const auto b = nlohmann::json::parse(r.out.toStdString());
     QVERIFY(b["masks"].get<int>() > 20);
