@@ -222,6 +222,23 @@ std::vector<Stage> plan(const Options& o, const std::vector<std::string>& childC
                {keyframes, dense},
                deps({"build"}, o.userTrack.empty()),
                driveExt});
+  // Files for animation tools: MPEG-4 FAP, and the default avatar as glTF with a morph target
+  // per Persona mask, animated by the keyframes.
+  const std::string fap = (d / "user.fap").string(), glb = (d / "user.avatar.glb").string();
+  s.push_back({"export-fap",
+               "MPEG-4 FAP file of the keyframes",
+               with({"export", "--persona", persona, "--keyframes", keyframes, "--out", fap,
+                     "--blend", std::to_string(o.blend)}),
+               {fap},
+               {"drive"},
+               {}});
+  s.push_back({"export-gltf",
+               "glTF of the default avatar animated by the keyframes",
+               with({"export", "--persona", persona, "--keyframes", keyframes, "--out", glb,
+                     "--mesh", "avatar", "--blend", std::to_string(o.blend)}),
+               {glb},
+               {"drive"},
+               {}});
   if (o.userTrack.empty()) {
     // What the keyframes are for: the default avatar moving, beside the user's video and the
     // actor frames the Persona chose (the user's frames come from --video).
@@ -421,6 +438,7 @@ int run(Command& c, const Options& o) {
   session.say("  db/ (synthetic scans), work/ (preprocessing), model.json, report/report.html");
   if (o.actorTrack.empty() || o.userTrack.empty())
     session.say("  video.track.json and overlay/ (landmarks of " + o.video + ")");
+  session.say("  user.fap (MPEG-4 FAP), user.avatar.glb (glTF of the default avatar)");
   session.say("  actor.persona.json, user.keyframes.json, user.keyframes.csv" +
               std::string(o.userTrack.empty() ? ", preview.mp4 (user | actor | avatar)" : ""));
   session.say("  pair/ (synthetic actor and user), pair/evaluation/evaluation.html");

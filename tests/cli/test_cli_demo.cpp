@@ -75,8 +75,9 @@ class TestCliDemo : public QObject {
     const auto j = demo({});
     QVERIFY(!j.is_null());
     const auto s = statuses(j);
-    for (const char* stage : {"synth", "prep", "train", "build", "persona-info", "drive",
-                              "perform-actor", "perform-user", "pair-build", "evaluate"})
+    for (const char* stage :
+         {"synth", "prep", "train", "build", "persona-info", "drive", "export-fap", "export-gltf",
+          "perform-actor", "perform-user", "pair-build", "evaluate"})
       QVERIFY2(s.count(stage) && s.at(stage).rfind("ran", 0) == 0, stage);
     QVERIFY2(!s.count("track"), "given tracks, the video is not tracked");
     for (const char* f :
