@@ -6,7 +6,7 @@ target_sources(persona PRIVATE track_options.cpp cmd_track.cpp cmd_import.cpp cm
 target_link_libraries(persona PRIVATE persona_track)
 target_sources(persona PRIVATE cmd_train.cpp cmd_classify.cpp cmd_bench_train.cpp)
 target_link_libraries(persona PRIVATE persona_learn)
-target_sources(persona PRIVATE cmd_persona.cpp cmd_bench_persona.cpp)
+target_sources(persona PRIVATE cmd_persona.cpp cmd_bench_persona.cpp bench_model.cpp)
 target_sources(persona PRIVATE cmd_real_video.cpp)
 target_link_libraries(persona PRIVATE persona_persona)
 target_include_directories(persona PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include <functional>
 #include <vector>
 
+#include "bench_model.h"
 #include "commands.h"
 #include "persona/core/error.h"
 #include "persona/core/parallel.h"
@@ -58,21 +59,11 @@ struct Fixture {
 };
 
 Fixture syntheticFixture(const Options& o, Session& session) {
-  SyntheticLandmarkOptions so;
-  so.subjects = o.subjects;
-  so.seed = o.seed;
-  so.fullMask = true;
-  const auto scans = syntheticLandmarkResults(so);
-  TrainOptions to;
-  to.seed = o.seed;
-  to.restarts = 1;
-  to.maxEpochs = 200;
-  to.database = "parametric landmarks";
+  BenchModel b = trainBenchModel(o.subjects, o.seed, session);
+  const auto& scans = b.scans;
+  const std::vector<int>& test = b.testSubjects;
   Fixture fx;
-  fx.model = train(scans, to, session.progress("training the bench model")).model;
-  session.finishProgress();
-  std::vector<int> test;
-  for (const auto& s : fx.model.provenance.testSubjects) test.push_back(std::stoi(s.substr(2)));
+  fx.model = std::move(b.model);
   if (test.size() < 2)
     throw InvalidArgument("--subjects too small: two held-out subjects are needed");
   fx.actor = subjectTrack(scans, test[0], o.frames);

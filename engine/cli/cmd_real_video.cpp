@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "bench_model.h"
 #include "commands.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
@@ -338,20 +339,10 @@ int runBench(Command& c, const BenchCli& o) {
     track = readTrack(o.track);
     source = o.track;
   } else {
-    SyntheticLandmarkOptions so;
-    so.subjects = o.subjects;
-    so.seed = o.seed;
-    so.fullMask = true;
-    const auto scans = syntheticLandmarkResults(so);
-    TrainOptions to;
-    to.seed = o.seed;
-    to.restarts = 1;
-    to.maxEpochs = 200;
-    to.database = "parametric landmarks";
-    model = train(scans, to, session.progress("training the bench model")).model;
-    session.finishProgress();
-    std::vector<int> test;
-    for (const auto& s : model.provenance.testSubjects) test.push_back(std::stoi(s.substr(2)));
+    BenchModel b = trainBenchModel(o.subjects, o.seed, session);
+    model = std::move(b.model);
+    const auto& scans = b.scans;
+    std::vector<int> test = b.testSubjects;
     if (test.empty()) throw InvalidArgument("--subjects too small: no held-out subject");
     test.resize(1);
     track = turningTrack(scans, test, o.frames);
