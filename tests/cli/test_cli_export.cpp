@@ -14,6 +14,7 @@
 #include "persona/core/pts.h"
 #include "persona/learn/synthetic.h"
 #include "persona/prep/work_folder.h"
+#include "support/subject_track.h"
 #include "support/test_support.h"
 
 using namespace persona;
@@ -62,19 +63,7 @@ class TestCliExport : public QObject {
 
   fs::path importSubject(const std::vector<ScanResult>& scans, int subject, const std::string& name,
                          int hold) {
-    const fs::path dir = tmp_.path / name;
-    fs::create_directories(dir);
-    const std::vector<const ScanResult*> own = subjectScansNeutralFirst(scans, subject);
-    int i = 0;
-    auto write = [&](const ScanResult& s) {
-      writePts(dir / ("f" + std::to_string(i++) + ".pts"), persona::test::scanPixels(s));
-    };
-    for (int h = 1; h < hold; ++h) write(*own.front());
-    for (const auto* s : own) write(*s);
-    const fs::path track = tmp_.path / (name + ".track.json");
-    const auto r = runCli({"import", "--from", "pts", q(dir), "--out", q(track), "--fps", "30"});
-    if (r.exitCode != 0) qWarning("%s", qPrintable(r.err));
-    return track;
+    return persona::test::importSubjectTrack(scans, subject, tmp_.path, name, hold);
   }
 
   // The glTF-Validator's report of a file (tests/gltf-validator, installed by npm ci).

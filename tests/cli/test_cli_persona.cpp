@@ -9,6 +9,7 @@
 #include "persona/core/pts.h"
 #include "persona/learn/synthetic.h"
 #include "persona/prep/work_folder.h"
+#include "support/subject_track.h"
 #include "support/test_support.h"
 
 using namespace persona;
@@ -23,21 +24,8 @@ class TestCliPersona : public QObject {
   std::vector<ScanResult> scans_;
   fs::path model_, actor_, user_;
 
-  // A subject's scans as .pts frames (its neutral held for 'hold' frames first), imported.
   fs::path importSubject(int subject, const std::string& name, int hold) {
-    const fs::path dir = tmp_.path / name;
-    fs::create_directories(dir);
-    const std::vector<const ScanResult*> own = subjectScansNeutralFirst(scans_, subject);
-    int i = 0;
-    auto write = [&](const ScanResult& s) {
-      writePts(dir / ("f" + std::to_string(i++) + ".pts"), persona::test::scanPixels(s));
-    };
-    for (int h = 1; h < hold; ++h) write(*own.front());
-    for (const auto* s : own) write(*s);
-    const fs::path track = tmp_.path / (name + ".track.json");
-    const auto r = runCli({"import", "--from", "pts", q(dir), "--out", q(track), "--fps", "30"});
-    if (r.exitCode != 0) qWarning("%s", qPrintable(r.err));
-    return track;
+    return persona::test::importSubjectTrack(scans_, subject, tmp_.path, name, hold);
   }
 
  private slots:
