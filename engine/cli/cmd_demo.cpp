@@ -53,12 +53,6 @@ struct Stage {
   std::vector<fs::path> externals;
 };
 
-std::string hex(std::uint64_t v) {
-  char b[17];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
-
 // Identity of an external input without reading it whole: path, size and mtime.
 std::string fileIdentity(const fs::path& p) {
   struct stat st {};
@@ -298,7 +292,7 @@ std::string stageKey(const Stage& s, const std::map<std::string, std::string>& k
     for (const auto& out : byName.at(a)->outputs) text += "input " + fileIdentity(out) + "\n";
   }
   for (const auto& e : s.externals) text += "file " + fileIdentity(e) + "\n";
-  return "fnv1a64:" + hex(text::fnv1a64(text));
+  return text::contentIdentity(text);
 }
 
 nlohmann::json readJsonOr(const fs::path& p) {
