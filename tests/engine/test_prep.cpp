@@ -436,6 +436,47 @@ class TestPrep : public QObject {
     QCOMPARE(work.loadAll().size(), std::size_t(2));
   }
 
+  // One scan into the work folder: its result is written; when it later cannot be
+  // preprocessed (its .pts damaged) it is reported Failed naming the file, and its earlier
+  // result is gone (no stale result a reader would take for the new run's).
+  void preprocessScanRemovesStaleResult() {
+    QTemporaryDir tmp;
+    const std::filesystem::path db = tmp.filePath("db").toStdString();
+    analytic::writeScan(db, ScanId::parse("bs001_N_N_0"), analytic::makeFace());
+    const ScanFiles files = listScans(db).scans.at(0);
+    const WorkFolder work(tmp.filePath("work").toStdString());
+    const PrepItem ok = preprocessScan(files, work, Preprocessor());
+    QVERIFY(ok.outcome == PrepItem::Outcome::Accepted);
+    QCOMPARE(ok.scan, std::string("bs001_N_N_0"));
+    QVERIFY(std::filesystem::exists(work.scanFile(files.id)));
+    QCOMPARE(readScanResult(work.scanFile(files.id)).registrationResidual, ok.registrationResidual);
+    writeFileAtomic(files.pts, "version: 1\nn_points: 3\n{\n1 2\n3 4\n5 6\n}\n");
+    const PrepItem bad = preprocessScan(files, work, Preprocessor());
+    QVERIFY(bad.outcome == PrepItem::Outcome::Failed);
+    QVERIFY2(bad.error.find(files.pts.filename().string()) != std::string::npos, bad.error.c_str());
+    QVERIFY(!std::filesystem::exists(work.scanFile(files.id)));
+  }
+
+  // preprocessDatabase is preprocessScan per scan: the same item and the same file bytes.
+  void batchItemIsTheScanItem() {
+    QTemporaryDir tmp;
+    const std::filesystem::path db = tmp.filePath("db").toStdString();
+    analytic::writeScan(db, ScanId::parse("bs001_LFAU_12_0"), analytic::makeFace());
+    const ScanListing listing = listScans(db);
+    const WorkFolder one(tmp.filePath("one").toStdString()), all(tmp.filePath("all").toStdString());
+    ScanCorrection c;
+    c.accepted = false;
+    const Corrections corrections{{"bs001_LFAU_12_0", c}};
+    const PrepItem item = preprocessScan(listing.scans[0], one, Preprocessor(), corrections);
+    const PrepSummary s = preprocessDatabase(listing, all, Preprocessor(), corrections, 1);
+    QCOMPARE(s.items.size(), std::size_t(1));
+    QVERIFY(s.items[0].outcome == item.outcome);
+    QVERIFY(item.outcome == PrepItem::Outcome::Rejected);
+    QCOMPARE(s.items[0].flags.front().code, item.flags.front().code);
+    QCOMPARE(readTextFile(all.scanFile(listing.scans[0].id)),
+             readTextFile(one.scanFile(listing.scans[0].id)));
+  }
+
   void optionsCheck() {
     PreprocessOptions o;
     o.maxRegistrationResidual = 0;

@@ -107,14 +107,10 @@ std::string listOf(const std::vector<int>& v) {
 }
 }  // namespace
 
-ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) const {
-  ScanResult r;
-  r.id = in.id;
-  r.className = in.id.className();
-  if (in.pts.size() != static_cast<std::size_t>(ibug::kCount))
-    throw FormatError("expected 68 points, found " + std::to_string(in.pts.size()), in.ptsFile);
-
-  // 1. 2D→3D registration: the .lm2 points, image y flipped, onto x, y of the .lm3 points.
+// The steps of Preprocessor::run, in order; each fills its part of the result.
+namespace {
+// 1. 2D→3D registration: the .lm2 points, image y flipped, onto x, y of the .lm3 points.
+void registerImageToScan(const ScanInputs& in, const PreprocessOptions& o, ScanResult& r) {
   Points2 from, to;
   for (int i = 0; i < bosphorus::kCount; ++i)
     if (in.lm2[i] && in.lm3[i]) {
@@ -122,23 +118,24 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
       to.push_back(in.lm3[i]->head<2>());
     }
   r.registrationPoints = static_cast<int>(from.size());
-  if (r.registrationPoints < options_.minRegistrationPoints)
+  if (r.registrationPoints < o.minRegistrationPoints)
     throw FormatError("only " + std::to_string(from.size()) +
                           " landmarks in both .lm2 and .lm3 (need " +
-                          std::to_string(options_.minRegistrationPoints) + " to register)",
+                          std::to_string(o.minRegistrationPoints) + " to register)",
                       in.lm2File);
   const ProcrustesFit<2> reg = procrustes(from, to);
   r.scan_from_image = reg.to_from_from;
   r.registrationRms = reg.rms;
   r.registrationResidual = reg.normalizedResidual;
-  if (reg.normalizedResidual > options_.maxRegistrationResidual)
+  if (reg.normalizedResidual > o.maxRegistrationResidual)
     flag(r, "registration_residual",
          "2D->3D registration residual " + std::to_string(reg.normalizedResidual) + " (rms " +
-             std::to_string(reg.rms) + " mm) above " +
-             std::to_string(options_.maxRegistrationResidual),
+             std::to_string(reg.rms) + " mm) above " + std::to_string(o.maxRegistrationResidual),
          true);
+}
 
-  // 2. Tracked points into the scan frame, then manual corrections.
+// 2. Tracked points into the scan frame (x, y), then manual corrections.
+Points2 trackedPointsInScan(const ScanInputs& in, const ScanCorrection* correction, ScanResult& r) {
   r.landmarksImage = in.pts;
   std::vector<int> outside;
   Points2 xy(ibug::kCount);
@@ -160,20 +157,23 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
       xy[k] = p;
       r.corrections.push_back("landmark " + std::to_string(k));
     }
+  return xy;
+}
 
-  // 3. Hole filling inside the hull of the mask's 2D vertices.
-  DepthMap map =
-      depthMapOf(std::move(in.grid), in.bntFile.empty() ? in.id.stem() + ".bnt" : in.bntFile);
-  const Points2 mask2 = mask_.derive2D(xy);
+// 3. Hole filling inside the hull of the mask's 2D vertices.
+void fillMaskHoles(DepthMap& map, const Points2& mask2, const PreprocessOptions& o, ScanResult& r) {
   const HoleFillReport holes = map.fillHoles(mask2);
   r.holesInHull = holes.holesInRegion;
   r.holesFilled = holes.filled;
-  if (holes.left > options_.maxHolesLeft)
+  if (holes.left > o.maxHolesLeft)
     flag(r, "unfilled_holes",
          std::to_string(holes.left) + " holes inside the landmark hull could not be filled", true);
+}
 
-  // 4. Depth of the mask vertices (0..67 are the landmarks).
-  r.mask = mask_.build3D(
+// 4. Depth of the mask vertices (0..67 are the landmarks).
+void maskDepth(const DepthMap& map, const Points2& mask2, const MaskTopology& topology,
+               ScanResult& r) {
+  r.mask = topology.build3D(
       mask2, [&](const Point2& p) { return map.depthAt(p); }, &r.missingDepth);
   for (int k : r.missingDepth) r.mask[k].z() = map.nearestMeasuredDepth(mask2[k]);
   r.landmarks.assign(r.mask.begin(), r.mask.begin() + ibug::kCount);
@@ -194,22 +194,24 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
              " derived mask vertices off the grid (depth of the nearest measured cell used): " +
              listOf(derivedOff),
          false);
+}
 
-  // 5. Face contour.
+// 5. Face contour, then manual corrections of its points.
+void faceContour(const DepthMap& map, const ScanInputs& in, const ScanCorrection* correction,
+                 const PreprocessOptions& o, ScanResult& r) {
   const double zBrow = 0.5 * (r.landmarks[17].z() + r.landmarks[26].z());
   FaceContour contour;
   if (std::isfinite(r.landmarks[ibug::kNoseTip].z()) && std::isfinite(zBrow))
-    contour = estimateContour(map, r.landmarks[ibug::kNoseTip], zBrow, options_.contour);
+    contour = estimateContour(map, r.landmarks[ibug::kNoseTip], zBrow, o.contour);
   else
     contour.failure = "nose tip or outer brows have no depth";
   r.contourCentroid = contour.centroid;
   r.contour = contour.points;
   if (correction && !correction->contour.empty()) {
-    if (r.contour.size() != static_cast<std::size_t>(options_.contour.rays))
-      r.contour.assign(options_.contour.rays,
-                       Point3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    if (r.contour.size() != static_cast<std::size_t>(o.contour.rays))
+      r.contour.assign(o.contour.rays, Point3::Constant(std::numeric_limits<double>::quiet_NaN()));
     for (const auto& [k, p] : correction->contour) {
-      if (k < 0 || k >= options_.contour.rays || !p.allFinite())
+      if (k < 0 || k >= o.contour.rays || !p.allFinite())
         throw InvalidArgument("correction of contour point " + std::to_string(k) + " is invalid",
                               in.id.stem());
       const auto z = map.depthAt(p);
@@ -224,21 +226,23 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
     flag(r, "contour_failed", "face contour: " + contour.failure, true);
     r.contour.clear();
   }
+}
 
-  // 6. Registration to K0 on the six stable points.
-  {
-    MaskRegistration reg = registerMaskToStandard(r.mask, mask_);
-    r.mask_from_scan = reg.mask_from_scan;
-    r.maskRms = reg.rms;
-    r.maskRegistered = std::move(reg.registered);
-    if (reg.rms > options_.maxMaskRms)
-      flag(r, "mask_registration",
-           "stable points fit K0 with rms " + std::to_string(reg.rms) + " mm (above " +
-               std::to_string(options_.maxMaskRms) + ")",
-           true);
-  }
+// 6. Registration to K0 on the six stable points.
+void registerToStandard(const MaskTopology& topology, const PreprocessOptions& o, ScanResult& r) {
+  MaskRegistration reg = registerMaskToStandard(r.mask, topology);
+  r.mask_from_scan = reg.mask_from_scan;
+  r.maskRms = reg.rms;
+  r.maskRegistered = std::move(reg.registered);
+  if (reg.rms > o.maxMaskRms)
+    flag(r, "mask_registration",
+         "stable points fit K0 with rms " + std::to_string(reg.rms) + " mm (above " +
+             std::to_string(o.maxMaskRms) + ")",
+         true);
+}
 
-  // 7. A person's decision overrides the automatic one.
+// 7. The verdict: rejected on any severe flag; a person's decision overrides it.
+void decide(const ScanCorrection* correction, ScanResult& r) {
   bool severe = false;
   for (const auto& f : r.flags) severe = severe || f.severe;
   r.status = severe ? ScanStatus::Rejected : ScanStatus::Accepted;
@@ -253,6 +257,25 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
       r.corrections.push_back("rejected");
     }
   }
+}
+}  // namespace
+
+ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) const {
+  ScanResult r;
+  r.id = in.id;
+  r.className = in.id.className();
+  if (in.pts.size() != static_cast<std::size_t>(ibug::kCount))
+    throw FormatError("expected 68 points, found " + std::to_string(in.pts.size()), in.ptsFile);
+  registerImageToScan(in, options_, r);
+  const Points2 xy = trackedPointsInScan(in, correction, r);
+  DepthMap map =
+      depthMapOf(std::move(in.grid), in.bntFile.empty() ? in.id.stem() + ".bnt" : in.bntFile);
+  const Points2 mask2 = mask_.derive2D(xy);
+  fillMaskHoles(map, mask2, options_, r);
+  maskDepth(map, mask2, mask_, r);
+  faceContour(map, in, correction, options_, r);
+  registerToStandard(mask_, options_, r);
+  decide(correction, r);
   return r;
 }
 
@@ -317,6 +340,38 @@ std::string serializePrepSummary(const PrepSummary& s) {
   return detail::dumpJson(j, 1) + "\n";
 }
 
+PrepItem preprocessScan(const ScanFiles& files, const WorkFolder& work,
+                        const Preprocessor& preprocessor, const Corrections& corrections) {
+  PrepItem item;
+  item.scan = files.id.stem();
+  const auto resultFile = work.scanFile(files.id);
+  try {
+    const auto c = corrections.find(item.scan);
+    const ScanResult r = preprocessor.run(files, c == corrections.end() ? nullptr : &c->second);
+    writeScanResult(resultFile, r);
+    item.outcome = r.status == ScanStatus::Accepted ? PrepItem::Outcome::Accepted
+                                                    : PrepItem::Outcome::Rejected;
+    item.flags = r.flags;
+    std::stable_partition(item.flags.begin(), item.flags.end(),
+                          [](const QualityFlag& f) { return f.severe; });
+    item.registrationRms = r.registrationRms;
+    item.registrationResidual = r.registrationResidual;
+    item.maskRms = r.maskRms;
+    item.holesLeft = r.holesInHull - r.holesFilled;
+    return item;
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const Error& e) {
+    item.error = e.what();
+  } catch (const std::exception& e) {
+    item.error = item.scan + ": internal error: " + e.what();
+  }
+  item.outcome = PrepItem::Outcome::Failed;
+  std::error_code ec;
+  std::filesystem::remove(resultFile, ec);  // no stale result of an earlier run
+  return item;
+}
+
 PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& work,
                                const Preprocessor& preprocessor, const Corrections& corrections,
                                unsigned threads, const Progress& progress) {
@@ -338,35 +393,11 @@ PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& wor
       [&](std::size_t k) {
         const ScanFiles& files = listing.scans[k];
         PrepItem& item = summary.items[k];
-        item.scan = files.id.stem();
         if (progress.cancelled()) return;  // keep what is done; the rest stays "not run"
-        const auto resultFile = work.scanFile(files.id);
         try {
-          const auto c = corrections.find(item.scan);
-          const ScanResult r =
-              preprocessor.run(files, c == corrections.end() ? nullptr : &c->second);
-          writeScanResult(resultFile, r);
-          item.outcome = r.status == ScanStatus::Accepted ? PrepItem::Outcome::Accepted
-                                                          : PrepItem::Outcome::Rejected;
-          item.flags = r.flags;
-          std::stable_partition(item.flags.begin(), item.flags.end(),
-                                [](const QualityFlag& f) { return f.severe; });
-          item.registrationRms = r.registrationRms;
-          item.registrationResidual = r.registrationResidual;
-          item.maskRms = r.maskRms;
-          item.holesLeft = r.holesInHull - r.holesFilled;
+          item = preprocessScan(files, work, preprocessor, corrections);
         } catch (const Cancelled&) {
           return;
-        } catch (const Error& e) {
-          item.outcome = PrepItem::Outcome::Failed;
-          item.error = e.what();
-        } catch (const std::exception& e) {
-          item.outcome = PrepItem::Outcome::Failed;
-          item.error = item.scan + ": internal error: " + e.what();
-        }
-        if (item.outcome == PrepItem::Outcome::Failed) {
-          std::error_code ec;
-          std::filesystem::remove(resultFile, ec);  // no stale result of an earlier run
         }
         progress.report(static_cast<double>(++done) / static_cast<double>(n), item.scan);
       },

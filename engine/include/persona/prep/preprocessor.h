@@ -100,6 +100,16 @@ struct PrepSummary {
   int count(PrepItem::Outcome o) const;
 };
 
+// Preprocesses one scan of a batch into the work folder: runs the preprocessor with the scan's
+// correction (if 'corrections' has one), writes WORK/scans/<bsNNN>/<stem>.json and returns the
+// batch item (accepted or rejected with its flags, the severe ones first). A scan that cannot
+// be preprocessed comes back Failed with a one-line error naming the file, and its result file
+// of an earlier run is removed, so the folder never shows a stale result for it. Cancelled
+// propagates (the scan's files are then untouched). Used by preprocessDatabase and by the
+// studio's re-run of one scan.
+PrepItem preprocessScan(const ScanFiles& files, const WorkFolder& work,
+                        const Preprocessor& preprocessor, const Corrections& corrections = {});
+
 // Preprocesses every scan of the listing on 'threads' workers (0: all cores), writing
 // WORK/scans/<bsNNN>/<stem>.json per scan and WORK/summary.json. summary.json is written
 // (atomically) first with "state": "running" and last with "complete" or "cancelled", so a
