@@ -42,7 +42,7 @@ persona_add_engine_library(prep
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
 persona_add_engine_library(workspace
-  SOURCES src/workspace/workspace.cpp src/workspace/scan_view.cpp
+  SOURCES src/workspace/workspace.cpp src/workspace/scan_view.cpp src/workspace/review_listing.cpp
   DEPENDS prep
   PRIVATE_LIBS SQLite::SQLite3 pcl_common pcl_kdtree opencv_core opencv_imgproc)
 

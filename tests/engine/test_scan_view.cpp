@@ -6,6 +6,7 @@
 #include "persona/mask/mask_topology.h"
 #include "persona/prep/preprocessor.h"
 #include "persona/prep/work_folder.h"
+#include "persona/workspace/review_listing.h"
 #include "persona/workspace/scan_view.h"
 #include "tiny_database.h"
 
@@ -158,6 +159,51 @@ class TestScanView : public QObject {
     ScanFiles noBnt = f;
     noBnt.bnt.clear();
     QVERIFY_THROWS_EXCEPTION(Error, loadScanView(noBnt, {}));
+  }
+
+  // The review listing: every scan of the database, with preprocessing's residual and verdict
+  // where the work folder has a readable result; an unreadable one is reported, not fatal.
+  void reviewListingJoinsResults() {
+    const auto work = root_ / "listing-work";
+    std::filesystem::copy(root_ / "work", work, std::filesystem::copy_options::recursive);
+    const WorkFolder folder(work);
+    const ScanId broken = files("bs001_E_HAPPY_0").id;
+    writeFileAtomic(folder.scanFile(broken), "{\"format\": \"persona-prep\"");
+    const ReviewListing l = listForReview(root_ / "db", work);
+    QCOMPARE(l.scans.size(), listing_.scans.size());
+    QCOMPARE(l.preprocessed, std::size_t(2));
+    QCOMPARE(l.errors.size(), std::size_t(1));
+    QVERIFY(l.errors[0].find(folder.scanFile(broken).filename().string()) != std::string::npos);
+    for (const auto& e : l.scans) {
+      const bool hasResult = e.files.id.subjectName() == "bs001" && !(e.files.id == broken);
+      QCOMPARE(e.registrationResidual.has_value(), hasResult);
+      QCOMPARE(e.prep.has_value(), hasResult);
+      if (hasResult)
+        QCOMPARE(*e.registrationResidual,
+                 readScanResult(folder.scanFile(e.files.id)).registrationResidual);
+    }
+    // No work folder (or none yet): every scan, no result.
+    const ReviewListing bare = listForReview(root_ / "db", root_ / "no-such-work");
+    QCOMPARE(bare.scans.size(), listing_.scans.size());
+    QCOMPARE(bare.preprocessed, std::size_t(0));
+    QVERIFY_THROWS_EXCEPTION(IoError, listForReview(root_ / "no-such-db", {}));
+  }
+
+  // The review status rule: a decision wins over corrections, corrections over nothing.
+  void reviewStatusRule() {
+    ScanReview r;
+    QCOMPARE(reviewStatus(r), ReviewStatus::Automatic);
+    r.notes.push_back("looked at it");
+    QCOMPARE(reviewStatus(r), ReviewStatus::Automatic);
+    r.contour[3] = Point3(1, 2, 3);
+    QCOMPARE(reviewStatus(r), ReviewStatus::Corrected);
+    QVERIFY(unreviewed(reviewStatus(r)));
+    r.accepted = false;
+    QCOMPARE(reviewStatus(r), ReviewStatus::Rejected);
+    r.accepted = true;
+    QCOMPARE(reviewStatus(r), ReviewStatus::Accepted);
+    QVERIFY(!unreviewed(reviewStatus(r)));
+    QCOMPARE(std::string(toString(ReviewStatus::Corrected)), std::string("corrected"));
   }
 };
 
