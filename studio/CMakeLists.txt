@@ -12,13 +12,22 @@ set(CMAKE_AUTORCC ON)
 set(_vtk_libs VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingUI VTK::InteractionStyle)
 
-# Everything but main(): the application and the GUI tests link the same widgets.
-add_library(persona_studio_lib STATIC
+# The studio's logic without widgets, as 3D Slicer splits its modules: the review session,
+# the task runner and the scan table's data. Qt6::Core and the engine only, so a test, a
+# script or another front end (Persona curation, preview) can drive it without a display.
+add_library(persona_studio_logic STATIC
   src/point_ref.h
   src/task_runner.h src/task_runner.cpp
   src/review_session.h src/review_session.cpp
+  src/scan_table_model.h src/scan_table_model.cpp)
+target_include_directories(persona_studio_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(persona_studio_logic PUBLIC persona_workspace Qt6::Core)
+persona_warnings(persona_studio_logic)
+
+# The widgets: everything but main(); the application and the GUI tests link the same.
+add_library(persona_studio_lib STATIC
   src/edit_command.h src/edit_command.cpp
-  src/scan_table_model.h src/scan_table_model.cpp
+  src/scan_table_colours.h src/scan_table_colours.cpp
   src/scan_browser.h src/scan_browser.cpp
   src/scene_view.h src/scene_view.cpp
   src/photo_view.h src/photo_view.cpp
@@ -30,7 +39,7 @@ add_library(persona_studio_lib STATIC
   src/main_window.h src/main_window.cpp
   studio.qrc)
 target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(persona_studio_lib PUBLIC persona_workspace Qt6::Core Qt6::Gui Qt6::Widgets
+target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Qt6::Gui Qt6::Widgets
                       PRIVATE ${_vtk_libs})
 persona_warnings(persona_studio_lib)
 vtk_module_autoinit(TARGETS persona_studio_lib MODULES ${_vtk_libs})

@@ -30,6 +30,11 @@ target_link_libraries(persona_tiny_database PUBLIC persona_prep)
 persona_warnings(persona_tiny_database)
 persona_add_test(test_scan_view SOURCES engine/test_scan_view.cpp
                  LIBS persona_workspace persona_tiny_database LABELS engine)
+if(TARGET persona_studio_logic)
+  # The studio's logic library alone (Qt6::Core, no display).
+  persona_add_test(test_studio_logic SOURCES studio/test_studio_logic.cpp
+                   LIBS persona_studio_logic persona_tiny_database LABELS studio)
+endif()
 if(TARGET persona_studio_lib)
   persona_add_test(test_studio SOURCES studio/test_studio.cpp
                    LIBS persona_studio_lib persona_tiny_database persona_synth LABELS studio XVFB TIMEOUT 600)

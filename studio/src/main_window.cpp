@@ -13,6 +13,7 @@
 #include <QStatusBar>
 #include <QUndoStack>
 
+#include "edit_command.h"
 #include "help_dialog.h"
 #include "log_panel.h"
 #include "persona/core/version.h"
@@ -38,9 +39,12 @@ QDockWidget* dock(QMainWindow* w, const QString& title, const QString& name, QWi
 }
 }  // namespace
 
+QUndoStack* MainWindow::undoStack() const { return undo_->stack(); }
+
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent),
       session_(new ReviewSession(this)),
+      undo_(new UndoHistory(session_, this)),
       browser_(new ScanBrowser(session_)),
       scene_(new SceneView(session_)),
       photo_(new PhotoView(session_)),
@@ -122,10 +126,10 @@ void MainWindow::createActions() {
   add(file, tr("&Quit"), QStringLiteral("actionQuit"), {QKeySequence::Quit}, &QWidget::close);
 
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-  QAction* undo = session_->undoStack()->createUndoAction(this, tr("&Undo"));
+  QAction* undo = undo_->stack()->createUndoAction(this, tr("&Undo"));
   undo->setObjectName(QStringLiteral("actionUndo"));
   undo->setShortcuts(QKeySequence::Undo);
-  QAction* redo = session_->undoStack()->createRedoAction(this, tr("&Redo"));
+  QAction* redo = undo_->stack()->createRedoAction(this, tr("&Redo"));
   redo->setObjectName(QStringLiteral("actionRedo"));
   redo->setShortcuts(
       {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});

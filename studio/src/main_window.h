@@ -3,6 +3,8 @@
 // the review session. Layout and the last workspace are remembered with QSettings.
 #include <QMainWindow>
 
+class QUndoStack;
+
 namespace studio {
 
 class ReviewSession;
@@ -12,6 +14,7 @@ class PhotoView;
 class ReviewPanel;
 class LogPanel;
 class ProgressPanel;
+class UndoHistory;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -20,6 +23,7 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   ReviewSession* session() const { return session_; }
+  QUndoStack* undoStack() const;
   ScanBrowser* browser() const { return browser_; }
   SceneView* sceneView() const { return scene_; }
   PhotoView* photoView() const { return photo_; }
@@ -42,6 +46,7 @@ class MainWindow : public QMainWindow {
   void updateTitle();
 
   ReviewSession* session_;
+  UndoHistory* undo_;
   ScanBrowser* browser_;
   SceneView* scene_;
   PhotoView* photo_;

@@ -1,8 +1,5 @@
 #include "review_session.h"
 
-#include <QUndoStack>
-
-#include "edit_command.h"
 #include "persona/core/error.h"
 #include "persona/prep/preprocessor.h"
 #include "persona/prep/work_folder.h"
@@ -11,17 +8,7 @@
 namespace studio {
 
 QString toDisplay(ReviewStatus s) {
-  switch (s) {
-    case ReviewStatus::Automatic:
-      return QStringLiteral("automatic");
-    case ReviewStatus::Corrected:
-      return QStringLiteral("corrected");
-    case ReviewStatus::Accepted:
-      return QStringLiteral("accepted");
-    case ReviewStatus::Rejected:
-      return QStringLiteral("rejected");
-  }
-  return {};
+  return QString::fromUtf8(std::string(persona::toString(s)).c_str());
 }
 
 namespace {
@@ -34,16 +21,13 @@ QString pointName(PointRef p) {
 }
 std::filesystem::path toPath(const QString& s) { return std::filesystem::path(s.toStdString()); }
 
-// What the worker thread hands back after listing a database.
-struct Listing {
-  persona::ScanListing scans;
-  std::map<std::string, persona::ScanResult> results;
-  std::vector<std::string> errors;
-};
+QString describe(const persona::Edit& e) {
+  return QStringLiteral("%1 %2").arg(QString::fromStdString(std::string(persona::toString(e.kind))),
+                                     QString::fromStdString(e.scan));
+}
 }  // namespace
 
-ReviewSession::ReviewSession(QObject* parent)
-    : QObject(parent), tasks_(new TaskRunner(this)), undo_(new QUndoStack(this)) {
+ReviewSession::ReviewSession(QObject* parent) : QObject(parent), tasks_(new TaskRunner(this)) {
   author_ =
       qEnvironmentVariable("USER", qEnvironmentVariable("LOGNAME", QStringLiteral("unknown")));
 }
@@ -92,7 +76,7 @@ bool ReviewSession::adopt(const QString& file, const QString& verb,
     emit message(Info, QStringLiteral("workspace %1: %2")
                            .arg(QString::fromUtf8(std::string(persona::toString(src.kind)).c_str()),
                                 QString::fromStdString(src.path.string())));
-  rebuildUndoStack();
+  emit undoLogReset();
   emit workspaceChanged();
   reloadDatabase();
   return true;
@@ -118,10 +102,8 @@ void ReviewSession::closeWorkspace() {
   if (!ws_) return;
   tasks_->cancel();
   tasks_->wait();
-  replaying_ = true;
-  undo_->clear();
-  replaying_ = false;
   ws_.reset();
+  emit undoLogReset();
   rows_.clear();
   reviews_.clear();
   scan_.reset();
@@ -132,24 +114,19 @@ void ReviewSession::closeWorkspace() {
   emit workspaceChanged();
 }
 
-void ReviewSession::rebuildUndoStack() {
-  replaying_ = true;
-  undo_->clear();
+std::vector<UndoEntry> ReviewSession::undoEntries() { return undoLog(false); }
+std::vector<UndoEntry> ReviewSession::redoEntries() { return undoLog(true); }
+
+std::vector<UndoEntry> ReviewSession::undoLog(bool redo) {
+  std::vector<UndoEntry> out;
+  if (!ws_) return out;
   try {
-    auto describe = [](const persona::Edit& e) {
-      return QStringLiteral("%1 %2").arg(
-          QString::fromStdString(std::string(persona::toString(e.kind))),
-          QString::fromStdString(e.scan));
-    };
-    const auto done = ws_->undoStack();
-    const auto redo = ws_->redoStack();
-    for (const auto& e : done) undo_->push(new EditCommand(this, e.id, describe(e)));
-    for (const auto& e : redo) undo_->push(new EditCommand(this, e.id, describe(e)));
-    for (std::size_t k = 0; k < redo.size(); ++k) undo_->undo();
+    for (const auto& e : redo ? ws_->redoStack() : ws_->undoStack())
+      out.push_back({e.id, describe(e)});
   } catch (const std::exception& e) {
     report(e, QStringLiteral("cannot read the undo log"));
   }
-  replaying_ = false;
+  return out;
 }
 
 void ReviewSession::reloadDatabase() {
@@ -163,34 +140,20 @@ void ReviewSession::reloadDatabase() {
   const bool started = tasks_->start(
       QStringLiteral("Opening scan database"),
       [db, work](const persona::Progress& progress) -> std::any {
-        Listing l;
-        progress.report(0.0, "listing " + db.string());
-        std::error_code ec;
-        if (!std::filesystem::is_directory(db, ec))
-          throw persona::IoError("no such scan database folder", db.string());
-        l.scans = persona::listScans(db);
-        progress.throwIfCancelled();
-        progress.report(0.3, "reading preprocessing results");
-        if (!work.empty() && std::filesystem::is_directory(work, ec)) {
-          for (auto& r : persona::WorkFolder(work).loadAll(&l.errors, progress.sub(0.3, 1.0)))
-            l.results.emplace(r.id.stem(), std::move(r));
-        }
-        return l;
+        return persona::listForReview(db, work, progress);
       },
       [this](std::any value) {
-        auto l = std::any_cast<Listing>(std::move(value));
+        auto l = std::any_cast<persona::ReviewListing>(std::move(value));
         rows_.clear();
-        for (const auto& f : l.scans.scans) {
+        for (const auto& e : l.scans) {
           ScanRow r;
-          r.files = f;
-          r.stem = QString::fromStdString(f.id.stem());
-          r.subject = QString::fromStdString(f.id.subjectName());
-          r.className = QString::fromStdString(f.id.className());
+          r.files = e.files;
+          r.stem = QString::fromStdString(e.files.id.stem());
+          r.subject = QString::fromStdString(e.files.id.subjectName());
+          r.className = QString::fromStdString(e.files.id.className());
           r.category = r.className.section('_', 0, 0);
-          if (auto it = l.results.find(f.id.stem()); it != l.results.end()) {
-            r.residual = it->second.registrationResidual;
-            r.prep = it->second.status;
-          }
+          r.residual = e.registrationResidual;
+          r.prep = e.prep;
           rows_.push_back(std::move(r));
         }
         reviews_ = ws_ ? ws_->reviews() : decltype(reviews_){};
@@ -203,8 +166,8 @@ void ReviewSession::reloadDatabase() {
             QStringLiteral(
                 "%1 scans (%2 skipped: rotations, occlusions, unknown names), %3 preprocessed")
                 .arg(rows_.size())
-                .arg(l.scans.skipped.size())
-                .arg(l.results.size()));
+                .arg(l.skipped.size())
+                .arg(l.preprocessed));
         emit rowsChanged();
         // Stay on the scan under review (it may have new preprocessing results).
         if (const int row = rowOf(previous); row >= 0)
@@ -251,20 +214,12 @@ bool ReviewSession::rerunPreprocessing(bool currentScanOnly) {
         const persona::WorkFolder folder(work);
         persona::PrepSummary summary;
         if (currentScanOnly) {
-          // One scan: its result file only (the batch summary stays as the last full run wrote it).
+          // One scan: its result file only (the batch summary stays as the last full run wrote
+          // it); a scan that fails loses its earlier result.
           const auto& files = listing.scans.front();
-          const auto c = corrections.find(files.id.stem());
           progress.report(0.1, files.id.stem());
-          const persona::ScanResult r =
-              preprocessor.run(files, c == corrections.end() ? nullptr : &c->second);
-          persona::writeScanResult(folder.scanFile(files.id), r);
-          persona::PrepItem item;
-          item.scan = files.id.stem();
-          item.outcome = r.status == persona::ScanStatus::Accepted
-                             ? persona::PrepItem::Outcome::Accepted
-                             : persona::PrepItem::Outcome::Rejected;
-          item.flags = r.flags;
-          summary.items.push_back(item);
+          summary.items.push_back(
+              persona::preprocessScan(files, folder, preprocessor, corrections));
           progress.report(1.0, "done");
           return summary;
         }
@@ -300,10 +255,7 @@ bool ReviewSession::rerunPreprocessing(bool currentScanOnly) {
 ReviewStatus ReviewSession::status(int row) const {
   if (row < 0 || row >= static_cast<int>(rows_.size())) return ReviewStatus::Automatic;
   const auto it = reviews_.find(rows_[static_cast<std::size_t>(row)].stem.toStdString());
-  if (it == reviews_.end()) return ReviewStatus::Automatic;
-  if (it->second.accepted)
-    return *it->second.accepted ? ReviewStatus::Accepted : ReviewStatus::Rejected;
-  return it->second.corrected() ? ReviewStatus::Corrected : ReviewStatus::Automatic;
+  return it == reviews_.end() ? ReviewStatus::Automatic : persona::reviewStatus(it->second);
 }
 
 int ReviewSession::rowOf(const QString& stem) const {
@@ -370,7 +322,7 @@ bool ReviewSession::commit(const QString& description, const std::function<std::
     report(e, QStringLiteral("edit not saved"));
     return false;
   }
-  undo_->push(new EditCommand(this, id, description + " · " + QString::fromStdString(stem)));
+  emit editCommitted(id, description + " · " + QString::fromStdString(stem));
   refresh(stem);
   emit message(Info,
                QStringLiteral("saved: %1 of %2").arg(description, QString::fromStdString(stem)));

@@ -1,8 +1,10 @@
 #pragma once
-// The studio's logic without widgets: the open workspace, the scan database listing, the
-// scan under review and every edit (each committed to the workspace when made and pushed
-// on a QUndoStack that mirrors the workspace's persisted undo log). Panels observe it
-// through signals and act through its methods; errors become message(), never a throw.
+// The studio's logic without widgets (persona_studio_logic: Qt6::Core and the engine only):
+// the open workspace, the scan database listing (persona::listForReview), the scan under
+// review and every edit (each committed to the workspace when made; editCommitted() and
+// undoLogReset() let a front end mirror the workspace's persisted undo log, as the widget
+// app's UndoHistory does on a QUndoStack). Panels observe it through signals and act through
+// its methods; errors become message(), never a throw.
 #include <QObject>
 #include <QPointF>
 #include <QString>
@@ -14,24 +16,31 @@
 
 #include "persona/prep/scan_result.h"
 #include "persona/scan/bosphorus.h"
+#include "persona/workspace/review_listing.h"
 #include "persona/workspace/scan_view.h"
 #include "persona/workspace/workspace.h"
 #include "point_ref.h"
-
-class QUndoStack;
 
 namespace studio {
 
 class TaskRunner;
 
-enum class ReviewStatus { Automatic, Corrected, Accepted, Rejected };
+// The rule is the engine's (persona::reviewStatus); the studio only names it.
+using ReviewStatus = persona::ReviewStatus;
 QString toDisplay(ReviewStatus s);
 
+// One row of persona::listForReview with the names the panels show.
 struct ScanRow {
   persona::ScanFiles files;
   QString stem, subject, category, className;
   std::optional<double> residual;           // registration residual from preprocessing
   std::optional<persona::ScanStatus> prep;  // preprocessing's own verdict
+};
+
+// One edit of the workspace's undo log, as a front end lists it.
+struct UndoEntry {
+  std::int64_t id = 0;
+  QString text;
 };
 
 class ReviewSession : public QObject {
@@ -43,7 +52,6 @@ class ReviewSession : public QObject {
   ~ReviewSession() override;
 
   TaskRunner* tasks() const { return tasks_; }
-  QUndoStack* undoStack() const { return undo_; }
   bool hasWorkspace() const { return ws_ != nullptr; }
   const persona::Workspace* workspace() const { return ws_.get(); }
   QString author() const { return author_; }
@@ -57,8 +65,9 @@ class ReviewSession : public QObject {
   // folder reloads the scan list).
   bool addSource(persona::SourceKind kind, const QString& path);
   // Runs `persona prep` again with the workspace's corrections, on a worker thread, into the
-  // workspace's work folder: the current scan only, or every scan (which also rewrites the
-  // work folder's summary.json). The scan list and the current scan reload afterwards.
+  // workspace's work folder: the current scan only (persona::preprocessScan: a scan that fails
+  // loses its earlier result), or every scan (persona::preprocessDatabase, which also rewrites
+  // the work folder's summary.json). The scan list and the current scan reload afterwards.
   bool rerunPreprocessing(bool currentScanOnly);
 
   const std::vector<ScanRow>& rows() const { return rows_; }
@@ -86,10 +95,13 @@ class ReviewSession : public QObject {
   bool addNote(const QString& note);
   std::vector<persona::Edit> currentEdits() const;
 
-  // For EditCommand: replay the workspace's undo/redo (no-ops while the stack is rebuilt).
+  // The workspace's undo log: active edits oldest first, and undone edits next redo first.
+  // (An unreadable log is reported by message() and lists nothing.)
+  std::vector<UndoEntry> undoEntries();
+  std::vector<UndoEntry> redoEntries();
+  // Replay the workspace's undo/redo of edit 'id' (the one a front end's undo stack names).
   void undoEdit(std::int64_t id);
   void redoEdit(std::int64_t id);
-  bool replaying() const { return replaying_; }
 
  signals:
   void workspaceChanged();
@@ -99,14 +111,19 @@ class ReviewSession : public QObject {
   void pointsChanged();
   void selectedPointChanged(studio::PointRef p);
   void message(int level, const QString& text);
+  // A new edit was committed (push it on an undo stack).
+  void editCommitted(qint64 id, const QString& text);
+  // The undo log was replaced (workspace opened or closed): rebuild from undoEntries() and
+  // redoEntries().
+  void undoLogReset();
 
  private:
   bool adopt(const QString& file, const QString& verb,
              const std::function<std::unique_ptr<persona::Workspace>()>& make);
   bool commit(const QString& description, const std::function<std::int64_t()>& edit);
   void refresh(const std::string& stem);
+  std::vector<UndoEntry> undoLog(bool redo);
   void replay(std::int64_t id, bool undo);
-  void rebuildUndoStack();
   void report(const std::exception& e, const QString& what);
 
   QString author_;
@@ -117,8 +134,6 @@ class ReviewSession : public QObject {
   int current_ = -1;
   PointRef selected_;
   TaskRunner* tasks_;
-  QUndoStack* undo_;
-  bool replaying_ = false;
 };
 
 }  // namespace studio

@@ -11,7 +11,7 @@
 #include <QVBoxLayout>
 
 #include "review_session.h"
-#include "scan_table_model.h"
+#include "scan_table_colours.h"
 
 namespace studio {
 
@@ -29,10 +29,7 @@ class ScanFilter : public QSortFilterProxyModel {
     status_ = s;
     invalidateFilter();
   }
-  bool unreviewed(int sourceRow) const {
-    const auto s = session_->status(sourceRow);
-    return s == ReviewStatus::Automatic || s == ReviewStatus::Corrected;
-  }
+  bool unreviewed(int sourceRow) const { return persona::unreviewed(session_->status(sourceRow)); }
 
  protected:
   bool filterAcceptsRow(int row, const QModelIndex&) const override {
@@ -53,7 +50,7 @@ class ScanFilter : public QSortFilterProxyModel {
 ScanBrowser::ScanBrowser(ReviewSession* session, QWidget* parent)
     : QWidget(parent),
       session_(session),
-      model_(new ScanTableModel(session, this)),
+      model_(new ColouredScanTableModel(session, this)),
       filterModel_(new ScanFilter(session, this)),
       filter_(new QLineEdit(this)),
       status_(new QComboBox(this)),

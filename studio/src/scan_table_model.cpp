@@ -1,8 +1,5 @@
 #include "scan_table_model.h"
 
-#include <QBrush>
-#include <QColor>
-
 #include "review_session.h"
 
 namespace studio {
@@ -51,18 +48,7 @@ QVariant ScanTableModel::data(const QModelIndex& index, int role) const {
         return {};
     }
   }
-  if (role == Qt::ForegroundRole && index.column() == Status) {
-    switch (status) {
-      case ReviewStatus::Accepted:
-        return QBrush(QColor(20, 130, 40));
-      case ReviewStatus::Rejected:
-        return QBrush(QColor(190, 30, 30));
-      case ReviewStatus::Corrected:
-        return QBrush(QColor(170, 90, 0));
-      case ReviewStatus::Automatic:
-        return {};
-    }
-  }
+  if (role == StatusRole) return static_cast<int>(status);
   if (role == Qt::TextAlignmentRole && index.column() == Residual)
     return int(Qt::AlignRight | Qt::AlignVCenter);
   return {};

@@ -1,5 +1,7 @@
 #pragma once
 // The scan database as a table (one row per scan of the session), for the scan browser.
+// Logic library (Qt6::Core): text, sort values and StatusRole; the widget app colours the
+// status column (ColouredScanTableModel, scan_table_colours.h).
 #include <QAbstractTableModel>
 
 namespace studio {
@@ -12,6 +14,8 @@ class ScanTableModel : public QAbstractTableModel {
   enum Column { Scan, Subject, Category, Class, Status, Residual, Preprocessing, ColumnCount };
   // Qt::UserRole: the value to sort by (numbers for the residual, text otherwise).
   static constexpr int SortRole = Qt::UserRole;
+  // The row's ReviewStatus as an int.
+  static constexpr int StatusRole = Qt::UserRole + 1;
 
   explicit ScanTableModel(ReviewSession* session, QObject* parent = nullptr);
   int rowCount(const QModelIndex& parent = {}) const override;
@@ -19,7 +23,7 @@ class ScanTableModel : public QAbstractTableModel {
   QVariant data(const QModelIndex& index, int role) const override;
   QVariant headerData(int section, Qt::Orientation o, int role) const override;
 
- private:
+ protected:
   ReviewSession* session_;
 };
 

@@ -152,7 +152,7 @@ class TestStudio : public QObject {
     if (!select) return;
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
     QVERIFY(w_->session()->scan());
-    QCOMPARE(w_->session()->undoStack()->count(), 0);
+    QCOMPARE(w_->undoStack()->count(), 0);
   }
 
   // Drags the nose tip (landmark 30) in the photo; it snaps to the surface and is stored.
@@ -204,7 +204,7 @@ class TestStudio : public QObject {
     QVERIFY(!w_->session()->scan()->contourCorrected[3]);
     const auto c = w_->session()->workspace()->corrections().at("bs001_N_N_0");
     QCOMPARE(c.contour.at(4), persona::Point2(review.contour.at(4).head<2>()));
-    w_->session()->undoStack()->undo();
+    w_->undoStack()->undo();
     QVERIFY(!w_->session()->currentReview().contour.count(4));
   }
 
@@ -246,7 +246,7 @@ class TestStudio : public QObject {
     QTest::keyClick(w_.get(), Qt::Key_Return, Qt::ControlModifier);  // accept
     QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Accepted);
     QCOMPARE(w_->session()->currentRow(), rowOf("bs002_LFAU_12_0"));
-    w_->session()->undoStack()->undo();  // back to two decisions
+    w_->undoStack()->undo();  // back to two decisions
     w_->reviewPanel()->advanceBox()->setChecked(false);
   }
 
@@ -407,7 +407,7 @@ class TestStudio : public QObject {
 
   void undoAndRedo() {
     if (!prepare({&TestStudio::dragNose})) return;
-    auto* stack = w_->session()->undoStack();
+    auto* stack = w_->undoStack();
     QCOMPARE(stack->count(), 1);
     const auto moved = w_->session()->scan()->landmarks[30];
     QCOMPARE(moved, movedNose_);
@@ -434,7 +434,7 @@ class TestStudio : public QObject {
 
   void pickOnSurfaceIn3D() {
     if (!prepare({&TestStudio::dragNose, &TestStudio::pickChin})) return;
-    QCOMPARE(w_->session()->undoStack()->count(), 2);
+    QCOMPARE(w_->undoStack()->count(), 2);
     QCOMPARE(w_->session()->currentReview().landmarks.at(30), movedNose_);  // the first edit stays
   }
 
@@ -522,7 +522,7 @@ class TestStudio : public QObject {
     QCOMPARE(w_->session()->scan()->landmarks[8], chin);
     QVERIFY(w_->session()->scan()->landmarkCorrected[8]);
     // The undo history came back too: undo the rejection, the acceptance, the pick.
-    auto* stack = w_->session()->undoStack();
+    auto* stack = w_->undoStack();
     // 4 active edits and the acceptance undone before the restart, still redoable.
     QCOMPARE(stack->count(), 5);
     QCOMPARE(stack->index(), 4);
@@ -544,7 +544,7 @@ class TestStudio : public QObject {
     w_->findChild<QAction*>("actionResetAutomatic")->trigger();
     QVERIFY(!w_->session()->scan()->landmarkCorrected[30]);
     QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Automatic);
-    w_->session()->undoStack()->undo();
+    w_->undoStack()->undo();
     QVERIFY(w_->session()->scan()->landmarkCorrected[30]);
     QCOMPARE(w_->session()->scan()->landmarks[30], movedNose_);
   }
