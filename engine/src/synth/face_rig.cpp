@@ -364,22 +364,49 @@ double FaceRig::eyeLid(const Eye& e, double x, double y, double up, double low) 
   return dy;
 }
 
-Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
-  const double s = id_.scale;
-  const double sgn = side == 0 ? -1.0 : 1.0;
-  const auto& st = id_.style[static_cast<int>(a)];
-  const double mob = id_.browMobility;
-  const double mw = mouthHalfWidth_, my = mouthY_;
-  // Left and right halves blend over a wide band so asymmetric intensities leave no crease.
-  const double sideW = side == 1 ? smoothstep(-25.0, 25.0, x) : 1.0 - smoothstep(-25.0, 25.0, x);
-  // Shared terms, evaluated only by the AUs that use them (this is the generator's hot path).
-  const auto lower = [&] { return lowerFace(x, y); };
-  const auto corner = [&] { return gauss(x, y, sgn * mw, my, 10.0 * s, 9.0 * s); };
-  const auto cornerBroad = [&] { return gauss(x, y, sgn * mw, my, 13.0 * s, 11.0 * s); };
-  const auto lips = [&] { return gauss(x, y, 0.0, my, mw * 0.95, 9.0 * s); };
-  const auto lipsTight = [&] { return gauss(x, y, 0.0, my, mw * 0.9, 7.0 * s); };
-  const Eye& eye = eyes_[side];
-  const auto jawSpan = [&] { return 1.0 - smoothstep(mw + 15.0 * s, 75.0 * s, std::abs(x)); };
+// field()'s terms shared between AUs at one point; the shapes are evaluated only by the AUs
+// that use them (this is the generator's hot path).
+struct FaceRig::FieldPoint {
+  FieldPoint(const FaceRig& r, AU a, int side_, double x_, double y_)
+      : rig(r),
+        side(side_),
+        x(x_),
+        y(y_),
+        s(r.id_.scale),
+        sgn(side_ == 0 ? -1.0 : 1.0),
+        st(r.id_.style[static_cast<int>(a)]),
+        mob(r.id_.browMobility),
+        mw(r.mouthHalfWidth_),
+        my(r.mouthY_),
+        // Left and right halves blend over a wide band so asymmetric intensities leave no
+        // crease.
+        sideW(side_ == 1 ? smoothstep(-25.0, 25.0, x_) : 1.0 - smoothstep(-25.0, 25.0, x_)),
+        eye(r.eyes_[side_]) {}
+  const FaceRig& rig;
+  int side;
+  double x, y, s, sgn;
+  const Eigen::Vector3d& st;
+  double mob, mw, my, sideW;
+  const Eye& eye;
+  double lower() const { return rig.lowerFace(x, y); }
+  double corner() const { return gauss(x, y, sgn * mw, my, 10.0 * s, 9.0 * s); }
+  double cornerBroad() const { return gauss(x, y, sgn * mw, my, 13.0 * s, 11.0 * s); }
+  double lips() const { return gauss(x, y, 0.0, my, mw * 0.95, 9.0 * s); }
+  double lipsTight() const { return gauss(x, y, 0.0, my, mw * 0.9, 7.0 * s); }
+  double jawSpan() const { return 1.0 - smoothstep(mw + 15.0 * s, 75.0 * s, std::abs(x)); }
+};
+
+// Brows, lids, cheeks and nose: AU1, 2, 4, 5, 6, 7, 9, 43, 44.
+Eigen::Vector3d FaceRig::upperFaceField(AU a, const FieldPoint& f) const {
+  const double x = f.x;
+  const double y = f.y;
+  const double s = f.s;
+  const double sgn = f.sgn;
+  const double sideW = f.sideW;
+  const double mob = f.mob;
+  const int side = f.side;
+  const Eigen::Vector3d& st = f.st;
+  const Eye& eye = f.eye;
   Eigen::Vector3d d = Eigen::Vector3d::Zero();
   switch (a) {
     case AU::AU1: {
@@ -412,15 +439,40 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     case AU::AU9: {
       const double w = gauss(x, y, sgn * 12.0 * s, noseBaseY_ + 6.0 * s, 8.0 * s, 9.0 * s);
-      d.y() = 3.5 * st.x() * w + 3.0 * st.y() * (1.0 - lower()) * lips() * sideW -
+      d.y() = 3.5 * st.x() * w + 3.0 * st.y() * (1.0 - f.lower()) * f.lips() * sideW -
               2.0 * browWeight(side, x, y, 1.0) + eyeLid(eye, x, y, 0.05, 0.2);
       d.z() = -1.0 * w;
       break;
     }
+    case AU::AU43:
+      d.y() = eyeLid(eye, x, y, 1.0, 0.1) - 0.8 * browWeight(side, x, y, 0.5);
+      d.z() = 0.8 * (inEye(x, y) ? 1.0 : 0.0) * sideW;
+      break;
+    case AU::AU44:
+      d.y() = eyeLid(eye, x, y, 0.35 * st.x(), 0.35 * st.y());
+      break;
+    default:
+      break;
+  }
+  return d;
+}
+
+// Lips and mouth corners: AU10, 12, 14, 15, 16, 18, 20, 22, 23, 24, 28, 34.
+Eigen::Vector3d FaceRig::mouthField(AU a, const FieldPoint& f) const {
+  const double x = f.x;
+  const double y = f.y;
+  const double s = f.s;
+  const double sgn = f.sgn;
+  const double mw = f.mw;
+  const double my = f.my;
+  const double sideW = f.sideW;
+  const Eigen::Vector3d& st = f.st;
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();
+  switch (a) {
     case AU::AU10: {
       const double w =
-          (1.0 - lower()) * gauss(x, y, sgn * 8.0 * s, my + 4.0 * s, 12.0 * s, 7.0 * s);
-      d = Eigen::Vector3d(0.3 * sgn * w, 4.0 * st.x() * w + 1.0 * corner() * st.y(), 1.0 * w);
+          (1.0 - f.lower()) * gauss(x, y, sgn * 8.0 * s, my + 4.0 * s, 12.0 * s, 7.0 * s);
+      d = Eigen::Vector3d(0.3 * sgn * w, 4.0 * st.x() * w + 1.0 * f.corner() * st.y(), 1.0 * w);
       break;
     }
     case AU::AU12: {
@@ -430,23 +482,14 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     }
     case AU::AU14:
-      d = Eigen::Vector3d(-2.0 * sgn * st.y(), 1.0 * st.x(), -3.0 * st.z()) * corner();
+      d = Eigen::Vector3d(-2.0 * sgn * st.y(), 1.0 * st.x(), -3.0 * st.z()) * f.corner();
       break;
     case AU::AU15:
-      d = Eigen::Vector3d(1.0 * sgn * st.y(), -5.0 * st.x(), -0.5) * corner();
+      d = Eigen::Vector3d(1.0 * sgn * st.y(), -5.0 * st.x(), -0.5) * f.corner();
       break;
     case AU::AU16: {
-      const double w = lower() * gauss(x, y, sgn * 6.0 * s, my - 6.0 * s, 10.0 * s, 8.0 * s);
+      const double w = f.lower() * gauss(x, y, sgn * 6.0 * s, my - 6.0 * s, 10.0 * s, 8.0 * s);
       d = Eigen::Vector3d(0.8 * sgn * st.y() * w, -5.0 * st.x() * w, 1.5 * w);
-      break;
-    }
-    case AU::AU17: {
-      // The chin boss rises and pushes the lower lip up and forward.
-      const double chin = lower() * gauss(x, y, 0.0, chinY_ + 12.0 * s, 16.0 * s, 12.0 * s);
-      const double lowerLip = lower() * gauss(x, y, 0.0, my - 5.0 * s, mw * 0.8, 5.0 * s);
-      d = Eigen::Vector3d(0.0, 4.5 * st.x() * chin + 3.5 * st.y() * lowerLip,
-                          2.5 * lower() * gauss(x, y, 0.0, my - 8.0 * s, 14.0 * s, 8.0 * s)) *
-          sideW;
       break;
     }
     case AU::AU18: {
@@ -458,69 +501,131 @@ Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
       break;
     }
     case AU::AU20:
-      d = Eigen::Vector3d(6.0 * st.x() * sgn * cornerBroad(), -1.5 * cornerBroad(),
-                          -0.5 * cornerBroad());
-      d.y() -= 0.25 * st.y() * (y - my) * lips() * sideW;
+      d = Eigen::Vector3d(6.0 * st.x() * sgn * f.cornerBroad(), -1.5 * f.cornerBroad(),
+                          -0.5 * f.cornerBroad());
+      d.y() -= 0.25 * st.y() * (y - my) * f.lips() * sideW;
       break;
     case AU::AU22:
-      d = Eigen::Vector3d(-0.2 * x * lips(),
-                          (2.5 * (1.0 - lower()) - 2.5 * lower()) * st.y() * lips(),
-                          5.0 * st.z() * lips()) *
+      d = Eigen::Vector3d(-0.2 * x * f.lips(),
+                          (2.5 * (1.0 - f.lower()) - 2.5 * f.lower()) * st.y() * f.lips(),
+                          5.0 * st.z() * f.lips()) *
           sideW;
       break;
     case AU::AU23:
-      d = Eigen::Vector3d(-1.5 * sgn * corner() * st.y(),
-                          -0.35 * st.x() * (y - my) * lipsTight() * sideW,
-                          -0.5 * lipsTight() * sideW);
+      d = Eigen::Vector3d(-1.5 * sgn * f.corner() * st.y(),
+                          -0.35 * st.x() * (y - my) * f.lipsTight() * sideW,
+                          -0.5 * f.lipsTight() * sideW);
       break;
     case AU::AU24:
-      d = Eigen::Vector3d(-0.8 * sgn * corner(), -0.5 * st.x() * (y - my) * lipsTight() * sideW,
-                          -1.5 * st.z() * lips() * sideW);
+      d = Eigen::Vector3d(-0.8 * sgn * f.corner(), -0.5 * st.x() * (y - my) * f.lipsTight() * sideW,
+                          -1.5 * st.z() * f.lips() * sideW);
       break;
-    case AU::AU25:
-      d.y() = (-3.5 * st.x() * lower() * gauss(x, y, 0.0, my - 4.0 * s, mw * 0.9, 9.0 * s) +
-               1.0 * (1.0 - lower()) * lips()) *
-              sideW;
-      break;
-    case AU::AU26: {
-      const double j = 12.0 * st.x() * lower() * jawSpan() * sideW;
-      const double below = std::clamp((my - y) / 40.0, 0.0, 1.0);
-      d = Eigen::Vector3d(-1.2 * sgn * corner(), -j * (0.85 + 0.15 * below), -0.25 * j);
-      break;
-    }
-    case AU::AU27: {
-      const double j = 24.0 * st.x() * lower() * jawSpan() * sideW;
-      const double below = std::clamp((my - y) / 40.0, 0.0, 1.0);
-      d = Eigen::Vector3d(-4.0 * st.y() * sgn * corner(),
-                          -j * (0.85 + 0.15 * below) + 1.5 * (1.0 - lower()) * lips() * sideW,
-                          -0.25 * j);
-      break;
-    }
     case AU::AU28: {
       const double w = gauss(x, y, 0.0, my, mw * 0.85, 6.0 * s);
       const double back = gauss(x, y, 0.0, my, mw * 0.9, 10.0 * s);
-      d = Eigen::Vector3d(-1.5 * sgn * corner(), -0.55 * st.x() * (y - my) * w * sideW,
+      d = Eigen::Vector3d(-1.5 * sgn * f.corner(), -0.55 * st.x() * (y - my) * w * sideW,
                           -7.0 * st.z() * back * sideW);
       break;
     }
     case AU::AU34: {
       const double cheek = gauss(x, y, sgn * 42.0 * s, my + 5.0 * s, 18.0 * s, 18.0 * s);
       const double outer = gauss(x, y, sgn * 50.0 * s, my + 5.0 * s, 16.0 * s, 18.0 * s);
-      d = Eigen::Vector3d(2.5 * sgn * outer + 1.0 * sgn * corner(),
-                          -0.25 * st.y() * (y - my) * lipsTight() * sideW, 9.0 * st.x() * cheek);
+      d = Eigen::Vector3d(2.5 * sgn * outer + 1.0 * sgn * f.corner(),
+                          -0.25 * st.y() * (y - my) * f.lipsTight() * sideW, 9.0 * st.x() * cheek);
       break;
     }
-    case AU::AU43:
-      d.y() = eyeLid(eye, x, y, 1.0, 0.1) - 0.8 * browWeight(side, x, y, 0.5);
-      d.z() = 0.8 * (inEye(x, y) ? 1.0 : 0.0) * sideW;
+    default:
       break;
+  }
+  return d;
+}
+
+// Chin and jaw, and the lips parting with them: AU17, 25, 26, 27.
+Eigen::Vector3d FaceRig::jawField(AU a, const FieldPoint& f) const {
+  const double x = f.x;
+  const double y = f.y;
+  const double s = f.s;
+  const double sgn = f.sgn;
+  const double mw = f.mw;
+  const double my = f.my;
+  const double sideW = f.sideW;
+  const Eigen::Vector3d& st = f.st;
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();
+  switch (a) {
+    case AU::AU17: {
+      // The chin boss rises and pushes the lower lip up and forward.
+      const double chin = f.lower() * gauss(x, y, 0.0, chinY_ + 12.0 * s, 16.0 * s, 12.0 * s);
+      const double lowerLip = f.lower() * gauss(x, y, 0.0, my - 5.0 * s, mw * 0.8, 5.0 * s);
+      d = Eigen::Vector3d(0.0, 4.5 * st.x() * chin + 3.5 * st.y() * lowerLip,
+                          2.5 * f.lower() * gauss(x, y, 0.0, my - 8.0 * s, 14.0 * s, 8.0 * s)) *
+          sideW;
+      break;
+    }
+    case AU::AU25:
+      d.y() = (-3.5 * st.x() * f.lower() * gauss(x, y, 0.0, my - 4.0 * s, mw * 0.9, 9.0 * s) +
+               1.0 * (1.0 - f.lower()) * f.lips()) *
+              sideW;
+      break;
+    case AU::AU26: {
+      const double j = 12.0 * st.x() * f.lower() * f.jawSpan() * sideW;
+      const double below = std::clamp((my - y) / 40.0, 0.0, 1.0);
+      d = Eigen::Vector3d(-1.2 * sgn * f.corner(), -j * (0.85 + 0.15 * below), -0.25 * j);
+      break;
+    }
+    case AU::AU27: {
+      const double j = 24.0 * st.x() * f.lower() * f.jawSpan() * sideW;
+      const double below = std::clamp((my - y) / 40.0, 0.0, 1.0);
+      d = Eigen::Vector3d(-4.0 * st.y() * sgn * f.corner(),
+                          -j * (0.85 + 0.15 * below) + 1.5 * (1.0 - f.lower()) * f.lips() * sideW,
+                          -0.25 * j);
+      break;
+    }
+    default:
+      break;
+  }
+  return d;
+}
+
+// By face region; the regions' fields are in mm of a unit-scale face.
+Eigen::Vector3d FaceRig::field(AU a, int side, double x, double y) const {
+  const FieldPoint f(*this, a, side, x, y);
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();
+  switch (a) {
+    case AU::AU1:
+    case AU::AU2:
+    case AU::AU4:
+    case AU::AU5:
+    case AU::AU6:
+    case AU::AU7:
+    case AU::AU9:
+    case AU::AU43:
     case AU::AU44:
-      d.y() = eyeLid(eye, x, y, 0.35 * st.x(), 0.35 * st.y());
+      d = upperFaceField(a, f);
+      break;
+    case AU::AU17:
+    case AU::AU25:
+    case AU::AU26:
+    case AU::AU27:
+      d = jawField(a, f);
+      break;
+    case AU::AU10:
+    case AU::AU12:
+    case AU::AU14:
+    case AU::AU15:
+    case AU::AU16:
+    case AU::AU18:
+    case AU::AU20:
+    case AU::AU22:
+    case AU::AU23:
+    case AU::AU24:
+    case AU::AU28:
+    case AU::AU34:
+      d = mouthField(a, f);
       break;
     case AU::Count:
       break;
   }
-  return d * s;
+  return d * f.s;
 }
 
 Eigen::Vector3d FaceRig::displacement(const Activation& act, double x, double y) const {

@@ -98,6 +98,11 @@ class FaceRig {
   double seamY(double x) const;
   double eyeLid(const Eye& e, double x, double y, double upperAmount, double lowerAmount) const;
   double browWeight(int side, double x, double y, double innerness) const;
+  // field() by face region, at one point's shared terms (face_rig.cpp).
+  struct FieldPoint;
+  Eigen::Vector3d upperFaceField(AU a, const FieldPoint& f) const;
+  Eigen::Vector3d mouthField(AU a, const FieldPoint& f) const;
+  Eigen::Vector3d jawField(AU a, const FieldPoint& f) const;
 
   Identity id_;
   Points2 ibug_, bosphorus_, outerLips_;

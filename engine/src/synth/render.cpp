@@ -99,21 +99,166 @@ void SubjectModel::renderPhoto(const Activation& act, const Pose& p, const Camer
   draw(act, p, camera, settings, nullptr, nullptr, image);
 }
 
+// The steps of draw(), in order.
+namespace {
+// Scratch buffers live per thread: allocating them per scan made page faults and
+// zero-filling a third of the generator's time (perf).
+struct Scratch {
+  std::vector<Vertex> verts;
+  std::vector<double> zbuf, ibuf;
+  std::vector<char> cellOk, hole;
+  std::vector<float> cellEye;
+};
+
+// Depth grid layout: fixed extent around the face, tall enough for the chin of a fully
+// dropped jaw (AU27) on a large subject.
+constexpr double kGx0 = -92.0, kGx1 = 92.0, kGy0 = -128.0, kGy1 = 106.0;
+
+void layOutGrid(double cs, BntGrid& grid) {
+  grid.cols = static_cast<int>(std::floor((kGx1 - kGx0) / cs)) + 1;
+  grid.rows = static_cast<int>(std::floor((kGy1 - kGy0) / cs)) + 1;
+  grid.zmin = kZmin;
+}
+
+// The photo's backdrop: a vertical gradient.
+void paintBackground(const RenderSettings& settings, RgbImage& image) {
+  image.width = settings.imageWidth;
+  image.height = settings.imageHeight;
+  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      std::uint8_t* px = image.pixel(x, y);
+      const double t = static_cast<double>(y) / image.height;
+      px[0] = static_cast<std::uint8_t>(70 + 30 * t);
+      px[1] = static_cast<std::uint8_t>(80 + 30 * t);
+      px[2] = static_cast<std::uint8_t>(95 + 25 * t);
+    }
+}
+
+// One triangle into the scanner grid (front faces; steep or opening-seam cells marked not
+// measurable) and into the photo (shaded, depth-tested).
+struct TriangleRaster {
+  const std::vector<Vertex>& verts;
+  const SubjectModel::Camera& camera;
+  bool withGrid;
+  double cs;
+  const BntGrid& grid;
+  Scratch& buf;
+  RgbImage& image;
+  const Eigen::Vector3d light = Eigen::Vector3d(-0.35, 0.45, 1.0).normalized();
+  const Eigen::Vector3f cavity{0.22f, 0.07f, 0.08f};
+
+  void operator()(std::size_t ka, std::size_t kb, std::size_t kc, bool seamQuad) const {
+    const Vertex& A = verts[ka];
+    const Vertex& B = verts[kb];
+    const Vertex& C = verts[kc];
+    const Eigen::Vector3d nrm = (B.p - A.p).cross(C.p - A.p);
+    const double len = nrm.norm();
+    if (len < 1e-12) return;
+    // Faces towards the camera have +z normals (counter-clockwise seen from +z).
+    const double nz = nrm.z() / len;
+    const bool open = seamQuad && (std::max({A.p.y(), B.p.y(), C.p.y()}) -
+                                   std::min({A.p.y(), B.p.y(), C.p.y()})) > 1.6;
+    const bool steep = nz < 0.28;
+    if (nz > 0.0 && withGrid) {
+      // Scanner grid.
+      auto toCell = [&](const Eigen::Vector3d& q) {
+        return Eigen::Vector2d((q.x() - kGx0) / cs + 0.5, (kGy1 - q.y()) / cs + 0.5);
+      };
+      rasterTriangle(toCell(A.p), toCell(B.p), toCell(C.p), grid.cols, grid.rows,
+                     [&](int c, int r, double w0, double w1, double w2) {
+                       const std::size_t k = static_cast<std::size_t>(r) * grid.cols + c;
+                       const double z = w0 * A.p.z() + w1 * B.p.z() + w2 * C.p.z();
+                       if (z <= buf.zbuf[k]) return;
+                       buf.zbuf[k] = z;
+                       buf.cellOk[k] = (!steep && !open) ? 1 : 0;
+                       buf.cellEye[k] = static_cast<float>(w0 * A.eye + w1 * B.eye + w2 * C.eye);
+                     });
+    }
+    // Photo.
+    const Eigen::Vector3d camN = camera.rotation * nrm / len;
+    if (camN.z() <= 0.0) return;
+    const double shade = 0.35 + 0.65 * std::max(0.0, camN.dot(light));
+    const Eigen::Vector2d a = camera.project(A.p), b = camera.project(B.p), c = camera.project(C.p);
+    const double za = (camera.rotation * A.p).z(), zb = (camera.rotation * B.p).z(),
+                 zc = (camera.rotation * C.p).z();
+    rasterTriangle(
+        a, b, c, image.width, image.height, [&](int x, int y, double w0, double w1, double w2) {
+          const std::size_t k = static_cast<std::size_t>(y) * image.width + x;
+          const double z = w0 * za + w1 * zb + w2 * zc;
+          if (z <= buf.ibuf[k]) return;
+          buf.ibuf[k] = z;
+          Eigen::Vector3f col =
+              open ? cavity
+                   : (static_cast<float>(w0) * A.color + static_cast<float>(w1) * B.color +
+                      static_cast<float>(w2) * C.color);
+          col *= static_cast<float>(shade);
+          std::uint8_t* px = image.pixel(x, y);
+          for (int ch = 0; ch < 3; ++ch)
+            px[ch] = static_cast<std::uint8_t>(std::clamp(col[ch] * 255.0f, 0.0f, 255.0f));
+        });
+  }
+};
+
+// Scanner artefacts: cells not measurable, random dropouts, specular eyes, a few blobs.
+void scannerHoles(const Scratch& buf, const BntGrid& grid, double dropoutRate, Rng& rng,
+                  std::vector<char>& hole) {
+  const std::size_t cells = grid.size();
+  hole.assign(cells, 0);
+  for (std::size_t k = 0; k < cells; ++k) {
+    if (!buf.cellOk[k]) {
+      hole[k] = 1;
+      continue;
+    }
+    if (uniform01(rng) < dropoutRate) hole[k] = 1;
+    if (buf.cellEye[k] > 0.5f && uniform01(rng) < 0.35) hole[k] = 1;
+  }
+  const int blobs = static_cast<int>(uniform(rng, 2, 6));
+  for (int b = 0; b < blobs; ++b) {
+    const int cr = static_cast<int>(uniform(rng, grid.rows * 0.2, grid.rows * 0.8));
+    const int cc = static_cast<int>(uniform(rng, grid.cols * 0.25, grid.cols * 0.75));
+    const double radius = uniform(rng, 1.0, 3.0);
+    for (int r = cr - 4; r <= cr + 4; ++r)
+      for (int c = cc - 4; c <= cc + 4; ++c)
+        if (r >= 0 && c >= 0 && r < grid.rows && c < grid.cols &&
+            std::hypot(r - cr, c - cc) <= radius)
+          hole[static_cast<std::size_t>(r) * grid.cols + c] = 1;
+  }
+}
+
+// The grid's planes: measured cells keep their depth, holes the Bosphorus background value;
+// every cell's U, V is where the camera sees it (holes at the backdrop depth).
+void fillGrid(const std::vector<double>& zbuf, const std::vector<char>& hole,
+              const SubjectModel::Camera& camera, const RgbImage& image, double cs, BntGrid& grid) {
+  const std::size_t cells = grid.size();
+  for (auto* plane : {&grid.x, &grid.y, &grid.z, &grid.u, &grid.v}) plane->resize(cells);
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      const std::size_t k = grid.index(r, c);
+      const double x = kGx0 + c * cs, y = kGy1 - r * cs;
+      Eigen::Vector3d q(x, y, -60.0);
+      if (!hole[k]) {
+        q.z() = zbuf[k];
+        grid.x[k] = x;
+        grid.y[k] = y;
+        grid.z[k] = zbuf[k];
+      } else {
+        grid.x[k] = grid.y[k] = grid.z[k] = kZmin;
+      }
+      const Eigen::Vector2d uv = camera.project(q);
+      grid.u[k] = std::clamp(uv.x() / image.width, 0.0, 1.0);
+      grid.v[k] = std::clamp(uv.y() / image.height, 0.0, 1.0);
+    }
+}
+}  // namespace
+
 void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& camera,
-                        const RenderSettings& settings, Rng* rng_, BntGrid* gridOut,
+                        const RenderSettings& settings, Rng* rng, BntGrid* gridOut,
                         RgbImage& image) const {
-  // Scratch buffers live per thread: allocating them per scan made page faults and
-  // zero-filling a third of the generator's time (perf).
-  struct Scratch {
-    std::vector<Vertex> verts;
-    std::vector<double> zbuf, ibuf;
-    std::vector<char> cellOk, hole;
-    std::vector<float> cellEye;
-  };
   static thread_local Scratch scratch;
-  const std::size_t n = valid_.size();
+  // 1. The canonical vertices deformed by the activation and posed.
   std::vector<Vertex>& verts = scratch.verts;
-  verts.resize(n);
+  verts.resize(valid_.size());
   for (int j = 0; j < ny_; ++j)
     for (int i = 0; i < nx_; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
@@ -128,144 +273,36 @@ void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& came
       verts[k] = {q, albedo_[k], static_cast<float>(eye_[k])};
     }
 
-  // Depth grid layout: fixed extent around the face (a scratch grid when only the photo is
-  // wanted: its rasterisation is skipped).
+  // 2. Buffers: the depth grid (a scratch grid when only the photo is wanted: its
+  // rasterisation is skipped) and the photo.
   BntGrid scratchGrid;
   BntGrid& grid = gridOut ? *gridOut : scratchGrid;
   const double cs = settings.cellSize;
-  // Tall enough for the chin of a fully dropped jaw (AU27) on a large subject.
-  const double gx0 = -92.0, gx1 = 92.0, gy0 = -128.0, gy1 = 106.0;
-  grid.cols = static_cast<int>(std::floor((gx1 - gx0) / cs)) + 1;
-  grid.rows = static_cast<int>(std::floor((gy1 - gy0) / cs)) + 1;
-  grid.zmin = kZmin;
+  layOutGrid(cs, grid);
   const std::size_t cells = gridOut ? grid.size() : 0;
-  std::vector<double>& zbuf = scratch.zbuf;
-  zbuf.assign(cells, -std::numeric_limits<double>::infinity());
-  std::vector<char>& cellOk = scratch.cellOk;
-  cellOk.assign(cells, 0);
-  std::vector<float>& cellEye = scratch.cellEye;
-  cellEye.assign(cells, 0.0f);
+  scratch.zbuf.assign(cells, -std::numeric_limits<double>::infinity());
+  scratch.cellOk.assign(cells, 0);
+  scratch.cellEye.assign(cells, 0.0f);
+  paintBackground(settings, image);
+  scratch.ibuf.assign(static_cast<std::size_t>(image.width) * image.height,
+                      -std::numeric_limits<double>::infinity());
 
-  image.width = settings.imageWidth;
-  image.height = settings.imageHeight;
-  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
-  std::vector<double>& ibuf = scratch.ibuf;
-  ibuf.assign(static_cast<std::size_t>(image.width) * image.height,
-              -std::numeric_limits<double>::infinity());
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      std::uint8_t* px = image.pixel(x, y);
-      const double t = static_cast<double>(y) / image.height;
-      px[0] = static_cast<std::uint8_t>(70 + 30 * t);
-      px[1] = static_cast<std::uint8_t>(80 + 30 * t);
-      px[2] = static_cast<std::uint8_t>(95 + 25 * t);
-    }
-  const Eigen::Vector3d light = Eigen::Vector3d(-0.35, 0.45, 1.0).normalized();
-  const Eigen::Vector3f cavity(0.22f, 0.07f, 0.08f);
-
-  auto drawTriangle = [&](std::size_t ka, std::size_t kb, std::size_t kc, bool seamQuad) {
-    const Vertex& A = verts[ka];
-    const Vertex& B = verts[kb];
-    const Vertex& C = verts[kc];
-    const Eigen::Vector3d nrm = (B.p - A.p).cross(C.p - A.p);
-    const double len = nrm.norm();
-    if (len < 1e-12) return;
-    // Faces towards the camera have +z normals (counter-clockwise seen from +z).
-    const double nz = nrm.z() / len;
-    const bool open = seamQuad && (std::max({A.p.y(), B.p.y(), C.p.y()}) -
-                                   std::min({A.p.y(), B.p.y(), C.p.y()})) > 1.6;
-    const bool steep = nz < 0.28;
-    if (nz > 0.0 && gridOut) {
-      // Scanner grid.
-      auto toCell = [&](const Eigen::Vector3d& q) {
-        return Eigen::Vector2d((q.x() - gx0) / cs + 0.5, (gy1 - q.y()) / cs + 0.5);
-      };
-      rasterTriangle(toCell(A.p), toCell(B.p), toCell(C.p), grid.cols, grid.rows,
-                     [&](int c, int r, double w0, double w1, double w2) {
-                       const std::size_t k = static_cast<std::size_t>(r) * grid.cols + c;
-                       const double z = w0 * A.p.z() + w1 * B.p.z() + w2 * C.p.z();
-                       if (z <= zbuf[k]) return;
-                       zbuf[k] = z;
-                       cellOk[k] = (!steep && !open) ? 1 : 0;
-                       cellEye[k] = static_cast<float>(w0 * A.eye + w1 * B.eye + w2 * C.eye);
-                     });
-    }
-    // Photo.
-    const Eigen::Vector3d camN = camera.rotation * nrm / len;
-    if (camN.z() <= 0.0) return;
-    const double shade = 0.35 + 0.65 * std::max(0.0, camN.dot(light));
-    const Eigen::Vector2d a = camera.project(A.p), b = camera.project(B.p), c = camera.project(C.p);
-    const double za = (camera.rotation * A.p).z(), zb = (camera.rotation * B.p).z(),
-                 zc = (camera.rotation * C.p).z();
-    rasterTriangle(
-        a, b, c, image.width, image.height, [&](int x, int y, double w0, double w1, double w2) {
-          const std::size_t k = static_cast<std::size_t>(y) * image.width + x;
-          const double z = w0 * za + w1 * zb + w2 * zc;
-          if (z <= ibuf[k]) return;
-          ibuf[k] = z;
-          Eigen::Vector3f col =
-              open ? cavity
-                   : (static_cast<float>(w0) * A.color + static_cast<float>(w1) * B.color +
-                      static_cast<float>(w2) * C.color);
-          col *= static_cast<float>(shade);
-          std::uint8_t* px = image.pixel(x, y);
-          for (int ch = 0; ch < 3; ++ch)
-            px[ch] = static_cast<std::uint8_t>(std::clamp(col[ch] * 255.0f, 0.0f, 255.0f));
-        });
-  };
+  // 3. Two triangles per quad of valid vertices.
+  const TriangleRaster triangle{verts, camera, gridOut != nullptr, cs, grid, scratch, image};
   for (int j = 0; j + 1 < ny_; ++j)
     for (int i = 0; i + 1 < nx_; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
       const std::size_t r = k + 1, d = k + nx_, dr = k + nx_ + 1;
       if (!valid_[k] || !valid_[r] || !valid_[d] || !valid_[dr]) continue;
       // Row j is above row j+1 (y decreases): (k, d, r) is counter-clockwise seen from +z.
-      drawTriangle(k, d, r, seam_[k]);
-      drawTriangle(r, d, dr, seam_[k]);
+      triangle(k, d, r, seam_[k]);
+      triangle(r, d, dr, seam_[k]);
     }
 
   if (!gridOut) return;
-  Rng& rng = *rng_;
-  // Scanner artefacts: random dropouts, a few blobs, specular eyes.
-  std::vector<char>& hole = scratch.hole;
-  hole.assign(cells, 0);
-  for (std::size_t k = 0; k < cells; ++k) {
-    if (!cellOk[k]) {
-      hole[k] = 1;
-      continue;
-    }
-    if (uniform01(rng) < settings.dropoutRate) hole[k] = 1;
-    if (cellEye[k] > 0.5f && uniform01(rng) < 0.35) hole[k] = 1;
-  }
-  const int blobs = static_cast<int>(uniform(rng, 2, 6));
-  for (int b = 0; b < blobs; ++b) {
-    const int cr = static_cast<int>(uniform(rng, grid.rows * 0.2, grid.rows * 0.8));
-    const int cc = static_cast<int>(uniform(rng, grid.cols * 0.25, grid.cols * 0.75));
-    const double radius = uniform(rng, 1.0, 3.0);
-    for (int r = cr - 4; r <= cr + 4; ++r)
-      for (int c = cc - 4; c <= cc + 4; ++c)
-        if (r >= 0 && c >= 0 && r < grid.rows && c < grid.cols &&
-            std::hypot(r - cr, c - cc) <= radius)
-          hole[static_cast<std::size_t>(r) * grid.cols + c] = 1;
-  }
-
-  for (auto* plane : {&grid.x, &grid.y, &grid.z, &grid.u, &grid.v}) plane->resize(cells);
-  for (int r = 0; r < grid.rows; ++r)
-    for (int c = 0; c < grid.cols; ++c) {
-      const std::size_t k = grid.index(r, c);
-      const double x = gx0 + c * cs, y = gy1 - r * cs;
-      Eigen::Vector3d q(x, y, -60.0);
-      if (!hole[k]) {
-        q.z() = zbuf[k];
-        grid.x[k] = x;
-        grid.y[k] = y;
-        grid.z[k] = zbuf[k];
-      } else {
-        grid.x[k] = grid.y[k] = grid.z[k] = kZmin;
-      }
-      const Eigen::Vector2d uv = camera.project(q);
-      grid.u[k] = std::clamp(uv.x() / image.width, 0.0, 1.0);
-      grid.v[k] = std::clamp(uv.y() / image.height, 0.0, 1.0);
-    }
+  // 4. Scanner artefacts, then 5. the grid's planes.
+  scannerHoles(scratch, grid, settings.dropoutRate, *rng, scratch.hole);
+  fillGrid(scratch.zbuf, scratch.hole, camera, image, cs, grid);
 }
 
 }  // namespace persona::synth
