@@ -70,28 +70,41 @@ int run(Command& c, Options& o) {
               std::to_string(r.report.testSubjects.size()) + " held-out subjects (" + o.classifier +
               ", seed " + std::to_string(o.seed) + ")");
   session.say("component    classes  PCA(thesis) variance  held-out   +accepted  level");
-  bool allMet = true;
+  // Without held-out scans there is no held-out figure: say so instead of a 0 % "NOT met".
+  bool allMet = true, anyEvaluated = false;
   nlohmann::json comps = nlohmann::json::array();
   for (const auto& e : r.report.components) {
-    const double level = e.component == "mouth" ? 0.6 : 0.9;
-    const bool met = e.accuracy >= level;
-    allMet = allMet && met;
+    const double level = acceptanceLevel(e.component);
+    const bool evaluated = e.evaluated();
+    const bool met = evaluated && e.accuracy >= level;
+    anyEvaluated = anyEvaluated || evaluated;
+    allMet = allMet && (met || !evaluated);
+    const std::string none = "      -";
     char line[200];
     std::snprintf(line, sizeof line, "%-12s %7zu  %3d (%2d)   %s   %s   %s  %s %s",
                   e.component.c_str(), e.classes.size(), e.pcaDimensions, e.thesisPcaDimensions,
-                  pct(e.cumulativeVariance[e.pcaDimensions - 1]).c_str(), pct(e.accuracy).c_str(),
-                  pct(e.acceptedAccuracy).c_str(), pct(level).c_str(), met ? "met" : "NOT met");
+                  pct(e.cumulativeVariance[e.pcaDimensions - 1]).c_str(),
+                  evaluated ? pct(e.accuracy).c_str() : none.c_str(),
+                  evaluated ? pct(e.acceptedAccuracy).c_str() : none.c_str(), pct(level).c_str(),
+                  !evaluated ? "no held-out scans"
+                  : met      ? "met"
+                             : "NOT met");
     session.say(line);
+    const nlohmann::json null;
     comps.push_back({{"component", e.component},
                      {"classes", e.classes.size()},
                      {"pca_dimensions", e.pcaDimensions},
                      {"variance_kept", e.cumulativeVariance[e.pcaDimensions - 1]},
-                     {"accuracy", e.accuracy},
-                     {"accepted_accuracy", e.acceptedAccuracy},
+                     {"accuracy", evaluated ? nlohmann::json(e.accuracy) : null},
+                     {"accepted_accuracy", evaluated ? nlohmann::json(e.acceptedAccuracy) : null},
                      {"acceptance_level", level},
-                     {"met", met},
+                     {"met", evaluated ? nlohmann::json(met) : null},
                      {"test_samples", e.testSamples}});
   }
+  if (r.report.testSubjects.empty())
+    session.say(
+        "no held-out subjects (--test-fraction 0): there is no held-out accuracy, and the "
+        "acceptance levels were not checked");
   char took[32];
   std::snprintf(took, sizeof took, "%.1f s", r.report.seconds);
   session.say("model: " + o.out +
@@ -101,7 +114,7 @@ int run(Command& c, Options& o) {
                     {"scans", r.report.scans},
                     {"test_subjects", r.report.testSubjects.size()},
                     {"components", comps},
-                    {"acceptance_met", allMet},
+                    {"acceptance_met", anyEvaluated ? nlohmann::json(allMet) : nlohmann::json()},
                     {"notes", r.report.notes},
                     {"read_errors", errors},
                     {"work_state", toString(state)},

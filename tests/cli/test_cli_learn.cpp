@@ -135,6 +135,40 @@ class TestCliLearn : public QObject {
     QVERIFY(!fs::exists(dir_ / "x.json"));
   }
 
+  // Two subjects and no held-out subject: there is no held-out figure, and train says so
+  // instead of printing "0.0 % NOT met" for every component.
+  void noHeldOutSubjectsSaysSo() {
+    SyntheticLandmarkOptions so;
+    so.subjects = 2;
+    so.magnitude = 1.5;
+    const WorkFolder work(dir_ / "two");
+    for (const auto& s : syntheticLandmarkResults(so)) writeScanResult(work.scanFile(s.id), s);
+    const QStringList args{
+        "train",      "--work",   q(dir_ / "two"),       "--out", q(dir_ / "two.json"),
+        "--restarts", "1",        "--max-epochs",        "50",    "--test-fraction",
+        "0",          "--report", q(dir_ / "two-report")};
+    persona::test::CliResult r = runCli(args);
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(!r.out.contains("NOT met") && !r.out.contains("  0.0 %"), qPrintable(r.out));
+    QVERIFY2(r.out.contains("no held-out subjects") && r.out.contains("no held-out scans"),
+             qPrintable(r.out));
+    r = runCli(QStringList(args) << "--json");
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const auto j = nlohmann::json::parse(r.out.toStdString());
+    QCOMPARE(j["test_subjects"].get<int>(), 0);
+    QVERIFY(j["acceptance_met"].is_null());
+    QVERIFY(!j["components"].empty());
+    for (const auto& c : j["components"]) {
+      QVERIFY(c["accuracy"].is_null());
+      QVERIFY(c["met"].is_null());
+      QCOMPARE(c["test_samples"].get<int>(), 0);
+    }
+    const auto rep = nlohmann::json::parse(readTextFile(dir_ / "two-report" / "report.json"));
+    QVERIFY(rep["components"][0]["accuracy"].is_null());
+    QVERIFY(readTextFile(dir_ / "two-report" / "report.html").find("no held-out figure") !=
+            std::string::npos);
+  }
+
   void benchTrainPrintsTimings() {
     const persona::test::CliResult r = runCli(
         {"bench", "train", "--subjects", "6", "--restarts", "1", "--frames", "200", "--json"});

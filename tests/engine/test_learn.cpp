@@ -320,7 +320,7 @@ class TestLearn : public QObject {
                         t) == r.report.validationSubjects.end());
     }
     for (const auto& e : r.report.components) {
-      const double level = e.component == "mouth" ? 0.6 : 0.9;
+      const double level = acceptanceLevel(e.component);
       qInfo("%s: held-out accuracy %.3f", e.component.c_str(), e.accuracy);
       QVERIFY2(e.accuracy >= level,
                qPrintable(QString::fromStdString(e.component) + " " + QString::number(e.accuracy)));
@@ -364,7 +364,7 @@ class TestLearn : public QObject {
     QCOMPARE(r.model.provenance.classifier, std::string("svm"));
     for (const auto& e : r.report.components) {
       qInfo("svm %s: held-out accuracy %.3f", e.component.c_str(), e.accuracy);
-      QVERIFY2(e.accuracy >= (e.component == "mouth" ? 0.6 : 0.9),
+      QVERIFY2(e.accuracy >= acceptanceLevel(e.component),
                qPrintable(QString::fromStdString(e.component)));
     }
     // Scores of an svm are about [-1, 1] too.

@@ -27,10 +27,11 @@ std::string reportJson(const TrainReport& r, const Model& m) {
                      {"restart_accuracies", c.restartAccuracies},
                      {"chosen_restart", c.chosenRestart},
                      {"epochs", c.epochs},
-                     {"accuracy", c.accuracy},
-                     {"accepted_accuracy", c.acceptedAccuracy},
-                     {"unknown_rate", c.unknownRate},
-                     {"composite_rate", c.compositeRate},
+                     // null: no held-out scans, no figure (not 0 %)
+                     {"accuracy", c.evaluated() ? json(c.accuracy) : json()},
+                     {"accepted_accuracy", c.evaluated() ? json(c.acceptedAccuracy) : json()},
+                     {"unknown_rate", c.evaluated() ? json(c.unknownRate) : json()},
+                     {"composite_rate", c.evaluated() ? json(c.compositeRate) : json()},
                      {"confusion", c.confusion},
                      {"seconds", c.seconds}});
   }
@@ -142,7 +143,8 @@ std::string accuracySvg(const TrainReport& r) {
   for (std::size_t i = 0; i < r.components.size(); ++i) {
     const auto& c = r.components[i];
     const double x0 = l + slot * i + slot * 0.15, bw = slot * 0.33;
-    const double level = c.component == "mouth" ? 0.6 : 0.9;
+    if (!c.evaluated()) continue;  // no held-out figure to draw
+    const double level = acceptanceLevel(c.component);
     s << "<rect x='" << x0 << "' y='" << Y(c.accuracy) << "' width='" << bw << "' height='"
       << Y(0) - Y(c.accuracy) << "' fill='#1f77b4'><title>strict " << pct(c.accuracy)
       << "</title></rect>";
@@ -211,15 +213,19 @@ std::string reportHtml(const TrainReport& r, const Model& m) {
        "acc.</th><th>held-out acc.</th><th>with accepted confusions</th><th>acceptance</th>"
        "<th>unknown</th><th>composite</th></tr>";
   for (const auto& c : r.components) {
-    const double level = c.component == "mouth" ? 0.6 : 0.9;
+    const double level = acceptanceLevel(c.component);
     const double kept = c.pcaDimensions >= 1 ? c.cumulativeVariance[c.pcaDimensions - 1] : 0.0;
     s << "<tr><th>" << esc(c.component) << "</th><td>" << c.classes.size() << "</td><td>"
       << c.pcaDimensions << " (" << c.thesisPcaDimensions << ")</td><td>" << pct(kept)
       << "</td><td>" << c.testSamples << "</td><td>" << pct(c.trainingAccuracy) << "</td><td>"
-      << pct(c.validationAccuracy) << "</td><td class='" << (c.accuracy >= level ? "ok" : "bad")
-      << "'>" << pct(c.accuracy) << "</td><td>" << pct(c.acceptedAccuracy) << "</td><td>≥ "
-      << pct(level) << "</td><td>" << pct(c.unknownRate) << "</td><td>" << pct(c.compositeRate)
-      << "</td></tr>";
+      << pct(c.validationAccuracy) << "</td>";
+    if (c.evaluated())
+      s << "<td class='" << (c.accuracy >= level ? "ok" : "bad") << "'>" << pct(c.accuracy)
+        << "</td><td>" << pct(c.acceptedAccuracy) << "</td><td>≥ " << pct(level) << "</td><td>"
+        << pct(c.unknownRate) << "</td><td>" << pct(c.compositeRate) << "</td></tr>";
+    else
+      s << "<td colspan='5'>no held-out scans: no held-out figure (≥ " << pct(level)
+        << " not checked)</td></tr>";
   }
   s << "</table>" << accuracySvg(r);
   s << "<h2>PCA: cumulative explained variance</h2>" << varianceSvg(r)

@@ -152,17 +152,9 @@ void storeDepthSamples(const Dataset& data, const std::set<int>& testSet, Model&
 }
 }  // namespace
 
-TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& progress) {
-  o.check();
-  const auto t0 = std::chrono::steady_clock::now();
-  TrainResult out;
-  TrainReport& rep = out.report;
-  rep.notes = data.notes;
-  if (data.neutrals.size() < 2)
-    throw DataError("training needs at least two subjects with a neutral scan, found " +
-                    std::to_string(data.neutrals.size()));
+double acceptanceLevel(std::string_view component) { return component == "mouth" ? 0.6 : 0.9; }
 
-  // Subject split: test, validation, training.
+SubjectSplit splitSubjects(const Dataset& data, const TrainOptions& o) {
   std::vector<int> subjects;
   for (const auto& [s, n] : data.neutrals) subjects.push_back(s);
   Rng splitRng(deriveSeed(o.seed, {0x73706c6974}));
@@ -174,22 +166,28 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   };
   const std::size_t nTest = take(o.testFraction, subjects.size());
   const std::size_t nVal = take(o.validationFraction, subjects.size() - nTest);
-  std::set<int> testSet(subjects.begin(), subjects.begin() + nTest);
-  std::set<int> valSet(subjects.begin() + nTest, subjects.begin() + nTest + nVal);
+  SubjectSplit split;
+  split.test.insert(subjects.begin(), subjects.begin() + nTest);
+  split.validation.insert(subjects.begin() + nTest, subjects.begin() + nTest + nVal);
   for (int s : subjects) {
-    if (testSet.count(s)) continue;
-    (valSet.count(s) ? rep.validationSubjects : rep.trainSubjects).push_back(subjectName(s));
+    if (split.test.count(s)) continue;
+    (split.validation.count(s) ? split.validationNames : split.trainNames)
+        .push_back(subjectName(s));
   }
-  for (int s : testSet) rep.testSubjects.push_back(subjectName(s));
-  std::sort(rep.trainSubjects.begin(), rep.trainSubjects.end());
-  std::sort(rep.validationSubjects.begin(), rep.validationSubjects.end());
+  for (int s : split.test) split.testNames.push_back(subjectName(s));
+  std::sort(split.trainNames.begin(), split.trainNames.end());
+  std::sort(split.validationNames.begin(), split.validationNames.end());
+  return split;
+}
 
-  Model& m = out.model;
+namespace {
+// The model's reference face (mean neutral of the subjects it learns from) and provenance.
+void startModel(Model& m, const Dataset& data, const TrainOptions& o, const SubjectSplit& split) {
   m.thresholds = o.thresholds;
   m.reference.assign(ibug::kCount, Point2::Zero());
   int refCount = 0;
   for (const auto& [s, n] : data.neutrals)
-    if (!testSet.count(s)) {
+    if (!split.test.count(s)) {
       for (int i = 0; i < ibug::kCount; ++i) m.reference[i] += n[i];
       ++refCount;
     }
@@ -203,8 +201,160 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   m.provenance.restarts = o.restarts;
   m.provenance.pcaVariance = o.pcaVariance;
   m.provenance.classMapping = std::string(toString(o.classMapping));
-  m.provenance.testSubjects = rep.testSubjects;
+  m.provenance.testSubjects = split.testNames;
+}
+
+Eigen::MatrixXd stackRows(const std::vector<Eigen::VectorXd>& rows, int columns) {
+  Eigen::MatrixXd x(static_cast<Eigen::Index>(rows.size()), columns);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    x.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+  return x;
+}
+}  // namespace
+
+std::vector<std::string> trainableClasses(const Component& comp, const Dataset& data,
+                                          const TrainOptions& o, const SubjectSplit& split,
+                                          std::vector<std::string>& notes) {
+  const std::vector<std::string> all = componentClasses(comp, o.classMapping);
+  // Count the training samples (train + validation subjects) of each class.
+  std::map<std::string, int> counts;
+  for (const auto& s : data.scans)
+    if (!split.test.count(s.id.subject))
+      ++counts[componentLabel(comp, s.className, o.classMapping)];
+  std::vector<std::string> classes;
+  for (const auto& c : all) {
+    const int n = counts.count(c) ? counts[c] : 0;
+    if (n >= o.minClassSamples) {
+      classes.push_back(c);
+    } else if (n > 0) {
+      notes.push_back(comp.name + ": class " + c + " has " + std::to_string(n) +
+                      " training sample" + (n == 1 ? "" : "s") + " (" +
+                      std::to_string(o.minClassSamples) + " needed); dropped");
+    }
+  }
+  if (classes.size() < 2) {
+    notes.push_back(
+        comp.name + ": " +
+        (classes.empty() ? std::string("no class has") : "only class " + classes.front() + " has") +
+        " enough samples; component not trained");
+    return {};
+  }
+  return classes;
+}
+
+ComponentSamples componentSamples(const Component& comp, const std::vector<std::string>& classes,
+                                  const Dataset& data, const TrainOptions& o,
+                                  const SubjectSplit& split, std::vector<std::string>& notes) {
+  std::map<std::string, int> index;
+  for (std::size_t i = 0; i < classes.size(); ++i) index[classes[i]] = static_cast<int>(i);
+  ComponentSamples out;
+  int droppedTest = 0;
+  for (const auto& s : data.scans) {
+    const auto it = index.find(componentLabel(comp, s.className, o.classMapping));
+    const bool test = split.test.count(s.id.subject) > 0;
+    if (it == index.end()) {
+      droppedTest += test;
+      continue;
+    }
+    Eigen::VectorXd f = componentFeatures(comp, s.points, data.neutrals.at(s.id.subject));
+    if (test) {
+      out.testFeatures.push_back(std::move(f));
+      out.testLabels.push_back(it->second);
+    } else {
+      out.trainFeatures.push_back(std::move(f));
+      out.trainLabels.push_back(it->second);
+      out.isValidation.push_back(split.validation.count(s.id.subject) > 0);
+    }
+  }
+  if (droppedTest)
+    notes.push_back(comp.name + ": " + std::to_string(droppedTest) +
+                    " held-out scans of dropped classes not evaluated");
+  return out;
+}
+
+ComponentModel fitComponent(const Component& comp, std::size_t componentIndex,
+                            const std::vector<std::string>& classes,
+                            const ComponentSamples& samples, const TrainOptions& o,
+                            const Progress& progress) {
+  ComponentModel cm;
+  cm.component = comp.name;
+  cm.classes = classes;
+  cm.trainingSamples = static_cast<int>(samples.trainFeatures.size());
+  const Eigen::MatrixXd xTrain = stackRows(samples.trainFeatures, comp.featureCount());
+  cm.standardizer = Standardizer::fit(xTrain);
+  cm.pca = Pca::fit(cm.standardizer.apply(xTrain), o.pcaVariance);
+  ClassifierOptions co;
+  co.kind = o.kind;
+  co.hiddenUnits = comp.hiddenUnits;
+  co.restarts = o.restarts;
+  co.seed = deriveSeed(o.seed, {static_cast<std::uint64_t>(componentIndex)});
+  co.maxEpochs = o.maxEpochs;
+  co.threads = o.threads;
+  cm.classifier =
+      trainClassifier(cm.classifierInputs(xTrain), samples.trainLabels, samples.isValidation,
+                      static_cast<int>(classes.size()), co, progress);
+  return cm;
+}
+
+ComponentEvaluation evaluateComponent(const Component& comp, const ComponentModel& cm,
+                                      const ComponentSamples& samples,
+                                      const InterpretationThresholds& thresholds) {
+  const auto& classes = cm.classes;
+  const auto& isVal = samples.isValidation;
+  ComponentEvaluation ev;
+  ev.component = comp.name;
+  ev.classes = classes;
+  ev.pcaDimensions = cm.pca.dimensions();
+  ev.thesisPcaDimensions = comp.thesisPcaDimensions;
+  ev.cumulativeVariance = cm.pca.cumulativeRatio();
+  ev.trainingSamples = static_cast<int>(std::count(isVal.begin(), isVal.end(), false));
+  ev.validationSamples = static_cast<int>(isVal.size()) - ev.trainingSamples;
+  ev.testSamples = static_cast<int>(samples.testFeatures.size());
+  ev.trainingAccuracy = cm.classifier.trainingAccuracy;
+  ev.validationAccuracy = cm.classifier.validationAccuracy;
+  ev.restartAccuracies = cm.classifier.restartAccuracies;
+  ev.chosenRestart = cm.classifier.chosenRestart;
+  ev.epochs = cm.classifier.epochs;
+  ev.confusion.assign(classes.size(), std::vector<int>(classes.size(), 0));
+  if (samples.testFeatures.empty()) return ev;
+  ClassifierRuntime rt(cm.classifier, comp.name);
+  int ok = 0, lenient = 0, unknown = 0, composite = 0;
+  std::vector<double> sc;
+  for (std::size_t i = 0; i < samples.testFeatures.size(); ++i) {
+    const int truth = samples.testLabels[i];
+    scoreComponent(cm, rt, samples.testFeatures[i], sc);
+    const Interpretation in = interpret(sc, classes, thresholds);
+    const int p = in.first;
+    ++ev.confusion[truth][p];
+    ok += p == truth;
+    lenient += acceptedConfusion(classes[truth], classes[p]);
+    unknown += in.kind == Interpretation::Kind::Unknown;
+    composite += in.kind == Interpretation::Kind::Composite;
+  }
+  const double n = static_cast<double>(samples.testFeatures.size());
+  ev.accuracy = ok / n;
+  ev.acceptedAccuracy = lenient / n;
+  ev.unknownRate = unknown / n;
+  ev.compositeRate = composite / n;
+  return ev;
+}
+
+TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& progress) {
+  o.check();
+  const auto t0 = std::chrono::steady_clock::now();
+  TrainResult out;
+  TrainReport& rep = out.report;
+  rep.notes = data.notes;
+  if (data.neutrals.size() < 2)
+    throw DataError("training needs at least two subjects with a neutral scan, found " +
+                    std::to_string(data.neutrals.size()));
+  const SubjectSplit split = splitSubjects(data, o);
+  rep.trainSubjects = split.trainNames;
+  rep.validationSubjects = split.validationNames;
+  rep.testSubjects = split.testNames;
   rep.scans = static_cast<int>(data.scans.size());
+  Model& m = out.model;
+  startModel(m, data, o, split);
 
   const auto& table = components();
   for (std::size_t k = 0; k < table.size(); ++k) {
@@ -213,114 +363,11 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
                                       static_cast<double>(k + 1) / table.size());
     sub.throwIfCancelled();
     const auto c0 = std::chrono::steady_clock::now();
-    const std::vector<std::string> all = componentClasses(comp, o.classMapping);
-    // Count the training samples (train + validation subjects) of each class.
-    std::map<std::string, int> counts;
-    for (const auto& s : data.scans)
-      if (!testSet.count(s.id.subject)) ++counts[componentLabel(comp, s.className, o.classMapping)];
-    std::vector<std::string> classes;
-    for (const auto& c : all) {
-      const int n = counts.count(c) ? counts[c] : 0;
-      if (n >= o.minClassSamples) {
-        classes.push_back(c);
-      } else if (n > 0) {
-        rep.notes.push_back(comp.name + ": class " + c + " has " + std::to_string(n) +
-                            " training sample" + (n == 1 ? "" : "s") + " (" +
-                            std::to_string(o.minClassSamples) + " needed); dropped");
-      }
-    }
-    if (classes.size() < 2) {
-      rep.notes.push_back(comp.name + ": " +
-                          (classes.empty() ? std::string("no class has")
-                                           : "only class " + classes.front() + " has") +
-                          " enough samples; component not trained");
-      continue;
-    }
-    std::map<std::string, int> index;
-    for (std::size_t i = 0; i < classes.size(); ++i) index[classes[i]] = static_cast<int>(i);
-
-    std::vector<Eigen::VectorXd> trainF, testF;
-    std::vector<int> trainY, testY;
-    std::vector<bool> isVal;
-    int droppedTest = 0;
-    for (const auto& s : data.scans) {
-      const auto it = index.find(componentLabel(comp, s.className, o.classMapping));
-      const bool test = testSet.count(s.id.subject) > 0;
-      if (it == index.end()) {
-        droppedTest += test;
-        continue;
-      }
-      Eigen::VectorXd f = componentFeatures(comp, s.points, data.neutrals.at(s.id.subject));
-      if (test) {
-        testF.push_back(std::move(f));
-        testY.push_back(it->second);
-      } else {
-        trainF.push_back(std::move(f));
-        trainY.push_back(it->second);
-        isVal.push_back(valSet.count(s.id.subject) > 0);
-      }
-    }
-    if (droppedTest)
-      rep.notes.push_back(comp.name + ": " + std::to_string(droppedTest) +
-                          " held-out scans of dropped classes not evaluated");
-    auto stack = [&](const std::vector<Eigen::VectorXd>& rows) {
-      Eigen::MatrixXd x(static_cast<Eigen::Index>(rows.size()), comp.featureCount());
-      for (std::size_t i = 0; i < rows.size(); ++i)
-        x.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
-      return x;
-    };
-    ComponentModel cm;
-    cm.component = comp.name;
-    cm.classes = classes;
-    cm.trainingSamples = static_cast<int>(trainF.size());
-    const Eigen::MatrixXd xTrain = stack(trainF);
-    cm.standardizer = Standardizer::fit(xTrain);
-    cm.pca = Pca::fit(cm.standardizer.apply(xTrain), o.pcaVariance);
-    ClassifierOptions co;
-    co.kind = o.kind;
-    co.hiddenUnits = comp.hiddenUnits;
-    co.restarts = o.restarts;
-    co.seed = deriveSeed(o.seed, {static_cast<std::uint64_t>(k)});
-    co.maxEpochs = o.maxEpochs;
-    co.threads = o.threads;
-    cm.classifier = trainClassifier(cm.classifierInputs(xTrain), trainY, isVal,
-                                    static_cast<int>(classes.size()), co, sub);
-
-    ComponentEvaluation ev;
-    ev.component = comp.name;
-    ev.classes = classes;
-    ev.pcaDimensions = cm.pca.dimensions();
-    ev.thesisPcaDimensions = comp.thesisPcaDimensions;
-    ev.cumulativeVariance = cm.pca.cumulativeRatio();
-    ev.trainingSamples = static_cast<int>(std::count(isVal.begin(), isVal.end(), false));
-    ev.validationSamples = static_cast<int>(isVal.size()) - ev.trainingSamples;
-    ev.testSamples = static_cast<int>(testF.size());
-    ev.trainingAccuracy = cm.classifier.trainingAccuracy;
-    ev.validationAccuracy = cm.classifier.validationAccuracy;
-    ev.restartAccuracies = cm.classifier.restartAccuracies;
-    ev.chosenRestart = cm.classifier.chosenRestart;
-    ev.epochs = cm.classifier.epochs;
-    ev.confusion.assign(classes.size(), std::vector<int>(classes.size(), 0));
-    if (!testF.empty()) {
-      ClassifierRuntime rt(cm.classifier, comp.name);
-      int ok = 0, lenient = 0, unknown = 0, composite = 0;
-      std::vector<double> sc;
-      for (std::size_t i = 0; i < testF.size(); ++i) {
-        scoreComponent(cm, rt, testF[i], sc);
-        const Interpretation in = interpret(sc, classes, o.thresholds);
-        const int p = in.first;
-        ++ev.confusion[testY[i]][p];
-        ok += p == testY[i];
-        lenient += acceptedConfusion(classes[testY[i]], classes[p]);
-        unknown += in.kind == Interpretation::Kind::Unknown;
-        composite += in.kind == Interpretation::Kind::Composite;
-      }
-      const double n = static_cast<double>(testF.size());
-      ev.accuracy = ok / n;
-      ev.acceptedAccuracy = lenient / n;
-      ev.unknownRate = unknown / n;
-      ev.compositeRate = composite / n;
-    }
+    const std::vector<std::string> classes = trainableClasses(comp, data, o, split, rep.notes);
+    if (classes.empty()) continue;
+    const ComponentSamples samples = componentSamples(comp, classes, data, o, split, rep.notes);
+    ComponentModel cm = fitComponent(comp, k, classes, samples, o, sub);
+    ComponentEvaluation ev = evaluateComponent(comp, cm, samples, o.thresholds);
     ev.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
     rep.components.push_back(std::move(ev));
     m.components.push_back(std::move(cm));
@@ -329,7 +376,7 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   if (m.components.empty())
     throw DataError("no component could be trained: " +
                     (rep.notes.empty() ? std::string("no usable scans") : rep.notes.back()));
-  storeDepthSamples(data, testSet, m, rep.notes);
+  storeDepthSamples(data, split.test, m, rep.notes);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

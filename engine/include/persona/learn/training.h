@@ -4,10 +4,13 @@
 // (early stopping) and training subjects: no subject is in two of them.
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "persona/core/progress.h"
+#include "persona/learn/components.h"
 #include "persona/learn/model.h"
 #include "persona/prep/scan_result.h"
 
@@ -71,7 +74,14 @@ struct ComponentEvaluation {
   // Interpretation with the model's thresholds, on the held-out subjects:
   double unknownRate = 0.0, compositeRate = 0.0;
   double seconds = 0.0;  // training time of this component
+  // Whether there is a held-out figure at all: without held-out scans of its classes (no test
+  // subjects, e.g. --test-fraction 0) accuracy and the rates above mean nothing.
+  bool evaluated() const { return testSamples > 0; }
 };
+
+// The thesis's acceptance level of a component's held-out accuracy: 60 % for the mouth, 90 %
+// for the others.
+double acceptanceLevel(std::string_view component);
 
 struct TrainReport {
   std::vector<ComponentEvaluation> components;
@@ -91,6 +101,47 @@ struct TrainResult {
 TrainResult train(const std::vector<ScanResult>& results, const TrainOptions& options,
                   const Progress& progress = {});
 TrainResult train(const Dataset& data, const TrainOptions& options, const Progress& progress = {});
+
+// ---- The steps of train(), in order, each usable on its own.
+
+// Subjects into held-out test, validation (early stopping) and training subjects, by a
+// shuffle seeded from options.seed; names sorted.
+struct SubjectSplit {
+  std::set<int> test, validation;
+  std::vector<std::string> trainNames, validationNames, testNames;
+};
+SubjectSplit splitSubjects(const Dataset& data, const TrainOptions& options);
+
+// The component's classes with at least options.minClassSamples training samples, in the
+// component's class order; empty (with a note) when fewer than two remain: not trained.
+std::vector<std::string> trainableClasses(const Component& component, const Dataset& data,
+                                          const TrainOptions& options, const SubjectSplit& split,
+                                          std::vector<std::string>& notes);
+
+// Feature vectors and class indices of one component: training and validation subjects'
+// scans, and held-out ones; scans of classes not learnt are left out (a note counts the
+// held-out ones).
+struct ComponentSamples {
+  std::vector<Eigen::VectorXd> trainFeatures, testFeatures;
+  std::vector<int> trainLabels, testLabels;
+  std::vector<bool> isValidation;  // per training sample
+};
+ComponentSamples componentSamples(const Component& component,
+                                  const std::vector<std::string>& classes, const Dataset& data,
+                                  const TrainOptions& options, const SubjectSplit& split,
+                                  std::vector<std::string>& notes);
+
+// Standardise, PCA and the classifier of one component (componentIndex seeds it).
+ComponentModel fitComponent(const Component& component, std::size_t componentIndex,
+                            const std::vector<std::string>& classes,
+                            const ComponentSamples& samples, const TrainOptions& options,
+                            const Progress& progress = {});
+
+// The model's figures and its held-out evaluation (all zero without held-out samples;
+// evaluated() is then false). 'seconds' is left to the caller.
+ComponentEvaluation evaluateComponent(const Component& component, const ComponentModel& model,
+                                      const ComponentSamples& samples,
+                                      const InterpretationThresholds& thresholds);
 
 // The report as JSON (keys: README.md, "persona train") and as a self-contained HTML page
 // with inline SVG plots.
