@@ -22,6 +22,10 @@ option(PERSONA_BUILD_TESTS "Build the test suite" ON)
 option(PERSONA_BUILD_BENCHMARKS "Build stand-alone benchmark programs (bench_studio_load)" ON)
 option(PERSONA_BUILD_FUZZERS "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
+# Every program records only the shared libraries it really uses (start-up time: each one
+# costs loading and relocation at every start; README "Start-up time").
+add_link_options("LINKER:--as-needed")
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

@@ -8,6 +8,7 @@ find_package(SQLite3 REQUIRED)
 find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs videoio ml calib3d)
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(ZLIB REQUIRED)
 
 # Qt6 first: PCL's VTK import looks for Qt5 (for VTK::GUISupportQt), and Qt5 must not

@@ -6,10 +6,27 @@ configure_file(include/persona/core/version.h.in
 persona_add_engine_library(core
   SOURCES src/core/error.cpp src/core/progress.cpp src/core/files.cpp src/core/random.cpp
           src/core/parallel.cpp src/core/landmarks.cpp src/core/pts.cpp src/core/text.cpp
-          src/core/classes.cpp src/core/image.cpp
-  PRIVATE_LIBS persona_resources_data TBB::tbb opencv_core opencv_imgproc opencv_imgcodecs
-               PNG::PNG ZLIB::ZLIB
+          src/core/classes.cpp src/core/image.cpp src/core/module.cpp
+  PRIVATE_LIBS persona_resources_data TBB::tbb PNG::PNG JPEG::JPEG ZLIB::ZLIB ${CMAKE_DL_LIBS}
   PUBLIC_LIBS Threads::Threads)
+# Modules found beside the programs of the build tree (core/module.h).
+target_compile_definitions(persona_core PRIVATE PERSONA_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}")
+
+# Heavy libraries that only some commands need live in modules loaded on first use
+# (core/module.h), so that no start of a program pays for them: OpenCV videoio (FFmpeg,
+# GStreamer) and PCL's writers (VTK). Installed to <prefix>/lib/persona.
+function(persona_add_engine_module name source)
+  add_library(persona_${name} MODULE ${source})
+  target_include_directories(persona_${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine/include
+                             ${PROJECT_SOURCE_DIR}/engine/src)
+  target_link_libraries(persona_${name} PRIVATE ${ARGN})
+  set_target_properties(persona_${name} PROPERTIES CXX_VISIBILITY_PRESET hidden
+                        VISIBILITY_INLINES_HIDDEN ON)
+  persona_warnings(persona_${name})
+  install(TARGETS persona_${name} LIBRARY DESTINATION lib/persona)
+endfunction()
+persona_add_engine_module(video src/track/video_module.cpp opencv_core opencv_imgproc opencv_videoio)
+persona_add_engine_module(cloud src/io/cloud_module.cpp pcl_common persona_pcl_io)
 
 persona_add_engine_library(geometry
   SOURCES src/geometry/procrustes.cpp src/geometry/hausdorff.cpp
@@ -30,7 +47,8 @@ persona_add_engine_library(track
           src/track/plugin.cpp src/track/follow.cpp src/track/overlay.cpp
           src/track/video_writer.cpp
   DEPENDS geometry
-  PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_videoio)
+  PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
+add_dependencies(persona_track persona_video)
 target_compile_definitions(persona_track PRIVATE
   PERSONA_SOURCE_PLUGINS_DIR="${PROJECT_SOURCE_DIR}/plugins"
   PERSONA_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}")
@@ -68,12 +86,12 @@ persona_add_engine_library(persona
   DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
-# Point-cloud export through PCL's writers (pcl_io: its VTK libraries come in at link time
-# only, none of their headers).
+# Point-cloud export through PCL's writers, in the module persona_cloud (pcl_io: its VTK
+# libraries come in at link time only, none of their headers).
 persona_add_engine_library(io
   SOURCES src/io/cloud_export.cpp
-  DEPENDS scan
-  PRIVATE_LIBS pcl_common persona_pcl_io)
+  DEPENDS scan)
+add_dependencies(persona_io persona_cloud)
 
 add_subdirectory(cli)
 

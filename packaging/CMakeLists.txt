@@ -95,6 +95,11 @@ set(CPACK_PERSONA_PROGRAMS ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/persona)
 if(TARGET persona-studio)
   list(APPEND CPACK_PERSONA_PROGRAMS ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/persona-studio)
 endif()
+# The engine modules (lib/persona/*.so, loaded on first use) bring OpenCV videoio and PCL io:
+# the programs no longer link them, so the modules are scanned too.
+foreach(_module persona_video persona_cloud)
+  list(APPEND CPACK_PERSONA_PROGRAMS ${CMAKE_LIBRARY_OUTPUT_DIRECTORY}/lib${_module}.so)
+endforeach()
 set(CPACK_PROJECT_CONFIG_FILE ${CMAKE_CURRENT_SOURCE_DIR}/CPackProjectConfig.cmake)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "nodejs (>= 18)")
 set(CPACK_DEBIAN_COMPRESSION_TYPE xz)

@@ -9,7 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git ccache file
   # engine
   libeigen3-dev libpcl-dev libopencv-dev libopenmesh-dev nlohmann-json3-dev
-  libcli11-dev libtbb-dev libsqlite3-dev libpng-dev zlib1g-dev
+  libcli11-dev libtbb-dev libsqlite3-dev libpng-dev libjpeg-dev zlib1g-dev
   # studio (Qt6 widgets + VTK) and its GUI tests under a real X server
   qt6-base-dev libvtk9-dev xvfb xauth libgl1-mesa-dri
   # tracker plugin (face-api runs on Node) and the real test video

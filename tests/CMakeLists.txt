@@ -1,6 +1,7 @@
 set(CMAKE_AUTOMOC ON)
 # Engine unit tests, CLI end-to-end tests and studio GUI tests, all QtTest, all in CTest.
-persona_add_test(test_core SOURCES engine/test_core.cpp LIBS persona_core LABELS engine)
+persona_add_test(test_core SOURCES engine/test_core.cpp LIBS persona_core PNG::PNG JPEG::JPEG
+                 LABELS engine)
 persona_add_test(test_scan_io SOURCES engine/test_scan_io.cpp LIBS persona_scan LABELS engine)
 persona_add_test(test_synth SOURCES engine/test_synth.cpp LIBS persona_synth LABELS engine)
 persona_add_test(test_cli_synth SOURCES cli/test_cli_synth.cpp LIBS persona_scan LABELS "cli;slow"

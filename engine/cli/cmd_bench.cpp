@@ -113,7 +113,11 @@ int runPrep(Command& c, const Options& o) {
 }
 }  // namespace
 
+// cmd_bench_startup.cpp: `persona bench startup`, registered with `bench prep`.
+void registerBenchStartup(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+
 void registerBench(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands) {
+  registerBenchStartup(app, commands);
   CLI::App* bench = benchGroup(app);
   auto c = std::make_unique<Command>();
   auto o = std::make_shared<Options>();

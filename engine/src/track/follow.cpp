@@ -6,12 +6,13 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "core/opencv_image.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "persona/core/module.h"
 #include "persona/geometry/procrustes.h"
+#include "track/video_module.h"
 
 namespace persona {
 
@@ -21,28 +22,29 @@ class VideoReader : public FrameReader {
  public:
   explicit VideoReader(const std::filesystem::path& path) : path_(path) {
     requireRegularFile(path);  // a FIFO or device would block or never end
-    if (!capture_.open(path.string(), cv::CAP_ANY) || !capture_.isOpened())
-      throw IoError("cannot open as a video (OpenCV videoio)", path);
+    static const auto open =
+        detail::moduleFunction<PersonaVideoOpenDecoder>("video", "persona_video_open_decoder");
+    decoder_.reset(open(path.c_str()));
+    if (!decoder_) throw IoError("cannot open as a video (OpenCV videoio)", path);
     info_.path = path.string();
-    info_.fps = capture_.get(cv::CAP_PROP_FPS);
-    info_.width = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
-    info_.height = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
-    info_.frameCount = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_COUNT));
+    info_.fps = decoder_->fps;
+    info_.width = decoder_->width;
+    info_.height = decoder_->height;
+    info_.frameCount = decoder_->frameCount;
     if (info_.width <= 0 || info_.height <= 0) throw IoError("video has no frame size", path);
     if (!(info_.fps > 0 && info_.fps < 1000)) info_.fps = 25.0;
   }
   VideoInfo info() const override { return info_; }
   bool read(RgbImage& frame) override {
-    if (!capture_.read(bgr_) || bgr_.empty()) return false;
-    if (bgr_.type() != CV_8UC3) throw IoError("video frames are not 8-bit colour", path_);
-    detail::copyBgrToRgb(bgr_, frame);
-    return true;
+    bool not8bit = false;
+    const bool ok = decoder_->read(frame, not8bit);
+    if (not8bit) throw IoError("video frames are not 8-bit colour", path_);
+    return ok;
   }
 
  private:
   std::filesystem::path path_;
-  cv::VideoCapture capture_;
-  cv::Mat bgr_;
+  std::unique_ptr<detail::VideoDecoder> decoder_;
   VideoInfo info_;
 };
 }  // namespace

@@ -20,6 +20,7 @@
 
 #include "core/json_fields.h"
 #include "persona/core/files.h"
+#include "persona/core/module.h"
 
 extern char** environ;
 
@@ -107,32 +108,10 @@ PluginManifest readPluginManifest(const std::filesystem::path& path) {
   return detail::guardJson(path.string(), [&] { return readPluginManifestBody(path); });
 }
 
-#if defined(PERSONA_SOURCE_PLUGINS_DIR) && defined(PERSONA_BUILD_TREE_DIR)
-namespace {
-// True when `path` is `dir` or lies below it (both made absolute and normalised first).
-bool isWithin(const std::filesystem::path& path, const std::filesystem::path& dir) {
-  std::error_code ec;
-  const auto p = std::filesystem::weakly_canonical(path, ec);
-  if (ec) return false;
-  const auto d = std::filesystem::weakly_canonical(dir, ec);
-  if (ec || d.empty()) return false;
-  return std::mismatch(d.begin(), d.end(), p.begin(), p.end()).first == d.end();
-}
-}  // namespace
-#endif
-
 std::vector<std::filesystem::path> pluginSearchPath(
     const std::vector<std::filesystem::path>& extra) {
   std::vector<std::filesystem::path> out = extra;
-  if (const char* env = std::getenv("PERSONA_PLUGIN_PATH")) {
-    std::string s = env;
-    std::size_t b = 0;
-    while (b <= s.size()) {
-      const std::size_t e = std::min(s.find(':', b), s.size());
-      if (e > b) out.emplace_back(s.substr(b, e - b));
-      b = e + 1;
-    }
-  }
+  for (auto& dir : detail::pathsFromEnvironment("PERSONA_PLUGIN_PATH")) out.push_back(dir);
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return out;
@@ -141,7 +120,8 @@ std::vector<std::filesystem::path> pluginSearchPath(
 #if defined(PERSONA_SOURCE_PLUGINS_DIR) && defined(PERSONA_BUILD_TREE_DIR)
   // A program run from the build tree it was built in uses the source tree's plugins; an
   // installed copy never looks there.
-  if (isWithin(exe, PERSONA_BUILD_TREE_DIR)) out.emplace_back(PERSONA_SOURCE_PLUGINS_DIR);
+  if (detail::isWithinFolder(exe, PERSONA_BUILD_TREE_DIR))
+    out.emplace_back(PERSONA_SOURCE_PLUGINS_DIR);
 #endif
   return out;
 }

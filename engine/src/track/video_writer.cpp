@@ -5,21 +5,19 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <string>
 
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "persona/core/module.h"
+#include "track/video_module.h"
 
 namespace persona {
 
 struct VideoFileWriter::Impl {
   std::filesystem::path path, tmp;
   int width = 0, height = 0, frames = 0;
-  cv::VideoWriter writer;
-  cv::Mat bgr;
+  std::unique_ptr<detail::VideoEncoder> writer;  // OpenCV videoio, in the video module
   bool finished = false;
 };
 
@@ -41,10 +39,10 @@ VideoFileWriter::VideoFileWriter(const std::filesystem::path& path, double fps, 
                             "." + std::to_string(counter++) + path.extension().string());
   impl_->width = width;
   impl_->height = height;
-  const int fourcc = ext == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                                   : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-  if (!impl_->writer.open(impl_->tmp.string(), fourcc, fps, cv::Size(width, height)) ||
-      !impl_->writer.isOpened()) {
+  static const auto open =
+      detail::moduleFunction<PersonaVideoOpenEncoder>("video", "persona_video_open_encoder");
+  impl_->writer.reset(open(impl_->tmp.c_str(), ext == ".avi" ? 1 : 0, fps, width, height));
+  if (!impl_->writer) {
     std::error_code ec;
     std::filesystem::remove(impl_->tmp, ec);
     throw IoError("cannot write this video file (OpenCV videoio)", path);
@@ -53,7 +51,7 @@ VideoFileWriter::VideoFileWriter(const std::filesystem::path& path, double fps, 
 
 VideoFileWriter::~VideoFileWriter() {
   if (impl_->finished) return;
-  impl_->writer.release();
+  if (impl_->writer) impl_->writer->release();
   std::error_code ec;
   std::filesystem::remove(impl_->tmp, ec);
 }
@@ -64,15 +62,13 @@ void VideoFileWriter::write(const RgbImage& frame) {
                               std::to_string(frame.height) + " for a video of " +
                               std::to_string(impl_->width) + "x" + std::to_string(impl_->height),
                           impl_->path);
-  cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.data()));
-  cv::cvtColor(rgb, impl_->bgr, cv::COLOR_RGB2BGR);
-  impl_->writer.write(impl_->bgr);
+  impl_->writer->write(frame);
   ++impl_->frames;
 }
 
 void VideoFileWriter::finish() {
   if (impl_->finished) return;
-  impl_->writer.release();
+  impl_->writer->release();
   std::error_code ec;
   std::filesystem::rename(impl_->tmp, impl_->path, ec);
   if (ec) {
