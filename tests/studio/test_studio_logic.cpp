@@ -105,17 +105,17 @@ class TestStudioLogic : public QObject {
     QCOMPARE(session_->status(rowOf("bs001_N_N_0")), ReviewStatus::Corrected);
     QVERIFY(session_->accept());
     QCOMPARE(session_->status(rowOf("bs001_N_N_0")), ReviewStatus::Accepted);
-    QCOMPARE(committed.count(), 2);
-    QCOMPARE(changed.count(), 2);
+    QVERIFY(committed.count() == 2);
+    QVERIFY(changed.count() == 2);
     const auto undo = session_->undoEntries();
     QCOMPARE(undo.size(), std::size_t(2));
-    QCOMPARE(undo.back().id, committed.back().at(0).value<qint64>());
+    QCOMPARE(qint64(undo.back().id), committed.back().at(0).value<qint64>());
     session_->undoEdit(undo.back().id);
     QCOMPARE(session_->status(rowOf("bs001_N_N_0")), ReviewStatus::Corrected);
     QCOMPARE(session_->redoEntries().size(), std::size_t(1));
     QSignalSpy reset(session_.get(), &ReviewSession::undoLogReset);
     session_->closeWorkspace();
-    QCOMPARE(reset.count(), 1);
+    QVERIFY(reset.count() == 1);
     QVERIFY(session_->undoEntries().empty());
   }
 
