@@ -8,7 +8,7 @@
 namespace studio {
 
 QString toDisplay(ReviewStatus s) {
-  return QString::fromUtf8(std::string(persona::toString(s)).c_str());
+  return QString::fromUtf8(std::string(persona::reviewStatusName(s)).c_str());
 }
 
 namespace {

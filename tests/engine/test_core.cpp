@@ -1,4 +1,7 @@
+// clang-format off
+#include <cstdio>  // jpeglib.h uses FILE and size_t without including them
 #include <jpeglib.h>
+// clang-format on
 #include <png.h>
 
 #include <QTemporaryDir>

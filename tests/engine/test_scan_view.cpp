@@ -3,6 +3,7 @@
 #include <QtTest>
 
 #include "persona/core/error.h"
+#include "persona/core/files.h"
 #include "persona/mask/mask_topology.h"
 #include "persona/prep/preprocessor.h"
 #include "persona/prep/work_folder.h"
@@ -192,18 +193,18 @@ class TestScanView : public QObject {
   // The review status rule: a decision wins over corrections, corrections over nothing.
   void reviewStatusRule() {
     ScanReview r;
-    QCOMPARE(reviewStatus(r), ReviewStatus::Automatic);
+    QVERIFY(reviewStatus(r) == ReviewStatus::Automatic);
     r.notes.push_back("looked at it");
-    QCOMPARE(reviewStatus(r), ReviewStatus::Automatic);
+    QVERIFY(reviewStatus(r) == ReviewStatus::Automatic);
     r.contour[3] = Point3(1, 2, 3);
-    QCOMPARE(reviewStatus(r), ReviewStatus::Corrected);
+    QVERIFY(reviewStatus(r) == ReviewStatus::Corrected);
     QVERIFY(unreviewed(reviewStatus(r)));
     r.accepted = false;
-    QCOMPARE(reviewStatus(r), ReviewStatus::Rejected);
+    QVERIFY(reviewStatus(r) == ReviewStatus::Rejected);
     r.accepted = true;
-    QCOMPARE(reviewStatus(r), ReviewStatus::Accepted);
+    QVERIFY(reviewStatus(r) == ReviewStatus::Accepted);
     QVERIFY(!unreviewed(reviewStatus(r)));
-    QCOMPARE(std::string(toString(ReviewStatus::Corrected)), std::string("corrected"));
+    QCOMPARE(std::string(reviewStatusName(ReviewStatus::Corrected)), std::string("corrected"));
   }
 };
 

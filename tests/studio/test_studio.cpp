@@ -185,7 +185,7 @@ class TestStudio : public QObject {
     const QPoint now = viewportPos(nose);
     QVERIFY2((now - to).manhattanLength() < 12,
              qPrintable(QString("marker at %1,%2").arg(now.x()).arg(now.y())));
-    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Corrected);
+    QVERIFY(w_->session()->status(w_->session()->currentRow()) == ReviewStatus::Corrected);
     movedNose_ = *expected;
   }
 
@@ -230,21 +230,21 @@ class TestStudio : public QObject {
   void decideScans() {
     QTest::mouseClick(w_->reviewPanel()->acceptButton(), Qt::LeftButton);
     const int row = rowOf("bs001_N_N_0");
-    QCOMPARE(w_->session()->status(row), ReviewStatus::Accepted);
+    QVERIFY(w_->session()->status(row) == ReviewStatus::Accepted);
     const QModelIndex src = w_->browser()->proxy()->sourceModel()->index(row, 4);
     QCOMPARE(src.data().toString(), QString("accepted"));
     // Reject another with a reason, then "next unreviewed" skips both decided scans.
     QVERIFY(w_->session()->selectScan(rowOf("bs001_LFAU_12_0")));
     w_->reviewPanel()->reasonBox()->setCurrentText("motion blur");
     QTest::mouseClick(w_->reviewPanel()->rejectButton(), Qt::LeftButton);
-    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
+    QVERIFY(w_->session()->status(rowOf("bs001_LFAU_12_0")) == ReviewStatus::Rejected);
     QVERIFY(w_->session()->selectScan(rowOf("bs001_E_HAPPY_0")));
     w_->browser()->nextUnreviewed();
     QCOMPARE(w_->session()->currentRow(), rowOf("bs002_E_HAPPY_0"));
     // With "then next unreviewed" ticked, a decision moves on by itself.
     w_->reviewPanel()->advanceBox()->setChecked(true);
     QTest::keyClick(w_.get(), Qt::Key_Return, Qt::ControlModifier);  // accept
-    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Accepted);
+    QVERIFY(w_->session()->status(rowOf("bs002_E_HAPPY_0")) == ReviewStatus::Accepted);
     QCOMPARE(w_->session()->currentRow(), rowOf("bs002_LFAU_12_0"));
     w_->undoStack()->undo();  // back to two decisions
     w_->reviewPanel()->advanceBox()->setChecked(false);
@@ -417,18 +417,18 @@ class TestStudio : public QObject {
     undo->trigger();
     QVERIFY(!w_->session()->currentReview().landmarks.count(30));
     QCOMPARE(w_->session()->scan()->landmarks[30], w_->session()->scan()->automaticLandmarks[30]);
-    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(w_->session()->currentRow()) == ReviewStatus::Automatic);
     QVERIFY(w_->session()->workspace()->canRedo());
     QTest::keyClick(w_.get(), Qt::Key_Z,
                     Qt::ControlModifier | Qt::ShiftModifier);  // redo by keyboard
     QCOMPARE(w_->session()->scan()->landmarks[30], moved);
-    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Corrected);
+    QVERIFY(w_->session()->status(w_->session()->currentRow()) == ReviewStatus::Corrected);
     QVERIFY(!w_->session()->workspace()->canRedo());
   }
 
   void dragContourPoint() {
     if (!prepare({&TestStudio::dragContourThenUndo})) return;
-    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(w_->session()->currentRow()) == ReviewStatus::Automatic);
     QVERIFY(w_->session()->workspace()->canRedo());
   }
 
@@ -476,7 +476,7 @@ class TestStudio : public QObject {
     // nose, contour (discarded by the pick that followed its undo), chin, acceptance
     QCOMPARE(w_->reviewPanel()->history()->count(), 4);
     QVERIFY(w_->session()->selectScan(rowOf("bs002_E_HAPPY_0")));
-    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(rowOf("bs002_E_HAPPY_0")) == ReviewStatus::Automatic);
     // An unpreprocessed scan gets its automatic landmarks from the tracker's .pts file.
     QCOMPARE(w_->session()->scan()->landmarkSource, persona::LandmarkSource::Tracker);
     QCOMPARE(w_->session()->scan()->landmarks.size(), std::size_t(68));
@@ -514,9 +514,9 @@ class TestStudio : public QObject {
     QVERIFY(w_);
     QVERIFY(w_->openWorkspace(ws_));
     QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
-    QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Accepted);
-    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
-    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(rowOf("bs001_N_N_0")) == ReviewStatus::Accepted);
+    QVERIFY(w_->session()->status(rowOf("bs001_LFAU_12_0")) == ReviewStatus::Rejected);
+    QVERIFY(w_->session()->status(rowOf("bs002_E_HAPPY_0")) == ReviewStatus::Automatic);
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
     QCOMPARE(w_->session()->scan()->landmarks[30], nose);
     QCOMPARE(w_->session()->scan()->landmarks[8], chin);
@@ -528,11 +528,11 @@ class TestStudio : public QObject {
     QCOMPARE(stack->index(), 4);
     QVERIFY(stack->canRedo());
     stack->undo();
-    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(rowOf("bs001_LFAU_12_0")) == ReviewStatus::Automatic);
     stack->undo();
     stack->undo();
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
-    QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Corrected);
+    QVERIFY(w_->session()->status(rowOf("bs001_N_N_0")) == ReviewStatus::Corrected);
     QVERIFY(!w_->session()->scan()->landmarkCorrected[8]);
     QCOMPARE(w_->session()->workspace()->checkIntegrity(), std::string("ok"));
     grabMainWindow("main_window_reopened.png");
@@ -543,7 +543,7 @@ class TestStudio : public QObject {
     QVERIFY(w_->session()->scan()->landmarkCorrected[30]);
     w_->findChild<QAction*>("actionResetAutomatic")->trigger();
     QVERIFY(!w_->session()->scan()->landmarkCorrected[30]);
-    QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(rowOf("bs001_N_N_0")) == ReviewStatus::Automatic);
     w_->undoStack()->undo();
     QVERIFY(w_->session()->scan()->landmarkCorrected[30]);
     QCOMPARE(w_->session()->scan()->landmarks[30], movedNose_);

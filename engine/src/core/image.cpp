@@ -3,7 +3,10 @@
 // Decoding and encoding with libpng and libjpeg directly: OpenCV's imgcodecs would load about
 // 140 shared libraries (GDAL, OpenEXR, ...) at every start of every program (README,
 // "Start-up time").
+// clang-format off
+#include <cstdio>  // jpeglib.h uses FILE and size_t without including them
 #include <jpeglib.h>
+// clang-format on
 #include <png.h>
 #include <zlib.h>
 

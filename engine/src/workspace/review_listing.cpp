@@ -7,7 +7,7 @@
 
 namespace persona {
 
-std::string_view toString(ReviewStatus s) {
+std::string_view reviewStatusName(ReviewStatus s) {
   switch (s) {
     case ReviewStatus::Automatic:
       return "automatic";

@@ -19,7 +19,8 @@ namespace persona {
 // A scan's review status, from its workspace edits: a decision (accept / reject) wins; else
 // any corrected landmark or contour point makes it Corrected; else it is Automatic.
 enum class ReviewStatus { Automatic, Corrected, Accepted, Rejected };
-std::string_view toString(ReviewStatus s);
+// "automatic", "corrected", "accepted", "rejected" (as the studio shows them).
+std::string_view reviewStatusName(ReviewStatus s);
 ReviewStatus reviewStatus(const ScanReview& review);
 // Not decided yet by a person (Automatic or Corrected).
 inline bool unreviewed(ReviewStatus s) {
