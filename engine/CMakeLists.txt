@@ -29,7 +29,7 @@ persona_add_engine_module(video src/track/video_module.cpp opencv_core opencv_im
 persona_add_engine_module(cloud src/io/cloud_module.cpp pcl_common persona_pcl_io)
 
 persona_add_engine_library(geometry
-  SOURCES src/geometry/procrustes.cpp src/geometry/hausdorff.cpp
+  SOURCES src/geometry/procrustes.cpp src/geometry/hausdorff.cpp src/geometry/raster.cpp
   DEPENDS core)
 
 persona_add_engine_library(scan
@@ -45,8 +45,8 @@ persona_add_engine_library(mask
 persona_add_engine_library(track
   SOURCES src/track/track.cpp src/track/importers.cpp src/track/filter.cpp
           src/track/plugin.cpp src/track/follow.cpp src/track/overlay.cpp
-          src/track/video_writer.cpp
-  DEPENDS geometry
+          src/track/video_writer.cpp src/track/scan_landmarks.cpp
+  DEPENDS geometry scan
   PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
 add_dependencies(persona_track persona_video)
 target_compile_definitions(persona_track PRIVATE
@@ -67,13 +67,13 @@ persona_add_engine_library(workspace
 persona_add_engine_library(learn
   SOURCES src/learn/components.cpp src/learn/features.cpp src/learn/classifier.cpp
           src/learn/model.cpp src/learn/training.cpp src/learn/report.cpp
-          src/learn/synthetic.cpp
+          src/learn/synthetic.cpp src/learn/augment.cpp
   DEPENDS prep
   PRIVATE_LIBS opencv_core opencv_ml nlohmann_json::nlohmann_json)
 
 persona_add_engine_library(synth
   SOURCES src/synth/face_rig.cpp src/synth/actions.cpp src/synth/render.cpp src/synth/generator.cpp
-          src/synth/subject.cpp src/synth/performance.cpp
+          src/synth/subject.cpp src/synth/performance.cpp src/synth/head_mesh.cpp
   DEPENDS prep track
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
@@ -85,6 +85,19 @@ persona_add_engine_library(persona
           src/persona/drive.cpp src/persona/evaluate.cpp
   DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
+# Avatars: a triangle mesh bound to the control mask, deformed by masks (radial basis
+# functions), rendered through the one software renderer (persona/geometry/raster.h); the
+# default avatar is made from the generator's parametric face (synth); the preview video of
+# a drive (persona) is drawn here.
+persona_add_engine_library(avatar
+  SOURCES src/avatar/avatar.cpp src/avatar/deformer.cpp src/avatar/render.cpp
+          src/avatar/default_avatar.cpp src/avatar/preview.cpp
+  DEPENDS persona
+  PRIVATE_LIBS OpenMeshCore nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
+target_compile_definitions(persona_avatar PRIVATE
+  PERSONA_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
+  PERSONA_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}")
 
 # Point-cloud export through PCL's writers, in the module persona_cloud (pcl_io: its VTK
 # libraries come in at link time only, none of their headers).

@@ -13,11 +13,14 @@ set(_vtk_libs VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingUI VTK::InteractionStyle)
 
 # The studio's logic without widgets, as 3D Slicer splits its modules: the review session,
-# the task runner and the scan table's data. Qt6::Core and the engine only, so a test, a
-# script or another front end (Persona curation, preview) can drive it without a display.
+# the task runner, the scan table's data, the user's name and the text of an edit. Qt6::Core
+# and the engine only, so a test, a script or another front end (Persona curation, preview)
+# can drive it without a display.
 add_library(persona_studio_logic STATIC
   src/point_ref.h
   src/task_runner.h src/task_runner.cpp
+  src/user_name.h src/user_name.cpp
+  src/edit_text.h src/edit_text.cpp
   src/review_session.h src/review_session.cpp
   src/scan_table_model.h src/scan_table_model.cpp)
 target_include_directories(persona_studio_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -31,6 +34,10 @@ add_library(persona_studio_lib STATIC
   src/scan_browser.h src/scan_browser.cpp
   src/scene_view.h src/scene_view.cpp
   src/photo_view.h src/photo_view.cpp
+  src/depth_ramp.h src/depth_bar.h src/depth_bar.cpp
+  src/view_actions.h src/view_actions.cpp
+  src/workspace_history.h src/workspace_history.cpp
+  src/history_panel.h src/history_panel.cpp
   src/review_panel.h src/review_panel.cpp
   src/log_panel.h src/log_panel.cpp
   src/progress_panel.h src/progress_panel.cpp

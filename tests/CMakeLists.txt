@@ -19,9 +19,15 @@ persona_add_test(test_track SOURCES engine/test_track.cpp support/fake_plugin.h
 persona_add_test(test_track_cli SOURCES cli/test_track_cli.cpp support/fake_plugin.h
   LIBS persona_track opencv_core opencv_videoio LABELS cli)
 add_dependencies(test_track_cli persona)
+persona_add_test(test_cli_landmarks SOURCES cli/test_cli_landmarks.cpp support/fake_plugin.h
+  LIBS persona_prep Qt6::Core LABELS cli)
+add_dependencies(test_cli_landmarks persona)
 persona_add_test(test_track_megamind SOURCES cli/test_track_megamind.cpp
   LIBS persona_track LABELS "cli;slow" TIMEOUT 900)
 add_dependencies(test_track_megamind persona)
+persona_add_test(test_track_human SOURCES cli/test_track_human.cpp
+  LIBS persona_track LABELS "cli;slow" TIMEOUT 900)
+add_dependencies(test_track_human persona)
 persona_add_test(test_workspace SOURCES engine/test_workspace.cpp LIBS persona_workspace SQLite::SQLite3
                  LABELS engine)
 # A small synthetic scan database written with the engine's writers (workspace and studio tests).
@@ -100,3 +106,11 @@ add_dependencies(test_cli_persona persona)
 persona_add_test(test_cli_persona_synth SOURCES cli/test_cli_persona_synth.cpp
   LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
 add_dependencies(test_cli_persona_synth persona)
+# Issue 10: avatars (deformation, rendering, bad meshes and bindings).
+persona_add_test(test_avatar SOURCES engine/test_avatar.cpp LIBS persona_avatar LABELS engine)
+persona_add_test(test_cli_preview SOURCES cli/test_cli_preview.cpp
+  LIBS persona_learn persona_prep LABELS cli TIMEOUT 900)
+add_dependencies(test_cli_preview persona)
+persona_add_test(test_cli_demo SOURCES cli/test_cli_demo.cpp
+  LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
+add_dependencies(test_cli_demo persona)

@@ -15,6 +15,9 @@ class ReviewPanel;
 class LogPanel;
 class ProgressPanel;
 class UndoHistory;
+class ViewActions;
+class WorkspaceHistory;
+class HistoryPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -29,6 +32,7 @@ class MainWindow : public QMainWindow {
   PhotoView* photoView() const { return photo_; }
   ReviewPanel* reviewPanel() const { return review_; }
   LogPanel* logPanel() const { return log_; }
+  HistoryPanel* historyPanel() const { return history_; }
 
   bool openWorkspace(const QString& file);
   bool createWorkspace(const QString& file, const QString& database, const QString& workFolder);
@@ -40,10 +44,13 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* e) override;
+  void showEvent(QShowEvent* e) override;
 
  private:
   void createActions();
   void updateTitle();
+  void fitToScreen();
+  void defaultLayout();
 
   ReviewSession* session_;
   UndoHistory* undo_;
@@ -53,6 +60,10 @@ class MainWindow : public QMainWindow {
   ReviewPanel* review_;
   LogPanel* log_;
   ProgressPanel* progress_;
+  ViewActions* viewActions_ = nullptr;
+  bool layoutPending_ = false;
+  WorkspaceHistory* recent_ = nullptr;
+  HistoryPanel* history_ = nullptr;
 };
 
 }  // namespace studio

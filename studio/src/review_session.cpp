@@ -4,6 +4,7 @@
 #include "persona/prep/preprocessor.h"
 #include "persona/prep/work_folder.h"
 #include "task_runner.h"
+#include "user_name.h"
 
 namespace studio {
 
@@ -28,8 +29,7 @@ QString describe(const persona::Edit& e) {
 }  // namespace
 
 ReviewSession::ReviewSession(QObject* parent) : QObject(parent), tasks_(new TaskRunner(this)) {
-  author_ =
-      qEnvironmentVariable("USER", qEnvironmentVariable("LOGNAME", QStringLiteral("unknown")));
+  author_ = userName();
 }
 
 ReviewSession::~ReviewSession() {
@@ -43,6 +43,14 @@ void ReviewSession::report(const std::exception& e, const QString& what) {
 
 bool ReviewSession::createWorkspace(const QString& file, const QString& database,
                                     const QString& workFolder) {
+  // Refused before the workspace file exists (it would otherwise be left behind).
+  std::error_code ec;
+  if (!database.isEmpty() && !std::filesystem::is_directory(toPath(database), ec)) {
+    emit message(Error,
+                 QStringLiteral("cannot create workspace %1: no such scan database folder %2")
+                     .arg(file, database));
+    return false;
+  }
   return adopt(file, QStringLiteral("create"), [&] {
     auto ws = std::make_unique<persona::Workspace>(
         persona::Workspace::create(toPath(file), author_.toStdString()));
@@ -122,7 +130,7 @@ std::vector<UndoEntry> ReviewSession::undoLog(bool redo) {
   if (!ws_) return out;
   try {
     for (const auto& e : redo ? ws_->redoStack() : ws_->undoStack())
-      out.push_back({e.id, describe(e)});
+      out.push_back({e.id, describe(e), QString::fromStdString(e.scan)});
   } catch (const std::exception& e) {
     report(e, QStringLiteral("cannot read the undo log"));
   }
@@ -163,9 +171,9 @@ void ReviewSession::reloadDatabase() {
         for (const auto& e : l.errors) emit message(Warning, QString::fromStdString(e));
         emit message(
             Info,
-            QStringLiteral(
-                "%1 scans (%2 skipped: rotations, occlusions, unknown names), %3 preprocessed")
-                .arg(rows_.size())
+            QStringLiteral("%1 (%2 skipped: rotations, occlusions, unknown names), %3 preprocessed")
+                .arg(rows_.size() == 1 ? QStringLiteral("1 scan")
+                                       : QStringLiteral("%1 scans").arg(rows_.size()))
                 .arg(l.skipped.size())
                 .arg(l.preprocessed));
         emit rowsChanged();
@@ -322,7 +330,8 @@ bool ReviewSession::commit(const QString& description, const std::function<std::
     report(e, QStringLiteral("edit not saved"));
     return false;
   }
-  emit editCommitted(id, description + " · " + QString::fromStdString(stem));
+  emit editCommitted(id, description + " · " + QString::fromStdString(stem),
+                     QString::fromStdString(stem));
   refresh(stem);
   emit message(Info,
                QStringLiteral("saved: %1 of %2").arg(description, QString::fromStdString(stem)));
@@ -423,7 +432,10 @@ void ReviewSession::replay(std::int64_t id, bool undo) {
   if (!ws_) return;
   const QString verb = undo ? QStringLiteral("undo") : QStringLiteral("redo");
   try {
-    const auto e = undo ? ws_->undo() : ws_->redo();
+    // Undo is per scan: the scan of the command's edit.
+    const auto target = ws_->edit(id);
+    if (!target) return;
+    const auto e = undo ? ws_->undo(target->scan) : ws_->redo(target->scan);
     if (!e) return;
     if (e->id != id)
       emit message(

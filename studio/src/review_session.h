@@ -2,9 +2,10 @@
 // The studio's logic without widgets (persona_studio_logic: Qt6::Core and the engine only):
 // the open workspace, the scan database listing (persona::listForReview), the scan under
 // review and every edit (each committed to the workspace when made; editCommitted() and
-// undoLogReset() let a front end mirror the workspace's persisted undo log, as the widget
-// app's UndoHistory does on a QUndoStack). Panels observe it through signals and act through
-// its methods; errors become message(), never a throw.
+// undoLogReset() let a front end mirror the workspace's persisted undo log, which is per
+// scan, as the widget app's UndoHistory does on one QUndoStack per scan in a QUndoGroup whose
+// active stack is the open scan's). Panels observe it through signals and act through its
+// methods; errors become message(), never a throw.
 #include <QObject>
 #include <QPointF>
 #include <QString>
@@ -41,6 +42,7 @@ struct ScanRow {
 struct UndoEntry {
   std::int64_t id = 0;
   QString text;
+  QString scan;  // the scan's stem: undo is per scan
 };
 
 class ReviewSession : public QObject {
@@ -95,11 +97,13 @@ class ReviewSession : public QObject {
   bool addNote(const QString& note);
   std::vector<persona::Edit> currentEdits() const;
 
-  // The workspace's undo log: active edits oldest first, and undone edits next redo first.
+  // The workspace's undo log (all scans): active edits oldest first, and undone edits next
+  // redo first.
   // (An unreadable log is reported by message() and lists nothing.)
   std::vector<UndoEntry> undoEntries();
   std::vector<UndoEntry> redoEntries();
-  // Replay the workspace's undo/redo of edit 'id' (the one a front end's undo stack names).
+  // Replay the workspace's undo/redo of edit 'id' (the one a front end's undo stack names) on
+  // that edit's scan (persona::Workspace::undo(scan)).
   void undoEdit(std::int64_t id);
   void redoEdit(std::int64_t id);
 
@@ -111,8 +115,8 @@ class ReviewSession : public QObject {
   void pointsChanged();
   void selectedPointChanged(studio::PointRef p);
   void message(int level, const QString& text);
-  // A new edit was committed (push it on an undo stack).
-  void editCommitted(qint64 id, const QString& text);
+  // A new edit of scan 'scan' (its stem) was committed (push it on that scan's undo stack).
+  void editCommitted(qint64 id, const QString& text, const QString& scan);
   // The undo log was replaced (workspace opened or closed): rebuild from undoEntries() and
   // redoEntries().
   void undoLogReset();

@@ -91,8 +91,8 @@ class TestStudioLogic : public QObject {
         QStringLiteral("not run"));
   }
 
-  // Edits change the status by the engine's rule and are announced for an undo stack; the
-  // workspace's undo log is what undoEntries() lists.
+  // Edits change the status by the engine's rule and are announced, with their scan, for that
+  // scan's undo stack; the workspace's undo log is what undoEntries() lists.
   void editsAnnouncedAndClassified() {
     openReview();
     QSignalSpy committed(session_.get(), &ReviewSession::editCommitted);
@@ -110,6 +110,9 @@ class TestStudioLogic : public QObject {
     const auto undo = session_->undoEntries();
     QCOMPARE(undo.size(), std::size_t(2));
     QCOMPARE(qint64(undo.back().id), committed.back().at(0).value<qint64>());
+    // Undo is per scan: each edit names its scan, for the front end's stack of that scan.
+    QCOMPARE(committed.back().at(2).toString(), QStringLiteral("bs001_N_N_0"));
+    QCOMPARE(undo.back().scan, QStringLiteral("bs001_N_N_0"));
     session_->undoEdit(undo.back().id);
     QVERIFY(session_->status(rowOf("bs001_N_N_0")) == ReviewStatus::Corrected);
     QCOMPARE(session_->redoEntries().size(), std::size_t(1));

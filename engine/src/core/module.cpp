@@ -8,17 +8,9 @@
 #include <mutex>
 
 #include "persona/core/error.h"
+#include "persona/core/paths.h"
 
 namespace persona::detail {
-
-bool isWithinFolder(const std::filesystem::path& path, const std::filesystem::path& dir) {
-  std::error_code ec;
-  const auto p = std::filesystem::weakly_canonical(path, ec);
-  if (ec) return false;
-  const auto d = std::filesystem::weakly_canonical(dir, ec);
-  if (ec || d.empty()) return false;
-  return std::mismatch(d.begin(), d.end(), p.begin(), p.end()).first == d.end();
-}
 
 std::vector<std::filesystem::path> pathsFromEnvironment(const char* variable) {
   std::vector<std::filesystem::path> out;
@@ -41,7 +33,7 @@ std::vector<std::filesystem::path> moduleSearchPath() {
   if (ec) return out;
   out.push_back(exe.parent_path().parent_path() / "lib" / "persona");
 #ifdef PERSONA_BUILD_TREE_DIR
-  if (isWithinFolder(exe, PERSONA_BUILD_TREE_DIR))
+  if (isWithinDirectory(exe, PERSONA_BUILD_TREE_DIR))
     out.push_back(std::filesystem::path(PERSONA_BUILD_TREE_DIR) / "lib");
 #endif
   return out;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "persona/geometry/raster.h"
+
 namespace persona::synth {
 
 namespace {
@@ -16,32 +18,7 @@ struct Vertex {
   float eye;
 };
 
-template <typename Fn>
-void rasterTriangle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                    int width, int height, Fn&& fn) {
-  const double minX = std::max(0.0, std::ceil(std::min({a.x(), b.x(), c.x()}) - 0.5));
-  const double maxX = std::min(width - 1.0, std::floor(std::max({a.x(), b.x(), c.x()}) - 0.5));
-  const double minY = std::max(0.0, std::ceil(std::min({a.y(), b.y(), c.y()}) - 0.5));
-  const double maxY = std::min(height - 1.0, std::floor(std::max({a.y(), b.y(), c.y()}) - 0.5));
-  if (minX > maxX || minY > maxY) return;
-  const double area = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-  if (std::abs(area) < 1e-12) return;
-  for (int py = static_cast<int>(minY); py <= static_cast<int>(maxY); ++py)
-    for (int px = static_cast<int>(minX); px <= static_cast<int>(maxX); ++px) {
-      const double qx = px + 0.5, qy = py + 0.5;
-      const double w0 = ((b.x() - qx) * (c.y() - qy) - (c.x() - qx) * (b.y() - qy)) / area;
-      const double w1 = ((c.x() - qx) * (a.y() - qy) - (a.x() - qx) * (c.y() - qy)) / area;
-      const double w2 = 1.0 - w0 - w1;
-      if (w0 < -1e-9 || w1 < -1e-9 || w2 < -1e-9) continue;
-      fn(px, py, w0, w1, w2);
-    }
-}
 }  // namespace
-
-Eigen::Vector2d SubjectModel::Camera::project(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d q = rotation * p;
-  return principal + pixelsPerMm * flipImageY(q.head<2>());
-}
 
 SubjectModel::SubjectModel(const Identity& identity) : rig_(identity) {
   nx_ = static_cast<int>(std::round(192.0 / step_)) + 1;
@@ -120,23 +97,8 @@ void layOutGrid(double cs, BntGrid& grid) {
   grid.zmin = kZmin;
 }
 
-// The photo's backdrop: a vertical gradient.
-void paintBackground(const RenderSettings& settings, RgbImage& image) {
-  image.width = settings.imageWidth;
-  image.height = settings.imageHeight;
-  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      std::uint8_t* px = image.pixel(x, y);
-      const double t = static_cast<double>(y) / image.height;
-      px[0] = static_cast<std::uint8_t>(70 + 30 * t);
-      px[1] = static_cast<std::uint8_t>(80 + 30 * t);
-      px[2] = static_cast<std::uint8_t>(95 + 25 * t);
-    }
-}
-
 // One triangle into the scanner grid (front faces; steep or opening-seam cells marked not
-// measurable) and into the photo (shaded, depth-tested).
+// measurable) and into the photo (the one software renderer, geometry/raster.h).
 struct TriangleRaster {
   const std::vector<Vertex>& verts;
   const SubjectModel::Camera& camera;
@@ -144,8 +106,7 @@ struct TriangleRaster {
   double cs;
   const BntGrid& grid;
   Scratch& buf;
-  RgbImage& image;
-  const Eigen::Vector3d light = Eigen::Vector3d(-0.35, 0.45, 1.0).normalized();
+  RasterTarget& photo;
   const Eigen::Vector3f cavity{0.22f, 0.07f, 0.08f};
 
   void operator()(std::size_t ka, std::size_t kb, std::size_t kc, bool seamQuad) const {
@@ -176,27 +137,10 @@ struct TriangleRaster {
                      });
     }
     // Photo.
-    const Eigen::Vector3d camN = camera.rotation * nrm / len;
-    if (camN.z() <= 0.0) return;
-    const double shade = 0.35 + 0.65 * std::max(0.0, camN.dot(light));
-    const Eigen::Vector2d a = camera.project(A.p), b = camera.project(B.p), c = camera.project(C.p);
-    const double za = (camera.rotation * A.p).z(), zb = (camera.rotation * B.p).z(),
-                 zc = (camera.rotation * C.p).z();
-    rasterTriangle(
-        a, b, c, image.width, image.height, [&](int x, int y, double w0, double w1, double w2) {
-          const std::size_t k = static_cast<std::size_t>(y) * image.width + x;
-          const double z = w0 * za + w1 * zb + w2 * zc;
-          if (z <= buf.ibuf[k]) return;
-          buf.ibuf[k] = z;
-          Eigen::Vector3f col =
-              open ? cavity
-                   : (static_cast<float>(w0) * A.color + static_cast<float>(w1) * B.color +
-                      static_cast<float>(w2) * C.color);
-          col *= static_cast<float>(shade);
-          std::uint8_t* px = image.pixel(x, y);
-          for (int ch = 0; ch < 3; ++ch)
-            px[ch] = static_cast<std::uint8_t>(std::clamp(col[ch] * 255.0f, 0.0f, 255.0f));
-        });
+    if (open)
+      photo.drawTriangle(camera, A.p, B.p, C.p, cavity, cavity, cavity);
+    else
+      photo.drawTriangle(camera, A.p, B.p, C.p, A.color, B.color, C.color);
   }
 };
 
@@ -226,26 +170,35 @@ void scannerHoles(const Scratch& buf, const BntGrid& grid, double dropoutRate, R
   }
 }
 
-// The grid's planes: measured cells keep their depth, holes the Bosphorus background value;
-// every cell's U, V is where the camera sees it (holes at the backdrop depth).
+// The grid's planes: measured cells keep their depth (with the settings' depth noise), holes
+// and, with holesOutsidePhoto, cells the camera does not see get the Bosphorus background
+// value; every cell's U, V is where the camera sees it (holes at the backdrop depth).
 void fillGrid(const std::vector<double>& zbuf, const std::vector<char>& hole,
-              const SubjectModel::Camera& camera, const RgbImage& image, double cs, BntGrid& grid) {
+              const SubjectModel::Camera& camera, const RenderSettings& settings,
+              const RgbImage& image, Rng& rng, BntGrid& grid) {
+  const double cs = settings.cellSize;
   const std::size_t cells = grid.size();
   for (auto* plane : {&grid.x, &grid.y, &grid.z, &grid.u, &grid.v}) plane->resize(cells);
   for (int r = 0; r < grid.rows; ++r)
     for (int c = 0; c < grid.cols; ++c) {
       const std::size_t k = grid.index(r, c);
       const double x = kGx0 + c * cs, y = kGy1 - r * cs;
-      Eigen::Vector3d q(x, y, -60.0);
-      if (!hole[k]) {
-        q.z() = zbuf[k];
+      Eigen::Vector3d q(x, y, hole[k] ? -60.0 : zbuf[k]);
+      const Eigen::Vector2d uv = camera.project(q);
+      const bool unseen =
+          settings.holesOutsidePhoto &&
+          (uv.x() < 0 || uv.y() < 0 || uv.x() > image.width || uv.y() > image.height);
+      if (!hole[k] && !unseen) {
+        double z = zbuf[k];
+        if (settings.depthNoise > 0)  // white noise and structured-light banding along y
+          z += normal(rng, 0, settings.depthNoise) +
+               0.5 * settings.depthNoise * std::sin(y * 6.283185307179586 / 3.5);
         grid.x[k] = x;
         grid.y[k] = y;
-        grid.z[k] = zbuf[k];
+        grid.z[k] = z;
       } else {
         grid.x[k] = grid.y[k] = grid.z[k] = kZmin;
       }
-      const Eigen::Vector2d uv = camera.project(q);
       grid.u[k] = std::clamp(uv.x() / image.width, 0.0, 1.0);
       grid.v[k] = std::clamp(uv.y() / image.height, 0.0, 1.0);
     }
@@ -274,7 +227,7 @@ void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& came
     }
 
   // 2. Buffers: the depth grid (a scratch grid when only the photo is wanted: its
-  // rasterisation is skipped) and the photo.
+  // rasterisation is skipped) and the photo (sized, backdrop painted).
   BntGrid scratchGrid;
   BntGrid& grid = gridOut ? *gridOut : scratchGrid;
   const double cs = settings.cellSize;
@@ -283,12 +236,10 @@ void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& came
   scratch.zbuf.assign(cells, -std::numeric_limits<double>::infinity());
   scratch.cellOk.assign(cells, 0);
   scratch.cellEye.assign(cells, 0.0f);
-  paintBackground(settings, image);
-  scratch.ibuf.assign(static_cast<std::size_t>(image.width) * image.height,
-                      -std::numeric_limits<double>::infinity());
+  RasterTarget photo(image, scratch.ibuf, settings.imageWidth, settings.imageHeight);
 
   // 3. Two triangles per quad of valid vertices.
-  const TriangleRaster triangle{verts, camera, gridOut != nullptr, cs, grid, scratch, image};
+  const TriangleRaster triangle{verts, camera, gridOut != nullptr, cs, grid, scratch, photo};
   for (int j = 0; j + 1 < ny_; ++j)
     for (int i = 0; i + 1 < nx_; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
@@ -302,7 +253,7 @@ void SubjectModel::draw(const Activation& act, const Pose& p, const Camera& came
   if (!gridOut) return;
   // 4. Scanner artefacts, then 5. the grid's planes.
   scannerHoles(scratch, grid, settings.dropoutRate, *rng, scratch.hole);
-  fillGrid(scratch.zbuf, scratch.hole, camera, image, cs, grid);
+  fillGrid(scratch.zbuf, scratch.hole, camera, settings, image, *rng, grid);
 }
 
 }  // namespace persona::synth

@@ -4,6 +4,7 @@
 #include "track/video_module.h"
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -13,7 +14,13 @@ namespace {
 class Decoder : public persona::detail::VideoDecoder {
  public:
   bool open(const char* path) {
-    if (!capture_.open(path, cv::CAP_ANY) || !capture_.isOpened()) return false;
+    // The backends tried in turn log each failure on stderr (GStreamer, image sequence):
+    // the caller's one-line IoError says it instead.
+    const auto level = cv::utils::logging::getLogLevel();
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    const bool opened = capture_.open(path, cv::CAP_ANY) && capture_.isOpened();
+    cv::utils::logging::setLogLevel(level);
+    if (!opened) return false;
     fps = capture_.get(cv::CAP_PROP_FPS);
     width = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
     height = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT));

@@ -15,11 +15,9 @@ namespace persona::detail {
 
 std::vector<std::filesystem::path> moduleSearchPath();
 
-// Shared with the tracker-plugin search path (track/plugin.h): whether 'path' is 'dir' or
-// lies below it (both made absolute and normalised first), and the folders of a
+// Shared with the tracker-plugin search path (track/plugin.h): the folders of a
 // colon-separated variable such as PERSONA_MODULE_PATH (none when unset; empty entries
 // skipped).
-bool isWithinFolder(const std::filesystem::path& path, const std::filesystem::path& dir);
 std::vector<std::filesystem::path> pathsFromEnvironment(const char* variable);
 // The modules the engine has ("video", "cloud").
 std::vector<std::string> engineModules();

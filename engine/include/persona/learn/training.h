@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "persona/core/progress.h"
+#include "persona/learn/augment.h"
 #include "persona/learn/components.h"
 #include "persona/learn/model.h"
 #include "persona/prep/scan_result.h"
@@ -29,6 +30,8 @@ struct TrainOptions {
   ClassMapping classMapping = ClassMapping::Action;  // which classes each component learns
   InterpretationThresholds thresholds;
   int maxEpochs = 600;
+  // Augmented copies of the training subjects' scans (not of validation or held-out ones).
+  AugmentOptions augment;
   unsigned threads = 0;
   std::string database;  // recorded in the model's provenance
   void check() const;    // InvalidArgument naming the bad option
@@ -83,7 +86,19 @@ struct ComponentEvaluation {
 // for the others.
 double acceptanceLevel(std::string_view component);
 
+// Another training run's held-out figures, shown beside this one's (train --compare), e.g.
+// the same database trained on generator truth, on tracker points, and augmented.
+struct ComparedRun {
+  std::string label;     // "truth", "tracker", "tracker + augmentation"
+  std::string database;  // its work folder, as its report records it
+  std::map<std::string, double> accuracy, unknownRate;  // by component
+};
+// Reads a persona-train-report JSON (report.json); FormatError naming the file and field.
+ComparedRun readComparedReport(const std::string& label, const std::string& reportJsonFile);
+
 struct TrainReport {
+  std::string label;                  // this run's name in comparisons ("" : "this run")
+  std::vector<ComparedRun> compared;  // shown beside this run in the report
   std::vector<ComponentEvaluation> components;
   std::vector<std::string> notes;  // dropped data and skipped components
   std::vector<std::string> trainSubjects, validationSubjects, testSubjects;
@@ -119,7 +134,8 @@ std::vector<std::string> trainableClasses(const Component& component, const Data
                                           std::vector<std::string>& notes);
 
 // Feature vectors and class indices of one component: training and validation subjects'
-// scans, and held-out ones; scans of classes not learnt are left out (a note counts the
+// scans (with options.augment.copies augmented copies of each training subject's scan), and
+// held-out ones; scans of classes not learnt are left out (a note counts the
 // held-out ones).
 struct ComponentSamples {
   std::vector<Eigen::VectorXd> trainFeatures, testFeatures;

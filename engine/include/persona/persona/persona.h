@@ -58,6 +58,9 @@ struct PruneInfo {
   bool applied = false;
   double l3Fraction = 0.05;  // of each component's referenceDistance
   int removed = 0;
+  // Each kept mask holds the mean of the masks pruned into it (build's default; method.md
+  // §6, departure 13); false: removed masks are dropped (the thesis).
+  bool merge = false;
 };
 
 struct Persona {
@@ -84,6 +87,10 @@ std::string serializePersona(const Persona& p);
 Persona parsePersona(const std::string& text, const std::string& fileNameForErrors);
 Persona readPersona(const std::filesystem::path& path);
 void writePersona(const std::filesystem::path& path, const Persona& p);  // atomic
+
+// "fnv1a64:<16 hex digits>" of the Persona's serialized text: recorded in the keyframes
+// driven from it, so that keyframes cannot be shown against another Persona.
+std::string personaIdentity(const Persona& p);
 
 // persona::Error (one line) naming both identities when the Persona was built with another model.
 void checkSameModel(const Persona& p, const std::string& modelIdentity,
