@@ -8,6 +8,7 @@ find_package(SQLite3 REQUIRED)
 find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs videoio ml calib3d)
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(ZLIB REQUIRED)
 # glTF writing (engine layer export): Debian builds tinygltf as a shared library.
 find_package(TinyGLTF REQUIRED)

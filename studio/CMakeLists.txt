@@ -12,21 +12,31 @@ set(CMAKE_AUTORCC ON)
 set(_vtk_libs VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingUI VTK::InteractionStyle)
 
-# Everything but main(): the application and the GUI tests link the same widgets.
-add_library(persona_studio_lib STATIC
+# The studio's logic without widgets, as 3D Slicer splits its modules: the review session,
+# the task runner, the scan table's data, the user's name and the text of an edit. Qt6::Core
+# and the engine only, so a test, a script or another front end (Persona curation, preview)
+# can drive it without a display.
+add_library(persona_studio_logic STATIC
   src/point_ref.h
   src/task_runner.h src/task_runner.cpp
+  src/user_name.h src/user_name.cpp
+  src/edit_text.h src/edit_text.cpp
   src/review_session.h src/review_session.cpp
+  src/scan_table_model.h src/scan_table_model.cpp)
+target_include_directories(persona_studio_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(persona_studio_logic PUBLIC persona_workspace Qt6::Core)
+persona_warnings(persona_studio_logic)
+
+# The widgets: everything but main(); the application and the GUI tests link the same.
+add_library(persona_studio_lib STATIC
   src/edit_command.h src/edit_command.cpp
-  src/scan_table_model.h src/scan_table_model.cpp
+  src/scan_table_colours.h src/scan_table_colours.cpp
   src/scan_browser.h src/scan_browser.cpp
   src/scene_view.h src/scene_view.cpp
   src/photo_view.h src/photo_view.cpp
   src/depth_ramp.h src/depth_bar.h src/depth_bar.cpp
   src/view_actions.h src/view_actions.cpp
-  src/user_name.h src/user_name.cpp
   src/workspace_history.h src/workspace_history.cpp
-  src/edit_text.h src/edit_text.cpp
   src/history_panel.h src/history_panel.cpp
   src/review_panel.h src/review_panel.cpp
   src/log_panel.h src/log_panel.cpp
@@ -36,7 +46,7 @@ add_library(persona_studio_lib STATIC
   src/main_window.h src/main_window.cpp
   studio.qrc)
 target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(persona_studio_lib PUBLIC persona_workspace Qt6::Core Qt6::Gui Qt6::Widgets
+target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Qt6::Gui Qt6::Widgets
                       PRIVATE ${_vtk_libs})
 persona_warnings(persona_studio_lib)
 vtk_module_autoinit(TARGETS persona_studio_lib MODULES ${_vtk_libs})

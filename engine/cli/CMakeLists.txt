@@ -10,7 +10,8 @@ target_sources(persona PRIVATE cmd_persona.cpp cmd_bench_persona.cpp bench_model
 target_sources(persona PRIVATE cmd_real_video.cpp)
 target_link_libraries(persona PRIVATE persona_persona)
 target_include_directories(persona PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_sources(persona PRIVATE cmd_mask_standard.cpp cmd_prep.cpp cmd_bench.cpp)
+target_sources(persona PRIVATE cmd_mask_standard.cpp cmd_prep.cpp cmd_bench.cpp
+  cmd_bench_startup.cpp)
 target_link_libraries(persona PRIVATE persona_prep persona_workspace)
 target_sources(persona PRIVATE cmd_avatar.cpp cmd_preview.cpp cmd_bench_preview.cpp)
 target_link_libraries(persona PRIVATE persona_avatar)

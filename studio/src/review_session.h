@@ -1,9 +1,11 @@
 #pragma once
-// The studio's logic without widgets: the open workspace, the scan database listing, the
-// scan under review and every edit (each committed to the workspace when made and pushed
-// on its scan's QUndoStack, which mirrors that scan's persisted undo log: undo is per scan,
-// the group's active stack is the open scan's). Panels observe it
-// through signals and act through its methods; errors become message(), never a throw.
+// The studio's logic without widgets (persona_studio_logic: Qt6::Core and the engine only):
+// the open workspace, the scan database listing (persona::listForReview), the scan under
+// review and every edit (each committed to the workspace when made; editCommitted() and
+// undoLogReset() let a front end mirror the workspace's persisted undo log, which is per
+// scan, as the widget app's UndoHistory does on one QUndoStack per scan in a QUndoGroup whose
+// active stack is the open scan's). Panels observe it through signals and act through its
+// methods; errors become message(), never a throw.
 #include <QObject>
 #include <QPointF>
 #include <QString>
@@ -15,25 +17,32 @@
 
 #include "persona/prep/scan_result.h"
 #include "persona/scan/bosphorus.h"
+#include "persona/workspace/review_listing.h"
 #include "persona/workspace/scan_view.h"
 #include "persona/workspace/workspace.h"
 #include "point_ref.h"
-
-class QUndoStack;
-class QUndoGroup;
 
 namespace studio {
 
 class TaskRunner;
 
-enum class ReviewStatus { Automatic, Corrected, Accepted, Rejected };
+// The rule is the engine's (persona::reviewStatus); the studio only names it.
+using ReviewStatus = persona::ReviewStatus;
 QString toDisplay(ReviewStatus s);
 
+// One row of persona::listForReview with the names the panels show.
 struct ScanRow {
   persona::ScanFiles files;
   QString stem, subject, category, className;
   std::optional<double> residual;           // registration residual from preprocessing
   std::optional<persona::ScanStatus> prep;  // preprocessing's own verdict
+};
+
+// One edit of the workspace's undo log, as a front end lists it.
+struct UndoEntry {
+  std::int64_t id = 0;
+  QString text;
+  QString scan;  // the scan's stem: undo is per scan
 };
 
 class ReviewSession : public QObject {
@@ -45,9 +54,6 @@ class ReviewSession : public QObject {
   ~ReviewSession() override;
 
   TaskRunner* tasks() const { return tasks_; }
-  // The open scan's undo stack (an empty one when no scan is open), and the group of all.
-  QUndoStack* undoStack() const;
-  QUndoGroup* undoGroup() const { return undo_; }
   bool hasWorkspace() const { return ws_ != nullptr; }
   const persona::Workspace* workspace() const { return ws_.get(); }
   QString author() const { return author_; }
@@ -61,8 +67,9 @@ class ReviewSession : public QObject {
   // folder reloads the scan list).
   bool addSource(persona::SourceKind kind, const QString& path);
   // Runs `persona prep` again with the workspace's corrections, on a worker thread, into the
-  // workspace's work folder: the current scan only, or every scan (which also rewrites the
-  // work folder's summary.json). The scan list and the current scan reload afterwards.
+  // workspace's work folder: the current scan only (persona::preprocessScan: a scan that fails
+  // loses its earlier result), or every scan (persona::preprocessDatabase, which also rewrites
+  // the work folder's summary.json). The scan list and the current scan reload afterwards.
   bool rerunPreprocessing(bool currentScanOnly);
 
   const std::vector<ScanRow>& rows() const { return rows_; }
@@ -90,10 +97,15 @@ class ReviewSession : public QObject {
   bool addNote(const QString& note);
   std::vector<persona::Edit> currentEdits() const;
 
-  // For EditCommand: replay the workspace's undo/redo (no-ops while the stack is rebuilt).
+  // The workspace's undo log (all scans): active edits oldest first, and undone edits next
+  // redo first.
+  // (An unreadable log is reported by message() and lists nothing.)
+  std::vector<UndoEntry> undoEntries();
+  std::vector<UndoEntry> redoEntries();
+  // Replay the workspace's undo/redo of edit 'id' (the one a front end's undo stack names) on
+  // that edit's scan (persona::Workspace::undo(scan)).
   void undoEdit(std::int64_t id);
   void redoEdit(std::int64_t id);
-  bool replaying() const { return replaying_; }
 
  signals:
   void workspaceChanged();
@@ -103,16 +115,19 @@ class ReviewSession : public QObject {
   void pointsChanged();
   void selectedPointChanged(studio::PointRef p);
   void message(int level, const QString& text);
+  // A new edit of scan 'scan' (its stem) was committed (push it on that scan's undo stack).
+  void editCommitted(qint64 id, const QString& text, const QString& scan);
+  // The undo log was replaced (workspace opened or closed): rebuild from undoEntries() and
+  // redoEntries().
+  void undoLogReset();
 
  private:
   bool adopt(const QString& file, const QString& verb,
              const std::function<std::unique_ptr<persona::Workspace>()>& make);
   bool commit(const QString& description, const std::function<std::int64_t()>& edit);
   void refresh(const std::string& stem);
+  std::vector<UndoEntry> undoLog(bool redo);
   void replay(std::int64_t id, bool undo);
-  void rebuildUndoStack();
-  QUndoStack* stackOf(const std::string& stem);
-  void clearUndoStacks();
   void report(const std::exception& e, const QString& what);
 
   QString author_;
@@ -123,10 +138,6 @@ class ReviewSession : public QObject {
   int current_ = -1;
   PointRef selected_;
   TaskRunner* tasks_;
-  QUndoGroup* undo_;
-  std::map<std::string, QUndoStack*> stacks_;
-  QUndoStack* idle_;  // active while no scan is open
-  bool replaying_ = false;
 };
 
 }  // namespace studio

@@ -166,7 +166,7 @@ class TestStudio : public QObject {
     if (!select) return;
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
     QVERIFY(w_->session()->scan());
-    QCOMPARE(w_->session()->undoStack()->count(), 0);
+    QCOMPARE(w_->undoStack()->count(), 0);
   }
 
   // Drags the nose tip (landmark 30) in the photo; it snaps to the surface and is stored.
@@ -199,7 +199,7 @@ class TestStudio : public QObject {
     const QPoint now = viewportPos(nose);
     QVERIFY2((now - to).manhattanLength() < 12,
              qPrintable(QString("marker at %1,%2").arg(now.x()).arg(now.y())));
-    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Corrected);
+    QVERIFY(w_->session()->status(w_->session()->currentRow()) == ReviewStatus::Corrected);
     movedNose_ = *expected;
   }
 
@@ -218,7 +218,7 @@ class TestStudio : public QObject {
     QVERIFY(!w_->session()->scan()->contourCorrected[3]);
     const auto c = w_->session()->workspace()->corrections().at("bs001_N_N_0");
     QCOMPARE(c.contour.at(4), persona::Point2(review.contour.at(4).head<2>()));
-    w_->session()->undoStack()->undo();
+    w_->undoStack()->undo();
     QVERIFY(!w_->session()->currentReview().contour.count(4));
   }
 
@@ -244,25 +244,25 @@ class TestStudio : public QObject {
   void decideScans() {
     QTest::mouseClick(w_->reviewPanel()->acceptButton(), Qt::LeftButton);
     const int row = rowOf("bs001_N_N_0");
-    QCOMPARE(w_->session()->status(row), ReviewStatus::Accepted);
+    QVERIFY(w_->session()->status(row) == ReviewStatus::Accepted);
     const QModelIndex src = w_->browser()->proxy()->sourceModel()->index(row, 4);
     QCOMPARE(src.data().toString(), QString("accepted"));
     // Reject another with a reason, then "next unreviewed" skips both decided scans.
     QVERIFY(w_->session()->selectScan(rowOf("bs001_LFAU_12_0")));
     w_->reviewPanel()->reasonBox()->setCurrentText("motion blur");
     QTest::mouseClick(w_->reviewPanel()->rejectButton(), Qt::LeftButton);
-    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
+    QVERIFY(w_->session()->status(rowOf("bs001_LFAU_12_0")) == ReviewStatus::Rejected);
     QVERIFY(w_->session()->selectScan(rowOf("bs001_E_HAPPY_0")));
     w_->browser()->nextUnreviewed();
     QCOMPARE(w_->session()->currentRow(), rowOf("bs002_E_HAPPY_0"));
     // With "then next unreviewed" ticked, a decision moves on by itself.
     w_->reviewPanel()->advanceBox()->setChecked(true);
     QTest::keyClick(w_.get(), Qt::Key_Return, Qt::ControlModifier);  // accept
-    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Accepted);
+    QVERIFY(w_->session()->status(rowOf("bs002_E_HAPPY_0")) == ReviewStatus::Accepted);
     QCOMPARE(w_->session()->currentRow(), rowOf("bs002_LFAU_12_0"));
     // Undo is per scan: back on bs002_E_HAPPY_0 to undo its acceptance (two decisions left).
     QVERIFY(w_->session()->selectScan(rowOf("bs002_E_HAPPY_0")));
-    w_->session()->undoStack()->undo();
+    w_->undoStack()->undo();
     w_->reviewPanel()->advanceBox()->setChecked(false);
   }
 
@@ -429,7 +429,7 @@ class TestStudio : public QObject {
 
   void undoAndRedo() {
     if (!prepare({&TestStudio::dragNose})) return;
-    auto* stack = w_->session()->undoStack();
+    auto* stack = w_->undoStack();
     QCOMPARE(stack->count(), 1);
     const auto moved = w_->session()->scan()->landmarks[30];
     QCOMPARE(moved, movedNose_);
@@ -439,24 +439,24 @@ class TestStudio : public QObject {
     undo->trigger();
     QVERIFY(!w_->session()->currentReview().landmarks.count(30));
     QCOMPARE(w_->session()->scan()->landmarks[30], w_->session()->scan()->automaticLandmarks[30]);
-    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(w_->session()->currentRow()) == ReviewStatus::Automatic);
     QVERIFY(w_->session()->workspace()->canRedo());
     QTest::keyClick(w_.get(), Qt::Key_Z,
                     Qt::ControlModifier | Qt::ShiftModifier);  // redo by keyboard
     QCOMPARE(w_->session()->scan()->landmarks[30], moved);
-    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Corrected);
+    QVERIFY(w_->session()->status(w_->session()->currentRow()) == ReviewStatus::Corrected);
     QVERIFY(!w_->session()->workspace()->canRedo());
   }
 
   void dragContourPoint() {
     if (!prepare({&TestStudio::dragContourThenUndo})) return;
-    QCOMPARE(w_->session()->status(w_->session()->currentRow()), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(w_->session()->currentRow()) == ReviewStatus::Automatic);
     QVERIFY(w_->session()->workspace()->canRedo());
   }
 
   void pickOnSurfaceIn3D() {
     if (!prepare({&TestStudio::dragNose, &TestStudio::pickChin})) return;
-    QCOMPARE(w_->session()->undoStack()->count(), 2);
+    QCOMPARE(w_->undoStack()->count(), 2);
     QCOMPARE(w_->session()->currentReview().landmarks.at(30), movedNose_);  // the first edit stays
   }
 
@@ -498,7 +498,7 @@ class TestStudio : public QObject {
     // nose, contour (discarded by the pick that followed its undo), chin, acceptance
     QCOMPARE(w_->reviewPanel()->history()->count(), 4);
     QVERIFY(w_->session()->selectScan(rowOf("bs002_E_HAPPY_0")));
-    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(rowOf("bs002_E_HAPPY_0")) == ReviewStatus::Automatic);
     // An unpreprocessed scan gets its automatic landmarks from the tracker's .pts file.
     QCOMPARE(w_->session()->scan()->landmarkSource, persona::LandmarkSource::Tracker);
     QCOMPARE(w_->session()->scan()->landmarks.size(), std::size_t(68));
@@ -539,30 +539,30 @@ class TestStudio : public QObject {
     QVERIFY(w_);
     QVERIFY(w_->openWorkspace(ws_));
     QTRY_COMPARE_WITH_TIMEOUT(w_->session()->rows().size(), stems_.size(), 20000);
-    QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Accepted);
-    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
-    QCOMPARE(w_->session()->status(rowOf("bs002_E_HAPPY_0")), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(rowOf("bs001_N_N_0")) == ReviewStatus::Accepted);
+    QVERIFY(w_->session()->status(rowOf("bs001_LFAU_12_0")) == ReviewStatus::Rejected);
+    QVERIFY(w_->session()->status(rowOf("bs002_E_HAPPY_0")) == ReviewStatus::Automatic);
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
     QCOMPARE(w_->session()->scan()->landmarks[30], nose);
     QCOMPARE(w_->session()->scan()->landmarks[8], chin);
     QVERIFY(w_->session()->scan()->landmarkCorrected[8]);
     // The undo history came back too, per scan: this scan's nose, chin and acceptance...
-    auto* stack = w_->session()->undoStack();
+    auto* stack = w_->undoStack();
     QCOMPARE(stack->count(), 3);
     QCOMPARE(stack->index(), 3);
     // ...and bs002_E_HAPPY_0's acceptance, undone before the restart and still redoable.
     QVERIFY(w_->session()->selectScan(rowOf("bs002_E_HAPPY_0")));
-    QCOMPARE(w_->session()->undoStack()->count(), 1);
-    QCOMPARE(w_->session()->undoStack()->index(), 0);
-    QVERIFY(w_->session()->undoStack()->canRedo());
+    QCOMPARE(w_->undoStack()->count(), 1);
+    QCOMPARE(w_->undoStack()->index(), 0);
+    QVERIFY(w_->undoStack()->canRedo());
     // Undo the acceptance and the pick of bs001_N_N_0; the other scans keep their decisions.
     QVERIFY(w_->session()->selectScan(rowOf("bs001_N_N_0")));
-    stack = w_->session()->undoStack();
+    stack = w_->undoStack();
     stack->undo();
     stack->undo();
     QCOMPARE(w_->session()->currentRow(), rowOf("bs001_N_N_0"));
-    QCOMPARE(w_->session()->status(rowOf("bs001_LFAU_12_0")), ReviewStatus::Rejected);
-    QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Corrected);
+    QVERIFY(w_->session()->status(rowOf("bs001_LFAU_12_0")) == ReviewStatus::Rejected);
+    QVERIFY(w_->session()->status(rowOf("bs001_N_N_0")) == ReviewStatus::Corrected);
     QVERIFY(!w_->session()->scan()->landmarkCorrected[8]);
     QCOMPARE(w_->session()->workspace()->checkIntegrity(), std::string("ok"));
     grabMainWindow("main_window_reopened.png");
@@ -573,8 +573,8 @@ class TestStudio : public QObject {
     QVERIFY(w_->session()->scan()->landmarkCorrected[30]);
     w_->findChild<QAction*>("actionResetAutomatic")->trigger();
     QVERIFY(!w_->session()->scan()->landmarkCorrected[30]);
-    QCOMPARE(w_->session()->status(rowOf("bs001_N_N_0")), ReviewStatus::Automatic);
-    w_->session()->undoStack()->undo();
+    QVERIFY(w_->session()->status(rowOf("bs001_N_N_0")) == ReviewStatus::Automatic);
+    w_->undoStack()->undo();
     QVERIFY(w_->session()->scan()->landmarkCorrected[30]);
     QCOMPARE(w_->session()->scan()->landmarks[30], movedNose_);
   }
@@ -747,7 +747,7 @@ class TestStudio : public QObject {
                  line.contains(QString("moved %1 mm").arg(mm, 0, 'f', 1)),
              qPrintable(line));
     // Undo removes the ghost with the correction.
-    w_->session()->undoStack()->undo();
+    w_->undoStack()->undo();
     QVERIFY(!photo->ghostPixel(nose));
   }
 
@@ -1047,7 +1047,7 @@ class TestStudio : public QObject {
     QVERIFY(w_->session()->selectScan(rowOf("bs001_E_HAPPY_0")));
     QCOMPARE(w_->reviewPanel()->reasonBox()->currentText(), QString());
     QTest::mouseClick(w_->reviewPanel()->rejectButton(), Qt::LeftButton);  // no reason: refused
-    QCOMPARE(w_->session()->status(rowOf("bs001_E_HAPPY_0")), ReviewStatus::Automatic);
+    QVERIFY(w_->session()->status(rowOf("bs001_E_HAPPY_0")) == ReviewStatus::Automatic);
   }
 
   void restartReopensTheLastScanAndRemembersWorkspaces() {
@@ -1093,7 +1093,7 @@ class TestStudio : public QObject {
     QCOMPARE(session->currentRow(), rowOf("bs001_E_HAPPY_0"));
     QTest::keyClick(w_.get(), Qt::Key_Z, Qt::ControlModifier);
     QCOMPARE(session->currentRow(), rowOf("bs001_E_HAPPY_0"));
-    QCOMPARE(session->status(rowOf("bs001_N_N_0")), ReviewStatus::Corrected);
+    QVERIFY(session->status(rowOf("bs001_N_N_0")) == ReviewStatus::Corrected);
     QCOMPARE(session->workspace()->review("bs001_N_N_0").landmarks.at(30), movedNose_);
     // The workspace-wide history has both, newest first; activating an entry opens its scan.
     auto* list = w_->historyPanel()->list();
@@ -1105,7 +1105,7 @@ class TestStudio : public QObject {
     emit list->itemActivated(list->item(1));
     QCOMPARE(session->currentRow(), rowOf("bs001_N_N_0"));
     // Redo on the first scan is still its own: nothing to redo there.
-    QVERIFY(!session->undoStack()->canRedo());
+    QVERIFY(!w_->undoStack()->canRedo());
     QCOMPARE(session->workspace()->checkIntegrity(), std::string("ok"));
   }
 

@@ -15,27 +15,30 @@ using nlohmann::json;
 std::string reportJson(const TrainReport& r, const Model& m) {
   json comps = json::array();
   for (const auto& c : r.components) {
-    comps.push_back({{"component", c.component},
-                     {"classes", c.classes},
-                     {"pca_dimensions", c.pcaDimensions},
-                     {"thesis_pca_dimensions", c.thesisPcaDimensions},
-                     {"cumulative_variance", c.cumulativeVariance},
-                     {"training_samples", c.trainingSamples},
-                     {"validation_samples", c.validationSamples},
-                     {"test_samples", c.testSamples},
-                     {"training_accuracy", c.trainingAccuracy},
-                     {"validation_accuracy", c.validationAccuracy},
-                     {"restart_accuracies", c.restartAccuracies},
-                     {"chosen_restart", c.chosenRestart},
-                     {"epochs", c.epochs},
-                     {"accuracy", c.accuracy},
-                     {"accepted_accuracy", c.acceptedAccuracy},
-                     {"unknown_rate", c.unknownRate},
-                     {"composite_rate", c.compositeRate},
-                     {"uncalibrated_unknown_rate", c.uncalibratedUnknownRate},
-                     {"uncalibrated_composite_rate", c.uncalibratedCompositeRate},
-                     {"confusion", c.confusion},
-                     {"seconds", c.seconds}});
+    comps.push_back(
+        {{"component", c.component},
+         {"classes", c.classes},
+         {"pca_dimensions", c.pcaDimensions},
+         {"thesis_pca_dimensions", c.thesisPcaDimensions},
+         {"cumulative_variance", c.cumulativeVariance},
+         {"training_samples", c.trainingSamples},
+         {"validation_samples", c.validationSamples},
+         {"test_samples", c.testSamples},
+         {"training_accuracy", c.trainingAccuracy},
+         {"validation_accuracy", c.validationAccuracy},
+         {"restart_accuracies", c.restartAccuracies},
+         {"chosen_restart", c.chosenRestart},
+         {"epochs", c.epochs},
+         // null: no held-out scans, no figure (not 0 %)
+         {"accuracy", c.evaluated() ? json(c.accuracy) : json()},
+         {"accepted_accuracy", c.evaluated() ? json(c.acceptedAccuracy) : json()},
+         {"unknown_rate", c.evaluated() ? json(c.unknownRate) : json()},
+         {"composite_rate", c.evaluated() ? json(c.compositeRate) : json()},
+         {"uncalibrated_unknown_rate", c.evaluated() ? json(c.uncalibratedUnknownRate) : json()},
+         {"uncalibrated_composite_rate",
+          c.evaluated() ? json(c.uncalibratedCompositeRate) : json()},
+         {"confusion", c.confusion},
+         {"seconds", c.seconds}});
   }
   json accepted = json::array();
   for (const auto& [a, b] : acceptedConfusions()) accepted.push_back({a, b});
@@ -83,6 +86,7 @@ ComparedRun readComparedReport(const std::string& label, const std::string& file
     const std::string at = "components[" + std::to_string(i) + "].";
     const json& name = rd.at(comps[i], "component", at);
     if (!name.is_string()) rd.fail(at + "component", "not a string");
+    if (rd.at(comps[i], "accuracy", at).is_null()) continue;  // no held-out figure in that run
     c.accuracy[name.get<std::string>()] =
         rd.number(rd.at(comps[i], "accuracy", at), at + "accuracy");
     c.unknownRate[name.get<std::string>()] =
@@ -177,7 +181,8 @@ std::string accuracySvg(const TrainReport& r) {
   for (std::size_t i = 0; i < r.components.size(); ++i) {
     const auto& c = r.components[i];
     const double x0 = l + slot * i + slot * 0.15, bw = slot * 0.33;
-    const double level = c.component == "mouth" ? 0.6 : 0.9;
+    if (!c.evaluated()) continue;  // no held-out figure to draw
+    const double level = acceptanceLevel(c.component);
     s << "<rect x='" << x0 << "' y='" << Y(c.accuracy) << "' width='" << bw << "' height='"
       << Y(0) - Y(c.accuracy) << "' fill='#1f77b4'><title>strict " << pct(c.accuracy)
       << "</title></rect>";
@@ -246,15 +251,19 @@ std::string reportHtml(const TrainReport& r, const Model& m) {
        "acc.</th><th>held-out acc.</th><th>with accepted confusions</th><th>acceptance</th>"
        "<th>unknown</th><th>composite</th></tr>";
   for (const auto& c : r.components) {
-    const double level = c.component == "mouth" ? 0.6 : 0.9;
+    const double level = acceptanceLevel(c.component);
     const double kept = c.pcaDimensions >= 1 ? c.cumulativeVariance[c.pcaDimensions - 1] : 0.0;
     s << "<tr><th>" << esc(c.component) << "</th><td>" << c.classes.size() << "</td><td>"
       << c.pcaDimensions << " (" << c.thesisPcaDimensions << ")</td><td>" << pct(kept)
       << "</td><td>" << c.testSamples << "</td><td>" << pct(c.trainingAccuracy) << "</td><td>"
-      << pct(c.validationAccuracy) << "</td><td class='" << (c.accuracy >= level ? "ok" : "bad")
-      << "'>" << pct(c.accuracy) << "</td><td>" << pct(c.acceptedAccuracy) << "</td><td>≥ "
-      << pct(level) << "</td><td>" << pct(c.unknownRate) << "</td><td>" << pct(c.compositeRate)
-      << "</td></tr>";
+      << pct(c.validationAccuracy) << "</td>";
+    if (c.evaluated())
+      s << "<td class='" << (c.accuracy >= level ? "ok" : "bad") << "'>" << pct(c.accuracy)
+        << "</td><td>" << pct(c.acceptedAccuracy) << "</td><td>≥ " << pct(level) << "</td><td>"
+        << pct(c.unknownRate) << "</td><td>" << pct(c.compositeRate) << "</td></tr>";
+    else
+      s << "<td colspan='5'>no held-out scans: no held-out figure (≥ " << pct(level)
+        << " not checked)</td></tr>";
   }
   s << "</table>" << accuracySvg(r);
   if (!r.compared.empty()) {

@@ -140,14 +140,10 @@ std::string listOf(const std::vector<int>& v) {
 }
 }  // namespace
 
-ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) const {
-  ScanResult r;
-  r.id = in.id;
-  r.className = in.id.className();
-  if (in.pts.size() != static_cast<std::size_t>(ibug::kCount))
-    throw FormatError("expected 68 points, found " + std::to_string(in.pts.size()), in.ptsFile);
-
-  // 1. 2D→3D registration: the .lm2 points, image y flipped, onto x, y of the .lm3 points.
+// The steps of Preprocessor::run, in order; each fills its part of the result.
+namespace {
+// 1. 2D→3D registration: the .lm2 points, image y flipped, onto x, y of the .lm3 points.
+void registerImageToScan(const ScanInputs& in, const PreprocessOptions& o, ScanResult& r) {
   Points2 from, to;
   for (int i = 0; i < bosphorus::kCount; ++i)
     if (in.lm2[i] && in.lm3[i]) {
@@ -155,92 +151,109 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
       to.push_back(in.lm3[i]->head<2>());
     }
   r.registrationPoints = static_cast<int>(from.size());
-  if (r.registrationPoints < options_.minRegistrationPoints)
+  if (r.registrationPoints < o.minRegistrationPoints)
     throw FormatError("only " + std::to_string(from.size()) +
                           " landmarks in both .lm2 and .lm3 (need " +
-                          std::to_string(options_.minRegistrationPoints) + " to register)",
+                          std::to_string(o.minRegistrationPoints) + " to register)",
                       in.lm2File);
   const ProcrustesFit<2> reg = procrustes(from, to);
   r.scan_from_image = reg.to_from_from;
   r.registrationRms = reg.rms;
   r.registrationResidual = reg.normalizedResidual;
-  if (reg.normalizedResidual > options_.maxRegistrationResidual)
+  if (reg.normalizedResidual > o.maxRegistrationResidual)
     flag(r, "registration_residual",
          "2D->3D registration residual " + std::to_string(reg.normalizedResidual) + " (rms " +
-             std::to_string(reg.rms) + " mm) above " +
-             std::to_string(options_.maxRegistrationResidual),
+             std::to_string(reg.rms) + " mm) above " + std::to_string(o.maxRegistrationResidual),
          true);
+}
 
-  // 2. Tracked points into the scan frame, then manual corrections.
+// The tracked points in the scan frame (x, y) and what the later steps need to know of them.
+struct TrackedInScan {
+  Points2 xy;
+  std::vector<int> unusedOutside;  // unused points (options.unusedPoints) outside the image
+  std::vector<int> corrected;      // points a person corrected
+};
+
+// 2. Tracked points into the scan frame, then manual corrections. Points no component uses
+// (the jaw line) may lie outside: only flagged (see unusedPoints).
+TrackedInScan trackedPointsInScan(const ScanInputs& in, const ScanCorrection* correction,
+                                  const PreprocessOptions& o, ScanResult& r) {
   r.landmarksImage = in.pts;
-  // Points no component uses (the jaw line) may lie outside: only flagged (see unusedPoints).
-  std::vector<int> outside, unusedOutside;
-  Points2 xy(ibug::kCount);
+  TrackedInScan t;
+  std::vector<int> outside;
+  t.xy.resize(ibug::kCount);
   for (int i = 0; i < ibug::kCount; ++i) {
     const Point2& p = in.pts[i];
     if (p.x() < 0 || p.y() < 0 || p.x() > in.imageWidth || p.y() > in.imageHeight)
-      (contains(options_.unusedPoints, i) ? unusedOutside : outside).push_back(i);
-    xy[i] = r.scan_from_image.apply(flipImageY(p));
+      (contains(o.unusedPoints, i) ? t.unusedOutside : outside).push_back(i);
+    t.xy[i] = r.scan_from_image.apply(flipImageY(p));
   }
   if (!outside.empty())
     flag(r, "landmarks_outside_image",
          std::to_string(outside.size()) + " tracked points outside the image: " + listOf(outside),
          true);
-  if (!unusedOutside.empty())
+  if (!t.unusedOutside.empty())
     flag(r, "unused_landmarks_outside_image",
-         std::to_string(unusedOutside.size()) +
+         std::to_string(t.unusedOutside.size()) +
              " tracked points that no component uses outside the image (kept within the face "
              "contour): " +
-             listOf(unusedOutside),
+             listOf(t.unusedOutside),
          false);
-  std::vector<int> corrected;
   if (correction)
     for (const auto& [k, p] : correction->landmarks) {
       if (k < 0 || k >= ibug::kCount || !p.allFinite())
         throw InvalidArgument("correction of landmark " + std::to_string(k) + " is invalid",
                               in.id.stem());
-      xy[k] = p;
-      corrected.push_back(k);
+      t.xy[k] = p;
+      t.corrected.push_back(k);
       r.corrections.push_back("landmark " + std::to_string(k));
     }
+  return t;
+}
 
-  // 3. Hole filling inside the hull of the mask's 2D vertices, leaving out the unused points
-  // outside the photo and the vertices derived from them: filling out to them would fill
-  // the background beyond the scanned area, and the face contour would follow it.
-  DepthMap map =
-      depthMapOf(std::move(in.grid), in.bntFile.empty() ? in.id.stem() + ".bnt" : in.bntFile);
-  const Points2 mask2 = mask_.derive2D(xy);
+// 3. Hole filling inside the hull of the mask's 2D vertices, leaving out the unused points
+// outside the photo and the vertices derived from them: filling out to them would fill
+// the background beyond the scanned area, and the face contour would follow it.
+void fillMaskHoles(DepthMap& map, const Points2& mask2, const MaskTopology& topology,
+                   const TrackedInScan& t, const PreprocessOptions& o, ScanResult& r) {
   Points2 hull;
-  for (int v = 0; v < mask_.vertexCount(); ++v) {
-    const MaskVertex& mv = mask_.vertices()[v];
-    bool leftOut = mv.ibug >= 0 && contains(unusedOutside, mv.ibug) && !contains(corrected, v);
+  for (int v = 0; v < topology.vertexCount(); ++v) {
+    const MaskVertex& mv = topology.vertices()[v];
+    bool leftOut = mv.ibug >= 0 && contains(t.unusedOutside, mv.ibug) && !contains(t.corrected, v);
     for (const auto* terms : {&mv.x, &mv.y})
-      for (const MaskTerm& t : *terms)
-        leftOut = leftOut ||
-                  (mv.derived() && contains(unusedOutside, t.ibug) && !contains(corrected, t.ibug));
+      for (const MaskTerm& term : *terms)
+        leftOut = leftOut || (mv.derived() && contains(t.unusedOutside, term.ibug) &&
+                              !contains(t.corrected, term.ibug));
     if (!leftOut) hull.push_back(mask2[v]);
   }
   const HoleFillReport holes = map.fillHoles(hull);
   r.holesInHull = holes.holesInRegion;
   r.holesFilled = holes.filled;
-  if (holes.left > options_.maxHolesLeft)
+  if (holes.left > o.maxHolesLeft)
     flag(r, "unfilled_holes",
          std::to_string(holes.left) + " holes inside the landmark hull could not be filled", true);
+}
 
-  // 4. Depth of the mask vertices (0..67 are the landmarks).
-  r.mask = mask_.build3D(
+// The depth of the mask vertices (0..67 are the landmarks): a vertex off the grid keeps the
+// depth of the nearest measured cell (listed in missingDepth).
+void buildMask(const DepthMap& map, const Points2& mask2, const MaskTopology& topology,
+               ScanResult& r) {
+  r.missingDepth.clear();
+  r.mask = topology.build3D(
       mask2, [&](const Point2& p) { return map.depthAt(p); }, &r.missingDepth);
   for (int k : r.missingDepth) r.mask[k].z() = map.nearestMeasuredDepth(mask2[k]);
   r.landmarks.assign(r.mask.begin(), r.mask.begin() + ibug::kCount);
-  // A tracked point off the grid has no measured depth at all: the scan is rejected. A
-  // derived vertex off it (a forehead or temple beyond the scanned area) keeps the depth of
-  // the nearest measured cell and is only reported.
-  // An unused point (the jaw line) off it is only flagged and moved onto the face contour
-  // below.
+}
+
+// 4. Depth of the mask vertices. A tracked point off the grid has no measured depth at all:
+// the scan is rejected. An unused point (the jaw line) off it is only flagged and moved onto
+// the face contour in step 5b. Returns those unused points.
+std::vector<int> maskDepth(const DepthMap& map, const Points2& mask2, const MaskTopology& topology,
+                           const PreprocessOptions& o, ScanResult& r) {
+  buildMask(map, mask2, topology, r);
   std::vector<int> trackedOff, unusedOff;
   for (int k : r.missingDepth)
-    if (k < ibug::kCount)
-      (contains(options_.unusedPoints, k) ? unusedOff : trackedOff).push_back(k);
+    if (k < ibug::kCount) (contains(o.unusedPoints, k) ? unusedOff : trackedOff).push_back(k);
   if (!trackedOff.empty())
     flag(r, "landmarks_off_grid",
          std::to_string(trackedOff.size()) +
@@ -254,22 +267,25 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
              "contour): " +
              listOf(unusedOff),
          false);
+  return unusedOff;
+}
 
-  // 5. Face contour.
+// 5. Face contour, then manual corrections of its points. Whether there is one.
+bool faceContour(const DepthMap& map, const ScanInputs& in, const ScanCorrection* correction,
+                 const PreprocessOptions& o, ScanResult& r) {
   const double zBrow = 0.5 * (r.landmarks[17].z() + r.landmarks[26].z());
   FaceContour contour;
   if (std::isfinite(r.landmarks[ibug::kNoseTip].z()) && std::isfinite(zBrow))
-    contour = estimateContour(map, r.landmarks[ibug::kNoseTip], zBrow, options_.contour);
+    contour = estimateContour(map, r.landmarks[ibug::kNoseTip], zBrow, o.contour);
   else
     contour.failure = "nose tip or outer brows have no depth";
   r.contourCentroid = contour.centroid;
   r.contour = contour.points;
   if (correction && !correction->contour.empty()) {
-    if (r.contour.size() != static_cast<std::size_t>(options_.contour.rays))
-      r.contour.assign(options_.contour.rays,
-                       Point3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    if (r.contour.size() != static_cast<std::size_t>(o.contour.rays))
+      r.contour.assign(o.contour.rays, Point3::Constant(std::numeric_limits<double>::quiet_NaN()));
     for (const auto& [k, p] : correction->contour) {
-      if (k < 0 || k >= options_.contour.rays || !p.allFinite())
+      if (k < 0 || k >= o.contour.rays || !p.allFinite())
         throw InvalidArgument("correction of contour point " + std::to_string(k) + " is invalid",
                               in.id.stem());
       const auto z = map.depthAt(p);
@@ -284,29 +300,30 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
     flag(r, "contour_failed", "face contour: " + contour.failure, true);
     r.contour.clear();
   }
+  return contour.ok;
+}
 
-  // 5b. The fallback for unused points outside the photo or off the grid: onto the face
-  // contour along the ray from its centroid (when beyond it), and the mask rebuilt so that the
-  // vertices derived from them (temples, cheeks, chin) follow. Manually corrected points stay.
-  if (contour.ok) {
+// 5b. The fallback for unused points outside the photo or off the grid: onto the face
+// contour along the ray from its centroid (when beyond it), and the mask rebuilt so that the
+// vertices derived from them (temples, cheeks, chin) follow. Manually corrected points stay.
+// Then the derived vertices still off the grid are reported.
+void contourFallback(const DepthMap& map, const MaskTopology& topology, TrackedInScan& t,
+                     const std::vector<int>& unusedOff, bool haveContour,
+                     const PreprocessOptions& o, ScanResult& r) {
+  if (haveContour) {
     bool moved = false;
-    for (int k : options_.unusedPoints)
-      if ((contains(unusedOutside, k) || contains(unusedOff, k)) && !contains(corrected, k)) {
-        const Point2 q = ontoContour(r.contour, r.contourCentroid, xy[k]);
-        moved = moved || q != xy[k];
-        xy[k] = q;
+    for (int k : o.unusedPoints)
+      if ((contains(t.unusedOutside, k) || contains(unusedOff, k)) && !contains(t.corrected, k)) {
+        const Point2 q = ontoContour(r.contour, r.contourCentroid, t.xy[k]);
+        moved = moved || q != t.xy[k];
+        t.xy[k] = q;
         r.contourFallback.push_back(k);
       }
     std::sort(r.contourFallback.begin(), r.contourFallback.end());
-    if (moved) {
-      r.missingDepth.clear();
-      const Points2 moved2 = mask_.derive2D(xy);
-      r.mask = mask_.build3D(
-          moved2, [&](const Point2& p) { return map.depthAt(p); }, &r.missingDepth);
-      for (int k : r.missingDepth) r.mask[k].z() = map.nearestMeasuredDepth(moved2[k]);
-      r.landmarks.assign(r.mask.begin(), r.mask.begin() + ibug::kCount);
-    }
+    if (moved) buildMask(map, topology.derive2D(t.xy), topology, r);
   }
+  // A derived vertex off the grid (a forehead or temple beyond the scanned area) keeps the
+  // depth of the nearest measured cell and is only reported.
   std::vector<int> derivedOff;
   for (int k : r.missingDepth)
     if (k >= ibug::kCount) derivedOff.push_back(k);
@@ -316,21 +333,23 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
              " derived mask vertices off the grid (depth of the nearest measured cell used): " +
              listOf(derivedOff),
          false);
+}
 
-  // 6. Registration to K0 on the six stable points.
-  {
-    MaskRegistration reg = registerMaskToStandard(r.mask, mask_);
-    r.mask_from_scan = reg.mask_from_scan;
-    r.maskRms = reg.rms;
-    r.maskRegistered = std::move(reg.registered);
-    if (reg.rms > options_.maxMaskRms)
-      flag(r, "mask_registration",
-           "stable points fit K0 with rms " + std::to_string(reg.rms) + " mm (above " +
-               std::to_string(options_.maxMaskRms) + ")",
-           true);
-  }
+// 6. Registration to K0 on the six stable points.
+void registerToStandard(const MaskTopology& topology, const PreprocessOptions& o, ScanResult& r) {
+  MaskRegistration reg = registerMaskToStandard(r.mask, topology);
+  r.mask_from_scan = reg.mask_from_scan;
+  r.maskRms = reg.rms;
+  r.maskRegistered = std::move(reg.registered);
+  if (reg.rms > o.maxMaskRms)
+    flag(r, "mask_registration",
+         "stable points fit K0 with rms " + std::to_string(reg.rms) + " mm (above " +
+             std::to_string(o.maxMaskRms) + ")",
+         true);
+}
 
-  // 7. A person's decision overrides the automatic one.
+// 7. The verdict: rejected on any severe flag; a person's decision overrides it.
+void decide(const ScanCorrection* correction, ScanResult& r) {
   bool severe = false;
   for (const auto& f : r.flags) severe = severe || f.severe;
   r.status = severe ? ScanStatus::Rejected : ScanStatus::Accepted;
@@ -345,6 +364,26 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
       r.corrections.push_back("rejected");
     }
   }
+}
+}  // namespace
+
+ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) const {
+  ScanResult r;
+  r.id = in.id;
+  r.className = in.id.className();
+  if (in.pts.size() != static_cast<std::size_t>(ibug::kCount))
+    throw FormatError("expected 68 points, found " + std::to_string(in.pts.size()), in.ptsFile);
+  registerImageToScan(in, options_, r);
+  TrackedInScan tracked = trackedPointsInScan(in, correction, options_, r);
+  DepthMap map =
+      depthMapOf(std::move(in.grid), in.bntFile.empty() ? in.id.stem() + ".bnt" : in.bntFile);
+  const Points2 mask2 = mask_.derive2D(tracked.xy);
+  fillMaskHoles(map, mask2, mask_, tracked, options_, r);
+  const std::vector<int> unusedOff = maskDepth(map, mask2, mask_, options_, r);
+  const bool haveContour = faceContour(map, in, correction, options_, r);
+  contourFallback(map, mask_, tracked, unusedOff, haveContour, options_, r);
+  registerToStandard(mask_, options_, r);
+  decide(correction, r);
   return r;
 }
 
@@ -424,6 +463,39 @@ std::string serializePrepSummary(const PrepSummary& s) {
   return detail::dumpJson(j, 1) + "\n";
 }
 
+PrepItem preprocessScan(const ScanFiles& files, const WorkFolder& work,
+                        const Preprocessor& preprocessor, const Corrections& corrections) {
+  PrepItem item;
+  item.scan = files.id.stem();
+  const auto resultFile = work.scanFile(files.id);
+  try {
+    const auto c = corrections.find(item.scan);
+    const ScanResult r = preprocessor.run(files, c == corrections.end() ? nullptr : &c->second);
+    writeScanResult(resultFile, r);
+    item.outcome = r.status == ScanStatus::Accepted ? PrepItem::Outcome::Accepted
+                                                    : PrepItem::Outcome::Rejected;
+    item.flags = r.flags;
+    std::stable_partition(item.flags.begin(), item.flags.end(),
+                          [](const QualityFlag& f) { return f.severe; });
+    item.registrationRms = r.registrationRms;
+    item.registrationResidual = r.registrationResidual;
+    item.maskRms = r.maskRms;
+    item.holesLeft = r.holesInHull - r.holesFilled;
+    item.contourFallback = r.contourFallback;
+    return item;
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const Error& e) {
+    item.error = e.what();
+  } catch (const std::exception& e) {
+    item.error = item.scan + ": internal error: " + e.what();
+  }
+  item.outcome = PrepItem::Outcome::Failed;
+  std::error_code ec;
+  std::filesystem::remove(resultFile, ec);  // no stale result of an earlier run
+  return item;
+}
+
 PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& work,
                                const Preprocessor& preprocessor, const Corrections& corrections,
                                unsigned threads, const Progress& progress) {
@@ -445,36 +517,11 @@ PrepSummary preprocessDatabase(const ScanListing& listing, const WorkFolder& wor
       [&](std::size_t k) {
         const ScanFiles& files = listing.scans[k];
         PrepItem& item = summary.items[k];
-        item.scan = files.id.stem();
         if (progress.cancelled()) return;  // keep what is done; the rest stays "not run"
-        const auto resultFile = work.scanFile(files.id);
         try {
-          const auto c = corrections.find(item.scan);
-          const ScanResult r =
-              preprocessor.run(files, c == corrections.end() ? nullptr : &c->second);
-          writeScanResult(resultFile, r);
-          item.outcome = r.status == ScanStatus::Accepted ? PrepItem::Outcome::Accepted
-                                                          : PrepItem::Outcome::Rejected;
-          item.flags = r.flags;
-          std::stable_partition(item.flags.begin(), item.flags.end(),
-                                [](const QualityFlag& f) { return f.severe; });
-          item.registrationRms = r.registrationRms;
-          item.registrationResidual = r.registrationResidual;
-          item.maskRms = r.maskRms;
-          item.holesLeft = r.holesInHull - r.holesFilled;
-          item.contourFallback = r.contourFallback;
+          item = preprocessScan(files, work, preprocessor, corrections);
         } catch (const Cancelled&) {
           return;
-        } catch (const Error& e) {
-          item.outcome = PrepItem::Outcome::Failed;
-          item.error = e.what();
-        } catch (const std::exception& e) {
-          item.outcome = PrepItem::Outcome::Failed;
-          item.error = item.scan + ": internal error: " + e.what();
-        }
-        if (item.outcome == PrepItem::Outcome::Failed) {
-          std::error_code ec;
-          std::filesystem::remove(resultFile, ec);  // no stale result of an earlier run
         }
         progress.report(static_cast<double>(++done) / static_cast<double>(n), item.scan);
       },

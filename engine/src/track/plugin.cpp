@@ -20,6 +20,7 @@
 
 #include "core/json_fields.h"
 #include "persona/core/files.h"
+#include "persona/core/module.h"
 #include "persona/core/paths.h"
 #include "persona/track/importers.h"
 
@@ -125,15 +126,7 @@ PluginManifest readPluginManifest(const std::filesystem::path& path) {
 std::vector<std::filesystem::path> pluginSearchPath(
     const std::vector<std::filesystem::path>& extra) {
   std::vector<std::filesystem::path> out = extra;
-  if (const char* env = std::getenv("PERSONA_PLUGIN_PATH")) {
-    std::string s = env;
-    std::size_t b = 0;
-    while (b <= s.size()) {
-      const std::size_t e = std::min(s.find(':', b), s.size());
-      if (e > b) out.emplace_back(s.substr(b, e - b));
-      b = e + 1;
-    }
-  }
+  for (auto& dir : detail::pathsFromEnvironment("PERSONA_PLUGIN_PATH")) out.push_back(dir);
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return out;
