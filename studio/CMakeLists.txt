@@ -43,6 +43,7 @@ add_library(persona_studio_lib STATIC
   src/progress_panel.h src/progress_panel.cpp
   src/workspace_dialog.h src/workspace_dialog.cpp
   src/help_dialog.h src/help_dialog.cpp
+  src/mode_tabs.h src/mode_tabs.cpp
   src/main_window.h src/main_window.cpp
   studio.qrc)
 target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

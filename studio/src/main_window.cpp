@@ -20,6 +20,7 @@
 #include "help_dialog.h"
 #include "history_panel.h"
 #include "log_panel.h"
+#include "mode_tabs.h"
 #include "persona/core/version.h"
 #include "photo_view.h"
 #include "progress_panel.h"
@@ -70,8 +71,10 @@ MainWindow::MainWindow(QWidget* parent)
   views->setStyleSheet(
       QStringLiteral("QSplitter::handle { background: #5a6070; margin: 0 2px; }"
                      "QSplitter::handle:hover { background: #2f6fc0; }"));
-  setCentralWidget(views);
-  dock(this, tr("Scans"), QStringLiteral("scansDock"), browser_, Qt::LeftDockWidgetArea);
+  modes_ = new ModeTabs(this);
+  setCentralWidget(modes_);
+  QDockWidget* scansDock =
+      dock(this, tr("Scans"), QStringLiteral("scansDock"), browser_, Qt::LeftDockWidgetArea);
   // The review panel scrolls when its dock is short (under the scan list on a 720-px screen)
   // rather than clipping its wrapped lines.
   auto* reviewScroll = new QScrollArea;
@@ -79,7 +82,9 @@ MainWindow::MainWindow(QWidget* parent)
   reviewScroll->setWidgetResizable(true);
   reviewScroll->setFrameShape(QFrame::NoFrame);
   reviewScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  dock(this, tr("Review"), QStringLiteral("reviewDock"), reviewScroll, Qt::RightDockWidgetArea);
+  QDockWidget* reviewDock =
+      dock(this, tr("Review"), QStringLiteral("reviewDock"), reviewScroll, Qt::RightDockWidgetArea);
+  modes_->addMode(views, tr("Review scans"), QStringLiteral("reviewMode"), {scansDock, reviewDock});
   // The workspace-wide history (undo is per scan), tabbed with the log.
   QDockWidget* historyDock = dock(this, tr("History"), QStringLiteral("historyDock"),
                                   history_ = new HistoryPanel(session_), Qt::BottomDockWidgetArea);
@@ -129,6 +134,7 @@ MainWindow::MainWindow(QWidget* parent)
   // Without a remembered layout, the default one is made for the size the window is shown at.
   layoutPending_ = !restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
   views->restoreState(settings.value(QStringLiteral("window/views")).toByteArray());
+  modes_->restoreMode();
 }
 
 void MainWindow::showEvent(QShowEvent* e) {

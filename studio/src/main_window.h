@@ -18,6 +18,7 @@ class UndoHistory;
 class ViewActions;
 class WorkspaceHistory;
 class HistoryPanel;
+class ModeTabs;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -33,6 +34,8 @@ class MainWindow : public QMainWindow {
   ReviewPanel* reviewPanel() const { return review_; }
   LogPanel* logPanel() const { return log_; }
   HistoryPanel* historyPanel() const { return history_; }
+  // The modes (tabs of the central area); a mode adds itself with ModeTabs::addMode().
+  ModeTabs* modes() const { return modes_; }
 
   bool openWorkspace(const QString& file);
   bool createWorkspace(const QString& file, const QString& database, const QString& workFolder);
@@ -64,6 +67,7 @@ class MainWindow : public QMainWindow {
   bool layoutPending_ = false;
   WorkspaceHistory* recent_ = nullptr;
   HistoryPanel* history_ = nullptr;
+  ModeTabs* modes_ = nullptr;
 };
 
 }  // namespace studio

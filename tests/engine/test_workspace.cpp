@@ -89,6 +89,35 @@ class TestWorkspace : public QObject {
     QCOMPARE(ws.checkIntegrity(), std::string("ok"));
   }
 
+  void migratesVersion1Workspaces() {
+    QTemporaryDir d;
+    const auto f = wsPath(d);
+    {
+      Workspace ws = Workspace::create(f, "ana");
+      ws.addSource(SourceKind::Database, "/data/bosphorus");
+      ws.decide("bs000_N_N_0", true);
+    }
+    // What a version-1 program wrote: the sources table without keyframes and videos.
+    sqlExec(f,
+            "DELETE FROM schema_version; INSERT INTO schema_version VALUES (1, 'x');"
+            "CREATE TABLE old(id INTEGER PRIMARY KEY, kind TEXT NOT NULL CHECK(kind IN "
+            "('database','work','model','track','persona')), path TEXT NOT NULL, added_at TEXT "
+            "NOT NULL, UNIQUE(kind, path)); INSERT INTO old SELECT * FROM sources;"
+            "DROP TABLE sources; ALTER TABLE old RENAME TO sources;");
+    {
+      Workspace ws = Workspace::open(f, "ben");
+      QCOMPARE(ws.database().string(), std::string("/data/bosphorus"));
+      ws.addSource(SourceKind::Keyframes, "/data/user.keyframes.json");
+      ws.addSource(SourceKind::Video, "/data/user.avi");
+      QCOMPARE(ws.review("bs000_N_N_0").accepted, std::optional<bool>(true));
+      QCOMPARE(ws.checkIntegrity(), std::string("ok"));
+    }
+    Workspace ws = Workspace::open(f, "ana");  // a second open does not migrate again
+    QCOMPARE(ws.sources().size(), std::size_t(3));
+    QCOMPARE(ws.sources(SourceKind::Keyframes).front().string(),
+             std::string("/data/user.keyframes.json"));
+  }
+
   void rejectsForeignAndNewerFiles() {
     QTemporaryDir d;
     const auto junk = wsPath(d, "junk.persona-ws");

@@ -43,6 +43,7 @@
 #include "history_panel.h"
 #include "log_panel.h"
 #include "main_window.h"
+#include "mode_tabs.h"
 #include "persona/mask/mask_topology.h"
 #include "persona/prep/work_folder.h"
 #include "persona/scan/bosphorus.h"
@@ -1127,6 +1128,46 @@ class TestStudio : public QObject {
       grabMainWindow(name);
       QCOMPARE(QImage(kScreenshots + "/" + name).size(), size * w_->devicePixelRatio());
     }
+  }
+
+  void modesSwapTheirDocks() {
+    // A second mode: switching to it hides the review docks and their View entries; coming
+    // back shows them as the user left them (the Review dock closed stays closed).
+    ModeTabs* modes = w_->modes();
+    auto* scans = w_->findChild<QDockWidget*>("scansDock");
+    auto* review = w_->findChild<QDockWidget*>("reviewDock");
+    auto* log = w_->findChild<QDockWidget*>("logDock");
+    QVERIFY(scans && review && log);
+    auto* page = new QLabel("other");
+    auto* otherDock = new QDockWidget("Other", w_.get());
+    otherDock->setObjectName("otherDock");
+    w_->addDockWidget(Qt::RightDockWidgetArea, otherDock);
+    modes->addMode(page, "Other", "otherMode", {otherDock});
+    QCOMPARE(modes->currentMode(), QString("reviewMode"));
+    QVERIFY(otherDock->isHidden());
+    QVERIFY(!otherDock->toggleViewAction()->isVisible());
+    review->hide();
+    auto* action = modes->findChild<QAction*>("otherModeAction");
+    QVERIFY(action);
+    QCOMPARE(action->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_2));
+    action->trigger();
+    QCOMPARE(modes->currentMode(), QString("otherMode"));
+    QVERIFY(scans->isHidden());
+    QVERIFY(!scans->toggleViewAction()->isVisible());
+    QVERIFY(otherDock->isVisible());
+    QVERIFY(log->toggleViewAction()->isVisible());  // in no mode: every mode's
+    QCOMPARE(QSettings().value("window/mode").toString(), QString("otherMode"));
+    QVERIFY(modes->showMode("reviewMode"));
+    QVERIFY(!modes->showMode("noSuchMode"));
+    QVERIFY(scans->isVisible());
+    QVERIFY(review->isHidden());
+    QVERIFY(otherDock->isHidden());
+    QCOMPARE(w_->findChild<QSplitter*>("viewSplitter")->parentWidget()->parentWidget(),
+             static_cast<QWidget*>(modes));
+    modes->removeTab(modes->indexOf(page));
+    delete page;
+    delete otherDock;
+    review->show();
   }
 
   void cleanupTestCase() { w_.reset(); }

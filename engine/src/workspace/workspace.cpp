@@ -24,6 +24,10 @@ std::string_view toString(SourceKind k) {
       return "track";
     case SourceKind::Persona:
       return "persona";
+    case SourceKind::Keyframes:
+      return "keyframes";
+    case SourceKind::Video:
+      return "video";
   }
   return "database";
 }
@@ -65,8 +69,9 @@ E parseEnum(const std::string& text, const E (&all)[N], const std::string& file,
     if (toString(e) == text) return e;
   throw FormatError("unknown value '" + text + "'", file, -1, field);
 }
-constexpr SourceKind kSourceKinds[] = {SourceKind::Database, SourceKind::WorkFolder,
-                                       SourceKind::Model, SourceKind::Track, SourceKind::Persona};
+constexpr SourceKind kSourceKinds[] = {
+    SourceKind::Database, SourceKind::WorkFolder, SourceKind::Model, SourceKind::Track,
+    SourceKind::Persona,  SourceKind::Keyframes,  SourceKind::Video};
 constexpr EditKind kEditKinds[] = {EditKind::Landmark, EditKind::Contour, EditKind::Decision,
                                    EditKind::Note, EditKind::Reset};
 constexpr EditState kEditStates[] = {EditState::Active, EditState::Undone, EditState::Discarded};
@@ -88,7 +93,8 @@ constexpr const char* kSchema = R"sql(
 CREATE TABLE schema_version(version INTEGER NOT NULL, created_at TEXT NOT NULL);
 CREATE TABLE sources(
   id INTEGER PRIMARY KEY,
-  kind TEXT NOT NULL CHECK(kind IN ('database','work','model','track','persona')),
+  kind TEXT NOT NULL CHECK(kind IN ('database','work','model','track','persona','keyframes',
+                                    'video')),
   path TEXT NOT NULL,
   added_at TEXT NOT NULL,
   UNIQUE(kind, path));
@@ -323,6 +329,32 @@ struct Workspace::Impl {
 };
 
 namespace {
+// Brings a workspace of an older schema to kSchemaVersion, in one transaction (a failure
+// leaves the file as it was). 1 → 2: sources may be keyframes and videos (the CHECK of
+// 'kind' is part of the table, so the table is rebuilt).
+void migrate(Workspace::Impl& impl, std::int64_t from) {
+  impl.transaction([&] {
+    if (from < 2) {
+      impl.exec(R"sql(
+ALTER TABLE sources RENAME TO sources_v1;
+CREATE TABLE sources(
+  id INTEGER PRIMARY KEY,
+  kind TEXT NOT NULL CHECK(kind IN ('database','work','model','track','persona','keyframes',
+                                    'video')),
+  path TEXT NOT NULL,
+  added_at TEXT NOT NULL,
+  UNIQUE(kind, path));
+INSERT INTO sources(id, kind, path, added_at) SELECT id, kind, path, added_at FROM sources_v1;
+DROP TABLE sources_v1;
+)sql");
+    }
+    Statement(impl.db, "INSERT INTO schema_version(version, created_at) VALUES (?, ?)", impl.file)
+        .bind(1, Workspace::kSchemaVersion)
+        .bind(2, nowUtc())
+        .run();
+  });
+}
+
 std::unique_ptr<Workspace::Impl> connect(const std::filesystem::path& file, std::string author,
                                          bool create) {
   auto impl = std::make_unique<Workspace::Impl>();
@@ -370,6 +402,7 @@ std::unique_ptr<Workspace::Impl> connect(const std::filesystem::path& file, std:
     if (!v.step() || v.isNull(0))
       throw FormatError("empty schema_version", impl->file, -1, "schema_version");
     const auto version = v.integer(0);
+    if (version < Workspace::kSchemaVersion) migrate(*impl, version);
     if (version > Workspace::kSchemaVersion)
       throw VersionError("workspace schema version " + std::to_string(version) +
                              " is newer than this program's (" +

@@ -27,7 +27,8 @@
 
 namespace persona {
 
-enum class SourceKind { Database, WorkFolder, Model, Track, Persona };
+// Keyframes: a `persona drive` output (it names the user's track); Video: a video to track.
+enum class SourceKind { Database, WorkFolder, Model, Track, Persona, Keyframes, Video };
 std::string_view toString(SourceKind k);
 
 struct WorkspaceSource {
@@ -75,7 +76,8 @@ struct ScanReview {
 
 class Workspace {
  public:
-  static constexpr int kSchemaVersion = 1;
+  // 2: sources of kind keyframes and video. Older workspaces are migrated on open.
+  static constexpr int kSchemaVersion = 2;
 
   // Creates a new workspace file (IoError if it exists or cannot be written).
   static Workspace create(const std::filesystem::path& file, std::string author);
