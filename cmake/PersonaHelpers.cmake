@@ -54,10 +54,13 @@ function(persona_add_test name)
   else()
     set(_platform offscreen)
   endif()
+  # The CTest TIMEOUT is the one limit: QtTest's own per-function limit (300 s by default,
+  # which a slow test function on a loaded machine passes) is set to the same.
+  math(EXPR _function_timeout_ms "${ARG_TIMEOUT} * 1000")
   # A QtTest QSKIP prints "SKIP   : ..." and still exits 0: report it as skipped, not passed.
   set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
     SKIP_REGULAR_EXPRESSION "SKIP   : "
-    ENVIRONMENT "QT_QPA_PLATFORM=${_platform};PERSONA_CLI=${PROJECT_BINARY_DIR}/bin/persona")
+    ENVIRONMENT "QT_QPA_PLATFORM=${_platform};PERSONA_CLI=${PROJECT_BINARY_DIR}/bin/persona;QTEST_FUNCTION_TIMEOUT=${_function_timeout_ms}")
 endfunction()
 
 # persona_embed_resources(<target> FILES f1 f2 ...)

@@ -156,8 +156,9 @@ class TestTrackCli : public QObject {
     p.start(persona::test::cliPath(), {"track", video, "--out", out, "--plugins", dir.path(),
                                        "--plugin", "stuck", "--timeout", "60"});
     QVERIFY(p.waitForStarted());
-    // Frames 0-2 take a fraction of a second; then the plugin hangs until we interrupt.
-    QTest::qWait(3000);
+    // Frames 0-2 take a fraction of a second (more on a loaded machine); then the plugin
+    // hangs until we interrupt.
+    QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(dir.path() + "/stuck/hanging"), 120000);
     p.terminate();  // SIGTERM: handled like Ctrl-C
     QVERIFY(p.waitForFinished(10000));
     QCOMPARE(p.exitCode(), 130);

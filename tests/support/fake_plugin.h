@@ -8,7 +8,8 @@
 
 namespace persona::test {
 
-// Writes <root>/<name>/plugin.json and fake.js. mode: "ok", "crash", "hang", "malformed",
+// Writes <root>/<name>/plugin.json and fake.js. mode: "ok", "crash", "hang" (it creates
+// <root>/<name>/hanging when it starts to hang, for tests to wait on), "malformed",
 // "wrong-count", "startup-crash"; failAt: the frame at which it misbehaves. Mode "no-face"
 // never detects a face (only its landmark operation answers). Mode
 // "two-faces" detects two faces with 4-d descriptors, listed in alternating order: a small
@@ -61,7 +62,7 @@ const send = (o) => process.stdout.write(JSON.stringify(o) + '\n');
 function misbehave(frame) {
   if (frame !== failAt) return false;
   if (mode === 'crash') { process.stderr.write('boom at frame ' + frame + '\n'); process.exit(7); }
-  if (mode === 'hang') { setInterval(() => {}, 1000); return true; }
+  if (mode === 'hang') { require('fs').writeFileSync(__dirname + '/hanging', ''); setInterval(() => {}, 1000); return true; }
   if (mode === 'malformed') { process.stdout.write('this is not json\n'); return true; }
   if (mode === 'wrong-count') { send({ frame, faces: [{ box: [0, 0, 10, 10], score: 1, points: [1, 2, 3] }] }); return true; }
   return false;
