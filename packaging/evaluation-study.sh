@@ -6,7 +6,12 @@
 # and evaluates; prints per pair the headline ratio and at the end its mean and spread.
 #
 #   bash packaging/evaluation-study.sh [--persona BIN] [--work DIR] [--seed S]
-#        [--subjects N] [--pairs "1 2 3 ..."] [--pool P]
+#        [--subjects N] [--pairs "1 2 3 ..."] [--pool P] [--tracker PLUGIN]
+#
+# --tracker PLUGIN puts a real tracker in the loop: each performance is rendered to a video
+# (synth-performance --video) and tracked by the plugin (persona track, default options); the
+# actor's Persona is built from, and the user drives it with, those tracks, while the truth
+# stays the generator's. Its results go to WORK/tracker-PLUGIN/ (the model is shared).
 #
 # Pair seed k draws two distinct subjects from N .. N+P-1 (default P = 100) with Python's
 # random.Random(k), so a pair is reproducible from its seed alone. Steps already done (the
@@ -20,6 +25,7 @@ seed=1
 subjects=16
 pairs="1 2 3 4 5 6 7 8 9 10"
 pool=100
+tracker=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --persona) persona="$2"; shift 2 ;;
@@ -28,7 +34,8 @@ while [[ $# -gt 0 ]]; do
     --subjects) subjects="$2"; shift 2 ;;
     --pairs) pairs="$2"; shift 2 ;;
     --pool) pool="$2"; shift 2 ;;
-    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
+    --tracker) tracker="$2"; shift 2 ;;
+    -h|--help) sed -n 2,19p "$0"; exit 0 ;;
     *) echo "evaluation-study.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -39,28 +46,43 @@ db="$work/db"; prep="$work/work"; model="$work/model.json"
 [[ -f "$prep/.done" ]] || { "$persona" prep --db "$db" --out "$prep" -j 2 --quiet && touch "$prep/.done"; }
 [[ -f "$model" ]] || "$persona" train --work "$prep" --out "$model" --quiet
 
-perform() {  # subject → track and truth of the default script
+perform() {  # subject → track and truth of the default script (and its video, tracked)
   local s="$1"
-  [[ -f "$work/perf/$s.truth.json" ]] && return 0
-  mkdir -p "$work/perf"
-  "$persona" synth-performance --subject "$s" --seed "$seed" --quiet \
-    --out-track "$work/perf/$s.track.json" --truth "$work/perf/$s.truth.json.tmp"
-  mv "$work/perf/$s.truth.json.tmp" "$work/perf/$s.truth.json"
+  if [[ ! -f "$work/perf/$s.truth.json" ]]; then
+    mkdir -p "$work/perf"
+    local video=()
+    [[ -n "$tracker" ]] && video=(--video "$work/perf/$s.avi")
+    "$persona" synth-performance --subject "$s" --seed "$seed" --quiet "${video[@]}" \
+      --out-track "$work/perf/$s.track.json" --truth "$work/perf/$s.truth.json.tmp"
+    mv "$work/perf/$s.truth.json.tmp" "$work/perf/$s.truth.json"
+  fi
+  if [[ -n "$tracker" && ! -f "$runs/perf/$s.track.json" ]]; then
+    if [[ ! -f "$work/perf/$s.avi" ]]; then  # performed earlier without a video
+      "$persona" synth-performance --subject "$s" --seed "$seed" --quiet --video "$work/perf/$s.avi"
+    fi
+    mkdir -p "$runs/perf"
+    "$persona" track "$work/perf/$s.avi" --plugin "$tracker" --quiet \
+      --out "$runs/perf/$s.track.json" >"$runs/perf/$s.track.log" 2>&1
+  fi
 }
 
-results="$work/results.tsv"
+# Where this run's tracks, Personas and pairs go: the work folder, or its tracker-PLUGIN/.
+runs="$work"
+[[ -n "$tracker" ]] && runs="$work/tracker-$tracker"
+mkdir -p "$runs"
+results="$runs/results.tsv"
 printf 'pair_seed\tactor\tuser\tmean_ratio\tratio_of_means\taccuracy\tkeyframe_coverage\tgoal_met\n' >"$results"
 for k in $pairs; do
   read -r actor user < <(python3 -c "import random; r = random.Random($k); print(*r.sample(range($subjects, $subjects + $pool), 2))")
   perform "$actor"
   perform "$user"
-  p="$work/personas/$actor.persona.json"
-  mkdir -p "$work/personas"
-  [[ -f "$p" ]] || "$persona" build --model "$model" --track "$work/perf/$actor.track.json" \
+  p="$runs/personas/$actor.persona.json"
+  mkdir -p "$runs/personas"
+  [[ -f "$p" ]] || "$persona" build --model "$model" --track "$runs/perf/$actor.track.json" \
     --out "$p" --quiet >"$p.log" 2>&1
-  mkdir -p "$work/pairs"
-  out="$work/pairs/$k-a$actor-u$user"
-  "$persona" evaluate --model "$model" --persona "$p" --user-track "$work/perf/$user.track.json" \
+  mkdir -p "$runs/pairs"
+  out="$runs/pairs/$k-a$actor-u$user"
+  "$persona" evaluate --model "$model" --persona "$p" --user-track "$runs/perf/$user.track.json" \
     --user-truth "$work/perf/$user.truth.json" --actor-truth "$work/perf/$actor.truth.json" \
     --out "$out" --json --quiet >"$out.summary.json"
   python3 - "$out.summary.json" "$k" "$actor" "$user" >>"$results" <<'EOF'
@@ -73,7 +95,7 @@ EOF
   tail -n 1 "$results"
 done
 
-python3 - "$results" "$work" <<'EOF'
+python3 - "$results" "$runs" <<'EOF'
 import csv, json, glob, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1]), delimiter="\t"))
 r = [float(x["mean_ratio"]) for x in rows]

@@ -141,6 +141,15 @@ class TestPersonaEvaluate : public QObject {
     QCOMPARE(e.classes[1].stats.correct, 0);
     QCOMPARE(e.classes[1].stats.paired, 0);
 
+    // The example of a class is its paired frame of median ratio: ratios 0 (frame 0), 1 (1),
+    // 0 (2) sort to frames 0, 2, 1, so frame 2, with the three masks' mouth vertices.
+    QCOMPARE(smile.example.frame, 2);
+    QCOMPARE(smile.example.ratio, 0.0);
+    QVERIFY(smile.example.actor == select(ka[2], vs));
+    QVERIFY(smile.example.persona == select(ka[2], vs));  // the moved brow vertex is not one
+    QVERIFY(smile.example.user == select(dr.frames[2].components[0].userMask, vs));
+    QCOMPARE(e.classes[1].example.frame, -1);  // N: no paired frame
+
     QCOMPARE(e.overall.frames, 4);
     QCOMPARE(e.overall.correct, 2);
     QCOMPARE(e.overall.paired, 3);
@@ -177,13 +186,21 @@ class TestPersonaEvaluate : public QObject {
     QCOMPARE(j["overall"]["mean_ratio"].get<double>(), 0.3333);
     QCOMPARE(j["class_switches"].get<int>(), 2);
     QCOMPARE(j["rows"].size(), std::size_t{4});
+    QCOMPARE(j["classes"][0]["example_frame"].get<int>(), 2);
+    QVERIFY(!j["classes"][1].contains("example_frame"));
     QVERIFY(j["goal"]["met"].get<bool>());
     const QString html = QString::fromStdString(evaluationHtml(e));
     QVERIFY(html.contains("<svg"));
     QCOMPARE(html.count("<polyline"), 2);
     QVERIFY(html.contains("LFAU_12"));
     QVERIFY(!html.contains("<script"));
-    QVERIFY(!html.contains("http://") || html.count("http://") == 1);  // only the SVG namespace
+    // Only the SVG namespace: the time plot and one example per class with a paired frame.
+    QCOMPARE(html.count("http://"), 2);
+    QCOMPARE(html.count("xmlns=\"http://www.w3.org/2000/svg\""), 2);
+    QVERIFY(html.contains("frame 2, ratio 0.000"));
+    QVERIFY(html.contains("no paired frame"));  // N
+    const int mouthVertices = static_cast<int>(componentVertices(*findComponent("mouth")).size());
+    QCOMPARE(html.count("<circle"), 2 * 3 * mouthVertices);  // two views of three masks
 
     const QTemporaryDir dir;
     writeEvaluation(dir.path().toStdString() + "/out", e);

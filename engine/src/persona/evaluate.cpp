@@ -1,5 +1,6 @@
 #include "persona/persona/evaluate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -97,6 +98,46 @@ std::string statsCells(const EvaluationStats& s) {
          fmt(s.ratioOfMeans) + "</td>";
 }
 
+// The example's three masks over each other: front (x right, y up) and side (z towards the
+// viewer to the right, y up) views on one scale, K_A green, K_U red, K_P blue, each K_P vertex
+// joined to its K_A vertex.
+std::string exampleSvg(const EvaluationExample& ex) {
+  const double size = 120, gap = 16, pad = 8;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (const Points3* m : {&ex.actor, &ex.user, &ex.persona})
+    for (const auto& p : *m)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], p[a]);
+        hi[a] = std::max(hi[a], p[a]);
+      }
+  const double span = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1.0});
+  const double scale = (size - 2 * pad) / span;
+  // View 0: x → right; view 1: z → right. y up in both, centred in its square.
+  auto x = [&](const Point3& p, int view) {
+    const int a = view ? 2 : 0;
+    return view * (size + gap) + size / 2 + (p[a] - (lo[a] + hi[a]) / 2) * scale;
+  };
+  auto y = [&](const Point3& p) { return size / 2 - (p[1] - (lo[1] + hi[1]) / 2) * scale; };
+  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
+                  fmt(2 * size + gap, "%.0f") + "\" height=\"" + fmt(size, "%.0f") + "\">";
+  for (int view = 0; view < 2; ++view) {
+    s += "<rect x=\"" + fmt(view * (size + gap), "%.0f") + "\" y=\"0\" width=\"" +
+         fmt(size, "%.0f") + "\" height=\"" + fmt(size, "%.0f") +
+         "\" fill=\"none\" stroke=\"#ddd\"/>";
+    for (std::size_t i = 0; i < ex.persona.size() && i < ex.actor.size(); ++i)
+      s += "<line x1=\"" + fmt(x(ex.persona[i], view), "%.1f") + "\" y1=\"" +
+           fmt(y(ex.persona[i]), "%.1f") + "\" x2=\"" + fmt(x(ex.actor[i], view), "%.1f") +
+           "\" y2=\"" + fmt(y(ex.actor[i]), "%.1f") + "\" stroke=\"#9ab\" stroke-width=\"0.7\"/>";
+    const std::pair<const Points3*, const char*> masks[] = {
+        {&ex.user, "#c33"}, {&ex.actor, "#2a2"}, {&ex.persona, "#36c"}};
+    for (const auto& [m, colour] : masks)
+      for (const auto& p : *m)
+        s += "<circle cx=\"" + fmt(x(p, view), "%.1f") + "\" cy=\"" + fmt(y(p), "%.1f") +
+             "\" r=\"1.8\" fill=\"" + colour + "\"/>";
+  }
+  return s + "</svg>";
+}
+
 }  // namespace
 
 bool EvaluationResult::goalMet() const {
@@ -144,6 +185,7 @@ EvaluationResult evaluate(const DriveResult& drive, const PerformanceTruth& user
     vertices.push_back(componentVertices(*c));
   }
   std::map<std::pair<std::size_t, std::string>, Accumulator> perClass;
+  std::map<std::pair<std::size_t, std::string>, std::vector<EvaluationExample>> examples;
   std::vector<Accumulator> perComponent(table.size());
   std::vector<int> trackedPerComponent(table.size(), 0);
   Accumulator all;
@@ -174,11 +216,16 @@ EvaluationResult evaluate(const DriveResult& drive, const PerformanceTruth& user
       e.lenient = !c1.empty() && acceptedConfusion(e.truthClass, c1);
       e.matched = dc.matched() && !dc.userMask.empty();
       if (e.matched) {
-        const Points3 ka = select(at.mask, vertices[k]);
-        e.mhdUser = modifiedHausdorff(select(dc.userMask, vertices[k]), ka);
-        e.mhdPersona = modifiedHausdorff(select(dc.mask, vertices[k]), ka);
+        EvaluationExample ex{f.index, 0.0, select(at.mask, vertices[k]),
+                             select(dc.userMask, vertices[k]), select(dc.mask, vertices[k])};
+        e.mhdUser = modifiedHausdorff(ex.user, ex.actor);
+        e.mhdPersona = modifiedHausdorff(ex.persona, ex.actor);
         e.hasRatio = e.mhdUser > 0.0;
-        if (e.hasRatio) e.ratio = e.mhdPersona / e.mhdUser;
+        if (e.hasRatio) {
+          e.ratio = e.mhdPersona / e.mhdUser;
+          ex.ratio = e.ratio;
+          examples[{k, e.truthClass}].push_back(std::move(ex));
+        }
       }
       perClass[{k, e.truthClass}].add(e);
       perComponent[k].add(e);
@@ -186,8 +233,17 @@ EvaluationResult evaluate(const DriveResult& drive, const PerformanceTruth& user
       r.rows.push_back(std::move(e));
     }
   }
-  for (const auto& [key, acc] : perClass)
-    r.classes.push_back({table[key.first]->name, key.second, acc.finish()});
+  for (const auto& [key, acc] : perClass) {
+    EvaluationExample example;
+    if (auto it = examples.find(key); it != examples.end()) {
+      auto& v = it->second;  // in frame order
+      std::stable_sort(
+          v.begin(), v.end(),
+          [](const EvaluationExample& a, const EvaluationExample& b) { return a.ratio < b.ratio; });
+      example = std::move(v[(v.size() - 1) / 2]);
+    }
+    r.classes.push_back({table[key.first]->name, key.second, acc.finish(), std::move(example)});
+  }
   for (std::size_t k = 0; k < table.size(); ++k) {
     EvaluationComponent c;
     c.component = table[k]->name;
@@ -207,6 +263,7 @@ std::string evaluationJson(const EvaluationResult& r) {
     json j = statsJson(c.stats);
     j["component"] = c.component;
     j["class"] = c.label;
+    if (c.example.frame >= 0) j["example_frame"] = c.example.frame;
     classes.push_back(j);
   }
   json comps = json::array();
@@ -287,9 +344,15 @@ std::string evaluationHtml(const EvaluationResult& r) {
       if (!current.empty()) h += "</table>\n";
       current = c.component;
       h += "<h2>" + escape(current) + ": per truth class</h2>\n<table><tr><th>class</th>" +
-           head.substr(4) + "\n";
+           head.substr(4, head.size() - 9) +
+           "<th>the frame of median ratio: front and side views of K_A (green), K_U (red), "
+           "K_P (blue)</th></tr>\n";
     }
-    h += "<tr><td>" + escape(c.label) + "</td>" + statsCells(c.stats) + "</tr>\n";
+    h += "<tr><td>" + escape(c.label) + "</td>" + statsCells(c.stats) + "<td>" +
+         (c.example.frame >= 0 ? "frame " + std::to_string(c.example.frame) + ", ratio " +
+                                     fmt(c.example.ratio) + "<br>" + exampleSvg(c.example)
+                               : std::string("no paired frame")) +
+         "</td></tr>\n";
   }
   if (!current.empty()) h += "</table>\n";
 

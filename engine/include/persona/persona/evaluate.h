@@ -45,9 +45,20 @@ struct EvaluationStats {
   double lenientAccuracy() const { return frames ? static_cast<double>(lenient) / frames : 0.0; }
 };
 
+// One paired frame of a class, to look at: the component's vertices (componentVertices, K0
+// frame, mm) of the actor's truth K_A, the user's own mask K_U and the Persona's choice K_P.
+struct EvaluationExample {
+  int frame = -1;  // -1: the class has no paired frame
+  double ratio = 0.0;
+  Points3 actor, user, persona;
+};
+
 struct EvaluationClass {
   std::string component, label;
   EvaluationStats stats;
+  // The paired frame of median ratio (the lower one of the two middle ones for an even count;
+  // the earlier frame among equal ratios).
+  EvaluationExample example;
 };
 
 struct EvaluationComponent {
@@ -87,7 +98,8 @@ EvaluationResult evaluate(const DriveResult& drive, const PerformanceTruth& user
 
 // "persona-evaluation" version 1 (README.md): summary, per class and component, per frame.
 std::string evaluationJson(const EvaluationResult& r);
-// One self-contained page: the tables and an inline SVG plot of both MHDs over time.
+// One self-contained page: the tables, an inline SVG plot of both MHDs over time, and per class
+// its example frame's three masks drawn over each other (front and side views).
 std::string evaluationHtml(const EvaluationResult& r);
 // DIR/evaluation.json and DIR/evaluation.html, each atomic.
 void writeEvaluation(const std::filesystem::path& dir, const EvaluationResult& r);
