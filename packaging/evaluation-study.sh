@@ -6,7 +6,10 @@
 # and evaluates; prints per pair the headline ratio and at the end its mean and spread.
 #
 #   bash packaging/evaluation-study.sh [--persona BIN] [--work DIR] [--seed S]
-#        [--subjects N] [--pairs "1 2 3 ..."] [--pool P] [--tracker PLUGIN]
+#        [--subjects N] [--pairs "1 2 3 ..."] [--pool P] [--tracker PLUGIN] [--drive-smooth N]
+#
+# --drive-smooth N: evaluate (drive) smooths the user's points over N frames instead of the
+# tool's default (5); results then go to WORK[/tracker-PLUGIN]/drive-smooth-N/.
 #
 # --tracker PLUGIN puts a real tracker in the loop: each performance is rendered to a video
 # (synth-performance --video) and tracked by the plugin (persona track, default options); the
@@ -26,6 +29,7 @@ subjects=16
 pairs="1 2 3 4 5 6 7 8 9 10"
 pool=100
 tracker=""
+drive_smooth=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --persona) persona="$2"; shift 2 ;;
@@ -35,7 +39,8 @@ while [[ $# -gt 0 ]]; do
     --pairs) pairs="$2"; shift 2 ;;
     --pool) pool="$2"; shift 2 ;;
     --tracker) tracker="$2"; shift 2 ;;
-    -h|--help) sed -n 2,19p "$0"; exit 0 ;;
+    --drive-smooth) drive_smooth="$2"; shift 2 ;;
+    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
     *) echo "evaluation-study.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -70,8 +75,15 @@ perform() {  # subject → track and truth of the default script (and its video,
 runs="$work"
 [[ -n "$tracker" ]] && runs="$work/tracker-$tracker"
 mkdir -p "$runs"
-results="$runs/results.tsv"
-printf 'pair_seed\tactor\tuser\tmean_ratio\tratio_of_means\taccuracy\tkeyframe_coverage\tgoal_met\n' >"$results"
+pairs_dir="$runs"
+smooth_arg=()
+if [[ -n "$drive_smooth" ]]; then
+  pairs_dir="$runs/drive-smooth-$drive_smooth"
+  smooth_arg=(--smooth "$drive_smooth")
+fi
+mkdir -p "$pairs_dir"
+results="$pairs_dir/results.tsv"
+printf 'pair_seed\tactor\tuser\tmean_ratio\tratio_of_means\taccuracy\tkeyframe_coverage\tgoal_met\tactor_own_mhd\tuser_mhd\tfloor\n' >"$results"
 for k in $pairs; do
   read -r actor user < <(python3 -c "import random; r = random.Random($k); print(*r.sample(range($subjects, $subjects + $pool), 2))")
   perform "$actor"
@@ -80,36 +92,48 @@ for k in $pairs; do
   mkdir -p "$runs/personas"
   [[ -f "$p" ]] || "$persona" build --model "$model" --track "$runs/perf/$actor.track.json" \
     --out "$p" --quiet >"$p.log" 2>&1
-  mkdir -p "$runs/pairs"
-  out="$runs/pairs/$k-a$actor-u$user"
+  mkdir -p "$pairs_dir/pairs"
+  out="$pairs_dir/pairs/$k-a$actor-u$user"
   "$persona" evaluate --model "$model" --persona "$p" --user-track "$runs/perf/$user.track.json" \
     --user-truth "$work/perf/$user.truth.json" --actor-truth "$work/perf/$actor.truth.json" \
-    --out "$out" --json --quiet >"$out.summary.json"
-  python3 - "$out.summary.json" "$k" "$actor" "$user" >>"$results" <<'EOF'
+    "${smooth_arg[@]}" --out "$out" --json --quiet >"$out.summary.json"
+  # The floor the track sets: the actor's own masks from its track (the actor driving its
+  # own Persona) against its truth. A Persona mask is one of those, so MHD(K_P, K_A) cannot
+  # fall much below this; divided by the pair's MHD(K_U, K_A) it bounds the ratio.
+  "$persona" evaluate --model "$model" --persona "$p" --user-track "$runs/perf/$actor.track.json" \
+    --user-truth "$work/perf/$actor.truth.json" --actor-truth "$work/perf/$actor.truth.json" \
+    "${smooth_arg[@]}" --out "$out.own" --json --quiet >"$out.own.summary.json"
+  python3 - "$out.summary.json" "$k" "$actor" "$user" "$out.own.summary.json" >>"$results" <<'EOF'
 import json, sys
 j = json.load(open(sys.argv[1]))
 o = j["overall"]
+own = json.load(open(sys.argv[5]))["overall"]["mhd_user"]
 print("\t".join([sys.argv[2], sys.argv[3], sys.argv[4], str(o["mean_ratio"]), str(o["ratio_of_means"]),
-                 str(o["accuracy"]), str(j["keyframe_coverage"]), str(j["goal"]["met"]).lower()]))
+                 str(o["accuracy"]), str(j["keyframe_coverage"]), str(j["goal"]["met"]).lower(),
+                 str(own), str(o["mhd_user"]), str(round(own / o["mhd_user"], 4))]))
 EOF
   tail -n 1 "$results"
 done
 
-python3 - "$results" "$runs" <<'EOF'
+python3 - "$results" "$pairs_dir" <<'EOF'
 import csv, json, glob, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1]), delimiter="\t"))
 r = [float(x["mean_ratio"]) for x in rows]
 print(f"pairs {len(r)}: mean ratio {statistics.mean(r):.3f}, sd {statistics.stdev(r) if len(r) > 1 else 0:.3f}, "
       f"min {min(r):.3f}, max {max(r):.3f}; goal met in {sum(x['goal_met'] == 'true' for x in rows)} of {len(r)}")
+own = [float(x["actor_own_mhd"]) for x in rows]
+floor = [float(x["floor"]) for x in rows]
+print(f"  the track's floor: the actor's own masks {statistics.mean(own):.3f} mm from its truth; "
+      f"MHD(own, K_A) / MHD(K_U, K_A) {statistics.mean(floor):.3f}")
 comp = {}
-for f in sorted(glob.glob(sys.argv[2] + "/pairs/*.summary.json")):
+for f in sorted(glob.glob(sys.argv[2] + "/pairs/*[0-9].summary.json")):
     for c in json.load(open(f))["components"]:
         comp.setdefault(c["component"], []).append(c["mean_ratio"])
 for name, v in comp.items():
     print(f"  {name}: mean ratio {statistics.mean(v):.3f}, sd {statistics.stdev(v) if len(v) > 1 else 0:.3f}")
 # Per class over the pairs (classes with >= 10 paired frames in a pair).
 per = {}
-for f in glob.glob(sys.argv[2] + "/pairs/*.summary.json"):
+for f in glob.glob(sys.argv[2] + "/pairs/*[0-9].summary.json"):
     for c in json.load(open(f))["classes"]:
         if c["paired"] >= 10:
             per.setdefault((c["component"], c["class"]), []).append(c["mean_ratio"])

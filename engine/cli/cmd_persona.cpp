@@ -187,15 +187,16 @@ int runInfo(Command& c, const std::string& file) {
 // ------------------------------------------------------------------ drive
 struct DriveCli {
   std::string model, persona, track, out, csv, neutral = "first-second", match = "retargeted";
-  int face = -1, blend = 0;
+  int face = -1, blend = 0, smooth = 5;
   double spread = 5.0;
 };
 
 // The drive options of drive and evaluate, checked.
 DriveOptions driveOptions(int face, const std::string& neutral, double spread,
-                          const std::string& match, const std::string& persona,
+                          const std::string& match, int smooth, const std::string& persona,
                           const std::string& track) {
   DriveOptions d;
+  d.smoothWindow = smooth;
   d.face = face;
   d.neutral = NeutralChoice::parse(neutral);
   d.neutralMaxSpread = spread;
@@ -229,7 +230,8 @@ Driven driveFiles(Session& session, const std::string& modelPath, const std::str
 
 int runDrive(Command& c, const DriveCli& o) {
   Session session(c.common);
-  const DriveOptions d = driveOptions(o.face, o.neutral, o.spread, o.match, o.persona, o.track);
+  const DriveOptions d =
+      driveOptions(o.face, o.neutral, o.spread, o.match, o.smooth, o.persona, o.track);
   if (o.blend < 0) throw InvalidArgument("--blend must be 0 (off) or a number of frames");
   const Driven dr = driveFiles(session, o.model, o.persona, o.track, d);
   const Persona& persona = dr.persona;
@@ -287,13 +289,14 @@ int runDrive(Command& c, const DriveCli& o) {
 struct EvaluateCli {
   std::string model, persona, track, userTruth, actorTruth, out, neutral = "first-second",
                                                                  match = "retargeted";
-  int face = -1;
+  int face = -1, smooth = 5;
   double spread = 5.0;
 };
 
 int runEvaluate(Command& c, const EvaluateCli& o) {
   Session session(c.common);
-  const DriveOptions d = driveOptions(o.face, o.neutral, o.spread, o.match, o.persona, o.track);
+  const DriveOptions d =
+      driveOptions(o.face, o.neutral, o.spread, o.match, o.smooth, o.persona, o.track);
   // The truth files first: a wrong pair is found before any work.
   const PerformanceTruth userTruth = readPerformanceTruth(o.userTruth);
   const PerformanceTruth actorTruth = readPerformanceTruth(o.actorTruth);
@@ -346,7 +349,7 @@ void addFaceOptions(CLI::App* a, int& face, std::string& neutral, double& spread
   a->add_option("--neutral", neutral,
                 "'first-second' (per-point median of the first second), 'auto' (the calmest "
                 "window nearest the face's median shape: persona neutral) or a frame index");
-  a->add_option("--neutral-spread", spread,
+  a->add_option("--neutral-spread,--neutral-max-spread", spread,
                 "Warn when a point of a first-second frame is farther than this from its median "
                 "(% of the eye-corner distance, default 5)");
 }
@@ -375,7 +378,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
     c->app->add_flag("--no-merge", o->noMerge,
                      "Drop pruned masks (the thesis) instead of averaging each into the mask kept "
                      "against it");
-    c->app->add_option("--smooth", o->smooth,
+    c->app->add_option("--smooth,--smooth-window", o->smooth,
                        "Average the actor's points over a centred window of this many frames "
                        "(odd, default 5; 1: no smoothing)");
     addCommonOptions(c->app, c->common);
@@ -387,7 +390,8 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
     auto o = std::make_shared<PruneCli>();
     c->app = app.add_subcommand("prune", "Remove near-duplicate masks of a Persona (MHD below l3)");
     c->app->add_option("persona", o->persona, "Persona file")->required()->check(CLI::ExistingFile);
-    c->app->add_option("--l3", o->l3, "Fraction of the mouth-/eye-corner distance (default 0.05)");
+    c->app->add_option("--l3", o->l3,
+                       "Fraction of the mouth-/eye-corner distance (default 0.05)");
     c->app->add_option("--out", o->out, "Write here instead of over the Persona file");
     c->app->add_flag("--dry-run", o->dryRun, "Print what would be removed, write nothing");
     addCommonOptions(c->app, c->common);
@@ -420,6 +424,9 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
     c->app->add_option("--match", o->match,
                        "retargeted (the user's displacement on the actor's neutral) or direct (the "
                        "user's points, the thesis)");
+    c->app->add_option("--smooth,--smooth-window", o->smooth,
+                       "Average the user's points over a centred window of this many frames "
+                       "before classifying and matching (odd, default 5; 1: no smoothing)");
     addCommonOptions(c->app, c->common);
     c->run = [o](Command& self) { return runDrive(self, *o); };
     commands.push_back(std::move(c));
@@ -447,6 +454,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
         ->required();
     addFaceOptions(c->app, o->face, o->neutral, o->spread);
     c->app->add_option("--match", o->match, "retargeted or direct (as drive)");
+    c->app->add_option("--smooth,--smooth-window", o->smooth, "User smoothing window (as drive)");
     addCommonOptions(c->app, c->common);
     c->run = [o](Command& self) { return runEvaluate(self, *o); };
     commands.push_back(std::move(c));

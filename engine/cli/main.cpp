@@ -11,7 +11,9 @@
 namespace {
 // An engine InvalidArgument names the options member ("restarts", "thresholds.l1"); on the
 // command line the user knows it as a flag. camelCase → --kebab-case when the subcommand
-// has such a flag ("handNoise2D" → --hand-noise-2d), else the member name as it is.
+// has such a flag ("handNoise2D" → --hand-noise-2d; an option whose flag is shorter than its
+// member takes the member's spelling as a second name, "--smooth,--smooth-window", and is
+// printed by its first), else the member name as it is.
 std::string usageMessage(CLI::App& app, const persona::InvalidArgument& e) {
   std::string member = e.field();
   if (const auto dot = member.rfind('.'); dot != std::string::npos) member = member.substr(dot + 1);
@@ -25,8 +27,9 @@ std::string usageMessage(CLI::App& app, const persona::InvalidArgument& e) {
       flag += '-';
     flag += static_cast<char>(std::tolower(ch));
   }
-  if (member.empty() || !app.get_option_no_throw(flag)) return e.what();
-  return persona::formatError(e.message(), e.file(), e.line(), flag);
+  const CLI::Option* option = member.empty() ? nullptr : app.get_option_no_throw(flag);
+  if (!option) return e.what();
+  return persona::formatError(e.message(), e.file(), e.line(), "--" + option->get_lnames().front());
 }
 }  // namespace
 

@@ -244,7 +244,7 @@ class TestPersona : public QObject {
         }
     QVERIFY(checked > 20);
     o.smoothWindow = 4;
-    expectError([&] { buildPersona(*fc_, t, o); }, "--smooth");
+    expectError([&] { buildPersona(*fc_, t, o); }, "smoothWindow", "odd");
   }
 
   void pruningBoundary() {
@@ -278,7 +278,7 @@ class TestPersona : public QObject {
     QCOMPARE(prunePersona(p, 0.06).size(), std::size_t(1));
     QVERIFY(p.prune.applied);
     QCOMPARE(p.prune.l3Fraction, 0.06);
-    expectError([&] { prunePersona(p, 0.0); }, "--l3");
+    expectError([&] { prunePersona(p, 0.0); }, "l3: must be a positive fraction");
   }
 
   void personaFileRoundTripAndDeterminism() {
@@ -338,7 +338,7 @@ class TestPersona : public QObject {
     expectError(
         [&] { estimateNeutral(still.faces[0], model_.reference, NeutralChoice::parse("9999")); },
         "9999");
-    expectError([&] { NeutralChoice::parse("sometimes"); }, "--neutral");
+    expectError([&] { NeutralChoice::parse("sometimes"); }, "neutral: must be");
     QVERIFY(NeutralChoice::parse("auto").kind == NeutralChoice::Kind::Auto);  // a rule now
   }
 
@@ -394,6 +394,7 @@ class TestPersona : public QObject {
     const Persona p = buildPersona(*fc_, t, bo).persona;
     DriveOptions o;
     o.neutral = NeutralChoice::parse("0");
+    o.smoothWindow = 1;  // as the Persona was built
     const DriveResult r = drive(*fc_, p, t, o);
     int checked = 0;
     for (const auto& f : r.frames)
@@ -404,6 +405,37 @@ class TestPersona : public QObject {
           ++checked;
         }
     QVERIFY(checked > 50);
+  }
+
+  void driveSmoothsLikeBuild() {
+    // The actor driving its own Persona built with 3-frame smoothing: with the same smoothing
+    // every keyframe finds the mask of its own frame (MHD 0); without it, the unsmoothed
+    // points of a track that jumps to another scan every frame do not.
+    BuildOptions bo = buildOptions();
+    bo.prune = false;
+    bo.smoothWindow = 3;
+    const Track t = subjectTrack(scans_, actor_);
+    const Persona p = buildPersona(*fc_, t, bo).persona;
+    DriveOptions o;
+    o.neutral = NeutralChoice::parse("0");
+    o.smoothWindow = 3;
+    int checked = 0;
+    for (const auto& f : drive(*fc_, p, t, o).frames)
+      for (const auto& c : f.components)
+        if (c.matched() && !c.fallback) {
+          QVERIFY(c.distance < 1e-9);
+          QCOMPARE(c.source.frame, f.index);
+          ++checked;
+        }
+    QVERIFY(checked > 50);
+    o.smoothWindow = 1;
+    double farthest = 0.0;
+    for (const auto& f : drive(*fc_, p, t, o).frames)
+      for (const auto& c : f.components)
+        if (c.matched()) farthest = std::max(farthest, c.distance);
+    QVERIFY(farthest > 0.1);
+    o.smoothWindow = 2;
+    expectError([&] { drive(*fc_, p, t, o); }, "smoothWindow", "odd");
   }
 
   void denseInterpolatesAndBlends() {

@@ -25,8 +25,8 @@ NeutralChoice NeutralChoice::parse(const std::string& text) {
   char* end = nullptr;
   const long v = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || v < 0 || v > std::numeric_limits<int>::max())
-    throw InvalidArgument("--neutral must be 'auto', 'first-second' or a frame index, not '" +
-                          text + "'");
+    throw InvalidArgument("must be 'auto', 'first-second' or a frame index, not '" + text + "'", {},
+                          -1, "neutral");
   c.kind = Kind::Frame;
   c.frame = static_cast<int>(v);
   return c;
@@ -39,8 +39,9 @@ std::string_view toString(DepthPolicy p) {
 DepthPolicy depthPolicyFromString(std::string_view s) {
   if (s == "per-class-subject") return DepthPolicy::PerClassSubject;
   if (s == "nearest-scan") return DepthPolicy::NearestScan;
-  throw InvalidArgument("--depth must be 'per-class-subject' or 'nearest-scan', not '" +
-                        std::string(s) + "'");
+  throw InvalidArgument(
+      "must be 'per-class-subject' or 'nearest-scan', not '" + std::string(s) + "'", {}, -1,
+      "depth");
 }
 
 // ------------------------------------------------------------------------ masks
@@ -216,7 +217,8 @@ std::vector<PruneRemoval> pruneComponent(PersonaComponent& c, double l3, bool dr
 
 std::vector<PruneRemoval> prunePersona(Persona& p, double fraction, bool dryRun, bool merge) {
   if (!(fraction > 0.0) || !std::isfinite(fraction))
-    throw InvalidArgument("--l3 must be a positive fraction of the reference distance, e.g. 0.05");
+    throw InvalidArgument("must be a positive fraction of the reference distance, e.g. 0.05", {},
+                          -1, "l3");
   std::vector<PruneRemoval> out;
   for (PersonaComponent& c : p.components) {
     auto r = pruneComponent(c, fraction * c.referenceDistance, dryRun, merge);
@@ -233,10 +235,11 @@ std::vector<PruneRemoval> prunePersona(Persona& p, double fraction, bool dryRun,
 
 // ------------------------------------------------------------------------ build
 void BuildOptions::check() const {
-  if (prune && !(l3Fraction > 0.0)) throw InvalidArgument("--l3 must be positive");
-  if (!(neutralMaxSpread > 0.0)) throw InvalidArgument("--neutral-spread must be positive");
-  if (smoothWindow < 1 || smoothWindow % 2 == 0)
-    throw InvalidArgument("--smooth must be an odd number of frames (1: no smoothing)");
+  // Named "l3", the method's name (and the flag's) for the fraction.
+  if (prune && !(l3Fraction > 0.0)) throw InvalidArgument("must be positive", {}, -1, "l3");
+  PERSONA_CHECK_OPTION(neutralMaxSpread, neutralMaxSpread > 0.0, "must be positive");
+  PERSONA_CHECK_OPTION(smoothWindow, smoothWindow >= 1 && smoothWindow % 2 == 1,
+                       "must be an odd number of frames (1: no smoothing)");
 }
 
 BuildResult buildPersona(const FrameClassifier& classifier, const Track& track,

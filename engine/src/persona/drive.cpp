@@ -17,7 +17,9 @@ namespace persona {
 using nlohmann::json;
 
 void DriveOptions::check() const {
-  if (!(neutralMaxSpread > 0.0)) throw InvalidArgument("--neutral-spread must be positive");
+  PERSONA_CHECK_OPTION(neutralMaxSpread, neutralMaxSpread > 0.0, "must be positive");
+  PERSONA_CHECK_OPTION(smoothWindow, smoothWindow >= 1 && smoothWindow % 2 == 1,
+                       "must be an odd number of frames (1: no smoothing)");
 }
 
 std::string_view toString(DriveOptions::Match m) {
@@ -27,7 +29,8 @@ std::string_view toString(DriveOptions::Match m) {
 DriveOptions::Match matchFromString(std::string_view s) {
   if (s == "retargeted") return DriveOptions::Match::Retargeted;
   if (s == "direct") return DriveOptions::Match::Direct;
-  throw InvalidArgument("--match must be 'retargeted' or 'direct', not '" + std::string(s) + "'");
+  throw InvalidArgument("must be 'retargeted' or 'direct', not '" + std::string(s) + "'", {}, -1,
+                        "match");
 }
 
 bool DrivenFrame::keyframe() const {
@@ -73,7 +76,7 @@ DriveResult drive(const FrameClassifier& classifier, const Persona& persona, con
   const MaskBuilder masks(model);
   r.neutral.mask = masks.upperFaceMask(ne.info.points);
   const detail::Analysis a = detail::analyse(classifier, face, ne.info.points, masks, o.depth,
-                                             "the model", progress.sub(0.0, 0.5));
+                                             "the model", progress.sub(0.0, 0.5), o.smoothWindow);
 
   // Per component: its vertices, anchor, and the Persona's masks as anchored shapes.
   struct Comp {

@@ -29,6 +29,11 @@ struct DriveOptions {
   //   Direct: the user's registered points as they are (the thesis).
   enum class Match { Retargeted, Direct };
   Match match = Match::Retargeted;
+  // Temporal smoothing of the user's registered points before classification, matching and
+  // the user's own masks K_U, as build smooths the actor's (odd; default 5 as build's, 1: none,
+  // the thesis). A centred window: it reads the frames after each frame, as a whole track
+  // allows (a live source would need a causal one).
+  int smoothWindow = 5;
   std::string personaPath, trackPath;  // recorded in the keyframes
   void check() const;
 };
