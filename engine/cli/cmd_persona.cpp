@@ -390,8 +390,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
     auto o = std::make_shared<PruneCli>();
     c->app = app.add_subcommand("prune", "Remove near-duplicate masks of a Persona (MHD below l3)");
     c->app->add_option("persona", o->persona, "Persona file")->required()->check(CLI::ExistingFile);
-    c->app->add_option("--l3", o->l3,
-                       "Fraction of the mouth-/eye-corner distance (default 0.05)");
+    c->app->add_option("--l3", o->l3, "Fraction of the mouth-/eye-corner distance (default 0.05)");
     c->app->add_option("--out", o->out, "Write here instead of over the Persona file");
     c->app->add_flag("--dry-run", o->dryRun, "Print what would be removed, write nothing");
     addCommonOptions(c->app, c->common);

@@ -386,56 +386,38 @@ class TestPersona : public QObject {
   }
 
   void driveSelfMatchesOwnFrames() {
-    // Driving a Persona with the actor's own track (no pruning): each keyframe's mask is the
-    // one built from that very frame (MHD 0).
-    BuildOptions bo = buildOptions();
-    bo.prune = false;
+    // Driving a Persona with the actor's own track (no pruning), smoothed as the Persona was
+    // built (none, then 3 frames): each keyframe's mask is the one built from that very frame
+    // (MHD 0). Driven without the build's smoothing, the points of a track that jumps to
+    // another scan every frame no longer find their own masks.
     const Track t = subjectTrack(scans_, actor_);
-    const Persona p = buildPersona(*fc_, t, bo).persona;
-    DriveOptions o;
-    o.neutral = NeutralChoice::parse("0");
-    o.smoothWindow = 1;  // as the Persona was built
-    const DriveResult r = drive(*fc_, p, t, o);
-    int checked = 0;
-    for (const auto& f : r.frames)
-      for (const auto& c : f.components)
-        if (c.matched() && !c.fallback) {
-          QVERIFY(c.distance < 1e-9);
-          QCOMPARE(c.source.frame, f.index);
-          ++checked;
-        }
-    QVERIFY(checked > 50);
-  }
-
-  void driveSmoothsLikeBuild() {
-    // The actor driving its own Persona built with 3-frame smoothing: with the same smoothing
-    // every keyframe finds the mask of its own frame (MHD 0); without it, the unsmoothed
-    // points of a track that jumps to another scan every frame do not.
-    BuildOptions bo = buildOptions();
-    bo.prune = false;
-    bo.smoothWindow = 3;
-    const Track t = subjectTrack(scans_, actor_);
-    const Persona p = buildPersona(*fc_, t, bo).persona;
-    DriveOptions o;
-    o.neutral = NeutralChoice::parse("0");
-    o.smoothWindow = 3;
-    int checked = 0;
-    for (const auto& f : drive(*fc_, p, t, o).frames)
-      for (const auto& c : f.components)
-        if (c.matched() && !c.fallback) {
-          QVERIFY(c.distance < 1e-9);
-          QCOMPARE(c.source.frame, f.index);
-          ++checked;
-        }
-    QVERIFY(checked > 50);
-    o.smoothWindow = 1;
-    double farthest = 0.0;
-    for (const auto& f : drive(*fc_, p, t, o).frames)
-      for (const auto& c : f.components)
-        if (c.matched()) farthest = std::max(farthest, c.distance);
-    QVERIFY(farthest > 0.1);
-    o.smoothWindow = 2;
-    expectError([&] { drive(*fc_, p, t, o); }, "smoothWindow", "odd");
+    for (const int window : {1, 3}) {
+      BuildOptions bo = buildOptions();
+      bo.prune = false;
+      bo.smoothWindow = window;
+      const Persona p = buildPersona(*fc_, t, bo).persona;
+      DriveOptions o;
+      o.neutral = NeutralChoice::parse("0");
+      o.smoothWindow = window;
+      int checked = 0;
+      for (const auto& f : drive(*fc_, p, t, o).frames)
+        for (const auto& c : f.components)
+          if (c.matched() && !c.fallback) {
+            QVERIFY(c.distance < 1e-9);
+            QCOMPARE(c.source.frame, f.index);
+            ++checked;
+          }
+      QVERIFY(checked > 50);
+      if (window == 1) continue;
+      o.smoothWindow = 1;
+      double farthest = 0.0;
+      for (const auto& f : drive(*fc_, p, t, o).frames)
+        for (const auto& c : f.components)
+          if (c.matched()) farthest = std::max(farthest, c.distance);
+      QVERIFY(farthest > 0.1);
+      o.smoothWindow = 2;
+      expectError([&] { drive(*fc_, p, t, o); }, "smoothWindow", "odd");
+    }
   }
 
   void denseInterpolatesAndBlends() {
