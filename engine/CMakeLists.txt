@@ -30,6 +30,7 @@ persona_add_engine_module(cloud src/io/cloud_module.cpp pcl_common persona_pcl_i
 
 persona_add_engine_library(geometry
   SOURCES src/geometry/procrustes.cpp src/geometry/hausdorff.cpp src/geometry/raster.cpp
+          src/geometry/surface.cpp
   DEPENDS core)
 
 persona_add_engine_library(scan
@@ -103,8 +104,10 @@ persona_add_engine_library(export
 persona_add_engine_library(avatar
   SOURCES src/avatar/avatar.cpp src/avatar/deformer.cpp src/avatar/render.cpp
           src/avatar/default_avatar.cpp src/avatar/preview.cpp src/avatar/mesh_deformer.cpp
+          src/avatar/gltf_avatar.cpp src/avatar/rbf.cpp
   DEPENDS persona export
-  PRIVATE_LIBS OpenMeshCore nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
+  PRIVATE_LIBS OpenMeshCore nlohmann_json::nlohmann_json opencv_core opencv_imgproc
+               TinyGLTF::TinyGLTF)
 target_compile_definitions(persona_avatar PRIVATE
   PERSONA_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources"
   PERSONA_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}")

@@ -107,7 +107,8 @@ persona_add_test(test_cli_persona_synth SOURCES cli/test_cli_persona_synth.cpp
   LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)
 add_dependencies(test_cli_persona_synth persona)
 # Issue 10: avatars (deformation, rendering, bad meshes and bindings).
-persona_add_test(test_avatar SOURCES engine/test_avatar.cpp LIBS persona_avatar LABELS engine)
+persona_add_test(test_avatar SOURCES engine/test_avatar.cpp
+  LIBS persona_avatar nlohmann_json::nlohmann_json LABELS engine)
 persona_add_test(test_cli_preview SOURCES cli/test_cli_preview.cpp
   LIBS persona_learn persona_prep LABELS cli TIMEOUT 900)
 add_dependencies(test_cli_preview persona)
@@ -117,7 +118,7 @@ add_dependencies(test_cli_demo persona)
 persona_add_test(test_export SOURCES engine/test_export.cpp
   LIBS persona_export nlohmann_json::nlohmann_json LABELS engine)
 persona_add_test(test_cli_export SOURCES cli/test_cli_export.cpp
-  LIBS persona_learn nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
+  LIBS persona_avatar nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
 add_dependencies(test_cli_export persona)
 persona_add_test(test_pose SOURCES engine/test_pose.cpp
   LIBS persona_persona LABELS engine TIMEOUT 600)

@@ -1,6 +1,7 @@
 // persona avatar-make / avatar-bind / avatar-render: the default avatar from the generator's
 // parametric face, a binding for a new mesh from picked points, and a deformed avatar drawn
 // to a PNG without a display.
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "commands_avatar.h"
@@ -45,18 +46,44 @@ int runBind(Command& c, const BindOptions& o) {
   Session session(c.common);
   const avatar::Avatar a = avatar::loadAvatar(o.mesh);
   const avatar::PickedPoints picks = avatar::readPickedPoints(o.points);
-  const avatar::Binding b =
+  const avatar::BindFit fit =
       avatar::bindFromPicks(a, picks, std::filesystem::path(o.mesh).filename().string());
+  const avatar::Binding& b = fit.binding;
   avatar::checkBinding(a, b, o.out);
   avatar::writeBinding(o.out, b);
-  session.say("wrote " + o.out + ": " + std::to_string(b.controls.size()) +
-              " controls bound to vertices of " + o.mesh + " (scale " +
-              std::to_string(b.avatarFromMask.scale) + ")");
+  auto mm = [](double v) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%.3g", v);
+    return std::string(s);
+  };
+  session.say("wrote " + o.out + ": " + std::to_string(b.controls.size()) + " controls on " +
+              o.mesh + " from " + std::to_string(picks.ibug.size()) + " picked points (scale " +
+              mm(b.avatarFromMask.scale) + ")");
+  session.say("  similarity residual at the picks: rms " + mm(fit.similarityRms) + ", max " +
+              mm(fit.similarityMax) + " (point " + std::to_string(fit.similarityMaxPoint) + ")");
+  session.say("  warp miss at the picks: " + mm(fit.warpMax));
+  session.say("  warped controls moved onto the surface: mean " + mm(fit.projectionMean) +
+              ", max " + mm(fit.projectionMax) + " (control " +
+              std::to_string(fit.projectionMaxControl) + "); " + std::to_string(fit.alongDepth) +
+              " along the depth axis, the others to the closest point");
+  session.say("  picked points off the surface: max " + mm(fit.pickedOffSurfaceMax) + " (point " +
+              std::to_string(fit.pickedOffSurfaceMaxPoint) + ")");
   session.emitJson({{"binding", o.out},
                     {"mesh", o.mesh},
                     {"controls", b.controls.size()},
                     {"picked", picks.ibug.size()},
-                    {"scale", b.avatarFromMask.scale}});
+                    {"scale", b.avatarFromMask.scale},
+                    {"fit",
+                     {{"similarity_rms", fit.similarityRms},
+                      {"similarity_max", fit.similarityMax},
+                      {"similarity_max_point", fit.similarityMaxPoint},
+                      {"warp_max", fit.warpMax},
+                      {"projection_mean", fit.projectionMean},
+                      {"projection_max", fit.projectionMax},
+                      {"projection_max_control", fit.projectionMaxControl},
+                      {"projected_along_depth", fit.alongDepth},
+                      {"picked_off_surface_max", fit.pickedOffSurfaceMax},
+                      {"picked_off_surface_max_point", fit.pickedOffSurfaceMaxPoint}}}});
   return kOk;
 }
 
@@ -112,7 +139,7 @@ void registerAvatar(CLI::App& app, std::vector<std::unique_ptr<Command>>& comman
     auto o = std::make_shared<BindOptions>();
     c->app = app.add_subcommand("avatar-bind",
                                 "Bind the control mask to a new mesh from a few picked points");
-    c->app->add_option("--mesh", o->mesh, "Avatar mesh (OBJ, PLY, OFF, STL)")
+    c->app->add_option("--mesh", o->mesh, "Avatar mesh (OBJ, PLY, OFF, STL, glTF, GLB)")
         ->required()
         ->check(CLI::ExistingFile);
     c->app

@@ -13,9 +13,11 @@
 #include <mutex>
 #include <sstream>
 
+#include "avatar/rbf.h"
 #include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "persona/geometry/surface.h"
 #include "persona/mask/mask_topology.h"
 
 namespace persona::avatar {
@@ -43,8 +45,10 @@ Avatar loadAvatar(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".gltf" || ext == ".glb")
+    return parseGltfAvatar(readBinaryFile(path, kMaxDataFileBytes), file, path.parent_path());
   if (ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".stl")
-    throw FormatError("not a mesh file this program reads (OBJ, PLY, OFF or STL)", file);
+    throw FormatError("not a mesh file this program reads (OBJ, PLY, OFF, STL, glTF or GLB)", file);
   requireRegularFile(path);
   PolyMesh mesh;
   mesh.request_vertex_colors();
@@ -323,6 +327,7 @@ PickedPoints readPickedPoints(const std::filesystem::path& path) {
     const json& pts = r.at(j, "points", "");
     if (!pts.is_object()) r.fail("points", "not an object of iBUG index → [x, y, z]");
     PickedPoints p;
+    p.file = file;
     for (const auto& [key, value] : pts.items()) {
       const std::string field = "points." + key;
       char* end = nullptr;
@@ -341,25 +346,100 @@ PickedPoints readPickedPoints(const std::filesystem::path& path) {
   });
 }
 
-Binding bindFromPicks(const Avatar& a, const PickedPoints& picks, const std::string& meshName) {
+BindFit bindFromPicks(const Avatar& a, const PickedPoints& picks, const std::string& meshName) {
   const MaskTopology& k0 = MaskTopology::standard();
+  const Points3& K = k0.neutral();
+  const int nc = k0.vertexCount();
+  const std::size_t np = picks.ibug.size();
   Points3 from;
-  for (int i : picks.ibug) from.push_back(k0.neutral()[static_cast<std::size_t>(i)]);
-  const auto fit = procrustes(from, picks.positions);
-  Binding b;
+  for (int i : picks.ibug) from.push_back(K[static_cast<std::size_t>(i)]);
+  ProcrustesFit<3> fit;
+  try {
+    fit = procrustes(from, picks.positions);
+  } catch (const InvalidArgument& e) {
+    throw DataError(std::string("the picked points fix no similarity: ") + e.what(), picks.file, -1,
+                    "points");
+  }
+  BindFit r;
+  Binding& b = r.binding;
   b.mesh = meshName;
   b.meshVertexCount = a.vertexCount();
   b.avatarFromMask = fit.to_from_from;
-  for (int v = 0; v < k0.vertexCount(); ++v) {
-    Eigen::Vector3d target = fit.to_from_from.apply(k0.neutral()[static_cast<std::size_t>(v)]);
-    const auto it = std::find(picks.ibug.begin(), picks.ibug.end(), v);
-    if (it != picks.ibug.end())
-      target = picks.positions[static_cast<std::size_t>(it - picks.ibug.begin())];
-    Binding::Control c;
-    (a.vertices.rowwise() - target.transpose()).rowwise().squaredNorm().minCoeff(&c.vertex);
-    b.controls.push_back(c);
+  r.similarityRms = fit.rms;
+  Points3 s;  // K0 in the avatar frame
+  for (const auto& p : K) s.push_back(b.avatarFromMask.apply(p));
+  for (std::size_t j = 0; j < np; ++j) {
+    const double e = (s[static_cast<std::size_t>(picks.ibug[j])] - picks.positions[j]).norm();
+    if (e > r.similarityMax || r.similarityMaxPoint < 0) {
+      r.similarityMax = e;
+      r.similarityMaxPoint = picks.ibug[j];
+    }
   }
-  return b;
+
+  // The warp: the picked points' misses carried to every control, exact at the picks.
+  const rbf::RbfSystem warp = rbf::solveRbf(s, picks.ibug, 0.0);
+  Eigen::MatrixXd miss = Eigen::MatrixXd::Zero(nc, 3);
+  for (std::size_t j = 0; j < np; ++j)
+    miss.row(picks.ibug[j]) =
+        (picks.positions[j] - s[static_cast<std::size_t>(picks.ibug[j])]).transpose();
+  Points3 warped;
+  for (int v = 0; v < nc; ++v)
+    warped.push_back(s[static_cast<std::size_t>(v)] +
+                     (rbf::rbfRow(warp, s, s[static_cast<std::size_t>(v)], nc) * miss).transpose());
+  double spread = 0.0;
+  for (const auto& p : picks.positions) spread = std::max(spread, (p - picks.positions[0]).norm());
+  for (std::size_t j = 0; j < np; ++j)
+    r.warpMax = std::max(
+        r.warpMax, (warped[static_cast<std::size_t>(picks.ibug[j])] - picks.positions[j]).norm());
+  bool finite = true;
+  for (const auto& w : warped) finite = finite && w.allFinite();
+  if (!finite || !(r.warpMax <= 1e-6 * spread))
+    throw DataError(
+        "the picked points do not fix a warp of the control mask (are some of them "
+        "at one place, or all in one plane?)",
+        picks.file, -1, "points");
+
+  // Onto the surface.
+  const TriangleSurface surface(a.vertices, a.triangles);
+  const Eigen::Vector3d depth = b.avatarFromMask.rotation.col(2);  // K0's z in the avatar frame
+  std::vector<char> picked(static_cast<std::size_t>(nc), 0);
+  for (int i : picks.ibug) picked[static_cast<std::size_t>(i)] = 1;
+  b.controls.resize(static_cast<std::size_t>(nc));
+  int projected = 0;
+  for (int v = 0; v < nc; ++v) {
+    Binding::Control& c = b.controls[static_cast<std::size_t>(v)];
+    if (picked[static_cast<std::size_t>(v)]) {
+      c.position = warped[static_cast<std::size_t>(v)];
+      continue;
+    }
+    // Along the mask's depth axis where the surface faces it (no steeper than 60°: the
+    // line's hit at most twice as far as the closest point), else the closest point.
+    const Eigen::Vector3d& w = warped[static_cast<std::size_t>(v)];
+    TriangleSurface::Hit hit = surface.closest(w);
+    const TriangleSurface::Hit line = surface.alongLine(w, depth);
+    if (line.triangle >= 0 && line.distance <= 2.0 * hit.distance) {
+      hit = line;
+      ++r.alongDepth;
+    }
+    c.position = hit.point;
+    r.projectionMean += hit.distance;
+    ++projected;
+    if (hit.distance > r.projectionMax || r.projectionMaxControl < 0) {
+      r.projectionMax = hit.distance;
+      r.projectionMaxControl = v;
+    }
+  }
+  if (projected > 0) r.projectionMean /= projected;
+  for (std::size_t j = 0; j < np; ++j) {
+    // Exactly the picked position (the warp meets it up to rounding).
+    b.controls[static_cast<std::size_t>(picks.ibug[j])].position = picks.positions[j];
+    const double d = surface.closest(picks.positions[j]).distance;
+    if (d > r.pickedOffSurfaceMax || r.pickedOffSurfaceMaxPoint < 0) {
+      r.pickedOffSurfaceMax = d;
+      r.pickedOffSurfaceMaxPoint = picks.ibug[j];
+    }
+  }
+  return r;
 }
 
 // ------------------------------------------------------------------------ intersections

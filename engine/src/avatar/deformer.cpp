@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "avatar/rbf.h"
 #include "persona/avatar/avatar.h"
 #include "persona/core/error.h"
 #include "persona/mask/mask_topology.h"
 
 namespace persona::avatar {
+
+using rbf::rbfRow;
+using rbf::RbfSystem;
+using rbf::solveRbf;
 
 namespace {
 double smoothstep(double e0, double e1, double x) {
@@ -55,40 +60,6 @@ Zone makeZone(const Points3& k, int cornerA, int cornerB, std::vector<int> upper
   return z;
 }
 
-// One interpolant over a subset of the controls: maps the controls' displacements to a
-// vertex's through the row [φ(|v − c_j|)…, 1, v] · M⁻¹ (restricted to the control columns).
-struct System {
-  std::vector<int> controls;
-  Eigen::MatrixXd inverse;  // (m + 4) × m
-};
-
-System solveSystem(const Points3& c, std::vector<int> controls, double lambda) {
-  const int m = static_cast<int>(controls.size());
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m + 4, m + 4);
-  for (int i = 0; i < m; ++i) {
-    for (int j = 0; j < m; ++j) M(i, j) = (c[controls[i]] - c[controls[j]]).norm();
-    M(i, i) += lambda;
-    M(i, m) = M(m, i) = 1.0;
-    for (int d = 0; d < 3; ++d) M(i, m + 1 + d) = M(m + 1 + d, i) = c[controls[i]][d];
-  }
-  System s;
-  s.controls = std::move(controls);
-  s.inverse = M.fullPivLu().inverse().leftCols(m);
-  return s;
-}
-
-Eigen::RowVectorXd systemRow(const System& s, const Points3& c, const Eigen::Vector3d& v,
-                             int controlCount) {
-  const int m = static_cast<int>(s.controls.size());
-  Eigen::RowVectorXd h(m + 4);
-  for (int i = 0; i < m; ++i) h(i) = (v - c[s.controls[i]]).norm();
-  h(m) = 1.0;
-  h.tail<3>() = v.transpose();
-  const Eigen::RowVectorXd g = h * s.inverse;
-  Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(controlCount);
-  for (int i = 0; i < m; ++i) row(s.controls[i]) = g(i);
-  return row;
-}
 }  // namespace
 
 Deformer::Deformer(const Avatar& a, const Binding& b)
@@ -120,14 +91,14 @@ Deformer::Deformer(const Avatar& a, const Binding& b)
   }
   std::vector<int> all(static_cast<std::size_t>(nc));
   for (int i = 0; i < nc; ++i) all[static_cast<std::size_t>(i)] = i;
-  const System full = solveSystem(c, all, lambda);
-  std::vector<std::array<System, 2>> sides;  // per zone: [0] upper side, [1] lower side
+  const RbfSystem full = solveRbf(c, all, lambda);
+  std::vector<std::array<RbfSystem, 2>> sides;  // per zone: [0] upper side, [1] lower side
   for (const Zone& z : zones) {
     auto without = [&](const std::vector<int>& drop) {
       std::vector<int> keep;
       for (int i : all)
         if (std::find(drop.begin(), drop.end(), i) == drop.end()) keep.push_back(i);
-      return solveSystem(c, keep, lambda);
+      return solveRbf(c, keep, lambda);
     };
     sides.push_back({without(z.lower), without(z.upper)});
   }
@@ -143,13 +114,13 @@ Deformer::Deformer(const Avatar& a, const Binding& b)
     for (const auto& q : c) nearest = std::min(nearest, (p - q).norm());
     const double f = 1.0 - smoothstep(r0, r1, nearest);
     if (f <= 0.0) continue;
-    Eigen::RowVectorXd row = systemRow(full, c, p, nc);
+    Eigen::RowVectorXd row = rbfRow(full, c, p, nc);
     const Eigen::Vector3d pk = maskFromAvatar.apply(p);
     for (std::size_t z = 0; z < zones.size(); ++z) {
       const double beta = zones[z].weight(pk);
       if (beta <= 0.0) continue;
-      const System& side = sides[z][zones[z].below(pk) ? 1 : 0];
-      row = (1.0 - beta) * row + beta * systemRow(side, c, p, nc);
+      const RbfSystem& side = sides[z][zones[z].below(pk) ? 1 : 0];
+      row = (1.0 - beta) * row + beta * rbfRow(side, c, p, nc);
       break;
     }
     moving_.push_back(v);

@@ -55,6 +55,17 @@ struct ActorChoice {
 };
 }  // namespace
 
+std::string userComponentLine(const DriveResult& kf, std::size_t i, std::size_t k) {
+  const DrivenFrame& f = kf.frames.at(i);
+  std::string s = kf.components.at(k) + ": ";
+  if (!f.tracked || k >= f.components.size()) return s + "not tracked";
+  const DrivenComponent& c = f.components[k];
+  if (c.label.empty()) return s + "unknown";
+  char score[16];
+  std::snprintf(score, sizeof score, " %.2f", c.score);
+  return s + c.label + score + (c.matched() ? "" : " (no mask)");
+}
+
 PreviewSummary writePreview(const PreviewInputs& in, const std::filesystem::path& out,
                             const PreviewOptions& o, const Progress& progress) {
   o.check();
@@ -216,17 +227,12 @@ PreviewSummary writePreview(const PreviewInputs& in, const std::filesystem::path
       label(pane, "user  frame " + std::to_string(index), 6, 16, 0.5);
       for (std::size_t k = 0; k < nc; ++k) {
         const DrivenComponent* c = f.tracked ? &f.components[k] : nullptr;
-        std::string s = kf.components[k] + ": ";
-        if (!f.tracked)
-          s += "not tracked";
-        else if (c->matched()) {
-          char score[16];
-          std::snprintf(score, sizeof score, " %.2f", c->score);
-          s += c->label + score;
-        } else
-          s += "-";
-        label(pane, s, 6, 34 + 16 * static_cast<int>(k), 0.42,
-              c && c->matched() ? classColour(c->matchedClass) : cv::Scalar(200, 200, 200));
+        cv::Scalar colour(200, 200, 200);
+        if (c && c->matched())
+          colour = classColour(c->matchedClass);
+        else if (c && !c->label.empty())
+          colour = 0.7 * classColour(c->label);
+        label(pane, userComponentLine(kf, i, k), 6, 34 + 16 * static_cast<int>(k), 0.42, colour);
       }
       x += userW;
       // Actor: the source frame of the chosen mask.

@@ -1,8 +1,8 @@
 #pragma once
-// An avatar: a triangle mesh (read through OpenMesh from OBJ, PLY, OFF or STL) and its
-// binding, which places the control mask's 95 vertices on it, and the deformer that carries
-// a control mask's motion to every avatar vertex (docs/method.md, "Avatar deformation";
-// the binding file: docs/formats.md).
+// An avatar: a triangle mesh (read through OpenMesh from OBJ, PLY, OFF or STL, through
+// tinygltf from glTF 2.0) and its binding, which places the control mask's 95 vertices on it,
+// and the deformer that carries a control mask's motion to every avatar vertex (docs/method.md,
+// "Avatar deformation"; the binding file: docs/formats.md).
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
@@ -29,7 +29,18 @@ struct Avatar {
 
 // FormatError naming the file: unreadable or not a mesh, a face that is not a triangle
 // ("not a triangle mesh"), faces OpenMesh had to drop as non-manifold, no faces.
+// .gltf and .glb files go to parseGltfAvatar().
 Avatar loadAvatar(const std::filesystem::path& path);
+// A glTF 2.0 file's bytes (binary when they start with "glTF", else text) as an avatar: the
+// triangle primitives of its first mesh merged in order (no vertex welded), POSITION moved by
+// the world transform of the first node that uses the mesh and turned from glTF's metres into
+// millimetres, the colour COLOR_0 × the material's baseColorFactor (linear, stored as sRGB;
+// none when no primitive has a colour or a material). External buffers are read from
+// `folder` (empty: none are); a URI leading out of it is refused. FormatError naming the file
+// and the part at fault: no mesh, a primitive that is not TRIANGLES, no POSITION, an accessor
+// or view out of its buffer's range, an index naming a missing vertex, a missing buffer file.
+Avatar parseGltfAvatar(const std::string& bytes, const std::string& fileNameForErrors,
+                       const std::filesystem::path& folder = {});
 // Binary PLY with vertex colours (when present), written atomically.
 void saveAvatar(const std::filesystem::path& path, const Avatar& avatar);
 
@@ -71,16 +82,39 @@ Points3 readControlMask(const std::filesystem::path& path);
 // corners 36, 45. File: {"format": "persona-avatar-points", "version": 1,
 // "points": {"39": [x, y, z], ...}} (docs/formats.md).
 struct PickedPoints {
+  std::string file;  // for messages
   std::vector<int> ibug;
   Points3 positions;
 };
 PickedPoints readPickedPoints(const std::filesystem::path& path);
 // The iBUG indices a picked-points file must hold.
 const std::vector<int>& requiredPickedPoints();
-// A binding from picked points: the similarity from K0 onto the picked points (least
-// squares, with scale), every K0 vertex mapped through it and bound to the nearest avatar
-// vertex (the picked ones to the vertex nearest the picked position).
-Binding bindFromPicks(const Avatar& avatar, const PickedPoints& picks, const std::string& meshName);
+// A binding from picked points (README.md, "Binding from picked points"): the least-squares
+// similarity S (with scale) from those K0 vertices onto the picked points is the binding's
+// avatar_from_mask; K0 mapped by S is warped by radial basis functions r with a linear
+// polynomial, exact at the picked points, so that every picked K0 vertex lands on its picked
+// position; every other warped control is moved onto the mesh surface — along the mask's
+// depth axis where the surface faces it, else to the closest point — and bound there (a
+// position), the picked ones at their picked positions. DataError naming the
+// picks file when the picks do not fix a warp (coincident picks, all in one plane).
+struct BindFit {
+  Binding binding;
+  // Avatar-frame units. The similarity's residual at the picked points (how far the new face's
+  // proportions are from K0's), its largest at pick `similarityMaxPoint` (iBUG index).
+  double similarityRms = 0.0, similarityMax = 0.0;
+  int similarityMaxPoint = -1;
+  double warpMax = 0.0;  // the warp's largest miss of a picked point (0 up to rounding)
+  // The warped controls' distance to the surface point they were bound to (not the picked),
+  // and how many were moved along the mask's depth axis (the others to the closest point).
+  double projectionMean = 0.0, projectionMax = 0.0;
+  int projectionMaxControl = -1;  // standard-mask vertex index
+  int alongDepth = 0;
+  // The picked points' own distance from the surface (they are bound where they were picked).
+  double pickedOffSurfaceMax = 0.0;
+  int pickedOffSurfaceMaxPoint = -1;
+  EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+};
+BindFit bindFromPicks(const Avatar& avatar, const PickedPoints& picks, const std::string& meshName);
 
 // Carries a control mask's motion to the avatar (radial basis functions r with a linear
 // polynomial, solved once; see docs/method.md). Separate interpolants for the two sides of

@@ -39,6 +39,12 @@ struct PreviewSummary {
   double seconds = 0.0;
 };
 
+// The user pane's line for component k of frame i of the keyframes, on every frame: the
+// user's class and score ("mouth: AU26 0.83"; the keyframes file holds them for every tracked
+// frame), "(no mask)" after it where the frame is no keyframe of that component (the Persona
+// had no mask of the class), "unknown" where the classifier said unknown, "not tracked".
+std::string userComponentLine(const DriveResult& keyframes, std::size_t i, std::size_t k);
+
 // Writes to a video file (by extension, as `overlay`: .avi, .mp4, .mov, .mkv; atomic) or to
 // a folder of frame_NNNNNN.png. IoError naming the file for an unreadable video, before
 // anything is written.
