@@ -7,9 +7,13 @@
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include "common/subject_frames.h"
+#include "persona/avatar/avatar.h"
+#include "persona/avatar/default_avatar.h"
 #include "persona/core/files.h"
 #include "persona/core/pts.h"
 #include "persona/learn/synthetic.h"
@@ -175,6 +179,100 @@ class TestCliExport : public QObject {
     QCOMPARE(static_cast<int>(prim["targets"].size()), s["targets"].get<int>());
     for (const auto& t : prim["targets"])
       QCOMPARE(acc[t["POSITION"].get<int>()]["count"].get<int>(), vertices);
+  }
+
+  // The default avatar exported as .glb (and .gltf) reads back as an avatar: the same
+  // vertices (to float precision; glTF's metres become mm again) and triangles, so the default
+  // binding fits it.
+  void avatarGlbReadsBackAsAvatar() {
+    const fs::path mesh = fs::path(PERSONA_SOURCE_DIR) / "resources" / "avatars" / "default.ply";
+    const avatar::Avatar original = avatar::loadAvatar(mesh);
+    for (const std::string ext : {"glb", "gltf"}) {
+      const fs::path file = tmp_.path / ("avatar-rt." + ext);
+      const auto r = runCli({"export", "--persona", q(persona_), "--keyframes", q(keys_), "--out",
+                             q(file), "--mesh", "avatar", "--quiet"});
+      QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+      const avatar::Avatar back = avatar::loadAvatar(file);
+      QCOMPARE(back.vertexCount(), original.vertexCount());
+      QVERIFY(back.triangles == original.triangles);
+      const double worst = (back.vertices - original.vertices).rowwise().norm().maxCoeff();
+      QVERIFY2(worst < 1e-6 * original.size(), qPrintable(QString::number(worst)));
+      avatar::checkBinding(back, avatar::readBinding(avatar::bindingPathFor(mesh)), "default");
+    }
+  }
+
+  // three.js's GLTFLoader (tests/gltf-three, npm three) loads the avatar exports of both
+  // containers and modes: one mesh of the avatar's vertices, one morph target per Persona mask
+  // the keyframes use (every mask with --all-masks) or per frame, an animation of one
+  // weights track with one time per frame.
+  void exportsLoadInThreeJs() {
+    if (!fs::exists(PERSONA_SOURCE_DIR "/tests/gltf-three/node_modules/three"))
+      qFatal("three.js is not installed: run npm ci in tests/gltf-three (packaging/build.sh does)");
+    const auto k = nlohmann::json::parse(readTextFile(keys_));
+    const int frames = k["user"]["frames"].get<int>();
+    std::set<std::tuple<std::string, std::string, int>> used;
+    for (const auto& key : k["keyframes"])
+      for (const auto& c : key["components"])
+        if (c["mask_index"].get<int>() >= 0)
+          used.insert(std::make_tuple(c["component"].get<std::string>(),
+                                      c["matched_class"].get<std::string>(),
+                                      c["mask_index"].get<int>()));
+    auto r = runCli({"persona-info", q(persona_), "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    int masks = 0;
+    const auto info = nlohmann::json::parse(r.out.toStdString());
+    for (const auto& c : info["components"])
+      for (const auto& cl : c["classes"]) masks += cl["masks"].get<int>();
+    qInfo("keyframes use %zu of the Persona's %d masks; %d frames", used.size(), masks, frames);
+    // A coarse avatar keeps the per-frame files small.
+    const fs::path av = tmp_.path / "three";
+    r = runCli({"avatar-make", "--out", q(av), "--name", "coarse", "--step", "4", "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const int vertices = nlohmann::json::parse(r.out.toStdString())["vertices"].get<int>();
+    struct Case {
+      std::string morph;
+      bool all;
+      int targets;
+    };
+    for (const Case& c : {Case{"persona-masks", false, static_cast<int>(used.size())},
+                          Case{"persona-masks", true, masks}, Case{"per-frame", false, frames}})
+      for (const std::string ext : {"glb", "gltf"}) {
+        const fs::path file = av / (c.morph + (c.all ? "-all." : ".") + ext);
+        QStringList args{"export",
+                         "--persona",
+                         q(persona_),
+                         "--keyframes",
+                         q(keys_),
+                         "--out",
+                         q(file),
+                         "--mesh",
+                         "avatar",
+                         "--avatar",
+                         q(av / "coarse.ply"),
+                         "--morph",
+                         QString::fromStdString(c.morph),
+                         "--quiet"};
+        if (c.all) args << "--all-masks";
+        r = runCli(args);
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const auto t = runProgram(
+            "node", {QStringLiteral(PERSONA_SOURCE_DIR "/tests/gltf-three/load.mjs"), q(file)});
+        QVERIFY2(t.exitCode == 0, qPrintable(t.err));
+        const auto j = nlohmann::json::parse(t.out.toStdString());
+        const QString what = QString::fromStdString(file.filename().string());
+        QVERIFY2(j["meshes"].size() == 1, qPrintable(what));
+        const auto& m = j["meshes"][0];
+        QCOMPARE(m["vertices"].get<int>(), vertices);
+        QVERIFY2(m["morph_targets"].get<int>() == c.targets,
+                 qPrintable(what + ": " + QString::number(m["morph_targets"].get<int>()) +
+                            " morph targets, expected " + QString::number(c.targets)));
+        QCOMPARE(static_cast<int>(m["morph_target_names"].size()), c.targets);
+        QCOMPARE(j["animations"].size(), std::size_t(1));
+        const auto& tracks = j["animations"][0]["tracks"];
+        QCOMPARE(tracks.size(), std::size_t(1));
+        QCOMPARE(tracks[0]["times"].get<int>(), frames);
+        QCOMPARE(tracks[0]["values"].get<int>(), frames * c.targets);
+      }
   }
 
   void fapReadsBack() {
