@@ -26,7 +26,7 @@ constexpr double kMillimetresPerMetre = 1000.0;
 struct FsContext {
   std::filesystem::path folder;  // empty: the file came from memory, no external files
   std::string file;
-  std::string refusal;
+  std::string refusal, refusedUri;  // the last refusal (an image's only warns: check the URI)
 };
 
 std::string firstLine(std::string s) {
@@ -36,25 +36,24 @@ std::string firstLine(std::string s) {
   return s;
 }
 
+bool refuse(FsContext& ctx, std::string uri, const std::string& why) {
+  if (uri.rfind("./", 0) == 0) uri.erase(0, 2);  // tinygltf's base folder "." prefixed
+  ctx.refusal = "names the external file '" + uri + "', which " + why;
+  ctx.refusedUri = uri;
+  return false;
+}
+
 // The external file a URI names, inside the glTF file's folder; records why not.
 bool resolveExternal(FsContext& ctx, const std::string& uri, std::filesystem::path& out) {
-  if (ctx.folder.empty()) {
-    ctx.refusal = "names the external file '" + uri + "', which is not read from memory";
-    return false;
-  }
+  if (ctx.folder.empty()) return refuse(ctx, uri, "is not read from memory");
   try {
     out = resolveInside(ctx.folder, uri, ctx.file, "uri");
   } catch (const Error&) {
-    ctx.refusal = "names the external file '" + uri +
-                  "', which leads out of the glTF file's folder (refused)";
-    return false;
+    return refuse(ctx, uri, "leads out of the glTF file's folder (refused)");
   }
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(out, ec)) {
-    ctx.refusal =
-        "names the external file '" + uri + "', which is missing (looked for " + out.string() + ")";
-    return false;
-  }
+  if (!std::filesystem::is_regular_file(out, ec))
+    return refuse(ctx, uri, "is missing (looked for " + out.string() + ")");
   return true;
 }
 
@@ -72,7 +71,7 @@ bool fsRead(std::vector<unsigned char>* out, std::string* err, const std::string
     out->assign(bytes.begin(), bytes.end());
     return true;
   } catch (const Error& e) {
-    ctx.refusal = "names the external file '" + uri + "', which cannot be read: " + e.what();
+    refuse(ctx, uri, std::string("cannot be read: ") + e.what());
     if (err) *err = ctx.refusal;
     return false;
   }
@@ -253,7 +252,7 @@ Avatar parseGltfAvatar(const std::string& bytes, const std::string& file,
                        const std::filesystem::path& folder) {
   if (bytes.size() >= std::numeric_limits<unsigned int>::max())
     throw FormatError("too large for a glTF file", file);
-  FsContext ctx{folder, file, {}};
+  FsContext ctx{folder, file, {}, {}};
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({&fsExists, &fsExpand, &fsRead, &fsWrite, &ctx});
   loader.SetImageLoader(&ignoreImage, nullptr);
@@ -267,7 +266,8 @@ Avatar parseGltfAvatar(const std::string& bytes, const std::string& file,
              : loader.LoadASCIIFromString(&m, &err, &warn, bytes.data(),
                                           static_cast<unsigned int>(bytes.size()), "");
   if (!ok) {
-    if (!ctx.refusal.empty()) throw FormatError("a buffer " + ctx.refusal, file);
+    if (!ctx.refusal.empty() && err.find(ctx.refusedUri) != std::string::npos)
+      throw FormatError("a buffer " + ctx.refusal, file);
     throw FormatError(std::string("not a glTF 2.0 file (") + (binary ? "binary" : "text") +
                           "): " + firstLine(err.empty() ? "tinygltf could not read it" : err),
                       file);
