@@ -194,6 +194,7 @@ class TestCliExport : public QObject {
       QVERIFY2(r.exitCode == 0, qPrintable(r.err));
       const avatar::Avatar back = avatar::loadAvatar(file);
       QCOMPARE(back.vertexCount(), original.vertexCount());
+      QCOMPARE(back.triangles.rows(), original.triangles.rows());
       QVERIFY(back.triangles == original.triangles);
       const double worst = (back.vertices - original.vertices).rowwise().norm().maxCoeff();
       QVERIFY2(worst < 1e-6 * original.size(), qPrintable(QString::number(worst)));
