@@ -17,7 +17,7 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 all=(fuzz_bnt fuzz_lm fuzz_pts fuzz_track fuzz_openface fuzz_mediapipe fuzz_faceapi fuzz_model
-     fuzz_prep_result fuzz_workspace)
+     fuzz_prep_result fuzz_workspace fuzz_gltf_avatar)
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 
 bash packaging/install-deps.sh
@@ -82,6 +82,23 @@ for name, target in (("faceapi", "fuzz_faceapi"), ("mediapipe", "fuzz_mediapipe"
         with open(f"{sys.argv[1]}/{target}/{n}-frame.json", "w") as f:
             json.dump(cut, f, separators=(",", ":"))
 PY
+  # glTF files as `persona export` writes them (the standard mask, both morph modes, text and
+  # binary): a Persona of a synthetic actor, driven by a user acting one class for a few frames.
+  "$cli" synth-performance --subject 3 --fps 10 --out-track "$gen/actor.track.json" --quiet >/dev/null
+  "$cli" build --model "$gen/mlp.json" --track "$gen/actor.track.json" --out "$gen/actor.persona.json" \
+    --quiet >/dev/null
+  printf '%s' '{"duration": 1.5, "fps": 4, "events": [{"class": "E_SURPRISE", "onset": 1.0,
+    "apex": 1.1, "offset": 1.3, "end": 1.5, "intensity": 1.0}]}' >"$gen/short.script.json"
+  "$cli" synth-performance --subject 4 --script "$gen/short.script.json" \
+    --out-track "$gen/user.track.json" --quiet >/dev/null
+  "$cli" drive --model "$gen/mlp.json" --persona "$gen/actor.persona.json" \
+    --track "$gen/user.track.json" --out "$gen/user.keyframes.json" --quiet >/dev/null
+  for morph in persona-masks per-frame; do
+    for ext in gltf glb; do
+      "$cli" export --persona "$gen/actor.persona.json" --keyframes "$gen/user.keyframes.json" \
+        --morph "$morph" --out "$seeds/fuzz_gltf_avatar/$morph.$ext" --quiet >/dev/null
+    done
+  done
   "$cli" import --from openface tests/data/track/openface.csv --out "$seeds/fuzz_track/openface.json" --quiet
   "$cli" import --from mediapipe tests/data/track/mediapipe.json --out "$seeds/fuzz_track/mediapipe.json" --quiet
   "$cli" import --from faceapi tests/data/track/faceapi.json --out "$seeds/fuzz_track/faceapi.json" --quiet

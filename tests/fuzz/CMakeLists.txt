@@ -27,6 +27,7 @@ persona_add_fuzzer(faceapi LIBS persona_track)
 persona_add_fuzzer(model LIBS persona_learn)
 persona_add_fuzzer(prep_result LIBS persona_prep)
 persona_add_fuzzer(workspace LIBS persona_workspace)
+persona_add_fuzzer(gltf_avatar LIBS persona_avatar)
 
 # Writes the seeds that `persona` cannot write small enough (a workspace, cropped .bnt).
 add_executable(fuzz_make_seeds make_seeds.cpp)
