@@ -1,10 +1,13 @@
 // persona preview, avatar-make / avatar-bind / avatar-render on the command line. A Persona
 // built from one synthetic performance (rendered to video) is driven by another; the preview
 // frames are written to build/tests/preview/ for a person to look at and compared with a
-// committed baseline. Bad input: keyframes of another Persona, an unreadable user video.
+// committed baseline; a frame that is no keyframe of a component names its class. Bad input:
+// keyframes of another Persona, an unreadable user video.
 #include <QtTest>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "persona/core/files.h"
 #include "persona/core/image.h"
@@ -152,6 +155,61 @@ class TestCliPreview : public QObject {
     QVERIFY2(diff < 6.0 && far < int(im.rgb.size() / 50),
              qPrintable(
                  QString("mean difference %1, %2 values off by more than 60").arg(diff).arg(far)));
+  }
+
+  // On a frame that is no keyframe of a component, the user pane still names the user's class
+  // for it: the same frame drawn from keyframes whose class there is blanked differs, and only
+  // in that component's label row (the frame is written to build/tests/preview/ as well).
+  void userClassesOnFramesThatAreNoKeyframes() {
+    auto k = nlohmann::json::parse(readTextFile(keyframes_));
+    std::map<int, std::set<std::string>> matched;  // frame → components with a keyframe
+    for (const auto& key : k["keyframes"])
+      for (const auto& c : key["components"])
+        if (c["mask_index"].get<int>() >= 0)
+          matched[key["frame"].get<int>()].insert(c["component"].get<std::string>());
+    int frame = -1;
+    std::size_t row = 0;
+    for (auto& f : k["frames"]) {
+      if (!f["tracked"].get<bool>() || f["frame"].get<int>() < 10) continue;
+      for (std::size_t c = 0; c < f["classes"].size() && frame < 0; ++c)
+        if (!f["classes"][c].get<std::string>().empty() &&
+            !matched[f["frame"].get<int>()].count(k["components"][c].get<std::string>())) {
+          frame = f["frame"].get<int>();
+          row = c;
+          f["classes"][c] = "";  // the blanked copy
+        }
+      if (frame >= 0) break;
+    }
+    QVERIFY2(frame >= 0, "the drive has no labelled component without a keyframe");
+    writeFileAtomic(p("blanked.keyframes.json"), k.dump());
+    const QString range = QString("%1-%1").arg(frame);
+    const fs::path mine = kOut / "no_keyframe", blanked = p("blanked");
+    for (const auto& [keys, dir] :
+         {std::pair{keyframes_, mine}, {p("blanked.keyframes.json"), blanked}}) {
+      const auto r = runCli({"preview", "--persona", q(persona_), "--keyframes", q(keys),
+                             "--user-video", q(p("user.avi")), "--out", q(dir), "--frames", range,
+                             "--height", "240", "--quiet"});
+      QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06d.png", frame);
+    const RgbImage a = readImage(mine / name), b = readImage(blanked / name);
+    QCOMPARE(a.width, b.width);
+    // Label rows: baseline y = 34 + 16 k in the user pane (x < 192); text and outline reach
+    // from 13 px above it to 5 px below.
+    const int top = 34 + 16 * static_cast<int>(row) - 16, bottom = top + 23;
+    int inRow = 0, elsewhere = 0;
+    for (int y = 0; y < a.height; ++y)
+      for (int x = 0; x < a.width; ++x) {
+        const auto *pa = a.pixel(x, y), *pb = b.pixel(x, y);
+        const bool differs =
+            std::abs(pa[0] - pb[0]) + std::abs(pa[1] - pb[1]) + std::abs(pa[2] - pb[2]) > 30;
+        (y >= top && y < bottom && x < 192 ? inRow : elsewhere) += differs;
+      }
+    qInfo("frame %d, component %zu: %d pixels of its label row differ, %d elsewhere", frame, row,
+          inRow, elsewhere);
+    QVERIFY(inRow > 30);
+    QCOMPARE(elsewhere, 0);
   }
 
   void videoAvatarOnlyAndCompare() {
