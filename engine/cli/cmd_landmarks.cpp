@@ -19,6 +19,8 @@ struct Options {
   std::string db;
   bool overwrite = false;
   double minScore = 0.3;
+  double pad = ScanLandmarkOptions{}.pad;
+  std::string padFill{toString(ScanLandmarkOptions{}.padFill)};
   PluginChoice plugin;
 };
 
@@ -26,11 +28,13 @@ ScanLandmarkRun runTracker(Session& session, const Options& o, const CommonOptio
                            const ScanListing& listing, ScanLandmarkOptions& so,
                            const std::string& label) {
   so.minScore = o.minScore;
+  so.pad = o.pad;
+  so.padFill = padFillFromString(o.padFill);
   so.workers = common.threads ? common.threads : defaultThreadCount();
   so.check();
   const Progress progress = session.progress(label);
   ScanLandmarkRun run = landmarkScans(
-      listing, [&] { return startPlugin(o.plugin, progress.cancelFlag()); }, so, progress);
+      listing, [&] { return startPlugin(o.plugin, progress.cancelFlag(), true); }, so, progress);
   session.finishProgress();
   return run;
 }
@@ -153,6 +157,15 @@ void addOptions(CLI::App* app, Options& o) {
                   "Detections scored below this count as misses (then the .lm2 crop is used)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  app->add_option("--pad", o.pad,
+                  "Border added on each side before tracking, as a fraction of the photo's width "
+                  "and height (detectors miss faces that fill the photo; 0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 2.0));
+  app->add_option("--pad-fill", o.padFill,
+                  "What fills the border: edge (repeated edge pixels) or grey")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"edge", "grey"}));
   addPluginOptions(app, o.plugin);
 }
 }  // namespace

@@ -19,12 +19,14 @@ void addPluginOptions(CLI::App* sub, PluginChoice& c) {
 }
 
 std::unique_ptr<TrackerProcess> startPlugin(const PluginChoice& c,
-                                            std::shared_ptr<std::atomic<bool>> cancel) {
+                                            std::shared_ptr<std::atomic<bool>> cancel,
+                                            bool photos) {
   std::vector<std::filesystem::path> extra(c.dirs.begin(), c.dirs.end());
   const PluginManifest manifest = findPlugin(c.name, pluginSearchPath(extra));
   PluginProcessOptions po;
   po.frameTimeout = c.timeout;
   po.cancel = std::move(cancel);
+  if (photos) po.settings = manifest.photoSettings;
   for (const auto& kv : c.settings) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0)

@@ -21,8 +21,10 @@ struct PluginChoice {
 
 void addPluginOptions(CLI::App* sub, PluginChoice& choice);
 // Finds and starts the plugin; InvalidArgument for a bad --set, PluginError if it fails.
+// `photos`: it will track still photos, so the manifest's photo_settings apply under --set.
 std::unique_ptr<TrackerProcess> startPlugin(const PluginChoice& choice,
-                                            std::shared_ptr<std::atomic<bool>> cancel = nullptr);
+                                            std::shared_ptr<std::atomic<bool>> cancel = nullptr,
+                                            bool photos = false);
 // --smooth, --min-cutoff, --beta: one-euro smoothing applied on the fly.
 void addSmoothingOptions(CLI::App* sub, bool& smooth, OneEuroOptions& filter,
                          const std::string& what);

@@ -9,6 +9,7 @@
 
 #include "../common/analytic_face.h"
 #include "persona/core/files.h"
+#include "persona/core/image.h"
 #include "persona/core/pts.h"
 #include "support/fake_plugin.h"
 #include "support/test_support.h"
@@ -105,6 +106,69 @@ class TestCliLandmarks : public QObject {
       }
     QVERIFY2(mean.x() > x0 && mean.x() < x1 && mean.y() > y0 && mean.y() < y1,
              qPrintable(QString("ring centre %1, %2").arg(mean.x()).arg(mean.y())));
+  }
+
+  // The photo is tracked inside a border and the points mapped back. The fake detects a face
+  // of side min(W', H') / 2 at (W' / 4, H' / 4) of the image it is sent (W' x H'), its ring
+  // centred on the box.
+  void paddedPhotoPointsMapBackToThePhoto() {
+    QTemporaryDir tmp;
+    const std::filesystem::path db = tmp.filePath("db").toStdString();
+    const auto pts = writeDatabase(db);
+    persona::test::writeFakePlugin(tmp.path(), "fake", "ok", -1);
+    int w = 0, h = 0;
+    readImageSize(std::filesystem::path(pts[0]).replace_extension(".png"), w, h);
+    for (const double pad : {0.0, 0.5}) {
+      const CliResult r =
+          runCli({"landmarks", "--db", q(db), "--plugins", tmp.path(), "--plugin", "fake",
+                  "--overwrite", "--pad", QString::number(pad), "--pad-fill", "grey", "--json"});
+      QVERIFY2(r.exitCode == 0, r.err.toUtf8().constData());
+      const double dx = std::lround(pad * w), dy = std::lround(pad * h);
+      const double wp = w + 2 * dx, hp = h + 2 * dy, side = std::min(wp, hp) / 2;
+      const Point2 expected(wp / 4 + side / 2 - dx, hp / 4 + side / 2 - dy);
+      Point2 mean = Point2::Zero();
+      for (const auto& x : readPts(pts[0])) mean += x / 68.0;
+      QVERIFY2((mean - expected).norm() < 1.0,
+               qPrintable(QString("pad %1: ring centre %2, %3, expected %4, %5")
+                              .arg(pad)
+                              .arg(mean.x())
+                              .arg(mean.y())
+                              .arg(expected.x())
+                              .arg(expected.y())));
+      const QJsonObject rec = record(db);
+      QCOMPARE(rec["pad"].toDouble(), pad);
+      QCOMPARE(rec["pad_fill"].toString(), QString("grey"));
+    }
+    QCOMPARE(runCli({"landmarks", "--db", q(db), "--pad-fill", "blue"}).exitCode, 2);
+    QCOMPARE(runCli({"landmarks", "--db", q(db), "--pad", "-1"}).exitCode, 2);
+  }
+
+  // The manifest's photo_settings reach the plugin under any --set; a malformed one makes
+  // the plugin unusable, with a message naming the manifest and the field.
+  void photoSettingsApplyUnderSet() {
+    QTemporaryDir tmp;
+    const std::filesystem::path db = tmp.filePath("db").toStdString();
+    writeDatabase(db);
+    persona::test::writeFakePlugin(tmp.path(), "fake", "ok", -1);
+    const std::filesystem::path manifest = tmp.filePath("fake/plugin.json").toStdString();
+    const std::string text = readTextFile(manifest);
+    auto withPhotoSettings = [&](const std::string& value) {
+      writeFileAtomic(manifest,
+                      text.substr(0, text.rfind('}')) + ", \"photo_settings\": " + value + "}");
+    };
+    withPhotoSettings(R"({"detector": "ssd", "size": "2"})");
+    const CliResult r = runCli({"landmarks", "--db", q(db), "--plugins", tmp.path(), "--plugin",
+                                "fake", "--overwrite", "--set", "size=3", "--json"});
+    QVERIFY2(r.exitCode == 0, r.err.toUtf8().constData());
+    const QJsonObject settings = record(db)["tracker_ready"].toObject()["settings"].toObject();
+    QCOMPARE(settings["detector"].toString(), QString("ssd"));
+    QCOMPARE(settings["size"].toString(), QString("3"));
+    withPhotoSettings(R"({"detector": 1})");
+    const CliResult bad = runCli({"landmarks", "--db", q(db), "--plugins", tmp.path(), "--plugin",
+                                  "fake", "--overwrite", "--json"});
+    QCOMPARE(bad.exitCode, 2);  // the plugin is not found, and the message says why
+    QVERIFY2(bad.err.contains("plugin.json") && bad.err.contains("photo_settings.detector"),
+             bad.err.toUtf8().constData());
   }
 
   void unreadablePhotoIsReportedAndTheRestGoesOn() {

@@ -15,7 +15,8 @@ namespace persona::test {
 // one on the left (descriptor [1,0,0,0]) and a larger one on the right ([0,1,0,0]).
 // Mode "mesh" speaks scheme mediapipe478: 478 points with the shape's point i at mesh index
 // meshMap[i] (the others at the box centre) and a pose of rotation [0.1, 0.2, 0.3]; at frame
-// failAt its landmark answer is {} (no face in the crop).
+// failAt its landmark answer is {} (no face in the crop). The ready message echoes the init's
+// settings.
 inline void writeFakePlugin(const QString& root, const QString& name, const QString& mode,
                             int failAt, int protocol = 1, const QString& meshMap = {}) {
   QDir().mkpath(root + "/" + name);
@@ -69,7 +70,7 @@ function misbehave(frame) {
 function handle(req, payload) {
   if (req.op === 'init') {
     if (mode === 'startup-crash') { process.stderr.write('cannot load models\n'); process.exit(5); }
-    return send({ ready: true, protocol: 1, name: 'fake', version: 'fake 1' });
+    return send({ ready: true, protocol: 1, name: 'fake', version: 'fake 1', settings: req.settings });
   }
   if (misbehave(req.frame)) return;
   if (req.op === 'detect') {

@@ -115,6 +115,13 @@ PluginManifest readPluginManifestBody(const std::filesystem::path& path) {
       fail("crop_size", "must be a whole number of pixels, at least 32");
     m.cropSize = j["crop_size"].get<int>();
   }
+  if (j.contains("photo_settings")) {
+    if (!j["photo_settings"].is_object()) fail("photo_settings", "not an object");
+    for (const auto& [k, v] : j["photo_settings"].items()) {
+      if (!v.is_string()) fail("photo_settings." + k, "not a string");
+      m.photoSettings[k] = v.get<std::string>();
+    }
+  }
   return m;
 }
 }  // namespace

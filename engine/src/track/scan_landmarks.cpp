@@ -5,6 +5,7 @@
 #include <chrono>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <thread>
 
 #include "core/json_fields.h"
@@ -20,6 +21,7 @@ void ScanLandmarkOptions::check() const {
   PERSONA_CHECK_OPTION(workers, workers >= 1 && workers <= 64, "must be 1..64");
   PERSONA_CHECK_OPTION(minScore, minScore >= 0 && minScore <= 1, "must be in [0, 1]");
   PERSONA_CHECK_OPTION(lm2CropScale, lm2CropScale >= 1 && lm2CropScale <= 4, "must be 1..4");
+  PERSONA_CHECK_OPTION(pad, pad >= 0 && pad <= 2, "must be 0..2");
   PERSONA_CHECK_OPTION(minLm2Points, minLm2Points >= 2 && minLm2Points <= bosphorus::kCount,
                        "must be 2..22");
 }
@@ -38,6 +40,14 @@ std::string_view toString(LandmarkSource s) {
       break;
   }
   return "not_run";
+}
+
+std::string_view toString(PadFill f) { return f == PadFill::Grey ? "grey" : "edge"; }
+
+PadFill padFillFromString(std::string_view s) {
+  if (s == "edge") return PadFill::Edge;
+  if (s == "grey") return PadFill::Grey;
+  throw InvalidArgument("pad fill '" + std::string(s) + "': must be edge or grey");
 }
 
 int ScanLandmarkRun::count(LandmarkSource s) const {
@@ -65,6 +75,25 @@ const DetectedFace* bestFace(const std::vector<DetectedFace>& faces, double minS
   return best;
 }
 
+// The photo inside a border of pad x its width (left, right) and pad x its height (top,
+// bottom); `offset` is where the photo's origin lies in the result.
+RgbImage padded(const RgbImage& photo, const ScanLandmarkOptions& o, Point2& offset) {
+  const int dx = static_cast<int>(std::lround(o.pad * photo.width));
+  const int dy = static_cast<int>(std::lround(o.pad * photo.height));
+  offset = Point2(dx, dy);
+  if (dx == 0 && dy == 0) return photo;
+  RgbImage out;
+  out.width = photo.width + 2 * dx;
+  out.height = photo.height + 2 * dy;
+  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
+  const cv::Mat in(photo.height, photo.width, CV_8UC3, const_cast<std::uint8_t*>(photo.rgb.data()));
+  cv::Mat result(out.height, out.width, CV_8UC3, out.rgb.data());
+  cv::copyMakeBorder(in, result, dy, dy, dx, dx,
+                     o.padFill == PadFill::Grey ? cv::BORDER_CONSTANT : cv::BORDER_REPLICATE,
+                     cv::Scalar(128, 128, 128));
+  return out;
+}
+
 // One scan through the tracker. A PluginError (and Cancelled) escapes; every other fault of
 // the scan's files is this item's failure.
 void trackOne(const ScanFiles& f, int index, LandmarkTracker& tracker, const ScanLandmarkOptions& o,
@@ -72,7 +101,8 @@ void trackOne(const ScanFiles& f, int index, LandmarkTracker& tracker, const Sca
   try {
     if (f.png.empty())
       throw IoError("missing image (.png)", ptsPathOf(f).replace_extension(".png"));
-    const RgbImage photo = readImage(f.png);
+    Point2 offset;
+    const RgbImage photo = padded(readImage(f.png), o, offset);
     Points2 points;
     const std::vector<DetectedFace> faces = tracker.detect(index, photo, false);
     if (const DetectedFace* face = bestFace(faces, o.minScore)) {
@@ -85,7 +115,7 @@ void trackOne(const ScanFiles& f, int index, LandmarkTracker& tracker, const Sca
       const Bosphorus2 lm2 = readLm2(f.lm2);
       Points2 hand;
       for (const auto& p : lm2)
-        if (p) hand.push_back(*p);
+        if (p) hand.push_back(*p + offset);
       if (static_cast<int>(hand.size()) < o.minLm2Points)
         throw DataError("no face detected, and only " + std::to_string(hand.size()) +
                             " labelled .lm2 points to crop around (need " +
@@ -102,6 +132,7 @@ void trackOne(const ScanFiles& f, int index, LandmarkTracker& tracker, const Sca
       points = answers[0].points;
       item.source = LandmarkSource::Lm2Crop;
     }
+    for (auto& p : points) p -= offset;
     writePts(item.pts, points);
   } catch (const PluginError&) {
     throw;
@@ -221,6 +252,8 @@ std::string serializeLandmarkRecord(const ScanLandmarkRun& run, const ScanLandma
             {"overwrite", o.overwrite},
             {"min_score", o.minScore},
             {"lm2_crop_scale", o.lm2CropScale},
+            {"pad", o.pad},
+            {"pad_fill", toString(o.padFill)},
             {"complete", run.error.empty() && !run.cancelled},
             {"counts",
              {{"scans", run.items.size()},

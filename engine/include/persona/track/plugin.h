@@ -55,6 +55,9 @@ struct PluginManifest {
   double startupTimeout = 120.0;
   double frameTimeout = 20.0;
   int cropSize = 160;  // landmark crops are scaled so their longer side is at most this
+  // Settings for still photos (`persona landmarks`), under any the user gives: a slower,
+  // surer detector where video needs speed ("photo_settings" in plugin.json).
+  std::map<std::string, std::string> photoSettings;
 
   bool supports(const std::string& op) const;
 };

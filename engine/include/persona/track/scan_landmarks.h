@@ -17,10 +17,24 @@
 
 namespace persona {
 
+// What fills the border added around a photo before it is tracked.
+enum class PadFill {
+  Edge,  // each border pixel repeats the nearest edge pixel of the photo
+  Grey,  // neutral grey (128, 128, 128)
+};
+std::string_view toString(PadFill f);           // "edge", "grey"
+PadFill padFillFromString(std::string_view s);  // InvalidArgument for anything else
+
 struct ScanLandmarkOptions {
   bool overwrite = false;  // false: a scan that has a .pts keeps it
-  unsigned workers = 1;    // tracker processes run side by side, one scan at a time each
-  double minScore = 0.3;   // detections scored below this count as misses
+  // Border added on each side before the photo is tracked, as a fraction of the photo's width
+  // (left, right) and height (top, bottom); the points are mapped back to the photo. Detectors
+  // trained on faces with context around them miss faces that fill a tight photo (docs/method.md
+  // departure 20); 0: the photo as it is.
+  double pad = 0.4;
+  PadFill padFill = PadFill::Edge;
+  unsigned workers = 1;   // tracker processes run side by side, one scan at a time each
+  double minScore = 0.3;  // detections scored below this count as misses
   // The fallback crop: a square of this many times the longer side of the box around the
   // .lm2 points, about its centre (the 22 hand points span brows to chin and the outer eye
   // corners; the 68 points reach the jaw, about 1.3 times as wide).
