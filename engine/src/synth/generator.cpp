@@ -104,7 +104,8 @@ SyntheticScan makeScan(const SynthOptions& o, const SubjectModel& model, const S
   pose.occludeEye = id.category == Category::Occlusion;
   const SubjectModel::Camera camera =
       o.crop == SynthCrop::Bosphorus
-          ? synth::sampleBosphorusCamera(o.imageWidth, o.imageHeight, rng)
+          ? synth::sampleBosphorusCamera(o.imageWidth, o.imageHeight, model.rig().identity().scale,
+                                         rng)
           : synth::sampleCamera(o.imageWidth, o.imageHeight, rng);
 
   synth::RenderSettings settings;

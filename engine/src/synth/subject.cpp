@@ -35,10 +35,12 @@ SubjectModel::Camera sampleCamera(int imageWidth, int imageHeight, Rng& rng) {
   return camera;
 }
 
-SubjectModel::Camera sampleBosphorusCamera(int imageWidth, int imageHeight, Rng& rng) {
+SubjectModel::Camera sampleBosphorusCamera(int imageWidth, int imageHeight, double faceScale,
+                                           Rng& rng) {
   SubjectModel::Camera camera;
   camera.rotation = rotation(normal(rng, 0, 1.0), normal(rng, 0, 1.0), normal(rng, 0, 1.5));
-  camera.pixelsPerMm = imageWidth / 132.0 * uniform(rng, 0.95, 1.05);
+  // The photo is cropped to the face, as the real ones are: 132 mm of a unit-scale face.
+  camera.pixelsPerMm = imageWidth / (132.0 * faceScale) * uniform(rng, 0.95, 1.05);
   camera.principal =
       Eigen::Vector2d(imageWidth * 0.5 + normal(rng, 0, 4), imageHeight * 0.49 + normal(rng, 0, 4));
   return camera;

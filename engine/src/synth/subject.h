@@ -17,8 +17,10 @@ SubjectModel::Pose headPose(double yawDeg, double pitchDeg, double rollDeg);
 
 // The photo camera: near-frontal with a little random rotation, scale and offset.
 SubjectModel::Camera sampleCamera(int imageWidth, int imageHeight, Rng& rng);
-// The same camera framed as tight as a Bosphorus photo: 132 mm across (±5 %), so the cheeks
-// are cut at |x| ≈ 66 mm, and from the forehead (≈ +80 mm) to just below the chin.
-SubjectModel::Camera sampleBosphorusCamera(int imageWidth, int imageHeight, Rng& rng);
+// The same camera framed as tight as a Bosphorus photo, cropped to the face: 132 mm of a
+// unit-scale face across (×faceScale, ±5 %), so the cheeks are cut at |x| ≈ 66·faceScale mm,
+// and from the forehead (≈ +80 mm) to just below the chin.
+SubjectModel::Camera sampleBosphorusCamera(int imageWidth, int imageHeight, double faceScale,
+                                           Rng& rng);
 
 }  // namespace persona::synth
