@@ -5,7 +5,10 @@
 # with augmentation), the last report showing all three side by side.
 #
 #   bash packaging/tracker-study.sh [--persona BIN] [--work DIR] [--subjects N] [--seed S]
-#        [--plugin NAME] [--augment N] [--restarts N]
+#        [--plugin NAME] [--augment N] [--restarts N] [--synth "OPTIONS"]
+#
+# --synth: the database's framing options (default "--crop bosphorus --head-rotation 2
+# --depth-noise 0.15", the framing real scans have).
 #
 # Steps already done (database, tracker landmarks, work folders) are reused when their output
 # exists; the trainings always run.
@@ -19,6 +22,7 @@ seed=1
 plugin=faceapi
 augment=4
 restarts=5
+synth_options="--crop bosphorus --head-rotation 2 --depth-noise 0.15"
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --persona) persona="$2"; shift 2 ;;
@@ -28,13 +32,15 @@ while [[ $# -gt 0 ]]; do
     --plugin) plugin="$2"; shift 2 ;;
     --augment) augment="$2"; shift 2 ;;
     --restarts) restarts="$2"; shift 2 ;;
+    --synth) synth_options="$2"; shift 2 ;;
     *) echo "tracker-study: unknown option $1" >&2; exit 2 ;;
   esac
 done
 mkdir -p "$work"
 db="$work/db"
 if [[ ! -f "$db/database.json" ]]; then
-  "$persona" synth --out "$db" --subjects "$subjects" --seed "$seed" --quiet
+  # shellcheck disable=SC2086  # the options are words
+  "$persona" synth --out "$db" --subjects "$subjects" --seed "$seed" $synth_options --quiet
 fi
 if ! grep -q '"complete": true' "$db/landmarks.json" 2>/dev/null; then
   # The generator's own .pts (truth plus noise) are replaced by the tracker's.
