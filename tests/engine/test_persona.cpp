@@ -385,6 +385,42 @@ class TestPersona : public QObject {
     expectError([&] { drive(*fc_, other, ut, o); }, "other.persona.json", "another model");
   }
 
+  void drivePreferredMaskWinsTies() {
+    // Every mask of every class duplicated under another frame number (identical vertices, so
+    // the user's distances tie): without a preferred mask the first in frame order is taken;
+    // with the duplicate marked preferred, the duplicate (README "Persona curation").
+    Persona p = buildPersona(*fc_, subjectTrack(scans_, actor_), buildOptions()).persona;
+    for (auto& c : p.components)
+      for (auto& k : c.classes) {
+        PersonaMask twin = k.masks.front();
+        twin.source.frame = 100000 + twin.source.frame;
+        k.masks.push_back(twin);  // last in frame order
+      }
+    const Track ut = subjectTrack(scans_, user_, 30);
+    const DriveResult plain = drive(*fc_, p, ut, DriveOptions{});
+    for (auto& c : p.components)
+      for (auto& k : c.classes) k.preferred = static_cast<int>(k.masks.size()) - 1;
+    const DriveResult preferred = drive(*fc_, p, ut, DriveOptions{});
+    int ties = 0;
+    for (std::size_t f = 0; f < plain.frames.size(); ++f)
+      for (std::size_t k = 0; k < plain.frames[f].components.size(); ++k) {
+        const auto& a = plain.frames[f].components[k];
+        const auto& b = preferred.frames[f].components[k];
+        if (!a.matched()) continue;
+        const PersonaClass* pc = p.find(a.component)->find(a.matchedClass);
+        const int twin = static_cast<int>(pc->masks.size()) - 1;
+        QCOMPARE(b.distance, a.distance);
+        if (a.maskIndex == 0) {  // its twin ties with it
+          ++ties;
+          QCOMPARE(b.maskIndex, twin);
+        } else {
+          QCOMPARE(b.maskIndex, a.maskIndex);
+        }
+        QVERIFY(a.maskIndex != twin);
+      }
+    QVERIFY(ties > 0);
+  }
+
   void driveSelfMatchesOwnFrames() {
     // Driving a Persona with the actor's own track (no pruning): each keyframe's mask is the
     // one built from that very frame (MHD 0).

@@ -142,9 +142,12 @@ DriveResult drive(const FrameClassifier& classifier, const Persona& persona, con
               for (std::size_t i = 0; i < user.size(); ++i)
                 user[i] += c.actorNeutral[i] - c.userNeutral[i];
             const auto& shapes = c.shapes[static_cast<std::size_t>(pc - c.persona->classes.data())];
+            // The nearest mask; a curator's preferred mask wins a tie (README "Persona
+            // curation"), otherwise the first in frame order does.
             for (std::size_t m = 0; m < shapes.size(); ++m) {
               const double d = modifiedHausdorff(user, shapes[m]);
-              if (dc.maskIndex < 0 || d < dc.distance) {
+              if (dc.maskIndex < 0 || d < dc.distance ||
+                  (d == dc.distance && static_cast<int>(m) == pc->preferred)) {
                 dc.maskIndex = static_cast<int>(m);
                 dc.distance = d;
               }

@@ -91,6 +91,7 @@ std::string serializePersona(const Persona& p) {
                            {"first_frame", first},
                            {"last_frame", last}}},
                          {"masks", masks}});
+      if (k.preferred >= 0) classes.back()["preferred"] = k.preferred;
     }
     comps.push_back({{"name", c.component},
                      {"reference_distance", c.referenceDistance},
@@ -176,6 +177,14 @@ Persona parsePersona(const std::string& text, const std::string& file) {
         pm.vertices = r.pointList<3, Points3>(r.at(masks[mi], "vertices", h), h + "vertices",
                                               vertices, "vertices");
         k.masks.push_back(std::move(pm));
+      }
+      // Optional (curation): the index of the class's preferred mask.
+      if (kj.contains("preferred")) {
+        k.preferred = r.wholeNumber(kj["preferred"], g + "preferred", 0);
+        if (k.preferred >= static_cast<int>(k.masks.size()))
+          r.fail(g + "preferred", "mask " + std::to_string(k.preferred) + " of class '" + k.label +
+                                      "' does not exist (it has " + std::to_string(k.masks.size()) +
+                                      " masks)");
       }
       c.classes.push_back(std::move(k));
     }

@@ -35,6 +35,10 @@ struct PersonaClass {
   int framesClassified = 0;        // frames classified as this class (before pruning)
   int pruned = 0;                  // masks removed by pruning
   std::string depthSubject;  // lower-face classes: the database subject giving Δz ("bs004"), or ""
+  // The mask a curator marked as the class's preferred one (index into masks), or -1. Driving
+  // takes it when it ties with the nearest mask (README "Persona curation"; key "preferred",
+  // written only when set, so uncurated files keep their bytes and identity).
+  int preferred = -1;
 };
 
 struct PersonaComponent {
