@@ -59,11 +59,6 @@ persona_add_engine_library(prep
   DEPENDS mask
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 
-persona_add_engine_library(workspace
-  SOURCES src/workspace/workspace.cpp src/workspace/scan_view.cpp src/workspace/review_listing.cpp
-  DEPENDS prep
-  PRIVATE_LIBS SQLite::SQLite3 pcl_common pcl_kdtree opencv_core opencv_imgproc)
-
 persona_add_engine_library(learn
   SOURCES src/learn/components.cpp src/learn/features.cpp src/learn/classifier.cpp
           src/learn/model.cpp src/learn/training.cpp src/learn/report.cpp
@@ -86,6 +81,13 @@ persona_add_engine_library(persona
           src/persona/drive.cpp src/persona/evaluate.cpp src/persona/curate.cpp
   DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
+# The studio's store: scan corrections and Persona curation edits (it replays them through
+# persona/curate.h, hence after the persona layer).
+persona_add_engine_library(workspace
+  SOURCES src/workspace/workspace.cpp src/workspace/scan_view.cpp src/workspace/review_listing.cpp
+  DEPENDS prep persona
+  PRIVATE_LIBS SQLite::SQLite3 pcl_common pcl_kdtree opencv_core opencv_imgproc)
 
 # Exports of keyframes for animation tools: glTF 2.0 scenes of a mesh driven by the control
 # mask (tinygltf, Debian's shared library) and MPEG-4 FAP files. Meshes come through the

@@ -11,6 +11,7 @@
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/workspace/workspace.h"
+#include "support/sql_exec.h"
 
 using namespace persona;
 
@@ -20,18 +21,7 @@ std::filesystem::path wsPath(const QTemporaryDir& d, const char* name = "review.
 }
 Point3 pointFor(int k) { return {0.5 * k, -1.25 * k, 3.0 + k}; }
 
-// Runs one SQL statement on a workspace file behind the Workspace class's back (as another
-// program would), through the SQLite library itself.
-void sqlExec(const std::filesystem::path& file, const char* sql) {
-  sqlite3* db = nullptr;
-  QCOMPARE(sqlite3_open(file.string().c_str(), &db), SQLITE_OK);
-  char* error = nullptr;
-  const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &error);
-  const QString message = error ? QString::fromUtf8(error) : QString();
-  sqlite3_free(error);
-  sqlite3_close(db);
-  QVERIFY2(rc == SQLITE_OK, qPrintable(message));
-}
+using persona::test::sqlExec;
 
 // The child of crashKeepsCommittedEdits: applies edits forever, printing each id after its
 // call returned (= committed), until it is killed.

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "persona/core/error.h"
+#include "persona/core/files.h"
 #include "persona/scan/contour.h"
 
 namespace persona {
@@ -117,6 +118,35 @@ CREATE INDEX edits_by_state ON edits(state, id);
 CREATE TABLE history(
   id INTEGER PRIMARY KEY AUTOINCREMENT,
   edit INTEGER NOT NULL REFERENCES edits(id),
+  action TEXT NOT NULL CHECK(action IN ('do','undo','redo','discard')),
+  author TEXT NOT NULL,
+  at TEXT NOT NULL);
+)sql";
+
+// Schema 3: Persona curation. 'original' is the Persona file's text before its first edit;
+// 'arguments' serializeCurationEdit(), 'replaced' curationReplaced() (JSON text).
+constexpr const char* kCurationSchema = R"sql(
+CREATE TABLE personas(
+  path TEXT PRIMARY KEY,
+  original TEXT NOT NULL,
+  original_identity TEXT NOT NULL,
+  first_edit_at TEXT NOT NULL,
+  saved_identity TEXT,
+  saved_at TEXT);
+CREATE TABLE curation_edits(
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  persona TEXT NOT NULL REFERENCES personas(path),
+  op TEXT NOT NULL CHECK(op IN ('delete-mask','move-mask','merge','split','prefer','prune')),
+  arguments TEXT NOT NULL,
+  description TEXT NOT NULL,
+  replaced TEXT NOT NULL,
+  author TEXT NOT NULL,
+  at TEXT NOT NULL,
+  state TEXT NOT NULL DEFAULT 'active' CHECK(state IN ('active','undone','discarded')));
+CREATE INDEX curation_by_persona ON curation_edits(persona, id);
+CREATE TABLE curation_history(
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  edit INTEGER NOT NULL REFERENCES curation_edits(id),
   action TEXT NOT NULL CHECK(action IN ('do','undo','redo','discard')),
   author TEXT NOT NULL,
   at TEXT NOT NULL);
@@ -331,7 +361,7 @@ struct Workspace::Impl {
 namespace {
 // Brings a workspace of an older schema to kSchemaVersion, in one transaction (a failure
 // leaves the file as it was). 1 → 2: sources may be keyframes and videos (the CHECK of
-// 'kind' is part of the table, so the table is rebuilt).
+// 'kind' is part of the table, so the table is rebuilt). 2 → 3: the curation tables.
 void migrate(Workspace::Impl& impl, std::int64_t from) {
   impl.transaction([&] {
     if (from < 2) {
@@ -348,6 +378,7 @@ INSERT INTO sources(id, kind, path, added_at) SELECT id, kind, path, added_at FR
 DROP TABLE sources_v1;
 )sql");
     }
+    if (from < 3) impl.exec(kCurationSchema);
     Statement(impl.db, "INSERT INTO schema_version(version, created_at) VALUES (?, ?)", impl.file)
         .bind(1, Workspace::kSchemaVersion)
         .bind(2, nowUtc())
@@ -384,6 +415,7 @@ std::unique_ptr<Workspace::Impl> connect(const std::filesystem::path& file, std:
   if (create) {
     impl->transaction([&] {
       impl->exec(kSchema);
+      impl->exec(kCurationSchema);
       Statement(impl->db, "INSERT INTO schema_version(version, created_at) VALUES (?, ?)",
                 impl->file)
           .bind(1, Workspace::kSchemaVersion)
@@ -629,6 +661,204 @@ Corrections Workspace::corrections() const {
   return out;
 }
 
+namespace {
+std::string personaKey(const std::filesystem::path& persona) {
+  return std::filesystem::absolute(persona).lexically_normal().string();
+}
+
+constexpr const char* kCurationColumns =
+    "SELECT id, persona, arguments, description, replaced, author, at, state FROM "
+    "curation_edits ";
+
+std::vector<CurationRecord> queryCuration(const Workspace::Impl& impl, const std::string& where,
+                                          const std::string& persona) {
+  const std::string sql = std::string(kCurationColumns) + where;
+  Statement s(impl.db, sql.c_str(), impl.file);
+  s.bind(1, persona);
+  std::vector<CurationRecord> out;
+  while (s.step()) {
+    CurationRecord r;
+    r.id = s.integer(0);
+    r.persona = s.text(1);
+    r.edit = parseCurationEdit(
+        s.text(2), impl.file + ": curation_edits.arguments of edit " + std::to_string(r.id));
+    r.description = s.text(3);
+    r.replaced = s.text(4);
+    r.author = s.text(5);
+    r.at = s.text(6);
+    r.state = parseEnum(s.text(7), kEditStates, impl.file, "curation_edits.state");
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+void logCuration(const Workspace::Impl& impl, std::int64_t edit, const char* action,
+                 const std::string& at) {
+  Statement(impl.db, "INSERT INTO curation_history(edit, action, author, at) VALUES (?, ?, ?, ?)",
+            impl.file)
+      .bind(1, edit)
+      .bind(2, std::string(action))
+      .bind(3, impl.author)
+      .bind(4, at)
+      .run();
+}
+
+// The stored original text, or nullopt when the Persona has no edit yet.
+std::optional<std::string> storedOriginal(const Workspace::Impl& impl, const std::string& key) {
+  Statement s(impl.db, "SELECT original FROM personas WHERE path = ?", impl.file);
+  s.bind(1, key);
+  if (!s.step()) return std::nullopt;
+  return s.text(0);
+}
+
+Persona replay(const Workspace::Impl& impl, const std::string& key) {
+  const auto original = storedOriginal(impl, key);
+  Persona p = original ? parsePersona(*original, key + " (original stored in " + impl.file + ")")
+                       : readPersona(key);
+  std::vector<CurationEdit> edits;
+  for (auto& r : queryCuration(impl, "WHERE persona = ? AND state = 'active' ORDER BY id", key))
+    edits.push_back(std::move(r.edit));
+  return curatedPersona(std::move(p), edits);
+}
+
+std::optional<CurationRecord> moveCuration(Workspace::Impl& impl, const std::string& key,
+                                           const char* pick, const char* newState,
+                                           const char* action) {
+  return impl.transaction([&]() -> std::optional<CurationRecord> {
+    auto picked = queryCuration(impl, pick, key);
+    if (picked.empty()) return std::nullopt;
+    CurationRecord r = picked.front();
+    Statement(impl.db, "UPDATE curation_edits SET state = ? WHERE id = ?", impl.file)
+        .bind(1, std::string(newState))
+        .bind(2, r.id)
+        .run();
+    logCuration(impl, r.id, action, nowUtc());
+    r.state = parseEnum(newState, kEditStates, impl.file, "curation_edits.state");
+    return r;
+  });
+}
+}  // namespace
+
+std::int64_t Workspace::addCuration(const std::filesystem::path& persona,
+                                    const CurationEdit& edit) {
+  const std::string key = personaKey(persona);
+  const auto original = storedOriginal(*impl_, key);
+  const std::string originalText = original ? *original : readTextFile(key);
+  Persona current = replay(*impl_, key);
+  const std::string replaced = curationReplaced(current, edit);  // validates
+  const std::string description = applyCuration(current, edit).description;
+  return impl_->transaction([&] {
+    const std::string at = nowUtc();
+    if (!original) {
+      const Persona parsed = parsePersona(originalText, key);
+      Statement(impl_->db,
+                "INSERT INTO personas(path, original, original_identity, first_edit_at) VALUES "
+                "(?, ?, ?, ?)",
+                impl_->file)
+          .bind(1, key)
+          .bind(2, originalText)
+          .bind(3, personaIdentity(parsed))
+          .bind(4, at)
+          .run();
+    }
+    {  // A new edit ends this Persona's redo branch.
+      Statement undone(impl_->db,
+                       "SELECT id FROM curation_edits WHERE state = 'undone' AND persona = ?",
+                       impl_->file);
+      undone.bind(1, key);
+      std::vector<std::int64_t> ids;
+      while (undone.step()) ids.push_back(undone.integer(0));
+      for (auto id : ids) logCuration(*impl_, id, "discard", at);
+      Statement(impl_->db,
+                "UPDATE curation_edits SET state = 'discarded' WHERE state = 'undone' AND "
+                "persona = ?",
+                impl_->file)
+          .bind(1, key)
+          .run();
+    }
+    Statement(impl_->db,
+              "INSERT INTO curation_edits(persona, op, arguments, description, replaced, author, "
+              "at, state) VALUES (?, ?, ?, ?, ?, ?, ?, 'active')",
+              impl_->file)
+        .bind(1, key)
+        .bind(2, std::string(toString(edit.op)))
+        .bind(3, serializeCurationEdit(edit))
+        .bind(4, description)
+        .bind(5, replaced)
+        .bind(6, impl_->author)
+        .bind(7, at)
+        .run();
+    const std::int64_t id = sqlite3_last_insert_rowid(impl_->db);
+    logCuration(*impl_, id, "do", at);
+    return id;
+  });
+}
+
+std::vector<CurationRecord> Workspace::curationEdits(const std::filesystem::path& persona) const {
+  return queryCuration(*impl_, "WHERE persona = ? ORDER BY id", personaKey(persona));
+}
+std::vector<CurationRecord> Workspace::curationUndoStack(
+    const std::filesystem::path& persona) const {
+  return queryCuration(*impl_, "WHERE persona = ? AND state = 'active' ORDER BY id",
+                       personaKey(persona));
+}
+std::vector<CurationRecord> Workspace::curationRedoStack(
+    const std::filesystem::path& persona) const {
+  return queryCuration(*impl_, "WHERE persona = ? AND state = 'undone' ORDER BY id",
+                       personaKey(persona));
+}
+std::optional<CurationRecord> Workspace::undoCuration(const std::filesystem::path& persona) {
+  return moveCuration(*impl_, personaKey(persona),
+                      "WHERE persona = ? AND state = 'active' ORDER BY id DESC LIMIT 1", "undone",
+                      "undo");
+}
+std::optional<CurationRecord> Workspace::redoCuration(const std::filesystem::path& persona) {
+  return moveCuration(*impl_, personaKey(persona),
+                      "WHERE persona = ? AND state = 'undone' ORDER BY id ASC LIMIT 1", "active",
+                      "redo");
+}
+
+std::vector<std::filesystem::path> Workspace::curatedPersonaFiles() const {
+  Statement s(impl_->db, "SELECT path FROM personas ORDER BY first_edit_at, path", impl_->file);
+  std::vector<std::filesystem::path> out;
+  while (s.step()) out.emplace_back(s.text(0));
+  return out;
+}
+
+Persona Workspace::originalPersona(const std::filesystem::path& persona) const {
+  const std::string key = personaKey(persona);
+  const auto original = storedOriginal(*impl_, key);
+  return original ? parsePersona(*original, key + " (original stored in " + impl_->file + ")")
+                  : readPersona(key);
+}
+
+Persona Workspace::curatedPersona(const std::filesystem::path& persona) const {
+  return replay(*impl_, personaKey(persona));
+}
+
+std::string Workspace::savePersona(const std::filesystem::path& persona) {
+  const std::string key = personaKey(persona);
+  const Persona p = replay(*impl_, key);
+  const std::string text = serializePersona(p);
+  writeFileAtomic(key, text);
+  const std::string identity = personaIdentity(p);
+  impl_->transaction([&] {
+    Statement(impl_->db, "UPDATE personas SET saved_identity = ?, saved_at = ? WHERE path = ?",
+              impl_->file)
+        .bind(1, identity)
+        .bind(2, nowUtc())
+        .bind(3, key)
+        .run();
+  });
+  return identity;
+}
+
+std::string Workspace::savedPersonaIdentity(const std::filesystem::path& persona) const {
+  Statement s(impl_->db, "SELECT saved_identity FROM personas WHERE path = ?", impl_->file);
+  s.bind(1, personaKey(persona));
+  return s.step() ? s.text(0) : std::string();
+}
+
 std::string Workspace::checkIntegrity() const {
   {
     Statement s(impl_->db, "PRAGMA integrity_check", impl_->file);
@@ -645,6 +875,13 @@ std::string Workspace::checkIntegrity() const {
                 "WHERE u.state = 'undone' AND a.state = 'active' AND u.id < a.id LIMIT 1",
                 impl_->file);
   if (inv.step()) return "an undone edit of " + inv.text(0) + " is older than an active one";
+  Statement cur(impl_->db,
+                "SELECT u.persona FROM curation_edits u JOIN curation_edits a ON a.persona = "
+                "u.persona WHERE u.state = 'undone' AND a.state = 'active' AND u.id < a.id "
+                "LIMIT 1",
+                impl_->file);
+  if (cur.step())
+    return "an undone curation edit of " + cur.text(0) + " is older than an active one";
   return "ok";
 }
 

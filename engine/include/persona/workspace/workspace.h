@@ -1,6 +1,7 @@
 #pragma once
 // A studio workspace: one SQLite file that refers to a scan database, work folders, models,
-// tracks and Personas, and stores every manual edit made while reviewing scans.
+// tracks and Personas, and stores every manual edit made while reviewing scans and every
+// curation edit of a Persona (persona/curate.h).
 //
 // Durability: every edit, undo and redo is committed in its own transaction (WAL journal,
 // synchronous=FULL) before the call returns, so killing the process at any moment loses no
@@ -13,6 +14,11 @@
 // undo() and redo() take the newest Active / oldest Undone edit of any scan (which keeps
 // that rule). The effective correction of a scan replays its Active edits in id order.
 //
+// Curation edits follow the same rules per Persona file: undoCuration(persona) /
+// redoCuration(persona), a new edit discards that Persona's redo branch. On its first edit a
+// Persona file's text is stored as its original; the curated Persona is the original with
+// the active edits replayed in id order, and savePersona() writes it over the file atomically.
+//
 // Coordinates of landmark and contour edits are in the scan frame (mm, see scan_result.h).
 #include <cstdint>
 #include <filesystem>
@@ -23,6 +29,8 @@
 #include <vector>
 
 #include "persona/core/landmarks.h"
+#include "persona/persona/curate.h"
+#include "persona/persona/persona.h"
 #include "persona/prep/scan_result.h"
 
 namespace persona {
@@ -74,10 +82,23 @@ struct ScanReview {
   bool corrected() const { return !landmarks.empty() || !contour.empty(); }
 };
 
+// One stored curation edit of a Persona file.
+struct CurationRecord {
+  std::int64_t id = 0;
+  std::filesystem::path persona;  // the Persona file, absolute
+  CurationEdit edit;
+  std::string description;  // applyCuration's line, as the edit was made
+  std::string replaced;     // curationReplaced(): the classes as they were before the edit
+  std::string author;
+  std::string at;  // ISO 8601 UTC, milliseconds
+  EditState state = EditState::Active;
+};
+
 class Workspace {
  public:
-  // 2: sources of kind keyframes and video. Older workspaces are migrated on open.
-  static constexpr int kSchemaVersion = 2;
+  // 2: sources of kind keyframes and video. 3: Persona curation (personas, curation_edits,
+  // curation_history). Older workspaces are migrated on open.
+  static constexpr int kSchemaVersion = 3;
 
   // Creates a new workspace file (IoError if it exists or cannot be written).
   static Workspace create(const std::filesystem::path& file, std::string author);
@@ -131,6 +152,29 @@ class Workspace {
   // and contour points and the accept/reject decision. Scans without any effective
   // correction are left out.
   Corrections corrections() const;
+
+  // Curation of Persona files (paths made absolute). addCuration validates the edit against
+  // the curated Persona (applyCuration's InvalidArgument, nothing stored) and commits it;
+  // on a Persona's first edit its file is read (IoError / FormatError naming it) and kept as
+  // the original. Returns the edit's id.
+  std::int64_t addCuration(const std::filesystem::path& persona, const CurationEdit& edit);
+  // Every edit of the Persona (all states) in id order; active ones oldest first; undone
+  // ones next redo first.
+  std::vector<CurationRecord> curationEdits(const std::filesystem::path& persona) const;
+  std::vector<CurationRecord> curationUndoStack(const std::filesystem::path& persona) const;
+  std::vector<CurationRecord> curationRedoStack(const std::filesystem::path& persona) const;
+  std::optional<CurationRecord> undoCuration(const std::filesystem::path& persona);
+  std::optional<CurationRecord> redoCuration(const std::filesystem::path& persona);
+  // The Persona files with curation edits.
+  std::vector<std::filesystem::path> curatedPersonaFiles() const;
+  // The stored original (the file itself before any edit), and it with the active edits.
+  Persona originalPersona(const std::filesystem::path& persona) const;
+  Persona curatedPersona(const std::filesystem::path& persona) const;
+  // Writes curatedPersona() over the Persona file atomically (core/files.h: the file is the
+  // old or the new one, never half) and records its identity and time; returns the identity.
+  std::string savePersona(const std::filesystem::path& persona);
+  // personaIdentity() of the last save, or "" when never saved.
+  std::string savedPersonaIdentity(const std::filesystem::path& persona) const;
 
   // PRAGMA integrity_check and foreign_key_check; the first problem found, or "ok".
   std::string checkIntegrity() const;
