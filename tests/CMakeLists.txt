@@ -36,6 +36,9 @@ persona_add_test(test_curate SOURCES engine/test_curate.cpp support/curation_per
 persona_add_test(test_workspace_curation SOURCES engine/test_workspace_curation.cpp
                  support/curation_persona.h
                  LIBS persona_workspace SQLite::SQLite3 nlohmann_json::nlohmann_json LABELS engine)
+persona_add_test(test_cli_curate SOURCES cli/test_cli_curate.cpp support/curation_persona.h
+                 LIBS persona_persona nlohmann_json::nlohmann_json Qt6::Core LABELS cli)
+add_dependencies(test_cli_curate persona)
 # A small synthetic scan database written with the engine's writers (workspace and studio tests).
 add_library(persona_tiny_database STATIC studio/tiny_database.cpp)
 target_include_directories(persona_tiny_database PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)

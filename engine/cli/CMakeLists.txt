@@ -8,6 +8,7 @@ target_sources(persona PRIVATE cmd_train.cpp cmd_classify.cpp cmd_bench_train.cp
 target_link_libraries(persona PRIVATE persona_learn)
 target_sources(persona PRIVATE cmd_persona.cpp cmd_bench_persona.cpp bench_model.cpp)
 target_sources(persona PRIVATE cmd_real_video.cpp)
+target_sources(persona PRIVATE cmd_curate.cpp)
 target_link_libraries(persona PRIVATE persona_persona)
 target_include_directories(persona PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_sources(persona PRIVATE cmd_mask_standard.cpp cmd_prep.cpp cmd_bench.cpp

@@ -27,6 +27,7 @@ void registerLandmarks(CLI::App& app, std::vector<std::unique_ptr<Command>>& com
 void registerDemo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerExport(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerRealVideo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerCurate(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -37,6 +38,7 @@ inline std::vector<Registrar> allCommands() {
       &registerClassify,     &registerBenchTrain,   &registerSynthPerformance,
       &registerPersona,      &registerBenchPersona, &registerLandmarks,
       &registerDemo,         &registerExport,       &registerRealVideo,
+      &registerCurate,
   };
 }
 
