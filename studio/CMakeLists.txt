@@ -23,6 +23,8 @@ add_library(persona_studio_logic STATIC
   src/edit_text.h src/edit_text.cpp
   src/review_session.h src/review_session.cpp
   src/scan_table_model.h src/scan_table_model.cpp)
+# Persona curation's logic (its own line, to keep merges easy).
+target_sources(persona_studio_logic PRIVATE src/curation_session.h src/curation_session.cpp)
 target_include_directories(persona_studio_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(persona_studio_logic PUBLIC persona_workspace Qt6::Core)
 persona_warnings(persona_studio_logic)

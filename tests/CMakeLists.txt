@@ -50,6 +50,10 @@ if(TARGET persona_studio_logic)
   # The studio's logic library alone (Qt6::Core, no display).
   persona_add_test(test_studio_logic SOURCES studio/test_studio_logic.cpp
                    LIBS persona_studio_logic persona_tiny_database LABELS studio)
+  # The Persona mode's logic (curation), compared with `persona curate`.
+  persona_add_test(test_curation_logic SOURCES studio/test_curation_logic.cpp
+                   support/curation_persona.h LIBS persona_studio_logic LABELS studio)
+  add_dependencies(test_curation_logic persona)
 endif()
 if(TARGET persona_studio_lib)
   persona_add_test(test_studio SOURCES studio/test_studio.cpp
