@@ -52,6 +52,10 @@ target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Qt6::Gui Qt6::Widgets
                       PRIVATE ${_vtk_libs})
 persona_warnings(persona_studio_lib)
+# The Persona mode (curation).
+target_sources(persona_studio_lib PRIVATE src/actor_frames.h src/actor_frames.cpp
+  src/mask_view.h src/mask_view.cpp src/curation_mode.h src/curation_mode.cpp
+  src/vtk_image.h src/vtk_image.cpp)
 vtk_module_autoinit(TARGETS persona_studio_lib MODULES ${_vtk_libs})
 
 add_executable(persona-studio src/main.cpp)

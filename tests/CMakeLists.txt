@@ -58,6 +58,11 @@ endif()
 if(TARGET persona_studio_lib)
   persona_add_test(test_studio SOURCES studio/test_studio.cpp
                    LIBS persona_studio_lib persona_tiny_database persona_synth LABELS studio XVFB TIMEOUT 600)
+  # The Persona mode (curation) under Xvfb; its fixture runs the persona tool.
+  persona_add_test(test_studio_curation SOURCES studio/test_studio_curation.cpp
+                   support/curation_persona.h LIBS persona_studio_lib persona_learn
+                   LABELS studio XVFB TIMEOUT 600)
+  add_dependencies(test_studio_curation persona)
   if(PERSONA_BUILD_BENCHMARKS)
     add_executable(bench_studio_load studio/bench_studio_load.cpp)
     target_link_libraries(bench_studio_load PRIVATE persona_studio_lib persona_synth Qt6::Test)

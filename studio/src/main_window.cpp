@@ -16,6 +16,7 @@
 #include <QToolButton>
 #include <QUndoGroup>
 
+#include "curation_mode.h"
 #include "edit_command.h"
 #include "help_dialog.h"
 #include "history_panel.h"
@@ -85,6 +86,7 @@ MainWindow::MainWindow(QWidget* parent)
   QDockWidget* reviewDock =
       dock(this, tr("Review"), QStringLiteral("reviewDock"), reviewScroll, Qt::RightDockWidgetArea);
   modes_->addMode(views, tr("Review scans"), QStringLiteral("reviewMode"), {scansDock, reviewDock});
+  new CurationMode(this);  // the "Persona" mode: curation
   // The workspace-wide history (undo is per scan), tabbed with the log.
   QDockWidget* historyDock = dock(this, tr("History"), QStringLiteral("historyDock"),
                                   history_ = new HistoryPanel(session_), Qt::BottomDockWidgetArea);

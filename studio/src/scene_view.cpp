@@ -41,6 +41,7 @@
 #include "depth_bar.h"
 #include "depth_ramp.h"
 #include "review_session.h"
+#include "vtk_image.h"
 
 namespace studio {
 
@@ -769,22 +770,7 @@ void SceneView::zoomToSelection() {
 QImage SceneView::renderImage() {
   impl_->widget->ensureWindow();
   if (!impl_->initialised) return {};
-  impl_->window->Render();
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(impl_->window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->ShouldRerenderOn();
-  grab->Update();
-  vtkImageData* img = grab->GetOutput();
-  int dims[3];
-  img->GetDimensions(dims);
-  QImage out(dims[0], dims[1], QImage::Format_RGB888);
-  const auto* src = static_cast<const unsigned char*>(img->GetScalarPointer());
-  for (int row = 0; row < dims[1]; ++row)  // VTK rows go bottom-up
-    std::copy_n(src + static_cast<std::size_t>(dims[1] - 1 - row) * dims[0] * 3, dims[0] * 3,
-                out.scanLine(row));
-  return out;
+  return grabRenderWindow(impl_->window);
 }
 
 }  // namespace studio

@@ -1142,14 +1142,15 @@ class TestStudio : public QObject {
     auto* otherDock = new QDockWidget("Other", w_.get());
     otherDock->setObjectName("otherDock");
     w_->addDockWidget(Qt::RightDockWidgetArea, otherDock);
-    modes->addMode(page, "Other", "otherMode", {otherDock});
+    const int index = modes->addMode(page, "Other", "otherMode", {otherDock});
     QCOMPARE(modes->currentMode(), QString("reviewMode"));
     QVERIFY(otherDock->isHidden());
     QVERIFY(!otherDock->toggleViewAction()->isVisible());
     review->hide();
     auto* action = modes->findChild<QAction*>("otherModeAction");
     QVERIFY(action);
-    QCOMPARE(action->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_2));
+    // Ctrl+ its position (the studio's own modes come before it).
+    QCOMPARE(action->shortcut(), QKeySequence(Qt::CTRL | Qt::Key(Qt::Key_1 + index)));
     action->trigger();
     QCOMPARE(modes->currentMode(), QString("otherMode"));
     QVERIFY(scans->isHidden());
