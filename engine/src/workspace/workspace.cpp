@@ -423,17 +423,20 @@ std::unique_ptr<Workspace::Impl> connect(const std::filesystem::path& file, std:
           .run();
     });
   } else {
-    Statement t(impl->db,
-                "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = "
-                "'schema_version'",
-                impl->file);
-    t.step();
-    if (t.integer(0) == 0)
-      throw FormatError("not a workspace (no schema_version table)", impl->file);
-    Statement v(impl->db, "SELECT max(version) FROM schema_version", impl->file);
-    if (!v.step() || v.isNull(0))
-      throw FormatError("empty schema_version", impl->file, -1, "schema_version");
-    const auto version = v.integer(0);
+    std::int64_t version = 0;
+    {  // finalized before migrating: a pending read locks the tables a migration changes
+      Statement t(impl->db,
+                  "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = "
+                  "'schema_version'",
+                  impl->file);
+      t.step();
+      if (t.integer(0) == 0)
+        throw FormatError("not a workspace (no schema_version table)", impl->file);
+      Statement v(impl->db, "SELECT max(version) FROM schema_version", impl->file);
+      if (!v.step() || v.isNull(0))
+        throw FormatError("empty schema_version", impl->file, -1, "schema_version");
+      version = v.integer(0);
+    }
     if (version < Workspace::kSchemaVersion) migrate(*impl, version);
     if (version > Workspace::kSchemaVersion)
       throw VersionError("workspace schema version " + std::to_string(version) +
