@@ -23,6 +23,8 @@ add_library(persona_studio_logic STATIC
   src/edit_text.h src/edit_text.cpp
   src/review_session.h src/review_session.cpp
   src/scan_table_model.h src/scan_table_model.cpp)
+# Persona curation's logic (its own line, to keep merges easy).
+target_sources(persona_studio_logic PRIVATE src/curation_session.h src/curation_session.cpp)
 target_include_directories(persona_studio_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(persona_studio_logic PUBLIC persona_workspace Qt6::Core)
 persona_warnings(persona_studio_logic)
@@ -50,6 +52,10 @@ target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Qt6::Gui Qt6::Widgets
                       PRIVATE ${_vtk_libs})
 persona_warnings(persona_studio_lib)
+# The Persona mode (curation).
+target_sources(persona_studio_lib PRIVATE src/actor_frames.h src/actor_frames.cpp
+  src/mask_view.h src/mask_view.cpp src/curation_mode.h src/curation_mode.cpp
+  src/vtk_image.h src/vtk_image.cpp)
 vtk_module_autoinit(TARGETS persona_studio_lib MODULES ${_vtk_libs})
 
 add_executable(persona-studio src/main.cpp)

@@ -30,6 +30,15 @@ persona_add_test(test_track_human SOURCES cli/test_track_human.cpp
 add_dependencies(test_track_human persona)
 persona_add_test(test_workspace SOURCES engine/test_workspace.cpp LIBS persona_workspace SQLite::SQLite3
                  LABELS engine)
+# Persona curation (issue 11): the operations, and their store in the workspace.
+persona_add_test(test_curate SOURCES engine/test_curate.cpp support/curation_persona.h
+                 LIBS persona_persona nlohmann_json::nlohmann_json LABELS engine)
+persona_add_test(test_workspace_curation SOURCES engine/test_workspace_curation.cpp
+                 support/curation_persona.h
+                 LIBS persona_workspace SQLite::SQLite3 nlohmann_json::nlohmann_json LABELS engine)
+persona_add_test(test_cli_curate SOURCES cli/test_cli_curate.cpp support/curation_persona.h
+                 LIBS persona_persona nlohmann_json::nlohmann_json Qt6::Core LABELS cli)
+add_dependencies(test_cli_curate persona)
 # A small synthetic scan database written with the engine's writers (workspace and studio tests).
 add_library(persona_tiny_database STATIC studio/tiny_database.cpp)
 target_include_directories(persona_tiny_database PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
@@ -41,10 +50,19 @@ if(TARGET persona_studio_logic)
   # The studio's logic library alone (Qt6::Core, no display).
   persona_add_test(test_studio_logic SOURCES studio/test_studio_logic.cpp
                    LIBS persona_studio_logic persona_tiny_database LABELS studio)
+  # The Persona mode's logic (curation), compared with `persona curate`.
+  persona_add_test(test_curation_logic SOURCES studio/test_curation_logic.cpp
+                   support/curation_persona.h LIBS persona_studio_logic LABELS studio)
+  add_dependencies(test_curation_logic persona)
 endif()
 if(TARGET persona_studio_lib)
   persona_add_test(test_studio SOURCES studio/test_studio.cpp
                    LIBS persona_studio_lib persona_tiny_database persona_synth LABELS studio XVFB TIMEOUT 600)
+  # The Persona mode (curation) under Xvfb; its fixture runs the persona tool.
+  persona_add_test(test_studio_curation SOURCES studio/test_studio_curation.cpp
+                   support/curation_persona.h LIBS persona_studio_lib persona_learn
+                   LABELS studio XVFB TIMEOUT 600)
+  add_dependencies(test_studio_curation persona)
   if(PERSONA_BUILD_BENCHMARKS)
     add_executable(bench_studio_load studio/bench_studio_load.cpp)
     target_link_libraries(bench_studio_load PRIVATE persona_studio_lib persona_synth Qt6::Test)
