@@ -37,23 +37,97 @@ void label(cv::Mat& m, const std::string& s, int x, int y, double scale = 0.45,
   cv::putText(m, s, {x, y}, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
 }
 
-// A stable colour per class label (RGB).
 cv::Scalar classColour(const std::string& c) {
-  const std::uint64_t h = text::fnv1a64(c);
-  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(static_cast<double>(h % 180), 170, 220)), rgb;
-  cv::cvtColor(hsv, rgb, cv::COLOR_HSV2RGB);
-  const cv::Vec3b v = rgb.at<cv::Vec3b>(0, 0);
+  const auto v = previewClassColour(c);
   return {static_cast<double>(v[0]), static_cast<double>(v[1]), static_cast<double>(v[2])};
 }
 
-// The actor frame shown for a user frame: the chosen mask's source of the lead component at
-// the latest keyframe up to this frame (the first one before any), and whether it is held.
-struct ActorChoice {
-  int frame = -1;
-  std::string label;
-  bool held = false;
-};
 }  // namespace
+
+std::array<unsigned char, 3> previewClassColour(const std::string& label) {
+  const std::uint64_t h = text::fnv1a64(label);
+  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(static_cast<double>(h % 180), 170, 220)), rgb;
+  cv::cvtColor(hsv, rgb, cv::COLOR_HSV2RGB);
+  const cv::Vec3b v = rgb.at<cv::Vec3b>(0, 0);
+  return {v[0], v[1], v[2]};
+}
+
+std::string previewComponentText(const DriveResult& kf, std::size_t frame, std::size_t k) {
+  const DrivenFrame& f = kf.frames.at(frame);
+  std::string s = kf.components.at(k) + ": ";
+  if (!f.tracked) return s + "not tracked";
+  const DrivenComponent& c = f.components.at(k);
+  if (!c.matched()) return s + "-";
+  char score[16];
+  std::snprintf(score, sizeof score, " %.2f", c.score);
+  return s + c.label + score;
+}
+
+PreviewPlan planPreview(const DriveResult& kf, const Persona& persona, int blend, bool userMasks) {
+  const std::size_t n = kf.frames.size(), nc = kf.components.size();
+  PreviewPlan plan;
+  plan.frames.resize(n);
+  std::vector<DenseFrame> dense = densify(kf, persona, blend);
+  std::vector<DenseFrame> denseUser;
+  if (userMasks) {
+    DriveResult ku = kf;
+    for (auto& f : ku.frames)
+      for (auto& c : f.components) {
+        if (c.matched() && !c.userMask.empty())
+          c.mask = c.userMask;
+        else
+          c.maskIndex = -1;
+      }
+    denseUser = densify(ku, persona, blend);
+  }
+  const Points3& k0 = MaskTopology::standard().neutral();
+  auto retarget = [&](std::vector<DenseFrame>& frames, const Points3& rest) {
+    for (auto& f : frames)
+      for (std::size_t v = 0; v < f.face.size() && v < rest.size(); ++v)
+        f.face[v] = k0[v] + (f.face[v] - rest[v]);
+  };
+  retarget(dense, persona.neutral.mask);
+  if (!denseUser.empty()) {
+    Points3 mean(k0.size(), Point3::Zero());
+    for (const auto& f : denseUser)
+      for (std::size_t v = 0; v < mean.size(); ++v) mean[v] += f.face[v];
+    for (auto& m : mean) m /= static_cast<double>(denseUser.size());
+    retarget(denseUser, mean);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    plan.frames[i].face = std::move(dense[i].face);
+    if (!denseUser.empty()) plan.frames[i].userFace = std::move(denseUser[i].face);
+  }
+
+  // The actor pane's frame per user frame, from the mouth (else the first component).
+  for (std::size_t k = 0; k < nc; ++k)
+    if (kf.components[k] == "mouth") plan.lead = k;
+  const std::size_t lead = plan.lead;
+  auto matchedAt = [&](std::size_t i) {
+    const auto& f = kf.frames[i];
+    return f.tracked && nc > 0 && f.components[lead].matched();
+  };
+  auto choose = [&](PreviewFrame& p, std::size_t from, bool held) {
+    const auto& c = kf.frames[from].components[lead];
+    p.actorFrame = c.source.frame;
+    p.actorClass = c.matchedClass;
+    p.actorHeld = held;
+    p.actorKeyframe = static_cast<int>(from);
+  };
+  int last = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (matchedAt(i)) last = static_cast<int>(i);
+    if (last >= 0)
+      choose(plan.frames[i], static_cast<std::size_t>(last), last != static_cast<int>(i));
+  }
+  int next = -1;  // frames before the first keyframe hold the first one
+  for (std::size_t i = n; i-- > 0;) {
+    if (matchedAt(i)) next = static_cast<int>(i);
+    if (plan.frames[i].actorFrame < 0 && next >= 0)
+      choose(plan.frames[i], static_cast<std::size_t>(next), true);
+  }
+  return plan;
+}
 
 PreviewSummary writePreview(const PreviewInputs& in, const std::filesystem::path& out,
                             const PreviewOptions& o, const Progress& progress) {
@@ -78,63 +152,8 @@ PreviewSummary writePreview(const PreviewInputs& in, const std::filesystem::path
     ai = actor->info();
   }
 
-  std::vector<DenseFrame> dense = densify(kf, *in.persona, o.blend);
-  std::vector<DenseFrame> denseUser;
-  if (o.compareUserMask) {
-    DriveResult ku = kf;
-    for (auto& f : ku.frames)
-      for (auto& c : f.components) {
-        if (c.matched() && !c.userMask.empty())
-          c.mask = c.userMask;
-        else
-          c.maskIndex = -1;
-      }
-    denseUser = densify(ku, *in.persona, o.blend);
-  }
-
-  // The avatar follows each face's motion from its own rest, not its shape: the Persona's
-  // masks relative to the actor's neutral, K_U relative to the mean of the user's own dense
-  // masks (the keyframes do not carry the user's neutral mask), each added to K0.
-  const Points3& k0 = MaskTopology::standard().neutral();
-  auto retarget = [&](std::vector<DenseFrame>& frames, const Points3& rest) {
-    for (auto& f : frames)
-      for (std::size_t v = 0; v < f.face.size() && v < rest.size(); ++v)
-        f.face[v] = k0[v] + (f.face[v] - rest[v]);
-  };
-  retarget(dense, in.persona->neutral.mask);
-  if (o.compareUserMask && !denseUser.empty()) {
-    Points3 mean(k0.size(), Point3::Zero());
-    for (const auto& f : denseUser)
-      for (std::size_t v = 0; v < mean.size(); ++v) mean[v] += f.face[v];
-    for (auto& m : mean) m /= static_cast<double>(denseUser.size());
-    retarget(denseUser, mean);
-  }
-
-  // The actor pane's frame per user frame, from the mouth (else the first component).
-  std::size_t lead = 0;
-  for (std::size_t k = 0; k < nc; ++k)
-    if (kf.components[k] == "mouth") lead = k;
-  std::vector<ActorChoice> choice(n);
-  {
-    int last = -1;
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto& f = kf.frames[i];
-      if (f.tracked && nc > 0 && f.components[lead].matched()) last = static_cast<int>(i);
-      if (last >= 0) {
-        const auto& c = kf.frames[static_cast<std::size_t>(last)].components[lead];
-        choice[i] = {c.source.frame, c.matchedClass, last != static_cast<int>(i)};
-      }
-    }
-    int next = -1;  // frames before the first keyframe hold the first one
-    for (std::size_t i = n; i-- > 0;) {
-      const auto& f = kf.frames[i];
-      if (f.tracked && nc > 0 && f.components[lead].matched()) next = static_cast<int>(i);
-      if (choice[i].frame < 0 && next >= 0) {
-        const auto& c = kf.frames[static_cast<std::size_t>(next)].components[lead];
-        choice[i] = {c.source.frame, c.matchedClass, true};
-      }
-    }
-  }
+  const PreviewPlan plan = planPreview(kf, *in.persona, o.blend, o.compareUserMask);
+  const std::size_t lead = plan.lead;
 
   // Layout.
   const int H = o.paneHeight;
@@ -155,7 +174,8 @@ PreviewSummary writePreview(const PreviewInputs& in, const std::filesystem::path
   if (actor) {
     std::set<int> need;
     for (std::size_t i = 0; i < n; ++i)
-      if (choice[i].frame >= 0 && isWanted(kf.frames[i].index)) need.insert(choice[i].frame);
+      if (plan.frames[i].actorFrame >= 0 && isWanted(kf.frames[i].index))
+        need.insert(plan.frames[i].actorFrame);
     RgbImage frame;
     for (int index = 0; !need.empty() && index <= *need.rbegin() && actor->read(frame); ++index) {
       if (progress.cancelled()) throw Cancelled();
@@ -216,42 +236,35 @@ PreviewSummary writePreview(const PreviewInputs& in, const std::filesystem::path
       label(pane, "user  frame " + std::to_string(index), 6, 16, 0.5);
       for (std::size_t k = 0; k < nc; ++k) {
         const DrivenComponent* c = f.tracked ? &f.components[k] : nullptr;
-        std::string s = kf.components[k] + ": ";
-        if (!f.tracked)
-          s += "not tracked";
-        else if (c->matched()) {
-          char score[16];
-          std::snprintf(score, sizeof score, " %.2f", c->score);
-          s += c->label + score;
-        } else
-          s += "-";
-        label(pane, s, 6, 34 + 16 * static_cast<int>(k), 0.42,
+        label(pane, previewComponentText(kf, i, k), 6, 34 + 16 * static_cast<int>(k), 0.42,
               c && c->matched() ? classColour(c->matchedClass) : cv::Scalar(200, 200, 200));
       }
       x += userW;
       // Actor: the source frame of the chosen mask.
       cv::Mat apane = cm(cv::Rect(x, 0, actorW, H));
-      const ActorChoice& ac = choice[i];
-      const auto af = actorFrames.find(ac.frame);
+      const PreviewFrame& ac = plan.frames[i];
+      const auto af = actorFrames.find(ac.actorFrame);
       if (af != actorFrames.end()) {
         wrap(af->second).copyTo(apane);
-        label(apane, "actor  frame " + std::to_string(ac.frame) + (ac.held ? " (held)" : ""), 6, 16,
-              0.5);
-        label(apane, kf.components[lead] + ": " + ac.label, 6, 34, 0.45, classColour(ac.label));
+        label(apane,
+              "actor  frame " + std::to_string(ac.actorFrame) + (ac.actorHeld ? " (held)" : ""), 6,
+              16, 0.5);
+        label(apane, kf.components[lead] + ": " + ac.actorClass, 6, 34, 0.45,
+              classColour(ac.actorClass));
       } else {
         label(apane, "actor: no keyframe yet", 6, 16, 0.5);
       }
       x += actorW;
     }
     // Avatar(s).
-    deformer.deformInto(dense[i].face, deformed);
+    deformer.deformInto(plan.frames[i].face, deformed);
     renderer.render(deformed, avatarImg);
     cv::Mat vpane = cm(cv::Rect(x, 0, avatarW, H));
     wrap(avatarImg).copyTo(vpane);
     label(vpane, "avatar (Persona)", 6, 16, 0.5);
     x += avatarW;
     if (o.compareUserMask) {
-      deformer.deformInto(denseUser[i].face, deformed);
+      deformer.deformInto(plan.frames[i].userFace, deformed);
       renderer.render(deformed, avatarImg);
       cv::Mat upane = cm(cv::Rect(x, 0, avatarW, H));
       wrap(avatarImg).copyTo(upane);
