@@ -25,6 +25,10 @@ add_library(persona_studio_logic STATIC
   src/scan_table_model.h src/scan_table_model.cpp)
 target_include_directories(persona_studio_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(persona_studio_logic PUBLIC persona_workspace Qt6::Core)
+# Preview mode: its session (inputs, frame, driver, play state) and the decode-ahead frames.
+target_sources(persona_studio_logic PRIVATE
+  src/video_frames.h src/video_frames.cpp src/preview_session.h src/preview_session.cpp)
+target_link_libraries(persona_studio_logic PUBLIC persona_avatar)
 persona_warnings(persona_studio_logic)
 
 # The widgets: everything but main(); the application and the GUI tests link the same.

@@ -52,6 +52,13 @@ if(TARGET persona_studio_lib)
     persona_warnings(bench_studio_load)
   endif()
 endif()
+# The studio's Preview mode: its logic without a display, its widgets under Xvfb, and the
+# frames per second of the three panes (bench_studio_preview, under xvfb-run).
+if(TARGET persona_studio_logic)
+  persona_add_test(test_studio_preview_logic SOURCES studio/test_studio_preview_logic.cpp
+                   LIBS persona_studio_logic persona_learn persona_prep LABELS studio TIMEOUT 600)
+  add_dependencies(test_studio_preview_logic persona)
+endif()
 persona_add_test(test_cli_prep_workspace SOURCES cli/test_cli_prep_workspace.cpp
                  LIBS persona_workspace LABELS cli)
 add_dependencies(test_cli_prep_workspace persona)
@@ -109,7 +116,7 @@ add_dependencies(test_cli_persona_synth persona)
 # Issue 10: avatars (deformation, rendering, bad meshes and bindings).
 persona_add_test(test_avatar SOURCES engine/test_avatar.cpp LIBS persona_avatar LABELS engine)
 persona_add_test(test_cli_preview SOURCES cli/test_cli_preview.cpp
-  LIBS persona_learn persona_prep LABELS cli TIMEOUT 900)
+  LIBS persona_learn persona_prep persona_workspace LABELS cli TIMEOUT 900)
 add_dependencies(test_cli_preview persona)
 persona_add_test(test_cli_demo SOURCES cli/test_cli_demo.cpp
   LIBS persona_core nlohmann_json::nlohmann_json Qt6::Core LABELS "cli;slow" TIMEOUT 1200)

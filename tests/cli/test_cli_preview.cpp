@@ -10,6 +10,7 @@
 #include "persona/core/image.h"
 #include "persona/learn/synthetic.h"
 #include "persona/prep/work_folder.h"
+#include "support/preview_fixture.h"
 #include "support/test_support.h"
 
 using namespace persona;
@@ -65,44 +66,15 @@ class TestCliPreview : public QObject {
 
   fs::path p(const std::string& name) const { return tmp_.path / name; }
 
-  void perform(int subject, const std::string& stem) {
-    const auto r = runCli({"synth-performance", "--subject", QString::number(subject), "--script",
-                           q(p("script.json")), "--out-track", q(p(stem + ".track.json")),
-                           "--video", q(p(stem + ".avi")), "--quiet"});
-    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
-  }
-
  private slots:
   void initTestCase() {
-    SyntheticLandmarkOptions so;
-    so.subjects = 10;
-    so.magnitude = 1.5;
-    so.fullMask = true;
-    const WorkFolder work(p("work"));
-    for (const auto& s : syntheticLandmarkResults(so)) {
-      ensureDirectory(work.scanFile(s.id).parent_path());
-      writeScanResult(work.scanFile(s.id), s);
-    }
-    model_ = p("model.json");
-    auto r = runCli({"train", "--work", q(p("work")), "--out", q(model_), "--restarts", "1",
-                     "--max-epochs", "200", "--seed", "3", "--quiet"});
-    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
-    writeFileAtomic(
-        p("script.json"),
-        R"({"fps": 10, "events": [)"
-        R"({"class": "LFAU_12", "onset": 1.0, "apex": 1.3, "offset": 1.8, "end": 2.0},)"
-        R"({"class": "LFAU_27", "onset": 2.2, "apex": 2.6, "offset": 3.0, "end": 3.3},)"
-        R"({"class": "E_SURPRISE", "onset": 3.5, "apex": 3.8, "offset": 4.2, "end": 4.5}]})");
-    perform(3, "actor");
-    perform(6, "user");
-    persona_ = p("actor.persona.json");
-    r = runCli({"build", "--model", q(model_), "--track", q(p("actor.track.json")), "--out",
-                q(persona_), "--quiet"});
-    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
-    keyframes_ = p("user.keyframes.json");
-    r = runCli({"drive", "--model", q(model_), "--persona", q(persona_), "--track",
-                q(p("user.track.json")), "--out", q(keyframes_), "--quiet"});
-    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    // The same inputs as the studio's preview tests (support/preview_fixture.h).
+    persona::test::PreviewFixture fx;
+    QString error;
+    QVERIFY2(persona::test::makePreviewFixture(tmp_.path, fx, error), qPrintable(error));
+    model_ = fx.model;
+    persona_ = fx.persona;
+    keyframes_ = fx.keyframes;
   }
 
   void help() {
