@@ -49,6 +49,7 @@ add_library(persona_studio_lib STATIC
   src/help_dialog.h src/help_dialog.cpp
   src/mode_tabs.h src/mode_tabs.cpp
   src/main_window.h src/main_window.cpp
+  src/vtk_native.h src/vtk_native.cpp
   studio.qrc)
 target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Qt6::Gui Qt6::Widgets

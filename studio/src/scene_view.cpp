@@ -7,7 +7,6 @@
 #include <vtkCommand.h>
 #include <vtkDelaunay2D.h>
 #include <vtkGenericRenderWindowInteractor.h>
-#include <vtkImageData.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -20,10 +19,8 @@
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkWindowToImageFilter.h>
 
 #include <QAction>
-#include <QGuiApplication>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenu>
@@ -41,6 +38,7 @@
 #include "depth_bar.h"
 #include "depth_ramp.h"
 #include "review_session.h"
+#include "vtk_native.h"
 
 namespace studio {
 
@@ -197,18 +195,10 @@ VtkWindow::VtkWindow(SceneView::Impl& impl, SceneView* owner)
 
 void VtkWindow::ensureWindow() {
   if (impl_.initialised) return;
-  auto* x11 = qGuiApp->nativeInterface<QNativeInterface::QX11Application>();
-  if (!x11) return;  // not on xcb: nothing can be drawn (reported by renderImage)
-  impl_.window->SetDisplayId(x11->display());
-  impl_.window->SetWindowId(reinterpret_cast<void*>(winId()));
-  const qreal r = devicePixelRatioF();
-  impl_.window->SetSize(static_cast<int>(width() * r), static_cast<int>(height() * r));
-  impl_.interactor->SetRenderWindow(impl_.window);
   impl_.interactor->SetInteractorStyle(impl_.style);
   impl_.interactor->SetPicker(impl_.picker);
-  impl_.interactor->Initialize();
-  impl_.interactor->SetSize(static_cast<int>(width() * r), static_cast<int>(height() * r));
-  impl_.initialised = true;
+  // Not on xcb: nothing can be drawn (reported by renderImage).
+  impl_.initialised = attachVtkWindow(this, impl_.window, impl_.interactor);
 }
 
 void VtkWindow::showEvent(QShowEvent* e) {
@@ -769,22 +759,7 @@ void SceneView::zoomToSelection() {
 QImage SceneView::renderImage() {
   impl_->widget->ensureWindow();
   if (!impl_->initialised) return {};
-  impl_->window->Render();
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(impl_->window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->ShouldRerenderOn();
-  grab->Update();
-  vtkImageData* img = grab->GetOutput();
-  int dims[3];
-  img->GetDimensions(dims);
-  QImage out(dims[0], dims[1], QImage::Format_RGB888);
-  const auto* src = static_cast<const unsigned char*>(img->GetScalarPointer());
-  for (int row = 0; row < dims[1]; ++row)  // VTK rows go bottom-up
-    std::copy_n(src + static_cast<std::size_t>(dims[1] - 1 - row) * dims[0] * 3, dims[0] * 3,
-                out.scanLine(row));
-  return out;
+  return grabVtkWindow(impl_->window);
 }
 
 }  // namespace studio
