@@ -50,6 +50,7 @@ add_library(persona_studio_lib STATIC
   src/mode_tabs.h src/mode_tabs.cpp
   src/main_window.h src/main_window.cpp
   src/vtk_native.h src/vtk_native.cpp
+  src/preview_panes.h src/preview_panes.cpp src/preview_mode.h src/preview_mode.cpp
   studio.qrc)
 target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Qt6::Gui Qt6::Widgets

@@ -59,6 +59,22 @@ if(TARGET persona_studio_logic)
                    LIBS persona_studio_logic persona_learn persona_prep LABELS studio TIMEOUT 600)
   add_dependencies(test_studio_preview_logic persona)
 endif()
+if(TARGET persona_studio_lib)
+  persona_add_test(test_studio_preview SOURCES studio/test_studio_preview.cpp
+                   LIBS persona_studio_lib persona_learn persona_prep LABELS studio XVFB TIMEOUT 600)
+  add_dependencies(test_studio_preview persona)
+  if(PERSONA_BUILD_BENCHMARKS)
+    add_executable(bench_studio_preview studio/bench_studio_preview.cpp)
+    target_link_libraries(bench_studio_preview PRIVATE persona_studio_lib persona_learn persona_prep
+                          Qt6::Test)
+    target_include_directories(bench_studio_preview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set_target_properties(bench_studio_preview PROPERTIES AUTOMOC ON)
+    target_compile_definitions(bench_studio_preview PRIVATE
+      PERSONA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    add_dependencies(bench_studio_preview persona)
+    persona_warnings(bench_studio_preview)
+  endif()
+endif()
 persona_add_test(test_cli_prep_workspace SOURCES cli/test_cli_prep_workspace.cpp
                  LIBS persona_workspace LABELS cli)
 add_dependencies(test_cli_prep_workspace persona)

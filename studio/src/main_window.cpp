@@ -23,6 +23,7 @@
 #include "mode_tabs.h"
 #include "persona/core/version.h"
 #include "photo_view.h"
+#include "preview_mode.h"
 #include "progress_panel.h"
 #include "review_panel.h"
 #include "review_session.h"
@@ -125,6 +126,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(session_, &ReviewSession::workspaceChanged, this, &MainWindow::updateTitle);
   connect(review_, &ReviewPanel::advanceRequested, browser_, &ScanBrowser::nextUnreviewed);
   viewActions_ = new ViewActions(session_, photo_, scene_, this);
+  new PreviewMode(this);  // the last mode: Preview
   createActions();
   updateTitle();
 
