@@ -1149,7 +1149,7 @@ class TestStudio : public QObject {
     review->hide();
     auto* action = modes->findChild<QAction*>("otherModeAction");
     QVERIFY(action);
-    QCOMPARE(action->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_2));
+    QCOMPARE(action->shortcut(), QKeySequence(Qt::CTRL | (Qt::Key_1 + modes->count() - 1)));
     action->trigger();
     QCOMPARE(modes->currentMode(), QString("otherMode"));
     QVERIFY(scans->isHidden());
