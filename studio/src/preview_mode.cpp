@@ -11,6 +11,7 @@
 #include <QShortcut>
 #include <QSpinBox>
 #include <QSplitter>
+#include <QStackedWidget>
 #include <QStyle>
 #include <QTimer>
 #include <QToolButton>
@@ -62,7 +63,12 @@ void PreviewMode::build(MainWindow* window) {
   panes->setObjectName(QStringLiteral("previewSplitter"));
   panes->addWidget(user_);
   panes->addWidget(actor_);
-  panes->addWidget(avatar_);
+  avatarImage_ = new FramePane(QStringLiteral("previewAvatarImage"));
+  avatarStack_ = new QStackedWidget;
+  avatarStack_->setObjectName(QStringLiteral("previewAvatarStack"));
+  avatarStack_->addWidget(avatar_);
+  avatarStack_->addWidget(avatarImage_);
+  panes->addWidget(avatarStack_);
   panes->setHandleWidth(5);
   timeline_ = new Timeline(session_);
 
@@ -125,6 +131,7 @@ void PreviewMode::build(MainWindow* window) {
                                : PreviewSession::Driver::Persona);
   });
   connect(session_, &PreviewSession::playingChanged, this, [this](bool on) {
+    setSoftwareAvatar(on);
     play_->setIcon(page_->style()->standardIcon(on ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
   });
   // Keys of video tools: Space, arrows and , . step, Shift+arrows a second, Home / End,
@@ -381,8 +388,20 @@ bool PreviewMode::refresh(int ms) {
   // Avatar: deformed on demand by the driver's mask.
   const int driver = static_cast<int>(session_->driver());
   if (shownAvatar_ != position || shownDriver_ != driver) {
-    avatar_->setVertices(session_->avatarVertices());
-    avatar_->renderWidget()->repaint();
+    if (softwareAvatar()) {
+      const qreal r = avatarImage_->devicePixelRatioF();
+      const int side =
+          static_cast<int>(std::min(avatarImage_->width(), avatarImage_->height()) * r);
+      const persona::RgbImage& img = session_->avatarImage(side, side);
+      avatarImage_->show(
+          QImage(img.rgb.data(), img.width, img.height, img.width * 3, QImage::Format_RGB888)
+              .copy(),
+          tr("avatar (%1)").arg(driver ? tr("the user's own mask") : tr("Persona")), {}, {});
+      avatarImage_->repaint();
+    } else {
+      avatar_->setVertices(session_->avatarVertices());
+      avatar_->renderWidget()->repaint();
+    }
     shownAvatar_ = position;
     shownDriver_ = driver;
   }
@@ -403,6 +422,15 @@ bool PreviewMode::refresh(int ms) {
   }
   return all;
 }
+
+void PreviewMode::setSoftwareAvatar(bool on) {
+  if (on == softwareAvatar()) return;
+  avatarStack_->setCurrentWidget(on ? static_cast<QWidget*>(avatarImage_) : avatar_);
+  shownAvatar_ = -1;  // draw it again in the pane now shown
+  refresh();
+}
+
+bool PreviewMode::softwareAvatar() const { return avatarStack_->currentWidget() == avatarImage_; }
 
 bool PreviewMode::exportTo(const QString& out) {
   // As `persona preview`; with the user's own mask beside the Persona's when that drives.

@@ -12,6 +12,7 @@ class QDockWidget;
 class QLabel;
 class QPushButton;
 class QSpinBox;
+class QStackedWidget;
 class QTimer;
 class QToolButton;
 class QWidget;
@@ -45,6 +46,10 @@ class PreviewMode : public QObject {
   long panesDrawn() const { return drawn_; }
   // The export as a dialog would start it (tests call it with a path).
   bool exportTo(const QString& out);
+  // The avatar pane: VTK (paused: rotatable) or the engine's software renderer (playing).
+  void setSoftwareAvatar(bool on);
+  bool softwareAvatar() const;
+  FramePane* avatarImagePane() const { return avatarImage_; }
 
  private:
   void build(MainWindow* window);
@@ -57,6 +62,8 @@ class PreviewMode : public QObject {
   FramePane* user_ = nullptr;
   FramePane* actor_ = nullptr;
   AvatarView* avatar_ = nullptr;
+  FramePane* avatarImage_ = nullptr;
+  QStackedWidget* avatarStack_ = nullptr;
   Timeline* timeline_ = nullptr;
   QComboBox* keyframes_ = nullptr;
   QComboBox* driver_ = nullptr;

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "persona/avatar/avatar.h"
+#include "persona/avatar/render.h"
 #include "persona/core/error.h"
 #include "persona/learn/model.h"
 #include "persona/mask/mask_topology.h"
@@ -205,6 +206,7 @@ void PreviewSession::adopt(std::unique_ptr<PreviewInputs> in) {
   userFrames_ = std::move(user);
   actorFrames_ = std::move(actor);
   userNeutral_ = std::move(neutral);
+  renderer_.reset();  // it refers to the old avatar
   in_ = std::move(in);
   verticesFor_ = -1;
   position_ = std::clamp(position_, 0, std::max(0, frameCount() - 1));
@@ -326,6 +328,21 @@ const persona::avatar::Vertices& PreviewSession::avatarVertices() {
     verticesDriver_ = driver_;
   }
   return vertices_;
+}
+
+const persona::RgbImage& PreviewSession::avatarImage(int width, int height) {
+  if (!in_) return avatarImage_;
+  width = std::max(16, width);
+  height = std::max(16, height);
+  if (!renderer_ || rendererWidth_ != width || rendererHeight_ != height) {
+    const auto& a = in_->avatar;
+    renderer_ = std::make_unique<persona::avatar::AvatarRenderer>(
+        a.avatar, persona::avatar::faceCamera(a.avatar, a.binding, width, height), width, height);
+    rendererWidth_ = width;
+    rendererHeight_ = height;
+  }
+  renderer_->render(avatarVertices(), avatarImage_);
+  return avatarImage_;
 }
 
 QString PreviewSession::redrivePath(const QString& keyframesFile, int videoFrame) {

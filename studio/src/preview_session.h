@@ -25,7 +25,8 @@
 
 namespace persona::avatar {
 class Deformer;
-}
+class AvatarRenderer;
+}  // namespace persona::avatar
 
 namespace studio {
 
@@ -100,6 +101,10 @@ class PreviewSession : public QObject {
   const persona::DrivenFrame* drivenFrame() const;
   const persona::Points3& avatarMask() const;
   const persona::avatar::Vertices& avatarVertices();
+  // The avatar at the position drawn by the engine's software renderer (AvatarRenderer, as
+  // `persona preview` draws it), width × height: what playback shows, several times faster
+  // than VTK on a machine without a GPU.
+  const persona::RgbImage& avatarImage(int width, int height);
 
   // Video frames (nullptr while not decoded): the user's at the position (decoding ahead),
   // the actor's chosen source frames and neutral frames, the user's neutral frame.
@@ -142,6 +147,9 @@ class PreviewSession : public QObject {
   QElapsedTimer clock_;
   int playFrom_ = 0;
   persona::avatar::Vertices vertices_;
+  std::unique_ptr<persona::avatar::AvatarRenderer> renderer_;
+  int rendererWidth_ = 0, rendererHeight_ = 0;
+  persona::RgbImage avatarImage_;
   int verticesFor_ = -1;
   Driver verticesDriver_ = Driver::Persona;
 };

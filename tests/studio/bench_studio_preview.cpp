@@ -74,27 +74,53 @@ int main(int argc, char** argv) {
               qPrintable(in->keyframesFile), n, s->fps(), s->userFrames()->info().width,
               s->userFrames()->info().height, in->avatar.avatar.vertexCount(), loadSeconds);
 
-  // 1. Every frame in turn as fast as the three panes go (the decoder ahead of them).
-  const long before = mode->panesDrawn();
+  // 1. Every frame in turn as fast as the three panes go (the decoder ahead of them), with the
+  // avatar as playback draws it (the engine's renderer) and as a pause shows it (VTK).
+  auto pass = [&](bool software, double& seconds) {
+    mode->setSoftwareAvatar(software);
+    const long before = mode->panesDrawn();
+    QElapsedTimer clock;
+    clock.start();
+    for (int r = 0; r < repeat; ++r)
+      for (int i = 0; i < n; ++i) {
+        s->setPosition(i);
+        mode->refresh(2000);
+        QApplication::processEvents();
+      }
+    seconds = clock.nsecsElapsed() * 1e-9;
+    return mode->panesDrawn() - before;
+  };
+  double vtkSeconds = 0, stepSeconds = 0;
+  const long vtkStepped = pass(false, vtkSeconds);
+  const long stepped = pass(true, stepSeconds);
+  mode->setSoftwareAvatar(false);
   double avatarMs = 0;
-  t.start();
-  for (int r = 0; r < repeat; ++r)
-    for (int i = 0; i < n; ++i) {
-      s->setPosition(i);
-      mode->refresh(2000);
-      QApplication::processEvents();
-    }
-  const double stepSeconds = t.nsecsElapsed() * 1e-9;
-  const long stepped = mode->panesDrawn() - before;
   // The avatar pane alone: deform + VTK render.
-  t.start();
+  double deformMs = 0, uploadMs = 0, renderMs = 0;
+  s->blockSignals(true);  // no refresh through positionChanged: only the parts timed
   for (int i = 0; i < n; ++i) {
     s->setPosition(i);
-    mode->avatarView()->setVertices(s->avatarVertices());
+    QElapsedTimer part;
+    part.start();
+    const auto& v = s->avatarVertices();
+    deformMs += part.nsecsElapsed() * 1e-6;
+    part.start();
+    mode->avatarView()->setVertices(v);
+    uploadMs += part.nsecsElapsed() * 1e-6;
+    part.start();
     mode->avatarView()->renderWidget()->repaint();
+    renderMs += part.nsecsElapsed() * 1e-6;
   }
-  avatarMs = t.nsecsElapsed() * 1e-6 / std::max(1, n);
+  avatarMs = (deformMs + uploadMs + renderMs) / std::max(1, n);
+  // Drawing alone: the same vertices again (nothing to upload).
+  t.start();
+  for (int i = 0; i < 10; ++i) mode->avatarView()->renderWidget()->repaint();
+  const double drawMs = t.nsecsElapsed() * 1e-6 / 10;
+  std::printf("VTK drawing alone (the same vertices again): %.1f ms, pane %dx%d\n", drawMs,
+              mode->avatarView()->renderWidget()->width(),
+              mode->avatarView()->renderWidget()->height());
 
+  s->blockSignals(false);
   // 2. Playing at the video's rate: the frames shown of the frames due.
   s->setPosition(0);
   mode->refresh(2000);
@@ -108,10 +134,16 @@ int main(int argc, char** argv) {
 
   const double fps = stepped / stepSeconds;
   std::printf(
-      "three panes, every frame as fast as possible: %ld frames in %.2f s = %.1f frames/s "
-      "(goal >= 24: %s)\n",
+      "three panes, every frame as fast as possible, the avatar as playback draws it "
+      "(engine renderer): %ld frames in %.2f s = %.1f frames/s (goal >= 24: %s)\n",
       stepped, stepSeconds, fps, fps >= 24 ? "met" : "not met");
-  std::printf("avatar pane alone (deform + VTK render): %.1f ms per frame\n", avatarMs);
+  std::printf(
+      "the same with the avatar in VTK (as paused, rotatable): %ld frames in %.2f s = "
+      "%.1f frames/s\n",
+      vtkStepped, vtkSeconds, vtkStepped / vtkSeconds);
+  std::printf("avatar pane alone: %.1f ms per frame (deform %.1f, to VTK %.1f, render %.1f)\n",
+              avatarMs, deformMs / std::max(1, n), uploadMs / std::max(1, n),
+              renderMs / std::max(1, n));
   std::printf(
       "playing at %.3g fps: %ld of %d frames shown in %.2f s (%.1f frames/s; video %.2f s)\n",
       s->fps(), shown + 1, n, playSeconds, (shown + 1) / playSeconds, (n - 1) / s->fps());

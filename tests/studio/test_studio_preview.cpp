@@ -248,8 +248,14 @@ class TestStudioPreview : public QObject {
     QVERIFY(s()->playing());
     const int from = s()->position();
     QTRY_VERIFY_WITH_TIMEOUT(s()->position() > from + 2, 10000);
+    // Playing, the avatar is the engine's software rendering (fast without a GPU) ...
+    QVERIFY(mode_->softwareAvatar());
+    QTRY_VERIFY_WITH_TIMEOUT(!mode_->avatarImagePane()->image().isNull(), 5000);
+    QVERIFY(spread(mode_->avatarImagePane()->image()) > 15);
     QTest::keyClick(page, Qt::Key_Space);
     QVERIFY(!s()->playing());
+    // ... paused, the rotatable VTK view.
+    QVERIFY(!mode_->softwareAvatar());
     QVERIFY(mode_->panesDrawn() > 3);
   }
 

@@ -141,6 +141,15 @@ class TestStudioPreviewLogic : public QObject {
       moved = std::max(moved, (byUser[v] - byPersona[v]).norm());
     QVERIFY2(moved > 0.05, qPrintable(QString::number(moved)));
     QVERIFY((preview_->avatarVertices() - vp).cwiseAbs().maxCoeff() > 1e-3);
+    // Playback's software rendering of the avatar: that size, not blank, changed by the driver.
+    const persona::RgbImage byUserImage = preview_->avatarImage(200, 200);
+    QCOMPARE(byUserImage.width, 200);
+    QCOMPARE(byUserImage.height, 200);
+    preview_->setDriver(PreviewSession::Driver::Persona);
+    QVERIFY(preview_->avatarImage(200, 200).rgb != byUserImage.rgb);
+    const auto [lo, hi] = std::minmax_element(byUserImage.rgb.begin(), byUserImage.rgb.end());
+    QVERIFY(*hi - *lo > 100);
+    preview_->setDriver(PreviewSession::Driver::UserMask);
     // The same masks as `persona preview` draws (planPreview).
     const auto plan = persona::avatar::planPreview(kf, preview_->inputs()->persona, 0, true);
     QCOMPARE(plan.frames[std::size_t(pos)].userFace.size(), byUser.size());
