@@ -8,6 +8,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
+#include <QSettings>
 #include <QShortcut>
 #include <QSpinBox>
 #include <QSplitter>
@@ -35,6 +36,14 @@ QImage imageOf(const VideoFrames::Frame& f) {
   return QImage(
       f->rgb.data(), f->width, f->height, f->width * 3, QImage::Format_RGB888,
       [](void* p) { delete static_cast<VideoFrames::Frame*>(p); }, keep);
+}
+
+// The settings key of a workspace's avatar mesh.
+QString avatarKey(const ReviewSession* review) {
+  return QStringLiteral("preview/avatar/") +
+         QString::fromStdString(review->workspace()->file().string())
+             .toUtf8()
+             .toBase64(QByteArray::Base64UrlEncoding);
 }
 
 QString framesText(const persona::NeutralInfo& n) {
@@ -199,6 +208,8 @@ void PreviewMode::build(MainWindow* window) {
                                                    tr("Meshes (*.ply *.obj *.off *.stl)"));
     if (f.isEmpty()) return;
     session_->setAvatarMesh(f);
+    // Remembered per workspace (the workspace has no source kind for avatars).
+    if (session_->review()->hasWorkspace()) QSettings().setValue(avatarKey(session_->review()), f);
     if (session_->isLoaded()) session_->load(session_->inputs()->keyframesFile);
   });
   connect(exportButton, &QPushButton::clicked, this, [this] {
@@ -258,7 +269,11 @@ void PreviewMode::build(MainWindow* window) {
   window->modes()->addMode(page_, tr("Preview"), QStringLiteral("previewMode"),
                            {inputsDock, neutralDock});
 
-  connect(review, &ReviewSession::workspaceChanged, this, &PreviewMode::fillKeyframes);
+  connect(review, &ReviewSession::workspaceChanged, this, [this, review] {
+    session_->setAvatarMesh(review->hasWorkspace() ? QSettings().value(avatarKey(review)).toString()
+                                                   : QString());
+    fillKeyframes();
+  });
   connect(session_, &PreviewSession::keyframesAdded, this, &PreviewMode::fillKeyframes);
   connect(session_, &PreviewSession::loaded, this, [this] {
     const auto* in = session_->inputs();
