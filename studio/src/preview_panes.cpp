@@ -4,7 +4,6 @@
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
-#include <vtkFloatArray.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkNew.h>
@@ -12,13 +11,13 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
+#include <vtkPolyDataNormals.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 
-#include <Eigen/Geometry>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QVBoxLayout>
@@ -114,8 +113,7 @@ struct AvatarView::Impl {
   vtkNew<vtkInteractorStyleTrackballCamera> style;
   vtkNew<vtkPolyData> mesh;
   vtkNew<vtkPoints> points;
-  vtkNew<vtkFloatArray> normals;
-  persona::avatar::Triangles triangles;
+  vtkNew<vtkPolyDataNormals> normals;
   vtkNew<vtkActor> actor;
   AvatarWindow* widget = nullptr;
   bool initialised = false;
@@ -202,13 +200,11 @@ AvatarView::AvatarView(QWidget* parent) : QWidget(parent), impl_(std::make_uniqu
   impl_->window->SetMultiSamples(0);
   impl_->renderer->SetBackground(0.094, 0.094, 0.11);
   impl_->mesh->SetPoints(impl_->points);
-  impl_->normals->SetNumberOfComponents(3);
-  impl_->normals->SetName("normals");
-  impl_->mesh->GetPointData()->SetNormals(impl_->normals);
-  // The mesh goes to the mapper as it is (no filter making a new output per frame): each frame
-  // only its points and normals change in place.
+  impl_->normals->SetInputData(impl_->mesh);
+  impl_->normals->SplittingOff();
+  impl_->normals->ConsistencyOff();
   vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(impl_->mesh);
+  mapper->SetInputConnection(impl_->normals->GetOutputPort());
   impl_->actor->SetMapper(mapper);
   impl_->actor->GetProperty()->SetInterpolationToGouraud();
   impl_->actor->VisibilityOff();
@@ -230,7 +226,6 @@ void AvatarView::setAvatar(const persona::avatar::Avatar& a) {
     cells->InsertNextCell(3, ids);
   }
   impl_->mesh->SetPolys(cells);
-  impl_->triangles = a.triangles;
   vtkNew<vtkUnsignedCharArray> rgb;
   rgb->SetNumberOfComponents(3);
   rgb->SetName("rgb");
@@ -251,26 +246,9 @@ void AvatarView::setAvatar(const persona::avatar::Avatar& a) {
 
 void AvatarView::setVertices(const persona::avatar::Vertices& v) {
   if (!impl_->hasMesh) return;
-  const vtkIdType n = v.rows();
-  impl_->points->SetNumberOfPoints(n);
-  auto* p = static_cast<float*>(impl_->points->GetVoidPointer(0));
-  for (vtkIdType i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) p[3 * i + k] = static_cast<float>(v(i, k));
-  // Vertex normals: the sum of the adjacent triangles' area-weighted normals.
-  Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> normals =
-      Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>::Zero(n, 3);
-  const auto& t = impl_->triangles;
-  for (Eigen::Index f = 0; f < t.rows(); ++f) {
-    const Eigen::Vector3d a = v.row(t(f, 0)), b = v.row(t(f, 1)), c = v.row(t(f, 2));
-    const Eigen::Vector3d ab = b - a, ac = c - a;
-    const Eigen::Vector3f w = ab.cross(ac).cast<float>();
-    for (int k = 0; k < 3; ++k) normals.row(t(f, k)) += w.transpose();
-  }
-  normals.rowwise().normalize();
-  impl_->normals->SetNumberOfTuples(n);
-  std::copy_n(normals.data(), 3 * n, static_cast<float*>(impl_->normals->GetVoidPointer(0)));
+  impl_->points->SetNumberOfPoints(v.rows());
+  for (Eigen::Index i = 0; i < v.rows(); ++i) impl_->points->SetPoint(i, v(i, 0), v(i, 1), v(i, 2));
   impl_->points->Modified();
-  impl_->normals->Modified();
   impl_->mesh->Modified();
   impl_->widget->update();
 }
