@@ -27,6 +27,10 @@ add_library(persona_studio_logic STATIC
 target_sources(persona_studio_logic PRIVATE src/curation_session.h src/curation_session.cpp)
 target_include_directories(persona_studio_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(persona_studio_logic PUBLIC persona_workspace Qt6::Core)
+# Preview mode: its session (inputs, frame, driver, play state) and the decode-ahead frames.
+target_sources(persona_studio_logic PRIVATE
+  src/video_frames.h src/video_frames.cpp src/preview_session.h src/preview_session.cpp)
+target_link_libraries(persona_studio_logic PUBLIC persona_avatar)
 persona_warnings(persona_studio_logic)
 
 # The widgets: everything but main(); the application and the GUI tests link the same.
@@ -47,6 +51,8 @@ add_library(persona_studio_lib STATIC
   src/help_dialog.h src/help_dialog.cpp
   src/mode_tabs.h src/mode_tabs.cpp
   src/main_window.h src/main_window.cpp
+  src/vtk_native.h src/vtk_native.cpp
+  src/preview_panes.h src/preview_panes.cpp src/preview_mode.h src/preview_mode.cpp
   studio.qrc)
 target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Qt6::Gui Qt6::Widgets
@@ -54,8 +60,7 @@ target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Q
 persona_warnings(persona_studio_lib)
 # The Persona mode (curation).
 target_sources(persona_studio_lib PRIVATE src/actor_frames.h src/actor_frames.cpp
-  src/mask_view.h src/mask_view.cpp src/curation_mode.h src/curation_mode.cpp
-  src/vtk_image.h src/vtk_image.cpp)
+  src/mask_view.h src/mask_view.cpp src/curation_mode.h src/curation_mode.cpp)
 vtk_module_autoinit(TARGETS persona_studio_lib MODULES ${_vtk_libs})
 
 add_executable(persona-studio src/main.cpp)

@@ -15,14 +15,13 @@
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
-#include <QGuiApplication>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QVBoxLayout>
 #include <QWheelEvent>
 
 #include "persona/mask/mask_topology.h"
-#include "vtk_image.h"
+#include "vtk_native.h"
 
 namespace studio {
 
@@ -109,17 +108,8 @@ class MaskWindow : public QWidget {
   QPaintEngine* paintEngine() const override { return nullptr; }
   void ensureWindow() {
     if (impl_.initialised) return;
-    auto* x11 = qGuiApp->nativeInterface<QNativeInterface::QX11Application>();
-    if (!x11) return;
-    impl_.window->SetDisplayId(x11->display());
-    impl_.window->SetWindowId(reinterpret_cast<void*>(winId()));
-    const qreal r = devicePixelRatioF();
-    impl_.window->SetSize(static_cast<int>(width() * r), static_cast<int>(height() * r));
-    impl_.interactor->SetRenderWindow(impl_.window);
     impl_.interactor->SetInteractorStyle(impl_.style);
-    impl_.interactor->Initialize();
-    impl_.interactor->SetSize(static_cast<int>(width() * r), static_cast<int>(height() * r));
-    impl_.initialised = true;
+    impl_.initialised = attachVtkWindow(this, impl_.window, impl_.interactor);
   }
 
  protected:
@@ -241,7 +231,7 @@ void MaskView::resetView() {
 QImage MaskView::renderImage() {
   static_cast<MaskWindow*>(impl_->widget)->ensureWindow();
   if (!impl_->initialised) return {};
-  return grabRenderWindow(impl_->window);
+  return grabVtkWindow(impl_->window);
 }
 
 }  // namespace studio

@@ -1,15 +1,33 @@
-#include "vtk_image.h"
+#include "vtk_native.h"
 
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkRenderWindow.h>
+#include <vtkRenderWindowInteractor.h>
 #include <vtkWindowToImageFilter.h>
 
+#include <QGuiApplication>
+#include <QWidget>
 #include <algorithm>
 
 namespace studio {
 
-QImage grabRenderWindow(vtkRenderWindow* window) {
+bool attachVtkWindow(QWidget* native, vtkRenderWindow* window,
+                     vtkRenderWindowInteractor* interactor) {
+  auto* x11 = qGuiApp->nativeInterface<QNativeInterface::QX11Application>();
+  if (!x11) return false;
+  window->SetDisplayId(x11->display());
+  window->SetWindowId(reinterpret_cast<void*>(native->winId()));
+  const qreal r = native->devicePixelRatioF();
+  const int w = static_cast<int>(native->width() * r), h = static_cast<int>(native->height() * r);
+  window->SetSize(w, h);
+  interactor->SetRenderWindow(window);
+  interactor->Initialize();
+  interactor->SetSize(w, h);
+  return true;
+}
+
+QImage grabVtkWindow(vtkRenderWindow* window) {
   window->Render();
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(window);
