@@ -59,6 +59,8 @@ persona_add_test(test_registration SOURCES engine/test_registration.cpp
   LIBS persona_learn persona_synth LABELS engine)
 persona_add_test(test_learn SOURCES engine/test_learn.cpp
   LIBS persona_learn nlohmann_json::nlohmann_json LABELS engine TIMEOUT 600)
+# Training from a work folder, its report read back, samples in principal components.
+persona_add_test(test_train_work SOURCES engine/test_train_work.cpp LIBS persona_learn LABELS engine)
 persona_add_test(test_cli_learn SOURCES cli/test_cli_learn.cpp
   LIBS persona_learn nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
 add_dependencies(test_cli_learn persona)

@@ -6,8 +6,7 @@
 #include "commands.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
-#include "persona/learn/training.h"
-#include "persona/prep/work_folder.h"
+#include "persona/learn/train_work.h"
 
 namespace persona::cli {
 
@@ -34,27 +33,6 @@ int run(Command& c, Options& o) {
   o.train.threads = c.common.threads;
   o.train.database = o.work;
   o.train.check();
-  std::vector<std::string> errors;
-  const WorkFolder folder(o.work);
-  // A folder whose prep run did not finish mixes this run's scans with missing ones (or an
-  // earlier run's): training on it would silently learn from part of the database.
-  const WorkState state = folder.state();
-  if (state == WorkState::Running)
-    throw DataError(
-        "the work folder is incomplete: its prep run never finished (killed, or "
-        "still running); run persona prep on it again",
-        folder.summaryFile());
-  if (state == WorkState::Cancelled)
-    throw DataError(
-        "the work folder is incomplete: its prep run was cancelled; run persona "
-        "prep on it again",
-        folder.summaryFile());
-  if (state == WorkState::Missing)
-    session.warn("warning: " + folder.summaryFile().string() +
-                 " is missing: cannot tell whether the work folder is one complete prep run");
-  const auto results = folder.loadAll(&errors, session.progress("reading"));
-  for (const auto& e : errors) session.warn("error: " + e);
-  if (results.empty()) throw DataError("no preprocessing results in the work folder", o.work);
   std::vector<ComparedRun> compared;
   for (const auto& c : o.compare) {
     const auto eq = c.find('=');
@@ -62,18 +40,17 @@ int run(Command& c, Options& o) {
       throw InvalidArgument("expected LABEL=REPORT.json, got '" + c + "'", {}, -1, "--compare");
     compared.push_back(readComparedReport(c.substr(0, eq), c.substr(eq + 1)));
   }
-  TrainResult r = train(results, o.train, session.progress("training"));
+  WorkFolderTraining trained = trainWorkFolder(o.work, o.train, session.progress("training"));
+  for (const auto& w : trained.warnings) session.warn("warning: " + w);
+  for (const auto& e : trained.readErrors) session.warn("error: " + e);
+  const std::vector<std::string>& errors = trained.readErrors;
+  const WorkState state = trained.state;
+  TrainResult& r = trained.result;
   r.report.label = o.label;
   r.report.compared = compared;
   session.finishProgress();
-  writeModel(o.out, r.model);
-  std::string reportDir;
-  if (!o.report.empty()) {
-    ensureDirectory(o.report);
-    writeFileAtomic(std::filesystem::path(o.report) / "report.json", reportJson(r.report, r.model));
-    writeFileAtomic(std::filesystem::path(o.report) / "report.html", reportHtml(r.report, r.model));
-    reportDir = o.report;
-  }
+  writeTrainOutputs(r, o.out, o.report);
+  const std::string reportDir = o.report;
   for (const auto& n : r.report.notes) session.warn("note: " + n);
   session.say("trained on " + std::to_string(r.report.scans) +
               " scans: " + std::to_string(r.report.trainSubjects.size()) + " training, " +
