@@ -85,6 +85,7 @@ persona_add_engine_library(persona
   SOURCES src/persona/persona.cpp src/persona/analysis.cpp src/persona/build.cpp src/persona/neutral.cpp
           src/persona/classify_track.cpp
           src/persona/drive.cpp src/persona/evaluate.cpp
+          src/persona/pipeline.cpp
   DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 

@@ -10,6 +10,7 @@
 #include "persona/persona/build.h"
 #include "persona/persona/drive.h"
 #include "persona/persona/evaluate.h"
+#include "persona/persona/pipeline.h"
 #include "persona/synth/performance.h"
 
 namespace persona::cli {
@@ -122,11 +123,7 @@ int runBuild(Command& c, const BuildCli& o) {
   bo.smoothWindow = o.smooth;
   bo.trackPath = o.track;
   bo.modelPath = o.model;
-  bo.check();
-  const Model model = readModel(o.model);
-  const FrameClassifier fc(model, o.model);
-  const Track track = readTrack(o.track);
-  const BuildResult r = buildPersona(fc, track, bo, session.progress("building"));
+  const BuildResult r = buildPersonaFromFiles(o.model, o.track, bo, session.progress("building"));
   session.finishProgress();
   for (const auto& w : r.warnings) session.warn("warning: " + w);
   writePersona(o.out, r.persona);
@@ -206,22 +203,13 @@ DriveOptions driveOptions(int face, const std::string& neutral, double spread,
   return d;
 }
 
-// Reads the model, the Persona (made with that model) and the user's track, and drives,
-// for drive and evaluate.
-struct Driven {
-  Model model;
-  Persona persona;
-  DriveResult result;
-};
-Driven driveFiles(Session& session, const std::string& modelPath, const std::string& personaPath,
-                  const std::string& trackPath, const DriveOptions& d) {
-  Driven out;
-  out.model = readModel(modelPath);
-  out.persona = readPersona(personaPath);
-  checkSameModel(out.persona, modelIdentity(out.model), personaPath);
-  const FrameClassifier fc(out.model, modelPath);
-  const Track track = readTrack(trackPath);
-  out.result = drive(fc, out.persona, track, d, session.progress("driving"));
+// Drives from the files (persona/persona/pipeline.h) with the CLI's progress and warnings, for
+// drive and evaluate.
+DrivenFiles driveFiles(Session& session, const std::string& modelPath,
+                       const std::string& personaPath, const std::string& trackPath,
+                       const DriveOptions& d) {
+  DrivenFiles out =
+      driveFromFiles(modelPath, personaPath, trackPath, d, session.progress("driving"));
   session.finishProgress();
   for (const auto& w : out.result.warnings) session.warn("warning: " + w);
   return out;
@@ -231,7 +219,7 @@ int runDrive(Command& c, const DriveCli& o) {
   Session session(c.common);
   const DriveOptions d = driveOptions(o.face, o.neutral, o.spread, o.match, o.persona, o.track);
   if (o.blend < 0) throw InvalidArgument("--blend must be 0 (off) or a number of frames");
-  const Driven dr = driveFiles(session, o.model, o.persona, o.track, d);
+  const DrivenFiles dr = driveFiles(session, o.model, o.persona, o.track, d);
   const Persona& persona = dr.persona;
   const DriveResult& r = dr.result;
   writeKeyframes(o.out, r);
@@ -298,7 +286,7 @@ int runEvaluate(Command& c, const EvaluateCli& o) {
   const PerformanceTruth userTruth = readPerformanceTruth(o.userTruth);
   const PerformanceTruth actorTruth = readPerformanceTruth(o.actorTruth);
   checkSameScript(actorTruth, userTruth);
-  const Driven dr = driveFiles(session, o.model, o.persona, o.track, d);
+  const DrivenFiles dr = driveFiles(session, o.model, o.persona, o.track, d);
   const DriveResult& r = dr.result;
   const EvaluationResult e =
       evaluate(r, userTruth, actorTruth, classMappingFromString(dr.model.provenance.classMapping));

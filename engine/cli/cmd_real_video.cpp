@@ -13,20 +13,12 @@
 #include "persona/core/files.h"
 #include "persona/learn/synthetic.h"
 #include "persona/learn/training.h"
-#include "persona/mask/mask_topology.h"
 #include "persona/persona/classify_track.h"
+#include "persona/persona/pipeline.h"
 
 namespace persona::cli {
 
 namespace {
-// A registration reference without a model: x, y of K0's 68 iBUG vertices (the mask frame).
-Points2 standardReference() {
-  Points2 r;
-  const Points3& k0 = MaskTopology::standard().neutral();
-  for (int i = 0; i < ibug::kCount; ++i) r.emplace_back(k0[i].x(), k0[i].y());
-  return r;
-}
-
 std::string frames(const std::vector<int>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size();) {
@@ -65,17 +57,14 @@ int runNeutral(Command& c, const NeutralCli& o) {
   const Track track = readTrack(o.track);
   const Points2 reference = o.model.empty() ? standardReference() : readModel(o.model).reference;
   nlohmann::json faces = nlohmann::json::array();
-  bool any = false;
-  for (const auto& face : track.faces) {
-    if (o.face >= 0 && face.id != o.face) continue;
-    any = true;
-    if (face.successCount() == 0) {
+  for (const FaceNeutral& face :
+       estimateTrackNeutrals(track, o.track, reference, o.face, choice, mode)) {
+    if (!face.estimate) {
       session.warn("warning: face " + std::to_string(face.id) + " has no tracked frame");
       faces.push_back({{"id", face.id}, {"label", face.label}, {"tracked", 0}});
       continue;
     }
-    const RegisteredFace reg = registerFace(face, track.video, reference, mode);
-    const NeutralEstimate n = estimateNeutral(face, reg, choice);
+    const NeutralEstimate& n = *face.estimate;
     if (!n.warning.empty()) session.warn("warning: " + n.warning);
     char b[256];
     std::snprintf(b, sizeof b,
@@ -88,10 +77,9 @@ int runNeutral(Command& c, const NeutralCli& o) {
     nlohmann::json j = neutralJson(n);
     j["id"] = face.id;
     j["label"] = face.label;
-    j["tracked"] = face.successCount();
+    j["tracked"] = face.tracked;
     faces.push_back(j);
   }
-  if (!any) throw InvalidArgument(o.track + " has no face " + std::to_string(o.face));
   session.emitJson({{"track", o.track}, {"registration", o.registration}, {"faces", faces}});
   return kOk;
 }
