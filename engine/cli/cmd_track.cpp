@@ -27,14 +27,11 @@ int run(Command& c, const Options& o) {
   to.minScore = o.minScore;
   to.check();
   Session session(c.common);
-  auto reader = openVideo(o.video);
-  const Progress progress = session.progress("track");
-  auto plugin = startPlugin(o.plugin, progress.cancelFlag());
-  const std::string pluginDir = plugin->manifest().dir.string();
-  TrackRunStats stats;
-  Track track = trackFrames(*reader, *plugin, to, progress, &stats);
-  plugin.reset();
+  VideoTracking run = trackVideo(o.video, trackerChoice(o.plugin), to, session.progress("track"));
   session.finishProgress();
+  const Track& track = run.track;
+  const TrackRunStats& stats = run.stats;
+  const std::string& pluginDir = run.pluginDir;
   writeTrack(o.out, track);
 
   nlohmann::json faces = nlohmann::json::array();

@@ -20,18 +20,21 @@ void addPluginOptions(CLI::App* sub, PluginChoice& c) {
 
 std::unique_ptr<TrackerProcess> startPlugin(const PluginChoice& c,
                                             std::shared_ptr<std::atomic<bool>> cancel) {
-  std::vector<std::filesystem::path> extra(c.dirs.begin(), c.dirs.end());
-  const PluginManifest manifest = findPlugin(c.name, pluginSearchPath(extra));
-  PluginProcessOptions po;
-  po.frameTimeout = c.timeout;
-  po.cancel = std::move(cancel);
+  return startTracker(trackerChoice(c), std::move(cancel));
+}
+
+TrackerChoice trackerChoice(const PluginChoice& c) {
+  TrackerChoice t;
+  t.name = c.name;
+  t.dirs.assign(c.dirs.begin(), c.dirs.end());
+  t.timeout = c.timeout;
   for (const auto& kv : c.settings) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0)
       throw InvalidArgument("expected KEY=VALUE, got '" + kv + "'", {}, -1, "--set");
-    po.settings[kv.substr(0, eq)] = kv.substr(eq + 1);
+    t.settings[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
-  return std::make_unique<TrackerProcess>(manifest, po);
+  return t;
 }
 
 void addSmoothingOptions(CLI::App* sub, bool& smooth, OneEuroOptions& f, const std::string& what) {

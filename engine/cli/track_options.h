@@ -9,6 +9,7 @@
 #include "persona/track/filter.h"
 #include "persona/track/follow.h"
 #include "persona/track/plugin.h"
+#include "persona/track/track_video.h"
 
 namespace persona::cli {
 
@@ -20,7 +21,10 @@ struct PluginChoice {
 };
 
 void addPluginOptions(CLI::App* sub, PluginChoice& choice);
-// Finds and starts the plugin; InvalidArgument for a bad --set, PluginError if it fails.
+// The engine's TrackerChoice of the options; InvalidArgument for a bad --set.
+TrackerChoice trackerChoice(const PluginChoice& choice);
+// Finds and starts the plugin (persona::startTracker); InvalidArgument for a bad --set,
+// PluginError if it fails.
 std::unique_ptr<TrackerProcess> startPlugin(const PluginChoice& choice,
                                             std::shared_ptr<std::atomic<bool>> cancel = nullptr);
 // --smooth, --min-cutoff, --beta: one-euro smoothing applied on the fly.
