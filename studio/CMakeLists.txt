@@ -23,8 +23,14 @@ add_library(persona_studio_logic STATIC
   src/edit_text.h src/edit_text.cpp
   src/review_session.h src/review_session.cpp
   src/scan_table_model.h src/scan_table_model.cpp)
+# The pipeline's jobs and the Training view's data (train, neutral, build, drive; the engine's
+# figures and projections).
+target_sources(persona_studio_logic PRIVATE
+  src/pipeline.h src/pipeline.cpp
+  src/training_data.h src/training_data.cpp)
 target_include_directories(persona_studio_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(persona_studio_logic PUBLIC persona_workspace Qt6::Core)
+target_link_libraries(persona_studio_logic PUBLIC persona_persona)
 persona_warnings(persona_studio_logic)
 
 # The widgets: everything but main(); the application and the GUI tests link the same.

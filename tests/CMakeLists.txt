@@ -41,6 +41,11 @@ if(TARGET persona_studio_logic)
   # The studio's logic library alone (Qt6::Core, no display).
   persona_add_test(test_studio_logic SOURCES studio/test_studio_logic.cpp
                    LIBS persona_studio_logic persona_tiny_database LABELS studio)
+  # The studio's Pipeline against the CLI, cancelling a job, the Training view's data.
+  persona_add_test(test_studio_pipeline SOURCES studio/test_studio_pipeline.cpp
+                   LIBS persona_studio_logic nlohmann_json::nlohmann_json opencv_core opencv_videoio
+                   LABELS studio TIMEOUT 900)
+  add_dependencies(test_studio_pipeline persona)
 endif()
 if(TARGET persona_studio_lib)
   persona_add_test(test_studio SOURCES studio/test_studio.cpp
