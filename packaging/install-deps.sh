@@ -12,6 +12,9 @@ packages=(
   libcli11-dev libtbb-dev libsqlite3-dev libpng-dev libjpeg-dev zlib1g-dev libtinygltf-dev
   # studio (Qt6 widgets + VTK) and its GUI tests under a real X server
   qt6-base-dev libvtk9-dev xvfb xauth libgl1-mesa-dri
+  # the studio's Training charts: Qt Charts needs Qt6OpenGL's CMake files, which its Debian
+  # -dev package does not pull in
+  qt6-charts-dev libqt6opengl6-dev
   # tracker plugin (face-api runs on Node) and the real test video
   nodejs npm opencv-doc
   # fuzz targets (packaging/fuzz.sh): clang with libFuzzer and the sanitizer runtimes, which

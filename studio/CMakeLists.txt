@@ -52,6 +52,13 @@ add_library(persona_studio_lib STATIC
   src/mode_tabs.h src/mode_tabs.cpp
   src/main_window.h src/main_window.cpp
   studio.qrc)
+# The Pipeline dock and menu, and the Training mode (its charts are Qt Charts).
+find_package(Qt6 6.2 REQUIRED COMPONENTS Charts)
+target_sources(persona_studio_lib PRIVATE
+  src/pipeline_panel.h src/pipeline_panel.cpp
+  src/face_picker.h src/face_picker.cpp
+  src/training_mode.h src/training_mode.cpp)
+target_link_libraries(persona_studio_lib PUBLIC Qt6::Charts)
 target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Qt6::Gui Qt6::Widgets
                       PRIVATE ${_vtk_libs})

@@ -50,6 +50,10 @@ endif()
 if(TARGET persona_studio_lib)
   persona_add_test(test_studio SOURCES studio/test_studio.cpp
                    LIBS persona_studio_lib persona_tiny_database persona_synth LABELS studio XVFB TIMEOUT 600)
+  # The Training mode's charts and the Pipeline dock on a small trained model (screenshots).
+  persona_add_test(test_studio_training SOURCES studio/test_studio_training.cpp
+                   LIBS persona_studio_lib nlohmann_json::nlohmann_json LABELS studio XVFB TIMEOUT 900)
+  add_dependencies(test_studio_training persona)
   if(PERSONA_BUILD_BENCHMARKS)
     add_executable(bench_studio_load studio/bench_studio_load.cpp)
     target_link_libraries(bench_studio_load PRIVATE persona_studio_lib persona_synth Qt6::Test)

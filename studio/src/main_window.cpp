@@ -23,12 +23,14 @@
 #include "mode_tabs.h"
 #include "persona/core/version.h"
 #include "photo_view.h"
+#include "pipeline_panel.h"
 #include "progress_panel.h"
 #include "review_panel.h"
 #include "review_session.h"
 #include "scan_browser.h"
 #include "scene_view.h"
 #include "task_runner.h"
+#include "training_mode.h"
 #include "view_actions.h"
 #include "workspace_dialog.h"
 #include "workspace_history.h"
@@ -85,6 +87,7 @@ MainWindow::MainWindow(QWidget* parent)
   QDockWidget* reviewDock =
       dock(this, tr("Review"), QStringLiteral("reviewDock"), reviewScroll, Qt::RightDockWidgetArea);
   modes_->addMode(views, tr("Review scans"), QStringLiteral("reviewMode"), {scansDock, reviewDock});
+  new TrainingMode(this);
   // The workspace-wide history (undo is per scan), tabbed with the log.
   QDockWidget* historyDock = dock(this, tr("History"), QStringLiteral("historyDock"),
                                   history_ = new HistoryPanel(session_), Qt::BottomDockWidgetArea);
@@ -126,6 +129,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(review_, &ReviewPanel::advanceRequested, browser_, &ScanBrowser::nextUnreviewed);
   viewActions_ = new ViewActions(session_, photo_, scene_, this);
   createActions();
+  new PipelinePanel(this);
   updateTitle();
 
   QSettings settings;

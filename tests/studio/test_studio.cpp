@@ -1149,7 +1149,9 @@ class TestStudio : public QObject {
     review->hide();
     auto* action = modes->findChild<QAction*>("otherModeAction");
     QVERIFY(action);
-    QCOMPARE(action->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_2));
+    // Ctrl+N for the N-th mode (other modes may come before this one).
+    QCOMPARE(action->shortcut(),
+             QKeySequence(Qt::CTRL | Qt::Key(Qt::Key_1 + modes->indexOf(page))));
     action->trigger();
     QCOMPARE(modes->currentMode(), QString("otherMode"));
     QVERIFY(scans->isHidden());

@@ -1,0 +1,478 @@
+#include "pipeline_panel.h"
+
+#include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QMenu>
+#include <QMenuBar>
+#include <QPlainTextEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QTreeWidget>
+#include <QVBoxLayout>
+
+#include "face_picker.h"
+#include "main_window.h"
+#include "review_session.h"
+#include "task_runner.h"
+#include "training_data.h"
+
+namespace studio {
+
+namespace {
+QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+QString kindName(persona::SourceKind k) {
+  switch (k) {
+    case persona::SourceKind::Model:
+      return QObject::tr("Models");
+    case persona::SourceKind::Track:
+      return QObject::tr("Tracks");
+    case persona::SourceKind::Persona:
+      return QObject::tr("Personas");
+    case persona::SourceKind::Keyframes:
+      return QObject::tr("Keyframes");
+    default:
+      return qs(std::string(persona::toString(k)));
+  }
+}
+
+// A file of one kind of the workspace's sources, or typed in.
+QComboBox* sourceBox(const QStringList& files, const QString& name) {
+  auto* box = new QComboBox;
+  box->setObjectName(name);
+  box->setEditable(true);
+  box->addItems(files);
+  box->setMinimumContentsLength(40);
+  return box;
+}
+
+// OUT beside IN with another ending: "actor.track.json" → "actor.persona.json".
+QString beside(const QString& in, const QString& ending) {
+  const QFileInfo f(in);
+  QString base = f.fileName();
+  const int dot = base.indexOf(QLatin1Char('.'));
+  if (dot > 0) base = base.left(dot);
+  return f.dir().filePath(base + ending);
+}
+
+// The output file, following the input chosen in 'input': INPUT_STEM + 'ending' beside it.
+QLineEdit* outputBeside(QComboBox* input, const QString& ending) {
+  auto* out = new QLineEdit;
+  auto follow = [input, out, ending] { out->setText(beside(input->currentText(), ending)); };
+  follow();
+  QObject::connect(input, &QComboBox::currentTextChanged, out, follow);
+  return out;
+}
+
+// --face of build and drive: -1, the track's only face.
+QSpinBox* faceBox() {
+  auto* face = new QSpinBox;
+  face->setRange(-1, 999);
+  face->setValue(-1);
+  face->setSpecialValueText(QObject::tr("the only face"));
+  return face;
+}
+
+// --neutral of build and drive: a rule, or a frame index typed in.
+QComboBox* neutralBox() {
+  auto* neutral = new QComboBox;
+  neutral->setEditable(true);
+  neutral->addItems({QStringLiteral("first-second"), QStringLiteral("auto")});
+  neutral->setToolTip(QObject::tr("first-second, auto, or a frame index"));
+  return neutral;
+}
+
+// Fills 'd' with the rows and OK / Cancel; true when accepted. The row widgets belong to 'd'
+// from then on (read them before 'd' goes).
+bool ask(QDialog& d, const QString& title, const QList<QPair<QString, QWidget*>>& rows) {
+  d.setWindowTitle(title);
+  auto* form = new QFormLayout(&d);
+  for (const auto& [label, w] : rows) form->addRow(label, w);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  QObject::connect(buttons, &QDialogButtonBox::accepted, &d, &QDialog::accept);
+  QObject::connect(buttons, &QDialogButtonBox::rejected, &d, &QDialog::reject);
+  form->addRow(buttons);
+  return d.exec() == QDialog::Accepted;
+}
+}  // namespace
+
+PipelinePanel::PipelinePanel(MainWindow* window)
+    : QWidget(window),
+      window_(window),
+      pipeline_(new Pipeline(window->session(), this)),
+      sources_(new QTreeWidget),
+      jobs_(new QListWidget),
+      log_(new QPlainTextEdit),
+      progress_(new QProgressBar),
+      cancel_(new QPushButton(tr("Cancel job"))) {
+  setObjectName(QStringLiteral("pipelinePanel"));
+  sources_->setObjectName(QStringLiteral("pipelineSources"));
+  sources_->setHeaderLabels({tr("Source"), tr("State")});
+  sources_->setRootIsDecorated(true);
+  sources_->header()->setStretchLastSection(true);
+  sources_->setColumnWidth(0, 200);
+  jobs_->setObjectName(QStringLiteral("pipelineJobs"));
+  log_->setObjectName(QStringLiteral("pipelineJobLog"));
+  log_->setReadOnly(true);
+  log_->setMaximumBlockCount(2000);
+  progress_->setObjectName(QStringLiteral("pipelineProgress"));
+  progress_->setRange(0, 1000);
+  progress_->setValue(0);
+  cancel_->setObjectName(QStringLiteral("pipelineCancel"));
+  cancel_->setEnabled(false);
+
+  auto* buttons = new QHBoxLayout;
+  auto* layout = new QVBoxLayout(this);
+  auto* split = new QSplitter(Qt::Vertical);
+  split->addWidget(sources_);
+  auto* jobsBox = new QWidget;
+  auto* jobsLayout = new QVBoxLayout(jobsBox);
+  jobsLayout->setContentsMargins(0, 0, 0, 0);
+  jobsLayout->addWidget(new QLabel(tr("Jobs (select one for its log)")));
+  jobsLayout->addWidget(jobs_, 1);
+  jobsLayout->addWidget(log_, 2);
+  split->addWidget(jobsBox);
+  layout->addWidget(split, 1);
+  buttons->addWidget(progress_, 1);
+  buttons->addWidget(cancel_);
+  layout->addLayout(buttons);
+
+  // The Pipeline menu goes before Help.
+  QMenu* menu = new QMenu(tr("&Pipeline"), window);
+  QAction* help = nullptr;
+  for (QAction* a : window->menuBar()->actions())
+    if (a->text() == tr("&Help")) help = a;
+  window->menuBar()->insertMenu(help, menu);
+  menu->setObjectName(QStringLiteral("pipelineMenu"));
+  auto add = [this, window, menu](const QString& text, const QString& name, auto slot) {
+    QAction* a = menu->addAction(text);
+    a->setObjectName(name);
+    connect(a, &QAction::triggered, this, slot);
+    window->addAction(a);
+    return a;
+  };
+  add(tr("&Train model from the work folder…"), QStringLiteral("actionPipelineTrain"),
+      &PipelinePanel::trainDialog);
+  add(tr("Trac&k a video…"), QStringLiteral("actionPipelineTrack"), &PipelinePanel::trackDialog);
+  add(tr("Estimate &neutral of a track…"), QStringLiteral("actionPipelineNeutral"),
+      &PipelinePanel::neutralDialog);
+  add(tr("&Build Persona…"), QStringLiteral("actionPipelineBuild"), &PipelinePanel::buildDialog);
+  add(tr("&Drive Persona with a user's track…"), QStringLiteral("actionPipelineDrive"),
+      &PipelinePanel::driveDialog);
+  menu->addSeparator();
+  QAction* cancel = add(tr("&Cancel job"), QStringLiteral("actionPipelineCancel"),
+                        [this] { pipeline_->cancel(); });
+  connect(cancel_, &QPushButton::clicked, cancel, &QAction::trigger);
+
+  dock_ = new QDockWidget(tr("Pipeline"), window);
+  dock_->setObjectName(QStringLiteral("pipelineDock"));
+  dock_->setWidget(this);
+  window->addDockWidget(Qt::RightDockWidgetArea, dock_);
+  if (auto* review = window->findChild<QDockWidget*>(QStringLiteral("reviewDock")))
+    window->tabifyDockWidget(review, dock_);
+  // Hidden until asked for (Pipeline ▸ Pipeline) or a job starts, so that the review layout
+  // keeps its room on small screens; a remembered layout restores it as the user left it.
+  dock_->hide();
+  menu->addAction(dock_->toggleViewAction());
+
+  TaskRunner* tasks = pipeline_->tasks();
+  connect(tasks, &TaskRunner::started, this, [this] {
+    progress_->setValue(0);
+    cancel_->setEnabled(true);
+    dock_->show();
+    dock_->raise();
+  });
+  connect(tasks, &TaskRunner::progress, this, [this](double f, const QString& m) {
+    progress_->setValue(static_cast<int>(f * 1000));
+    progress_->setFormat(m.isEmpty() ? QStringLiteral("%p%") : m + QStringLiteral(" %p%"));
+  });
+  connect(pipeline_, &Pipeline::jobEnded, this, [this] {
+    cancel_->setEnabled(false);
+    progress_->setFormat(QStringLiteral("%p%"));
+  });
+  connect(pipeline_, &Pipeline::jobsChanged, this, &PipelinePanel::refreshJobs);
+  connect(pipeline_, &Pipeline::jobLogged, this, [this](int id, const QString& line) {
+    if (id == shownJob_) log_->appendPlainText(line);
+  });
+  connect(pipeline_, &Pipeline::sourcesChanged, this, &PipelinePanel::refreshSources);
+  connect(jobs_, &QListWidget::currentRowChanged, this, [this](int row) {
+    if (row >= 0 && row < jobs_->count()) showJob(jobs_->item(row)->data(Qt::UserRole).toInt());
+  });
+  refreshSources();
+}
+
+QStringList PipelinePanel::files(persona::SourceKind kind) const {
+  QStringList out;
+  if (const auto* ws = window_->session()->workspace())
+    for (const auto& p : ws->sources(kind)) out << qs(p.string());
+  return out;
+}
+
+void PipelinePanel::refreshSources() {
+  sources_->clear();
+  std::map<persona::SourceKind, QTreeWidgetItem*> groups;
+  for (const auto kind : {persona::SourceKind::Model, persona::SourceKind::Track,
+                          persona::SourceKind::Persona, persona::SourceKind::Keyframes}) {
+    auto* g = new QTreeWidgetItem(sources_, {kindName(kind), QString()});
+    g->setExpanded(true);
+    groups[kind] = g;
+  }
+  for (const PipelineSource& s : pipeline_->sources()) {
+    auto* item = new QTreeWidgetItem(groups[s.kind], {QFileInfo(s.path).fileName(), s.state});
+    item->setToolTip(0, s.path);
+    item->setToolTip(1, s.state);
+    if (!s.present) item->setForeground(1, QColor(0xc0, 0x39, 0x2b));
+  }
+  for (auto& [kind, g] : groups) g->setText(1, QString::number(g->childCount()));
+}
+
+void PipelinePanel::refreshJobs() {
+  const int keep = shownJob_;
+  jobs_->blockSignals(true);
+  jobs_->clear();
+  for (const PipelineJob& j : pipeline_->jobs()) {
+    auto* item = new QListWidgetItem(
+        QStringLiteral("%1. %2 — %3").arg(j.id).arg(j.title, toDisplay(j.state)));
+    item->setData(Qt::UserRole, j.id);
+    item->setForeground(j.state == PipelineJob::Failed      ? QColor(0xc0, 0x39, 0x2b)
+                        : j.state == PipelineJob::Cancelled ? QColor(0xb9, 0x77, 0x0e)
+                                                            : palette().text().color());
+    jobs_->addItem(item);
+  }
+  jobs_->blockSignals(false);
+  // Follow the newest job while it runs; keep a job the user chose otherwise.
+  const auto& all = pipeline_->jobs();
+  const int show = !all.empty() && all.back().state == PipelineJob::Running ? all.back().id
+                   : keep                                                   ? keep
+                   : all.empty()                                            ? 0
+                                                                            : all.back().id;
+  for (int i = 0; i < jobs_->count(); ++i)
+    if (jobs_->item(i)->data(Qt::UserRole).toInt() == show) {
+      jobs_->blockSignals(true);
+      jobs_->setCurrentRow(i);
+      jobs_->blockSignals(false);
+    }
+  if (show != shownJob_) showJob(show);
+}
+
+void PipelinePanel::showJob(int id) {
+  shownJob_ = id;
+  log_->clear();
+  if (const PipelineJob* j = pipeline_->job(id)) log_->setPlainText(j->log.join(QLatin1Char('\n')));
+}
+
+void PipelinePanel::trainDialog() {
+  const QString work = pipeline_->workFolder();
+  auto* workBox =
+      sourceBox(work.isEmpty() ? QStringList{} : QStringList{work}, QStringLiteral("trainWork"));
+  auto* out = new QLineEdit(
+      work.isEmpty() ? QString() : QFileInfo(work).dir().filePath(QStringLiteral("model.json")));
+  auto* restarts = new QSpinBox;
+  restarts->setRange(1, 100);
+  restarts->setValue(persona::TrainOptions{}.restarts);
+  auto* seed = new QSpinBox;
+  seed->setRange(0, 1 << 30);
+  seed->setValue(1);
+  auto* classifier = new QComboBox;
+  classifier->addItems({QStringLiteral("mlp"), QStringLiteral("svm")});
+  QDialog d(this);
+  if (!ask(d, tr("Train a model"),
+           {{tr("Work folder"), workBox},
+            {tr("Model file"), out},
+            {tr("Classifier"), classifier},
+            {tr("Restarts"), restarts},
+            {tr("Seed"), seed}}))
+    return;
+  persona::TrainOptions o;
+  o.kind = persona::classifierKindFromString(classifier->currentText().toStdString());
+  o.restarts = restarts->value();
+  o.seed = static_cast<std::uint64_t>(seed->value());
+  pipeline_->train(workBox->currentText(), out->text(), reportFolderFor(out->text()), o);
+}
+
+void PipelinePanel::trackDialog() {
+  QDialog d(this);
+  d.setObjectName(QStringLiteral("trackDialog"));
+  d.setWindowTitle(tr("Track a video"));
+  auto* form = new QFormLayout(&d);
+  auto* video = new QLineEdit;
+  video->setObjectName(QStringLiteral("trackVideo"));
+  const auto videos = files(persona::SourceKind::Video);
+  if (!videos.isEmpty()) video->setText(videos.front());
+  auto* browse = new QPushButton(tr("Browse…"));
+  auto* videoRow = new QHBoxLayout;
+  videoRow->addWidget(video, 1);
+  videoRow->addWidget(browse);
+  auto* out = new QLineEdit;
+  out->setObjectName(QStringLiteral("trackOut"));
+  auto follow = [video, out] {
+    out->setText(beside(video->text(), QStringLiteral(".track.json")));
+  };
+  follow();
+  connect(video, &QLineEdit::textChanged, out, follow);
+  connect(browse, &QPushButton::clicked, &d, [&d, video] {
+    const QString f = QFileDialog::getOpenFileName(&d, tr("Video"), video->text());
+    if (!f.isEmpty()) video->setText(f);
+  });
+  auto* plugin = new QLineEdit(QString::fromStdString(persona::TrackerChoice{}.name));
+  plugin->setObjectName(QStringLiteral("trackPlugin"));
+  auto* whom = new QComboBox;
+  whom->setObjectName(QStringLiteral("trackWhom"));
+  whom->addItems(
+      {tr("the largest face"), tr("every person (one track each)"), tr("the face clicked below")});
+  auto* frame = new QSpinBox;
+  frame->setRange(0, 1000000);
+  frame->setToolTip(
+      tr("The frame to show; the clicked face's box is looked for at the first "
+         "detection, so the first frame is usually the one to click in"));
+  auto* detect = new QPushButton(tr("Detect faces"));
+  detect->setObjectName(QStringLiteral("trackDetect"));
+  auto* detectRow = new QHBoxLayout;
+  detectRow->addWidget(new QLabel(tr("frame")));
+  detectRow->addWidget(frame);
+  detectRow->addWidget(detect);
+  detectRow->addStretch(1);
+  auto* picker = new FacePicker;
+  auto* chosen = new QLabel(tr("no face chosen"));
+  form->addRow(tr("Video"), videoRow);
+  form->addRow(tr("Track file"), out);
+  form->addRow(tr("Tracker plugin"), plugin);
+  form->addRow(tr("Follow"), whom);
+  form->addRow(tr("Faces"), detectRow);
+  form->addRow(picker);
+  form->addRow(chosen);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  connect(buttons, &QDialogButtonBox::accepted, &d, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &d, &QDialog::reject);
+  form->addRow(buttons);
+  auto tracker = [plugin] {
+    persona::TrackerChoice t;
+    t.name = plugin->text().toStdString();
+    return t;
+  };
+  connect(detect, &QPushButton::clicked, &d, [this, video, frame, tracker] {
+    pipeline_->detectFaces(video->text(), frame->value(), tracker());
+  });
+  connect(pipeline_, &Pipeline::facesDetected, picker,
+          [this, picker] { picker->setFrame(pipeline_->faces()); });
+  connect(picker, &FacePicker::picked, &d, [picker, whom, chosen](int face) {
+    whom->setCurrentIndex(2);
+    const auto& b = picker->choice()->box;
+    chosen->setText(tr("following face %1: box=%2,%3,%4,%5 (persona track --face box=…)")
+                        .arg(face + 1)
+                        .arg(b.x)
+                        .arg(b.y)
+                        .arg(b.width)
+                        .arg(b.height));
+  });
+  d.resize(760, 640);
+  if (d.exec() != QDialog::Accepted) return;
+  persona::TrackOptions o;
+  if (whom->currentIndex() == 1) o.choice = persona::FaceChoice::Identity;
+  if (whom->currentIndex() == 2) {
+    if (!picker->choice()) {
+      emit window_->session()->message(ReviewSession::Error,
+                                       tr("Track: detect the faces and click one to follow"));
+      return;
+    }
+    o = *picker->choice();
+  }
+  pipeline_->track(video->text(), out->text(), tracker(), o);
+}
+
+void PipelinePanel::neutralDialog() {
+  auto* track = sourceBox(files(persona::SourceKind::Track), QStringLiteral("neutralTrack"));
+  auto* model = sourceBox(files(persona::SourceKind::Model), QStringLiteral("neutralModel"));
+  auto* rule = new QComboBox;
+  rule->setEditable(true);
+  rule->addItems({QStringLiteral("auto"), QStringLiteral("first-second")});
+  rule->setToolTip(tr("auto, first-second, or a frame index"));
+  QDialog d(this);
+  if (!ask(d, tr("Estimate the neutral"),
+           {{tr("Track"), track}, {tr("Model (reference)"), model}, {tr("Rule or frame"), rule}}))
+    return;
+  try {
+    pipeline_->estimateNeutral(track->currentText(), model->currentText(), -1,
+                               persona::NeutralChoice::parse(rule->currentText().toStdString()));
+  } catch (const std::exception& e) {
+    emit window_->session()->message(ReviewSession::Error, QString::fromUtf8(e.what()));
+  }
+}
+
+void PipelinePanel::buildDialog() {
+  auto* model = sourceBox(files(persona::SourceKind::Model), QStringLiteral("buildModel"));
+  auto* track = sourceBox(files(persona::SourceKind::Track), QStringLiteral("buildTrack"));
+  QLineEdit* out = outputBeside(track, QStringLiteral(".persona.json"));
+  QSpinBox* face = faceBox();
+  QComboBox* neutral = neutralBox();
+  // The frame of the last neutral estimate, when there is one.
+  for (const auto& f : pipeline_->neutrals())
+    if (f.estimate && !f.estimate->info.frames.empty())
+      neutral->addItem(
+          QString::number(f.estimate->info.frames[f.estimate->info.frames.size() / 2]));
+  auto* l3 = new QDoubleSpinBox;
+  l3->setDecimals(3);
+  l3->setRange(0.0, 1.0);
+  l3->setSingleStep(0.01);
+  l3->setValue(persona::BuildOptions{}.l3Fraction);
+  QDialog d(this);
+  if (!ask(d, tr("Build a Persona"),
+           {{tr("Model"), model},
+            {tr("Actor's track"), track},
+            {tr("Face"), face},
+            {tr("Neutral (rule or frame)"), neutral},
+            {tr("l3 (fraction)"), l3},
+            {tr("Persona file"), out}}))
+    return;
+  try {
+    persona::BuildOptions o;
+    o.face = face->value();
+    o.neutral = persona::NeutralChoice::parse(neutral->currentText().toStdString());
+    o.l3Fraction = l3->value();
+    pipeline_->build(model->currentText(), track->currentText(), out->text(), o);
+  } catch (const std::exception& e) {
+    emit window_->session()->message(ReviewSession::Error, QString::fromUtf8(e.what()));
+  }
+}
+
+void PipelinePanel::driveDialog() {
+  auto* model = sourceBox(files(persona::SourceKind::Model), QStringLiteral("driveModel"));
+  auto* persona = sourceBox(files(persona::SourceKind::Persona), QStringLiteral("drivePersona"));
+  auto* track = sourceBox(files(persona::SourceKind::Track), QStringLiteral("driveTrack"));
+  QLineEdit* out = outputBeside(track, QStringLiteral(".keyframes.json"));
+  QSpinBox* face = faceBox();
+  QComboBox* neutral = neutralBox();
+  QDialog d(this);
+  if (!ask(d, tr("Drive a Persona"),
+           {{tr("Model"), model},
+            {tr("Persona"), persona},
+            {tr("User's track"), track},
+            {tr("Face"), face},
+            {tr("Neutral (rule or frame)"), neutral},
+            {tr("Keyframes file"), out}}))
+    return;
+  try {
+    persona::DriveOptions o;
+    o.face = face->value();
+    o.neutral = persona::NeutralChoice::parse(neutral->currentText().toStdString());
+    pipeline_->drive(model->currentText(), persona->currentText(), track->currentText(),
+                     out->text(), o);
+  } catch (const std::exception& e) {
+    emit window_->session()->message(ReviewSession::Error, QString::fromUtf8(e.what()));
+  }
+}
+
+}  // namespace studio

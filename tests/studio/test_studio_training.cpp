@@ -1,0 +1,192 @@
+// The Training mode and the Pipeline dock under Xvfb, on a small trained model: the charts'
+// series hold the training report's figures (accuracy and acceptance level per component, the
+// cumulative variance curve) and the engine's projections (one scatter series per class, the
+// selected track frame); a build job started from the Pipeline shows up in the dock's sources.
+// Screenshots for people: build/tests/studio-screenshots/training.png, pipeline.png.
+#include <QApplication>
+#include <QBarSeries>
+#include <QBarSet>
+#include <QChart>
+#include <QDockWidget>
+#include <QLineSeries>
+#include <QListWidget>
+#include <QPlainTextEdit>
+#include <QScatterSeries>
+#include <QScreen>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTreeWidget>
+#include <QtTest>
+#include <nlohmann/json.hpp>
+
+#include "main_window.h"
+#include "mode_tabs.h"
+#include "persona/learn/train_work.h"
+#include "persona/persona/pipeline.h"
+#include "pipeline_panel.h"
+#include "review_session.h"
+#include "support/pipeline_fixture.h"
+#include "task_runner.h"
+#include "training_mode.h"
+
+using namespace studio;
+namespace fs = std::filesystem;
+using persona::test::q;
+
+namespace {
+const QString kScreenshots = QStringLiteral(PERSONA_BINARY_DIR "/tests/studio-screenshots");
+
+template <class T>
+T* seriesNamed(QChart* chart, const QString& name) {
+  for (QAbstractSeries* s : chart->series())
+    if (s->name() == name) return qobject_cast<T*>(s);
+  return nullptr;
+}
+}  // namespace
+
+class TestStudioTraining : public QObject {
+  Q_OBJECT
+  persona::test::PipelineFixture fx_;
+  std::unique_ptr<MainWindow> w_;
+
+  void grab(const QString& name) {
+    QDir().mkpath(kScreenshots);
+    QTest::qWait(300);
+    QApplication::processEvents();
+    const QImage shot = w_->screen()->grabWindow(w_->winId()).toImage();
+    QVERIFY(!shot.isNull());
+    QVERIFY(shot.save(kScreenshots + "/" + name));
+  }
+
+ private slots:
+  void initTestCase() {
+    const QString error = fx_.make();
+    QVERIFY2(error.isEmpty(), qPrintable(error));
+    w_ = std::make_unique<MainWindow>();
+    w_->resize(1600, 950);
+    w_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w_.get()));
+    QVERIFY(w_->createWorkspace(q(fx_.tmp.path / "t.persona-ws"), q(fx_.db), q(fx_.work)));
+    QTRY_VERIFY_WITH_TIMEOUT(!w_->session()->tasks()->busy(), 20000);
+    QVERIFY(w_->session()->addSource(persona::SourceKind::Model, q(fx_.model)));
+    QVERIFY(w_->session()->addSource(persona::SourceKind::Track, q(fx_.actor)));
+    QVERIFY(w_->session()->addSource(persona::SourceKind::Track, q(fx_.user)));
+  }
+
+  void cleanupTestCase() { w_.reset(); }
+
+  void trainingChartsHoldTheReportsFigures() {
+    QVERIFY(w_->modes()->showMode("trainingMode"));
+    auto* mode = w_->findChild<TrainingMode*>();
+    QVERIFY(mode);
+    QVERIFY(mode->showModel(q(fx_.model)));
+    const auto report =
+        nlohmann::json::parse(persona::readTextFile(fx_.report / "report.json"))["components"];
+    // Accuracy and acceptance level per component, in %.
+    auto* bars = seriesNamed<QBarSeries>(mode->accuracyChart(), "accuracy");
+    QVERIFY(bars);
+    QCOMPARE(bars->count(), 2);
+    QBarSet* held = bars->barSets()[0];
+    QBarSet* level = bars->barSets()[1];
+    QCOMPARE(held->count(), int(report.size()));
+    for (std::size_t k = 0; k < report.size(); ++k) {
+      QCOMPARE(held->at(int(k)), 100.0 * report[k]["accuracy"].get<double>());
+      QCOMPARE(level->at(int(k)),
+               100.0 * persona::acceptanceLevel(report[k]["component"].get<std::string>()));
+    }
+    // Per component: the variance curve, the confusion matrix and the scatter.
+    const persona::Dataset data = persona::buildDataset(persona::WorkFolder(fx_.work).loadAll());
+    const persona::Model model = persona::readModel(fx_.model);
+    for (int k = 0; k < int(report.size()); ++k) {
+      mode->selectComponent(k);
+      const auto& c = report[std::size_t(k)];
+      auto* curve = seriesNamed<QLineSeries>(mode->varianceChart(), "cumulative variance");
+      QVERIFY(curve);
+      const auto cumulative = c["cumulative_variance"].get<std::vector<double>>();
+      QCOMPARE(curve->count(), int(cumulative.size()));
+      for (int i = 0; i < curve->count(); ++i) {
+        QCOMPARE(curve->at(i).x(), double(i + 1));
+        QCOMPARE(curve->at(i).y(), 100.0 * cumulative[std::size_t(i)]);
+      }
+      const auto confusion = c["confusion"].get<std::vector<std::vector<int>>>();
+      QCOMPARE(mode->confusionTable()->rowCount(), int(confusion.size()));
+      for (std::size_t t = 0; t < confusion.size(); ++t)
+        for (std::size_t p = 0; p < confusion[t].size(); ++p)
+          QCOMPARE(mode->confusionTable()->item(int(t), int(p))->text(),
+                   confusion[t][p] ? QString::number(confusion[t][p]) : QString());
+      // One series per class and the frame's; every sample at the engine's projection.
+      const auto classes = c["classes"].get<std::vector<std::string>>();
+      QCOMPARE(mode->scatterChart()->series().size(), qsizetype(classes.size() + 1));
+      const auto samples = persona::projectDataset(model, std::size_t(k), data);
+      int points = 0;
+      for (const auto& cls : classes) {
+        auto* s = seriesNamed<QScatterSeries>(mode->scatterChart(), QString::fromStdString(cls));
+        QVERIFY(s);
+        points += s->count();
+      }
+      QCOMPARE(points, int(samples.size()));
+      auto* first = seriesNamed<QScatterSeries>(mode->scatterChart(),
+                                                QString::fromStdString(samples.front().label));
+      bool found = false;
+      for (int i = 0; i < first->count(); ++i)
+        found = found || (first->at(i).x() == samples.front().pc1 &&
+                          first->at(i).y() == samples.front().pc2);
+      QVERIFY(found);
+    }
+    // The selected frame of the user's track among the samples (the mouth).
+    mode->selectComponent(0);
+    QVERIFY(mode->showTrack(q(fx_.user)));
+    mode->selectFrame(40);
+    const persona::FrameClassifier fc(model);
+    const auto frames = persona::projectTrack(fc, 0, persona::readTrack(fx_.user),
+                                              fx_.user.string(), -1, persona::NeutralChoice{});
+    auto* frame = seriesNamed<QScatterSeries>(mode->scatterChart(), "selected frame");
+    QVERIFY(frame);
+    QCOMPARE(frame->count(), 1);
+    QCOMPARE(frame->at(0).x(), (*frames[40].pcs)(0));
+    QCOMPARE(frame->at(0).y(), (*frames[40].pcs)(1));
+    grab("training.png");
+  }
+
+  void pipelineDockShowsJobsAndSources() {
+    auto* panel = w_->findChild<PipelinePanel*>();
+    QVERIFY(panel);
+    panel->dock()->show();
+    panel->dock()->raise();
+    persona::BuildOptions bo;
+    bo.neutral = persona::NeutralChoice::parse("0");
+    const fs::path out = fx_.tmp.path / "gui.persona.json";
+    QSignalSpy ended(panel->pipeline(), &Pipeline::jobEnded);
+    QVERIFY(panel->pipeline()->build(q(fx_.model), q(fx_.actor), q(out), bo));
+    QVERIFY(ended.wait(120000));
+    QCOMPARE(ended.front().at(1).toInt(), int(PipelineJob::Finished));
+    QVERIFY(fs::exists(out));
+    // The job, its log, and the new Persona among the sources.
+    QCOMPARE(panel->jobsView()->count(), 1);
+    QVERIFY(panel->jobsView()->item(0)->text().contains("finished"));
+    QVERIFY2(panel->jobLog()->toPlainText().contains("masks"),
+             qPrintable(panel->jobLog()->toPlainText()));
+    bool listed = false;
+    for (int g = 0; g < panel->sourcesView()->topLevelItemCount(); ++g) {
+      QTreeWidgetItem* group = panel->sourcesView()->topLevelItem(g);
+      for (int i = 0; i < group->childCount(); ++i)
+        listed = listed || (group->child(i)->text(0) == "gui.persona.json" &&
+                            group->child(i)->text(1).contains("this model"));
+    }
+    QVERIFY(listed);
+    grab("pipeline.png");
+  }
+};
+
+int main(int argc, char** argv) {
+  QTemporaryDir config;
+  qputenv("XDG_CONFIG_HOME", (config.path()).toUtf8());  // no user settings in tests
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("Persona");
+  QApplication::setApplicationName("Persona Studio Test");
+  TestStudioTraining t;
+  return QTest::qExec(&t, argc, argv);
+}
+#include "test_studio_training.moc"
