@@ -20,6 +20,7 @@
 #include <QtTest>
 #include <nlohmann/json.hpp>
 
+#include "face_picker.h"
 #include "main_window.h"
 #include "mode_tabs.h"
 #include "persona/learn/train_work.h"
@@ -147,6 +148,34 @@ class TestStudioTraining : public QObject {
     QCOMPARE(frame->at(0).x(), (*frames[40].pcs)(0));
     QCOMPARE(frame->at(0).y(), (*frames[40].pcs)(1));
     grab("training.png");
+  }
+
+  // A click on a face of the detected frame chooses it: its box is the follow start point.
+  void facePickerChoosesTheClickedFace() {
+    persona::FrameFaces frame;
+    frame.image.width = 400;
+    frame.image.height = 300;
+    frame.image.rgb.assign(400 * 300 * 3, 100);
+    persona::DetectedFace left, right;
+    left.box = {20, 100, 80, 80};
+    right.box = {220, 80, 120, 120};
+    frame.faces = {right, left};
+    FacePicker picker;
+    picker.resize(800, 400);  // the 4:3 frame letterboxed: bars left and right
+    picker.setFrame(frame);
+    picker.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&picker));
+    QSignalSpy picked(&picker, &FacePicker::picked);
+    QTest::mouseClick(&picker, Qt::LeftButton, {}, picker.toWidget(60, 140).toPoint());
+    QCOMPARE(picked.count(), 1);
+    QCOMPARE(picked.front().at(0).toInt(), 1);
+    QVERIFY(picker.choice());
+    QVERIFY(picker.choice()->choice == persona::FaceChoice::NearestBox);
+    QCOMPARE(picker.choice()->box.x, 20.0);
+    QCOMPARE(picker.choice()->box.width, 80.0);
+    // On the bar beside the frame: nothing chosen anew.
+    QTest::mouseClick(&picker, Qt::LeftButton, {}, QPoint(2, 2));
+    QCOMPARE(picked.count(), 1);
   }
 
   void pipelineDockShowsJobsAndSources() {
