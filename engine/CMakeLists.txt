@@ -47,6 +47,7 @@ persona_add_engine_library(track
   SOURCES src/track/track.cpp src/track/importers.cpp src/track/filter.cpp
           src/track/plugin.cpp src/track/follow.cpp src/track/overlay.cpp
           src/track/video_writer.cpp src/track/scan_landmarks.cpp
+          src/track/track_video.cpp
   DEPENDS geometry scan
   PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
 add_dependencies(persona_track persona_video)
@@ -64,6 +65,7 @@ persona_add_engine_library(learn
   SOURCES src/learn/components.cpp src/learn/features.cpp src/learn/classifier.cpp
           src/learn/model.cpp src/learn/training.cpp src/learn/report.cpp
           src/learn/synthetic.cpp src/learn/augment.cpp src/learn/pose.cpp
+          src/learn/train_work.cpp
   DEPENDS prep
   PRIVATE_LIBS opencv_core opencv_ml opencv_calib3d nlohmann_json::nlohmann_json)
 
@@ -80,6 +82,7 @@ persona_add_engine_library(persona
   SOURCES src/persona/persona.cpp src/persona/analysis.cpp src/persona/build.cpp src/persona/neutral.cpp
           src/persona/classify_track.cpp
           src/persona/drive.cpp src/persona/evaluate.cpp src/persona/curate.cpp
+          src/persona/pipeline.cpp
   DEPENDS learn track synth
   PRIVATE_LIBS nlohmann_json::nlohmann_json)
 

@@ -31,6 +31,12 @@ target_link_libraries(persona_studio_logic PUBLIC persona_workspace Qt6::Core)
 target_sources(persona_studio_logic PRIVATE
   src/video_frames.h src/video_frames.cpp src/preview_session.h src/preview_session.cpp)
 target_link_libraries(persona_studio_logic PUBLIC persona_avatar)
+# The pipeline's jobs and the Training view's data (train, neutral, build, drive; the engine's
+# figures and projections).
+target_sources(persona_studio_logic PRIVATE
+  src/pipeline.h src/pipeline.cpp
+  src/training_data.h src/training_data.cpp)
+target_link_libraries(persona_studio_logic PUBLIC persona_persona)
 persona_warnings(persona_studio_logic)
 
 # The widgets: everything but main(); the application and the GUI tests link the same.
@@ -54,6 +60,13 @@ add_library(persona_studio_lib STATIC
   src/vtk_native.h src/vtk_native.cpp
   src/preview_panes.h src/preview_panes.cpp src/preview_mode.h src/preview_mode.cpp
   studio.qrc)
+# The Pipeline dock and menu, and the Training mode (its charts are Qt Charts).
+find_package(Qt6 6.2 REQUIRED COMPONENTS Charts)
+target_sources(persona_studio_lib PRIVATE
+  src/pipeline_panel.h src/pipeline_panel.cpp
+  src/face_picker.h src/face_picker.cpp
+  src/training_mode.h src/training_mode.cpp)
+target_link_libraries(persona_studio_lib PUBLIC Qt6::Charts)
 target_include_directories(persona_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Qt6::Gui Qt6::Widgets
                       PRIVATE ${_vtk_libs})

@@ -54,6 +54,11 @@ if(TARGET persona_studio_logic)
   persona_add_test(test_curation_logic SOURCES studio/test_curation_logic.cpp
                    support/curation_persona.h LIBS persona_studio_logic LABELS studio)
   add_dependencies(test_curation_logic persona)
+  # The studio's Pipeline against the CLI, cancelling a job, the Training view's data.
+  persona_add_test(test_studio_pipeline SOURCES studio/test_studio_pipeline.cpp
+                   LIBS persona_studio_logic nlohmann_json::nlohmann_json opencv_core opencv_videoio
+                   LABELS studio TIMEOUT 900)
+  add_dependencies(test_studio_pipeline persona)
 endif()
 if(TARGET persona_studio_lib)
   persona_add_test(test_studio SOURCES studio/test_studio.cpp
@@ -63,6 +68,10 @@ if(TARGET persona_studio_lib)
                    support/curation_persona.h LIBS persona_studio_lib persona_learn
                    LABELS studio XVFB TIMEOUT 600)
   add_dependencies(test_studio_curation persona)
+  # The Training mode's charts and the Pipeline dock on a small trained model (screenshots).
+  persona_add_test(test_studio_training SOURCES studio/test_studio_training.cpp
+                   LIBS persona_studio_lib nlohmann_json::nlohmann_json LABELS studio XVFB TIMEOUT 900)
+  add_dependencies(test_studio_training persona)
   if(PERSONA_BUILD_BENCHMARKS)
     add_executable(bench_studio_load studio/bench_studio_load.cpp)
     target_link_libraries(bench_studio_load PRIVATE persona_studio_lib persona_synth Qt6::Test)
@@ -100,6 +109,8 @@ persona_add_test(test_registration SOURCES engine/test_registration.cpp
   LIBS persona_learn persona_synth LABELS engine)
 persona_add_test(test_learn SOURCES engine/test_learn.cpp
   LIBS persona_learn nlohmann_json::nlohmann_json LABELS engine TIMEOUT 600)
+# Training from a work folder, its report read back, samples in principal components.
+persona_add_test(test_train_work SOURCES engine/test_train_work.cpp LIBS persona_learn LABELS engine)
 persona_add_test(test_cli_learn SOURCES cli/test_cli_learn.cpp
   LIBS persona_learn nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
 add_dependencies(test_cli_learn persona)

@@ -25,12 +25,14 @@
 #include "persona/core/version.h"
 #include "photo_view.h"
 #include "preview_mode.h"
+#include "pipeline_panel.h"
 #include "progress_panel.h"
 #include "review_panel.h"
 #include "review_session.h"
 #include "scan_browser.h"
 #include "scene_view.h"
 #include "task_runner.h"
+#include "training_mode.h"
 #include "view_actions.h"
 #include "workspace_dialog.h"
 #include "workspace_history.h"
@@ -87,6 +89,7 @@ MainWindow::MainWindow(QWidget* parent)
   QDockWidget* reviewDock =
       dock(this, tr("Review"), QStringLiteral("reviewDock"), reviewScroll, Qt::RightDockWidgetArea);
   modes_->addMode(views, tr("Review scans"), QStringLiteral("reviewMode"), {scansDock, reviewDock});
+  new TrainingMode(this);
   new CurationMode(this);  // the "Persona" mode: curation
   // The workspace-wide history (undo is per scan), tabbed with the log.
   QDockWidget* historyDock = dock(this, tr("History"), QStringLiteral("historyDock"),
@@ -130,6 +133,7 @@ MainWindow::MainWindow(QWidget* parent)
   viewActions_ = new ViewActions(session_, photo_, scene_, this);
   new PreviewMode(this);  // the last mode: Preview
   createActions();
+  new PipelinePanel(this);
   updateTitle();
 
   QSettings settings;
