@@ -48,9 +48,7 @@ bool ModeTabs::showMode(const QString& name) {
   return false;
 }
 
-QString ModeTabs::currentMode() const {
-  return names_.value(currentWidget());
-}
+QString ModeTabs::currentMode() const { return names_.value(currentWidget()); }
 
 void ModeTabs::restoreMode() {
   showMode(QSettings().value(kSettingsKey).toString());

@@ -301,8 +301,8 @@ QStringList PreviewSession::componentTexts() const {
   QStringList out;
   if (!in_) return out;
   for (std::size_t k = 0; k < in_->keyframes.components.size(); ++k)
-    out << QString::fromStdString(persona::avatar::userComponentLine(
-        in_->keyframes, static_cast<std::size_t>(position_), k));
+    out << QString::fromStdString(
+        persona::avatar::userComponentLine(in_->keyframes, static_cast<std::size_t>(position_), k));
   return out;
 }
 

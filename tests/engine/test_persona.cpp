@@ -500,7 +500,7 @@ class TestPersona : public QObject {
     two.faces[1].id = 1;
     BuildOptions o = buildOptions();
     o.trackPath = "two.json";
-    expectError([&] { buildPersona(*fc_, two, o); }, "two.json", "--face");
+    expectError([&] { buildPersona(*fc_, two, o); }, "two.json", "choose one of them");
     o.face = 7;
     expectError([&] { buildPersona(*fc_, two, o); }, "no face 7");
     // A model without depth samples cannot give lower-face masks depth.

@@ -55,6 +55,7 @@
 #include "review_session.h"
 #include "scan_browser.h"
 #include "scene_view.h"
+#include "support/studio_test.h"
 #include "task_runner.h"
 #include "tiny_database.h"
 #include "user_name.h"
@@ -64,7 +65,7 @@ using namespace studio;
 namespace {
 const QString kBaseline = QStringLiteral(PERSONA_TEST_DATA "/studio/scene_baseline.png");
 const QString kArtifacts = QStringLiteral(PERSONA_BINARY_DIR "/tests/studio-artifacts");
-const QString kScreenshots = QStringLiteral(PERSONA_BINARY_DIR "/tests/studio-screenshots");
+const QString kScreenshots = persona::test::kStudioScreenshots;
 constexpr QRgb kBackground = qRgb(33, 35, 43);  // the 3D view's background (0.13, 0.14, 0.17)
 
 // Mean absolute difference per channel (0..255) after bringing both to the same size, and
@@ -1174,14 +1175,5 @@ class TestStudio : public QObject {
   void cleanupTestCase() { w_.reset(); }
 };
 
-int main(int argc, char** argv) {
-  QTemporaryDir config;
-  qputenv("XDG_CONFIG_HOME", (config.path()).toUtf8());  // no user settings in tests
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("Persona");
-  QApplication::setApplicationName("Persona Studio Test");
-  TestStudio t;
-  return QTest::qExec(&t, argc, argv);
-}
+PERSONA_STUDIO_TEST_MAIN(TestStudio, "Persona Studio Test")
 #include "test_studio.moc"

@@ -33,6 +33,7 @@
 #include "persona/workspace/workspace.h"
 #include "review_session.h"
 #include "support/curation_persona.h"
+#include "support/studio_test.h"
 #include "support/test_support.h"
 
 using namespace studio;
@@ -41,7 +42,7 @@ using persona::test::q;
 using persona::test::runCli;
 
 namespace {
-const QString kScreenshots = QStringLiteral(PERSONA_BINARY_DIR "/tests/studio-screenshots");
+const QString kScreenshots = persona::test::kStudioScreenshots;
 
 std::vector<int> framesOf(const persona::Persona& p, const char* component, const char* label) {
   std::vector<int> out;
@@ -228,14 +229,5 @@ class TestStudioCuration : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
-  QTemporaryDir config;
-  qputenv("XDG_CONFIG_HOME", (config.path()).toUtf8());  // no user settings in tests
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("Persona");
-  QApplication::setApplicationName("Persona Studio Curation Test");
-  TestStudioCuration t;
-  return QTest::qExec(&t, argc, argv);
-}
+PERSONA_STUDIO_TEST_MAIN(TestStudioCuration, "Persona Studio Curation Test")
 #include "test_studio_curation.moc"

@@ -26,6 +26,7 @@
 #include "preview_session.h"
 #include "review_session.h"
 #include "support/preview_fixture.h"
+#include "support/studio_test.h"
 #include "task_runner.h"
 
 using namespace studio;
@@ -34,7 +35,7 @@ namespace fs = std::filesystem;
 namespace {
 const QString kBaseline = QStringLiteral(PERSONA_TEST_DATA "/studio/preview_avatar_baseline.png");
 const QString kArtifacts = QStringLiteral(PERSONA_BINARY_DIR "/tests/studio-artifacts");
-const QString kScreenshots = QStringLiteral(PERSONA_BINARY_DIR "/tests/studio-screenshots");
+const QString kScreenshots = persona::test::kStudioScreenshots;
 QString qs(const fs::path& p) { return QString::fromStdString(p.string()); }
 
 // Mean absolute difference per channel (0..255) at a common size.
@@ -307,14 +308,5 @@ class TestStudioPreview : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
-  QTemporaryDir config;
-  qputenv("XDG_CONFIG_HOME", (config.path()).toUtf8());  // no user settings in tests
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("Persona");
-  QApplication::setApplicationName("Persona Studio Preview Test");
-  TestStudioPreview t;
-  return QTest::qExec(&t, argc, argv);
-}
+PERSONA_STUDIO_TEST_MAIN(TestStudioPreview, "Persona Studio Preview Test")
 #include "test_studio_preview.moc"

@@ -28,6 +28,7 @@
 #include "pipeline_panel.h"
 #include "review_session.h"
 #include "support/pipeline_fixture.h"
+#include "support/studio_test.h"
 #include "task_runner.h"
 #include "training_mode.h"
 
@@ -36,7 +37,7 @@ namespace fs = std::filesystem;
 using persona::test::q;
 
 namespace {
-const QString kScreenshots = QStringLiteral(PERSONA_BINARY_DIR "/tests/studio-screenshots");
+const QString kScreenshots = persona::test::kStudioScreenshots;
 
 template <class T>
 T* seriesNamed(QChart* chart, const QString& name) {
@@ -208,14 +209,5 @@ class TestStudioTraining : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
-  QTemporaryDir config;
-  qputenv("XDG_CONFIG_HOME", (config.path()).toUtf8());  // no user settings in tests
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("Persona");
-  QApplication::setApplicationName("Persona Studio Test");
-  TestStudioTraining t;
-  return QTest::qExec(&t, argc, argv);
-}
+PERSONA_STUDIO_TEST_MAIN(TestStudioTraining, "Persona Studio Training Test")
 #include "test_studio_training.moc"

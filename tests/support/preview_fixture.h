@@ -67,8 +67,10 @@ inline bool makePreviewFixture(const std::filesystem::path& dir, PreviewFixture&
             "--quiet"}))
     return false;
   f.keyframes = p("user.keyframes.json");
+  // Unsmoothed driving (--smooth 1): the committed preview baselines and the frames with a
+  // class but no mask that the tests look for were made from it.
   if (!run({"drive", "--model", q(f.model), "--persona", q(f.persona), "--track", q(f.userTrack),
-            "--out", q(f.keyframes), "--quiet"}))
+            "--smooth", "1", "--out", q(f.keyframes), "--quiet"}))
     return false;
   f.workspace = p("preview.persona-ws");
   fs::remove(f.workspace);

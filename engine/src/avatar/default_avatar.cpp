@@ -54,7 +54,7 @@ std::filesystem::path defaultAvatarMesh() {
   throw IoError(
       "the default avatar is not installed (looked for " +
       (tried.empty() ? std::string("share/persona/avatars/default.ply") : tried.front().string()) +
-      "); give --avatar MESH");
+      "); name an avatar mesh");
 }
 
 std::filesystem::path bindingPathFor(const std::filesystem::path& mesh) {

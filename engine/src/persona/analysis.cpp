@@ -23,7 +23,7 @@ const FaceTrack& selectFace(const Track& track, int id, const std::string& file)
     list += (list.empty() ? "" : ", ") + std::to_string(f.id) + " '" + f.label + "' (" +
             std::to_string(f.successCount()) + " frames)";
   throw InvalidArgument(where + " holds " + std::to_string(track.faces.size()) + " faces (" + list +
-                        "): choose one with --face");
+                        "): choose one of them");
 }
 
 Points3 Analysis::mask(std::size_t f, std::size_t k, std::string* depthScan) const {

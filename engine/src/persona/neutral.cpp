@@ -173,7 +173,7 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
           e.spread, maxSpread);
       e.warning = "the first second of " + who + " is not a steady neutral: frames " +
                   frameList(e.unsteadyFrames) + " " + b +
-                  "; give a neutral frame with --neutral FRAME or --neutral auto";
+                  "; choose a neutral frame, or the automatic neutral (auto)";
     }
     return e;
   }
@@ -258,7 +258,7 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
                   frameList(e.info.frames).c_str(), e.lipGap, ao.maxLipGap, e.motion, ao.maxMotion);
     e.warning = who + " has no plausible neutral frame: " + b + "; using frame " +
                 std::to_string(e.info.frames[e.info.frames.size() / 2]) +
-                " and its window anyway; give one with --neutral FRAME";
+                " and its window anyway; choose a neutral frame";
   }
   return e;
 }
