@@ -403,8 +403,9 @@ struct SyntheticPerformer::Impl {
     std::vector<Point2> tried;
     for (const auto& [m, q0] : cells) {
       if (tried.size() >= 6) break;
+      const Point2 start = q0;  // clang 14 cannot capture a structured binding
       if (std::any_of(tried.begin(), tried.end(),
-                      [&](const Point2& t) { return (t - q0).norm() < 2.5; }))
+                      [&](const Point2& t) { return (t - start).norm() < 2.5; }))
         continue;
       tried.push_back(q0);
       Point2 q = q0;
