@@ -371,6 +371,7 @@ bool PreviewSession::redriveWithNeutral(int videoFrame) {
   o.neutral.kind = persona::NeutralChoice::Kind::Frame;
   o.neutral.frame = videoFrame;
   o.match = in_->keyframes.match;
+  o.smoothWindow = in_->keyframes.smoothWindow;  // as the keyframes were driven
   o.personaPath = in_->personaFile.toStdString();
   o.trackPath = in_->trackFile.toStdString();
   const QString out = redrivePath(in_->keyframesFile, videoFrame);

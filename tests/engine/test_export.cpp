@@ -173,6 +173,17 @@ class TestExport : public QObject {
     j = nlohmann::json::parse(text);
     j["keyframes"][0]["frame"] = 7;  // untracked
     expectError([&] { parseKeyframes(j.dump(), "k.json"); }, "keyframes[0].frame");
+
+    // The user's smoothing window comes back; a file from before it was recorded was driven
+    // unsmoothed; an even window is refused naming the field.
+    DriveResult smoothed = fx.keys;
+    smoothed.smoothWindow = 5;
+    QCOMPARE(parseKeyframes(serializeKeyframes(smoothed), "k.json").smoothWindow, 5);
+    j = nlohmann::json::parse(serializeKeyframes(smoothed));
+    j.erase("smooth");
+    QCOMPARE(parseKeyframes(j.dump(), "old.json").smoothWindow, 1);
+    j["smooth"] = 4;
+    expectError([&] { parseKeyframes(j.dump(), "k.json"); }, "smooth", "odd");
   }
 
   void denseWeightsMakeTheDenseMasks() {

@@ -2,7 +2,7 @@
 // keyframes made from synthetic performances (preview_fixture.h): inputs resolved from the
 // keyframes, positions, stepping, the driver, playback at the video's rate, the actor choice
 // and avatar masks the engine's planPreview gives; VideoFrames decoding ahead and jumping
-// back; the keyframes of a new user neutral equal `persona drive --neutral N`'s.
+// back; the keyframes of a new user neutral equal `persona drive --neutral N --smooth S`'s.
 #include <QSignalSpy>
 #include <QtTest>
 #include <atomic>
@@ -260,11 +260,15 @@ class TestStudioPreviewLogic : public QObject {
     QVERIFY(preview_->keyframesFiles().contains(out));
     QCOMPARE(preview_->inputs()->keyframes.neutral.rule, std::string("frame"));
     QCOMPARE(preview_->inputs()->keyframes.neutral.frames, std::vector<int>{neutral});
-    // The same bytes as the command line with the same inputs.
+    // The same bytes as the command line with the same inputs, the smoothing the keyframes
+    // record included (the fixture's: 1, not drive's default).
+    const int smooth = persona::readKeyframes(fx_.keyframes).smoothWindow;
+    QCOMPARE(smooth, 1);
     const fs::path cli = tmp_.path / "cli.keyframes.json";
-    const auto r = persona::test::runCli(
-        {"drive", "--model", q(fx_.model), "--persona", q(fx_.persona), "--track", q(fx_.userTrack),
-         "--out", q(cli), "--neutral", QString::number(neutral), "--quiet"});
+    const auto r = persona::test::runCli({"drive", "--model", q(fx_.model), "--persona",
+                                          q(fx_.persona), "--track", q(fx_.userTrack), "--out",
+                                          q(cli), "--neutral", QString::number(neutral), "--smooth",
+                                          QString::number(smooth), "--quiet"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     QVERIFY(persona::readTextFile(cli) == persona::readTextFile(out.toStdString()));
     // Another neutral changes the classification somewhere.

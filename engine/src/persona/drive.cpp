@@ -70,6 +70,7 @@ DriveResult drive(const FrameClassifier& classifier, const Persona& persona, con
   r.fps = userTrack.video.fps;
   r.face = face.id;
   r.match = o.match;
+  r.smoothWindow = o.smoothWindow;
   const NeutralEstimate ne = estimateNeutral(face, model.reference, o.neutral, o.neutralMaxSpread);
   if (!ne.warning.empty()) r.warnings.push_back(ne.warning);
   r.neutral = ne.info;
@@ -317,6 +318,7 @@ std::string serializeKeyframes(const DriveResult& r) {
   j["user"] = {{"track", r.trackPath}, {"video", r.video},          {"fps", r.fps},
                {"face", r.face},       {"frames", r.frames.size()}, {"tracked", tracked}};
   j["match"] = toString(r.match);
+  j["smooth"] = r.smoothWindow;
   j["components"] = r.components;
   j["neutral"] = {{"rule", r.neutral.rule}, {"frames", r.neutral.frames}};
   j["warnings"] = r.warnings;
@@ -395,6 +397,11 @@ DriveResult parseKeyframesBody(const std::string& text, const std::string& file)
       match != toString(DriveOptions::Match::Direct))
     r.fail("match", "'" + match + "' is neither retargeted nor direct");
   d.match = matchFromString(match);
+  // Written since drive smooths the user's points; older files were driven unsmoothed.
+  if (j.contains("smooth")) {
+    d.smoothWindow = r.integer(j["smooth"], "smooth", 1);
+    if (d.smoothWindow % 2 == 0) r.fail("smooth", "must be an odd number of frames");
+  }
   const json& comps = r.at(j, "components", "");
   if (!comps.is_array()) r.fail("components", "not a list");
   for (std::size_t k = 0; k < comps.size(); ++k) {

@@ -71,6 +71,7 @@ struct DriveResult {
   double fps = 0.0;             // the user's video (0 when the track does not say)
   int face = 0;
   DriveOptions::Match match = DriveOptions::Match::Retargeted;
+  int smoothWindow = 1;  // DriveOptions::smoothWindow (files written before it record 1)
   std::vector<std::string> components;  // the model's components, in order
   NeutralInfo neutral;                  // the user's
   std::vector<std::string> warnings;
