@@ -312,8 +312,18 @@ ComponentModel fitComponent(const Component& comp, std::size_t componentIndex,
   return cm;
 }
 
+std::vector<std::vector<double>> heldOutScores(const ComponentModel& cm,
+                                               const ComponentSamples& samples) {
+  ClassifierRuntime rt(cm.classifier, cm.component);
+  std::vector<std::vector<double>> out(samples.testFeatures.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    scoreComponent(cm, rt, samples.testFeatures[i], out[i]);
+  return out;
+}
+
 ComponentEvaluation evaluateComponent(const Component& comp, const ComponentModel& cm,
-                                      const ComponentSamples& samples) {
+                                      const ComponentSamples& samples,
+                                      const std::vector<std::vector<double>>& scores) {
   const auto& classes = cm.classes;
   const auto& isVal = samples.isValidation;
   ComponentEvaluation ev;
@@ -331,19 +341,17 @@ ComponentEvaluation evaluateComponent(const Component& comp, const ComponentMode
   ev.chosenRestart = cm.classifier.chosenRestart;
   ev.epochs = cm.classifier.epochs;
   ev.confusion.assign(classes.size(), std::vector<int>(classes.size(), 0));
-  if (samples.testFeatures.empty()) return ev;
-  ClassifierRuntime rt(cm.classifier, comp.name);
+  if (scores.empty()) return ev;
   int ok = 0, lenient = 0;
-  std::vector<double> sc;
-  for (std::size_t i = 0; i < samples.testFeatures.size(); ++i) {
+  for (std::size_t i = 0; i < scores.size(); ++i) {
     const int truth = samples.testLabels[i];
-    scoreComponent(cm, rt, samples.testFeatures[i], sc);
+    const auto& sc = scores[i];
     const int p = static_cast<int>(std::max_element(sc.begin(), sc.end()) - sc.begin());
     ++ev.confusion[truth][p];
     ok += p == truth;
     lenient += acceptedConfusion(classes[truth], classes[p]);
   }
-  const double n = static_cast<double>(samples.testFeatures.size());
+  const double n = static_cast<double>(scores.size());
   ev.accuracy = ok / n;
   ev.acceptedAccuracy = lenient / n;
   return ev;
@@ -362,22 +370,19 @@ std::vector<double> calibrationScores(const ComponentModel& cm, const ComponentS
   return best;
 }
 
-void rateInterpretation(ComponentEvaluation& ev, const ComponentModel& cm,
-                        const ComponentSamples& samples, const InterpretationThresholds& model,
+void rateInterpretation(ComponentEvaluation& ev, const std::vector<std::vector<double>>& scores,
+                        const InterpretationThresholds& model,
                         const InterpretationThresholds& requested) {
-  if (samples.testFeatures.empty()) return;
-  ClassifierRuntime rt(cm.classifier, cm.component);
+  if (scores.empty()) return;
   int unknown[2] = {0, 0}, composite[2] = {0, 0};
-  std::vector<double> sc;
-  for (const auto& f : samples.testFeatures) {
-    scoreComponent(cm, rt, f, sc);
+  for (const auto& sc : scores) {
     for (int t = 0; t < 2; ++t) {
-      const Interpretation in = interpret(sc, cm.classes, t ? requested : model);
+      const Interpretation in = interpret(sc, ev.classes, t ? requested : model);
       unknown[t] += in.kind == Interpretation::Kind::Unknown;
       composite[t] += in.kind == Interpretation::Kind::Composite;
     }
   }
-  const double n = static_cast<double>(samples.testFeatures.size());
+  const double n = static_cast<double>(scores.size());
   ev.unknownRate = unknown[0] / n;
   ev.compositeRate = composite[0] / n;
   ev.uncalibratedUnknownRate = unknown[1] / n;
@@ -402,9 +407,9 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   startModel(m, data, o, split);
 
   const auto& table = components();
-  // Per trained component: its samples and the best score of each calibration sample, to
-  // rate the held-out interpretation once l1 is calibrated.
-  std::vector<ComponentSamples> samples;
+  // Per trained component: its held-out samples' scores and the best score of each
+  // calibration sample, to rate the held-out interpretation once l1 is calibrated.
+  std::vector<std::vector<std::vector<double>>> heldOut;
   std::vector<std::vector<double>> calibrationBest;
   for (std::size_t k = 0; k < table.size(); ++k) {
     const Component& comp = table[k];
@@ -414,10 +419,11 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
     const auto c0 = std::chrono::steady_clock::now();
     const std::vector<std::string> classes = trainableClasses(comp, data, o, split, rep.notes);
     if (classes.empty()) continue;
-    samples.push_back(componentSamples(comp, classes, data, o, split, rep.notes));
-    ComponentModel cm = fitComponent(comp, k, classes, samples.back(), o, sub);
-    ComponentEvaluation ev = evaluateComponent(comp, cm, samples.back());
-    calibrationBest.push_back(calibrationScores(cm, samples.back()));
+    const ComponentSamples samples = componentSamples(comp, classes, data, o, split, rep.notes);
+    ComponentModel cm = fitComponent(comp, k, classes, samples, o, sub);
+    heldOut.push_back(heldOutScores(cm, samples));
+    ComponentEvaluation ev = evaluateComponent(comp, cm, samples, heldOut.back());
+    calibrationBest.push_back(calibrationScores(cm, samples));
     ev.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
     rep.components.push_back(std::move(ev));
     m.components.push_back(std::move(cm));
@@ -433,7 +439,7 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
                     (rep.notes.empty() ? std::string("no usable scans") : rep.notes.back()));
   m.thresholds.l1 = calibrateUnknownThreshold(calibrationBest, o.thresholds.l1, o.unknownTarget);
   for (std::size_t k = 0; k < rep.components.size(); ++k)
-    rateInterpretation(rep.components[k], m.components[k], samples[k], m.thresholds, o.thresholds);
+    rateInterpretation(rep.components[k], heldOut[k], m.thresholds, o.thresholds);
   storeDepthSamples(data, split.test, m, rep.notes);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -160,19 +160,27 @@ ComponentModel fitComponent(const Component& component, std::size_t componentInd
                             const ComponentSamples& samples, const TrainOptions& options,
                             const Progress& progress = {});
 
-// The model's figures and its held-out arg-max evaluation (all zero without held-out samples;
-// evaluated() is then false). 'seconds' and the interpretation rates are left to the caller.
+// The model's scores of each held-out sample (samples.testFeatures), scored once for
+// evaluateComponent() and rateInterpretation().
+std::vector<std::vector<double>> heldOutScores(const ComponentModel& model,
+                                               const ComponentSamples& samples);
+
+// The model's figures and its held-out arg-max evaluation from those scores (all zero without
+// held-out samples; evaluated() is then false). 'seconds' and the interpretation rates are
+// left to the caller.
 ComponentEvaluation evaluateComponent(const Component& component, const ComponentModel& model,
-                                      const ComponentSamples& samples);
+                                      const ComponentSamples& samples,
+                                      const std::vector<std::vector<double>>& heldOutScores);
 
 // The best score φ(c1) of each calibration sample (the validation subjects' samples; the
 // training ones when there are none), the input of calibrateUnknownThreshold().
 std::vector<double> calibrationScores(const ComponentModel& model, const ComponentSamples& samples);
 
-// The held-out unknown and composite rates with the model's (calibrated) thresholds and with
-// the requested ones (the uncalibrated rates); nothing without held-out samples.
-void rateInterpretation(ComponentEvaluation& evaluation, const ComponentModel& model,
-                        const ComponentSamples& samples,
+// The held-out unknown and composite rates from heldOutScores() with the model's (calibrated)
+// thresholds and with the requested ones (the uncalibrated rates); nothing without held-out
+// samples.
+void rateInterpretation(ComponentEvaluation& evaluation,
+                        const std::vector<std::vector<double>>& heldOutScores,
                         const InterpretationThresholds& modelThresholds,
                         const InterpretationThresholds& requested);
 
