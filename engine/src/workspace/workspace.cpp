@@ -285,13 +285,32 @@ struct Workspace::Impl {
     return out;
   }
 
-  void log(std::int64_t edit, const char* action, const std::string& at) {
-    Statement(db, "INSERT INTO history(edit, action, author, at) VALUES (?, ?, ?, ?)", file)
+  // The two logs of edits with the same states and actions: scan edits and curation edits.
+  struct EditLog {
+    const char* edits;    // the table of edits (a 'state' column)
+    const char* history;  // the table of their actions (edit, action, author, at)
+  };
+  static constexpr EditLog kScanLog{"edits", "history"};
+  static constexpr EditLog kCurationLog{"curation_edits", "curation_history"};
+
+  void log(const EditLog& t, std::int64_t edit, const char* action, const std::string& at) const {
+    const std::string sql =
+        std::string("INSERT INTO ") + t.history + "(edit, action, author, at) VALUES (?, ?, ?, ?)";
+    Statement(db, sql.c_str(), file)
         .bind(1, edit)
         .bind(2, std::string(action))
         .bind(3, author)
         .bind(4, at)
         .run();
+  }
+  void log(std::int64_t edit, const char* action, const std::string& at) const {
+    log(kScanLog, edit, action, at);
+  }
+  // Sets an edit's state and logs the action, in the caller's transaction.
+  void setState(const EditLog& t, std::int64_t edit, const char* state, const char* action) const {
+    const std::string sql = std::string("UPDATE ") + t.edits + " SET state = ? WHERE id = ?";
+    Statement(db, sql.c_str(), file).bind(1, std::string(state)).bind(2, edit).run();
+    log(t, edit, action, nowUtc());
   }
 
   std::int64_t insert(const Edit& e) {
@@ -347,11 +366,7 @@ struct Workspace::Impl {
       auto picked = query(pickSql, scan, !scan.empty());
       if (picked.empty()) return std::nullopt;
       Edit e = picked.front();
-      Statement(db, "UPDATE edits SET state = ? WHERE id = ?", file)
-          .bind(1, std::string(newState))
-          .bind(2, e.id)
-          .run();
-      log(e.id, action, nowUtc());
+      setState(kScanLog, e.id, newState, action);
       e.state = parseEnum(newState, kEditStates, file, "edits.state");
       return e;
     });
@@ -695,17 +710,6 @@ std::vector<CurationRecord> queryCuration(const Workspace::Impl& impl, const std
   return out;
 }
 
-void logCuration(const Workspace::Impl& impl, std::int64_t edit, const char* action,
-                 const std::string& at) {
-  Statement(impl.db, "INSERT INTO curation_history(edit, action, author, at) VALUES (?, ?, ?, ?)",
-            impl.file)
-      .bind(1, edit)
-      .bind(2, std::string(action))
-      .bind(3, impl.author)
-      .bind(4, at)
-      .run();
-}
-
 // The stored original text, or nullopt when the Persona has no edit yet.
 std::optional<std::string> storedOriginal(const Workspace::Impl& impl, const std::string& key) {
   Statement s(impl.db, "SELECT original FROM personas WHERE path = ?", impl.file);
@@ -731,11 +735,7 @@ std::optional<CurationRecord> moveCuration(Workspace::Impl& impl, const std::str
     auto picked = queryCuration(impl, pick, key);
     if (picked.empty()) return std::nullopt;
     CurationRecord r = picked.front();
-    Statement(impl.db, "UPDATE curation_edits SET state = ? WHERE id = ?", impl.file)
-        .bind(1, std::string(newState))
-        .bind(2, r.id)
-        .run();
-    logCuration(impl, r.id, action, nowUtc());
+    impl.setState(Workspace::Impl::kCurationLog, r.id, newState, action);
     r.state = parseEnum(newState, kEditStates, impl.file, "curation_edits.state");
     return r;
   });
@@ -771,7 +771,7 @@ std::int64_t Workspace::addCuration(const std::filesystem::path& persona,
       undone.bind(1, key);
       std::vector<std::int64_t> ids;
       while (undone.step()) ids.push_back(undone.integer(0));
-      for (auto id : ids) logCuration(*impl_, id, "discard", at);
+      for (auto id : ids) impl_->log(Impl::kCurationLog, id, "discard", at);
       Statement(impl_->db,
                 "UPDATE curation_edits SET state = 'discarded' WHERE state = 'undone' AND "
                 "persona = ?",
@@ -792,7 +792,7 @@ std::int64_t Workspace::addCuration(const std::filesystem::path& persona,
         .bind(7, at)
         .run();
     const std::int64_t id = sqlite3_last_insert_rowid(impl_->db);
-    logCuration(*impl_, id, "do", at);
+    impl_->log(Impl::kCurationLog, id, "do", at);
     return id;
   });
 }
