@@ -218,6 +218,35 @@ class TestSynth : public QObject {
     QVERIFY(std::abs(yaw.truthLandmarks[30].x() - n.truthLandmarks[30].x()) > 3.0);
   }
 
+  // The Bosphorus framing cuts the jaw line at the sides, as the real photos do, but keeps
+  // the outer brow ends inside (real annotators mark them on every scan), also when the head
+  // turns more than studies draw.
+  void bosphorusFramingKeepsTheBrows() {
+    SynthOptions o = options(11);
+    o.crop = SynthCrop::Bosphorus;
+    o.headRotation = 4;
+    o.handNoise2D = 0;
+    int jawOutside = 0, scans = 0;
+    for (const char* stem : {"N_N_0", "E_SURPRISE_0", "E_HAPPY_0", "UFAU_2_0", "LFAU_27_0",
+                             "E_FEAR_0", "UFAU_4_0", "LFAU_12_0"})
+      for (int subject = 0; subject < 2; ++subject) {
+        const SyntheticScan s = generateScan(o, scan(subject, stem));
+        const double w = s.image.width;
+        for (int b : {bosphorus::OuterLeftEyebrow, bosphorus::OuterRightEyebrow}) {
+          QVERIFY(s.lm2[b].has_value());
+          // 4 mm at the framing's ≥ 3 px per mm
+          QVERIFY2(s.lm2[b]->x() > 12 && s.lm2[b]->x() < w - 12,
+                   qPrintable(QString("%1 of subject %2: brow end at x %3")
+                                  .arg(stem)
+                                  .arg(subject)
+                                  .arg(s.lm2[b]->x())));
+        }
+        for (int k : {0, 16}) jawOutside += s.truthImage[k].x() < 0 || s.truthImage[k].x() > w;
+        scans += 2;
+      }
+    QVERIFY2(jawOutside > scans / 2, qPrintable(QString("%1 of %2").arg(jawOutside).arg(scans)));
+  }
+
   void badOptions() {
     SynthOptions o;
     o.subjects = 0;

@@ -102,11 +102,20 @@ SyntheticScan makeScan(const SynthOptions& o, const SubjectModel& model, const S
     pose = synth::headPose(yaw, pitch, roll);
   }
   pose.occludeEye = id.category == Category::Occlusion;
-  const SubjectModel::Camera camera =
+  SubjectModel::Camera camera =
       o.crop == SynthCrop::Bosphorus
           ? synth::sampleBosphorusCamera(o.imageWidth, o.imageHeight, model.rig().identity().scale,
                                          rng)
           : synth::sampleCamera(o.imageWidth, o.imageHeight, rng);
+  if (o.crop == SynthCrop::Bosphorus) {
+    const auto& brow = model.rig().bosphorus();
+    synth::keepBrowsInside(camera,
+                           model.pose(act, pose, brow[bosphorus::OuterLeftEyebrow].x(),
+                                      brow[bosphorus::OuterLeftEyebrow].y()),
+                           model.pose(act, pose, brow[bosphorus::OuterRightEyebrow].x(),
+                                      brow[bosphorus::OuterRightEyebrow].y()),
+                           o.imageWidth);
+  }
 
   synth::RenderSettings settings;
   settings.cellSize = o.cellSize;

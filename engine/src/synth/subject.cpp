@@ -1,6 +1,9 @@
 #include "subject.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <tuple>
+#include <utility>
 
 namespace persona::synth {
 
@@ -44,6 +47,27 @@ SubjectModel::Camera sampleBosphorusCamera(int imageWidth, int imageHeight, doub
   camera.principal =
       Eigen::Vector2d(imageWidth * 0.5 + normal(rng, 0, 4), imageHeight * 0.49 + normal(rng, 0, 4));
   return camera;
+}
+
+void keepBrowsInside(SubjectModel::Camera& camera, const Eigen::Vector3d& a,
+                     const Eigen::Vector3d& b, int imageWidth) {
+  auto sides = [&] {
+    const double xa = camera.project(a).x(), xb = camera.project(b).x();
+    return std::pair(std::min(xa, xb), std::max(xa, xb));
+  };
+  auto [left, right] = sides();
+  const double span = right - left, room = imageWidth - 2 * kBrowInsideMm * camera.pixelsPerMm;
+  if (span > room) {
+    // Projection is linear about the principal point: widening by f shrinks the span by f,
+    // and the margin in pixels with it, so f solves f·span = width − 2·margin·f·ppm.
+    camera.pixelsPerMm *= imageWidth / (span + 2 * kBrowInsideMm * camera.pixelsPerMm);
+    std::tie(left, right) = sides();
+  }
+  const double margin = kBrowInsideMm * camera.pixelsPerMm;
+  if (left < margin)
+    camera.principal.x() += margin - left;
+  else if (right > imageWidth - margin)
+    camera.principal.x() -= right - (imageWidth - margin);
 }
 
 }  // namespace persona::synth

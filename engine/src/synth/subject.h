@@ -22,5 +22,13 @@ SubjectModel::Camera sampleCamera(int imageWidth, int imageHeight, Rng& rng);
 // and from the forehead (≈ +80 mm) to just below the chin.
 SubjectModel::Camera sampleBosphorusCamera(int imageWidth, int imageHeight, double faceScale,
                                            Rng& rng);
+// How far inside the photo's sides a Bosphorus crop keeps the outer brow ends, in mm.
+inline constexpr double kBrowInsideMm = 4.0;
+// A real Bosphorus photo keeps the brows: its annotators mark both outer brow ends on every
+// scan, on the photo and on the scanned surface. Moves the crop sideways, and widens it about
+// its principal point when they do not fit, so that the outer brow ends a and b (posed, scan
+// frame) lie at least kBrowInsideMm inside both sides; a crop that keeps them is unchanged.
+void keepBrowsInside(SubjectModel::Camera& camera, const Eigen::Vector3d& a,
+                     const Eigen::Vector3d& b, int imageWidth);
 
 }  // namespace persona::synth
