@@ -18,6 +18,7 @@ namespace {
 struct Options {
   std::string db, out, landmarks, workspace;
   std::string landmarksFrom = "pts";
+  double edgeMargin = PreprocessOptions{}.edgeMargin;
 };
 
 // --landmarks-from truth: the generator's noise-free points of each scan (its .truth.json)
@@ -73,7 +74,9 @@ int run(Command& c, const Options& o) {
     throw DataError("holds no scans to preprocess (" + std::to_string(listing.skipped.size()) +
                         " files skipped: excluded categories or names not bsNNN_CATEGORY_CODE_k)",
                     db);
-  const Preprocessor preprocessor;
+  PreprocessOptions options;
+  options.edgeMargin = o.edgeMargin;
+  const Preprocessor preprocessor(options);
   const WorkFolder work(o.out);
   const auto start = std::chrono::steady_clock::now();
   PrepSummary summary;
@@ -119,6 +122,7 @@ int run(Command& c, const Options& o) {
                     {"failures", failures},
                     {"contour_fallback_scans", fallback},
                     {"landmarks_from", o.landmarksFrom},
+                    {"edge_margin", o.edgeMargin},
                     {"seconds", seconds},
                     {"summary", work.summaryFile().string()}});
   return failed ? kSomeFailed : kOk;
@@ -149,6 +153,13 @@ void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands
                    "database's generator truth (<stem>.truth.json), for comparison")
       ->capture_default_str()
       ->check(CLI::IsMember({"pts", "truth"}));
+  c->app
+      ->add_option("--edge-margin", o->edgeMargin,
+                   "Points a component uses may lie this far beyond the photo or the scanned "
+                   "area (fraction of the outer-eye-corner distance) and only be flagged; "
+                   "0: they reject the scan")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.25));
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };
   commands.push_back(std::move(c));

@@ -412,10 +412,92 @@ class TestPrep : public QObject {
     QCOMPARE(readScanResult(file).contourFallback, r.contourFallback);
 
     ScanInputs mouth = inputsOf(f, "bs001_LFAU_12_0");
-    mouth.pts[48].x() = -5.0;  // a point the mouth component uses
+    mouth.pts[48].x() = -40.0;  // a point the mouth component uses, beyond the edge margin
     const ScanResult m = prep.run(mouth);
     QVERIFY(m.status == ScanStatus::Rejected);
     QVERIFY(has(m, "landmarks_outside_image"));
+  }
+
+  // A point a component uses just beyond the photo's edge (within the edge margin, a fraction
+  // of the outer-eye-corner distance) is flagged and kept; a pixel farther it rejects the
+  // scan; with a margin of 0 every such point rejects.
+  void componentPointsJustOutsideThePhoto() {
+    const analytic::Face f = analytic::makeFace();
+    const PreprocessOptions defaults;
+    const double eyes = (f.ibugPx[36] - f.ibugPx[45]).norm();
+    const double margin = defaults.edgeMargin * eyes;
+    QVERIFY(margin > 5.0);  // the test below needs room either side of the boundary
+    auto has = [](const ScanResult& s, const char* code) {
+      return std::any_of(s.flags.begin(), s.flags.end(),
+                         [&](const QualityFlag& q) { return q.code == code; });
+    };
+    auto withBrowEndAt = [&](double beyond) {
+      ScanInputs in = inputsOf(f, "bs001_UFAU_2_0");
+      in.pts[17].x() = -beyond;  // the right brow's outer end, beyond the left edge
+      return in;
+    };
+    const ScanResult inside = Preprocessor().run(withBrowEndAt(margin - 0.5));
+    for (const auto& fl : inside.flags) qWarning("%s: %s", fl.code.c_str(), fl.message.c_str());
+    QVERIFY(inside.status == ScanStatus::Accepted);
+    QVERIFY(has(inside, "landmarks_just_outside_image"));
+    QVERIFY(!has(inside, "landmarks_outside_image"));
+    QVERIFY(!has(inside, "landmarks_off_grid"));
+    // Kept where the tracker put it, with the depth of the nearest measured cell.
+    const Point2 xy =
+        inside.scan_from_image.apply(flipImageY(Point2(-(margin - 0.5), f.ibugPx[17].y())));
+    QVERIFY((inside.landmarks[17].head<2>() - xy).norm() < 1e-9);
+    QVERIFY(std::isfinite(inside.landmarks[17].z()));
+
+    const ScanResult beyond = Preprocessor().run(withBrowEndAt(margin + 0.5));
+    QVERIFY(beyond.status == ScanStatus::Rejected);
+    QVERIFY(has(beyond, "landmarks_outside_image"));
+    QVERIFY(!has(beyond, "landmarks_just_outside_image"));
+
+    PreprocessOptions strict;
+    strict.edgeMargin = 0;
+    const ScanResult none = Preprocessor(strict).run(withBrowEndAt(0.5));
+    QVERIFY(none.status == ScanStatus::Rejected);
+    QVERIFY(has(none, "landmarks_outside_image"));
+  }
+
+  // The same boundary for the scanned area: a brow end inside the photo but beyond the
+  // grid's last column is kept when a measured cell lies within the margin (in mm), and
+  // rejects the scan when none does.
+  void componentPointsJustOffTheGrid() {
+    analytic::Options wide;
+    wide.pxPerMm = 2.0;  // the photo spans 240 mm, wider than the 190 mm grid
+    const analytic::Face f = analytic::makeFace(wide);
+    const double eyes = (f.ibug3[36] - f.ibug3[45]).head<2>().norm();
+    const double margin = PreprocessOptions{}.edgeMargin * eyes;
+    const double y17 = f.ibug3[17].y(), gridLeft = -95.0;  // makeFace's first column
+    auto run = [&](double beyond) {
+      ScanInputs in = inputsOf(f, "bs001_UFAU_2_0");
+      // Measured cells in the first columns at the brow's height, so the nearest measured
+      // cell is the grid's edge.
+      for (int r = 0; r < in.grid.rows; ++r)
+        for (int c = 0; c < 3; ++c) {
+          const double x = gridLeft + c * 0.8, y = 115.0 - r * 0.8;
+          if (std::abs(y - y17) > 3.0) continue;
+          const std::size_t i = in.grid.index(r, c);
+          in.grid.x[i] = x;
+          in.grid.y[i] = y;
+          in.grid.z[i] = analytic::surfaceZ(x, y);
+        }
+      in.pts[17] = f.pixel(Point2(gridLeft - beyond, y17));
+      return Preprocessor().run(in);
+    };
+    auto has = [](const ScanResult& s, const char* code) {
+      return std::any_of(s.flags.begin(), s.flags.end(),
+                         [&](const QualityFlag& q) { return q.code == code; });
+    };
+    const ScanResult near = run(margin - 0.3);
+    for (const auto& fl : near.flags) qWarning("%s: %s", fl.code.c_str(), fl.message.c_str());
+    QVERIFY(!has(near, "landmarks_outside_image"));
+    QVERIFY(has(near, "landmarks_just_off_grid"));
+    QVERIFY(!has(near, "landmarks_off_grid"));
+    const ScanResult far = run(margin + 0.3);
+    QVERIFY(has(far, "landmarks_off_grid"));
+    QVERIFY(far.status == ScanStatus::Rejected);
   }
 
   void correctionsOverride() {

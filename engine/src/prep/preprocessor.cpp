@@ -36,6 +36,8 @@ void PreprocessOptions::check() const {
                        "must be in (0, 1]");
   PERSONA_CHECK_OPTION(maxMaskRms, maxMaskRms > 0, "must be positive");
   PERSONA_CHECK_OPTION(maxHolesLeft, maxHolesLeft >= 0, "must not be negative");
+  PERSONA_CHECK_OPTION(edgeMargin, edgeMargin >= 0 && edgeMargin <= 0.25,
+                       "must be in [0, 0.25] (a fraction of the outer-eye-corner distance)");
 }
 
 // ---------------------------------------------------------------- reading
@@ -132,6 +134,10 @@ Point2 ontoContour(const Points3& contour, const Point3& centroid, const Point2&
 bool contains(const std::vector<int>& v, int k) {
   return std::find(v.begin(), v.end(), k) != v.end();
 }
+// How far p lies outside the image (0 inside), in pixels.
+double beyondImage(const Point2& p, int width, int height) {
+  return std::max({0.0, -p.x(), -p.y(), p.x() - width, p.y() - height});
+}
 std::string listOf(const std::vector<int>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size() && i < 8; ++i) s += (i ? ", " : "") + std::to_string(v[i]);
@@ -171,6 +177,7 @@ void registerImageToScan(const ScanInputs& in, const PreprocessOptions& o, ScanR
 struct TrackedInScan {
   Points2 xy;
   std::vector<int> unusedOutside;  // unused points (options.unusedPoints) outside the image
+  std::vector<int> justOutside;    // used points outside it within options.edgeMargin
   std::vector<int> corrected;      // points a person corrected
 };
 
@@ -181,17 +188,32 @@ TrackedInScan trackedPointsInScan(const ScanInputs& in, const ScanCorrection* co
   r.landmarksImage = in.pts;
   TrackedInScan t;
   std::vector<int> outside;
+  const double margin =
+      o.edgeMargin * (in.pts[ibug::kRightEyeOuter] - in.pts[ibug::kLeftEyeOuter]).norm();
+  double farthest = 0;
   t.xy.resize(ibug::kCount);
   for (int i = 0; i < ibug::kCount; ++i) {
     const Point2& p = in.pts[i];
-    if (p.x() < 0 || p.y() < 0 || p.x() > in.imageWidth || p.y() > in.imageHeight)
-      (contains(o.unusedPoints, i) ? t.unusedOutside : outside).push_back(i);
+    const double beyond = beyondImage(p, in.imageWidth, in.imageHeight);
+    if (beyond > 0 && contains(o.unusedPoints, i))
+      t.unusedOutside.push_back(i);
+    else if (beyond > 0 && beyond <= margin) {
+      t.justOutside.push_back(i);
+      farthest = std::max(farthest, beyond);
+    } else if (beyond > 0)
+      outside.push_back(i);
     t.xy[i] = r.scan_from_image.apply(flipImageY(p));
   }
   if (!outside.empty())
     flag(r, "landmarks_outside_image",
          std::to_string(outside.size()) + " tracked points outside the image: " + listOf(outside),
          true);
+  if (!t.justOutside.empty())
+    flag(r, "landmarks_just_outside_image",
+         std::to_string(t.justOutside.size()) + " tracked points just outside the image (at most " +
+             std::to_string(farthest) + " px, within " + std::to_string(margin) +
+             "; kept, depth of the nearest measured cell): " + listOf(t.justOutside),
+         false);
   if (!t.unusedOutside.empty())
     flag(r, "unused_landmarks_outside_image",
          std::to_string(t.unusedOutside.size()) +
@@ -211,19 +233,23 @@ TrackedInScan trackedPointsInScan(const ScanInputs& in, const ScanCorrection* co
   return t;
 }
 
-// 3. Hole filling inside the hull of the mask's 2D vertices, leaving out the unused points
-// outside the photo and the vertices derived from them: filling out to them would fill
-// the background beyond the scanned area, and the face contour would follow it.
+// 3. Hole filling inside the hull of the mask's 2D vertices, leaving out the points outside
+// the photo (unused, or used and within the edge margin) and the vertices derived from them:
+// filling out to them would fill the background beyond the scanned area, and the face contour
+// would follow it.
 void fillMaskHoles(DepthMap& map, const Points2& mask2, const MaskTopology& topology,
                    const TrackedInScan& t, const PreprocessOptions& o, ScanResult& r) {
+  auto outsidePhoto = [&](int k) {
+    return (contains(t.unusedOutside, k) || contains(t.justOutside, k)) &&
+           !contains(t.corrected, k);
+  };
   Points2 hull;
   for (int v = 0; v < topology.vertexCount(); ++v) {
     const MaskVertex& mv = topology.vertices()[v];
-    bool leftOut = mv.ibug >= 0 && contains(t.unusedOutside, mv.ibug) && !contains(t.corrected, v);
+    bool leftOut = mv.ibug >= 0 && outsidePhoto(mv.ibug);
     for (const auto* terms : {&mv.x, &mv.y})
       for (const MaskTerm& term : *terms)
-        leftOut = leftOut || (mv.derived() && contains(t.unusedOutside, term.ibug) &&
-                              !contains(t.corrected, term.ibug));
+        leftOut = leftOut || (mv.derived() && outsidePhoto(term.ibug));
     if (!leftOut) hull.push_back(mask2[v]);
   }
   const HoleFillReport holes = map.fillHoles(hull);
@@ -246,14 +272,29 @@ void buildMask(const DepthMap& map, const Points2& mask2, const MaskTopology& to
 }
 
 // 4. Depth of the mask vertices. A tracked point off the grid has no measured depth at all:
-// the scan is rejected. An unused point (the jaw line) off it is only flagged and moved onto
-// the face contour in step 5b. Returns those unused points.
+// the scan is rejected, unless a measured cell lies within the edge margin (then it is only
+// flagged; points just outside the photo were flagged in step 2). An unused point (the jaw
+// line) off it is only flagged and moved onto the face contour in step 5b. Returns those
+// unused points.
 std::vector<int> maskDepth(const DepthMap& map, const Points2& mask2, const MaskTopology& topology,
-                           const PreprocessOptions& o, ScanResult& r) {
+                           const TrackedInScan& t, const PreprocessOptions& o, ScanResult& r) {
   buildMask(map, mask2, topology, r);
-  std::vector<int> trackedOff, unusedOff;
-  for (int k : r.missingDepth)
-    if (k < ibug::kCount) (contains(o.unusedPoints, k) ? unusedOff : trackedOff).push_back(k);
+  const double margin =
+      o.edgeMargin * (mask2[ibug::kRightEyeOuter] - mask2[ibug::kLeftEyeOuter]).norm();
+  std::vector<int> trackedOff, justOff, unusedOff;
+  for (int k : r.missingDepth) {
+    if (k >= ibug::kCount || contains(t.justOutside, k)) continue;
+    if (contains(o.unusedPoints, k))
+      unusedOff.push_back(k);
+    else
+      (map.distanceToMeasured(mask2[k]) <= margin ? justOff : trackedOff).push_back(k);
+  }
+  if (!justOff.empty())
+    flag(r, "landmarks_just_off_grid",
+         std::to_string(justOff.size()) +
+             " tracked points just off the grid (a measured cell within " + std::to_string(margin) +
+             " mm; its depth used): " + listOf(justOff),
+         false);
   if (!trackedOff.empty())
     flag(r, "landmarks_off_grid",
          std::to_string(trackedOff.size()) +
@@ -379,7 +420,7 @@ ScanResult Preprocessor::run(ScanInputs in, const ScanCorrection* correction) co
       depthMapOf(std::move(in.grid), in.bntFile.empty() ? in.id.stem() + ".bnt" : in.bntFile);
   const Points2 mask2 = mask_.derive2D(tracked.xy);
   fillMaskHoles(map, mask2, mask_, tracked, options_, r);
-  const std::vector<int> unusedOff = maskDepth(map, mask2, mask_, options_, r);
+  const std::vector<int> unusedOff = maskDepth(map, mask2, mask_, tracked, options_, r);
   const bool haveContour = faceContour(map, in, correction, options_, r);
   contourFallback(map, mask_, tracked, unusedOff, haveContour, options_, r);
   registerToStandard(mask_, options_, r);
@@ -439,6 +480,12 @@ std::string serializePrepSummary(const PrepSummary& s) {
     if (!i.contourFallback.empty()) ++fallbackScans;
     for (int k : i.contourFallback) ++fallbackPoints[std::to_string(k)];
   }
+  // How many accepted scans carry each flag that does not reject (the warnings).
+  std::map<std::string, int> warnings;
+  for (const auto& i : s.items)
+    if (i.outcome == PrepItem::Outcome::Accepted)
+      for (const auto& f : i.flags)
+        if (!f.severe) ++warnings[f.code];
   for (const auto& k : s.skipped)
     skipped.push_back({{"scan", k.stem}, {"file", k.file.string()}, {"reason", k.reason}});
   const json j = {{"format", "persona-prep-summary"},
@@ -455,6 +502,7 @@ std::string serializePrepSummary(const PrepSummary& s) {
                     {"skipped", skipped.size()},
                     {"not_run", notRun.size()}}},
                   {"contour_fallback", {{"scans", fallbackScans}, {"points", fallbackPoints}}},
+                  {"warnings", warnings},
                   {"accepted", accepted},
                   {"rejected", rejected},
                   {"failed", failed},

@@ -43,6 +43,16 @@ struct PreprocessOptions {
   // "unused_landmarks_off_grid" report them. Every other point outside stays a rejection.
   std::vector<int> unusedPoints = defaultUnusedPoints();
   static std::vector<int> defaultUnusedPoints();
+  // Points a component uses (every other point) just beyond the photo's edge or the scanned
+  // area, by at most this fraction of the outer-eye-corner distance (36–45, of the same
+  // points: pixels for the photo, mm for the grid), do not reject the scan either: a tracker
+  // errs by more than that (face-api: a median 8.8 % at the outer brow ends on synthetic
+  // photos), so such a point is as likely the tracker's error as the photo's cut. They keep
+  // the position the tracker gave and the depth of the nearest measured cell, are left out of
+  // the hole-filling hull like the jaw line, and are flagged "landmarks_just_outside_image" /
+  // "landmarks_just_off_grid" (not severe). Farther out they reject the scan as before
+  // (docs/method.md departure 22). 0: every such point rejects.
+  double edgeMargin = 0.05;
   void check() const;  // InvalidArgument for impossible values
 };
 
