@@ -5,8 +5,11 @@
 # with augmentation), the last report showing all three side by side.
 #
 #   bash packaging/tracker-study.sh [--persona BIN] [--work DIR] [--subjects N] [--seed S]
-#        [--plugin NAME] [--augment N] [--restarts N] [--synth "OPTIONS"]
+#        [--plugin NAME] [--augment N] [--restarts N] [--pca-variance F] [--synth "OPTIONS"]
 #
+# --pca-variance: the trainings' explained variance (default 0.995, which keeps 11 mouth
+# dimensions as the thesis did; chosen on a tuning database of seed 2, README "Scan databases
+# from a tracker"; `persona train`'s own default stays 0.95).
 # --synth: the database's framing options (default "--crop bosphorus --head-rotation 2
 # --depth-noise 0.15", the framing real scans have).
 #
@@ -22,6 +25,7 @@ seed=1
 plugin=faceapi
 augment=4
 restarts=5
+pca_variance=0.995
 synth_options="--crop bosphorus --head-rotation 2 --depth-noise 0.15"
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -32,6 +36,7 @@ while [[ $# -gt 0 ]]; do
     --plugin) plugin="$2"; shift 2 ;;
     --augment) augment="$2"; shift 2 ;;
     --restarts) restarts="$2"; shift 2 ;;
+    --pca-variance) pca_variance="$2"; shift 2 ;;
     --synth) synth_options="$2"; shift 2 ;;
     *) echo "tracker-study: unknown option $1" >&2; exit 2 ;;
   esac
@@ -51,11 +56,11 @@ fi
 [[ -f "$work/work-tracker/summary.json" ]] ||
   "$persona" prep --db "$db" --out "$work/work-tracker" --quiet
 "$persona" train --work "$work/work-truth" --out "$work/truth.model.json" \
-  --report "$work/report-truth" --augment 0 --label truth --restarts "$restarts" --quiet
+  --report "$work/report-truth" --augment 0 --label truth --restarts "$restarts" --pca-variance "$pca_variance" --quiet
 "$persona" train --work "$work/work-tracker" --out "$work/tracker.model.json" \
-  --report "$work/report-tracker" --augment 0 --label tracker --restarts "$restarts" --quiet
+  --report "$work/report-tracker" --augment 0 --label tracker --restarts "$restarts" --pca-variance "$pca_variance" --quiet
 "$persona" train --work "$work/work-tracker" --out "$work/augmented.model.json" \
-  --report "$work/report" --augment "$augment" --label "tracker + augmentation" --restarts "$restarts" \
+  --report "$work/report" --augment "$augment" --label "tracker + augmentation" --restarts "$restarts" --pca-variance "$pca_variance" \
   --compare "truth=$work/report-truth/report.json" \
   --compare "tracker=$work/report-tracker/report.json" --quiet
 echo "tracker-study: side by side in $work/report/report.html"
