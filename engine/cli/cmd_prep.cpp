@@ -1,5 +1,6 @@
 // persona prep: preprocesses a scan database into a work folder (landmarks, contours,
 // control masks, quality flags, summary).
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -110,6 +111,18 @@ int run(Command& c, const Options& o) {
     session.say(std::to_string(fallback) +
                 " scans with unused points (jaw line) outside the photo or the scanned area: "
                 "flagged, moved onto the face contour (summary.json, \"contour_fallback\")");
+  int nearEdge = 0;  // accepted scans with a component point within the edge margin
+  for (const auto& i : summary.items)
+    nearEdge +=
+        i.outcome == PrepItem::Outcome::Accepted &&
+        std::any_of(i.flags.begin(), i.flags.end(), [](const QualityFlag& f) {
+          return f.code == "landmarks_just_outside_image" || f.code == "landmarks_just_off_grid";
+        });
+  if (nearEdge)
+    session.say(std::to_string(nearEdge) +
+                " accepted scans with points a component uses just beyond the photo or the "
+                "scanned area (within the edge margin): flagged, kept (summary.json, "
+                "\"warnings\")");
   nlohmann::json failures = nlohmann::json::array();
   for (const auto& i : summary.items)
     if (i.outcome == PrepItem::Outcome::Failed)
@@ -121,6 +134,7 @@ int run(Command& c, const Options& o) {
                     {"skipped", summary.skipped.size()},
                     {"failures", failures},
                     {"contour_fallback_scans", fallback},
+                    {"edge_margin_scans", nearEdge},
                     {"landmarks_from", o.landmarksFrom},
                     {"edge_margin", o.edgeMargin},
                     {"seconds", seconds},

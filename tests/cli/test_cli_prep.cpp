@@ -134,6 +134,36 @@ class TestCliPrep : public QObject {
     QCOMPARE(usage.exitCode, 2);
     QCOMPARE(runCli({"prep", "--help"}).exitCode, 0);
   }
+
+  // A brow end a few pixels beyond the photo: within the edge margin the scan is accepted
+  // and the warning counted; --edge-margin 0 rejects it; a margin out of range is a usage
+  // error.
+  void browEndJustOutsideThePhoto() {
+    QTemporaryDir tmp;
+    const std::filesystem::path db = tmp.filePath("db").toStdString();
+    analytic::Face face = analytic::makeFace();
+    face.ibugPx[26].x() = face.width + 3.0;  // the left brow's outer end, beyond the right side
+    analytic::writeScan(db, ScanId::parse("bs001_UFAU_2_0"), face);
+    const QString dbArg = QString::fromStdString(db.string());
+    const persona::test::CliResult r =
+        runCli({"prep", "--db", dbArg, "--out", tmp.filePath("work"), "--quiet", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const nlohmann::json j = nlohmann::json::parse(r.out.toStdString());
+    QCOMPARE(j["accepted"].get<int>(), 1);
+    QCOMPARE(j["edge_margin_scans"].get<int>(), 1);
+    QCOMPARE(j["edge_margin"].get<double>(), 0.05);
+    const nlohmann::json summary = nlohmann::json::parse(
+        readTextFile(std::filesystem::path(tmp.filePath("work").toStdString()) / "summary.json"));
+    QCOMPARE(summary["warnings"]["landmarks_just_outside_image"].get<int>(), 1);
+
+    const persona::test::CliResult strict =
+        runCli({"prep", "--db", dbArg, "--out", tmp.filePath("strict"), "--edge-margin", "0",
+                "--quiet", "--json"});
+    QCOMPARE(nlohmann::json::parse(strict.out.toStdString())["rejected"].get<int>(), 1);
+    QCOMPARE(runCli({"prep", "--db", dbArg, "--out", tmp.filePath("bad"), "--edge-margin", "0.5"})
+                 .exitCode,
+             2);
+  }
 };
 
 QTEST_GUILESS_MAIN(TestCliPrep)
