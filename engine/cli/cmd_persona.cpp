@@ -335,8 +335,9 @@ void addModelPersonaOptions(CLI::App* a, std::string& model, std::string& person
 void addFaceOptions(CLI::App* a, int& face, std::string& neutral, double& spread) {
   a->add_option("--face", face, "Face id in the track (default: its only face)");
   a->add_option("--neutral", neutral,
-                "'first-second' (per-point median of the first second), 'auto' (the calmest "
-                "window nearest the face's median shape: persona neutral) or a frame index");
+                "'first-second' (per-point median of the first second), 'auto' (the calm, "
+                "closed-mouth window nearest the face's median shape: persona neutral) or a "
+                "frame index");
   a->add_option("--neutral-spread,--neutral-max-spread", spread,
                 "Warn when a point of a first-second frame is farther than this from its median "
                 "(% of the eye-corner distance, default 5)");

@@ -38,7 +38,7 @@ nlohmann::json neutralJson(const NeutralEstimate& n) {
 
 void addNeutralOptions(CLI::App* a, std::string& neutral, std::string& registration) {
   a->add_option("--neutral", neutral,
-                "auto (default: the calmest window nearest the face's median shape), "
+                "auto (default: the calm, closed-mouth window nearest the face's median shape), "
                 "first-second, or a frame index");
   a->add_option("--registration", registration,
                 "3d (default: frames frontalised by their head pose) or 2d (similarity only)");

@@ -216,6 +216,31 @@ class TestPose : public QObject {
              std::string("E_HAPPY"));
   }
 
+  void autoNeutralPrefersAClosedMouth() {
+    // Neutral for 3.5 s, then the jaw dropped and held to the end (8 s): the median shape is
+    // the open mouth and both the neutral and the held jaw drop are calm, so nearest-the-median
+    // alone takes an open window; the closed-mouth preference takes the neutral.
+    Track track;
+    const auto frames = perform("LFAU_26", 3.5, 12.0, 0.0, &track);
+    const FaceTrack& face = track.faces.front();
+    const RegisteredFace reg =
+        registerFace(face, track.video, model_.reference, Registration::Pose3D);
+    const NeutralEstimate a = estimateNeutral(face, reg, NeutralChoice::parse("auto"));
+    qInfo("auto: frames %d-%d, gap %.1f %%, motion %.2f %%", a.info.frames.front(),
+          a.info.frames.back(), a.lipGap, a.motion);
+    for (int f : a.info.frames)
+      QCOMPARE(frames[static_cast<std::size_t>(f)].className, std::string("N"));
+    QVERIFY(a.plausible);
+    AutoNeutralOptions any;
+    any.closedQuantile = 1.0;  // every window a candidate
+    const NeutralEstimate b = estimateNeutral(face, reg, NeutralChoice::parse("auto"), 5.0, any);
+    qInfo("without the preference: frames %d-%d, gap %.1f %%", b.info.frames.front(),
+          b.info.frames.back(), b.lipGap);
+    QCOMPARE(frames[static_cast<std::size_t>(b.info.frames.front())].className,
+             std::string("LFAU_26"));
+    QVERIFY(b.lipGap > a.lipGap + 3.0);
+  }
+
   void noPlausibleNeutralIsSaidAloud() {
     // The jaw dropped throughout (the neutral first second removed): a warning naming the face
     // and the frame used.

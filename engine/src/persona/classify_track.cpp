@@ -48,6 +48,8 @@ void ClassifyTrackOptions::check() const {
   if (!(autoNeutral.window > 0.0)) throw InvalidArgument("autoNeutral.window: must be positive");
   if (!(autoNeutral.calmQuantile >= 0.0 && autoNeutral.calmQuantile <= 1.0))
     throw InvalidArgument("autoNeutral.calmQuantile: must be in [0, 1]");
+  if (!(autoNeutral.closedQuantile >= 0.0 && autoNeutral.closedQuantile <= 1.0))
+    throw InvalidArgument("autoNeutral.closedQuantile: must be in [0, 1]");
 }
 
 TrackClassification classifyTrack(const FrameClassifier& classifier, const Track& track,

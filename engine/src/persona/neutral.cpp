@@ -178,7 +178,8 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
     return e;
   }
 
-  // Auto: the calmest windows, and of them the one nearest the median shape.
+  // Auto: the most closed-mouth windows, the calmest of them, and of those the one nearest
+  // the median shape.
   std::vector<const Points2*> all;
   for (std::size_t k = 0; k < n; ++k)
     if (face.frames[k].success) all.push_back(&reg.points[k]);
@@ -187,16 +188,18 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
   const double unit = eyes > 0 ? 100.0 / eyes : 0.0;  // mm → % of the eye-corner distance
   // Per frame: motion from the previous frame (NaN without a tracked predecessor) and
   // distance to the median.
-  std::vector<double> motion(n, std::numeric_limits<double>::quiet_NaN()), dist(n, 0.0);
+  std::vector<double> motion(n, std::numeric_limits<double>::quiet_NaN()), dist(n, 0.0),
+      gap(n, 0.0);
   for (std::size_t k = 0; k < n; ++k) {
     if (!face.frames[k].success) continue;
     dist[k] = unit * rmsDistance(reg.points[k], med);
+    gap[k] = unit * lipGap(reg.points[k]);
     if (k > 0 && face.frames[k - 1].success && face.frames[k - 1].index + 1 == face.frames[k].index)
       motion[k] = unit * meanDistance(reg.points[k], reg.points[k - 1]);
   }
   struct Window {
     std::size_t begin, end;  // [begin, end) into face.frames
-    double motion, distance;
+    double motion, distance, gap;
   };
   std::vector<Window> windows;
   for (std::size_t s = 0; s < n; ++s) {
@@ -211,29 +214,38 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
       ++e2;
     }
     if (!whole) continue;
-    Window w{s, e2, 0.0, 0.0};
+    Window w{s, e2, 0.0, 0.0, 0.0};
     for (std::size_t k = s; k < e2; ++k) {
       w.distance += dist[k];
+      w.gap += gap[k];
       if (k > s) w.motion += motion[k];
     }
     w.distance /= double(e2 - s);
+    w.gap /= double(e2 - s);
     w.motion = e2 - s > 1 ? w.motion / double(e2 - s - 1) : 0.0;
     windows.push_back(w);
   }
   if (windows.empty()) {
     // Never tracked for a whole window: single frames, motion unknown (taken as 0).
     for (std::size_t s = 0; s < n; ++s)
-      if (face.frames[s].success) windows.push_back({s, s + 1, 0.0, dist[s]});
+      if (face.frames[s].success) windows.push_back({s, s + 1, 0.0, dist[s], gap[s]});
   }
-  std::vector<double> motions;
-  for (const auto& w : windows) motions.push_back(w.motion);
-  std::sort(motions.begin(), motions.end());
-  const std::size_t q =
-      std::min(motions.size() - 1,
-               static_cast<std::size_t>(std::floor(ao.calmQuantile * double(motions.size() - 1))));
-  const double calm = motions[q];
-  const Window* best = nullptr;
+  // The value at quantile 'q' of some windows' 'field'.
+  auto quantile = [](const std::vector<Window>& ws, double Window::*field, double q) {
+    std::vector<double> v;
+    for (const auto& w : ws) v.push_back(w.*field);
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1,
+                      static_cast<std::size_t>(std::floor(q * double(v.size() - 1))))];
+  };
+  // The most closed-mouth windows, of them the calmest, of those the nearest the median.
+  const double closed = quantile(windows, &Window::gap, ao.closedQuantile);
+  std::vector<Window> candidates;
   for (const auto& w : windows)
+    if (w.gap <= closed) candidates.push_back(w);
+  const double calm = quantile(candidates, &Window::motion, ao.calmQuantile);
+  const Window* best = nullptr;
+  for (const auto& w : candidates)
     if (w.motion <= calm && (!best || w.distance < best->distance)) best = &w;
   std::vector<const Points2*> chosen;
   for (std::size_t k = best->begin; k < best->end; ++k) {
@@ -251,11 +263,12 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
   e.plausible = e.lipGap <= ao.maxLipGap && e.motion <= ao.maxMotion;
   if (!e.plausible) {
     char b[240];
-    std::snprintf(b, sizeof b,
-                  "its calmest window nearest its median shape (frames %s) has the inner lips "
-                  "%.1f %% of the eye-corner distance apart (limit %.1f %%) and moves %.2f %% per "
-                  "frame (limit %.2f %%)",
-                  frameList(e.info.frames).c_str(), e.lipGap, ao.maxLipGap, e.motion, ao.maxMotion);
+    std::snprintf(
+        b, sizeof b,
+        "its closed-mouth, calm window nearest its median shape (frames %s) has the inner lips "
+        "%.1f %% of the eye-corner distance apart (limit %.1f %%) and moves %.2f %% per "
+        "frame (limit %.2f %%)",
+        frameList(e.info.frames).c_str(), e.lipGap, ao.maxLipGap, e.motion, ao.maxMotion);
     e.warning = who + " has no plausible neutral frame: " + b + "; using frame " +
                 std::to_string(e.info.frames[e.info.frames.size() / 2]) +
                 " and its window anyway; choose a neutral frame";

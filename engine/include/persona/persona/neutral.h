@@ -37,8 +37,11 @@ RegisteredFace registerFace(const FaceTrack& face, const VideoInfo& video, const
 // The thresholds of the auto rule, in % of the outer-eye-corner distance (36–45) of the
 // face's median registered shape.
 struct AutoNeutralOptions {
-  double window = 0.5;         // seconds: length of a candidate window of consecutive frames
-  double calmQuantile = 0.25;  // the calmest windows kept, as a fraction of all windows
+  double window = 0.5;  // seconds: length of a candidate window of consecutive frames
+  // The windows whose mean inner-lip gap is at most this quantile of all windows' gaps are the
+  // candidates (1: every window, the rule before the closed-mouth preference).
+  double closedQuantile = 0.25;
+  double calmQuantile = 0.25;  // the calmest candidates kept, as a fraction of the candidates
   double maxMotion = 4.0;      // mean point motion per frame above this: not a held face
   double maxLipGap = 8.0;      // inner-lip gap (61–67, 62–66, 63–65) above this: mouth open
   double maxDistance = 15.0;   // RMS distance to the median shape where confidence reaches 0
@@ -47,10 +50,11 @@ struct AutoNeutralOptions {
 // Neutral of a face from frames already registered (registerFace). FirstSecond and Frame as
 // the 2D estimateNeutral() of build.h. Auto: among windows of consecutive tracked frames
 // 'window' seconds long (a single frame when the face is never tracked that long), keep the
-// calmest (mean point motion between consecutive frames at most the 'calmQuantile' quantile
-// of all windows' motions), and of these take the window whose frames are nearest, in RMS
-// point distance, the face's median registered shape (per-point median of all its tracked
-// frames); the neutral is the per-point median of that window. Confidence = (1 − gap /
+// most closed-mouth ones (mean inner-lip gap at most the 'closedQuantile' quantile of all
+// windows' gaps), of these the calmest (mean point motion between consecutive frames at most
+// the 'calmQuantile' quantile of their motions), and of these take the window whose frames are
+// nearest, in RMS point distance, the face's median registered shape (per-point median of all its
+// tracked frames); the neutral is the per-point median of that window. Confidence = (1 − gap /
 // maxLipGap) · (1 − motion / maxMotion) · (1 − distance / maxDistance), each clamped to
 // [0, 1]. When the gap or the motion exceeds its limit there is no plausible neutral: the
 // window is still used, plausible is false and the warning names the face and the frames.
