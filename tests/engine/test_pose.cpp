@@ -265,6 +265,80 @@ class TestPose : public QObject {
     QVERIFY(a.confidence < 0.2);
   }
 
+  void judgementFollowsItsDefinition() {
+    // A hand-made classification of one face: frame k has the inner lips gap[k] % of the
+    // eye-corner distance apart (the neutral's are closed) and the mouth class mouth[k]. The
+    // figures below are worked out by hand from README "Judging on labelled frames".
+    TrackClassification c;
+    c.components = {"mouth", "right_brow", "left_brow", "right_eye", "left_eye"};
+    c.classes = {{"N", "LFAU_26", "LFAU_12"},
+                 {"N", "UFAU_1"},
+                 {"N", "UFAU_1"},
+                 {"N", "UFAU_43"},
+                 {"N", "UFAU_43"}};
+    Points2 neutral = model_.reference;
+    for (int i : {61, 62, 63}) neutral[128 - i] = neutral[i];  // 67, 66, 65 onto 61, 62, 63
+    const double eyes = (neutral[36] - neutral[45]).norm();
+    ClassifiedFace face;
+    face.neutral.info.points = neutral;
+    const double gap[] = {10, 2, 6, 1, 0, 3, 0.2, 0.8, 5};
+    const int mouth[] = {1, 0, 2, 0, 0, 1, 0, 0, 1};
+    for (int k = 0; k < 9; ++k) {
+      ClassifiedFrame f;
+      f.index = k;
+      f.tracked = k != 8;  // frame 8 labelled but not tracked
+      f.registered = neutral;
+      for (int i : {65, 66, 67}) f.registered[i].y() -= gap[k] * eyes / 100.0;
+      f.components.resize(c.components.size());
+      for (auto& comp : f.components) {
+        comp.interpretation.first = 0;
+        comp.interpretation.kind = Interpretation::Kind::Simple;
+      }
+      f.components[0].interpretation.first = mouth[k];
+      if (k == 5) f.components[0].interpretation.kind = Interpretation::Kind::Unknown;
+      face.frames.push_back(f);
+    }
+    c.faces.push_back(face);
+    std::vector<FrameLabel> labels;
+    const char* said[] = {"open", "closed", "open", "open", "closed",
+                          "open", "closed", "open", "open"};
+    for (int k = 0; k < 9; ++k)
+      labels.push_back({k, 0, said[k], k < 2 ? "raised" : "", "", k < 5 ? "tune" : "test"});
+    labels.push_back({3, 7, "open", "", "", "tune"});  // a face the track does not have
+    const Judgement j = judgeClassification(c, labels);
+    QCOMPARE(j.untracked, 2);
+    QCOMPARE(j.rows.size(), std::size_t(6));
+    const Agreement& tune = j.rows[0];
+    const Agreement& test = j.rows[1];
+    QCOMPARE(tune.attribute, std::string("mouth"));
+    QCOMPARE(tune.split, std::string("tune"));
+    // Tune: 3 of 5 open, so the constant guess is "open". The classifier is right on frames
+    // 0 (LFAU_26), 1 and 4 (N, closed), wrong on 2 (LFAU_12 does not open) and 3 (N).
+    QCOMPARE(tune.frames, 5);
+    QCOMPARE(tune.classifier, 3);
+    QCOMPARE(tune.constant, 3);
+    QCOMPARE(tune.majority, std::string("open"));
+    // Baseline: midpoint 0.5 (between gaps 0 and 1) and 4 (between 2 and 6) both agree on 4
+    // tune frames; ties take the lowest.
+    QCOMPARE(tune.baseline, 4);
+    QVERIFY2(std::abs(tune.threshold - 0.5) < 1e-9, qPrintable(QString::number(tune.threshold)));
+    // Test (frames 5-7): the same threshold and constant.
+    QCOMPARE(test.frames, 3);
+    QCOMPARE(test.classifier, 2);  // 5 LFAU_26 open (unknown, c1 decides), 6 N closed; 7 wrong
+    QCOMPARE(test.baseline, 3);    // 3, 0.2, 0.8 against 0.5
+    QCOMPARE(test.constant, 2);    // "open" is wrong on 6
+    QCOMPARE(test.unknown, 1);
+    QCOMPARE(test.threshold, tune.threshold);
+    // Brows: both tune frames raised at the neutral's height, so the best threshold calls every
+    // frame, one unit below the lowest tune value (not an infinite one).
+    const Agreement& brows = j.rows[2];
+    QCOMPARE(brows.attribute, std::string("brows"));
+    QCOMPARE(brows.frames, 2);
+    QCOMPARE(brows.baseline, 2);
+    QCOMPARE(brows.classifier, 0);
+    QVERIFY2(std::abs(brows.threshold + 1.0) < 1e-9, qPrintable(QString::number(brows.threshold)));
+  }
+
   void mouthAndBrowCallsFollowTheActionUnits() {
     QVERIFY(classOpensMouth("LFAU_26") && classOpensMouth("E_SURPRISE/N") &&
             !classOpensMouth("LFAU_12") && !classOpensMouth("N"));

@@ -389,7 +389,11 @@ Judgement judgeClassification(const TrackClassification& c, const std::vector<Fr
         tunePositive += s.truth;
       }
     for (std::size_t k = 0; k < cand.size(); ++k) {
-      const double t = k + 1 < cand.size() ? 0.5 * (cand[k] + cand[k + 1]) : cand[k] + 1.0;
+      // Midpoints between tune values, and one unit below the lowest (every frame called) and
+      // above the highest (none called).
+      const double t = k == 0 && cand.size() > 1 ? cand[1] - 1.0
+                       : k + 1 < cand.size()     ? 0.5 * (cand[k] + cand[k + 1])
+                                                 : cand[k] + 1.0;
       int agree = 0;
       for (const auto& s : v)
         if (s.tune) agree += (s.value > t) == s.truth;

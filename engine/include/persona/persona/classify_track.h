@@ -113,7 +113,9 @@ struct Judgement {
 // mouth the inner-lip gap (61–67, 62–66, 63–65) minus the neutral's; brows the mean height of
 // 17–26 above the mean of the eye points 36–47, minus the neutral's; eyes the lid closing
 // (neutral's minus the frame's mean of 37–41, 38–40, 43–47, 44–46). Each is thresholded at the
-// value that agrees best with the tune split (ties: the lowest).
+// value that agrees best with the tune split among the midpoints between consecutive tune
+// values, one unit below the lowest (every frame called) and one above the highest (ties: the
+// lowest).
 Judgement judgeClassification(const TrackClassification& c, const std::vector<FrameLabel>& labels);
 
 }  // namespace persona
