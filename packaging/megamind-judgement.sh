@@ -3,7 +3,8 @@
 # on the default synthetic database, Megamind.avi tracked by identity, and the agreement of
 # `persona classify-track` with the frames a person labelled (tests/data/megamind/labels.csv),
 # next to the geometric baseline and a constant guess, for the neutral rules and
-# registrations. Settings are to be chosen on the tune split; the test split is held out.
+# registrations; mouth open also for the classes whose training scans have the lips apart
+# (judge --work). Settings are to be chosen on the tune split; the test split is held out.
 #   bash packaging/megamind-judgement.sh [--persona BIN] [--work DIR]
 # Reuses DIR/model.json and DIR/megamind.track.json when they exist.
 set -euo pipefail
@@ -32,6 +33,7 @@ for registration in 3d 2d; do
   for neutral in auto first-second; do
     echo "== --registration $registration --neutral $neutral"
     "$persona" judge --labels "$labels" --model "$work/model.json" \
-      --track "$work/megamind.track.json" --registration "$registration" --neutral "$neutral"
+      --track "$work/megamind.track.json" --registration "$registration" --neutral "$neutral" \
+      --work "$work/work"
   done
 done

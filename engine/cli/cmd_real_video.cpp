@@ -15,6 +15,7 @@
 #include "persona/learn/training.h"
 #include "persona/persona/classify_track.h"
 #include "persona/persona/pipeline.h"
+#include "persona/prep/work_folder.h"
 
 namespace persona::cli {
 
@@ -222,7 +223,7 @@ int runClassify(Command& c, const ClassifyCli& o) {
 
 // ------------------------------------------------------------------ judge
 struct JudgeCli {
-  std::string labels, model, track, neutral = "auto", registration = "3d";
+  std::string labels, model, track, neutral = "auto", registration = "3d", work;
 };
 
 int runJudge(Command& c, const JudgeCli& o) {
@@ -235,7 +236,21 @@ int runJudge(Command& c, const JudgeCli& o) {
   const TrackClassification r = classifyTrack(fc, track, co, session.progress("classifying"));
   session.finishProgress();
   for (const auto& w : r.warnings) session.warn("warning: " + w);
-  const Judgement j = judgeClassification(r, labels);
+  std::vector<std::string> open;
+  if (!o.work.empty()) {
+    std::vector<std::string> errors;
+    const std::vector<ScanResult> scans = WorkFolder(o.work).loadAll(&errors);
+    for (const auto& e : errors) session.warn("warning: " + e);
+    open = classesWithLipsApart(scans);
+    if (open.empty())
+      throw DataError("no accepted neutral (N) scan with photo landmarks to measure closed lips on",
+                      o.work, -1, "scans");
+    std::string list;
+    for (const auto& name : open) list += (list.empty() ? "" : ", ") + name;
+    session.say("mouth open also for the classes whose scans in " + o.work +
+                " have the lips apart: " + list);
+  }
+  const Judgement j = judgeClassification(r, labels, open);
   nlohmann::json rows = nlohmann::json::array();
   session.say(
       "attribute  split  frames  classify-track  baseline (threshold)  constant guess  unknown");
@@ -266,6 +281,7 @@ int runJudge(Command& c, const JudgeCli& o) {
                     {"track", o.track},
                     {"neutral", o.neutral},
                     {"registration", o.registration},
+                    {"open_classes", open},
                     {"untracked", j.untracked},
                     {"rows", rows}});
   return kOk;
@@ -439,6 +455,11 @@ void registerRealVideo(CLI::App& app, std::vector<std::unique_ptr<Command>>& com
         ->required()
         ->check(CLI::ExistingFile);
     addNeutralOptions(c->app, o->neutral, o->registration);
+    c->app
+        ->add_option("--work", o->work,
+                     "The prep folder the model was trained on: classes whose scans have the "
+                     "lips apart also count as mouth open (default: only AU 25, 26, 27)")
+        ->check(CLI::ExistingDirectory);
     addCommonOptions(c->app, c->common);
     c->run = [o](Command& self) { return runJudge(self, *o); };
     commands.push_back(std::move(c));

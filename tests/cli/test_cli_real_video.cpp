@@ -136,6 +136,12 @@ class TestCliRealVideo : public QObject {
       if (row["attribute"] == "mouth")
         QVERIFY2(row["classifier"].get<double>() >= 75.0, "mouth calls disagree with the labels");
     }
+    // --work with scans that have no photo landmarks (parametric ones): nothing to measure
+    // closed lips on, exit 3 naming the folder.
+    r = runCli({"judge", "--labels", q(labels_), "--model", q(model_), "--track", q(track_),
+                "--work", q(tmp_.path / "work")});
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("work") && r.err.contains("neutral (N) scan"), qPrintable(r.err));
     // A malformed label file: exit 3, the file and the line named.
     const fs::path bad = tmp_.path / "bad.csv";
     writeFileAtomic(bad, "frame,face,mouth,brows,eyes,split\n3,0,ajar,,,tune\n");

@@ -12,6 +12,7 @@
 #include "persona/mask/mask_topology.h"
 #include "persona/persona/classify_track.h"
 #include "persona/persona/neutral.h"
+#include "persona/prep/scan_result.h"
 #include "persona/synth/performance.h"
 
 using namespace persona;
@@ -337,6 +338,35 @@ class TestPose : public QObject {
     QCOMPARE(brows.baseline, 2);
     QCOMPARE(brows.classifier, 0);
     QVERIFY2(std::abs(brows.threshold + 1.0) < 1e-9, qPrintable(QString::number(brows.threshold)));
+    // LFAU_12 counted as open as well: frame 2 becomes right.
+    QCOMPARE(judgeClassification(c, labels, {"LFAU_12"}).rows[0].classifier, 4);
+  }
+
+  void classesWithLipsApartAreMeasuredOnTheScans() {
+    // Inner lips 61-63 over 67-65, 'gap' % of the eye-corner distance apart.
+    auto scan = [&](const std::string& cls, double gap, bool accepted = true) {
+      ScanResult s;
+      s.className = cls;
+      s.status = accepted ? ScanStatus::Accepted : ScanStatus::Rejected;
+      s.landmarksImage = model_.reference;
+      for (int i : {61, 62, 63}) {
+        s.landmarksImage[128 - i] = s.landmarksImage[i];
+        s.landmarksImage[128 - i].y() +=
+            gap / 100.0 * (s.landmarksImage[36] - s.landmarksImage[45]).norm();
+      }
+      return s;
+    };
+    std::vector<ScanResult> scans = {scan("N", 0.5),         scan("N", 1.5),
+                                     scan("LFAU_10", 1.0),   scan("LFAU_10", 3.0),
+                                     scan("LFAU_10", 4.0),   scan("LFAU_12", 1.2),
+                                     scan("LFAU_12", 1.4),   scan("LFAU_16", 9.0, false),
+                                     scan("CAU_A22A25", 6.0)};
+    // LFAU_10: median 3.0 > 1.5 (the most open neutral); LFAU_12's 1.4 is not; the rejected
+    // LFAU_16 and the class outside the table are not counted.
+    const std::vector<std::string> want = {"LFAU_10"};
+    QCOMPARE(classesWithLipsApart(scans), want);
+    scans.erase(scans.begin(), scans.begin() + 2);
+    QVERIFY(classesWithLipsApart(scans).empty());  // no neutral scans
   }
 
   void mouthAndBrowCallsFollowTheActionUnits() {

@@ -31,6 +31,10 @@ bool classHasAu(const std::string& label, std::initializer_list<int> aus) {
                      [&](int au) { return std::find(has.begin(), has.end(), au) != has.end(); });
 }
 
+double innerLipGap(const Points2& p) {
+  return ((p[61] - p[67]).norm() + (p[62] - p[66]).norm() + (p[63] - p[65]).norm()) / 3.0;
+}
+
 std::string csvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -41,6 +45,27 @@ std::string csvField(const std::string& s) {
 
 bool classOpensMouth(const std::string& label) { return classHasAu(label, {25, 26, 27}); }
 bool classRaisesBrows(const std::string& label) { return classHasAu(label, {1, 2}); }
+
+std::vector<std::string> classesWithLipsApart(const std::vector<ScanResult>& scans) {
+  std::map<std::string, std::vector<double>> gaps;
+  for (const ScanResult& s : scans) {
+    if (s.status != ScanStatus::Accepted || s.landmarksImage.size() != ibug::kCount ||
+        !findClass(s.className))
+      continue;
+    const double eyes =
+        (s.landmarksImage[ibug::kRightEyeOuter] - s.landmarksImage[ibug::kLeftEyeOuter]).norm();
+    if (eyes > 0) gaps[s.className].push_back(100.0 * innerLipGap(s.landmarksImage) / eyes);
+  }
+  const auto neutral = gaps.find("N");
+  if (neutral == gaps.end()) return {};
+  const double closed = *std::max_element(neutral->second.begin(), neutral->second.end());
+  std::vector<std::string> out;
+  for (auto& [name, v] : gaps) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    if (v[v.size() / 2] > closed) out.push_back(name);
+  }
+  return out;
+}
 bool classClosesEyes(const std::string& label) { return classHasAu(label, {43}); }
 
 void ClassifyTrackOptions::check() const {
@@ -310,9 +335,6 @@ double lidOpening(const Points2& p) {
           (p[44] - p[46]).norm()) /
          4.0;
 }
-double innerLipGap(const Points2& p) {
-  return ((p[61] - p[67]).norm() + (p[62] - p[66]).norm() + (p[63] - p[65]).norm()) / 3.0;
-}
 
 struct Sample {
   bool truth = false;  // the label says open / raised / closed
@@ -323,8 +345,14 @@ struct Sample {
 };
 }  // namespace
 
-Judgement judgeClassification(const TrackClassification& c, const std::vector<FrameLabel>& labels) {
+Judgement judgeClassification(const TrackClassification& c, const std::vector<FrameLabel>& labels,
+                              const std::vector<std::string>& openClasses) {
   Judgement j;
+  auto opens = [&](const std::string& label) {
+    const std::string c1 = label.substr(0, label.find('/'));
+    return classOpensMouth(c1) ||
+           std::find(openClasses.begin(), openClasses.end(), c1) != openClasses.end();
+  };
   auto componentIndex = [&](const char* name) {
     const auto it = std::find(c.components.begin(), c.components.end(), name);
     return it == c.components.end() ? -1 : static_cast<int>(it - c.components.begin());
@@ -358,7 +386,7 @@ Judgement judgeClassification(const TrackClassification& c, const std::vector<Fr
     };
     const bool tune = l.split == "tune";
     if (!l.mouth.empty() && mouth >= 0)
-      samples["mouth"].push_back({l.mouth == "open", classOpensMouth(first(mouth)), unknown(mouth),
+      samples["mouth"].push_back({l.mouth == "open", opens(first(mouth)), unknown(mouth),
                                   unit * (innerLipGap(p) - innerLipGap(n)), tune});
     if (!l.brows.empty() && brows[0] >= 0 && brows[1] >= 0)
       samples["brows"].push_back(

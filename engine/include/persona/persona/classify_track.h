@@ -11,6 +11,7 @@
 #include "persona/core/progress.h"
 #include "persona/learn/model.h"
 #include "persona/persona/neutral.h"
+#include "persona/prep/scan_result.h"
 #include "persona/track/overlay.h"
 #include "persona/track/track.h"
 
@@ -76,6 +77,15 @@ OverlayCaptions readClassificationCaptions(const std::filesystem::path& file);
 // for AU 1 or 2; the eyes closed for AU 43. "N", "c1" or "c1/c2" (c1 decides); false for
 // classes outside the table.
 bool classOpensMouth(const std::string& label);
+
+// The classes whose scans show the lips apart (FACS scores AU 25 whenever the lips part,
+// whatever parts them): a class's median inner-lip gap (61–67, 62–66, 63–65 on the photo's
+// points, in % of their eye-corner distance 36–45) over its accepted scans is above the
+// largest of the neutral (N) scans'. Measured on the scans a model was trained on, it says
+// which classes the model learned as open mouths (e.g. the generator's LFAU_10, LFAU_16,
+// E_DISGUST), without any labelled video. Classes of the class table only; sorted; empty
+// without neutral scans.
+std::vector<std::string> classesWithLipsApart(const std::vector<ScanResult>& scans);
 bool classRaisesBrows(const std::string& label);
 bool classClosesEyes(const std::string& label);
 
@@ -116,6 +126,8 @@ struct Judgement {
 // value that agrees best with the tune split among the midpoints between consecutive tune
 // values, one unit below the lowest (every frame called) and one above the highest (ties: the
 // lowest).
-Judgement judgeClassification(const TrackClassification& c, const std::vector<FrameLabel>& labels);
+// 'openClasses' (classesWithLipsApart) also count as mouth open.
+Judgement judgeClassification(const TrackClassification& c, const std::vector<FrameLabel>& labels,
+                              const std::vector<std::string>& openClasses = {});
 
 }  // namespace persona
