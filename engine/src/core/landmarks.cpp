@@ -119,6 +119,12 @@ std::string_view mpeg4Of(int index) {
   }
 }
 
+double outerEyeDistance(const Points2& p) { return (p[kRightEyeOuter] - p[kLeftEyeOuter]).norm(); }
+
+double innerLipGap(const Points2& p) {
+  return ((p[61] - p[67]).norm() + (p[62] - p[66]).norm() + (p[63] - p[65]).norm()) / 3.0;
+}
+
 const Points2& meanFace() {
   // iBUG 68 in order; x to the subject's left (image right), y up, mm.
   // clang-format off

@@ -28,7 +28,7 @@ Points2 augmentPoints(const Points3& mask3d, const Points2& registered, const Au
        Eigen::AngleAxisd(normal(rng, 0, o.rotation) * kDeg, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(normal(rng, 0, o.rotation) * kDeg, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
-  const double eyes = (registered[ibug::kLeftEyeOuter] - registered[ibug::kRightEyeOuter]).norm();
+  const double eyes = ibug::outerEyeDistance(registered);
   const double s = 1.0 + normal(rng, 0, o.scale);
   const Point2 t(normal(rng, 0, o.shift * eyes), normal(rng, 0, o.shift * eyes));
   // As an image: y down (the registration takes image points, like a tracked frame).

@@ -31,10 +31,6 @@ bool classHasAu(const std::string& label, std::initializer_list<int> aus) {
                      [&](int au) { return std::find(has.begin(), has.end(), au) != has.end(); });
 }
 
-double innerLipGap(const Points2& p) {
-  return ((p[61] - p[67]).norm() + (p[62] - p[66]).norm() + (p[63] - p[65]).norm()) / 3.0;
-}
-
 std::string csvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -52,9 +48,8 @@ std::vector<std::string> classesWithLipsApart(const std::vector<ScanResult>& sca
     if (s.status != ScanStatus::Accepted || s.landmarksImage.size() != ibug::kCount ||
         !findClass(s.className))
       continue;
-    const double eyes =
-        (s.landmarksImage[ibug::kRightEyeOuter] - s.landmarksImage[ibug::kLeftEyeOuter]).norm();
-    if (eyes > 0) gaps[s.className].push_back(100.0 * innerLipGap(s.landmarksImage) / eyes);
+    const double eyes = ibug::outerEyeDistance(s.landmarksImage);
+    if (eyes > 0) gaps[s.className].push_back(100.0 * ibug::innerLipGap(s.landmarksImage) / eyes);
   }
   const auto neutral = gaps.find("N");
   if (neutral == gaps.end()) return {};
@@ -374,7 +369,7 @@ Judgement judgeClassification(const TrackClassification& c, const std::vector<Fr
       continue;
     }
     const Points2& n = face->neutral.info.points;
-    const double unit = 100.0 / (n[ibug::kRightEyeOuter] - n[ibug::kLeftEyeOuter]).norm();
+    const double unit = 100.0 / ibug::outerEyeDistance(n);
     const Points2& p = fr->registered;
     auto first = [&](int k) {
       const Interpretation& in = fr->components[static_cast<std::size_t>(k)].interpretation;
@@ -387,7 +382,7 @@ Judgement judgeClassification(const TrackClassification& c, const std::vector<Fr
     const bool tune = l.split == "tune";
     if (!l.mouth.empty() && mouth >= 0)
       samples["mouth"].push_back({l.mouth == "open", opens(first(mouth)), unknown(mouth),
-                                  unit * (innerLipGap(p) - innerLipGap(n)), tune});
+                                  unit * (ibug::innerLipGap(p) - ibug::innerLipGap(n)), tune});
     if (!l.brows.empty() && brows[0] >= 0 && brows[1] >= 0)
       samples["brows"].push_back(
           {l.brows == "raised",

@@ -34,15 +34,6 @@ Points2 medianShape(const std::vector<const Points2*>& frames) {
   return out;
 }
 
-double eyeDistance(const Points2& p) {
-  return (p[ibug::kRightEyeOuter] - p[ibug::kLeftEyeOuter]).norm();
-}
-
-// Mean of the three inner-lip gaps 61–67, 62–66, 63–65.
-double lipGap(const Points2& p) {
-  return ((p[61] - p[67]).norm() + (p[62] - p[66]).norm() + (p[63] - p[65]).norm()) / 3.0;
-}
-
 double rmsDistance(const Points2& a, const Points2& b) {
   double s = 0;
   for (int i = 0; i < ibug::kCount; ++i) s += (a[i] - b[i]).squaredNorm();
@@ -134,8 +125,8 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
     e.info.rule = "frame";
     e.info.frames = {f->index};
     e.info.points = reg.points[static_cast<std::size_t>(f - face.frames.data())];
-    const double eyes = eyeDistance(e.info.points);
-    e.lipGap = eyes > 0 ? 100.0 * lipGap(e.info.points) / eyes : 0.0;
+    const double eyes = ibug::outerEyeDistance(e.info.points);
+    e.lipGap = eyes > 0 ? 100.0 * ibug::innerLipGap(e.info.points) / eyes : 0.0;
     return e;
   }
   const auto first = std::find_if(face.frames.begin(), face.frames.end(),
@@ -155,8 +146,8 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
     }
     e.info.rule = "first-second";
     e.info.points = medianShape(window);
-    const double eyes = eyeDistance(e.info.points);
-    e.lipGap = eyes > 0 ? 100.0 * lipGap(e.info.points) / eyes : 0.0;
+    const double eyes = ibug::outerEyeDistance(e.info.points);
+    e.lipGap = eyes > 0 ? 100.0 * ibug::innerLipGap(e.info.points) / eyes : 0.0;
     for (std::size_t k = 0; k < window.size(); ++k) {
       double worst = 0;
       for (int i = 0; i < ibug::kCount; ++i)
@@ -184,7 +175,7 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
   for (std::size_t k = 0; k < n; ++k)
     if (face.frames[k].success) all.push_back(&reg.points[k]);
   const Points2 med = medianShape(all);
-  const double eyes = eyeDistance(med);
+  const double eyes = ibug::outerEyeDistance(med);
   const double unit = eyes > 0 ? 100.0 / eyes : 0.0;  // mm → % of the eye-corner distance
   // Per frame: motion from the previous frame (NaN without a tracked predecessor) and
   // distance to the median.
@@ -193,7 +184,7 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
   for (std::size_t k = 0; k < n; ++k) {
     if (!face.frames[k].success) continue;
     dist[k] = unit * rmsDistance(reg.points[k], med);
-    gap[k] = unit * lipGap(reg.points[k]);
+    gap[k] = unit * ibug::innerLipGap(reg.points[k]);
     if (k > 0 && face.frames[k - 1].success && face.frames[k - 1].index + 1 == face.frames[k].index)
       motion[k] = unit * meanDistance(reg.points[k], reg.points[k - 1]);
   }
@@ -256,8 +247,8 @@ NeutralEstimate estimateNeutral(const FaceTrack& face, const RegisteredFace& reg
   e.info.points = medianShape(chosen);
   e.motion = best->motion;
   e.distance = best->distance;
-  const double ownEyes = eyeDistance(e.info.points);
-  e.lipGap = ownEyes > 0 ? 100.0 * lipGap(e.info.points) / ownEyes : 0.0;
+  const double ownEyes = ibug::outerEyeDistance(e.info.points);
+  e.lipGap = ownEyes > 0 ? 100.0 * ibug::innerLipGap(e.info.points) / ownEyes : 0.0;
   e.confidence = clamp01(1.0 - e.lipGap / ao.maxLipGap) * clamp01(1.0 - e.motion / ao.maxMotion) *
                  clamp01(1.0 - e.distance / ao.maxDistance);
   e.plausible = e.lipGap <= ao.maxLipGap && e.motion <= ao.maxMotion;

@@ -188,8 +188,7 @@ TrackedInScan trackedPointsInScan(const ScanInputs& in, const ScanCorrection* co
   r.landmarksImage = in.pts;
   TrackedInScan t;
   std::vector<int> outside;
-  const double margin =
-      o.edgeMargin * (in.pts[ibug::kRightEyeOuter] - in.pts[ibug::kLeftEyeOuter]).norm();
+  const double margin = o.edgeMargin * ibug::outerEyeDistance(in.pts);
   double farthest = 0;
   t.xy.resize(ibug::kCount);
   for (int i = 0; i < ibug::kCount; ++i) {
@@ -279,8 +278,7 @@ void buildMask(const DepthMap& map, const Points2& mask2, const MaskTopology& to
 std::vector<int> maskDepth(const DepthMap& map, const Points2& mask2, const MaskTopology& topology,
                            const TrackedInScan& t, const PreprocessOptions& o, ScanResult& r) {
   buildMask(map, mask2, topology, r);
-  const double margin =
-      o.edgeMargin * (mask2[ibug::kRightEyeOuter] - mask2[ibug::kLeftEyeOuter]).norm();
+  const double margin = o.edgeMargin * ibug::outerEyeDistance(mask2);
   std::vector<int> trackedOff, justOff, unusedOff;
   for (int k : r.missingDepth) {
     if (k >= ibug::kCount || contains(t.justOutside, k)) continue;

@@ -85,7 +85,7 @@ std::vector<FaceStats> trackStats(const Track& track) {
       const TrackFrame& a = face.frames[i - 1];
       const TrackFrame& b = face.frames[i + 1];
       if (!a.success || !b.success || a.index != f.index - 1 || b.index != f.index + 1) continue;
-      const double iod = (f.points[ibug::kRightEyeOuter] - f.points[ibug::kLeftEyeOuter]).norm();
+      const double iod = ibug::outerEyeDistance(f.points);
       if (!(iod > 1e-9)) continue;
       double sum = 0;
       for (int k = 0; k < ibug::kCount; ++k)

@@ -60,6 +60,11 @@ std::string_view mpeg4Of(int index);
 // mirror-symmetric about x = 0. The one copy of that table: the generator's rig, the
 // parametric landmark data and the test databases use it.
 const Points2& meanFace();
+// The distance between the outer eye corners 36 and 45: the unit that makes image-space
+// tolerances and lip gaps independent of the face's size in the image.
+double outerEyeDistance(const Points2& p);
+// The mean of the three inner-lip gaps 61-67, 62-66 and 63-65, in the points' own units.
+double innerLipGap(const Points2& p);
 }  // namespace ibug
 
 namespace bosphorus {
