@@ -64,6 +64,7 @@ nlohmann::json personaSummary(const Persona& p) {
           {"used", p.framesUsed},
           {"neutral", {{"rule", p.neutral.rule}, {"frames", p.neutral.frames}}},
           {"depth_policy", p.depthPolicy},
+          {"depth_subjects", p.depthSubjects},
           {"pruning",
            {{"applied", p.prune.applied},
             {"l3_fraction", p.prune.l3Fraction},
@@ -79,6 +80,8 @@ void sayPersona(Session& s, const Persona& p) {
   s.say("frames " + std::to_string(p.framesTotal) + ", tracked " + std::to_string(p.framesTracked) +
         ", used " + std::to_string(p.framesUsed) + "; neutral: " + p.neutral.rule + " (" +
         std::to_string(p.neutral.frames.size()) + " frames); depth: " + p.depthPolicy +
+        (p.depthSubjects > 1 ? " (" + std::to_string(p.depthSubjects) + " subjects averaged)"
+                             : std::string()) +
         "; pruning: " +
         (p.prune.applied
              ? "l3 = " + fmt("%.3f", p.prune.l3Fraction) + " of the reference distance, " +
@@ -108,6 +111,7 @@ struct BuildCli {
   double l3 = 0.05, spread = 5.0;
   bool noPrune = false, noMerge = false;
   int smooth = 5;
+  int depthSubjects = BuildOptions{}.depthSubjects;
 };
 
 int runBuild(Command& c, const BuildCli& o) {
@@ -117,6 +121,7 @@ int runBuild(Command& c, const BuildCli& o) {
   bo.neutral = NeutralChoice::parse(o.neutral);
   bo.neutralMaxSpread = o.spread;
   bo.depth = depthPolicyFromString(o.depth);
+  bo.depthSubjects = o.depthSubjects;
   bo.prune = !o.noPrune;
   bo.l3Fraction = o.l3;
   bo.mergePruned = !o.noMerge;
@@ -360,6 +365,9 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
         "--depth", o->depth,
         "Depth offsets of lower-face masks: per-class-subject (one database subject per "
         "class) or nearest-scan (the thesis)");
+    c->app->add_option("--depth-subjects", o->depthSubjects,
+                       "per-class-subject: average the depth offsets of this many database "
+                       "subjects of the class (default 1)");
     c->app->add_option("--l3", o->l3,
                        "Prune masks nearer than this fraction of the mouth-/eye-corner distance");
     c->app->add_flag("--no-prune", o->noPrune, "Keep every mask");

@@ -3,6 +3,8 @@
 // (learn/synthetic.h) with full masks, so the model stores depth samples.
 #include <QtTest>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 
 #include "common/subject_frames.h"
 #include "persona/core/error.h"
@@ -67,6 +69,7 @@ class TestPersona : public QObject {
     // against its own frame's points: no temporal smoothing (buildSmoothsPoints checks it).
     o.smoothWindow = 1;
     o.mergePruned = false;  // likewise: kept masks stay their frame's (merging is tested below)
+    o.depthSubjects = 1;    // one scan's Δz per mask (depthSubjectsAverage tests several)
     return o;
   }
 
@@ -167,6 +170,53 @@ class TestPersona : public QObject {
     const Persona p = buildPersona(*fc_, subjectTrack(scans_, actor_), o).persona;
     QCOMPARE(p.depthPolicy, std::string("nearest-scan"));
     QVERIFY(p.find("mouth")->classes.size() >= 5);
+  }
+
+  void depthSubjectsAverage() {
+    BuildOptions o = buildOptions();
+    o.depthSubjects = 3;
+    const Track t = subjectTrack(scans_, actor_);
+    const Persona p = buildPersona(*fc_, t, o).persona;
+    QCOMPARE(p.depthSubjects, 3);
+    const MaskBuilder mb(model_);
+    const MaskTopology& k0 = MaskTopology::standard();
+    int averaged = 0;
+    for (const auto& k : p.find("mouth")->classes) {
+      const std::string c1 = k.label.substr(0, k.label.find('/'));
+      for (const auto& m : k.masks) {
+        // The stems of the samples averaged, each of the frame's class and its own subject.
+        std::vector<const DepthSample*> used;
+        std::set<int> subjects;
+        std::stringstream stems(m.depthScan);
+        for (std::string stem; std::getline(stems, stem, '+');) {
+          const auto it = std::find_if(model_.depthSamples.begin(), model_.depthSamples.end(),
+                                       [&](const DepthSample& d) { return d.scan == stem; });
+          QVERIFY2(it != model_.depthSamples.end(), stem.c_str());
+          QCOMPARE(
+              componentLabel(component(ComponentId::Mouth), it->className, ClassMapping::Action),
+              c1);
+          QVERIFY(subjects.insert(it->subject).second);
+          used.push_back(&*it);
+        }
+        QVERIFY(!used.empty() && used.size() <= 3);
+        averaged += used.size() > 1;
+        for (int v = 0; v < k0.vertexCount(); ++v) {
+          double mean = 0;
+          for (const DepthSample* d : used) mean += mb.lowerFaceVertices()[v] ? d->dz[v] : 0.0;
+          mean /= static_cast<double>(used.size());
+          QVERIFY(std::abs(m.vertices[v].z() - k0.neutral()[v].z() - mean) < 1e-9);
+        }
+      }
+    }
+    QVERIFY(averaged > 0);
+    // Recorded, and read back; one subject writes no key (older files' bytes stay).
+    const std::string text = serializePersona(p);
+    QVERIFY(text.find("\"depth_subjects\":3") != std::string::npos);
+    QCOMPARE(parsePersona(text, "p.json").depthSubjects, 3);
+    const Persona one = buildPersona(*fc_, t, buildOptions()).persona;
+    QVERIFY(serializePersona(one).find("depth_subjects") == std::string::npos);
+    o.depthSubjects = 0;
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, buildPersona(*fc_, t, o));
   }
 
   void pruningRemovesDuplicatesKeepsDistinct() {

@@ -29,15 +29,14 @@ const FaceTrack& selectFace(const Track& track, int id, const std::string& file)
 Points3 Analysis::mask(std::size_t f, std::size_t k, std::string* depthScan) const {
   const Component* c = findComponent(model->components[k].component);
   const DepthSample* s = nullptr;
-  if (c && c->region == FaceRegion::Lower && depth[f] >= 0)
-    s = &model->depthSamples[static_cast<std::size_t>(depth[f])];
+  if (c && c->region == FaceRegion::Lower && depth[f]) s = &*depth[f];
   if (depthScan) *depthScan = s ? s->scan : std::string();
   return masks->fromDerived(frames[f].derived, s);
 }
 
 Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const Points2& neutral,
                  const MaskBuilder& masks, DepthPolicy policy, const std::string& modelFile,
-                 const Progress& progress, int smoothWindow) {
+                 const Progress& progress, int smoothWindow, int depthSubjects) {
   const Model& model = classifier.model();
   Analysis a;
   a.model = &model;
@@ -110,7 +109,8 @@ Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const
     throw Error((modelFile.empty() ? std::string("the model") : modelFile) +
                 " holds no depth samples of its training scans (trained by an older version, or on "
                 "masks without derived vertices): run persona train again");
-  a.depth = masks.chooseDepthSamples(mouthClass, mouthPca, policy);
+  for (const auto& c : masks.chooseDepthSamples(mouthClass, mouthPca, policy, depthSubjects))
+    a.depth.push_back(masks.meanDepthSample(c));
   progress.report(1.0, "classified");
   return a;
 }

@@ -91,9 +91,9 @@ Points3 MaskBuilder::lowerFaceMask(const Points2& registered, const DepthSample&
   return fromDerived(MaskTopology::standard().derive2D(registered), &sample);
 }
 
-std::vector<int> MaskBuilder::chooseDepthSamples(const std::vector<std::string>& mouthClass,
-                                                 const std::vector<Eigen::VectorXd>& mouthPca,
-                                                 DepthPolicy policy) const {
+std::vector<std::vector<int>> MaskBuilder::chooseDepthSamples(
+    const std::vector<std::string>& mouthClass, const std::vector<Eigen::VectorXd>& mouthPca,
+    DepthPolicy policy, int subjects) const {
   const Component& mouth = component(ComponentId::Mouth);
   std::map<std::string, std::vector<int>> byClass;
   for (std::size_t i = 0; i < model_.depthSamples.size(); ++i)
@@ -102,7 +102,7 @@ std::vector<int> MaskBuilder::chooseDepthSamples(const std::vector<std::string>&
   std::map<std::string, std::vector<std::size_t>> frames;
   for (std::size_t f = 0; f < mouthClass.size(); ++f)
     if (!mouthClass[f].empty()) frames[mouthClass[f]].push_back(f);
-  std::vector<int> out(mouthClass.size(), -1);
+  std::vector<std::vector<int>> out(mouthClass.size());
   auto dist = [&](std::size_t f, int s) {
     return (mouthPca[f] - model_.depthSamples[s].mouthPca).squaredNorm();
   };
@@ -114,33 +114,51 @@ std::vector<int> MaskBuilder::chooseDepthSamples(const std::vector<std::string>&
       const double d = dist(f, s);
       if (best < 0 || d < bd) best = s, bd = d;
     }
-    return std::make_pair(best, bd);
+    return best;
   };
   for (const auto& [label, fs] : frames) {
     const auto it = byClass.find(label);
     if (it == byClass.end())
       throw InvalidArgument("the model has no depth sample of mouth class " + label +
                             " (no training scan of it): cannot give its masks depth");
-    int subject = -1;
-    if (policy == DepthPolicy::PerClassSubject) {
-      // Per subject, the sum over the class's frames of the distance to its nearest scan.
-      std::map<int, double> cost, nearestOfFrame;
-      for (std::size_t f : fs) {
-        nearestOfFrame.clear();
-        for (int s : it->second) {
-          const double d = dist(f, s);
-          const auto [e, fresh] = nearestOfFrame.emplace(model_.depthSamples[s].subject, d);
-          if (!fresh) e->second = std::min(e->second, d);
-        }
-        for (const auto& [subj, d] : nearestOfFrame) cost[subj] += std::sqrt(d);
-      }
-      double best = 0;
-      for (const auto& [subj, c] : cost)
-        if (subject < 0 || c < best) subject = subj, best = c;
+    if (policy == DepthPolicy::NearestScan) {
+      for (std::size_t f : fs) out[f] = {nearest(f, it->second, -1)};
+      continue;
     }
-    for (std::size_t f : fs) out[f] = nearest(f, it->second, subject).first;
+    // Per subject, the sum over the class's frames of the distance to its nearest scan.
+    std::map<int, double> cost, nearestOfFrame;
+    for (std::size_t f : fs) {
+      nearestOfFrame.clear();
+      for (int s : it->second) {
+        const double d = dist(f, s);
+        const auto [e, fresh] = nearestOfFrame.emplace(model_.depthSamples[s].subject, d);
+        if (!fresh) e->second = std::min(e->second, d);
+      }
+      for (const auto& [subj, d] : nearestOfFrame) cost[subj] += std::sqrt(d);
+    }
+    std::vector<std::pair<double, int>> ranked;  // (cost, subject): ties by subject number
+    for (const auto& [subj, c] : cost) ranked.emplace_back(c, subj);
+    std::sort(ranked.begin(), ranked.end());
+    ranked.resize(std::min(ranked.size(), static_cast<std::size_t>(std::max(subjects, 1))));
+    for (std::size_t f : fs)
+      for (const auto& [c, subj] : ranked) out[f].push_back(nearest(f, it->second, subj));
   }
   return out;
+}
+
+std::optional<DepthSample> MaskBuilder::meanDepthSample(const std::vector<int>& samples) const {
+  if (samples.empty()) return std::nullopt;
+  DepthSample m = model_.depthSamples.at(static_cast<std::size_t>(samples.front()));
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    const DepthSample& s = model_.depthSamples.at(static_cast<std::size_t>(samples[i]));
+    if (s.dz.size() != m.dz.size())
+      throw InvalidArgument("depth sample " + s.scan + " has " + std::to_string(s.dz.size()) +
+                            " offsets, " + m.scan + " " + std::to_string(m.dz.size()));
+    for (std::size_t v = 0; v < m.dz.size(); ++v) m.dz[v] += s.dz[v];
+    m.scan += "+" + s.scan;
+  }
+  for (double& z : m.dz) z /= static_cast<double>(samples.size());
+  return m;
 }
 
 std::vector<int> componentVertices(const Component& c) {
@@ -240,6 +258,7 @@ void BuildOptions::check() const {
   PERSONA_CHECK_OPTION(neutralMaxSpread, neutralMaxSpread > 0.0, "must be positive");
   PERSONA_CHECK_OPTION(smoothWindow, smoothWindow >= 1 && smoothWindow % 2 == 1,
                        "must be an odd number of frames (1: no smoothing)");
+  PERSONA_CHECK_OPTION(depthSubjects, depthSubjects >= 1, "must be at least 1");
 }
 
 BuildResult buildPersona(const FrameClassifier& classifier, const Track& track,
@@ -255,14 +274,16 @@ BuildResult buildPersona(const FrameClassifier& classifier, const Track& track,
   p.trackVideo = track.video.path;
   p.face = face.id;
   p.depthPolicy = std::string(toString(o.depth));
+  p.depthSubjects = o.depth == DepthPolicy::PerClassSubject ? o.depthSubjects : 1;
   const NeutralEstimate ne = estimateNeutral(face, model.reference, o.neutral, o.neutralMaxSpread);
   if (!ne.warning.empty()) out.warnings.push_back(ne.warning);
   const MaskBuilder masks(model);
   p.neutral = ne.info;
   p.neutral.mask = masks.upperFaceMask(ne.info.points);
 
-  const detail::Analysis a = detail::analyse(classifier, face, ne.info.points, masks, o.depth,
-                                             o.modelPath, progress, o.smoothWindow);
+  const detail::Analysis a =
+      detail::analyse(classifier, face, ne.info.points, masks, o.depth, o.modelPath, progress,
+                      o.smoothWindow, o.depthSubjects);
   p.framesTotal = static_cast<int>(face.frames.size());
   p.framesTracked = face.successCount();
   const auto& table = model.components;
@@ -294,9 +315,17 @@ BuildResult buildPersona(const FrameClassifier& classifier, const Track& track,
     c.component = table[k].component;
     c.referenceDistance = referenceDistance(*findComponent(c.component), p.neutral.points);
     for (auto& [label, pc] : classes[k]) {
-      std::set<std::string> subjects;
-      for (const auto& m : pc.masks)
-        if (!m.depthScan.empty()) subjects.insert(m.depthScan.substr(0, m.depthScan.find('_')));
+      std::set<std::string> subjects;  // per mask its depth subjects ("bs004+bs007")
+      for (const auto& m : pc.masks) {
+        std::string who;
+        for (std::size_t at = 0; at < m.depthScan.size();) {
+          const std::size_t end = std::min(m.depthScan.find('+', at), m.depthScan.size());
+          const std::string stem = m.depthScan.substr(at, end - at);
+          who += (who.empty() ? "" : "+") + stem.substr(0, stem.find('_'));
+          at = end + 1;
+        }
+        if (!who.empty()) subjects.insert(who);
+      }
       pc.depthSubject = subjects.size() == 1 ? *subjects.begin() : subjects.empty() ? "" : "mixed";
       c.classes.push_back(std::move(pc));
     }

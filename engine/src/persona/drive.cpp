@@ -76,8 +76,10 @@ DriveResult drive(const FrameClassifier& classifier, const Persona& persona, con
   r.neutral = ne.info;
   const MaskBuilder masks(model);
   r.neutral.mask = masks.upperFaceMask(ne.info.points);
-  const detail::Analysis a = detail::analyse(classifier, face, ne.info.points, masks, o.depth,
-                                             "the model", progress.sub(0.0, 0.5), o.smoothWindow);
+  // K_U takes depth as the Persona's masks did: as many depth subjects averaged.
+  const detail::Analysis a =
+      detail::analyse(classifier, face, ne.info.points, masks, o.depth, "the model",
+                      progress.sub(0.0, 0.5), o.smoothWindow, persona.depthSubjects);
 
   // Per component: its vertices, anchor, and the Persona's masks as anchored shapes.
   struct Comp {

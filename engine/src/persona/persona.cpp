@@ -54,6 +54,8 @@ std::string serializePersona(const Persona& p) {
                   {"points", detail::pointsJson(p.neutral.points)},
                   {"mask", detail::pointsJson(p.neutral.mask)}};
   j["depth_policy"] = p.depthPolicy;
+  // Written only when several, so a Persona of one depth subject keeps its bytes and identity.
+  if (p.depthSubjects != 1) j["depth_subjects"] = p.depthSubjects;
   j["pruning"] = {{"applied", p.prune.applied},
                   {"l3_fraction", p.prune.l3Fraction},
                   {"removed", p.prune.removed},
@@ -131,6 +133,8 @@ Persona parsePersona(const std::string& text, const std::string& file) {
   p.neutral.mask =
       r.pointList<3, Points3>(r.at(n, "mask", "neutral."), "neutral.mask", vertices, "vertices");
   p.depthPolicy = r.string(r.at(j, "depth_policy", ""), "depth_policy");
+  if (j.contains("depth_subjects"))  // optional: absent is one subject
+    p.depthSubjects = r.wholeNumber(j["depth_subjects"], "depth_subjects", 1);
   const json& pr = r.at(j, "pruning", "");
   p.prune.applied = r.boolean(r.at(pr, "applied", "pruning."), "pruning.applied");
   p.prune.l3Fraction = r.number(r.at(pr, "l3_fraction", "pruning."), "pruning.l3_fraction");

@@ -1,6 +1,7 @@
 #pragma once
 // What building and driving share: choosing a face, and per frame registration,
 // classification, mouth PCA coordinates and depth samples. Private to the persona layer.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,10 @@ struct Analysis {
   const Model* model = nullptr;
   const MaskBuilder* masks = nullptr;
   std::vector<FrameAnalysis> frames;  // one per frame of the face
-  std::vector<int> depth;             // per frame: index into model->depthSamples, or -1
+  // Per frame: the mean of the depth samples chosen (MaskBuilder::chooseDepthSamples).
+  std::vector<std::optional<DepthSample>> depth;
   // The 3D mask of frame f for component k (Table 4.2); 'depthScan' gets the stem of the
-  // depth sample used ("" for upper-face components).
+  // depth sample used, or of the samples averaged joined by '+' ("" for upper-face components).
   Points3 mask(std::size_t f, std::size_t k, std::string* depthScan = nullptr) const;
 };
 
@@ -53,8 +55,9 @@ struct Analysis {
 // depth samples. Reports progress per frame; throws Cancelled when asked to stop.
 // smoothWindow > 1 (odd): the registered points are first averaged over a centred window of
 // that many frames within each run of consecutive tracked frames (clipped at its ends).
+// depthSubjects: MaskBuilder::chooseDepthSamples' subjects.
 Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const Points2& neutral,
                  const MaskBuilder& masks, DepthPolicy policy, const std::string& modelFile,
-                 const Progress& progress, int smoothWindow = 1);
+                 const Progress& progress, int smoothWindow = 1, int depthSubjects = 1);
 
 }  // namespace persona::detail

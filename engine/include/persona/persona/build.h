@@ -4,6 +4,7 @@
 // frames are skipped), construct the frame's 3D control mask (Table 4.2), collect the masks
 // per class with their source frame, and prune near-duplicates (modified Hausdorff distance
 // below l3).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,9 @@ enum class DepthPolicy {
   // One database subject per mouth class across all frames (method.md, limitation 1): the
   // subject whose scans of the class are nearest, summed over the class's frames, to the
   // frames' mouth PCA vectors; each frame then takes that subject's nearest scan of the class.
+  // With several depth subjects (BuildOptions::depthSubjects = n), the n subjects of least
+  // summed distance, and each frame's Δz is the mean of their nearest scans' (method.md,
+  // departure 22): the class's depth of an average of people instead of one stranger's.
   PerClassSubject,
   // The thesis as written: each frame takes the nearest scan of the class of any subject.
   NearestScan,
@@ -82,13 +86,18 @@ class MaskBuilder {
   // nullptr: K0's z only.
   Points3 fromDerived(const Points2& derived, const DepthSample* sample) const;
 
-  // Chooses a depth sample for each frame of a sequence: 'mouthClass[f]' the principal mouth
-  // class c1 of frame f ("" when the mouth was unknown: no sample), 'mouthPca[f]' its mouth
-  // PCA coordinates. Returns indices into model.depthSamples (-1: none). InvalidArgument
-  // naming the class when the model has no depth sample of a class that occurs.
-  std::vector<int> chooseDepthSamples(const std::vector<std::string>& mouthClass,
-                                      const std::vector<Eigen::VectorXd>& mouthPca,
-                                      DepthPolicy policy) const;
+  // Chooses depth samples for each frame of a sequence: 'mouthClass[f]' the principal mouth
+  // class c1 of frame f ("" when the mouth was unknown: none), 'mouthPca[f]' its mouth PCA
+  // coordinates. Returns per frame indices into model.depthSamples whose Δz the frame's mask
+  // averages (empty: none): one with NearestScan, min(subjects, the class's subjects) with
+  // PerClassSubject, the chosen subjects' order (nearest first). InvalidArgument naming the
+  // class when the model has no depth sample of a class that occurs.
+  std::vector<std::vector<int>> chooseDepthSamples(const std::vector<std::string>& mouthClass,
+                                                   const std::vector<Eigen::VectorXd>& mouthPca,
+                                                   DepthPolicy policy, int subjects = 1) const;
+  // 'samples' averaged into one: Δz the mean, scan the stems joined by '+', subject and mouth
+  // PCA vector those of the first; none when 'samples' is empty.
+  std::optional<DepthSample> meanDepthSample(const std::vector<int>& samples) const;
 
  private:
   const Model& model_;
@@ -131,6 +140,7 @@ struct BuildOptions {
   NeutralChoice neutral;
   double neutralMaxSpread = 5.0;  // % of the eye-corner distance (estimateNeutral)
   DepthPolicy depth = DepthPolicy::PerClassSubject;
+  int depthSubjects = 1;  // PerClassSubject: subjects whose Δz are averaged (departure 22)
   bool prune = true;
   double l3Fraction = 0.05;
   bool mergePruned = true;  // prunePersona's merge (method.md departure 15)

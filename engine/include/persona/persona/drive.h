@@ -21,7 +21,9 @@ struct DriveOptions {
   int face = -1;  // the user's face id; -1: the track's only face
   NeutralChoice neutral;
   double neutralMaxSpread = 5.0;
-  DepthPolicy depth = DepthPolicy::PerClassSubject;  // for the user's own masks (K_U)
+  // For the user's own masks (K_U); with PerClassSubject, as many depth subjects averaged as
+  // the Persona's masks had (Persona::depthSubjects).
+  DepthPolicy depth = DepthPolicy::PerClassSubject;
   // How the user's points are compared with a Persona mask (both anchored on the
   // component's anchor, x, y only):
   //   Retargeted (default): the user's displacement from their neutral added to the actor's

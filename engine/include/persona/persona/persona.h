@@ -75,6 +75,7 @@ struct Persona {
   std::string trackVideo;     // its video path
   int face = 0;
   std::string depthPolicy;  // "per-class-subject" or "nearest-scan"
+  int depthSubjects = 1;    // per-class-subject: subjects whose Δz are averaged ("depth_subjects")
   NeutralInfo neutral;
   PruneInfo prune;
   int framesTotal = 0;                       // frames of the face in the track
