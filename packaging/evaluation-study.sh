@@ -7,9 +7,12 @@
 #
 #   bash packaging/evaluation-study.sh [--persona BIN] [--work DIR] [--seed S]
 #        [--subjects N] [--pairs "1 2 3 ..."] [--pool P] [--tracker PLUGIN] [--drive-smooth N]
+#        [--depth-subjects N]
 #
 # --drive-smooth N: evaluate (drive) smooths the user's points over N frames instead of the
 # tool's default (5); results then go to WORK[/tracker-PLUGIN]/drive-smooth-N/.
+# --depth-subjects N: build averages the depth offsets of N database subjects instead of the
+# tool's default; Personas and results then go to WORK[/tracker-PLUGIN]/depth-subjects-N/.
 #
 # --tracker PLUGIN puts a real tracker in the loop: each performance is rendered to a video
 # (synth-performance --video) and tracked by the plugin (persona track, default options); the
@@ -30,6 +33,7 @@ pairs="1 2 3 4 5 6 7 8 9 10"
 pool=100
 tracker=""
 drive_smooth=""
+depth_subjects=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --persona) persona="$2"; shift 2 ;;
@@ -40,7 +44,8 @@ while [[ $# -gt 0 ]]; do
     --pool) pool="$2"; shift 2 ;;
     --tracker) tracker="$2"; shift 2 ;;
     --drive-smooth) drive_smooth="$2"; shift 2 ;;
-    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
+    --depth-subjects) depth_subjects="$2"; shift 2 ;;
+    -h|--help) sed -n 2,25p "$0"; exit 0 ;;
     *) echo "evaluation-study.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -75,10 +80,18 @@ perform() {  # subject → track and truth of the default script (and its video,
 runs="$work"
 [[ -n "$tracker" ]] && runs="$work/tracker-$tracker"
 mkdir -p "$runs"
+build_arg=()
+if [[ -n "$depth_subjects" ]]; then
+  runs_personas="$runs/depth-subjects-$depth_subjects/personas"
+  build_arg=(--depth-subjects "$depth_subjects")
+else
+  runs_personas="$runs/personas"
+fi
 pairs_dir="$runs"
+[[ -n "$depth_subjects" ]] && pairs_dir="$runs/depth-subjects-$depth_subjects"
 smooth_arg=()
 if [[ -n "$drive_smooth" ]]; then
-  pairs_dir="$runs/drive-smooth-$drive_smooth"
+  pairs_dir="$pairs_dir/drive-smooth-$drive_smooth"
   smooth_arg=(--smooth "$drive_smooth")
 fi
 mkdir -p "$pairs_dir"
@@ -88,10 +101,10 @@ for k in $pairs; do
   read -r actor user < <(python3 -c "import random; r = random.Random($k); print(*r.sample(range($subjects, $subjects + $pool), 2))")
   perform "$actor"
   perform "$user"
-  p="$runs/personas/$actor.persona.json"
-  mkdir -p "$runs/personas"
+  p="$runs_personas/$actor.persona.json"
+  mkdir -p "$runs_personas"
   [[ -f "$p" ]] || "$persona" build --model "$model" --track "$runs/perf/$actor.track.json" \
-    --out "$p" --quiet >"$p.log" 2>&1
+    "${build_arg[@]}" --out "$p" --quiet >"$p.log" 2>&1
   mkdir -p "$pairs_dir/pairs"
   out="$pairs_dir/pairs/$k-a$actor-u$user"
   "$persona" evaluate --model "$model" --persona "$p" --user-track "$runs/perf/$user.track.json" \
