@@ -211,10 +211,10 @@ class TestPersona : public QObject {
     QVERIFY(averaged > 0);
     // Recorded, and read back; one subject writes no key (older files' bytes stay).
     const std::string text = serializePersona(p);
-    QVERIFY(text.find("\"depth_subjects\":3") != std::string::npos);
+    QCOMPARE(nlohmann::json::parse(text).value("depth_subjects", 0), 3);
     QCOMPARE(parsePersona(text, "p.json").depthSubjects, 3);
     const Persona one = buildPersona(*fc_, t, buildOptions()).persona;
-    QVERIFY(serializePersona(one).find("depth_subjects") == std::string::npos);
+    QVERIFY(!nlohmann::json::parse(serializePersona(one)).contains("depth_subjects"));
     o.depthSubjects = 0;
     QVERIFY_THROWS_EXCEPTION(InvalidArgument, buildPersona(*fc_, t, o));
   }
