@@ -60,7 +60,7 @@ enum class DepthPolicy {
   // frames' mouth PCA vectors; each frame then takes that subject's nearest scan of the class.
   // With several depth subjects (BuildOptions::depthSubjects = n), the n subjects of least
   // summed distance, and each frame's Δz is the mean of their nearest scans' (method.md,
-  // departure 22): the class's depth of an average of people instead of one stranger's.
+  // departure 23): the class's depth of an average of people instead of one stranger's.
   PerClassSubject,
   // The thesis as written: each frame takes the nearest scan of the class of any subject.
   NearestScan,
@@ -140,7 +140,7 @@ struct BuildOptions {
   NeutralChoice neutral;
   double neutralMaxSpread = 5.0;  // % of the eye-corner distance (estimateNeutral)
   DepthPolicy depth = DepthPolicy::PerClassSubject;
-  int depthSubjects = 1;  // PerClassSubject: subjects whose Δz are averaged (departure 22)
+  int depthSubjects = 1;  // PerClassSubject: subjects whose Δz are averaged (departure 23)
   bool prune = true;
   double l3Fraction = 0.05;
   bool mergePruned = true;  // prunePersona's merge (method.md departure 15)
