@@ -12,6 +12,7 @@
 #include "persona/persona/evaluate.h"
 #include "persona/persona/pipeline.h"
 #include "persona/synth/performance.h"
+#include "track_options.h"
 
 namespace persona::cli {
 
@@ -108,6 +109,8 @@ struct BuildCli {
   double l3 = 0.05, spread = 5.0;
   bool noPrune = false, noMerge = false;
   int smooth = 5;
+  std::string corrections;
+  int falloff = -1;
 };
 
 int runBuild(Command& c, const BuildCli& o) {
@@ -123,7 +126,9 @@ int runBuild(Command& c, const BuildCli& o) {
   bo.smoothWindow = o.smooth;
   bo.trackPath = o.track;
   bo.modelPath = o.model;
-  const BuildResult r = buildPersonaFromFiles(o.model, o.track, bo, session.progress("building"));
+  const auto corrections = correctionsOption(o.corrections, o.falloff);
+  const BuildResult r = buildPersonaFromFiles(o.model, o.track, bo, session.progress("building"),
+                                              corrections ? &*corrections : nullptr);
   session.finishProgress();
   for (const auto& w : r.warnings) session.warn("warning: " + w);
   writePersona(o.out, r.persona);
@@ -186,6 +191,8 @@ struct DriveCli {
   std::string model, persona, track, out, csv, neutral = "first-second", match = "retargeted";
   int face = -1, blend = 0, smooth = 5;
   double spread = 5.0;
+  std::string corrections;
+  int falloff = -1;
 };
 
 // The drive options of drive and evaluate, checked.
@@ -208,9 +215,9 @@ DriveOptions driveOptions(int face, const std::string& neutral, double spread,
 // drive and evaluate.
 DrivenFiles driveFiles(Session& session, const std::string& modelPath,
                        const std::string& personaPath, const std::string& trackPath,
-                       const DriveOptions& d) {
-  DrivenFiles out =
-      driveFromFiles(modelPath, personaPath, trackPath, d, session.progress("driving"));
+                       const DriveOptions& d, const TrackCorrections* corrections = nullptr) {
+  DrivenFiles out = driveFromFiles(modelPath, personaPath, trackPath, d,
+                                   session.progress("driving"), corrections);
   session.finishProgress();
   for (const auto& w : out.result.warnings) session.warn("warning: " + w);
   return out;
@@ -221,7 +228,9 @@ int runDrive(Command& c, const DriveCli& o) {
   const DriveOptions d =
       driveOptions(o.face, o.neutral, o.spread, o.match, o.smooth, o.persona, o.track);
   if (o.blend < 0) throw InvalidArgument("--blend must be 0 (off) or a number of frames");
-  const DrivenFiles dr = driveFiles(session, o.model, o.persona, o.track, d);
+  const auto corrections = correctionsOption(o.corrections, o.falloff);
+  const DrivenFiles dr =
+      driveFiles(session, o.model, o.persona, o.track, d, corrections ? &*corrections : nullptr);
   const Persona& persona = dr.persona;
   const DriveResult& r = dr.result;
   writeKeyframes(o.out, r);
@@ -369,6 +378,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
     c->app->add_option("--smooth,--smooth-window", o->smooth,
                        "Average the actor's points over a centred window of this many frames "
                        "(odd, default 5; 1: no smoothing)");
+    addCorrectionOptions(c->app, o->corrections, o->falloff);
     addCommonOptions(c->app, c->common);
     c->run = [o](Command& self) { return runBuild(self, *o); };
     commands.push_back(std::move(c));
@@ -414,6 +424,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
     c->app->add_option("--smooth,--smooth-window", o->smooth,
                        "Average the user's points over a centred window of this many frames "
                        "before classifying and matching (odd, default 5; 1: no smoothing)");
+    addCorrectionOptions(c->app, o->corrections, o->falloff);
     addCommonOptions(c->app, c->common);
     c->run = [o](Command& self) { return runDrive(self, *o); };
     commands.push_back(std::move(c));

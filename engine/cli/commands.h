@@ -28,6 +28,7 @@ void registerDemo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands
 void registerExport(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerRealVideo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerCurate(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerCorrectTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -38,7 +39,7 @@ inline std::vector<Registrar> allCommands() {
       &registerClassify,     &registerBenchTrain,   &registerSynthPerformance,
       &registerPersona,      &registerBenchPersona, &registerLandmarks,
       &registerDemo,         &registerExport,       &registerRealVideo,
-      &registerCurate,
+      &registerCurate,       &registerCorrectTrack,
   };
 }
 

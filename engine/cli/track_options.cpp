@@ -75,4 +75,30 @@ void parseFaceChoice(const std::string& s, TrackOptions& o) {
   }
 }
 
+void addFalloffOption(CLI::App* sub, int& falloff) {
+  sub->add_option("--falloff", falloff,
+                  "Frames over which a correction fades out beyond its first and last keyframe "
+                  "(default: the corrections file's, else " +
+                      std::to_string(TrackCorrections::kDefaultFalloff) + ")")
+      ->check(CLI::NonNegativeNumber);
+}
+
+void addCorrectionOptions(CLI::App* sub, std::string& corrections, int& falloff) {
+  sub->add_option("--corrections", corrections,
+                  "Landmark corrections to apply to the track before everything else "
+                  "(persona-track-corrections, as correct-track applies them)")
+      ->check(CLI::ExistingFile);
+  addFalloffOption(sub, falloff);
+}
+
+std::optional<TrackCorrections> correctionsOption(const std::string& file, int falloff) {
+  if (file.empty()) {
+    if (falloff >= 0) throw InvalidArgument("--falloff needs --corrections");
+    return std::nullopt;
+  }
+  TrackCorrections c = readCorrections(file);
+  if (falloff >= 0) c.falloff = falloff;
+  return c;
+}
+
 }  // namespace persona::cli

@@ -3,9 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "persona/track/corrections.h"
 #include "persona/track/filter.h"
 #include "persona/track/follow.h"
 #include "persona/track/plugin.h"
@@ -34,5 +36,12 @@ void addSmoothingOptions(CLI::App* sub, bool& smooth, OneEuroOptions& filter,
                          const std::string& what);
 // "largest", "identity" or "box=x,y,w,h" into options; InvalidArgument otherwise.
 void parseFaceChoice(const std::string& text, TrackOptions& options);
+// --falloff (correct-track, build, drive): -1 when not given (the corrections file's).
+void addFalloffOption(CLI::App* sub, int& falloff);
+// --corrections and --falloff of build and drive.
+void addCorrectionOptions(CLI::App* sub, std::string& corrections, int& falloff);
+// The corrections file with --falloff applied, nothing without --corrections
+// (InvalidArgument for --falloff alone).
+std::optional<TrackCorrections> correctionsOption(const std::string& file, int falloff);
 
 }  // namespace persona::cli

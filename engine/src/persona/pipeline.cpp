@@ -32,22 +32,29 @@ std::vector<FaceNeutral> estimateTrackNeutrals(const Track& track, const std::st
   return out;
 }
 
+Track readCorrectedTrack(const std::filesystem::path& trackFile,
+                         const TrackCorrections* corrections) {
+  Track track = readTrack(trackFile);
+  if (corrections) track = correctTrack(track, *corrections);
+  return track;
+}
+
 BuildResult buildPersonaFromFiles(const std::filesystem::path& modelFile,
                                   const std::filesystem::path& trackFile, BuildOptions options,
-                                  const Progress& progress) {
+                                  const Progress& progress, const TrackCorrections* corrections) {
   if (options.modelPath.empty()) options.modelPath = modelFile.string();
   if (options.trackPath.empty()) options.trackPath = trackFile.string();
   options.check();
   const Model model = readModel(modelFile);
   const FrameClassifier fc(model, modelFile.string());
-  const Track track = readTrack(trackFile);
+  const Track track = readCorrectedTrack(trackFile, corrections);
   return buildPersona(fc, track, options, progress);
 }
 
 DrivenFiles driveFromFiles(const std::filesystem::path& modelFile,
                            const std::filesystem::path& personaFile,
                            const std::filesystem::path& trackFile, DriveOptions options,
-                           const Progress& progress) {
+                           const Progress& progress, const TrackCorrections* corrections) {
   if (options.personaPath.empty()) options.personaPath = personaFile.string();
   if (options.trackPath.empty()) options.trackPath = trackFile.string();
   options.check();
@@ -56,7 +63,7 @@ DrivenFiles driveFromFiles(const std::filesystem::path& modelFile,
   out.persona = readPersona(personaFile);
   checkSameModel(out.persona, modelIdentity(out.model), personaFile.string());
   const FrameClassifier fc(out.model, modelFile.string());
-  const Track track = readTrack(trackFile);
+  const Track track = readCorrectedTrack(trackFile, corrections);
   out.result = drive(fc, out.persona, track, options, progress);
   return out;
 }

@@ -15,6 +15,7 @@
 #include "persona/persona/drive.h"
 #include "persona/persona/neutral.h"
 #include "persona/persona/persona.h"
+#include "persona/track/corrections.h"
 #include "persona/track/track.h"
 
 namespace persona {
@@ -35,15 +36,23 @@ std::vector<FaceNeutral> estimateTrackNeutrals(const Track& track, const std::st
                                                const Points2& reference, int face,
                                                const NeutralChoice& choice, Registration mode);
 
-// `persona build`: reads the model and the track, builds (options.modelPath and trackPath are
-// set to the files when empty); nothing is written (writePersona()).
+// The track file with the landmark corrections applied (correctTrack()), or as it is without
+// corrections: what build and drive work on.
+Track readCorrectedTrack(const std::filesystem::path& trackFile,
+                         const TrackCorrections* corrections);
+
+// `persona build`: reads the model and the track (corrected first when `corrections` is given,
+// `persona build --corrections`), builds (options.modelPath and trackPath are set to the files
+// when empty); nothing is written (writePersona()).
 BuildResult buildPersonaFromFiles(const std::filesystem::path& modelFile,
                                   const std::filesystem::path& trackFile, BuildOptions options,
-                                  const Progress& progress = {});
+                                  const Progress& progress = {},
+                                  const TrackCorrections* corrections = nullptr);
 
 // `persona drive` and `persona evaluate`: reads the model, the Persona (checked to be built
 // with that model) and the user's track, and drives (options.personaPath and trackPath, which
 // the keyframes record, are set to the files when empty); nothing is written (writeKeyframes()).
+// `corrections` as for build.
 struct DrivenFiles {
   Model model;
   Persona persona;
@@ -52,7 +61,8 @@ struct DrivenFiles {
 DrivenFiles driveFromFiles(const std::filesystem::path& modelFile,
                            const std::filesystem::path& personaFile,
                            const std::filesystem::path& trackFile, DriveOptions options,
-                           const Progress& progress = {});
+                           const Progress& progress = {},
+                           const TrackCorrections* corrections = nullptr);
 
 // Every frame of face 'face' (-1: the only face) in the first two principal components of the
 // classifier's component 'component' (index into the model's components): the frame and its
