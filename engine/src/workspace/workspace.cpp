@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <ctime>
 #include <system_error>
+#include <tuple>
 
 #include "persona/core/error.h"
 #include "persona/core/files.h"
@@ -152,6 +153,32 @@ CREATE TABLE curation_history(
   at TEXT NOT NULL);
 )sql";
 
+// Schema 4: track corrections, keyed by the track file's path (as its source row holds it).
+// x, y: the corrected position (NULL for a removal); before_*: what was shown before the
+// edit; tracked_*: the tracker's position.
+constexpr const char* kTrackCorrectionSchema = R"sql(
+CREATE TABLE track_corrections(
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  track TEXT NOT NULL,
+  op TEXT NOT NULL CHECK(op IN ('move','remove')),
+  face INTEGER NOT NULL CHECK(face >= 0),
+  frame INTEGER NOT NULL CHECK(frame >= 0),
+  point INTEGER NOT NULL CHECK(point BETWEEN 0 AND 67),
+  x REAL, y REAL,
+  before_x REAL, before_y REAL,
+  tracked_x REAL, tracked_y REAL,
+  author TEXT NOT NULL,
+  at TEXT NOT NULL,
+  state TEXT NOT NULL DEFAULT 'active' CHECK(state IN ('active','undone','discarded')));
+CREATE INDEX track_corrections_by_track ON track_corrections(track, id);
+CREATE TABLE track_correction_history(
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  edit INTEGER NOT NULL REFERENCES track_corrections(id),
+  action TEXT NOT NULL CHECK(action IN ('do','undo','redo','discard')),
+  author TEXT NOT NULL,
+  at TEXT NOT NULL);
+)sql";
+
 // One prepared statement; reset on destruction.
 class Statement {
  public:
@@ -285,13 +312,16 @@ struct Workspace::Impl {
     return out;
   }
 
-  // The two logs of edits with the same states and actions: scan edits and curation edits.
+  // The logs of edits with the same states and actions: scan edits, curation edits and
+  // track corrections.
   struct EditLog {
     const char* edits;    // the table of edits (a 'state' column)
     const char* history;  // the table of their actions (edit, action, author, at)
+    const char* key;      // the column naming what an edit belongs to (its undo stack)
   };
-  static constexpr EditLog kScanLog{"edits", "history"};
-  static constexpr EditLog kCurationLog{"curation_edits", "curation_history"};
+  static constexpr EditLog kScanLog{"edits", "history", "scan"};
+  static constexpr EditLog kCurationLog{"curation_edits", "curation_history", "persona"};
+  static constexpr EditLog kTrackLog{"track_corrections", "track_correction_history", "track"};
 
   void log(const EditLog& t, std::int64_t edit, const char* action, const std::string& at) const {
     const std::string sql =
@@ -313,22 +343,25 @@ struct Workspace::Impl {
     log(t, edit, action, nowUtc());
   }
 
+  // A new edit ends its key's redo branch: its undone edits become discarded (logged), in the
+  // caller's transaction.
+  void discardRedo(const EditLog& t, const std::string& key, const std::string& at) const {
+    const std::string where = std::string(" WHERE state = 'undone' AND ") + t.key + " = ?";
+    const std::string pick = std::string("SELECT id FROM ") + t.edits + where + " ORDER BY id";
+    Statement undone(db, pick.c_str(), file);
+    undone.bind(1, key);
+    std::vector<std::int64_t> ids;
+    while (undone.step()) ids.push_back(undone.integer(0));
+    for (auto id : ids) log(t, id, "discard", at);
+    const std::string update =
+        std::string("UPDATE ") + t.edits + " SET state = 'discarded'" + where;
+    Statement(db, update.c_str(), file).bind(1, key).run();
+  }
+
   std::int64_t insert(const Edit& e) {
     return transaction([&] {
       const std::string at = nowUtc();
-      // A new edit ends its scan's redo branch.
-      {
-        Statement undone(db, "SELECT id FROM edits WHERE state = 'undone' AND scan = ? ORDER BY id",
-                         file);
-        undone.bind(1, e.scan);
-        std::vector<std::int64_t> ids;
-        while (undone.step()) ids.push_back(undone.integer(0));
-        for (auto id : ids) log(id, "discard", at);
-        Statement(db, "UPDATE edits SET state = 'discarded' WHERE state = 'undone' AND scan = ?",
-                  file)
-            .bind(1, e.scan)
-            .run();
-      }
+      discardRedo(kScanLog, e.scan, at);
       Statement(db, "INSERT OR IGNORE INTO scans(stem, first_edit_at) VALUES (?, ?)", file)
           .bind(1, e.scan)
           .bind(2, at)
@@ -377,6 +410,7 @@ namespace {
 // Brings a workspace of an older schema to kSchemaVersion, in one transaction (a failure
 // leaves the file as it was). 1 → 2: sources may be keyframes and videos (the CHECK of
 // 'kind' is part of the table, so the table is rebuilt). 2 → 3: the curation tables.
+// 3 → 4: the track correction tables.
 void migrate(Workspace::Impl& impl, std::int64_t from) {
   impl.transaction([&] {
     if (from < 2) {
@@ -394,6 +428,7 @@ DROP TABLE sources_v1;
 )sql");
     }
     if (from < 3) impl.exec(kCurationSchema);
+    if (from < 4) impl.exec(kTrackCorrectionSchema);
     Statement(impl.db, "INSERT INTO schema_version(version, created_at) VALUES (?, ?)", impl.file)
         .bind(1, Workspace::kSchemaVersion)
         .bind(2, nowUtc())
@@ -431,6 +466,7 @@ std::unique_ptr<Workspace::Impl> connect(const std::filesystem::path& file, std:
     impl->transaction([&] {
       impl->exec(kSchema);
       impl->exec(kCurationSchema);
+      impl->exec(kTrackCorrectionSchema);
       Statement(impl->db, "INSERT INTO schema_version(version, created_at) VALUES (?, ?)",
                 impl->file)
           .bind(1, Workspace::kSchemaVersion)
@@ -680,7 +716,8 @@ Corrections Workspace::corrections() const {
 }
 
 namespace {
-std::string personaKey(const std::filesystem::path& persona) {
+// A file as the workspace keys it (Persona files, tracks): absolute, normalised, as sources.
+std::string fileKey(const std::filesystem::path& persona) {
   return std::filesystem::absolute(persona).lexically_normal().string();
 }
 
@@ -728,23 +765,34 @@ Persona replay(const Workspace::Impl& impl, const std::string& key) {
   return curatedPersona(std::move(p), edits);
 }
 
+// Picks one edit of `key` (query(impl, pick, key).front()), sets its state and logs the action,
+// in one transaction: undo and redo of curation edits and track corrections.
+template <typename Record, typename Query>
+std::optional<Record> moveRecord(Workspace::Impl& impl, const Workspace::Impl::EditLog& log,
+                                 Query query, const std::string& key, const char* pick,
+                                 const char* newState, const char* action) {
+  return impl.transaction([&]() -> std::optional<Record> {
+    auto picked = query(impl, pick, key);
+    if (picked.empty()) return std::nullopt;
+    Record r = picked.front();
+    impl.setState(log, r.id, newState, action);
+    const std::string field = std::string(log.edits) + ".state";
+    r.state = parseEnum(newState, kEditStates, impl.file, field.c_str());
+    return r;
+  });
+}
+
 std::optional<CurationRecord> moveCuration(Workspace::Impl& impl, const std::string& key,
                                            const char* pick, const char* newState,
                                            const char* action) {
-  return impl.transaction([&]() -> std::optional<CurationRecord> {
-    auto picked = queryCuration(impl, pick, key);
-    if (picked.empty()) return std::nullopt;
-    CurationRecord r = picked.front();
-    impl.setState(Workspace::Impl::kCurationLog, r.id, newState, action);
-    r.state = parseEnum(newState, kEditStates, impl.file, "curation_edits.state");
-    return r;
-  });
+  return moveRecord<CurationRecord>(impl, Workspace::Impl::kCurationLog, queryCuration, key, pick,
+                                    newState, action);
 }
 }  // namespace
 
 std::int64_t Workspace::addCuration(const std::filesystem::path& persona,
                                     const CurationEdit& edit) {
-  const std::string key = personaKey(persona);
+  const std::string key = fileKey(persona);
   const auto original = storedOriginal(*impl_, key);
   const std::string originalText = original ? *original : readTextFile(key);
   Persona current = replay(*impl_, key);
@@ -764,21 +812,7 @@ std::int64_t Workspace::addCuration(const std::filesystem::path& persona,
           .bind(4, at)
           .run();
     }
-    {  // A new edit ends this Persona's redo branch.
-      Statement undone(impl_->db,
-                       "SELECT id FROM curation_edits WHERE state = 'undone' AND persona = ?",
-                       impl_->file);
-      undone.bind(1, key);
-      std::vector<std::int64_t> ids;
-      while (undone.step()) ids.push_back(undone.integer(0));
-      for (auto id : ids) impl_->log(Impl::kCurationLog, id, "discard", at);
-      Statement(impl_->db,
-                "UPDATE curation_edits SET state = 'discarded' WHERE state = 'undone' AND "
-                "persona = ?",
-                impl_->file)
-          .bind(1, key)
-          .run();
-    }
+    impl_->discardRedo(Impl::kCurationLog, key, at);
     Statement(impl_->db,
               "INSERT INTO curation_edits(persona, op, arguments, description, replaced, author, "
               "at, state) VALUES (?, ?, ?, ?, ?, ?, ?, 'active')",
@@ -798,25 +832,25 @@ std::int64_t Workspace::addCuration(const std::filesystem::path& persona,
 }
 
 std::vector<CurationRecord> Workspace::curationEdits(const std::filesystem::path& persona) const {
-  return queryCuration(*impl_, "WHERE persona = ? ORDER BY id", personaKey(persona));
+  return queryCuration(*impl_, "WHERE persona = ? ORDER BY id", fileKey(persona));
 }
 std::vector<CurationRecord> Workspace::curationUndoStack(
     const std::filesystem::path& persona) const {
   return queryCuration(*impl_, "WHERE persona = ? AND state = 'active' ORDER BY id",
-                       personaKey(persona));
+                       fileKey(persona));
 }
 std::vector<CurationRecord> Workspace::curationRedoStack(
     const std::filesystem::path& persona) const {
   return queryCuration(*impl_, "WHERE persona = ? AND state = 'undone' ORDER BY id",
-                       personaKey(persona));
+                       fileKey(persona));
 }
 std::optional<CurationRecord> Workspace::undoCuration(const std::filesystem::path& persona) {
-  return moveCuration(*impl_, personaKey(persona),
+  return moveCuration(*impl_, fileKey(persona),
                       "WHERE persona = ? AND state = 'active' ORDER BY id DESC LIMIT 1", "undone",
                       "undo");
 }
 std::optional<CurationRecord> Workspace::redoCuration(const std::filesystem::path& persona) {
-  return moveCuration(*impl_, personaKey(persona),
+  return moveCuration(*impl_, fileKey(persona),
                       "WHERE persona = ? AND state = 'undone' ORDER BY id ASC LIMIT 1", "active",
                       "redo");
 }
@@ -829,18 +863,18 @@ std::vector<std::filesystem::path> Workspace::curatedPersonaFiles() const {
 }
 
 Persona Workspace::originalPersona(const std::filesystem::path& persona) const {
-  const std::string key = personaKey(persona);
+  const std::string key = fileKey(persona);
   const auto original = storedOriginal(*impl_, key);
   return original ? parsePersona(*original, key + " (original stored in " + impl_->file + ")")
                   : readPersona(key);
 }
 
 Persona Workspace::curatedPersona(const std::filesystem::path& persona) const {
-  return replay(*impl_, personaKey(persona));
+  return replay(*impl_, fileKey(persona));
 }
 
 std::string Workspace::savePersona(const std::filesystem::path& persona) {
-  const std::string key = personaKey(persona);
+  const std::string key = fileKey(persona);
   const Persona p = replay(*impl_, key);
   const std::string text = serializePersona(p);
   writeFileAtomic(key, text);
@@ -858,8 +892,156 @@ std::string Workspace::savePersona(const std::filesystem::path& persona) {
 
 std::string Workspace::savedPersonaIdentity(const std::filesystem::path& persona) const {
   Statement s(impl_->db, "SELECT saved_identity FROM personas WHERE path = ?", impl_->file);
-  s.bind(1, personaKey(persona));
+  s.bind(1, fileKey(persona));
   return s.step() ? s.text(0) : std::string();
+}
+
+namespace {
+constexpr const char* kTrackColumns =
+    "SELECT id, track, op, face, frame, point, x, y, before_x, before_y, tracked_x, tracked_y, "
+    "author, at, state FROM track_corrections ";
+
+std::optional<Point2> point2(const Statement& s, int c) {
+  if (s.isNull(c)) return std::nullopt;
+  return Point2(s.real(c), s.real(c + 1));
+}
+
+std::vector<TrackCorrectionRecord> queryTrack(const Workspace::Impl& impl, const std::string& where,
+                                              const std::string& track) {
+  const std::string sql = std::string(kTrackColumns) + where;
+  Statement s(impl.db, sql.c_str(), impl.file);
+  s.bind(1, track);
+  std::vector<TrackCorrectionRecord> out;
+  while (s.step()) {
+    TrackCorrectionRecord r;
+    r.id = s.integer(0);
+    r.track = s.text(1);
+    r.removal = s.text(2) == "remove";
+    r.correction.face = static_cast<int>(s.integer(3));
+    r.correction.frame = static_cast<int>(s.integer(4));
+    r.correction.point = static_cast<int>(s.integer(5));
+    if (auto p = point2(s, 6)) r.correction.position = *p;
+    r.before = point2(s, 8);
+    r.tracked = point2(s, 10);
+    r.correction.author = s.text(12);
+    r.correction.at = s.text(13);
+    r.state = parseEnum(s.text(14), kEditStates, impl.file, "track_corrections.state");
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::int64_t insertTrackEdit(Workspace::Impl& impl, const std::filesystem::path& track,
+                             bool removal, int face, int frame, int point,
+                             const std::optional<Point2>& position,
+                             const std::optional<Point2>& before,
+                             const std::optional<Point2>& tracked) {
+  const std::string key = fileKey(track);
+  if (face < 0) throw InvalidArgument("face must not be negative", key, -1, "face");
+  if (frame < 0) throw InvalidArgument("frame must not be negative", key, -1, "frame");
+  if (point < 0 || point >= ibug::kCount)
+    throw InvalidArgument("landmark index " + std::to_string(point) + " out of range", key, -1,
+                          "point");
+  for (const auto* p : {&position, &before, &tracked})
+    if (*p && !(*p)->allFinite())
+      throw InvalidArgument("position is not finite", key, -1, "position");
+  return impl.transaction([&] {
+    const std::string at = nowUtc();
+    impl.discardRedo(Workspace::Impl::kTrackLog, key, at);
+    Statement s(impl.db,
+                "INSERT INTO track_corrections(track, op, face, frame, point, x, y, before_x, "
+                "before_y, tracked_x, tracked_y, author, at, state) VALUES "
+                "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'active')",
+                impl.file);
+    s.bind(1, key).bind(2, std::string(removal ? "remove" : "move"));
+    s.bind(3, face).bind(4, frame).bind(5, point);
+    int column = 6;
+    for (const auto* p : {&position, &before, &tracked}) {
+      for (int k = 0; k < 2; ++k, ++column) {
+        if (*p)
+          s.bind(column, (**p)[k]);
+        else
+          s.bindNull(column);
+      }
+    }
+    s.bind(12, impl.author).bind(13, at);
+    s.run();
+    const std::int64_t id = sqlite3_last_insert_rowid(impl.db);
+    impl.log(Workspace::Impl::kTrackLog, id, "do", at);
+    return id;
+  });
+}
+
+std::optional<TrackCorrectionRecord> moveTrackEdit(Workspace::Impl& impl, const std::string& key,
+                                                   const char* pick, const char* newState,
+                                                   const char* action) {
+  return moveRecord<TrackCorrectionRecord>(impl, Workspace::Impl::kTrackLog, queryTrack, key, pick,
+                                           newState, action);
+}
+}  // namespace
+
+std::int64_t Workspace::correctTrackPoint(const std::filesystem::path& track, int face, int frame,
+                                          int point, const Point2& position,
+                                          const std::optional<Point2>& before,
+                                          const std::optional<Point2>& tracked) {
+  return insertTrackEdit(*impl_, track, false, face, frame, point, position, before, tracked);
+}
+
+std::int64_t Workspace::removeTrackCorrection(const std::filesystem::path& track, int face,
+                                              int frame, int point,
+                                              const std::optional<Point2>& before,
+                                              const std::optional<Point2>& tracked) {
+  return insertTrackEdit(*impl_, track, true, face, frame, point, std::nullopt, before, tracked);
+}
+
+std::vector<TrackCorrectionRecord> Workspace::trackCorrectionEdits(
+    const std::filesystem::path& track) const {
+  return queryTrack(*impl_, "WHERE track = ? ORDER BY id", fileKey(track));
+}
+std::vector<TrackCorrectionRecord> Workspace::trackCorrectionUndoStack(
+    const std::filesystem::path& track) const {
+  return queryTrack(*impl_, "WHERE track = ? AND state = 'active' ORDER BY id", fileKey(track));
+}
+std::vector<TrackCorrectionRecord> Workspace::trackCorrectionRedoStack(
+    const std::filesystem::path& track) const {
+  return queryTrack(*impl_, "WHERE track = ? AND state = 'undone' ORDER BY id", fileKey(track));
+}
+std::optional<TrackCorrectionRecord> Workspace::undoTrackCorrection(
+    const std::filesystem::path& track) {
+  return moveTrackEdit(*impl_, fileKey(track),
+                       "WHERE track = ? AND state = 'active' ORDER BY id DESC LIMIT 1", "undone",
+                       "undo");
+}
+std::optional<TrackCorrectionRecord> Workspace::redoTrackCorrection(
+    const std::filesystem::path& track) {
+  return moveTrackEdit(*impl_, fileKey(track),
+                       "WHERE track = ? AND state = 'undone' ORDER BY id ASC LIMIT 1", "active",
+                       "redo");
+}
+
+TrackCorrections Workspace::trackCorrections(const std::filesystem::path& track) const {
+  const std::string key = fileKey(track);
+  std::map<std::tuple<int, int, int>, TrackCorrection> effective;
+  for (auto& r : trackCorrectionUndoStack(key)) {
+    const auto k = std::make_tuple(r.correction.face, r.correction.frame, r.correction.point);
+    if (r.removal)
+      effective.erase(k);
+    else
+      effective[k] = std::move(r.correction);
+  }
+  TrackCorrections out;
+  out.track = key;
+  out.file = impl_->file + " (track corrections of " + key + ")";
+  for (auto& [k, c] : effective) out.points.push_back(std::move(c));
+  return out;
+}
+
+std::vector<std::filesystem::path> Workspace::correctedTracks() const {
+  Statement s(impl_->db, "SELECT DISTINCT track FROM track_corrections ORDER BY track",
+              impl_->file);
+  std::vector<std::filesystem::path> out;
+  while (s.step()) out.emplace_back(s.text(0));
+  return out;
 }
 
 std::string Workspace::checkIntegrity() const {
@@ -885,6 +1067,12 @@ std::string Workspace::checkIntegrity() const {
                 impl_->file);
   if (cur.step())
     return "an undone curation edit of " + cur.text(0) + " is older than an active one";
+  Statement tr(impl_->db,
+               "SELECT u.track FROM track_corrections u JOIN track_corrections a ON a.track = "
+               "u.track WHERE u.state = 'undone' AND a.state = 'active' AND u.id < a.id LIMIT 1",
+               impl_->file);
+  if (tr.step())
+    return "an undone track correction of " + tr.text(0) + " is older than an active one";
   return "ok";
 }
 

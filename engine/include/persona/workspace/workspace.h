@@ -19,6 +19,11 @@
 // Persona file's text is stored as its original; the curated Persona is the original with
 // the active edits replayed in id order, and savePersona() writes it over the file atomically.
 //
+// Track corrections (landmarks dragged on a track's video frames) follow the same rules per
+// track file: undoTrackCorrection(track) / redoTrackCorrection(track); the track's
+// corrections are its active edits replayed in id order (a later edit of the same face, frame
+// and point replaces an earlier one, a removal takes the point back to the tracker's).
+//
 // Coordinates of landmark and contour edits are in the scan frame (mm, see scan_result.h).
 #include <cstdint>
 #include <filesystem>
@@ -32,6 +37,7 @@
 #include "persona/persona/curate.h"
 #include "persona/persona/persona.h"
 #include "persona/prep/scan_result.h"
+#include "persona/track/corrections.h"
 
 namespace persona {
 
@@ -94,11 +100,24 @@ struct CurationRecord {
   EditState state = EditState::Active;
 };
 
+// One stored correction of a track's landmark on one frame.
+struct TrackCorrectionRecord {
+  std::int64_t id = 0;
+  std::filesystem::path track;  // the track file, absolute
+  bool removal = false;         // true: the point back at the tracker's position
+  // face, frame, point; position (not for a removal); author and time of the edit.
+  TrackCorrection correction;
+  std::optional<Point2> before;   // the position the edit replaced (what was shown)
+  std::optional<Point2> tracked;  // the tracker's position
+  EditState state = EditState::Active;
+};
+
 class Workspace {
  public:
   // 2: sources of kind keyframes and video. 3: Persona curation (personas, curation_edits,
-  // curation_history). Older workspaces are migrated on open.
-  static constexpr int kSchemaVersion = 3;
+  // curation_history). 4: track corrections (track_corrections, track_correction_history).
+  // Older workspaces are migrated on open.
+  static constexpr int kSchemaVersion = 4;
 
   // Creates a new workspace file (IoError if it exists or cannot be written).
   static Workspace create(const std::filesystem::path& file, std::string author);
@@ -175,6 +194,31 @@ class Workspace {
   std::string savePersona(const std::filesystem::path& persona);
   // personaIdentity() of the last save, or "" when never saved.
   std::string savedPersonaIdentity(const std::filesystem::path& persona) const;
+
+  // Track corrections (paths made absolute); each is committed before returning and returns
+  // its id. InvalidArgument for a landmark index outside 0..67, a negative face or frame, a
+  // position that is not finite.
+  std::int64_t correctTrackPoint(const std::filesystem::path& track, int face, int frame, int point,
+                                 const Point2& position, const std::optional<Point2>& before,
+                                 const std::optional<Point2>& tracked);
+  std::int64_t removeTrackCorrection(const std::filesystem::path& track, int face, int frame,
+                                     int point, const std::optional<Point2>& before,
+                                     const std::optional<Point2>& tracked);
+  // Every edit of the track (all states) in id order; active ones oldest first; undone ones
+  // next redo first.
+  std::vector<TrackCorrectionRecord> trackCorrectionEdits(const std::filesystem::path& track) const;
+  std::vector<TrackCorrectionRecord> trackCorrectionUndoStack(
+      const std::filesystem::path& track) const;
+  std::vector<TrackCorrectionRecord> trackCorrectionRedoStack(
+      const std::filesystem::path& track) const;
+  std::optional<TrackCorrectionRecord> undoTrackCorrection(const std::filesystem::path& track);
+  std::optional<TrackCorrectionRecord> redoTrackCorrection(const std::filesystem::path& track);
+  // The track's effective corrections (its active edits replayed), what build and drive apply
+  // (persona/track/corrections.h; default falloff; `track` the track file, `file` names the
+  // workspace for errors). Empty points when it has none.
+  TrackCorrections trackCorrections(const std::filesystem::path& track) const;
+  // The track files with correction edits.
+  std::vector<std::filesystem::path> correctedTracks() const;
 
   // PRAGMA integrity_check and foreign_key_check; the first problem found, or "ok".
   std::string checkIntegrity() const;
