@@ -12,17 +12,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "persona/core/landmark_correspondence.h"
-#include "review_session.h"
+#include "scan_photo_points.h"
 
 namespace studio {
 
 namespace {
-const QColor kHandColour(250, 210, 40), kLandmarkColour(40, 220, 80), kContourColour(60, 120, 255),
-    kCorrectedColour(230, 40, 220);
-QString handName(int i) {
-  return QString::fromUtf8(std::string(persona::bosphorus::label(i)).c_str());
-}
+const QColor kCorrectedColour(230, 40, 220);
 }  // namespace
 
 // A marker of constant screen size (setRadius() follows the zoom); 'ref' is invalid for the
@@ -55,7 +50,12 @@ class PointItem : public QGraphicsEllipseItem {
 };
 
 PhotoView::PhotoView(ReviewSession* session, QWidget* parent)
-    : QGraphicsView(parent), session_(session), scene_(new QGraphicsScene(this)) {
+    : PhotoView(new ScanPhotoPoints(session), parent) {
+  points_->setParent(this);
+}
+
+PhotoView::PhotoView(PhotoPoints* points, QWidget* parent)
+    : QGraphicsView(parent), points_(points), scene_(new QGraphicsScene(this)) {
   setObjectName(QStringLiteral("photoView"));
   setScene(scene_);
   setRenderHint(QPainter::Antialiasing);
@@ -69,9 +69,9 @@ PhotoView::PhotoView(ReviewSession* session, QWidget* parent)
   setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   setMinimumSize(200, 200);
   band_ = new QRubberBand(QRubberBand::Rectangle, viewport());
-  connect(session_, &ReviewSession::scanChanged, this, &PhotoView::rebuildScan);
-  connect(session_, &ReviewSession::pointsChanged, this, &PhotoView::rebuildPoints);
-  connect(session_, &ReviewSession::selectedPointChanged, this, &PhotoView::updateSelection);
+  connect(points_, &PhotoPoints::photoChanged, this, &PhotoView::rebuildScan);
+  connect(points_, &PhotoPoints::pointsChanged, this, &PhotoView::rebuildPoints);
+  connect(points_, &PhotoPoints::selectedPointChanged, this, &PhotoView::updateSelection);
 }
 
 void PhotoView::rebuildScan() {
@@ -87,14 +87,12 @@ void PhotoView::rebuildScan() {
   scene_->clear();
   photo_ = nullptr;
   dragging_ = nullptr;
-  const persona::ScanView* s = session_->scan();
-  if (!s) return;
-  if (!s->image.empty()) {
-    const QImage img(s->image.rgb.data(), s->image.width, s->image.height, s->image.width * 3,
-                     QImage::Format_RGB888);
-    photo_ = scene_->addPixmap(QPixmap::fromImage(img.copy()));
+  if (!points_->hasContent()) return;
+  const QImage img = points_->photo();
+  if (!img.isNull()) {
+    photo_ = scene_->addPixmap(QPixmap::fromImage(img));
     photo_->setZValue(0);
-    photoRect_ = QRectF(0, 0, s->image.width, s->image.height);
+    photoRect_ = QRectF(0, 0, img.width(), img.height());
   } else {
     photoRect_ = QRectF(0, 0, 1000, 1000);
   }
@@ -121,101 +119,46 @@ void PhotoView::rebuildPoints() {
   items_.clear();
   overlays_.clear();
   dragging_ = nullptr;
-  const persona::ScanView* s = session_->scan();
-  if (!s) return;
-  auto pixel = [&](const persona::Point3& p) {
-    const auto px = s->pixelOf(p);
-    return QPointF(px.x(), px.y());
-  };
-  for (int i = 0; i < static_cast<int>(s->hand2.size()); ++i) {
-    const auto& p = s->hand2[static_cast<std::size_t>(i)];
-    if (!p) continue;
-    auto* it = new PointItem({}, kHandColour, i);
-    it->setPos(p->x(), p->y());
+  for (const PhotoPoints::Marker& m : points_->markers(showCounterparts_)) {
+    auto* it = new PointItem(m.ref, m.colour, m.hand);
+    it->setPos(m.at);
+    it->setCorrected(m.corrected);
+    it->setToolTip(m.toolTip);
+    if (m.ghost) {
+      // The ghost: a hollow ring where the automatic point is, joined to the point.
+      auto* line = scene_->addLine(QLineF(*m.ghost, m.at), QPen(kCorrectedColour, 0, Qt::DashLine));
+      line->setZValue(1.5);
+      line->setData(0, QStringLiteral("displacement"));
+      auto* ring = new PointItem({}, Qt::transparent);
+      ring->setPen(QPen(m.colour, 1.5));
+      ring->setBrush(Qt::NoBrush);
+      ring->setPos(*m.ghost);
+      ring->setZValue(1.5);
+      ring->setData(0, QStringLiteral("ghost"));
+      ring->setData(1, static_cast<int>(m.ref.kind));
+      ring->setData(2, m.ref.index);
+      ring->setToolTip(m.ghostToolTip);
+      scene_->addItem(ring);
+      overlays_.push_back(line);
+      overlays_.push_back(ring);
+    }
+    if (m.counterpart) {
+      auto* line = scene_->addLine(QLineF(m.at, *m.counterpart), QPen(m.colour, 0));
+      line->setZValue(0.5);
+      line->setData(0, QStringLiteral("counterpart"));
+      overlays_.push_back(line);
+    }
     scene_->addItem(it);
     items_.push_back(it);
-  }
-  auto add = [&](PointKind kind, const persona::Points3& pts, const persona::Points3& autos,
-                 const std::vector<bool>& corrected, const QColor& colour) {
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      if (!pts[i].allFinite()) continue;
-      auto* it = new PointItem({kind, static_cast<int>(i)}, colour);
-      const QPointF at = pixel(pts[i]);
-      it->setPos(at);
-      it->setCorrected(corrected[i]);
-      QString tip =
-          kind == PointKind::Landmark
-              ? QStringLiteral("landmark %1 · %2")
-                    .arg(i)
-                    .arg(QString::fromStdString(persona::ibug::pointName(static_cast<int>(i))))
-              : QStringLiteral("contour point %1").arg(i);
-      if (corrected[i] && i < autos.size() && autos[i].allFinite()) {
-        // The ghost: a hollow ring where preprocessing put the point, joined to it.
-        const QPointF ghost = pixel(autos[i]);
-        auto* line = scene_->addLine(QLineF(ghost, at), QPen(kCorrectedColour, 0, Qt::DashLine));
-        line->setZValue(1.5);
-        line->setData(0, QStringLiteral("displacement"));
-        auto* ring = new PointItem({}, Qt::transparent);
-        ring->setPen(QPen(colour, 1.5));
-        ring->setBrush(Qt::NoBrush);
-        ring->setPos(ghost);
-        ring->setZValue(1.5);
-        ring->setData(0, QStringLiteral("ghost"));
-        ring->setData(1, static_cast<int>(kind));
-        ring->setData(2, static_cast<int>(i));
-        ring->setToolTip(tip + QStringLiteral(" · automatic position"));
-        scene_->addItem(ring);
-        overlays_.push_back(line);
-        overlays_.push_back(ring);
-        tip += QStringLiteral(" · corrected, %1 mm from the automatic position")
-                   .arg((pts[i] - autos[i]).norm(), 0, 'f', 1);
-      }
-      it->setToolTip(tip);
-      scene_->addItem(it);
-      items_.push_back(it);
-    }
-  };
-  add(PointKind::Contour, s->contour, s->automaticContour, s->contourCorrected, kContourColour);
-  add(PointKind::Landmark, s->landmarks, s->automaticLandmarks, s->landmarkCorrected,
-      kLandmarkColour);
-  // Database landmarks: named, with their iBUG counterpart and how far it is.
-  for (auto* it : items_) {
-    if (it->hand() < 0) continue;
-    it->setToolTip(handToolTip(it->hand()));
-    const int k = persona::bosphorus::ibugCounterpart(it->hand());
-    if (!showCounterparts_ || k < 0 || k >= static_cast<int>(s->landmarks.size()) ||
-        !s->landmarks[static_cast<std::size_t>(k)].allFinite())
-      continue;
-    auto* line = scene_->addLine(
-        QLineF(it->pos(), pixel(s->landmarks[static_cast<std::size_t>(k)])), QPen(kHandColour, 0));
-    line->setZValue(0.5);
-    line->setData(0, QStringLiteral("counterpart"));
-    overlays_.push_back(line);
   }
   updateMarkerSize();
   updateSelection();
 }
 
 QString PhotoView::handToolTip(int index) const {
-  const persona::ScanView* s = session_->scan();
-  if (!s || index < 0 || index >= static_cast<int>(s->hand2.size()) ||
-      !s->hand2[static_cast<std::size_t>(index)])
-    return {};
-  QString tip = tr("database landmark %1 · %2 (from the .lm2/.lm3 file, read-only)")
-                    .arg(index)
-                    .arg(handName(index));
-  const int k = persona::bosphorus::ibugCounterpart(index);
-  if (k < 0) return tip + tr(" · no iBUG counterpart");
-  tip += tr(" · iBUG %1 (%2)").arg(k).arg(QString::fromStdString(persona::ibug::pointName(k)));
-  if (k < static_cast<int>(s->landmarks.size()) &&
-      s->landmarks[static_cast<std::size_t>(k)].allFinite()) {
-    const auto px = s->pixelOf(s->landmarks[static_cast<std::size_t>(k)]);
-    const auto& h = *s->hand2[static_cast<std::size_t>(index)];
-    tip += tr(" is %1 px away").arg((px - h).norm(), 0, 'f', 1);
-    if (const auto& h3 = s->hand3[static_cast<std::size_t>(index)])
-      tip += tr(", %1 mm").arg((*h3 - s->landmarks[static_cast<std::size_t>(k)]).norm(), 0, 'f', 1);
-  }
-  return tip;
+  for (auto* it : items_)
+    if (!it->ref().valid() && it->hand() == index) return it->toolTip();
+  return {};
 }
 
 void PhotoView::setShowCounterparts(bool on) {
@@ -224,7 +167,7 @@ void PhotoView::setShowCounterparts(bool on) {
 }
 
 void PhotoView::updateSelection() {
-  const PointRef sel = session_->selectedPoint();
+  const PointRef sel = points_->selectedPoint();
   for (auto* it : items_) it->setSelectedLook(it->ref().valid() && it->ref() == sel);
 }
 
@@ -289,7 +232,7 @@ void PhotoView::zoomToRect(const QRectF& r) {
 }
 
 void PhotoView::zoomToSelection() {
-  const auto p = pointPixel(session_->selectedPoint());
+  const auto p = pointPixel(points_->selectedPoint());
   if (!p) return;
   userZoomed_ = true;
   if (zoom() < 4 * fitZoom()) setZoom(4 * fitZoom());
@@ -327,7 +270,7 @@ void PhotoView::mousePressEvent(QMouseEvent* e) {
       dragging_ = it;
       dragStart_ = it->pos();
       moved_ = false;
-      session_->selectPoint(it->ref());
+      points_->selectPoint(it->ref());
       e->accept();
       return;
     }
@@ -382,7 +325,7 @@ void PhotoView::mouseReleaseEvent(QMouseEvent* e) {
     const QPointF d = mapFromScene(target) - mapFromScene(dragStart_);
     if (moved_ && std::hypot(d.x(), d.y()) >= 1.0) {
       // On success pointsChanged rebuilds the markers at the snapped position.
-      if (!session_->movePointToPixel(it->ref(), target)) it->setPos(dragStart_);
+      if (!points_->movePointToPixel(it->ref(), target)) it->setPos(dragStart_);
     } else {
       it->setPos(dragStart_);
     }
@@ -415,20 +358,8 @@ void PhotoView::resizeEvent(QResizeEvent* e) {
 }
 
 void PhotoView::nudge(QPointF direction) {
-  const PointRef p = session_->selectedPoint();
-  const persona::ScanView* s = session_->scan();
-  const auto at = pointPixel(p);
-  if (!s || !at) return;
-  const auto start = s->nearestToPixel({at->x(), at->y()});
-  // The first step that reaches another surface cell (cells are a few pixels apart).
-  for (int k = 1; k <= 40; ++k) {
-    const QPointF target = *at + direction * k;
-    const auto cell = s->nearestToPixel({target.x(), target.y()});
-    if (cell && cell != start) {
-      session_->movePointToCell(p, *cell);
-      return;
-    }
-  }
+  const PointRef p = points_->selectedPoint();
+  if (const auto at = pointPixel(p)) points_->nudge(p, *at, direction);
 }
 
 void PhotoView::keyPressEvent(QKeyEvent* e) {
@@ -451,13 +382,13 @@ void PhotoView::keyPressEvent(QKeyEvent* e) {
       QGraphicsView::keyPressEvent(e);
       return;
   }
-  if (!session_->selectedPoint().valid() || (e->modifiers() & Qt::ControlModifier)) {
+  if (!points_->selectedPoint().valid() || (e->modifiers() & Qt::ControlModifier)) {
     QGraphicsView::keyPressEvent(e);  // scrolls; Ctrl+arrows belong to the scan list
     return;
   }
   if (step > 1.0) {
-    const auto at = pointPixel(session_->selectedPoint());
-    if (at) session_->movePointToPixel(session_->selectedPoint(), *at + d);
+    const auto at = pointPixel(points_->selectedPoint());
+    if (at) points_->movePointToPixel(points_->selectedPoint(), *at + d);
   } else {
     nudge(d);
   }
