@@ -37,6 +37,9 @@ target_sources(persona_studio_logic PRIVATE
   src/pipeline.h src/pipeline.cpp
   src/training_data.h src/training_data.cpp)
 target_link_libraries(persona_studio_logic PUBLIC persona_persona)
+# Landmark correction on a track's video frames (issue 11 item 6).
+target_sources(persona_studio_logic PRIVATE src/file_lookup.h src/guarded.h
+  src/track_correction_session.h src/track_correction_session.cpp)
 persona_warnings(persona_studio_logic)
 
 # The widgets: everything but main(); the application and the GUI tests link the same.
@@ -46,6 +49,8 @@ add_library(persona_studio_lib STATIC
   src/scan_browser.h src/scan_browser.cpp
   src/scene_view.h src/scene_view.cpp
   src/photo_view.h src/photo_view.cpp
+  src/photo_points.h src/scan_photo_points.h src/scan_photo_points.cpp
+  src/track_photo_points.h src/track_photo_points.cpp src/track_mode.h src/track_mode.cpp
   src/depth_ramp.h src/depth_bar.h src/depth_bar.cpp
   src/view_actions.h src/view_actions.cpp
   src/workspace_history.h src/workspace_history.cpp

@@ -16,6 +16,11 @@ persona_add_test(test_prep_synth SOURCES engine/test_prep_synth.cpp
                  LIBS persona_prep persona_synth nlohmann_json::nlohmann_json LABELS engine)
 persona_add_test(test_track SOURCES engine/test_track.cpp support/fake_plugin.h
   LIBS persona_track LABELS engine)
+persona_add_test(test_track_corrections SOURCES engine/test_track_corrections.cpp
+  LIBS persona_track LABELS engine)
+persona_add_test(test_cli_correct_track SOURCES cli/test_cli_correct_track.cpp
+  LIBS persona_track Qt6::Core LABELS cli)
+add_dependencies(test_cli_correct_track persona)
 persona_add_test(test_track_cli SOURCES cli/test_track_cli.cpp support/fake_plugin.h
   LIBS persona_track opencv_core opencv_videoio LABELS cli)
 add_dependencies(test_track_cli persona)
@@ -36,6 +41,9 @@ persona_add_test(test_curate SOURCES engine/test_curate.cpp support/curation_per
 persona_add_test(test_workspace_curation SOURCES engine/test_workspace_curation.cpp
                  support/curation_persona.h
                  LIBS persona_workspace SQLite::SQLite3 nlohmann_json::nlohmann_json LABELS engine)
+# Track corrections (issue 11 item 6) in the workspace.
+persona_add_test(test_workspace_track_corrections SOURCES engine/test_workspace_track_corrections.cpp
+                 LIBS persona_workspace SQLite::SQLite3 LABELS engine)
 persona_add_test(test_cli_curate SOURCES cli/test_cli_curate.cpp support/curation_persona.h
                  LIBS persona_persona nlohmann_json::nlohmann_json Qt6::Core LABELS cli)
 add_dependencies(test_cli_curate persona)
@@ -68,6 +76,10 @@ if(TARGET persona_studio_lib)
                    support/curation_persona.h LIBS persona_studio_lib persona_learn
                    LABELS studio XVFB TIMEOUT 600)
   add_dependencies(test_studio_curation persona)
+  # The Track mode: landmark correction on a track's video frames (issue 11 item 6).
+  persona_add_test(test_studio_track SOURCES studio/test_studio_track.cpp
+                   LIBS persona_studio_lib LABELS studio XVFB TIMEOUT 600)
+  add_dependencies(test_studio_track persona)
   # The Training mode's charts and the Pipeline dock on a small trained model (screenshots).
   persona_add_test(test_studio_training SOURCES studio/test_studio_training.cpp
                    LIBS persona_studio_lib nlohmann_json::nlohmann_json LABELS studio XVFB TIMEOUT 900)

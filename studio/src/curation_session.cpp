@@ -1,5 +1,7 @@
 #include "curation_session.h"
 
+#include "file_lookup.h"
+#include "guarded.h"
 #include "persona/core/error.h"
 #include "persona/geometry/procrustes.h"
 #include "persona/track/track.h"
@@ -11,17 +13,6 @@ namespace studio {
 namespace {
 std::string s(const QString& q) { return q.toStdString(); }
 
-// 'name' as given when it exists, else beside 'folder'; empty when neither exists.
-std::filesystem::path resolve(const std::string& name, const std::filesystem::path& folder) {
-  if (name.empty()) return {};
-  std::error_code ec;
-  const std::filesystem::path p(name);
-  if (std::filesystem::exists(p, ec)) return std::filesystem::absolute(p);
-  const std::filesystem::path beside = folder / p.filename();
-  if (std::filesystem::exists(beside, ec)) return beside;
-  if (p.is_relative() && std::filesystem::exists(folder / p, ec)) return folder / p;
-  return {};
-}
 }  // namespace
 
 CurationSession::CurationSession(QObject* parent) : QObject(parent) {}
@@ -29,13 +20,7 @@ CurationSession::~CurationSession() = default;
 
 template <typename F>
 bool CurationSession::guarded(const QString& what, F&& f) {
-  try {
-    f();
-    return true;
-  } catch (const std::exception& e) {
-    emit message(Error, tr("%1: %2").arg(what, QString::fromStdString(e.what())));
-    return false;
-  }
+  return runGuarded(what, f, [this](const QString& m) { emit message(Error, m); });
 }
 
 bool CurationSession::setWorkspace(const QString& file) {
@@ -97,8 +82,8 @@ bool CurationSession::openPersona(const QString& file) {
     return false;
   }
   const std::filesystem::path folder = std::filesystem::path(s(file_)).parent_path();
-  video_ = resolve(persona_->trackVideo, folder);
-  track_ = resolve(persona_->trackPath, folder);
+  video_ = resolveBeside(persona_->trackVideo, folder);
+  track_ = resolveBeside(persona_->trackPath, folder);
   trackPoints_.clear();
   if (!track_.empty())
     guarded(tr("Actor track %1").arg(QString::fromStdString(track_.string())), [&] {

@@ -32,6 +32,7 @@
 #include "scan_browser.h"
 #include "scene_view.h"
 #include "task_runner.h"
+#include "track_mode.h"
 #include "training_mode.h"
 #include "view_actions.h"
 #include "workspace_dialog.h"
@@ -132,6 +133,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(review_, &ReviewPanel::advanceRequested, browser_, &ScanBrowser::nextUnreviewed);
   viewActions_ = new ViewActions(session_, photo_, scene_, this);
   new PreviewMode(this);  // the last mode: Preview
+  new TrackMode(this);    // landmark correction on a track's frames
   createActions();
   new PipelinePanel(this);
   updateTitle();

@@ -243,14 +243,25 @@ bool Pipeline::estimateNeutral(const QString& trackFile, const QString& modelFil
       });
 }
 
+std::optional<persona::TrackCorrections> Pipeline::trackCorrections(
+    const std::filesystem::path& track) const {
+  const auto* ws = session_->workspace();
+  if (!ws) return std::nullopt;
+  persona::TrackCorrections c = ws->trackCorrections(track);
+  if (c.points.empty()) return std::nullopt;
+  return c;
+}
+
 bool Pipeline::build(const QString& modelFile, const QString& trackFile, const QString& personaFile,
                      const persona::BuildOptions& options) {
   const auto model = toPath(modelFile), track = toPath(trackFile), out = toPath(personaFile);
+  const auto corrections = trackCorrections(track);
   return start(
       QStringLiteral("Build %1").arg(qs(out.filename().string())), persona::SourceKind::Persona,
       personaFile,
-      [model, track, out, options](const persona::Progress& p) -> std::any {
-        persona::BuildResult r = persona::buildPersonaFromFiles(model, track, options, p);
+      [model, track, out, options, corrections](const persona::Progress& p) -> std::any {
+        persona::BuildResult r = persona::buildPersonaFromFiles(
+            model, track, options, p, corrections ? &*corrections : nullptr);
         p.throwIfCancelled();
         persona::writePersona(out, r.persona);
         return r;
@@ -270,11 +281,13 @@ bool Pipeline::drive(const QString& modelFile, const QString& personaFile, const
                      const QString& keyframesFile, const persona::DriveOptions& options) {
   const auto model = toPath(modelFile), persona = toPath(personaFile), track = toPath(trackFile),
              out = toPath(keyframesFile);
+  const auto corrections = trackCorrections(track);
   return start(
       QStringLiteral("Drive %1").arg(qs(out.filename().string())), persona::SourceKind::Keyframes,
       keyframesFile,
-      [model, persona, track, out, options](const persona::Progress& p) -> std::any {
-        persona::DrivenFiles d = persona::driveFromFiles(model, persona, track, options, p);
+      [model, persona, track, out, options, corrections](const persona::Progress& p) -> std::any {
+        persona::DrivenFiles d = persona::driveFromFiles(model, persona, track, options, p,
+                                                         corrections ? &*corrections : nullptr);
         p.throwIfCancelled();
         persona::writeKeyframes(out, d.result);
         return d.result;

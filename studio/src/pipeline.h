@@ -74,6 +74,9 @@ class Pipeline : public QObject {
   bool estimateNeutral(const QString& trackFile, const QString& modelFile, int face,
                        const persona::NeutralChoice& choice,
                        persona::Registration mode = persona::Registration::Pose3D);
+  // Build and drive apply the workspace's corrections of the track first (read when the job
+  // starts; persona::Workspace::trackCorrections, as `persona build --corrections` applies a
+  // corrections file).
   bool build(const QString& modelFile, const QString& trackFile, const QString& personaFile,
              const persona::BuildOptions& options);
   bool drive(const QString& modelFile, const QString& personaFile, const QString& trackFile,
@@ -100,6 +103,9 @@ class Pipeline : public QObject {
   void facesDetected();
 
  private:
+  // The workspace's corrections of the track, nothing when it has none.
+  std::optional<persona::TrackCorrections> trackCorrections(
+      const std::filesystem::path& track) const;
   using Work = std::function<std::any(const persona::Progress&)>;
   using Done = std::function<QStringList(std::any)>;  // on the GUI thread: lines for the log
   bool start(const QString& title, std::optional<persona::SourceKind> kind, const QString& output,

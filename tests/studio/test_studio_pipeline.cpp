@@ -125,6 +125,61 @@ class TestStudioPipeline : public QObject {
     QVERIFY(sawKeyframes);
   }
 
+  // Track corrections in the workspace: the studio's build and drive apply them through the
+  // engine's correctTrack, as `persona build/drive --corrections` applies the same corrections
+  // written to a file (byte-identical Persona and keyframes), and they change the result.
+  void correctedBuildAndDriveGiveTheCommandsFiles() {
+    // Corrected through another connection to the file, as another studio window would.
+    persona::Workspace editor = persona::Workspace::open(dir_ / "p.persona-ws", "tester");
+    const auto* ws = session_->workspace();
+    for (const fs::path& track : {fx_.actor, fx_.user}) {
+      const persona::Track t = persona::readTrack(track);
+      const persona::FaceTrack& face = t.faces.front();
+      int corrected = 0;
+      for (const auto& f : face.frames) {
+        if (!f.success || f.index % 4 != 1) continue;
+        const persona::Point2 p = f.points[48];
+        editor.correctTrackPoint(track, face.id, f.index, 48, p + persona::Point2(3.0, -2.0), p, p);
+        if (++corrected == 3) break;
+      }
+      QCOMPARE(corrected, 3);
+    }
+    const fs::path actorFix = dir_ / "actor.corrections.json",
+                   userFix = dir_ / "user.corrections.json";
+    persona::writeCorrections(actorFix, ws->trackCorrections(fx_.actor));
+    persona::writeCorrections(userFix, ws->trackCorrections(fx_.user));
+
+    const fs::path persona = dir_ / "studio.persona.json", keyframes = dir_ / "studio.kf.json";
+    persona::BuildOptions bo;
+    bo.neutral = persona::NeutralChoice::parse("0");
+    QCOMPARE(finish(pipeline_->build(q(fx_.model), q(fx_.actor), q(persona), bo)),
+             int(PipelineJob::Finished));
+    const fs::path cliPersona = dir_ / "cli.persona.json", plain = dir_ / "plain.persona.json";
+    auto r = persona::test::runCli({"build", "--model", q(fx_.model), "--track", q(fx_.actor),
+                                    "--corrections", q(actorFix), "--out", q(cliPersona),
+                                    "--neutral", "0", "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY(persona::readBinaryFile(persona) == persona::readBinaryFile(cliPersona));
+    r = persona::test::runCli({"build", "--model", q(fx_.model), "--track", q(fx_.actor), "--out",
+                               q(plain), "--neutral", "0", "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY(persona::readBinaryFile(persona) != persona::readBinaryFile(plain));
+
+    QCOMPARE(finish(pipeline_->drive(q(fx_.model), q(cliPersona), q(fx_.user), q(keyframes),
+                                     persona::DriveOptions{})),
+             int(PipelineJob::Finished));
+    const fs::path cliKeyframes = dir_ / "cli.kf.json", plainKeyframes = dir_ / "plain.kf.json";
+    r = persona::test::runCli({"drive", "--model", q(fx_.model), "--persona", q(cliPersona),
+                               "--track", q(fx_.user), "--corrections", q(userFix), "--out",
+                               q(cliKeyframes), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY(persona::readBinaryFile(keyframes) == persona::readBinaryFile(cliKeyframes));
+    r = persona::test::runCli({"drive", "--model", q(fx_.model), "--persona", q(cliPersona),
+                               "--track", q(fx_.user), "--out", q(plainKeyframes), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY(persona::readBinaryFile(keyframes) != persona::readBinaryFile(plainKeyframes));
+  }
+
   // Whom to follow by a click on a face of the first frame: the box of that face, tracked as
   // `persona track --face box=...` tracks it (byte-identical track files).
   void trackFollowsTheClickedFaceAsTheCommand() {
