@@ -88,10 +88,11 @@ class TestWorkspace : public QObject {
       ws.decide("bs000_N_N_0", true);
     }
     // What a version-1 program wrote: the sources table without keyframes and videos, and no
-    // curation tables (schema 3).
+    // curation tables (schema 3) nor track correction tables (schema 4).
     sqlExec(f,
             "DELETE FROM schema_version; INSERT INTO schema_version VALUES (1, 'x');"
             "DROP TABLE curation_history; DROP TABLE curation_edits; DROP TABLE personas;"
+            "DROP TABLE track_correction_history; DROP TABLE track_corrections;"
             "CREATE TABLE old(id INTEGER PRIMARY KEY, kind TEXT NOT NULL CHECK(kind IN "
             "('database','work','model','track','persona')), path TEXT NOT NULL, added_at TEXT "
             "NOT NULL, UNIQUE(kind, path)); INSERT INTO old SELECT * FROM sources;"

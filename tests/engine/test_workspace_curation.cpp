@@ -130,10 +130,11 @@ class TestWorkspaceCuration : public QObject {
       Workspace w = Workspace::create(ws, "ana");
       w.decide("bs000_N_N_0", true);
     }
-    // What a schema-2 program wrote: no curation tables.
+    // What a schema-2 program wrote: no curation (nor track correction) tables.
     sqlExec(ws,
             "DELETE FROM schema_version; INSERT INTO schema_version VALUES (2, 'x');"
-            "DROP TABLE curation_history; DROP TABLE curation_edits; DROP TABLE personas;");
+            "DROP TABLE curation_history; DROP TABLE curation_edits; DROP TABLE personas;"
+            "DROP TABLE track_correction_history; DROP TABLE track_corrections;");
     Workspace w = Workspace::open(ws, "ben");
     QCOMPARE(w.review("bs000_N_N_0").accepted, std::optional<bool>(true));
     w.addCuration(file, curationEdit(Op::DeleteMask, "mouth", "N", {0}));
