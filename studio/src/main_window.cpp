@@ -132,7 +132,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(session_, &ReviewSession::workspaceChanged, this, &MainWindow::updateTitle);
   connect(review_, &ReviewPanel::advanceRequested, browser_, &ScanBrowser::nextUnreviewed);
   viewActions_ = new ViewActions(session_, photo_, scene_, this);
-  new PreviewMode(this);  // the last mode: Preview
+  new PreviewMode(this);  // after Persona: Preview
   new TrackMode(this);    // landmark correction on a track's frames
   createActions();
   new PipelinePanel(this);
