@@ -13,6 +13,7 @@ struct Options {
   std::string video;
   std::string out;
   std::string face = "largest";
+  int faceAt = 0;
   int every = 10;
   int maxFrames = 0;
   double minScore = 0.5;
@@ -22,6 +23,7 @@ struct Options {
 int run(Command& c, const Options& o) {
   TrackOptions to;
   parseFaceChoice(o.face, to);
+  to.at = o.faceAt;
   to.every = o.every;
   to.maxFrames = o.maxFrames;
   to.minScore = o.minScore;
@@ -55,6 +57,7 @@ int run(Command& c, const Options& o) {
                             {"plugin", o.plugin.name},
                             {"plugin_dir", pluginDir},
                             {"frames", stats.frames},
+                            {"face_at", to.at},
                             {"faces", faces},
                             {"detect_calls", stats.detectCalls},
                             {"landmark_calls", stats.landmarkCalls},
@@ -88,6 +91,11 @@ void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
                    "Which face: largest, box=x,y,w,h (nearest to it) or "
                    "identity (one track per person)")
       ->capture_default_str();
+  c->app
+      ->add_option("--face-at,--at", o->faceAt,
+                   "The frame --face box= was chosen in: the face is followed from there "
+                   "forward to the end and backward to frame 0")
+      ->check(CLI::NonNegativeNumber);
   c->app
       ->add_option("--every", o->every,
                    "Re-detect at least every N frames (1: detect on every frame)")

@@ -89,6 +89,11 @@ class TestTrackCli : public QObject {
     QCOMPARE(
         runCli({"track", video, "--out", dir.path() + "/t.json", "--face", "box=1,2,0,4"}).exitCode,
         2);
+    // A frame to follow from needs the face chosen by its box there.
+    const CliResult at =
+        runCli({"track", video, "--out", dir.path() + "/t.json", "--face-at", "1"});
+    QCOMPARE(at.exitCode, 2);
+    QVERIFY2(at.err.contains("--face-at") && at.err.contains("NearestBox"), qPrintable(at.err));
     QCOMPARE(
         runCli({"import", "--from", "dlib", kData + "openface.csv", "--out", "x.json"}).exitCode,
         2);
@@ -115,6 +120,24 @@ class TestTrackCli : public QObject {
     const persona::Track t = persona::readTrack(out.toStdString());
     QCOMPARE(t.video.frameCount, 6);
     QCOMPARE(t.faces[0].successCount(), 6);
+    // Chosen in frame 3: followed from there both ways, the same six frames.
+    const QString out3 = dir.path() + "/t3.json";
+    const CliResult r3 =
+        runCli({"track", video, "--out", out3, "--plugins", dir.path() + "/plugins", "--plugin",
+                "fake", "--face", "box=90,70,220,160", "--face-at", "3", "--json"});
+    QVERIFY2(r3.exitCode == 0, r3.err.toUtf8().constData());
+    QCOMPARE(r3.json()["face_at"].toInt(), 3);
+    QCOMPARE(r3.json()["frames"].toInt(), 6);
+    const persona::Track t3 = persona::readTrack(out3.toStdString());
+    QCOMPARE(t3.faces[0].successCount(), 6);
+    QVERIFY(t3.faces[0].frames[3].source == persona::FrameSource::Detected);
+    QVERIFY(t3.faces[0].frames[0].source == persona::FrameSource::Followed);
+    // A frame the video does not have: bad data, named.
+    const CliResult r9 =
+        runCli({"track", video, "--out", out3, "--plugins", dir.path() + "/plugins", "--plugin",
+                "fake", "--face", "box=90,70,220,160", "--face-at", "9"});
+    QCOMPARE(r9.exitCode, 3);
+    QVERIFY2(r9.err.contains("no frame 9") && r9.err.contains("it has 6"), qPrintable(r9.err));
     const CliResult o =
         runCli({"overlay", out, "--out", dir.path() + "/frames", "--frames", "1-4:3", "--json"});
     QVERIFY2(o.exitCode == 0, o.err.toUtf8().constData());

@@ -4,6 +4,8 @@
 #include <QtTest>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <optional>
 
 #include "../support/fake_plugin.h"
 #include "persona/core/error.h"
@@ -82,6 +84,85 @@ class GreyFrames : public FrameReader {
   int count_;
   int next_ = 0;
 };
+
+// An in-process tracker over scripted faces: each is present in frames [from, to] with its
+// box a function of the frame. detect() lists the faces present; landmarks() answers for a
+// crop the face it overlaps most (none when that covers less than half of the face), as a
+// landmark net sees the face in its crop.
+class ScriptedFaces : public LandmarkTracker {
+ public:
+  struct Face {
+    int from, to;
+    std::function<Box(int)> box;
+  };
+  explicit ScriptedFaces(std::vector<Face> faces) : faces_(std::move(faces)) {}
+  std::string name() const override { return "scripted"; }
+  bool hasDescriptors() const override { return false; }
+  std::vector<DetectedFace> detect(int frame, const RgbImage&, bool) override {
+    std::vector<DetectedFace> out;
+    for (const auto& f : faces_)
+      if (frame >= f.from && frame <= f.to) {
+        DetectedFace d;
+        d.box = f.box(frame);
+        d.score = 0.9;
+        d.points = shape(d.box);
+        out.push_back(d);
+      }
+    return out;
+  }
+  std::vector<FaceLandmarks> landmarks(int frame, const RgbImage&,
+                                       const std::vector<Box>& boxes) override {
+    std::vector<FaceLandmarks> out;
+    for (const Box& c : boxes) {
+      FaceLandmarks lm;
+      double best = 0;
+      for (const auto& f : faces_) {
+        if (frame < f.from || frame > f.to) continue;
+        const Box b = f.box(frame);
+        const double w = std::min(b.x + b.width, c.x + c.width) - std::max(b.x, c.x);
+        const double h = std::min(b.y + b.height, c.y + c.height) - std::max(b.y, c.y);
+        const double overlap = w > 0 && h > 0 ? w * h : 0;
+        if (overlap > best && overlap >= 0.5 * b.area()) {
+          best = overlap;
+          lm.points = shape(b);
+        }
+      }
+      out.push_back(lm);
+    }
+    return out;
+  }
+  // The same face-like ring of 68 points as the fake plugin, spanning 0.8 of the box.
+  static Points2 shape(const Box& b) {
+    Points2 p;
+    for (int i = 0; i < 68; ++i) {
+      const double a = 2 * M_PI * i / 68, r = 0.5 - 0.15 * (i % 3) / 2.0;
+      p.emplace_back(b.x + b.width * (0.5 + 0.8 * r * std::cos(a)),
+                     b.y + b.height * (0.5 + 0.8 * r * std::sin(a)));
+    }
+    return p;
+  }
+
+ private:
+  std::vector<Face> faces_;
+};
+
+// Opens GreyFrames anew each time and counts the openings.
+struct GreyOpener {
+  int frames;
+  std::shared_ptr<int> opened = std::make_shared<int>(0);
+  std::unique_ptr<FrameReader> operator()() const {
+    ++*opened;
+    return std::make_unique<GreyFrames>(frames);
+  }
+};
+constexpr std::size_t kGreyFrameBytes = 400 * 300 * 3;
+
+// The followed face's box centre in each frame, or none.
+std::optional<Point2> centreAt(const FaceTrack& f, int frame) {
+  const TrackFrame& fr = f.frames[static_cast<std::size_t>(frame)];
+  if (!fr.success) return std::nullopt;
+  return Box::around(fr.points).center();
+}
 }  // namespace
 
 class TestTrack : public QObject {
@@ -516,6 +597,94 @@ class TestTrack : public QObject {
       QVERIFY(firstLeft != secondLeft);
       QCOMPARE(t.faces[1].label, std::string("person 2"));
     }
+  }
+
+  // A face chosen in frame 20 that appears only at frame 6, with another face present all
+  // along elsewhere: followed forward and backward from 20, frames 0-5 stay empty (the other
+  // face is never taken for it), and the frames before 20 are read in blocks of 5.
+  void followsBothWaysFromTheChosenFrame() {
+    const auto a = [](int i) { return Box{100.0 + 2 * i, 80, 90, 90}; };
+    const auto b = [](int) { return Box{280, 150, 80, 80}; };
+    ScriptedFaces tracker({{6, 29, a}, {0, 29, b}});
+    GreyOpener open{30};
+    TrackOptions o;
+    o.choice = FaceChoice::NearestBox;
+    o.box = a(20);
+    o.at = 20;
+    o.every = 4;
+    o.backwardBytes = 5 * kGreyFrameBytes;
+    TrackRunStats stats;
+    const Track t = trackFrames(open, tracker, o, {}, &stats);
+    QVERIFY2(stats.error.empty(), stats.error.c_str());
+    QCOMPARE(stats.frames, 30);
+    QCOMPARE(*open.opened, 4);  // the forward pass kept 15-19; blocks 10-14, 5-9, 0-4 read again
+    QCOMPARE(t.faces.size(), std::size_t(1));
+    const FaceTrack& f = t.faces[0];
+    QCOMPARE(f.frames.size(), std::size_t(30));
+    for (int i = 0; i < 30; ++i) {
+      QCOMPARE(f.frames[static_cast<std::size_t>(i)].index, i);
+      const auto c = centreAt(f, i);
+      QVERIFY2(c.has_value() == (i >= 6), qPrintable(QString("frame %1").arg(i)));
+      if (c)
+        QVERIFY2((*c - a(i).center()).norm() < 1.0,
+                 qPrintable(QString("frame %1: %2,%3").arg(i).arg(c->x()).arg(c->y())));
+    }
+    QVERIFY(f.frames[20].source == FrameSource::Detected);
+    // Choosing it at frame 0 instead finds nobody there and takes the face nearest the box
+    // at the first detection: the other one, which is why a later frame must be choosable.
+    o.at = 0;
+    const Track first = trackFrames(GreyOpener{30}, tracker, o);
+    QVERIFY((*centreAt(first.faces[0], 0) - b(0).center()).norm() < 1.0);
+  }
+
+  // Two faces crossing (one passes above the other): chosen after the crossing, the face is
+  // the same person in every frame, before and after the chosen one.
+  void followsTheChosenOfTwoCrossingFaces_data() {
+    QTest::addColumn<int>("at");
+    QTest::addColumn<bool>("left");
+    QTest::newRow("left-to-right, chosen at 30") << 30 << true;
+    QTest::newRow("right-to-left, chosen at 30") << 30 << false;
+    QTest::newRow("left-to-right, chosen at 39 (last)") << 39 << true;
+    QTest::newRow("right-to-left, chosen at 0") << 0 << false;
+  }
+  void followsTheChosenOfTwoCrossingFaces() {
+    QFETCH(int, at);
+    QFETCH(bool, left);
+    const auto a = [](int i) { return Box{20.0 + 7 * i, 60, 80, 80}; };
+    const auto b = [](int i) { return Box{293.0 - 7 * i, 110, 80, 80}; };
+    ScriptedFaces tracker({{0, 39, a}, {0, 39, b}});
+    const auto& chosen = left ? a : b;
+    TrackOptions o;
+    o.choice = FaceChoice::NearestBox;
+    o.box = chosen(at);
+    o.at = at;
+    o.every = 3;
+    o.backwardBytes = 7 * kGreyFrameBytes;
+    TrackRunStats stats;
+    const Track t = trackFrames(GreyOpener{40}, tracker, o, {}, &stats);
+    QVERIFY2(stats.error.empty(), stats.error.c_str());
+    QCOMPARE(t.faces[0].frames.size(), std::size_t(40));
+    for (int i = 0; i < 40; ++i) {
+      const auto c = centreAt(t.faces[0], i);
+      QVERIFY2(c && (*c - chosen(i).center()).norm() < 1.0, qPrintable(QString("frame %1").arg(i)));
+    }
+  }
+
+  void followingFromAFrameIsChecked() {
+    ScriptedFaces tracker({{0, 9, [](int) { return Box{100, 80, 90, 90}; }}});
+    TrackOptions o;
+    o.choice = FaceChoice::NearestBox;
+    o.box = {100, 80, 90, 90};
+    o.at = 12;
+    const QString past = message([&] { trackFrames(GreyOpener{10}, tracker, o); });
+    QVERIFY2(past.contains("no frame 12") && past.contains("it has 10"), qPrintable(past));
+    GreyFrames once(10);
+    o.at = 3;
+    const QString reader = message([&] { trackFrames(once, tracker, o); });
+    QVERIFY2(reader.contains("at"), qPrintable(reader));
+    o.choice = FaceChoice::Largest;
+    const QString largest = message([&] { o.check(); });
+    QVERIFY2(largest.contains("at") && largest.contains("NearestBox"), qPrintable(largest));
   }
 
   void sceneCutForcesDetection() {

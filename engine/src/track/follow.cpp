@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "core/opencv_image.h"
 #include "persona/core/error.h"
@@ -63,6 +65,11 @@ void TrackOptions::check() const {
   PERSONA_CHECK_OPTION(cropScale, cropScale >= 1, "must be at least 1");
   PERSONA_CHECK_OPTION(identityThreshold, identityThreshold > 0, "must be positive");
   PERSONA_CHECK_OPTION(maxFrames, maxFrames >= 0, "must not be negative");
+  PERSONA_CHECK_OPTION(at, at >= 0, "must not be negative");
+  PERSONA_CHECK_OPTION(at, at == 0 || choice == FaceChoice::NearestBox,
+                       "needs the face chosen by its box (NearestBox)");
+  PERSONA_CHECK_OPTION(at, maxFrames == 0 || at < maxFrames, "must be below maxFrames");
+  PERSONA_CHECK_OPTION(backwardBytes, backwardBytes > 0, "must be positive");
 }
 
 // ------------------------------------------------------------------ the loop
@@ -124,33 +131,25 @@ Box cropAround(const Points2& pts, double scale) {
 
 class Loop {
  public:
-  Loop(FrameReader& reader, LandmarkTracker& tracker, const TrackOptions& o,
+  Loop(const FrameOpener& open, LandmarkTracker& tracker, const TrackOptions& o,
        const Progress& progress, TrackRunStats& stats)
-      : reader_(reader), tracker_(tracker), o_(o), progress_(progress), stats_(stats) {}
+      : open_(open), tracker_(tracker), o_(o), progress_(progress), stats_(stats) {}
 
+  // Forward from frame 'at' to the end, then (at > 0) backward from 'at' - 1 to frame 0,
+  // starting from the face as it was at 'at'.
   Track run() {
-    const VideoInfo info = reader_.info();
+    auto reader = open_();
+    const VideoInfo info = reader->info();
     const auto start = Clock::now();
-    RgbImage frame;
-    const int total =
-        o_.maxFrames > 0
-            ? (info.frameCount > 0 ? std::min(o_.maxFrames, info.frameCount) : o_.maxFrames)
-            : info.frameCount;
+    total_ = o_.maxFrames > 0
+                 ? (info.frameCount > 0 ? std::min(o_.maxFrames, info.frameCount) : o_.maxFrames)
+                 : info.frameCount;
     fps_ = info.fps > 0 ? info.fps : 25.0;
+    std::deque<RgbImage> before;  // the last block of frames before 'at'
     try {
-      for (int index = 0;; ++index) {
-        if (o_.maxFrames > 0 && index >= o_.maxFrames) break;
-        progress_.throwIfCancelled();
-        const auto t0 = Clock::now();
-        const bool ok = reader_.read(frame);
-        stats_.decodeSeconds += seconds(t0);
-        if (!ok) break;
-        step(index, frame);
-        stats_.frames = index + 1;
-        if (total > 0)
-          progress_.report(std::min(1.0, static_cast<double>(index + 1) / total),
-                           "frame " + std::to_string(index + 1) + "/" + std::to_string(total));
-      }
+      forward(*reader, info, before);
+      reader.reset();
+      backward(before);
     } catch (const PluginError& e) {
       stats_.error = e.what();
     } catch (const Cancelled&) {
@@ -161,12 +160,95 @@ class Loop {
     Track t = finish(info);
     t.tracker = tracker_.name();
     t.meshScheme = tracker_.meshScheme();
-    if (!stats_.error.empty())
-      t.incomplete = stats_.error + " (frames 0-" + std::to_string(stats_.frames - 1) + " kept)";
+    if (!stats_.error.empty()) {
+      const std::string kept =
+          stats_.frames == 0 ? "none" : std::to_string(first_) + "-" + std::to_string(last_);
+      t.incomplete = stats_.error + " (frames " + kept + " kept)";
+    }
     return t;
   }
 
  private:
+  std::size_t blockFrames(const RgbImage& frame) const {
+    const std::size_t bytes = std::max<std::size_t>(1, frame.rgb.size());
+    return std::max<std::size_t>(1, o_.backwardBytes / bytes);
+  }
+
+  bool read(FrameReader& reader, RgbImage& frame) {
+    progress_.throwIfCancelled();
+    const auto t0 = Clock::now();
+    const bool ok = reader.read(frame);
+    stats_.decodeSeconds += seconds(t0);
+    return ok;
+  }
+
+  void processed(int index) {
+    if (stats_.frames == 0) first_ = last_ = index;
+    first_ = std::min(first_, index);
+    last_ = std::max(last_, index);
+    ++stats_.frames;
+    if (total_ > 0)
+      progress_.report(std::min(1.0, static_cast<double>(stats_.frames) / total_),
+                       "frame " + std::to_string(index + 1) + "/" + std::to_string(total_));
+  }
+
+  void forward(FrameReader& reader, const VideoInfo& info, std::deque<RgbImage>& before) {
+    RgbImage frame;
+    for (int index = 0;; ++index) {
+      if (o_.maxFrames > 0 && index >= o_.maxFrames) break;
+      const bool ok = read(reader, frame);
+      if (!ok) {
+        if (index <= o_.at)
+          throw DataError("the video has no frame " + std::to_string(o_.at) + " (it has " +
+                              std::to_string(index) + ")",
+                          info.path);
+        break;
+      }
+      if (index < o_.at) {
+        before.push_back(frame);
+        if (before.size() > blockFrames(frame)) before.pop_front();
+        length_ = index + 1;
+        continue;
+      }
+      step(index, frame);
+      length_ = index + 1;
+      if (index == o_.at) anchor_ = State{targets_, lastDetect_, thumb_.clone(), lastSeen_};
+      processed(index);
+    }
+  }
+
+  void backward(std::deque<RgbImage>& block) {
+    if (o_.at == 0) return;
+    targets_ = anchor_.targets;
+    lastDetect_ = anchor_.lastDetect;
+    thumb_ = anchor_.thumb;
+    lastSeen_ = anchor_.lastSeen;
+    int end = o_.at;  // frames [0, end) are still to do
+    while (end > 0) {
+      if (block.empty()) {
+        // The next earlier block: read from the first frame up to 'end'.
+        auto reader = open_();
+        RgbImage frame;
+        for (int index = 0; index < end; ++index) {
+          if (!read(*reader, frame))
+            throw DataError("the video ended at frame " + std::to_string(index) +
+                                " when read again (it had " + std::to_string(length_) + ")",
+                            reader->info().path);
+          block.push_back(frame);
+          if (block.size() > blockFrames(frame)) block.pop_front();
+        }
+      }
+      const int begin = end - static_cast<int>(block.size());
+      for (int index = end - 1; index >= begin; --index) {
+        progress_.throwIfCancelled();
+        step(index, block.back());
+        block.pop_back();
+        processed(index);
+      }
+      end = begin;
+    }
+  }
+
   static double seconds(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
   }
@@ -233,7 +315,7 @@ class Loop {
   void step(int index, const RgbImage& frame) {
     const bool cut = sceneCut(frame);
     if (cut) ++stats_.sceneCuts;
-    bool detectNow = targets_.empty() || index - lastDetect_ >= o_.every || cut;
+    bool detectNow = targets_.empty() || std::abs(index - lastDetect_) >= o_.every || cut;
     if (!detectNow) {
       std::vector<Box> boxes;
       const auto pts = followCrops(index, frame, boxes);
@@ -255,10 +337,18 @@ class Loop {
           targets_[k].points = pts[k].points;
           persons_[targets_[k].person].frames.push_back(std::move(done[k]));
         }
+        seen();
         return;
       }
     }
     detect(index, frame);
+    seen();
+  }
+
+  // NearestBox: where the chosen face was last seen.
+  void seen() {
+    if (o_.choice == FaceChoice::NearestBox && !targets_.empty())
+      lastSeen_ = Box::around(targets_[0].points);
   }
 
   void detect(int index, const RgbImage& frame) {
@@ -293,18 +383,19 @@ class Loop {
           [](const auto& a, const auto& b) { return a.box.area() < b.box.area(); });
       add(single(), *it);
     } else if (o_.choice == FaceChoice::NearestBox) {
-      // Continue the face followed so far when it is still there, else the one nearest the box.
+      // Continue the face followed so far (or pick it up again where it was last seen);
+      // before it was first seen, the face nearest the box.
       const DetectedFace* pick = nullptr;
-      if (!previous.empty()) {
-        const Box prev = Box::around(previous[0].points);
+      if (lastSeen_) {
+        const Box prev = previous.empty() ? *lastSeen_ : Box::around(previous[0].points);
         double best = 0.1;
         for (const auto& f : faces)
           if (double v = f.box.iou(prev); v > best) {
             best = v;
             pick = &f;
           }
-      }
-      if (!pick) {
+        if (!pick) return;
+      } else {
         double best = 1e300;
         for (const auto& f : faces)
           if (double d = (f.box.center() - o_.box.center()).norm(); d < best) {
@@ -401,6 +492,10 @@ class Loop {
   Track finish(const VideoInfo& info) {
     Track t;
     t.video = info;
+    // Frames followed backward came in descending order.
+    for (auto& p : persons_)
+      std::stable_sort(p.frames.begin(), p.frames.end(),
+                       [](const auto& x, const auto& y) { return x.index < y.index; });
     if (o_.choice == FaceChoice::Identity) {
       // Persons split by one unlucky descriptor are merged back when their means agree and
       // they never appear in the same frame.
@@ -448,7 +543,7 @@ class Loop {
       face.label = o_.choice == FaceChoice::Identity ? "person " + std::to_string(k + 1) : "face";
       std::size_t next = 0;
       const auto& fr = kept[k]->frames;
-      for (int i = 0; i < stats_.frames; ++i) {
+      for (int i = 0; i < length_; ++i) {
         if (next < fr.size() && fr[next].index == i) {
           face.frames.push_back(fr[next++]);
         } else {
@@ -464,12 +559,25 @@ class Loop {
     return t;
   }
 
-  FrameReader& reader_;
+  // The loop's state after a frame: the backward pass starts from the one after 'at'.
+  struct State {
+    std::vector<Target> targets;
+    int lastDetect = -1;
+    cv::Mat thumb;
+    std::optional<Box> lastSeen;
+  };
+
+  const FrameOpener& open_;
   LandmarkTracker& tracker_;
   const TrackOptions& o_;
   const Progress& progress_;
   TrackRunStats& stats_;
   double fps_ = 25.0;
+  int total_ = 0;             // frames to do (0: unknown)
+  int length_ = 0;            // frames in the track: up to the last one read forward
+  int first_ = 0, last_ = 0;  // the range of frames done
+  State anchor_;
+  std::optional<Box> lastSeen_;
   cv::Mat thumb_;
   int lastDetect_ = -1;
   std::vector<Target> targets_;
@@ -477,14 +585,31 @@ class Loop {
 };
 }  // namespace
 
-Track trackFrames(FrameReader& frames, LandmarkTracker& tracker, const TrackOptions& options,
+Track trackFrames(const FrameOpener& open, LandmarkTracker& tracker, const TrackOptions& options,
                   const Progress& progress, TrackRunStats* stats) {
   options.check();
   TrackRunStats local;
   TrackRunStats& s = stats ? *stats : local;
   s = TrackRunStats{};
-  Loop loop(frames, tracker, options, progress, s);
+  Loop loop(open, tracker, options, progress, s);
   return loop.run();
+}
+
+Track trackFrames(FrameReader& frames, LandmarkTracker& tracker, const TrackOptions& options,
+                  const Progress& progress, TrackRunStats* stats) {
+  PERSONA_CHECK_OPTION(at, options.at == 0, "needs a video that can be read again (a FrameOpener)");
+  // A reader that forwards to 'frames', opened once (the forward pass is the only one).
+  class Borrowed : public FrameReader {
+   public:
+    explicit Borrowed(FrameReader& r) : r_(r) {}
+    VideoInfo info() const override { return r_.info(); }
+    bool read(RgbImage& f) override { return r_.read(f); }
+
+   private:
+    FrameReader& r_;
+  };
+  return trackFrames([&frames] { return std::make_unique<Borrowed>(frames); }, tracker, options,
+                     progress, stats);
 }
 
 }  // namespace persona

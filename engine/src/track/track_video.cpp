@@ -24,6 +24,7 @@ FrameFaces detectFaces(const std::filesystem::path& video, int frame, const Trac
   if (frame < 0) throw InvalidArgument("frame must be 0 or more", video);
   auto reader = openVideo(video);
   FrameFaces out;
+  out.frame = frame;
   out.video = reader->info();
   for (int i = 0; i <= frame; ++i) {
     progress.throwIfCancelled();
@@ -40,8 +41,8 @@ FrameFaces detectFaces(const std::filesystem::path& video, int frame, const Trac
   return out;
 }
 
-bool followFaceAt(const std::vector<DetectedFace>& faces, double x, double y,
-                  TrackOptions& options) {
+bool followFaceAt(const std::vector<DetectedFace>& faces, double x, double y, TrackOptions& options,
+                  int frame) {
   if (faces.empty()) return false;
   const Point2 p(x, y);
   const DetectedFace* best = nullptr;
@@ -59,17 +60,18 @@ bool followFaceAt(const std::vector<DetectedFace>& faces, double x, double y,
   }
   options.choice = FaceChoice::NearestBox;
   options.box = best->box;
+  options.at = frame;
   return true;
 }
 
 VideoTracking trackVideo(const std::filesystem::path& video, const TrackerChoice& choice,
                          const TrackOptions& options, const Progress& progress) {
   options.check();
-  auto reader = openVideo(video);
   auto plugin = startTracker(choice, progress.cancelFlag());
   VideoTracking out;
   out.pluginDir = plugin->manifest().dir.string();
-  out.track = trackFrames(*reader, *plugin, options, progress, &out.stats);
+  out.track =
+      trackFrames([&video] { return openVideo(video); }, *plugin, options, progress, &out.stats);
   return out;
 }
 

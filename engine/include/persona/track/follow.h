@@ -2,7 +2,9 @@
 // The tracking loop: decode frames, detect faces now and then, follow the chosen faces
 // from frame to frame with landmarks on a crop derived from the previous points, and pick
 // faces (largest, nearest to a box, or by identity) independently of the tracker used.
+#include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -25,14 +27,23 @@ class FrameReader {
 std::unique_ptr<FrameReader> openVideo(const std::filesystem::path& path);
 
 enum class FaceChoice {
-  Largest,     // at each detection, the largest face
-  NearestBox,  // the face nearest to TrackOptions::box, then the one that continues it
-  Identity,    // every person, told apart by face descriptors: one track per person
+  Largest,  // at each detection, the largest face
+  // The face nearest to TrackOptions::box in frame TrackOptions::at (or the first frame after
+  // it with a face), then the one that continues it; a face lost is picked up again only
+  // where it was last seen (never another face elsewhere).
+  NearestBox,
+  Identity,  // every person, told apart by face descriptors: one track per person
 };
 
 struct TrackOptions {
   FaceChoice choice = FaceChoice::Largest;
-  Box box;                // for NearestBox, in video pixels
+  Box box;  // for NearestBox, in video pixels
+  // NearestBox: the frame 'box' was chosen in. Following starts there and goes forward to
+  // the end and backward to frame 0 (the frames before it are read again in blocks).
+  int at = 0;
+  // Memory for the frames held while following backward (at > 0): the frames before 'at'
+  // are decoded in blocks of this many bytes, the last block while reading up to 'at'.
+  std::size_t backwardBytes = std::size_t(256) << 20;
   int every = 10;         // re-detect at least every N frames (1: detection on every frame)
   double minScore = 0.5;  // detections below this are ignored
   // Detections whose landmarks span less than this fraction of the box's width or height
@@ -73,8 +84,16 @@ struct TrackRunStats {
   bool cancelled = false;
 };
 
+// Opens the frames anew, from the first; following backward from TrackOptions::at calls it
+// again for each earlier block of frames.
+using FrameOpener = std::function<std::unique_ptr<FrameReader>()>;
+
 // Runs the loop. A PluginError or a cancel stops it: the frames done are kept in the
-// returned track (Track::incomplete and stats->error/cancelled say why).
+// returned track (Track::incomplete and stats->error/cancelled say why). DataError naming the
+// video when it has no frame options.at.
+Track trackFrames(const FrameOpener& open, LandmarkTracker& tracker, const TrackOptions& options,
+                  const Progress& progress = {}, TrackRunStats* stats = nullptr);
+// The same on frames read once: options.at must be 0 (InvalidArgument naming it otherwise).
 Track trackFrames(FrameReader& frames, LandmarkTracker& tracker, const TrackOptions& options,
                   const Progress& progress = {}, TrackRunStats* stats = nullptr);
 

@@ -34,6 +34,7 @@ std::unique_ptr<TrackerProcess> startTracker(const TrackerChoice& choice,
 // Frame 'frame' of the video (0-based) and the faces the plugin detects in it, largest first.
 // DataError naming the video when it has fewer frames.
 struct FrameFaces {
+  int frame = 0;
   RgbImage image;
   VideoInfo video;
   std::vector<DetectedFace> faces;
@@ -42,14 +43,16 @@ FrameFaces detectFaces(const std::filesystem::path& video, int frame, const Trac
                        const Progress& progress = {});
 
 // The follow start point for a face chosen by a click at (x, y) in frame pixels among
-// 'faces': the box of the face containing the point (the smallest when several do), else of
-// the face whose centre is nearest. options.choice becomes NearestBox with that box (the same
-// as `persona track --face box=x,y,w,h`). False when there are no faces.
-bool followFaceAt(const std::vector<DetectedFace>& faces, double x, double y,
-                  TrackOptions& options);
+// 'faces' of frame 'frame': the box of the face containing the point (the smallest when
+// several do), else of the face whose centre is nearest. options.choice becomes NearestBox
+// with that box and options.at that frame (the same as `persona track --face box=x,y,w,h
+// --face-at FRAME`: followed forward and backward from there). False when there are no faces.
+bool followFaceAt(const std::vector<DetectedFace>& faces, double x, double y, TrackOptions& options,
+                  int frame = 0);
 
-// The whole run: the video opened, the plugin started, trackFrames(). A cancel or a plugin
-// failure stops it with the frames done kept (stats say why).
+// The whole run: the video opened (again for each block followed backward), the plugin
+// started, trackFrames(). A cancel or a plugin failure stops it with the frames done kept
+// (stats say why).
 struct VideoTracking {
   Track track;
   TrackRunStats stats;
