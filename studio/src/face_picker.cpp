@@ -17,6 +17,7 @@ void FacePicker::setFrame(const persona::FrameFaces& frame) {
                   frame.image.width * 3, QImage::Format_RGB888)
                .copy();
   faces_ = frame.faces;
+  frame_ = frame.frame;
   choice_.reset();
   update();
 }
@@ -35,7 +36,7 @@ QPointF FacePicker::toWidget(double x, double y) const {
 
 bool FacePicker::pickAt(double x, double y) {
   persona::TrackOptions o;
-  if (!persona::followFaceAt(faces_, x, y, o)) return false;
+  if (!persona::followFaceAt(faces_, x, y, o, frame_)) return false;
   choice_ = o;
   int index = 0;
   for (std::size_t i = 0; i < faces_.size(); ++i)

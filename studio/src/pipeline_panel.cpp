@@ -18,8 +18,12 @@
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSignalBlocker>
+#include <QSlider>
 #include <QSpinBox>
 #include <QSplitter>
+#include <QTimer>
+#include <QToolButton>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 
@@ -333,18 +337,37 @@ void PipelinePanel::trackDialog() {
   whom->setObjectName(QStringLiteral("trackWhom"));
   whom->addItems(
       {tr("the largest face"), tr("every person (one track each)"), tr("the face clicked below")});
+  // The frame to pick in: any frame (the face is followed forward and backward from it), by
+  // the spin box, the slider (its range is the video's once a detection has read it) or the
+  // stepper; moving the slider or stepping detects the faces there after a short pause.
   auto* frame = new QSpinBox;
+  frame->setObjectName(QStringLiteral("trackFrame"));
   frame->setRange(0, 1000000);
   frame->setToolTip(
-      tr("The frame to show; the clicked face's box is looked for at the first "
-         "detection, so the first frame is usually the one to click in"));
+      tr("The frame to click a face in: it is followed from there forward to the "
+         "end and backward to the first frame"));
+  auto* slider = new QSlider(Qt::Horizontal);
+  slider->setObjectName(QStringLiteral("trackFrameSlider"));
+  slider->setRange(0, 0);
+  slider->setEnabled(false);
+  slider->setToolTip(tr("Drag to a frame; its faces are detected when you let go"));
+  auto* previous = new QToolButton;
+  previous->setObjectName(QStringLiteral("trackFramePrevious"));
+  previous->setArrowType(Qt::LeftArrow);
+  previous->setToolTip(tr("Previous frame"));
+  auto* next = new QToolButton;
+  next->setObjectName(QStringLiteral("trackFrameNext"));
+  next->setArrowType(Qt::RightArrow);
+  next->setToolTip(tr("Next frame"));
   auto* detect = new QPushButton(tr("Detect faces"));
   detect->setObjectName(QStringLiteral("trackDetect"));
   auto* detectRow = new QHBoxLayout;
   detectRow->addWidget(new QLabel(tr("frame")));
+  detectRow->addWidget(previous);
+  detectRow->addWidget(slider, 1);
+  detectRow->addWidget(next);
   detectRow->addWidget(frame);
   detectRow->addWidget(detect);
-  detectRow->addStretch(1);
   auto* picker = new FacePicker;
   auto* chosen = new QLabel(tr("no face chosen"));
   form->addRow(tr("Video"), videoRow);
@@ -366,13 +389,46 @@ void PipelinePanel::trackDialog() {
   connect(detect, &QPushButton::clicked, &d, [this, video, frame, tracker] {
     pipeline_->detectFaces(video->text(), frame->value(), tracker());
   });
-  connect(pipeline_, &Pipeline::facesDetected, picker,
-          [this, picker] { picker->setFrame(pipeline_->faces()); });
+  auto* pause = new QTimer(&d);
+  pause->setSingleShot(true);
+  pause->setInterval(250);
+  connect(pause, &QTimer::timeout, &d, [this, pause, video, frame, tracker] {
+    if (pipeline_->busy())
+      pause->start();  // the last detection is still running: ask again after it
+    else
+      pipeline_->detectFaces(video->text(), frame->value(), tracker());
+  });
+  connect(frame, qOverload<int>(&QSpinBox::valueChanged), slider, [slider](int v) {
+    const QSignalBlocker quiet(slider);
+    slider->setValue(v);
+  });
+  connect(slider, &QSlider::valueChanged, frame, &QSpinBox::setValue);
+  connect(slider, &QSlider::sliderReleased, pause, qOverload<>(&QTimer::start));
+  connect(previous, &QToolButton::clicked, &d, [frame, pause] {
+    frame->stepDown();
+    pause->start();
+  });
+  connect(next, &QToolButton::clicked, &d, [frame, pause] {
+    frame->stepUp();
+    pause->start();
+  });
+  connect(pipeline_, &Pipeline::facesDetected, picker, [this, picker, slider, frame, chosen] {
+    const persona::FrameFaces& faces = pipeline_->faces();
+    picker->setFrame(faces);
+    chosen->setText(tr("no face chosen"));
+    if (faces.video.frameCount > 0) {
+      slider->setRange(0, faces.video.frameCount - 1);
+      frame->setRange(0, faces.video.frameCount - 1);
+      slider->setEnabled(true);
+    }
+  });
   connect(picker, &FacePicker::picked, &d, [picker, whom, chosen](int face) {
     whom->setCurrentIndex(2);
     const auto& b = picker->choice()->box;
-    chosen->setText(tr("following face %1: box=%2,%3,%4,%5 (persona track --face box=…)")
+    chosen->setText(tr("following face %1 of frame %2, forward and backward from there "
+                       "(persona track --face-at %2 --face box=%3,%4,%5,%6)")
                         .arg(face + 1)
+                        .arg(picker->frame())
                         .arg(b.x)
                         .arg(b.y)
                         .arg(b.width)

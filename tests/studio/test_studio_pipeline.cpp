@@ -163,6 +163,27 @@ class TestStudioPipeline : public QObject {
     const persona::Track t = persona::readTrack(out);
     QCOMPARE(t.faces.size(), std::size_t(1));
     QVERIFY(t.faces[0].frames.front().points[0].x() < 120);
+
+    // Picked in frame 6 instead: followed forward and backward from there, as
+    // `persona track --face-at 6 --face box=...` does (byte-identical again).
+    QCOMPARE(finish(pipeline_->detectFaces(q(video), 6, tracker)), int(PipelineJob::Finished));
+    QCOMPARE(pipeline_->faces().frame, 6);
+    persona::TrackOptions at6;
+    QVERIFY(
+        persona::followFaceAt(pipeline_->faces().faces, 60, 140, at6, pipeline_->faces().frame));
+    QCOMPARE(at6.at, 6);
+    const fs::path out6 = dir_ / "studio6.track.json", cli6 = dir_ / "cli6.track.json";
+    QCOMPARE(finish(pipeline_->track(q(video), q(out6), tracker, at6)), int(PipelineJob::Finished));
+    const auto r6 = persona::test::runCli({"track", q(video), "--out", q(cli6), "--plugins",
+                                           q(plugins), "--plugin", "two", "--face-at", "6",
+                                           "--face", "box=20,100,80,80", "--quiet"});
+    QVERIFY2(r6.exitCode == 0, qPrintable(r6.err));
+    QVERIFY(persona::readBinaryFile(out6) == persona::readBinaryFile(cli6));
+    const persona::Track t6 = persona::readTrack(out6);
+    QCOMPARE(t6.faces[0].successCount(), 12);
+    QVERIFY(t6.faces[0].frames[6].source == persona::FrameSource::Detected);
+    QVERIFY(t6.faces[0].frames[5].source == persona::FrameSource::Followed);  // backward
+    for (const auto& f : t6.faces[0].frames) QVERIFY(f.points[0].x() < 120);
   }
 
   void neutralIsTheCommands() {

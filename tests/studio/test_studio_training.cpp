@@ -161,6 +161,7 @@ class TestStudioTraining : public QObject {
     left.box = {20, 100, 80, 80};
     right.box = {220, 80, 120, 120};
     frame.faces = {right, left};
+    frame.frame = 7;
     FacePicker picker;
     picker.resize(800, 400);  // the 4:3 frame letterboxed: bars left and right
     picker.setFrame(frame);
@@ -174,6 +175,8 @@ class TestStudioTraining : public QObject {
     QVERIFY(picker.choice()->choice == persona::FaceChoice::NearestBox);
     QCOMPARE(picker.choice()->box.x, 20.0);
     QCOMPARE(picker.choice()->box.width, 80.0);
+    QCOMPARE(picker.choice()->at, 7);  // followed both ways from the frame it was picked in
+    QCOMPARE(picker.frame(), 7);
     // On the bar beside the frame: nothing chosen anew.
     QTest::mouseClick(&picker, Qt::LeftButton, {}, QPoint(2, 2));
     QCOMPARE(picked.count(), 1);
