@@ -66,6 +66,7 @@ if(TARGET persona_studio_lib)
   # The Persona mode (curation) under Xvfb; its fixture runs the persona tool.
   persona_add_test(test_studio_curation SOURCES studio/test_studio_curation.cpp
                    support/curation_persona.h LIBS persona_studio_lib persona_learn
+                   persona_tiny_database
                    LABELS studio XVFB TIMEOUT 600)
   add_dependencies(test_studio_curation persona)
   # The Training mode's charts and the Pipeline dock on a small trained model (screenshots).

@@ -216,7 +216,9 @@ CurationMode::CurationMode(MainWindow* window)
   window->modes()->addMode(page_, tr("Persona"), QStringLiteral("personaMode"),
                            {classesDock_, editDock_});
 
-  // Keys of the mode, active while its page is shown (the review's Ctrl+Z steps aside).
+  // Keys of the mode, declared to ModeTabs: active only while the mode is shown, so Ctrl+Z
+  // here undoes curation edits and in Review scans the scan's edits.
+  QList<QAction*> keys;
   auto key = [&](const QKeySequence& k, const QString& name, void (CurationMode::*slot)()) {
     auto* a = new QAction(page_);
     a->setObjectName(name);
@@ -224,7 +226,7 @@ CurationMode::CurationMode(MainWindow* window)
     a->setShortcutContext(Qt::WindowShortcut);
     connect(a, &QAction::triggered, this, slot);
     page_->addAction(a);
-    modeActions_ << a;
+    keys << a;
   };
   key(QKeySequence::Undo, QStringLiteral("curationUndoAction"), &CurationMode::undo);
   key(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QStringLiteral("curationRedoAction"),
@@ -232,8 +234,8 @@ CurationMode::CurationMode(MainWindow* window)
   key(QKeySequence::Save, QStringLiteral("curationSaveAction"), &CurationMode::save);
   key(QKeySequence::Delete, QStringLiteral("curationDeleteAction"),
       &CurationMode::deleteSelectedMask);
+  window->modes()->addModeActions(QStringLiteral("personaMode"), keys);
   page_->installEventFilter(new ShowWatcher(this, [this](bool shown) {
-    shortcutsForMode(shown);
     // A Persona added to the workspace (File ▸ Add to workspace) since: list it, open one.
     if (shown && session_->hasWorkspace() &&
         session_->personaFiles().size() != personaBox_->count()) {
@@ -284,24 +286,6 @@ CurationMode::CurationMode(MainWindow* window)
 }
 
 CurationMode::~CurationMode() = default;
-
-void CurationMode::shortcutsForMode(bool active) {
-  // The review's undo/redo (of the open scan) and this mode's (of the Persona) share Ctrl+Z;
-  // only the shown mode's may hold it, or Qt finds the shortcut ambiguous and runs neither.
-  for (const char* name : {"actionUndo", "actionRedo"}) {
-    QAction* a = window_->findChild<QAction*>(QLatin1String(name));
-    if (!a) continue;
-    if (active) {
-      if (!a->property("curationSavedShortcuts").isValid())
-        a->setProperty("curationSavedShortcuts", QVariant::fromValue(a->shortcuts()));
-      a->setShortcuts({});
-    } else if (a->property("curationSavedShortcuts").isValid()) {
-      a->setShortcuts(a->property("curationSavedShortcuts").value<QList<QKeySequence>>());
-      a->setProperty("curationSavedShortcuts", QVariant());
-    }
-  }
-  for (QAction* a : modeActions_) a->setEnabled(active);
-}
 
 void CurationMode::workspaceChanged() {
   const persona::Workspace* ws = window_->session()->workspace();

@@ -74,7 +74,6 @@ class CurationMode : public QObject {
   void updateThumbnail(int frame);
   void updateActions();
   QImage drawMask(const QImage& image, int maskIndex, bool large) const;
-  void shortcutsForMode(bool active);
 
   MainWindow* window_;
   CurationSession* session_;
@@ -95,7 +94,6 @@ class CurationMode : public QObject {
   QPushButton *delete_ = nullptr, *move_ = nullptr, *merge_ = nullptr, *split_ = nullptr,
               *prefer_ = nullptr, *preview_ = nullptr, *applyPrune_ = nullptr, *undo_ = nullptr,
               *redo_ = nullptr, *save_ = nullptr;
-  QList<QAction*> modeActions_;
   QString component_, label_;
   bool rebuilding_ = false;
 };

@@ -225,6 +225,8 @@ void MainWindow::createActions() {
   edit->addAction(redo);
   addAction(undo);
   addAction(redo);
+  // The scans' undo is the Review mode's: another mode's Ctrl+Z is its own (ModeTabs).
+  modes_->addModeActions(QStringLiteral("reviewMode"), {undo, redo});
   edit->addSeparator();
   add(edit, tr("Reset scan to &automatic"), QStringLiteral("actionResetAutomatic"),
       {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R)}, [this] { review_->resetScan(); });

@@ -39,13 +39,29 @@ int ModeTabs::addMode(QWidget* page, const QString& title, const QString& name,
   return index;
 }
 
-bool ModeTabs::showMode(const QString& name) {
+QWidget* ModeTabs::page(const QString& name) const {
   for (int i = 0; i < count(); ++i)
-    if (names_.value(widget(i)) == name) {
-      setCurrentIndex(i);
-      return true;
-    }
-  return false;
+    if (names_.value(widget(i)) == name) return widget(i);
+  return nullptr;
+}
+
+bool ModeTabs::addModeActions(const QString& name, const QList<QAction*>& actions) {
+  QWidget* p = page(name);
+  if (!p) return false;
+  actions_[p] << actions;
+  for (QAction* a : actions) a->setVisible(p == shown_);
+  return true;
+}
+
+QList<QAction*> ModeTabs::modeActions(const QString& name) const {
+  return actions_.value(page(name));
+}
+
+bool ModeTabs::showMode(const QString& name) {
+  QWidget* p = page(name);
+  if (!p) return false;
+  setCurrentWidget(p);
+  return true;
 }
 
 QString ModeTabs::currentMode() const { return names_.value(currentWidget()); }
@@ -64,12 +80,17 @@ void ModeTabs::restoreMode() {
 void ModeTabs::switched(int index) {
   QWidget* page = widget(index);
   if (!page || page == shown_) return;
-  if (shown_)
+  if (shown_) {
     for (QDockWidget* d : docks_.value(shown_)) {
       wasVisible_[d] = d->isVisible();
       d->toggleViewAction()->setVisible(false);  // not offered in the View menu either
       d->hide();
     }
+    // Off before the new mode's are on: two visible actions sharing a key would make Qt find
+    // the shortcut ambiguous and run neither.
+    for (QAction* a : actions_.value(shown_)) a->setVisible(false);
+  }
+  for (QAction* a : actions_.value(page)) a->setVisible(true);
   for (QDockWidget* d : docks_.value(page)) {
     d->toggleViewAction()->setVisible(true);
     d->setVisible(wasVisible_.value(d, true));

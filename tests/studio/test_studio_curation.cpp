@@ -8,6 +8,7 @@
 // small video with its track; the user another subject's track; the model `persona train` on
 // parametric landmark data; the Persona a small hand-made one (tests/support/
 // curation_persona.h) on the actor's video frames, so every class the test edits exists.
+#include <QAction>
 #include <QComboBox>
 #include <QDir>
 #include <QLabel>
@@ -35,6 +36,7 @@
 #include "support/curation_persona.h"
 #include "support/studio_test.h"
 #include "support/test_support.h"
+#include "tiny_database.h"
 
 using namespace studio;
 namespace fs = std::filesystem;
@@ -135,6 +137,62 @@ class TestStudioCuration : public QObject {
   }
 
   void init() { QSettings().clear(); }
+
+  // Each mode's Ctrl+Z is its own (ModeTabs::addModeActions): in the Persona mode it undoes
+  // the curation edit and leaves the scan's note; in Review scans it undoes the note and
+  // leaves the Persona. A workspace with a scan database and (a copy of) the Persona.
+  void ctrlZUndoesTheShownModesEdits() {
+    const fs::path db = dir_ / "modes-db", persona = dir_ / "modes.persona.json";
+    tiny::write(db, {});
+    fs::copy_file(persona_, persona, fs::copy_options::overwrite_existing);
+    auto w = std::make_unique<MainWindow>();
+    w->resize(1600, 950);
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    w->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(w.get()));
+    QVERIFY(w->createWorkspace(q(dir_ / "modes.persona-ws"), q(db), {}));
+    ReviewSession* review = w->session();
+    review->addSource(persona::SourceKind::Model, q(dir_ / "model.json"));
+    review->addSource(persona::SourceKind::Persona, q(persona));
+    QAction* scanUndo = w->findChild<QAction*>(QStringLiteral("actionUndo"));
+    QVERIFY(scanUndo);
+    QCOMPARE(w->modes()->currentMode(), QString("reviewMode"));
+    QVERIFY(scanUndo->isVisible());
+    QTRY_VERIFY_WITH_TIMEOUT(!review->rows().empty(), 20000);  // the scans load in the background
+    QVERIFY(review->selectScan(0));
+    QVERIFY(review->addNote("a scan note"));
+    QCOMPARE(review->currentReview().notes.size(), std::size_t(1));
+
+    QVERIFY(w->modes()->showMode(QStringLiteral("personaMode")));
+    QVERIFY(!scanUndo->isVisible());  // out of the Edit menu, its Ctrl+Z off
+    CurationMode* mode = modeOf(w.get());
+    QTRY_VERIFY(mode->session()->persona());
+    for (QAction* a : w->modes()->modeActions(QStringLiteral("personaMode")))
+      QVERIFY(a->isVisible());
+    QVERIFY(mode->selectClass("mouth", "LFAU_12"));
+    QCOMPARE(mode->maskList()->count(), 4);
+    QVERIFY(mode->selectMask(1));
+    QTest::mouseClick(buttonOf(w.get(), "curationDelete"), Qt::LeftButton);
+    QCOMPARE(mode->maskList()->count(), 3);
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(mode->maskList()->count(), 4);
+    QCOMPARE(review->currentReview().notes.size(), std::size_t(1));
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);  // nothing more to undo here
+    QCOMPARE(review->currentReview().notes.size(), std::size_t(1));
+    // Redo is the mode's too.
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QCOMPARE(mode->maskList()->count(), 3);
+
+    QVERIFY(w->modes()->showMode(QStringLiteral("reviewMode")));
+    QVERIFY(scanUndo->isVisible());
+    for (QAction* a : w->modes()->modeActions(QStringLiteral("personaMode")))
+      QVERIFY(!a->isVisible());
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(review->currentReview().notes.empty());
+    QCOMPARE(mode->session()->persona()->maskCount(), 9);  // the redone deletion stays
+    QCOMPARE(framesOf(*mode->session()->persona(), "mouth", "LFAU_12").size(), std::size_t(3));
+  }
 
   void curateSaveAndReopen() {
     auto w = openWindow();
