@@ -8,14 +8,17 @@
 #include <QComboBox>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QFutureWatcher>
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineSeries>
+#include <QPromise>
 #include <QScatterSeries>
 #include <QSlider>
 #include <QTableWidget>
+#include <QThreadPool>
 #include <QVBoxLayout>
 #include <QValueAxis>
 #include <algorithm>
@@ -145,6 +148,14 @@ QChart* TrainingMode::accuracyChart() const { return accuracy_->chart(); }
 QChart* TrainingMode::varianceChart() const { return variance_->chart(); }
 QChart* TrainingMode::scatterChart() const { return scatter_->chart(); }
 
+QString TrainingMode::workFolder() const {
+  if (const auto* ws = session_->workspace()) {
+    const auto folders = ws->sources(persona::SourceKind::WorkFolder);
+    if (!folders.empty()) return qs(folders.front().string());
+  }
+  return {};
+}
+
 void TrainingMode::refreshSources() {
   auto fill = [](QComboBox* box, const std::vector<std::filesystem::path>& files) {
     const QString current = box->currentData().toString();
@@ -158,23 +169,72 @@ void TrainingMode::refreshSources() {
        ws ? ws->sources(persona::SourceKind::Model) : std::vector<std::filesystem::path>{});
   fill(tracks_,
        ws ? ws->sources(persona::SourceKind::Track) : std::vector<std::filesystem::path>{});
-  if (!data_.loaded() && models_->count() > 0) showModel(models_->itemData(0).toString());
+  // The model shown (or loading) again when it is still a source and the work folder is the
+  // same, else the first model of the workspace (another workspace, another work folder).
+  if (models_->count() == 0) return;
+  const bool pending = loading();
+  const QString model = pending ? loading_.model : data_->modelFile();
+  const QString work = pending ? loading_.work : shownWork_;
+  const bool listed = !model.isEmpty() && models_->findData(model) >= 0;
+  if (!listed || work != workFolder()) showModel(listed ? model : models_->itemData(0).toString());
 }
 
 bool TrainingMode::showModel(const QString& modelFile) {
-  const QString report = findReport(modelFile);
-  QString work;
-  if (const auto* ws = session_->workspace()) {
-    const auto folders = ws->sources(persona::SourceKind::WorkFolder);
-    if (!folders.empty()) work = qs(folders.front().string());
-  }
-  try {
-    data_.load(modelFile, report, work);
-  } catch (const std::exception& e) {
-    emit session_->message(ReviewSession::Error,
-                           tr("Training view: %1").arg(QString::fromUtf8(e.what())));
-    return false;
-  }
+  if (modelFile.isEmpty()) return false;
+  const QString work = workFolder();
+  const int generation = ++generation_;
+  loading_ = {modelFile, work};
+  summary_->setText(tr("Loading %1…").arg(QFileInfo(modelFile).fileName()));
+  components_->setEnabled(false);
+  // The model, its report and the work folder's results are read on a pool thread; only the
+  // latest request is shown (a switch of model or work folder while one loads drops it).
+  struct Loaded {
+    QString report;
+    std::shared_ptr<TrainingData> data;
+    QString error;
+  };
+  auto promise = std::make_shared<QPromise<Loaded>>();
+  auto* watcher = new QFutureWatcher<Loaded>(this);
+  connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, generation, modelFile] {
+    watcher->deleteLater();
+    if (generation != generation_) {
+      emit loadDropped(modelFile);
+      return;
+    }
+    const Loaded r = watcher->future().result();
+    const QString work = loading_.work;
+    loading_ = {};
+    components_->setEnabled(true);
+    if (!r.data) {
+      summary_->setText(tr("%1 could not be read").arg(QFileInfo(modelFile).fileName()));
+      emit session_->message(ReviewSession::Error, tr("Training view: %1").arg(r.error));
+      emit modelShown(modelFile, false);
+      return;
+    }
+    data_ = r.data;
+    shownWork_ = work;
+    shown(modelFile, r.report);
+    emit modelShown(modelFile, true);
+  });
+  watcher->setFuture(promise->future());
+  promise->start();
+  QThreadPool::globalInstance()->start([promise, modelFile, work] {
+    Loaded r;
+    try {
+      r.report = findReport(modelFile);
+      auto data = std::make_shared<TrainingData>();
+      data->load(modelFile, r.report, work);
+      r.data = std::move(data);
+    } catch (const std::exception& e) {
+      r.error = QString::fromUtf8(e.what());
+    }
+    promise->addResult(std::move(r));
+    promise->finish();
+  });
+  return true;
+}
+
+void TrainingMode::shown(const QString& modelFile, const QString& report) {
   if (models_->findData(modelFile) < 0)
     models_->addItem(QFileInfo(modelFile).fileName(), modelFile);
   models_->setCurrentIndex(models_->findData(modelFile));
@@ -184,18 +244,18 @@ bool TrainingMode::showModel(const QString& modelFile) {
                               "held-out figures)")
                                .arg(modelFile));
   components_->clear();
-  for (const auto& c : data_.model().components) components_->addItem(qs(c.component));
+  for (const auto& c : data_->model().components) components_->addItem(qs(c.component));
   // Accuracy of every component against its acceptance level, as the report has them.
   QChart* chart = accuracy_->chart();
   clear(chart);
   auto* held = new QBarSet(tr("held-out accuracy"));
   auto* level = new QBarSet(tr("acceptance level"));
   QStringList names;
-  for (std::size_t k = 0; k < data_.model().components.size(); ++k) {
-    const auto* e = data_.evaluation(k);
-    names << qs(data_.model().components[k].component);
+  for (std::size_t k = 0; k < data_->model().components.size(); ++k) {
+    const auto* e = data_->evaluation(k);
+    names << qs(data_->model().components[k].component);
     *held << (e && e->evaluated() ? 100.0 * e->accuracy : 0.0);
-    *level << 100.0 * persona::acceptanceLevel(data_.model().components[k].component);
+    *level << 100.0 * persona::acceptanceLevel(data_->model().components[k].component);
   }
   auto* bars = new QBarSeries;
   bars->setName(tr("accuracy"));
@@ -212,17 +272,16 @@ bool TrainingMode::showModel(const QString& modelFile) {
   summary_->setText(
       tr("%1: %2 scans, %3 held-out subjects (%4); report %5")
           .arg(QFileInfo(modelFile).fileName())
-          .arg(data_.report().scans)
-          .arg(data_.report().testSubjects.size())
-          .arg(qs(data_.model().provenance.classifier),
+          .arg(data_->report().scans)
+          .arg(data_->report().testSubjects.size())
+          .arg(qs(data_->model().provenance.classifier),
                report.isEmpty() ? tr("missing") : QFileInfo(report).absoluteFilePath()));
   selectComponent(0);
   if (!trackFile_.isEmpty()) showTrack(trackFile_);
-  return true;
 }
 
 void TrainingMode::selectComponent(int k) {
-  if (!data_.loaded() || k < 0 || k >= static_cast<int>(data_.model().components.size())) return;
+  if (!data_->loaded() || k < 0 || k >= static_cast<int>(data_->model().components.size())) return;
   components_->setCurrentIndex(k);
   refreshComponent();
   if (!trackFile_.isEmpty()) showTrack(trackFile_);
@@ -230,8 +289,8 @@ void TrainingMode::selectComponent(int k) {
 
 void TrainingMode::refreshComponent() {
   const std::size_t k = static_cast<std::size_t>(components_->currentIndex());
-  const persona::ComponentModel& cm = data_.model().components[k];
-  const persona::ComponentEvaluation* e = data_.evaluation(k);
+  const persona::ComponentModel& cm = data_->model().components[k];
+  const persona::ComponentEvaluation* e = data_->evaluation(k);
   // The PCA's cumulative explained variance (the report's figures), and the dimension kept.
   QChart* chart = variance_->chart();
   clear(chart);
@@ -298,7 +357,7 @@ void TrainingMode::refreshComponent() {
     byClass[cm.classes[i]] = s;
   }
   double lo1 = -1, hi1 = 1, lo2 = -1, hi2 = 1;
-  for (const auto& p : data_.samples(k)) {
+  for (const auto& p : data_->samples(k)) {
     byClass.at(p.label)->append(p.pc1, p.pc2);
     lo1 = std::min(lo1, p.pc1);
     hi1 = std::max(hi1, p.pc1);
@@ -324,15 +383,15 @@ void TrainingMode::refreshComponent() {
   }
   chart->legend()->setVisible(cm.classes.size() <= 12);
   scatter_->chart()->setTitle(
-      data_.hasSamples()
+      data_->hasSamples()
           ? tr("%1: samples in the first two principal components").arg(qs(cm.component))
           : tr("%1: no work folder in the workspace, no samples").arg(qs(cm.component)));
 }
 
 bool TrainingMode::showTrack(const QString& trackFile) {
-  if (!data_.loaded()) return false;
+  if (!data_->loaded()) return false;
   try {
-    frames_ = data_.trackFrames(static_cast<std::size_t>(components_->currentIndex()), trackFile);
+    frames_ = data_->trackFrames(static_cast<std::size_t>(components_->currentIndex()), trackFile);
   } catch (const std::exception& e) {
     emit session_->message(ReviewSession::Error,
                            tr("Training view: %1").arg(QString::fromUtf8(e.what())));

@@ -6,6 +6,7 @@
 // coloured by class, with the selected frame of a track of the workspace among them (thesis
 // fig. 4.19). Projections come from the engine (persona::projectDataset, projectTrack).
 #include <QWidget>
+#include <memory>
 
 #include "training_data.h"
 
@@ -28,27 +29,43 @@ class TrainingMode : public QWidget {
   // Builds the page and adds it to the window's modes.
   explicit TrainingMode(MainWindow* window);
 
-  // Shows a model (its report found by findReport(), the workspace's work folder for the
-  // samples); false, with a message, when it cannot be read.
+  // Loads a model in the background (its report found by findReport(), the workspace's work
+  // folder for the samples: files the GUI thread does not wait for), "Loading …" meanwhile,
+  // and shows it when read: modelShown(file, ok; not ok with a message when it cannot be
+  // read). Only the latest request is shown: an earlier one that finishes later is dropped
+  // (loadDropped). False for an empty name.
   bool showModel(const QString& modelFile);
+  bool loading() const { return !loading_.model.isEmpty(); }
   // Shows frame 'frame' (index into the face's frames) of a track in the scatter.
   bool showTrack(const QString& trackFile);
   void selectComponent(int k);
   void selectFrame(int position);
 
-  const TrainingData& data() const { return data_; }
+  const TrainingData& data() const { return *data_; }
   QChart* accuracyChart() const;
   QChart* varianceChart() const;
   QChart* scatterChart() const;
   QTableWidget* confusionTable() const { return confusion_; }
 
+ signals:
+  void modelShown(const QString& modelFile, bool ok);
+  void loadDropped(const QString& modelFile);
+
  private:
   void refreshSources();
+  QString workFolder() const;  // the workspace's first work folder, "" when none
+  void shown(const QString& modelFile, const QString& report);  // the charts of data_
   void refreshComponent();
   void refreshFrame();
 
   ReviewSession* session_;
-  TrainingData data_;
+  std::shared_ptr<TrainingData> data_ = std::make_shared<TrainingData>();
+  struct Request {
+    QString model, work;
+  };
+  Request loading_;     // the latest request, while it loads
+  int generation_ = 0;  // of the latest request
+  QString shownWork_;   // the work folder of the model shown
   QComboBox* models_;
   QComboBox* tracks_;
   QComboBox* components_;

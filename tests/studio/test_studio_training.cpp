@@ -8,6 +8,7 @@
 #include <QBarSet>
 #include <QChart>
 #include <QDockWidget>
+#include <QLabel>
 #include <QLineSeries>
 #include <QListWidget>
 #include <QPlainTextEdit>
@@ -16,6 +17,7 @@
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <QTreeWidget>
 #include <QtTest>
 #include <nlohmann/json.hpp>
@@ -23,6 +25,7 @@
 #include "face_picker.h"
 #include "main_window.h"
 #include "mode_tabs.h"
+#include "persona/core/files.h"
 #include "persona/learn/train_work.h"
 #include "persona/persona/pipeline.h"
 #include "pipeline_panel.h"
@@ -61,6 +64,14 @@ class TestStudioTraining : public QObject {
     QVERIFY(shot.save(kScreenshots + "/" + name));
   }
 
+  // Shows a model and waits for it (it loads in the background).
+  static bool show(TrainingMode* mode, const QString& model) {
+    QSignalSpy shown(mode, &TrainingMode::modelShown);
+    if (!mode->showModel(model)) return false;
+    if (!shown.wait(60000)) return false;
+    return shown.back().at(0).toString() == model && shown.back().at(1).toBool();
+  }
+
  private slots:
   void initTestCase() {
     const QString error = fx_.make();
@@ -82,7 +93,7 @@ class TestStudioTraining : public QObject {
     QVERIFY(w_->modes()->showMode("trainingMode"));
     auto* mode = w_->findChild<TrainingMode*>();
     QVERIFY(mode);
-    QVERIFY(mode->showModel(q(fx_.model)));
+    QVERIFY(show(mode, q(fx_.model)));
     const auto report =
         nlohmann::json::parse(persona::readTextFile(fx_.report / "report.json"))["components"];
     // Accuracy and acceptance level per component, in %.
@@ -149,6 +160,49 @@ class TestStudioTraining : public QObject {
     QCOMPARE(frame->at(0).x(), (*frames[40].pcs)(0));
     QCOMPARE(frame->at(0).y(), (*frames[40].pcs)(1));
     grab("training.png");
+  }
+
+  // The model, its report and the work folder are read off the GUI thread: "Loading …"
+  // meanwhile, the event loop runs, and when the user switches quickly only the last choice
+  // is shown (the earlier result, arriving later, is dropped). A model that cannot be read
+  // says so.
+  void trainingLoadsInTheBackgroundAndDropsStaleResults() {
+    QVERIFY(w_->modes()->showMode("trainingMode"));
+    auto* mode = w_->findChild<TrainingMode*>();
+    QVERIFY(mode);
+    const fs::path other = fx_.tmp.path / "other.model.json";
+    fs::copy_file(fx_.model, other, fs::copy_options::overwrite_existing);
+    QSignalSpy shown(mode, &TrainingMode::modelShown);
+    QSignalSpy dropped(mode, &TrainingMode::loadDropped);
+    int ticks = 0;
+    QTimer timer;
+    connect(&timer, &QTimer::timeout, [&ticks] { ++ticks; });
+    timer.start(1);
+    QVERIFY(mode->showModel(q(fx_.model)));
+    QVERIFY(mode->loading());
+    auto* summary = mode->findChild<QLabel*>("trainingSummary");
+    QVERIFY(summary->text().startsWith("Loading"));
+    QVERIFY(mode->showModel(q(other)));  // before the first has been shown
+    QVERIFY(shown.wait(60000));
+    QCOMPARE(shown.count(), 1);
+    QCOMPARE(shown.front().at(0).toString(), q(other));
+    QVERIFY(shown.front().at(1).toBool());
+    QTRY_COMPARE_WITH_TIMEOUT(dropped.count(), 1, 60000);
+    QCOMPARE(dropped.front().at(0).toString(), q(fx_.model));
+    QTest::qWait(50);
+    QCOMPARE(shown.count(), 1);  // the first never replaced the second
+    QCOMPARE(mode->data().modelFile(), q(other));
+    QVERIFY(!mode->loading());
+    QVERIFY(ticks > 0);
+    // Not a model: an error, and the view says so.
+    const fs::path bad = fx_.tmp.path / "bad.model.json";
+    persona::writeFileAtomic(bad, "{ not json");
+    QVERIFY(mode->showModel(q(bad)));
+    QVERIFY(shown.wait(60000));
+    QCOMPARE(shown.back().at(1).toBool(), false);
+    QVERIFY(summary->text().contains("could not be read"));
+    QVERIFY(show(mode, q(fx_.model)));
+    QCOMPARE(mode->data().modelFile(), q(fx_.model));
   }
 
   // A click on a face of the detected frame chooses it: its box is the follow start point.
