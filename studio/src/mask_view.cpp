@@ -89,72 +89,38 @@ struct MaskView::Impl {
                             mask = makeActor(1.0, 0.62, 0.18, true),
                             marked = makeActor(1.0, 0.85, 0.3, false);
   QWidget* widget = nullptr;
-  bool initialised = false;
 };
 
 namespace {
 // The native window VTK renders into (the recipe of docs/platform.md, as SceneView's).
-class MaskWindow : public QWidget {
+class MaskWindow : public VtkNativeWindow {
  public:
-  MaskWindow(MaskView::Impl& impl, MaskView* owner) : QWidget(owner), impl_(impl), owner_(owner) {
+  MaskWindow(MaskView::Impl& impl, MaskView* owner)
+      : VtkNativeWindow(owner, impl.window, impl.interactor, impl.style), owner_(owner) {
     setObjectName(QStringLiteral("maskVtkWindow"));
-    setAttribute(Qt::WA_NativeWindow);
-    setAttribute(Qt::WA_PaintOnScreen);
-    setAttribute(Qt::WA_NoSystemBackground);
-    setAttribute(Qt::WA_OpaquePaintEvent);
     setFocusPolicy(Qt::StrongFocus);
-    setMinimumSize(160, 160);
-  }
-  QPaintEngine* paintEngine() const override { return nullptr; }
-  void ensureWindow() {
-    if (impl_.initialised) return;
-    impl_.interactor->SetInteractorStyle(impl_.style);
-    impl_.initialised = attachVtkWindow(this, impl_.window, impl_.interactor);
   }
 
  protected:
-  void showEvent(QShowEvent* e) override {
-    QWidget::showEvent(e);
-    ensureWindow();
-  }
-  void paintEvent(QPaintEvent*) override {
-    ensureWindow();
-    if (impl_.initialised) impl_.window->Render();
-  }
-  void resizeEvent(QResizeEvent* e) override {
-    QWidget::resizeEvent(e);
-    const qreal r = devicePixelRatioF();
-    const int w = static_cast<int>(width() * r), h = static_cast<int>(height() * r);
-    impl_.window->SetSize(w, h);
-    if (impl_.initialised) impl_.interactor->SetSize(w, h);
-    update();
-  }
+  // Shift+left drag pans (as the middle button); every interaction renders at once.
   void mousePressEvent(QMouseEvent* e) override {
     setFocus();
-    const bool pan = e->button() == Qt::MiddleButton ||
-                     (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier));
-    forward(e, pan                              ? vtkCommand::MiddleButtonPressEvent
-               : e->button() == Qt::LeftButton  ? vtkCommand::LeftButtonPressEvent
-               : e->button() == Qt::RightButton ? vtkCommand::RightButtonPressEvent
-                                                : vtkCommand::NoEvent);
-    panning_ = pan;
+    panning_ = e->button() == Qt::MiddleButton ||
+               (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier));
+    forwardButton(e, true, panning_ ? Qt::MiddleButton : e->button());
+    update();
   }
   void mouseReleaseEvent(QMouseEvent* e) override {
-    forward(e, panning_                         ? vtkCommand::MiddleButtonReleaseEvent
-               : e->button() == Qt::LeftButton  ? vtkCommand::LeftButtonReleaseEvent
-               : e->button() == Qt::RightButton ? vtkCommand::RightButtonReleaseEvent
-                                                : vtkCommand::NoEvent);
+    forwardButton(e, false, panning_ ? Qt::MiddleButton : e->button());
     panning_ = false;
+    update();
   }
-  void mouseMoveEvent(QMouseEvent* e) override { forward(e, vtkCommand::MouseMoveEvent); }
+  void mouseMoveEvent(QMouseEvent* e) override {
+    VtkNativeWindow::mouseMoveEvent(e);
+    update();
+  }
   void wheelEvent(QWheelEvent* e) override {
-    if (!impl_.initialised) return;
-    const qreal r = devicePixelRatioF();
-    impl_.interactor->SetEventInformationFlipY(static_cast<int>(e->position().x() * r),
-                                               static_cast<int>(e->position().y() * r));
-    impl_.interactor->InvokeEvent(e->angleDelta().y() > 0 ? vtkCommand::MouseWheelForwardEvent
-                                                          : vtkCommand::MouseWheelBackwardEvent,
-                                  e);
+    VtkNativeWindow::wheelEvent(e);
     update();
   }
   void keyPressEvent(QKeyEvent* e) override {
@@ -165,15 +131,6 @@ class MaskWindow : public QWidget {
   }
 
  private:
-  void forward(QMouseEvent* e, unsigned long event) {
-    if (!impl_.initialised || event == vtkCommand::NoEvent) return;
-    const qreal r = devicePixelRatioF();
-    impl_.interactor->SetEventInformationFlipY(static_cast<int>(e->position().x() * r),
-                                               static_cast<int>(e->position().y() * r), 0, 0);
-    impl_.interactor->InvokeEvent(event, e);
-    update();
-  }
-  MaskView::Impl& impl_;
   MaskView* owner_;
   bool panning_ = false;
 };
@@ -230,7 +187,7 @@ void MaskView::resetView() {
 
 QImage MaskView::renderImage() {
   static_cast<MaskWindow*>(impl_->widget)->ensureWindow();
-  if (!impl_->initialised) return {};
+  if (!static_cast<MaskWindow*>(impl_->widget)->attached()) return {};
   return grabVtkWindow(impl_->window);
 }
 

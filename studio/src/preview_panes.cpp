@@ -81,28 +81,9 @@ void FramePane::paintEvent(QPaintEvent*) {
 // ------------------------------------------------------------------ AvatarView
 namespace {
 // The native window VTK renders into (the recipe of docs/platform.md, as SceneView).
-class AvatarWindow : public QWidget {
+class AvatarWindow : public VtkNativeWindow {
  public:
   AvatarWindow(AvatarView::Impl& impl, QWidget* parent);
-  QPaintEngine* paintEngine() const override { return nullptr; }
-  void ensureWindow();
-
- protected:
-  void showEvent(QShowEvent* e) override {
-    QWidget::showEvent(e);
-    ensureWindow();
-  }
-  void paintEvent(QPaintEvent*) override;
-  void resizeEvent(QResizeEvent* e) override;
-  void mousePressEvent(QMouseEvent* e) override { forward(e, true); }
-  void mouseReleaseEvent(QMouseEvent* e) override { forward(e, false); }
-  void mouseMoveEvent(QMouseEvent* e) override;
-  void wheelEvent(QWheelEvent* e) override;
-
- private:
-  void position(QPointF at, QInputEvent* e);
-  void forward(QMouseEvent* e, bool press);
-  AvatarView::Impl& impl_;
 };
 }  // namespace
 
@@ -116,81 +97,14 @@ struct AvatarView::Impl {
   vtkNew<vtkPolyDataNormals> normals;
   vtkNew<vtkActor> actor;
   AvatarWindow* widget = nullptr;
-  bool initialised = false;
   bool hasMesh = false;
 };
 
 namespace {
-AvatarWindow::AvatarWindow(AvatarView::Impl& impl, QWidget* parent) : QWidget(parent), impl_(impl) {
+AvatarWindow::AvatarWindow(AvatarView::Impl& impl, QWidget* parent)
+    : VtkNativeWindow(parent, impl.window, impl.interactor, impl.style) {
   setObjectName(QStringLiteral("avatarWindow"));
-  setAttribute(Qt::WA_NativeWindow);
-  setAttribute(Qt::WA_PaintOnScreen);
-  setAttribute(Qt::WA_NoSystemBackground);
-  setAttribute(Qt::WA_OpaquePaintEvent);
   setFocusPolicy(Qt::ClickFocus);
-  setMinimumSize(160, 160);
-}
-
-void AvatarWindow::ensureWindow() {
-  if (impl_.initialised) return;
-  impl_.interactor->SetInteractorStyle(impl_.style);
-  // Not on xcb: nothing can be drawn (reported by renderImage).
-  impl_.initialised = attachVtkWindow(this, impl_.window, impl_.interactor);
-}
-
-void AvatarWindow::paintEvent(QPaintEvent*) {
-  ensureWindow();
-  if (impl_.initialised) impl_.window->Render();
-}
-
-void AvatarWindow::resizeEvent(QResizeEvent* e) {
-  QWidget::resizeEvent(e);
-  const qreal r = devicePixelRatioF();
-  const int w = static_cast<int>(width() * r), h = static_cast<int>(height() * r);
-  impl_.window->SetSize(w, h);
-  if (impl_.initialised) impl_.interactor->SetSize(w, h);
-  update();
-}
-
-void AvatarWindow::position(QPointF at, QInputEvent* e) {
-  const qreal r = devicePixelRatioF();
-  impl_.interactor->SetEventInformationFlipY(
-      static_cast<int>(at.x() * r), static_cast<int>(at.y() * r),
-      (e->modifiers() & Qt::ControlModifier) ? 1 : 0, (e->modifiers() & Qt::ShiftModifier) ? 1 : 0);
-}
-
-void AvatarWindow::forward(QMouseEvent* e, bool press) {
-  if (!impl_.initialised) return;
-  position(e->position(), e);
-  unsigned long event = 0;
-  switch (e->button()) {
-    case Qt::LeftButton:
-      event = press ? vtkCommand::LeftButtonPressEvent : vtkCommand::LeftButtonReleaseEvent;
-      break;
-    case Qt::MiddleButton:
-      event = press ? vtkCommand::MiddleButtonPressEvent : vtkCommand::MiddleButtonReleaseEvent;
-      break;
-    case Qt::RightButton:
-      event = press ? vtkCommand::RightButtonPressEvent : vtkCommand::RightButtonReleaseEvent;
-      break;
-    default:
-      return;
-  }
-  impl_.interactor->InvokeEvent(event, e);
-}
-
-void AvatarWindow::mouseMoveEvent(QMouseEvent* e) {
-  if (!impl_.initialised) return;
-  position(e->position(), e);
-  impl_.interactor->InvokeEvent(vtkCommand::MouseMoveEvent, e);
-}
-
-void AvatarWindow::wheelEvent(QWheelEvent* e) {
-  if (!impl_.initialised) return;
-  position(e->position(), e);
-  impl_.interactor->InvokeEvent(e->angleDelta().y() > 0 ? vtkCommand::MouseWheelForwardEvent
-                                                        : vtkCommand::MouseWheelBackwardEvent,
-                                e);
 }
 }  // namespace
 
@@ -275,7 +189,7 @@ void AvatarView::rotate(double azimuth, double elevation) {
 
 QImage AvatarView::renderImage() {
   impl_->widget->ensureWindow();
-  if (!impl_->initialised) return {};
+  if (!impl_->widget->attached()) return {};
   return grabVtkWindow(impl_->window);
 }
 

@@ -84,23 +84,18 @@ void setData(vtkActor* actor, vtkPolyData* data) {
 }
 
 // The native window VTK renders into (the recipe of docs/platform.md).
-class VtkWindow : public QWidget {
+class VtkWindow : public VtkNativeWindow {
  public:
   VtkWindow(SceneView::Impl& impl, SceneView* owner);
-  QPaintEngine* paintEngine() const override { return nullptr; }
-  void ensureWindow();
 
  protected:
-  void showEvent(QShowEvent* e) override;
-  void paintEvent(QPaintEvent*) override;
-  void resizeEvent(QResizeEvent* e) override;
+  void beforeAttach() override;
+  void resized(int w, int h) override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseReleaseEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
-  void wheelEvent(QWheelEvent* e) override;
 
  private:
-  void forward(QMouseEvent* e, unsigned long event);
   SceneView::Impl& impl_;
   SceneView* owner_;
   QPoint pressAt_;
@@ -146,7 +141,6 @@ struct SceneView::Impl {
   vtkNew<vtkCallbackCommand> syncAxes;
   VtkWindow* widget = nullptr;
   int pointSize = 0;  // 0: automatic
-  bool initialised = false;
   bool depth = false;
   int cloudPoints = 0;
   int holeCount = 0;
@@ -182,55 +176,20 @@ void syncAxesCamera(vtkObject*, unsigned long, void* client, void*) {
 namespace {
 
 VtkWindow::VtkWindow(SceneView::Impl& impl, SceneView* owner)
-    : QWidget(owner), impl_(impl), owner_(owner) {
+    : VtkNativeWindow(owner, impl.window, impl.interactor, impl.style), impl_(impl), owner_(owner) {
   setObjectName(QStringLiteral("vtkWindow"));
-  setAttribute(Qt::WA_NativeWindow);
-  setAttribute(Qt::WA_PaintOnScreen);
-  setAttribute(Qt::WA_NoSystemBackground);
-  setAttribute(Qt::WA_OpaquePaintEvent);
   setFocusPolicy(Qt::StrongFocus);
   setMouseTracking(true);  // hover labels
   setMinimumSize(200, 200);
 }
 
-void VtkWindow::ensureWindow() {
-  if (impl_.initialised) return;
-  impl_.interactor->SetInteractorStyle(impl_.style);
-  impl_.interactor->SetPicker(impl_.picker);
-  // Not on xcb: nothing can be drawn (reported by renderImage).
-  impl_.initialised = attachVtkWindow(this, impl_.window, impl_.interactor);
-}
+void VtkWindow::beforeAttach() { impl_.interactor->SetPicker(impl_.picker); }
 
-void VtkWindow::showEvent(QShowEvent* e) {
-  QWidget::showEvent(e);
-  ensureWindow();
-}
-
-void VtkWindow::paintEvent(QPaintEvent*) {
-  ensureWindow();
-  if (impl_.initialised) impl_.window->Render();
-}
-
-void VtkWindow::resizeEvent(QResizeEvent* e) {
-  QWidget::resizeEvent(e);
-  const qreal r = devicePixelRatioF();
-  const int w = static_cast<int>(width() * r), h = static_cast<int>(height() * r);
-  impl_.window->SetSize(w, h);
-  if (impl_.initialised) impl_.interactor->SetSize(w, h);
+void VtkWindow::resized(int w, int h) {
   // The axes' corner is square: 16 % of the shorter side.
   const double side = 0.16 * std::max(1, std::min(w, h));
   impl_.axesRenderer->SetViewport(0.0, 0.0, side / std::max(1, w), side / std::max(1, h));
   updatePointSize(impl_, h);
-  update();
-}
-
-void VtkWindow::forward(QMouseEvent* e, unsigned long event) {
-  if (!impl_.initialised) return;
-  const qreal r = devicePixelRatioF();
-  impl_.interactor->SetEventInformationFlipY(
-      static_cast<int>(e->position().x() * r), static_cast<int>(e->position().y() * r),
-      (e->modifiers() & Qt::ControlModifier) ? 1 : 0, (e->modifiers() & Qt::ShiftModifier) ? 1 : 0);
-  impl_.interactor->InvokeEvent(event, e);
 }
 
 void VtkWindow::mousePressEvent(QMouseEvent* e) {
@@ -243,43 +202,21 @@ void VtkWindow::mousePressEvent(QMouseEvent* e) {
     pressAt_ = e->position().toPoint();
     leftDown_ = true;
   }
-  switch (e->button()) {
-    case Qt::LeftButton:
-      forward(e, vtkCommand::LeftButtonPressEvent);
-      break;
-    case Qt::MiddleButton:
-      forward(e, vtkCommand::MiddleButtonPressEvent);
-      break;
-    case Qt::RightButton:
-      forward(e, vtkCommand::RightButtonPressEvent);
-      break;
-    default:
-      break;
-  }
+  VtkNativeWindow::mousePressEvent(e);
 }
 
 void VtkWindow::mouseReleaseEvent(QMouseEvent* e) {
-  switch (e->button()) {
-    case Qt::LeftButton:
-      forward(e, vtkCommand::LeftButtonReleaseEvent);
-      // A click without a drag selects the point under the pointer.
-      if (leftDown_ && (e->position().toPoint() - pressAt_).manhattanLength() <= 3)
-        owner_->selectAt(e->position().toPoint());
-      leftDown_ = false;
-      break;
-    case Qt::MiddleButton:
-      forward(e, vtkCommand::MiddleButtonReleaseEvent);
-      break;
-    case Qt::RightButton:
-      forward(e, vtkCommand::RightButtonReleaseEvent);
-      break;
-    default:
-      break;
+  VtkNativeWindow::mouseReleaseEvent(e);
+  // A click without a drag selects the point under the pointer.
+  if (e->button() == Qt::LeftButton) {
+    if (leftDown_ && (e->position().toPoint() - pressAt_).manhattanLength() <= 3)
+      owner_->selectAt(e->position().toPoint());
+    leftDown_ = false;
   }
 }
 
 void VtkWindow::mouseMoveEvent(QMouseEvent* e) {
-  forward(e, vtkCommand::MouseMoveEvent);
+  VtkNativeWindow::mouseMoveEvent(e);
   if (e->buttons() == Qt::NoButton) {
     const QString label = owner_->hoverAt(e->position().toPoint());
     if (label.isEmpty())
@@ -287,16 +224,6 @@ void VtkWindow::mouseMoveEvent(QMouseEvent* e) {
     else
       QToolTip::showText(e->globalPosition().toPoint(), label, this);
   }
-}
-
-void VtkWindow::wheelEvent(QWheelEvent* e) {
-  if (!impl_.initialised) return;
-  const qreal r = devicePixelRatioF();
-  impl_.interactor->SetEventInformationFlipY(static_cast<int>(e->position().x() * r),
-                                             static_cast<int>(e->position().y() * r));
-  impl_.interactor->InvokeEvent(e->angleDelta().y() > 0 ? vtkCommand::MouseWheelForwardEvent
-                                                        : vtkCommand::MouseWheelBackwardEvent,
-                                e);
 }
 
 }  // namespace
@@ -467,7 +394,7 @@ SceneView::SceneView(ReviewSession* session, QWidget* parent)
 
 SceneView::~SceneView() {
   // The render window must let go of the X window before Qt destroys it.
-  if (impl_->initialised) impl_->window->Finalize();
+  if (impl_->widget->attached()) impl_->window->Finalize();
 }
 
 QWidget* SceneView::renderWidget() const { return impl_->widget; }
@@ -616,7 +543,7 @@ void SceneView::resetView() {
 
 bool SceneView::pickAt(QPoint pos) {
   const persona::ScanView* s = session_->scan();
-  if (!s || !impl_->initialised) return false;
+  if (!s || !impl_->widget->attached()) return false;
   const qreal r = impl_->widget->devicePixelRatioF();
   const int x = static_cast<int>(pos.x() * r);
   const int y = static_cast<int>((impl_->widget->height() - 1 - pos.y()) * r);
@@ -637,7 +564,7 @@ bool SceneView::pickAt(QPoint pos) {
 
 std::optional<QPoint> SceneView::pointPosition(PointRef p) {
   const auto world = session_->pointPosition(p);
-  if (!world || !impl_->initialised) return std::nullopt;
+  if (!world || !impl_->widget->attached()) return std::nullopt;
   double offset[3];
   impl_->landmarks->GetPosition(offset);  // the overlays sit in front of the surface
   vtkRenderer* ren = impl_->renderer;
@@ -758,7 +685,7 @@ void SceneView::zoomToSelection() {
 
 QImage SceneView::renderImage() {
   impl_->widget->ensureWindow();
-  if (!impl_->initialised) return {};
+  if (!impl_->widget->attached()) return {};
   return grabVtkWindow(impl_->window);
 }
 
