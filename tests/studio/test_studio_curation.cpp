@@ -220,6 +220,14 @@ class TestStudioCuration : public QObject {
     const QImage render = mode->maskView()->renderImage();
     QVERIFY(!render.isNull());
     QVERIFY2(drawnPixels(render) > 200, "the 3D mask view shows nothing");
+    // A drag in the 3D pane orbits the camera: the events reach VTK (VtkNativeWindow).
+    QWidget* pane = mode->maskView()->renderWidget();
+    const QPoint from = pane->rect().center();
+    QTest::mousePress(pane, Qt::LeftButton, {}, from);
+    QTest::mouseMove(pane, from + QPoint(60, 10));
+    QTest::mouseRelease(pane, Qt::LeftButton, {}, from + QPoint(60, 10));
+    QVERIFY(mode->maskView()->renderImage() != render);
+    mode->maskView()->resetView();
 
     // Delete mask 1 (frame 2), then Ctrl+Z.
     QTest::mouseClick(buttonOf(w.get(), "curationDelete"), Qt::LeftButton);

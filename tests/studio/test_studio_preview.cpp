@@ -206,6 +206,14 @@ class TestStudioPreview : public QObject {
     QVERIFY(difference(mode_->avatarView()->renderImage(), avatar) > 2.0);
     mode_->avatarView()->resetView();
     QVERIFY(difference(mode_->avatarView()->renderImage(), avatar) < 0.5);
+    // So does a drag in the pane: the mouse reaches VTK (VtkNativeWindow).
+    QWidget* pane = mode_->avatarView()->renderWidget();
+    const QPoint from = pane->rect().center();
+    QTest::mousePress(pane, Qt::LeftButton, {}, from);
+    QTest::mouseMove(pane, from + QPoint(70, 20));
+    QTest::mouseRelease(pane, Qt::LeftButton, {}, from + QPoint(70, 20));
+    QVERIFY(difference(mode_->avatarView()->renderImage(), avatar) > 2.0);
+    mode_->avatarView()->resetView();
   }
 
   void driverToggleChangesTheAvatar() {
