@@ -11,6 +11,7 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <tuple>
 
 #include "main_window.h"
 #include "mode_tabs.h"
@@ -148,6 +149,23 @@ TrackMode::TrackMode(MainWindow* window)
   });
   connect(undo_, &QPushButton::clicked, session_, &TrackCorrectionSession::undo);
   connect(redo_, &QPushButton::clicked, session_, &TrackCorrectionSession::redo);
+  // Ctrl+Z / Ctrl+Shift+Z here undo and redo this track's corrections; ModeTabs keeps them
+  // apart from the other modes' keys.
+  QList<QAction*> keys;
+  for (const auto& [sequence, name, slot] :
+       {std::tuple{QKeySequence(QKeySequence::Undo), "trackUndoAction",
+                   &TrackCorrectionSession::undo},
+        std::tuple{QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), "trackRedoAction",
+                   &TrackCorrectionSession::redo}}) {
+    auto* a = new QAction(page_);
+    a->setObjectName(QString::fromLatin1(name));
+    a->setShortcut(sequence);
+    a->setShortcutContext(Qt::WindowShortcut);
+    connect(a, &QAction::triggered, session_, slot);
+    page_->addAction(a);
+    keys << a;
+  }
+  window->modes()->addModeActions(QStringLiteral("trackMode"), keys);
   connect(remove_, &QPushButton::clicked, this, [this] {
     if (points_->selectedPoint().valid())
       session_->removeCorrection(points_->selectedPoint().index);

@@ -165,9 +165,11 @@ class TestStudioTrack : public QObject {
     QCOMPARE(pointOn(*s->corrected(), key, 48), pointOn(*s->tracked(), key, 48));
     QCOMPARE(pointOn(*s->corrected(), key + 3, 48), pointOn(*s->tracked(), key + 3, 48));
     QVERIFY(s->canRedo());
-    QVERIFY(s->redo());
+    // The Track mode's own keys (ModeTabs::addModeActions): Ctrl+Shift+Z redoes, Ctrl+Z undoes.
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
     QCOMPARE(pointOn(*s->corrected(), key, 48), dropped);
-    QVERIFY(s->undo());
+    QTest::keyClick(w.get(), Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(s->keyframes().empty());
     const persona::Workspace ws = persona::Workspace::open(ws_, "checker");
     QVERIFY(ws.trackCorrections(track_).points.empty());
     QCOMPARE(ws.trackCorrectionRedoStack(track_).size(), std::size_t(1));
