@@ -35,6 +35,7 @@
 #include "review_session.h"
 #include "support/curation_persona.h"
 #include "support/studio_test.h"
+#include "support/studio_window.h"
 #include "support/test_support.h"
 #include "tiny_database.h"
 
@@ -73,17 +74,7 @@ class TestStudioCuration : public QObject {
   QStringList log_;  // the windows' messages, shown when a check fails
 
   std::unique_ptr<MainWindow> openWindow() {
-    auto w = std::make_unique<MainWindow>();
-    connect(w->session(), &ReviewSession::message, this,
-            [this](int, const QString& text) { log_ << text; });
-    w->resize(1600, 950);
-    w->show();
-    if (!QTest::qWaitForWindowExposed(w.get())) return nullptr;
-    w->activateWindow();
-    if (!QTest::qWaitForWindowActive(w.get())) return nullptr;
-    if (!w->openWorkspace(q(ws_))) return nullptr;
-    if (!w->modes()->showMode(QStringLiteral("personaMode"))) return nullptr;
-    return w;
+    return persona::test::openStudioWindow(q(ws_), QStringLiteral("personaMode"), log_);
   }
   static CurationMode* modeOf(MainWindow* w) {
     return w->findChild<CurationMode*>(QStringLiteral("curationMode"));

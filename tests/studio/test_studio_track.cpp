@@ -24,6 +24,7 @@
 #include "photo_view.h"
 #include "review_session.h"
 #include "support/studio_test.h"
+#include "support/studio_window.h"
 #include "support/test_support.h"
 #include "track_correction_session.h"
 #include "track_mode.h"
@@ -40,15 +41,8 @@ class TestStudioTrack : public QObject {
   QStringList log_;
 
   std::unique_ptr<MainWindow> openWindow() {
-    auto w = std::make_unique<MainWindow>();
-    connect(w->session(), &ReviewSession::message, this,
-            [this](int, const QString& text) { log_ << text; });
-    w->resize(1500, 900);
-    w->show();
-    if (!QTest::qWaitForWindowExposed(w.get())) return nullptr;
-    if (!w->openWorkspace(q(ws_))) return nullptr;
-    if (!w->modes()->showMode(QStringLiteral("trackMode"))) return nullptr;
-    return w;
+    return persona::test::openStudioWindow(q(ws_), QStringLiteral("trackMode"), log_,
+                                           QSize(1500, 900));
   }
   static TrackMode* modeOf(MainWindow* w) {
     return w->findChild<TrackMode*>(QStringLiteral("trackMode"));
