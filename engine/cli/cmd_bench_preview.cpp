@@ -10,6 +10,7 @@
 #include "persona/core/error.h"
 #include "persona/core/files.h"
 #include "persona/core/text.h"
+#include "persona/persona/pipeline.h"
 #include "persona/synth/performance.h"
 
 namespace persona::cli {
@@ -88,8 +89,8 @@ int run(Command& c, const Options& o) {
     t = Clock::now();
     const Persona persona = readPersona(o.persona);
     const KeyframesSummary ks = readKeyframesSummary(o.keyframes);
-    const Track track = readTrack(ks.trackPath);
     const DriveResult kf = readKeyframes(o.keyframes);
+    const Track track = readKeyframesTrack(ks.trackPath, kf);
     checkKeyframesTrack(kf, track, o.keyframes);
     checkSamePersona(kf, persona, o.keyframes, o.persona);
     const double load = since(t);

@@ -3,6 +3,7 @@
 #include "persona/avatar/preview.h"
 #include "persona/core/error.h"
 #include "persona/core/text.h"
+#include "persona/persona/pipeline.h"
 #include "persona/track/overlay.h"
 
 namespace persona::cli {
@@ -21,8 +22,8 @@ int run(Command& c, Options o) {
   const std::string trackPath = o.track.empty() ? ks.trackPath : o.track;
   if (trackPath.empty())
     throw InvalidArgument("the keyframes name no user track: give --track", {}, -1, "track");
-  const Track track = readTrack(trackPath);
   const DriveResult kf = readKeyframes(o.keyframes);
+  const Track track = readKeyframesTrack(trackPath, kf);
   checkKeyframesTrack(kf, track, o.keyframes);
   checkSamePersona(kf, persona, o.keyframes, o.persona);
   const avatar::BoundAvatar ba = avatar::loadBoundAvatar(o.avatar, o.binding);

@@ -7,8 +7,8 @@
 #include "persona/avatar/avatar.h"
 #include "persona/avatar/render.h"
 #include "persona/core/error.h"
-#include "persona/learn/model.h"
 #include "persona/mask/mask_topology.h"
+#include "persona/persona/pipeline.h"
 #include "review_session.h"
 #include "task_runner.h"
 
@@ -78,7 +78,7 @@ PreviewInputs readPreviewInputs(const fs::path& keyframes, const std::vector<fs:
     throw persona::IoError(keyframes.string() + ": user.track: no such track '" + kf.trackPath +
                            "'");
   in.trackFile = fromPath(trackPath);
-  in.track = persona::readTrack(trackPath);
+  in.track = persona::readKeyframesTrack(trackPath, kf);  // corrected as it was driven
   persona::checkKeyframesTrack(kf, in.track, keyframes.string());
   // The videos: the track's (the Persona's for the actor), else a workspace video source.
   auto video = [&](const std::string& recorded, const fs::path& in_, const char* what) {
@@ -375,19 +375,17 @@ bool PreviewSession::redriveWithNeutral(int videoFrame) {
   o.personaPath = in_->personaFile.toStdString();
   o.trackPath = in_->trackFile.toStdString();
   const QString out = redrivePath(in_->keyframesFile, videoFrame);
+  const std::optional<persona::TrackCorrections> corrections = in_->keyframes.corrections;
   const fs::path model = toPath(in_->modelFile), personaFile = toPath(in_->personaFile),
                  track = toPath(in_->trackFile), outPath = toPath(out);
   return review_->tasks()->start(
       tr("Drive with user neutral frame %1").arg(videoFrame),
       [=](const persona::Progress& progress) -> std::any {
-        const persona::Model m = persona::readModel(model);
-        const persona::Persona p = persona::readPersona(personaFile);
-        persona::checkSameModel(p, persona::modelIdentity(m), personaFile.string());
-        const persona::FrameClassifier fc(m, model.string());
-        const persona::Track t = persona::readTrack(track);
-        const persona::DriveResult r = persona::drive(fc, p, t, o, progress);
-        persona::writeKeyframes(outPath, r);
-        return r.warnings;
+        // The same call as persona drive, on the track corrected as the keyframes record.
+        const persona::DrivenFiles d = persona::driveFromFiles(
+            model, personaFile, track, o, progress, corrections ? &*corrections : nullptr);
+        persona::writeKeyframes(outPath, d.result);
+        return d.result.warnings;
       },
       [this, out](std::any result) {
         for (const auto& w : std::any_cast<std::vector<std::string>>(result))

@@ -184,6 +184,26 @@ class TestExport : public QObject {
     QCOMPARE(parseKeyframes(j.dump(), "old.json").smoothWindow, 1);
     j["smooth"] = 4;
     expectError([&] { parseKeyframes(j.dump(), "k.json"); }, "smooth", "odd");
+
+    // The track corrections a drive applied come back; none when it applied none; a bad one
+    // is refused naming the file, the key and the field.
+    QVERIFY(!parseKeyframes(serializeKeyframes(fx.keys), "k.json").corrections);
+    DriveResult corrected = fx.keys;
+    TrackCorrections c;
+    c.falloff = 4;
+    c.points.push_back({0, 2, 48, Point2(101.5, 80.25), "tester", "2026-12-15T12:00:00Z"});
+    corrected.corrections = c;
+    const DriveResult back = parseKeyframes(serializeKeyframes(corrected), "k.json");
+    QVERIFY(back.corrections);
+    QCOMPARE(back.corrections->falloff, 4);
+    QCOMPARE(back.corrections->points.size(), std::size_t(1));
+    QCOMPARE(back.corrections->points[0].point, 48);
+    QCOMPARE(back.corrections->points[0].position, Point2(101.5, 80.25));
+    QCOMPARE(back.corrections->points[0].author, std::string("tester"));
+    j = nlohmann::json::parse(serializeKeyframes(corrected));
+    j["user"]["corrections"]["points"][0]["point"] = 68;
+    expectError([&] { parseKeyframes(j.dump(), "k.json"); }, "k.json: user.corrections",
+                "points[0].point");
   }
 
   void denseWeightsMakeTheDenseMasks() {

@@ -178,6 +178,23 @@ class TestStudioPipeline : public QObject {
                                "--track", q(fx_.user), "--out", q(plainKeyframes), "--quiet"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     QVERIFY(persona::readBinaryFile(keyframes) != persona::readBinaryFile(plainKeyframes));
+    // The keyframes record the corrections, so whoever reads them (the preview, Drive again)
+    // works on the points they were driven from; uncorrected keyframes record none.
+    const persona::DriveResult kf = persona::readKeyframes(keyframes);
+    QVERIFY(kf.corrections);
+    const persona::TrackCorrections userCorrections = ws->trackCorrections(fx_.user);
+    QCOMPARE(kf.corrections->points.size(), userCorrections.points.size());
+    QCOMPARE(kf.corrections->points.front().position, userCorrections.points.front().position);
+    const persona::Track corrected =
+        persona::correctTrack(persona::readTrack(fx_.user), userCorrections);
+    QVERIFY(persona::serializeTrack(persona::readKeyframesTrack(fx_.user, kf)) ==
+            persona::serializeTrack(corrected));
+    QVERIFY(persona::serializeTrack(corrected) !=
+            persona::serializeTrack(persona::readTrack(fx_.user)));
+    const persona::DriveResult plainKf = persona::readKeyframes(plainKeyframes);
+    QVERIFY(!plainKf.corrections);
+    QVERIFY(persona::serializeTrack(persona::readKeyframesTrack(fx_.user, plainKf)) ==
+            persona::serializeTrack(persona::readTrack(fx_.user)));
   }
 
   // Whom to follow by a click on a face of the first frame: the box of that face, tracked as

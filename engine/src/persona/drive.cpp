@@ -319,6 +319,7 @@ std::string serializeKeyframes(const DriveResult& r) {
   j["persona"] = {{"path", r.personaPath}, {"identity", r.personaIdentity}};
   j["user"] = {{"track", r.trackPath}, {"video", r.video},          {"fps", r.fps},
                {"face", r.face},       {"frames", r.frames.size()}, {"tracked", tracked}};
+  if (r.corrections) j["user"]["corrections"] = json::parse(serializeCorrections(*r.corrections));
   j["match"] = toString(r.match);
   j["smooth"] = r.smoothWindow;
   j["components"] = r.components;
@@ -394,6 +395,9 @@ DriveResult parseKeyframesBody(const std::string& text, const std::string& file)
   d.fps = r.number(r.at(u, "fps", "user."), "user.fps");
   if (d.fps < 0) r.fail("user.fps", "must not be negative");
   d.face = r.integer(r.at(u, "face", "user."), "user.face", 0);
+  // Written since drive takes corrections; absent when none were applied.
+  if (u.contains("corrections"))
+    d.corrections = parseCorrections(u.at("corrections").dump(), file + ": user.corrections");
   const std::string match = r.string(r.at(j, "match", ""), "match");
   if (match != toString(DriveOptions::Match::Retargeted) &&
       match != toString(DriveOptions::Match::Direct))

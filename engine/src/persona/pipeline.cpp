@@ -39,6 +39,10 @@ Track readCorrectedTrack(const std::filesystem::path& trackFile,
   return track;
 }
 
+Track readKeyframesTrack(const std::filesystem::path& trackFile, const DriveResult& keyframes) {
+  return readCorrectedTrack(trackFile, keyframes.corrections ? &*keyframes.corrections : nullptr);
+}
+
 BuildResult buildPersonaFromFiles(const std::filesystem::path& modelFile,
                                   const std::filesystem::path& trackFile, BuildOptions options,
                                   const Progress& progress, const TrackCorrections* corrections) {
@@ -65,6 +69,7 @@ DrivenFiles driveFromFiles(const std::filesystem::path& modelFile,
   const FrameClassifier fc(out.model, modelFile.string());
   const Track track = readCorrectedTrack(trackFile, corrections);
   out.result = drive(fc, out.persona, track, options, progress);
+  if (corrections) out.result.corrections = *corrections;
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "persona/learn/model.h"
 #include "persona/persona/build.h"
 #include "persona/persona/persona.h"
+#include "persona/track/corrections.h"
 #include "persona/track/track.h"
 
 namespace persona {
@@ -74,6 +75,10 @@ struct DriveResult {
   int face = 0;
   DriveOptions::Match match = DriveOptions::Match::Retargeted;
   int smoothWindow = 1;  // DriveOptions::smoothWindow (files written before it record 1)
+  // The hand corrections applied to the user's track before driving (drive --corrections, the
+  // studio's Track mode), recorded in the keyframes so that whoever reads them (preview,
+  // drive again) works on the same points; none when the track was used as it is.
+  std::optional<TrackCorrections> corrections;
   std::vector<std::string> components;  // the model's components, in order
   NeutralInfo neutral;                  // the user's
   std::vector<std::string> warnings;

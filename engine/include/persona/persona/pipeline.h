@@ -40,6 +40,8 @@ std::vector<FaceNeutral> estimateTrackNeutrals(const Track& track, const std::st
 // corrections: what build and drive work on.
 Track readCorrectedTrack(const std::filesystem::path& trackFile,
                          const TrackCorrections* corrections);
+// The user's track as the keyframes were driven from it: with the corrections they record.
+Track readKeyframesTrack(const std::filesystem::path& trackFile, const DriveResult& keyframes);
 
 // `persona build`: reads the model and the track (corrected first when `corrections` is given,
 // `persona build --corrections`), builds (options.modelPath and trackPath are set to the files
@@ -52,7 +54,7 @@ BuildResult buildPersonaFromFiles(const std::filesystem::path& modelFile,
 // `persona drive` and `persona evaluate`: reads the model, the Persona (checked to be built
 // with that model) and the user's track, and drives (options.personaPath and trackPath, which
 // the keyframes record, are set to the files when empty); nothing is written (writeKeyframes()).
-// `corrections` as for build.
+// `corrections` as for build; the result records them (DriveResult::corrections).
 struct DrivenFiles {
   Model model;
   Persona persona;
