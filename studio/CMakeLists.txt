@@ -78,7 +78,7 @@ target_link_libraries(persona_studio_lib PUBLIC persona_studio_logic Qt6::Core Q
 persona_warnings(persona_studio_lib)
 # The Persona mode (curation).
 target_sources(persona_studio_lib PRIVATE src/actor_frames.h src/actor_frames.cpp
-  src/mask_view.h src/mask_view.cpp src/curation_mode.h src/curation_mode.cpp)
+  src/mask_view.h src/mask_view.cpp src/curation_mode.h src/curation_mode.cpp src/show_watcher.h)
 vtk_module_autoinit(TARGETS persona_studio_lib MODULES ${_vtk_libs})
 
 add_executable(persona-studio src/main.cpp)

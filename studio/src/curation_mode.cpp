@@ -31,6 +31,7 @@
 #include "persona/mask/mask_topology.h"
 #include "persona/workspace/workspace.h"
 #include "review_session.h"
+#include "show_watcher.h"
 
 namespace studio {
 
@@ -53,19 +54,6 @@ QString fmt(const char* f, double v) {
   return QString::fromLatin1(b);
 }
 
-// Watches the mode's page being shown and hidden.
-class ShowWatcher : public QObject {
- public:
-  ShowWatcher(QObject* parent, std::function<void(bool)> f) : QObject(parent), f_(std::move(f)) {}
-  bool eventFilter(QObject*, QEvent* e) override {
-    if (e->type() == QEvent::Show) f_(true);
-    if (e->type() == QEvent::Hide) f_(false);
-    return false;
-  }
-
- private:
-  std::function<void(bool)> f_;
-};
 }  // namespace
 
 CurationMode::CurationMode(MainWindow* window)

@@ -18,6 +18,7 @@
 #include "persona/workspace/workspace.h"
 #include "photo_view.h"
 #include "review_session.h"
+#include "show_watcher.h"
 #include "track_correction_session.h"
 #include "track_photo_points.h"
 
@@ -182,6 +183,15 @@ TrackMode::TrackMode(MainWindow* window)
   connect(points_, &PhotoPoints::selectedPointChanged, this, &TrackMode::update);
   connect(session_, &TrackCorrectionSession::message, window->session(), &ReviewSession::message);
   connect(window->session(), &ReviewSession::workspaceChanged, this, &TrackMode::workspaceChanged);
+  // A track added since (a Pipeline Track job, File ▸ Add to workspace): listed when the mode
+  // is shown, and opened when none was.
+  page_->installEventFilter(new ShowWatcher(this, [this](bool shown) {
+    if (!shown || !session_->hasWorkspace()) return;
+    if (!session_->tracked() && !session_->trackFiles().isEmpty())
+      session_->openTrack(session_->trackFiles().front());
+    else
+      trackChanged();
+  }));
   workspaceChanged();
 }
 

@@ -73,6 +73,26 @@ class TestStudioTrack : public QObject {
 
   void init() { QSettings().clear(); }
 
+  // A track added while another mode is shown (as a Pipeline Track job adds one) is in the
+  // Track mode's list when that mode is shown, without reopening the workspace.
+  void aTrackAddedMeanwhileIsListedWhenShown() {
+    auto w = persona::test::openStudioWindow(q(ws_), QStringLiteral("reviewMode"), log_);
+    QVERIFY(w);
+    auto* box = w->findChild<QComboBox*>(QStringLiteral("trackBox"));
+    QVERIFY(box);
+    QCOMPARE(box->count(), 1);
+    const fs::path other = dir_ / "other.track.json";
+    fs::copy_file(track_, other, fs::copy_options::overwrite_existing);
+    QVERIFY(w->session()->addSource(persona::SourceKind::Track, q(other)));
+    QCOMPARE(box->count(), 1);  // not shown yet
+    QVERIFY(w->modes()->showMode(QStringLiteral("trackMode")));
+    QTRY_COMPARE(box->count(), 2);
+    QVERIFY(box->findText(q(fs::absolute(other))) >= 0 || box->findText(q(other)) >= 0);
+    QCOMPARE(fs::path(modeOf(w.get())->session()->trackFile().toStdString()), track_);
+    w.reset();
+    persona::Workspace::open(ws_, "tester").removeSource(persona::SourceKind::Track, other);
+  }
+
   void dragInterpolateReopenUndo() {
     const PointRef mouth{PointKind::Landmark, 48};
     const int key = 10;
