@@ -247,7 +247,18 @@ std::optional<persona::TrackCorrections> Pipeline::trackCorrections(
     const std::filesystem::path& track) const {
   const auto* ws = session_->workspace();
   if (!ws) return std::nullopt;
-  persona::TrackCorrections c = ws->trackCorrections(track);
+  std::optional<persona::Track> current;
+  try {
+    current = persona::readTrack(track);
+  } catch (const std::exception&) {
+    return std::nullopt;  // the job reads the track again and reports what is wrong with it
+  }
+  std::vector<std::string> stale;
+  persona::TrackCorrections c = ws->currentTrackCorrections(track, *current, &stale);
+  for (const auto& s : stale)
+    emit session_->message(
+        ReviewSession::Warning,
+        QStringLiteral("%1: correction left out, %2").arg(qs(track.string()), qs(s)));
   if (c.points.empty()) return std::nullopt;
   return c;
 }

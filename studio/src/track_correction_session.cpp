@@ -51,6 +51,7 @@ bool TrackCorrectionSession::openTrack(const QString& file) {
   tracked_.reset();
   corrected_.reset();
   corrections_ = {};
+  stale_.clear();
   file_.clear();
   video_.clear();
   face_ = -1;
@@ -85,8 +86,14 @@ bool TrackCorrectionSession::openTrack(const QString& file) {
 bool TrackCorrectionSession::reload() {
   if (!ws_ || !tracked_) return false;
   return guarded(tr("Track %1").arg(file_), [&] {
-    corrections_ = ws_->trackCorrections(s(file_));
+    std::vector<std::string> stale;
+    corrections_ = ws_->currentTrackCorrections(s(file_), *tracked_, &stale);
     corrected_ = persona::correctTrack(*tracked_, corrections_);
+    if (stale != stale_)  // said once, not again on every edit
+      for (const auto& why : stale)
+        emit message(Warning,
+                     tr("%1: correction left out, %2").arg(file_, QString::fromStdString(why)));
+    stale_ = std::move(stale);
   });
 }
 

@@ -47,6 +47,9 @@ class TrackCorrectionSession : public QObject {
   const persona::Track* tracked() const { return tracked_ ? &*tracked_ : nullptr; }
   const persona::Track* corrected() const { return corrected_ ? &*corrected_ : nullptr; }
   const persona::TrackCorrections& corrections() const { return corrections_; }
+  // The workspace's corrections of this track left out because the track file was tracked
+  // again since they were made (Workspace::currentTrackCorrections), one line each.
+  const std::vector<std::string>& staleCorrections() const { return stale_; }
 
   std::vector<int> faceIds() const;
   int face() const { return face_; }
@@ -92,6 +95,7 @@ class TrackCorrectionSession : public QObject {
   std::filesystem::path video_;
   std::optional<persona::Track> tracked_, corrected_;
   persona::TrackCorrections corrections_;
+  std::vector<std::string> stale_;  // the workspace's corrections that no longer fit the track
   int face_ = -1;
   int frame_ = 0;
 };

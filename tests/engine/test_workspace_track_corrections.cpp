@@ -110,6 +110,54 @@ class TestWorkspaceTrackCorrections : public QObject {
     QCOMPARE(count(ws, "track_correction_history"), 4 + 1 + 1 + 1 + 1 + 1 + 1 + 1);
   }
 
+  // A track file tracked again after it was corrected: the corrections that no longer fit it
+  // (face or frame not tracked any more, the tracker's point moved) are left out and said why;
+  // the others, and the edits themselves, stay.
+  void correctionsOfATrackTrackedAgainAreLeftOut() {
+    QTemporaryDir d;
+    const fs::path ws = in(d, "t.persona-ws"), track = in(d, "actor.track.json");
+    Track t;
+    FaceTrack face;
+    face.id = 0;
+    for (int i = 0; i < 4; ++i) {
+      TrackFrame f;
+      f.index = i;
+      f.success = true;
+      for (int k = 0; k < ibug::kCount; ++k) f.points.emplace_back(10.0 * k, i + 0.5 * k);
+      face.frames.push_back(f);
+    }
+    t.faces.push_back(face);
+    Workspace w = Workspace::create(ws, "ana");
+    const auto at = [&](int frame, int point) { return t.faces[0].frames[frame].points[point]; };
+    w.correctTrackPoint(track, 0, 1, 48, at(1, 48) + Point2(3, 1), std::nullopt, at(1, 48));
+    w.correctTrackPoint(track, 0, 2, 30, at(2, 30) + Point2(1, 1), std::nullopt, at(2, 30));
+    w.correctTrackPoint(track, 0, 3, 8, at(3, 8) + Point2(0, 2), std::nullopt, at(3, 8));
+    std::vector<std::string> stale;
+    QCOMPARE(w.currentTrackCorrections(track, t, &stale).points.size(), std::size_t(3));
+    QVERIFY(stale.empty());
+
+    Track again = t;  // tracked again: frame 2 lost, frame 3's chin moved by 2 px
+    again.faces[0].frames[2].success = false;
+    again.faces[0].frames[2].points.clear();
+    again.faces[0].frames[3].points[8] += Point2(2, 0);
+    const TrackCorrections c = w.currentTrackCorrections(track, again, &stale);
+    QCOMPARE(c.points.size(), std::size_t(1));
+    QCOMPARE(c.points[0].frame, 1);
+    QCOMPARE(stale.size(), std::size_t(2));
+    QVERIFY(
+        QString::fromStdString(stale[0]).contains("frame 2, point 30: the face is not tracked"));
+    QVERIFY(QString::fromStdString(stale[1]).contains(
+        "frame 3, point 8: the tracker's point has moved"));
+    QCOMPARE(correctTrack(again, c).faces[0].frames[1].points[48], at(1, 48) + Point2(3, 1));
+    Track otherFace = t;
+    otherFace.faces[0].id = 1;
+    stale.clear();
+    QVERIFY(w.currentTrackCorrections(track, otherFace, &stale).points.empty());
+    QCOMPARE(stale.size(), std::size_t(3));
+    QVERIFY(QString::fromStdString(stale[0]).contains("the track has no face 0"));
+    QCOMPARE(w.trackCorrections(track).points.size(), std::size_t(3));  // the edits stay
+  }
+
   void migratesVersion3Workspaces() {
     QTemporaryDir d;
     const fs::path ws = in(d, "v3.persona-ws"), track = in(d, "actor.track.json");

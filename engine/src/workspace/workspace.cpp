@@ -2,9 +2,11 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <map>
 #include <system_error>
 #include <tuple>
 
@@ -1019,20 +1021,64 @@ std::optional<TrackCorrectionRecord> Workspace::redoTrackCorrection(
                        "redo");
 }
 
-TrackCorrections Workspace::trackCorrections(const std::filesystem::path& track) const {
-  const std::string key = fileKey(track);
-  std::map<std::tuple<int, int, int>, TrackCorrection> effective;
-  for (auto& r : trackCorrectionUndoStack(key)) {
+namespace {
+// The active edits replayed: per (face, frame, point) the last edit, none after a removal.
+std::map<std::tuple<int, int, int>, TrackCorrectionRecord> effectiveEdits(
+    std::vector<TrackCorrectionRecord> undoStack) {
+  std::map<std::tuple<int, int, int>, TrackCorrectionRecord> effective;
+  for (auto& r : undoStack) {
     const auto k = std::make_tuple(r.correction.face, r.correction.frame, r.correction.point);
     if (r.removal)
       effective.erase(k);
     else
-      effective[k] = std::move(r.correction);
+      effective[k] = std::move(r);
   }
+  return effective;
+}
+
+// Why a stored correction does not fit the track as it is now; empty when it does.
+std::string staleness(const TrackCorrectionRecord& r, const Track& current) {
+  const TrackCorrection& c = r.correction;
+  const auto face = std::find_if(current.faces.begin(), current.faces.end(),
+                                 [&](const FaceTrack& f) { return f.id == c.face; });
+  if (face == current.faces.end()) return "the track has no face " + std::to_string(c.face);
+  const TrackFrame* frame = face->find(c.frame);
+  if (!frame || !frame->success || frame->points.size() <= static_cast<std::size_t>(c.point))
+    return "the face is not tracked on this frame any more";
+  if (r.tracked && (frame->points[static_cast<std::size_t>(c.point)] - *r.tracked).norm() > 1e-3)
+    return "the tracker's point has moved since the correction (tracked again)";
+  return {};
+}
+}  // namespace
+
+TrackCorrections Workspace::trackCorrections(const std::filesystem::path& track) const {
+  return effectiveCorrections(track, nullptr, nullptr);
+}
+
+TrackCorrections Workspace::currentTrackCorrections(const std::filesystem::path& track,
+                                                    const Track& current,
+                                                    std::vector<std::string>* stale) const {
+  return effectiveCorrections(track, &current, stale);
+}
+
+TrackCorrections Workspace::effectiveCorrections(const std::filesystem::path& track,
+                                                 const Track* current,
+                                                 std::vector<std::string>* stale) const {
+  const std::string key = fileKey(track);
   TrackCorrections out;
   out.track = key;
   out.file = impl_->file + " (track corrections of " + key + ")";
-  for (auto& [k, c] : effective) out.points.push_back(std::move(c));
+  for (auto& [k, r] : effectiveEdits(trackCorrectionUndoStack(key))) {
+    const std::string why = current ? staleness(r, *current) : std::string();
+    if (!why.empty()) {
+      if (stale)
+        stale->push_back("face " + std::to_string(r.correction.face) + ", frame " +
+                         std::to_string(r.correction.frame) + ", point " +
+                         std::to_string(r.correction.point) + ": " + why);
+      continue;
+    }
+    out.points.push_back(std::move(r.correction));
+  }
   return out;
 }
 

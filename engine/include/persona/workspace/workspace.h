@@ -217,6 +217,12 @@ class Workspace {
   // (persona/track/corrections.h; default falloff; `track` the track file, `file` names the
   // workspace for errors). Empty points when it has none.
   TrackCorrections trackCorrections(const std::filesystem::path& track) const;
+  // trackCorrections(track) without what no longer fits `current`, the track file as it is now
+  // (it was tracked again since): a correction whose face or frame is not tracked in it, or
+  // whose recorded tracker's position is not the track's point there. Each one left out is
+  // described in `stale` ("face 0, frame 12, point 48: ..."); the edits stay in the workspace.
+  TrackCorrections currentTrackCorrections(const std::filesystem::path& track, const Track& current,
+                                           std::vector<std::string>* stale = nullptr) const;
   // The track files with correction edits.
   std::vector<std::filesystem::path> correctedTracks() const;
 
@@ -227,6 +233,9 @@ class Workspace {
 
  private:
   explicit Workspace(std::unique_ptr<Impl> impl);
+  // The active edits replayed; with `current`, without those that do not fit it.
+  TrackCorrections effectiveCorrections(const std::filesystem::path& track, const Track* current,
+                                        std::vector<std::string>* stale) const;
   std::unique_ptr<Impl> impl_;
 };
 
