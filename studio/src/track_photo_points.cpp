@@ -10,7 +10,10 @@ namespace studio {
 
 namespace {
 const QColor kLandmarkColour(40, 220, 80), kCarriedColour(255, 150, 40);
-constexpr int kDecodeWaitMs = 5000;
+// Frames kept around the shown one, so that stepping back and forth near a keyframe (and an
+// undo's jump to it) finds them decoded.
+constexpr int kAhead = 24, kBehind = 24;
+constexpr int kPollMs = 20;
 }  // namespace
 
 TrackPhotoPoints::TrackPhotoPoints(TrackCorrectionSession* session, QObject* parent)
@@ -18,6 +21,21 @@ TrackPhotoPoints::TrackPhotoPoints(TrackCorrectionSession* session, QObject* par
   connect(session_, &TrackCorrectionSession::trackChanged, this, &TrackPhotoPoints::trackChanged);
   connect(session_, &TrackCorrectionSession::frameChanged, this, &PhotoPoints::photoChanged);
   connect(session_, &TrackCorrectionSession::correctionsChanged, this, &PhotoPoints::pointsChanged);
+  poll_.setInterval(kPollMs);
+  connect(&poll_, &QTimer::timeout, this, [this] {
+    if (!frames_ || pending_ < 0 || pending_ != session_->frame()) {
+      poll_.stop();
+      return;
+    }
+    if (frames_->get(pending_)) {
+      poll_.stop();
+      emit photoChanged();
+    } else if (const std::string e = frames_->error(); !e.empty()) {
+      poll_.stop();  // it will not come: the frame stays grey
+      emit session_->message(TrackCorrectionSession::Warning,
+                             tr("track video: %1").arg(QString::fromStdString(e)));
+    }
+  });
 }
 
 TrackPhotoPoints::~TrackPhotoPoints() = default;
@@ -28,7 +46,7 @@ void TrackPhotoPoints::trackChanged() {
     video_ = session_->video();
     if (!video_.empty()) {
       try {
-        frames_ = std::make_unique<VideoFrames>(video_);
+        frames_ = std::make_unique<VideoFrames>(video_, kAhead, kBehind);
       } catch (const std::exception& e) {
         emit session_->message(TrackCorrectionSession::Warning,
                                tr("track video: %1").arg(QString::fromStdString(e.what())));
@@ -45,8 +63,14 @@ QImage TrackPhotoPoints::photo() const {
   const persona::Track* t = session_->tracked();
   if (!t) return {};
   if (frames_) {
-    if (auto f = frames_->wait(session_->frame(), kDecodeWaitMs))
+    const int frame = session_->frame();
+    frames_->request(frame);
+    if (auto f = frames_->get(frame)) {
+      pending_ = -1;
       return QImage(f->rgb.data(), f->width, f->height, f->width * 3, QImage::Format_RGB888).copy();
+    }
+    pending_ = frame;
+    if (!poll_.isActive()) poll_.start();
   }
   QImage grey(std::max(t->video.width, 1), std::max(t->video.height, 1), QImage::Format_RGB888);
   grey.fill(QColor(70, 72, 80));

@@ -109,6 +109,14 @@ class TestStudioTrack : public QObject {
       s->setFrame(key);
       QVERIFY(s->trackedPoints());
       auto* photo = mode->photoView();
+      // The frame comes from the decoder without the GUI waiting: the video's own picture
+      // replaces the grey stand-in as soon as it is decoded.
+      const auto isGrey = [](const QImage& img) {
+        return !img.isNull() &&
+               img.pixelColor(img.width() / 2, img.height() / 2) == QColor(70, 72, 80) &&
+               img.pixelColor(img.width() / 3, img.height() / 4) == QColor(70, 72, 80);
+      };
+      QTRY_VERIFY(!isGrey(photo->points()->photo()));
       photo->fitPhoto();
       QApplication::processEvents();
       const auto at = photo->pointPixel(mouth);
