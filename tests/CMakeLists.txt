@@ -19,7 +19,7 @@ persona_add_test(test_track SOURCES engine/test_track.cpp support/fake_plugin.h
 persona_add_test(test_track_corrections SOURCES engine/test_track_corrections.cpp
   LIBS persona_track LABELS engine)
 persona_add_test(test_cli_correct_track SOURCES cli/test_cli_correct_track.cpp
-  LIBS persona_track Qt6::Core LABELS cli)
+  LIBS persona_track persona_workspace Qt6::Core LABELS cli)
 add_dependencies(test_cli_correct_track persona)
 persona_add_test(test_track_cli SOURCES cli/test_track_cli.cpp support/fake_plugin.h
   LIBS persona_track opencv_core opencv_videoio LABELS cli)

@@ -1,11 +1,13 @@
 // persona correct-track: the engine's correctTrack on files (same track bytes), --falloff,
 // the --json summary, and exit codes for bad corrections (3, naming the file and field) and
-// bad command lines (2); build's --falloff without --corrections is a usage error.
+// bad command lines (2); build's --falloff without --corrections is a usage error; the studio
+// workspace's corrections of a track (--workspace), as the studio applies them.
 #include <QtTest>
 #include <filesystem>
 
 #include "persona/core/files.h"
 #include "persona/track/corrections.h"
+#include "persona/workspace/workspace.h"
 #include "support/test_support.h"
 
 using namespace persona;
@@ -82,6 +84,38 @@ class TestCliCorrectTrack : public QObject {
       // exist (falloff 10) or frame 4 (falloff 2); after 15 frames 16..24 or 16.
       QCOMPARE(s.frames, 10 + (falloff < 0 ? 5 + 9 : 1 + 1));
     }
+  }
+
+  // The studio keeps corrections in its workspace: --workspace applies those of this track that
+  // still fit it (Workspace::currentTrackCorrections, what the studio's Build and Drive take),
+  // and --write-corrections writes them out for build/drive --corrections.
+  void fromTheStudioWorkspace() {
+    const fs::path ws = tmp_.path / "w.persona-ws", out = tmp_.path / "ws.track.json",
+                   written = tmp_.path / "ws.corrections.json";
+    const Track t = readTrack(track_);
+    {
+      Workspace w = Workspace::create(ws, "ana");
+      const Point2 p5 = t.faces[0].frames[5].points[36], p9 = t.faces[0].frames[9].points[40];
+      w.correctTrackPoint(track_, 0, 5, 36, {130.5, 90.25}, std::nullopt, p5);
+      // Made on an earlier tracking of the file: its tracked point is not this track's.
+      w.correctTrackPoint(track_, 0, 9, 40, {10, 10}, std::nullopt, p9 + Point2(4, 0));
+    }
+    auto r = runCli({"correct-track", "--track", q(track_), "--workspace", q(ws),
+                     "--write-corrections", q(written), "--out", q(out), "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(r.err.contains("frame 9, point 40") && r.err.contains("left out"), qPrintable(r.err));
+    const TrackCorrections c = readCorrections(written);
+    QCOMPARE(c.points.size(), std::size_t(1));
+    QCOMPARE(c.points[0].frame, 5);
+    QCOMPARE(c.points[0].author, std::string("ana"));
+    QVERIFY(readTextFile(out) == serializeTrack(correctTrack(t, c)));
+    QCOMPARE(r.json()["points"].toInt(), 1);
+    QCOMPARE(r.json()["workspace"].toString(), q(ws));
+    r = runCli({"correct-track", "--track", q(track_), "--workspace", q(ws), "--corrections",
+                q(fix_), "--out", q(out)});
+    QCOMPARE(r.exitCode, 2);  // one source of corrections
+    r = runCli({"correct-track", "--track", q(track_), "--out", q(out)});
+    QCOMPARE(r.exitCode, 2);
   }
 
   void errors() {
