@@ -185,21 +185,29 @@ TrackMode::TrackMode(MainWindow* window)
   connect(window->session(), &ReviewSession::workspaceChanged, this, &TrackMode::workspaceChanged);
   // A track added since (a Pipeline Track job, File ▸ Add to workspace): listed when the mode
   // is shown, and opened when none was.
-  page_->installEventFilter(new ShowWatcher(this, [this](bool shown) {
-    if (!shown || !session_->hasWorkspace()) return;
-    if (!session_->tracked() && !session_->trackFiles().isEmpty())
-      session_->openTrack(session_->trackFiles().front());
-    else
-      trackChanged();
+  page_->installEventFilter(new ShowWatcher(this, [this](bool visible) {
+    if (visible) shown();
   }));
   workspaceChanged();
+}
+
+void TrackMode::shown() {
+  if (!session_->hasWorkspace()) return;
+  const QStringList files = session_->trackFiles();
+  if (!session_->tracked() && !files.isEmpty())
+    session_->openTrack(files.front());
+  else
+    trackChanged();
 }
 
 void TrackMode::workspaceChanged() {
   const persona::Workspace* ws = window_->session()->workspace();
   session_->setWorkspace(ws ? QString::fromStdString(ws->file().string()) : QString());
-  const QStringList files = session_->trackFiles();
-  if (!files.isEmpty()) session_->openTrack(files.front());
+  // A track (and its video's decoder) is opened when the mode is shown, not at start-up.
+  if (page_->isVisible())
+    shown();
+  else
+    trackChanged();
 }
 
 void TrackMode::trackChanged() {

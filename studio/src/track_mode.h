@@ -55,6 +55,8 @@ class TrackMode : public QObject {
 
  private:
   void workspaceChanged();
+  // The mode shown: its track list brought up to date, the first track opened when none is.
+  void shown();
   void trackChanged();
   void update();
 

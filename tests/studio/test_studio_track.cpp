@@ -80,11 +80,10 @@ class TestStudioTrack : public QObject {
     QVERIFY(w);
     auto* box = w->findChild<QComboBox*>(QStringLiteral("trackBox"));
     QVERIFY(box);
-    QCOMPARE(box->count(), 1);
+    QVERIFY(!modeOf(w.get())->session()->tracked());  // nothing read before the mode is shown
     const fs::path other = dir_ / "other.track.json";
     fs::copy_file(track_, other, fs::copy_options::overwrite_existing);
     QVERIFY(w->session()->addSource(persona::SourceKind::Track, q(other)));
-    QCOMPARE(box->count(), 1);  // not shown yet
     QVERIFY(w->modes()->showMode(QStringLiteral("trackMode")));
     QTRY_COMPARE(box->count(), 2);
     QVERIFY(box->findText(q(fs::absolute(other))) >= 0 || box->findText(q(other)) >= 0);
