@@ -157,7 +157,9 @@ CREATE TABLE curation_history(
 
 // Schema 4: track corrections, keyed by the track file's path (as its source row holds it).
 // x, y: the corrected position (NULL for a removal); before_*: what was shown before the
-// edit; tracked_*: the tracker's position.
+// edit; tracked_*: the tracker's position. The point's CHECK is the iBUG scheme's range, fixed
+// in the stored schema (a change of scheme would be a new schema version).
+static_assert(ibug::kCount == 68, "track_corrections.point CHECK(point BETWEEN 0 AND 67)");
 constexpr const char* kTrackCorrectionSchema = R"sql(
 CREATE TABLE track_corrections(
   id INTEGER PRIMARY KEY AUTOINCREMENT,
