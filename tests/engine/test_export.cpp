@@ -193,13 +193,13 @@ class TestExport : public QObject {
     c.falloff = 4;
     c.points.push_back({0, 2, 48, Point2(101.5, 80.25), "tester", "2026-12-15T12:00:00Z"});
     corrected.corrections = c;
-    const DriveResult back = parseKeyframes(serializeKeyframes(corrected), "k.json");
-    QVERIFY(back.corrections);
-    QCOMPARE(back.corrections->falloff, 4);
-    QCOMPARE(back.corrections->points.size(), std::size_t(1));
-    QCOMPARE(back.corrections->points[0].point, 48);
-    QCOMPARE(back.corrections->points[0].position, Point2(101.5, 80.25));
-    QCOMPARE(back.corrections->points[0].author, std::string("tester"));
+    const DriveResult again = parseKeyframes(serializeKeyframes(corrected), "k.json");
+    QVERIFY(again.corrections);
+    QCOMPARE(again.corrections->falloff, 4);
+    QCOMPARE(again.corrections->points.size(), std::size_t(1));
+    QCOMPARE(again.corrections->points[0].point, 48);
+    QCOMPARE(again.corrections->points[0].position, Point2(101.5, 80.25));
+    QCOMPARE(again.corrections->points[0].author, std::string("tester"));
     j = nlohmann::json::parse(serializeKeyframes(corrected));
     j["user"]["corrections"]["points"][0]["point"] = 68;
     expectError([&] { parseKeyframes(j.dump(), "k.json"); }, "k.json: user.corrections",

@@ -12,11 +12,11 @@
 
 namespace persona::test {
 // Null when the window could not be shown or activated, the workspace opened or the mode shown.
-inline std::unique_ptr<MainWindow> openStudioWindow(const QString& workspace, const QString& mode,
-                                                    QStringList& log,
-                                                    const QSize& size = QSize(1600, 950)) {
-  auto w = std::make_unique<MainWindow>();
-  QObject::connect(w->session(), &ReviewSession::message, w.get(),
+inline std::unique_ptr<studio::MainWindow> openStudioWindow(const QString& workspace,
+                                                            const QString& mode, QStringList& log,
+                                                            const QSize& size = QSize(1600, 950)) {
+  auto w = std::make_unique<studio::MainWindow>();
+  QObject::connect(w->session(), &studio::ReviewSession::message, w.get(),
                    [&log](int, const QString& text) { log << text; });
   w->resize(size);
   w->show();
