@@ -141,7 +141,9 @@ class TestCliPrep : public QObject {
   void browEndJustOutsideThePhoto() {
     QTemporaryDir tmp;
     const std::filesystem::path db = tmp.filePath("db").toStdString();
-    analytic::Face face = analytic::makeFace();
+    analytic::Options narrow;
+    narrow.pxPerMm = 3.2;  // the photo (150 mm wide) inside the scanned area at the brows
+    analytic::Face face = analytic::makeFace(narrow);
     face.ibugPx[26].x() = face.width + 3.0;  // the left brow's outer end, beyond the right side
     analytic::writeScan(db, ScanId::parse("bs001_UFAU_2_0"), face);
     const QString dbArg = QString::fromStdString(db.string());

@@ -56,6 +56,22 @@ Points2 box(double x0, double y0, double x1, double y1) {
 }
 }  // namespace
 
+namespace {
+// Measured cells (on the analytic surface) of makeFace's grid within 3 mm of height y and
+// between xFrom and xTo mm, where the face itself has holes.
+void measureCells(ScanInputs& in, double y, double xFrom, double xTo) {
+  for (int r = 0; r < in.grid.rows; ++r)
+    for (int c = 0; c < in.grid.cols; ++c) {
+      const double gx = -95.0 + c * 0.8, gy = 115.0 - r * 0.8;
+      if (std::abs(gy - y) > 3.0 || gx < xFrom - 1e-9 || gx > xTo + 1e-9) continue;
+      const std::size_t i = in.grid.index(r, c);
+      in.grid.x[i] = gx;
+      in.grid.y[i] = gy;
+      in.grid.z[i] = analytic::surfaceZ(gx, gy);
+    }
+}
+}  // namespace
+
 class TestPrep : public QObject {
   Q_OBJECT
  private slots:
@@ -422,7 +438,9 @@ class TestPrep : public QObject {
   // of the outer-eye-corner distance) is flagged and kept; a pixel farther it rejects the
   // scan; with a margin of 0 every such point rejects.
   void componentPointsJustOutsideThePhoto() {
-    const analytic::Face f = analytic::makeFace();
+    analytic::Options narrow;
+    narrow.pxPerMm = 3.0;  // the photo spans 160 mm, inside the 190 mm grid
+    const analytic::Face f = analytic::makeFace(narrow);
     const PreprocessOptions defaults;
     const double eyes = (f.ibugPx[36] - f.ibugPx[45]).norm();
     const double margin = defaults.edgeMargin * eyes;
@@ -434,6 +452,7 @@ class TestPrep : public QObject {
     auto withBrowEndAt = [&](double beyond) {
       ScanInputs in = inputsOf(f, "bs001_UFAU_2_0");
       in.pts[17].x() = -beyond;  // the right brow's outer end, beyond the left edge
+      measureCells(in, f.ibug3[17].y(), -95.0, -60.0);  // the scan goes on past the photo
       return in;
     };
     const ScanResult inside = Preprocessor().run(withBrowEndAt(margin - 0.5));
@@ -452,6 +471,19 @@ class TestPrep : public QObject {
     QVERIFY(beyond.status == ScanStatus::Rejected);
     QVERIFY(has(beyond, "landmarks_outside_image"));
     QVERIFY(!has(beyond, "landmarks_just_outside_image"));
+
+    // Within the photo's margin but with no measured cell near (the scan ends well inside the
+    // photo there): its depth would come from far away, so it rejects the scan.
+    ScanInputs bare = withBrowEndAt(margin - 0.5);
+    const double marginMm = defaults.edgeMargin * (f.ibug3[36] - f.ibug3[45]).head<2>().norm();
+    const double xKeep = inside.landmarks[17].x() + 3.0 * marginMm;
+    for (std::size_t i = 0; i < bare.grid.size(); ++i)
+      if (!bare.grid.isHole(i) && bare.grid.x[i] < xKeep)
+        bare.grid.x[i] = bare.grid.y[i] = bare.grid.z[i] = bare.grid.zmin;
+    const ScanResult farFromGrid = Preprocessor().run(bare);
+    QVERIFY(farFromGrid.status == ScanStatus::Rejected);
+    QVERIFY(has(farFromGrid, "landmarks_just_outside_image"));
+    QVERIFY(has(farFromGrid, "landmarks_off_grid"));
 
     PreprocessOptions strict;
     strict.edgeMargin = 0;
@@ -474,15 +506,7 @@ class TestPrep : public QObject {
       ScanInputs in = inputsOf(f, "bs001_UFAU_2_0");
       // Measured cells in the first columns at the brow's height, so the nearest measured
       // cell is the grid's edge.
-      for (int r = 0; r < in.grid.rows; ++r)
-        for (int c = 0; c < 3; ++c) {
-          const double x = gridLeft + c * 0.8, y = 115.0 - r * 0.8;
-          if (std::abs(y - y17) > 3.0) continue;
-          const std::size_t i = in.grid.index(r, c);
-          in.grid.x[i] = x;
-          in.grid.y[i] = y;
-          in.grid.z[i] = analytic::surfaceZ(x, y);
-        }
+      measureCells(in, y17, gridLeft, gridLeft + 2 * 0.8);
       in.pts[17] = f.pixel(Point2(gridLeft - beyond, y17));
       return Preprocessor().run(in);
     };

@@ -272,7 +272,8 @@ void buildMask(const DepthMap& map, const Points2& mask2, const MaskTopology& to
 
 // 4. Depth of the mask vertices. A tracked point off the grid has no measured depth at all:
 // the scan is rejected, unless a measured cell lies within the edge margin (then it is only
-// flagged; points just outside the photo were flagged in step 2). An unused point (the jaw
+// flagged; points just outside the photo were flagged in step 2, and reject the scan here
+// too when no measured cell is that near). An unused point (the jaw
 // line) off it is only flagged and moved onto the face contour in step 5b. Returns those
 // unused points.
 std::vector<int> maskDepth(const DepthMap& map, const Points2& mask2, const MaskTopology& topology,
@@ -281,11 +282,13 @@ std::vector<int> maskDepth(const DepthMap& map, const Points2& mask2, const Mask
   const double margin = o.edgeMargin * ibug::outerEyeDistance(mask2);
   std::vector<int> trackedOff, justOff, unusedOff;
   for (int k : r.missingDepth) {
-    if (k >= ibug::kCount || contains(t.justOutside, k)) continue;
+    if (k >= ibug::kCount) continue;
     if (contains(o.unusedPoints, k))
       unusedOff.push_back(k);
-    else
-      (map.distanceToMeasured(mask2[k]) <= margin ? justOff : trackedOff).push_back(k);
+    else if (map.distanceToMeasured(mask2[k]) > margin)
+      trackedOff.push_back(k);  // also a point just outside the photo: its depth would be far
+    else if (!contains(t.justOutside, k))  // those were flagged in step 2
+      justOff.push_back(k);
   }
   if (!justOff.empty())
     flag(r, "landmarks_just_off_grid",
