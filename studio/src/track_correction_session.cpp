@@ -69,15 +69,12 @@ bool TrackCorrectionSession::openTrack(const QString& file) {
     if (ok) ok = reload();
     if (!ok) tracked_.reset();
   }
-  if (tracked_ && face_ >= 0) {
-    for (const auto& f : tracked_->faces)
-      if (f.id == face_)
-        for (const auto& fr : f.frames)
-          if (fr.success) {
-            frame_ = fr.index;
-            break;
-          }
-  }
+  if (const persona::FaceTrack* f = tracked_ ? tracked_->findFace(face_) : nullptr)
+    for (const auto& fr : f->frames)
+      if (fr.success) {
+        frame_ = fr.index;
+        break;
+      }
   emit trackChanged();
   emit frameChanged();
   return ok;
@@ -128,13 +125,9 @@ int TrackCorrectionSession::frameCount() const {
 
 namespace {
 const persona::Points2* pointsOf(const std::optional<persona::Track>& t, int face, int frame) {
-  if (!t) return nullptr;
-  for (const auto& f : t->faces)
-    if (f.id == face) {
-      const persona::TrackFrame* fr = f.find(frame);
-      return fr && fr->success ? &fr->points : nullptr;
-    }
-  return nullptr;
+  const persona::FaceTrack* f = t ? t->findFace(face) : nullptr;
+  const persona::TrackFrame* fr = f ? f->find(frame) : nullptr;
+  return fr && fr->success ? &fr->points : nullptr;
 }
 }  // namespace
 

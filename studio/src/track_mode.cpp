@@ -56,9 +56,7 @@ void TrackTimeline::paintEvent(QPaintEvent*) {
   const persona::Track* t = session_->tracked();
   const int n = session_->frameCount();
   if (!t || n <= 0) return;
-  const persona::FaceTrack* face = nullptr;
-  for (const auto& f : t->faces)
-    if (f.id == session_->face()) face = &f;
+  const persona::FaceTrack* face = t->findFace(session_->face());
   for (int i = 0; i < n; ++i) {
     const persona::TrackFrame* fr = face ? face->find(i) : nullptr;
     const int x0 = i * width() / n, x1 = (i + 1) * width() / n;

@@ -141,9 +141,8 @@ Track correctTrack(const Track& track, const TrackCorrections& corrections,
   std::set<std::pair<int, int>> keyframes;
   for (std::size_t i = 0; i < corrections.points.size(); ++i) {
     const TrackCorrection& c = corrections.points[i];
-    auto face = std::find_if(track.faces.begin(), track.faces.end(),
-                             [&](const FaceTrack& f) { return f.id == c.face; });
-    if (face == track.faces.end())
+    const FaceTrack* face = track.findFace(c.face);
+    if (!face)
       throw FormatError("the track has no face " + std::to_string(c.face), file, -1,
                         pointField(i, "face"));
     if (track.video.frameCount > 0 && c.frame >= track.video.frameCount)
@@ -155,7 +154,7 @@ Track correctTrack(const Track& track, const TrackCorrections& corrections,
       throw FormatError(
           "face " + std::to_string(c.face) + " is not tracked on frame " + std::to_string(c.frame),
           file, -1, pointField(i, "frame"));
-    const std::size_t k = static_cast<std::size_t>(face - track.faces.begin());
+    const std::size_t k = static_cast<std::size_t>(face - track.faces.data());
     keys[k][c.point].push_back({c.frame, c.position - f->points[c.point], c.position});
     keyframes.insert({c.face, c.frame});
   }

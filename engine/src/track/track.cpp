@@ -60,6 +60,12 @@ const TrackFrame* FaceTrack::find(int index) const {
   return it != frames.end() && it->index == index ? &*it : nullptr;
 }
 
+const FaceTrack* Track::findFace(int id) const {
+  auto it =
+      std::find_if(faces.begin(), faces.end(), [&](const FaceTrack& f) { return f.id == id; });
+  return it != faces.end() ? &*it : nullptr;
+}
+
 void validateTrack(const Track& t, const std::string& file) {
   // The video: a rate that can turn indices into times, and no negative size (0: unknown).
   if (!(std::isfinite(t.video.fps) && t.video.fps > 0))

@@ -721,8 +721,8 @@ Corrections Workspace::corrections() const {
 
 namespace {
 // A file as the workspace keys it (Persona files, tracks): absolute, normalised, as sources.
-std::string fileKey(const std::filesystem::path& persona) {
-  return std::filesystem::absolute(persona).lexically_normal().string();
+std::string fileKey(const std::filesystem::path& file) {
+  return std::filesystem::absolute(file).lexically_normal().string();
 }
 
 constexpr const char* kCurationColumns =
@@ -1041,9 +1041,8 @@ std::map<std::tuple<int, int, int>, TrackCorrectionRecord> effectiveEdits(
 // Why a stored correction does not fit the track as it is now; empty when it does.
 std::string staleness(const TrackCorrectionRecord& r, const Track& current) {
   const TrackCorrection& c = r.correction;
-  const auto face = std::find_if(current.faces.begin(), current.faces.end(),
-                                 [&](const FaceTrack& f) { return f.id == c.face; });
-  if (face == current.faces.end()) return "the track has no face " + std::to_string(c.face);
+  const FaceTrack* face = current.findFace(c.face);
+  if (!face) return "the track has no face " + std::to_string(c.face);
   const TrackFrame* frame = face->find(c.frame);
   if (!frame || !frame->success || frame->points.size() <= static_cast<std::size_t>(c.point))
     return "the face is not tracked on this frame any more";

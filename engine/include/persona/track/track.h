@@ -92,6 +92,9 @@ struct Track {
   std::vector<FaceTrack> faces;
   // Set when tracking stopped early (plugin failure, cancel); the frames done are kept.
   std::string incomplete;
+
+  // The face with this id, or nullptr.
+  const FaceTrack* findFace(int id) const;
 };
 
 // Checks the invariants (68 points on success frames, sorted unique indices, confidences
