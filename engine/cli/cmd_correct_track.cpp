@@ -1,7 +1,5 @@
 // persona correct-track: a track with hand corrections of its landmarks applied
 // (persona/track/corrections.h, what build and drive apply with --corrections).
-#include <cstdlib>
-
 #include "commands.h"
 #include "persona/core/error.h"
 #include "persona/track/corrections.h"
@@ -19,11 +17,9 @@ struct Options {
 // The studio's corrections of this track, as the studio's Build and Drive take them.
 TrackCorrections workspaceCorrections(const Session& session, const Options& o,
                                       const Track& track) {
-  const char* user = std::getenv("USER");
-  const Workspace ws = Workspace::open(o.workspace, user ? user : "persona");
+  const Workspace ws = Workspace::open(o.workspace, workspaceAuthor());
   std::vector<std::string> stale;
-  TrackCorrections c =
-      ws.currentTrackCorrections(std::filesystem::absolute(o.track), track, &stale);
+  TrackCorrections c = ws.currentTrackCorrections(o.track, track, &stale);
   for (const auto& s : stale)
     session.warn(o.workspace + ": " + o.track + ": correction left out, " + s);
   if (o.falloff >= 0) c.falloff = o.falloff;

@@ -2,7 +2,6 @@
 // control masks, quality flags, summary).
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 
 #include "commands.h"
@@ -55,8 +54,7 @@ int run(Command& c, const Options& o) {
   Corrections corrections;
   std::filesystem::path db = o.db;
   if (!o.workspace.empty()) {
-    const char* user = std::getenv("USER");
-    const Workspace ws = Workspace::open(o.workspace, user ? user : "persona");
+    const Workspace ws = Workspace::open(o.workspace, workspaceAuthor());
     corrections = ws.corrections();
     if (db.empty()) db = ws.database();
     session.say("prep: " + std::to_string(corrections.size()) + " corrected scans from " +

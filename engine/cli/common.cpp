@@ -6,6 +6,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <mutex>
 
@@ -33,6 +34,11 @@ CLI::App* benchGroup(CLI::App& app) {
       "Benchmarks that print throughput figures (speed goals are checked here, not in tests)");
   bench->require_subcommand(1);
   return bench;
+}
+
+std::string workspaceAuthor() {
+  const char* user = std::getenv("USER");
+  return user ? user : "persona";
 }
 
 void addCommonOptions(CLI::App* sub, CommonOptions& o) {

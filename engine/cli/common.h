@@ -38,6 +38,9 @@ struct Command {
 // Adds --json, --quiet and --threads to a subcommand.
 void addCommonOptions(CLI::App* sub, CommonOptions& options);
 
+// Who the command-line tool is, to a studio workspace it opens: $USER, else "persona".
+std::string workspaceAuthor();
+
 // Progress bar on stderr when it is a terminal (and not --quiet or --json to a pipe);
 // cancellation flag set by SIGINT. One per command run.
 class Session {
