@@ -64,7 +64,7 @@ persona_add_engine_library(prep
 persona_add_engine_library(learn
   SOURCES src/learn/components.cpp src/learn/features.cpp src/learn/classifier.cpp
           src/learn/model.cpp src/learn/training.cpp src/learn/report.cpp
-          src/learn/synthetic.cpp src/learn/augment.cpp src/learn/pose.cpp
+          src/learn/synthetic.cpp src/learn/augment.cpp src/learn/pose.cpp src/learn/shape_from_motion.cpp
           src/learn/train_work.cpp
   DEPENDS prep
   PRIVATE_LIBS opencv_core opencv_ml opencv_calib3d nlohmann_json::nlohmann_json)

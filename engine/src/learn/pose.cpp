@@ -73,8 +73,15 @@ PinholeCamera PinholeCamera::forImage(int width, int height, const Points2& poin
 }
 
 namespace {
-std::optional<HeadRotation> orthographicPose(const Points2& image, const PinholeCamera& camera) {
-  const Points3& k0 = MaskTopology::standard().neutral();
+// The head's 3D points: its own, or K0's.
+const Points3& headPoints(const Points3* head) {
+  if (head && head->size() < static_cast<std::size_t>(ibug::kCount))
+    throw InvalidArgument("a head shape needs 68 points, got " + std::to_string(head->size()));
+  return head ? *head : MaskTopology::standard().neutral();
+}
+
+std::optional<HeadRotation> orthographicPose(const Points2& image, const PinholeCamera& camera,
+                                             const Points3& k0) {
   constexpr int n = static_cast<int>(MaskTopology::kStablePoints.size());
   Eigen::Matrix<double, 2, n> p;
   Eigen::Matrix<double, 3, n> x;
@@ -115,11 +122,12 @@ std::optional<HeadRotation> orthographicPose(const Points2& image, const Pinhole
 }  // namespace
 
 std::optional<HeadRotation> estimateHeadPose(const Points2& image, const PinholeCamera& camera,
-                                             const HeadRotation* previous, PoseFit fit) {
+                                             const HeadRotation* previous, PoseFit fit,
+                                             const Points3* head) {
   if (image.size() < static_cast<std::size_t>(ibug::kCount) || !finitePoints(image))
     return std::nullopt;
-  if (fit == PoseFit::Orthographic) return orthographicPose(image, camera);
-  const Points3& k0 = MaskTopology::standard().neutral();
+  const Points3& k0 = headPoints(head);
+  if (fit == PoseFit::Orthographic) return orthographicPose(image, camera, k0);
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> pixels;
   for (int i : MaskTopology::kStablePoints) {
@@ -167,11 +175,11 @@ std::optional<HeadRotation> estimateHeadPose(const Points2& image, const Pinhole
   return h;
 }
 
-Points2 frontalize(const Points2& image, const HeadRotation& pose) {
+Points2 frontalize(const Points2& image, const HeadRotation& pose, const Points3* head) {
   if (image.size() < static_cast<std::size_t>(ibug::kCount))
     throw DataError("registration needs 68 landmarks, got " + std::to_string(image.size()));
   const Eigen::Matrix3d r = maskRotation(pose);
-  const Points3& k0 = MaskTopology::standard().neutral();
+  const Points3& k0 = headPoints(head);
   // Scaled orthographic camera on the stable points: flipImageY(p) ≈ s · xy(R·X) + c.
   Point2 pMean = Point2::Zero(), yMean = Point2::Zero();
   constexpr double n = static_cast<double>(MaskTopology::kStablePoints.size());
@@ -208,9 +216,9 @@ Points2 frontalize(const Points2& image, const HeadRotation& pose) {
   return out;
 }
 
-Points2 toReferenceFrame3D(const Points2& image, const HeadRotation& pose,
-                           const Points2& reference) {
-  return uprightToReferenceFrame(frontalize(image, pose), reference);
+Points2 toReferenceFrame3D(const Points2& image, const HeadRotation& pose, const Points2& reference,
+                           const Points3* head) {
+  return uprightToReferenceFrame(frontalize(image, pose, head), reference);
 }
 
 }  // namespace persona

@@ -14,6 +14,7 @@
 #include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
+#include "persona/mask/mask_depth.h"
 
 namespace persona {
 
@@ -433,24 +434,34 @@ double minAngleDeg(const Point2& a, const Point2& b, const Point2& c) {
 }
 }  // namespace
 
-MaskTopology buildStandardMask(const Points3& meanFace) {
-  if (meanFace.size() != static_cast<std::size_t>(ibug::kCount))
-    throw InvalidArgument("the mean face needs 68 iBUG points, got " +
-                          std::to_string(meanFace.size()));
-  std::vector<MaskVertex> vertices = standardMaskVertices();
-  Points2 face2(meanFace.size());
-  for (std::size_t i = 0; i < meanFace.size(); ++i) face2[i] = meanFace[i].head<2>();
-  MaskTopology rules(vertices, {}, Points3(vertices.size(), Point3::Zero()));
+Points3 maskFromFace3D(const Points3& face68) {
+  if (face68.size() != static_cast<std::size_t>(ibug::kCount))
+    throw InvalidArgument("the face needs 68 iBUG points, got " + std::to_string(face68.size()));
+  const std::vector<MaskVertex> vertices = standardMaskVertices();
+  Points2 face2(face68.size());
+  for (std::size_t i = 0; i < face68.size(); ++i) face2[i] = face68[i].head<2>();
+  const MaskTopology rules(vertices, {}, Points3(vertices.size(), Point3::Zero()));
   const Points2 xy = rules.derive2D(face2);
   // The nose (28..35) stands out of the face: a smooth surface through it would lift the
   // cheeks and forehead around it, so it is left out of the fit.
   Points3 smoothPart;
   for (int i = 0; i < ibug::kCount; ++i)
-    if (i < 28 || i > 35) smoothPart.push_back(meanFace[i]);
+    if (i < 28 || i > 35) smoothPart.push_back(face68[static_cast<std::size_t>(i)]);
   const SmoothSurface surface(smoothPart, 1.0);
-  Points3 neutral(xy.size());
+  Points3 out(xy.size());
   for (std::size_t i = 0; i < xy.size(); ++i)
-    neutral[i] = i < meanFace.size() ? meanFace[i] : Point3(xy[i].x(), xy[i].y(), surface(xy[i]));
+    out[i] = i < face68.size() ? face68[i] : Point3(xy[i].x(), xy[i].y(), surface(xy[i]));
+  return out;
+}
+
+MaskTopology buildStandardMask(const Points3& meanFace) {
+  if (meanFace.size() != static_cast<std::size_t>(ibug::kCount))
+    throw InvalidArgument("the mean face needs 68 iBUG points, got " +
+                          std::to_string(meanFace.size()));
+  std::vector<MaskVertex> vertices = standardMaskVertices();
+  Points3 neutral = maskFromFace3D(meanFace);
+  Points2 xy(neutral.size());
+  for (std::size_t i = 0; i < neutral.size(); ++i) xy[i] = neutral[i].head<2>();
 
   // Topology from the face with its openings held open (4 mm mouth, 13 mm eyes), so that the
   // opening rings become edges of the Delaunay triangulation.

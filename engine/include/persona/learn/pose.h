@@ -54,23 +54,27 @@ enum class PoseFit {
 // Head pose of 68 iBUG image points (pixels, y down) on the six stable points against K0's
 // vertices. The orthographic fit's translation is the perspective one a camera of 'camera's
 // focal length would see for the fitted scale. nullopt when the points are too few, not
-// finite, degenerate, or the solver fails.
+// finite, degenerate, or the solver fails. 'head': the face's own 68 points in 3D (mask frame,
+// e.g. a shape recovered from head motion, shape_from_motion.h) in place of K0's vertices.
 std::optional<HeadRotation> estimateHeadPose(const Points2& imagePoints,
                                              const PinholeCamera& camera,
                                              const HeadRotation* previous = nullptr,
-                                             PoseFit fit = PoseFit::Orthographic);
+                                             PoseFit fit = PoseFit::Orthographic,
+                                             const Points3* head = nullptr);
 
 // The frame's 68 points seen frontally, y up, in K0's millimetres up to a 2D similarity:
 // each point's depth is taken from K0 rotated by the pose, the point is lifted to 3D under a
 // scaled orthographic camera fitted on the stable points, and rotated back by the inverse
 // pose. With the identity rotation this is exactly the y flip followed by a similarity,
-// so that registerToReference() on the result equals the 2D registration.
-Points2 frontalize(const Points2& imagePoints, const HeadRotation& pose);
+// so that registerToReference() on the result equals the 2D registration. 'head' as for
+// estimateHeadPose(): the depths come from it instead of K0.
+Points2 frontalize(const Points2& imagePoints, const HeadRotation& pose,
+                   const Points3* head = nullptr);
 
 // All points of a frame in the mask frame, registered in 3D: frontalize() by the pose, then
 // the 2D similarity on the stable points to 'reference' (the model's reference). DataError as
 // registerToReference() for fewer than 68 points or coinciding stable points.
 Points2 toReferenceFrame3D(const Points2& imagePoints, const HeadRotation& pose,
-                           const Points2& reference);
+                           const Points2& reference, const Points3* head = nullptr);
 
 }  // namespace persona

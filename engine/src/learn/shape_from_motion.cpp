@@ -1,0 +1,296 @@
+#include "persona/learn/shape_from_motion.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "persona/core/error.h"
+#include "persona/geometry/procrustes.h"
+#include "persona/mask/mask_topology.h"
+
+namespace persona {
+
+namespace {
+// One frame's scaled orthographic camera: upright image point ≈ m · X + t, m = s · two
+// orthonormal rows.
+struct Camera {
+  Eigen::Matrix<double, 2, 3> m;
+  Eigen::Vector2d t;
+  Eigen::Vector3d view;  // the third row of the rotation: the direction the face is seen along
+  double rms = 0.0;      // pixels
+};
+
+bool fitCamera(const Points2& upright, const Points3& shape, Camera& c) {
+  const std::size_t n = shape.size();
+  Eigen::Vector2d pc = Eigen::Vector2d::Zero();
+  Eigen::Vector3d xc = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) pc += upright[i], xc += shape[i];
+  pc /= static_cast<double>(n);
+  xc /= static_cast<double>(n);
+  Eigen::Matrix3d xx = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 2, 3> px = Eigen::Matrix<double, 2, 3>::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d x = shape[i] - xc;
+    xx += x * x.transpose();
+    px += (upright[i] - pc) * x.transpose();
+  }
+  if (std::abs(xx.determinant()) < 1e-9) return false;
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 2, 3>> svd(
+      px * xx.inverse(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const double s = svd.singularValues().mean();
+  if (!(s > 0) || !std::isfinite(s)) return false;
+  const Eigen::Matrix<double, 2, 3> rows = svd.matrixU() * svd.matrixV().leftCols<2>().transpose();
+  c.m = s * rows;
+  c.t = pc - c.m * xc;
+  c.view = rows.row(0).transpose().cross(rows.row(1).transpose()).normalized();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += (c.m * shape[i] + c.t - upright[i]).squaredNorm();
+  c.rms = std::sqrt(sum / static_cast<double>(n));
+  return std::isfinite(c.rms);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+Points3 stablePart(const Points3& p) {
+  Points3 out;
+  for (int i : MaskTopology::kStablePoints) out.push_back(p[static_cast<std::size_t>(i)]);
+  return out;
+}
+
+// 'shape' moved onto the prior by the similarity on the stable points.
+Points3 ontoPrior(Points3 shape, const Points3& prior) {
+  const ProcrustesFit<3> fit = procrustes(stablePart(shape), stablePart(prior));
+  for (Point3& p : shape) p = fit.to_from_from.apply(p);
+  return shape;
+}
+
+double rmsDistance(const Points3& a, const Points3& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]).squaredNorm();
+  return std::sqrt(s / static_cast<double>(a.size()));
+}
+
+// The closed form (Tomasi–Kanade): the centred points of the frames, stacked, are of rank 3
+// under orthographic cameras; their best rank-3 factorisation gives cameras and shape up to
+// an invertible 3×3 map Q, which is fixed by asking every camera's two rows to be orthogonal
+// and of equal length (a linear least-squares problem in Q·Qᵀ). The shape's mirror image fits
+// as well: the one nearer the prior is kept. The prior itself when the problem is degenerate
+// (no rotation: Q·Qᵀ is not positive definite).
+Points3 factorize(const std::vector<Points2>& frames, const std::vector<std::size_t>& used,
+                  const Points3& prior) {
+  const Eigen::Index n = static_cast<Eigen::Index>(prior.size());
+  const Eigen::Index rows = 2 * static_cast<Eigen::Index>(used.size());
+  Eigen::MatrixXd w(rows, n);
+  for (std::size_t k = 0; k < used.size(); ++k) {
+    const Points2& p = frames[used[k]];
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (const Point2& q : p) c += q;
+    c /= static_cast<double>(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      w(2 * static_cast<Eigen::Index>(k), i) = p[static_cast<std::size_t>(i)].x() - c.x();
+      w(2 * static_cast<Eigen::Index>(k) + 1, i) = p[static_cast<std::size_t>(i)].y() - c.y();
+    }
+  }
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(w, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::Vector3d root = svd.singularValues().head<3>().cwiseSqrt();
+  const Eigen::MatrixXd m = svd.matrixU().leftCols<3>() * root.asDiagonal();
+  const Eigen::MatrixXd x = root.asDiagonal() * svd.matrixV().leftCols<3>().transpose();
+  auto g = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    Eigen::Matrix<double, 1, 6> r;
+    r << a.x() * b.x(), a.x() * b.y() + a.y() * b.x(), a.x() * b.z() + a.z() * b.x(), a.y() * b.y(),
+        a.y() * b.z() + a.z() * b.y(), a.z() * b.z();
+    return r;
+  };
+  Eigen::MatrixXd a(rows, 6);
+  for (Eigen::Index k = 0; k < rows / 2; ++k) {
+    const Eigen::Vector3d u = m.row(2 * k).transpose(), v = m.row(2 * k + 1).transpose();
+    a.row(2 * k) = g(u, u) - g(v, v);
+    a.row(2 * k + 1) = g(u, v);
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> nullspace(a, Eigen::ComputeFullV);
+  const Eigen::Matrix<double, 6, 1> l = nullspace.matrixV().col(5);
+  Eigen::Matrix3d ll;
+  ll << l[0], l[1], l[2], l[1], l[3], l[4], l[2], l[4], l[5];
+  if (ll.trace() < 0) ll = -ll;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(ll);
+  if (eig.eigenvalues().minCoeff() <= 1e-9 * eig.eigenvalues().maxCoeff()) return prior;
+  const Eigen::Matrix3d q = eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().asDiagonal();
+  const Eigen::Matrix3d qInv = q.inverse();
+  Points3 shape(prior.size()), mirror(prior.size());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = qInv * x.col(i);
+    shape[static_cast<std::size_t>(i)] = p;
+    mirror[static_cast<std::size_t>(i)] = Eigen::Vector3d(p.x(), p.y(), -p.z());
+  }
+  shape = ontoPrior(shape, prior);
+  mirror = ontoPrior(mirror, prior);
+  return rmsDistance(shape, prior) <= rmsDistance(mirror, prior) ? shape : mirror;
+}
+// One rigid shape fitted to the frames 'subset' (every frame when empty): the closed form on
+// the frames kept, then alternating least squares from it, in two rounds (the second starts
+// from the frames the first found to fit). 'used': the frames kept at the end, 'cams' the
+// cameras of every frame of the subset.
+struct RigidFit {
+  Points3 shape;
+  std::vector<std::size_t> used;
+  std::vector<Camera> cams;
+};
+
+RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> subset,
+                  const Points3& prior, const ShapeFromMotionOptions& o) {
+  const std::size_t n = prior.size();
+  if (subset.empty())
+    for (std::size_t f = 0; f < frames.size(); ++f) subset.push_back(f);
+  RigidFit fit;
+  fit.cams.resize(frames.size());
+  std::vector<Camera>& cams = fit.cams;
+  std::vector<char> ok(frames.size(), 0);
+  std::vector<std::size_t>& used = fit.used;
+  used = subset;
+  Points3 shape = prior;
+  for (int round = 0; round < 2 && static_cast<int>(used.size()) >= o.minFrames; ++round) {
+    shape = factorize(frames, used, prior);
+    for (int it = 0; it < o.iterations; ++it) {
+      std::vector<double> errors;
+      for (std::size_t f : subset) {
+        ok[f] = fitCamera(frames[f], shape, cams[f]);
+        if (ok[f]) errors.push_back(cams[f].rms);
+      }
+      const double limit = o.outlierFactor * median(errors);
+      used.clear();
+      for (std::size_t f : subset)
+        if (ok[f] && cams[f].rms <= limit) used.push_back(f);
+      if (static_cast<int>(used.size()) < o.minFrames) break;
+      // Per point: min Σ_f ‖m_f X + t_f − p_f‖² + λ ‖X − prior‖², λ = σ² / priorSd² with σ
+      // the frames' typical reprojection error, so that the prior weighs as one more
+      // observation of that uncertainty. The normal matrix is the same for every point.
+      const double sigma = std::max(median(errors), 0.25);
+      const double lambda = sigma * sigma / (o.priorSd * o.priorSd);
+      Eigen::Matrix3d h = lambda * Eigen::Matrix3d::Identity();
+      for (std::size_t f : used) h += cams[f].m.transpose() * cams[f].m;
+      const Eigen::Matrix3d hInv = h.inverse();
+      Points3 next(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        Eigen::Vector3d b = lambda * prior[i];
+        for (std::size_t f : used) b += cams[f].m.transpose() * (frames[f][i] - cams[f].t);
+        next[i] = hInv * b;
+      }
+      shape = ontoPrior(next, prior);
+    }
+  }
+  fit.shape = std::move(shape);
+  return fit;
+}
+
+// The RMS reprojection error of 'shape' on the frames 'which', each by its own fitted camera.
+double reprojection(const std::vector<Points2>& frames, const std::vector<std::size_t>& which,
+                    const Points3& shape) {
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t f : which) {
+    Camera c;
+    if (!fitCamera(frames[f], shape, c)) continue;
+    sum += c.rms * c.rms;
+    ++count;
+  }
+  return count ? std::sqrt(sum / count) : 0.0;
+}
+}  // namespace
+
+MotionShape shapeFromMotion(const std::vector<Points2>& imagePoints, const Points3& prior,
+                            const ShapeFromMotionOptions& o) {
+  constexpr std::size_t n = ibug::kCount;
+  if (prior.size() != n ||
+      !std::all_of(prior.begin(), prior.end(), [](const Point3& p) { return p.allFinite(); }))
+    throw InvalidArgument("the prior shape needs 68 finite iBUG points, got " +
+                          std::to_string(prior.size()));
+  MotionShape r;
+  r.points = prior;
+  std::vector<Points2> frames;
+  for (const Points2& p : imagePoints) {
+    if (p.size() < n) continue;
+    Points2 up(n);
+    bool finite = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      up[i] = flipImageY(p[i]);
+      finite = finite && up[i].allFinite();
+    }
+    if (finite) frames.push_back(std::move(up));
+  }
+  r.framesGiven = static_cast<int>(frames.size());
+  auto notRecovered = [&](std::string why) {
+    r.points = prior;
+    r.recovered = false;
+    r.depthChange = 0.0;
+    r.reason = std::move(why);
+    return r;
+  };
+  if (r.framesGiven < o.minFrames)
+    return notRecovered(std::to_string(r.framesGiven) + " still frames, " +
+                        std::to_string(o.minFrames) + " needed");
+
+  const RigidFit all = fitRigid(frames, {}, prior, o);
+  const std::vector<std::size_t>& used = all.used;
+  const std::vector<Camera>& cams = all.cams;
+  Points3 shape = all.shape;
+  r.framesUsed = static_cast<int>(used.size());
+  if (r.framesUsed < 2 * o.minFrames)
+    return notRecovered(std::to_string(r.framesUsed) + " frames fit one rigid shape, " +
+                        std::to_string(2 * o.minFrames) +
+                        " needed (half of them check the depth fitted to the other half)");
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t f : used) mean += cams[f].view;
+  mean.normalize();
+  double angles = 0.0, rms = 0.0;
+  for (std::size_t f : used) {
+    const double a = std::acos(std::clamp(cams[f].view.dot(mean), -1.0, 1.0));
+    angles += a * a;
+    rms += cams[f].rms * cams[f].rms;
+  }
+  r.spreadDegrees = std::sqrt(angles / static_cast<double>(used.size())) * 180.0 / M_PI;
+  r.rms = std::sqrt(rms / static_cast<double>(used.size()));
+  if (r.spreadDegrees < o.minSpreadDegrees) {
+    char why[128];
+    std::snprintf(why, sizeof why, "the head turns by %.1f° (RMS), %.1f° needed", r.spreadDegrees,
+                  o.minSpreadDegrees);
+    return notRecovered(why);
+  }
+  // Two-fold cross-validation of the depth: a shape fitted to every other used frame
+  // predicts the others, against the same shape with the prior's depth.
+  std::vector<std::size_t> half[2];
+  for (std::size_t k = 0; k < used.size(); ++k) half[k % 2].push_back(used[k]);
+  double own = 0.0, flat = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const RigidFit part = fitRigid(frames, half[k], prior, o);
+    Points3 withPriorDepth = part.shape;
+    for (std::size_t i = 0; i < n; ++i) withPriorDepth[i].z() = prior[i].z();
+    own += std::pow(reprojection(frames, half[1 - k], part.shape), 2);
+    flat += std::pow(reprojection(frames, half[1 - k], withPriorDepth), 2);
+  }
+  r.heldOutRms = std::sqrt(own / 2.0);
+  r.heldOutPriorDepthRms = std::sqrt(flat / 2.0);
+  if (!(r.heldOutRms < r.heldOutPriorDepthRms)) {
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "its depth predicts the frames it was not fitted to no better than the "
+                  "prior's (held-out reprojection %.2f px, %.2f px with the prior's depth)",
+                  r.heldOutRms, r.heldOutPriorDepthRms);
+    return notRecovered(why);
+  }
+  r.points = std::move(shape);
+  r.recovered = true;
+  for (std::size_t i = 0; i < n; ++i) r.depthChange += std::abs(r.points[i].z() - prior[i].z());
+  r.depthChange /= static_cast<double>(n);
+  return r;
+}
+
+}  // namespace persona
