@@ -7,12 +7,16 @@
 #
 #   bash packaging/evaluation-study.sh [--persona BIN] [--work DIR] [--seed S]
 #        [--subjects N] [--pairs "1 2 3 ..."] [--pool P] [--tracker PLUGIN] [--drive-smooth N]
-#        [--depth-subjects N]
+#        [--depth-subjects N] [--head-motion DEG] [--registration 2d|3d] [--shape S]
 #
 # --drive-smooth N: evaluate (drive) smooths the user's points over N frames instead of the
 # tool's default (5); results then go to WORK[/tracker-PLUGIN]/drive-smooth-N/.
 # --depth-subjects N: build averages the depth offsets of N database subjects instead of the
 # tool's default; Personas and results then go to WORK[/tracker-PLUGIN]/depth-subjects-N/.
+# --head-motion DEG: the performances turn the head (synth-performance --head-motion DEG); they,
+# their Personas and results go to WORK/head-motion-DEG/ (the model is shared).
+# --registration R, --shape S: build's and evaluate's (drive's) options of those names; results
+# then go to a further registration-R-shape-S/ folder (Personas too).
 #
 # --tracker PLUGIN puts a real tracker in the loop: each performance is rendered to a video
 # (synth-performance --video) and tracked by the plugin (persona track, default options); the
@@ -34,6 +38,9 @@ pool=100
 tracker=""
 drive_smooth=""
 depth_subjects=""
+head_motion=""
+registration=""
+shape=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --persona) persona="$2"; shift 2 ;;
@@ -45,7 +52,10 @@ while [[ $# -gt 0 ]]; do
     --tracker) tracker="$2"; shift 2 ;;
     --drive-smooth) drive_smooth="$2"; shift 2 ;;
     --depth-subjects) depth_subjects="$2"; shift 2 ;;
-    -h|--help) sed -n 2,25p "$0"; exit 0 ;;
+    --head-motion) head_motion="$2"; shift 2 ;;
+    --registration) registration="$2"; shift 2 ;;
+    --shape) shape="$2"; shift 2 ;;
+    -h|--help) sed -n 2,30p "$0"; exit 0 ;;
     *) echo "evaluation-study.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -56,39 +66,54 @@ db="$work/db"; prep="$work/work"; model="$work/model.json"
 [[ -f "$prep/.done" ]] || { "$persona" prep --db "$db" --out "$prep" -j 2 --quiet && touch "$prep/.done"; }
 [[ -f "$model" ]] || "$persona" train --work "$prep" --out "$model" --quiet
 
+# Where the performances (and their truth) go: the work folder, or its head-motion-DEG/.
+perf_root="$work"
+motion_arg=()
+if [[ -n "$head_motion" ]]; then
+  perf_root="$work/head-motion-$head_motion"
+  motion_arg=(--head-motion "$head_motion")
+fi
 perform() {  # subject → track and truth of the default script (and its video, tracked)
   local s="$1"
-  if [[ ! -f "$work/perf/$s.truth.json" ]]; then
-    mkdir -p "$work/perf"
+  if [[ ! -f "$perf_root/perf/$s.truth.json" ]]; then
+    mkdir -p "$perf_root/perf"
     local video=()
-    [[ -n "$tracker" ]] && video=(--video "$work/perf/$s.avi")
+    [[ -n "$tracker" ]] && video=(--video "$perf_root/perf/$s.avi")
     "$persona" synth-performance --subject "$s" --seed "$seed" --quiet "${video[@]}" \
-      --out-track "$work/perf/$s.track.json" --truth "$work/perf/$s.truth.json.tmp"
-    mv "$work/perf/$s.truth.json.tmp" "$work/perf/$s.truth.json"
+      "${motion_arg[@]}" --out-track "$perf_root/perf/$s.track.json" \
+      --truth "$perf_root/perf/$s.truth.json.tmp"
+    mv "$perf_root/perf/$s.truth.json.tmp" "$perf_root/perf/$s.truth.json"
   fi
   if [[ -n "$tracker" && ! -f "$runs/perf/$s.track.json" ]]; then
-    if [[ ! -f "$work/perf/$s.avi" ]]; then  # performed earlier without a video
-      "$persona" synth-performance --subject "$s" --seed "$seed" --quiet --video "$work/perf/$s.avi"
+    if [[ ! -f "$perf_root/perf/$s.avi" ]]; then  # performed earlier without a video
+      "$persona" synth-performance --subject "$s" --seed "$seed" --quiet "${motion_arg[@]}" \
+        --video "$perf_root/perf/$s.avi"
     fi
     mkdir -p "$runs/perf"
-    "$persona" track "$work/perf/$s.avi" --plugin "$tracker" --quiet \
+    "$persona" track "$perf_root/perf/$s.avi" --plugin "$tracker" --quiet \
       --out "$runs/perf/$s.track.json" >"$runs/perf/$s.track.log" 2>&1
   fi
 }
 
-# Where this run's tracks, Personas and pairs go: the work folder, or its tracker-PLUGIN/.
-runs="$work"
-[[ -n "$tracker" ]] && runs="$work/tracker-$tracker"
+# Where this run's tracks, Personas and pairs go: the performances' folder, or its
+# tracker-PLUGIN/.
+runs="$perf_root"
+[[ -n "$tracker" ]] && runs="$perf_root/tracker-$tracker"
 mkdir -p "$runs"
 build_arg=()
+face_arg=()  # build's and evaluate's
+variant=""
 if [[ -n "$depth_subjects" ]]; then
-  runs_personas="$runs/depth-subjects-$depth_subjects/personas"
+  variant="/depth-subjects-$depth_subjects"
   build_arg=(--depth-subjects "$depth_subjects")
-else
-  runs_personas="$runs/personas"
 fi
-pairs_dir="$runs"
-[[ -n "$depth_subjects" ]] && pairs_dir="$runs/depth-subjects-$depth_subjects"
+if [[ -n "$registration$shape" ]]; then
+  variant="$variant/registration-${registration:-2d}-shape-${shape:-auto}"
+  [[ -n "$registration" ]] && face_arg+=(--registration "$registration")
+  [[ -n "$shape" ]] && face_arg+=(--shape "$shape")
+fi
+runs_personas="$runs$variant/personas"
+pairs_dir="$runs$variant"
 smooth_arg=()
 if [[ -n "$drive_smooth" ]]; then
   pairs_dir="$pairs_dir/drive-smooth-$drive_smooth"
@@ -104,18 +129,18 @@ for k in $pairs; do
   p="$runs_personas/$actor.persona.json"
   mkdir -p "$runs_personas"
   [[ -f "$p" ]] || "$persona" build --model "$model" --track "$runs/perf/$actor.track.json" \
-    "${build_arg[@]}" --out "$p" --quiet >"$p.log" 2>&1
+    "${build_arg[@]}" "${face_arg[@]}" --out "$p" --quiet >"$p.log" 2>&1
   mkdir -p "$pairs_dir/pairs"
   out="$pairs_dir/pairs/$k-a$actor-u$user"
   "$persona" evaluate --model "$model" --persona "$p" --user-track "$runs/perf/$user.track.json" \
-    --user-truth "$work/perf/$user.truth.json" --actor-truth "$work/perf/$actor.truth.json" \
-    "${smooth_arg[@]}" --out "$out" --json --quiet >"$out.summary.json"
+    --user-truth "$perf_root/perf/$user.truth.json" --actor-truth "$perf_root/perf/$actor.truth.json" \
+    "${smooth_arg[@]}" "${face_arg[@]}" --out "$out" --json --quiet >"$out.summary.json"
   # The floor the track sets: the actor's own masks from its track (the actor driving its
   # own Persona) against its truth. A Persona mask is one of those, so MHD(K_P, K_A) cannot
   # fall much below this; divided by the pair's MHD(K_U, K_A) it bounds the ratio.
   "$persona" evaluate --model "$model" --persona "$p" --user-track "$runs/perf/$actor.track.json" \
-    --user-truth "$work/perf/$actor.truth.json" --actor-truth "$work/perf/$actor.truth.json" \
-    "${smooth_arg[@]}" --out "$out.own" --json --quiet >"$out.own.summary.json"
+    --user-truth "$perf_root/perf/$actor.truth.json" --actor-truth "$perf_root/perf/$actor.truth.json" \
+    "${smooth_arg[@]}" "${face_arg[@]}" --out "$out.own" --json --quiet >"$out.own.summary.json"
   python3 - "$out.summary.json" "$k" "$actor" "$user" "$out.own.summary.json" >>"$results" <<'EOF'
 import json, sys
 j = json.load(open(sys.argv[1]))

@@ -185,6 +185,8 @@ persona_add_test(test_export SOURCES engine/test_export.cpp
 persona_add_test(test_cli_export SOURCES cli/test_cli_export.cpp
   LIBS persona_avatar nlohmann_json::nlohmann_json Qt6::Core LABELS cli TIMEOUT 600)
 add_dependencies(test_cli_export persona)
+persona_add_test(test_shape_from_motion SOURCES engine/test_shape_from_motion.cpp
+  LIBS persona_persona nlohmann_json::nlohmann_json LABELS engine TIMEOUT 600)
 persona_add_test(test_pose SOURCES engine/test_pose.cpp
   LIBS persona_persona LABELS engine TIMEOUT 600)
 persona_add_test(test_cli_real_video SOURCES cli/test_cli_real_video.cpp

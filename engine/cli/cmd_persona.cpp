@@ -36,6 +36,25 @@ void sayRemovals(Session& s, const std::vector<PruneRemoval>& removed, bool dryR
           " is below l3 = " + fmt("%.3f", r.l3) + " mm");
 }
 
+// A face's neutral depth, for --json: where it came from and, when recovered, how well.
+nlohmann::json shapeSummary(const FaceShape& f) {
+  if (!f.recovered) return {{"source", "standard"}};
+  return {{"source", "head-motion"},         {"frames", f.frames},
+          {"spread_deg", f.spreadDegrees},   {"rms_px", f.rms},
+          {"held_out_rms_px", f.heldOutRms}, {"held_out_k0_depth_rms_px", f.heldOutK0DepthRms},
+          {"depth_change_mm", f.depthChange}};
+}
+
+// The same in words.
+std::string shapeLine(const FaceShape& f) {
+  if (!f.recovered) return "K0's depth";
+  return "own shape from head motion (" + std::to_string(f.frames) +
+         " still frames, head turning " + fmt("%.1f", f.spreadDegrees) + "° RMS, reprojection " +
+         fmt("%.2f", f.rms) + " px; on frames it was not fitted to " + fmt("%.2f", f.heldOutRms) +
+         " px, " + fmt("%.2f", f.heldOutK0DepthRms) + " px with K0's depth; depth " +
+         fmt("%.2f", f.depthChange) + " mm from K0's on average)";
+}
+
 nlohmann::json personaSummary(const Persona& p) {
   nlohmann::json comps = nlohmann::json::array();
   for (const auto& c : p.components) {
@@ -64,6 +83,8 @@ nlohmann::json personaSummary(const Persona& p) {
           {"tracked", p.framesTracked},
           {"used", p.framesUsed},
           {"neutral", {{"rule", p.neutral.rule}, {"frames", p.neutral.frames}}},
+          {"registration", p.registration},
+          {"shape", shapeSummary(p.shape)},
           {"depth_policy", p.depthPolicy},
           {"depth_subjects", p.depthSubjects},
           {"pruning",
@@ -80,7 +101,8 @@ void sayPersona(Session& s, const Persona& p) {
         p.modelIdentity);
   s.say("frames " + std::to_string(p.framesTotal) + ", tracked " + std::to_string(p.framesTracked) +
         ", used " + std::to_string(p.framesUsed) + "; neutral: " + p.neutral.rule + " (" +
-        std::to_string(p.neutral.frames.size()) + " frames); depth: " + p.depthPolicy +
+        std::to_string(p.neutral.frames.size()) + " frames); registration: " + p.registration +
+        "; neutral depth: " + shapeLine(p.shape) + "; depth offsets: " + p.depthPolicy +
         (p.depthSubjects > 1 ? " (" + std::to_string(p.depthSubjects) + " subjects averaged)"
                              : std::string()) +
         "; pruning: " +
@@ -108,6 +130,7 @@ void sayPersona(Session& s, const Persona& p) {
 // ------------------------------------------------------------------ build
 struct BuildCli {
   std::string model, track, out, neutral = "first-second", depth = "per-class-subject";
+  std::string registration = "2d", shape = "auto";
   int face = -1;
   double l3 = 0.05, spread = 5.0;
   bool noPrune = false, noMerge = false;
@@ -123,6 +146,8 @@ int runBuild(Command& c, const BuildCli& o) {
   bo.face = o.face;
   bo.neutral = NeutralChoice::parse(o.neutral);
   bo.neutralMaxSpread = o.spread;
+  bo.registration = registrationFromString(o.registration);
+  bo.shape = shapeSourceFromString(o.shape);
   bo.depth = depthPolicyFromString(o.depth);
   bo.depthSubjects = o.depthSubjects;
   bo.prune = !o.noPrune;
@@ -136,6 +161,7 @@ int runBuild(Command& c, const BuildCli& o) {
                                               corrections ? &*corrections : nullptr);
   session.finishProgress();
   for (const auto& w : r.warnings) session.warn("warning: " + w);
+  if (!r.persona.shape.note.empty()) session.say(r.persona.shape.note);
   writePersona(o.out, r.persona);
   sayRemovals(session, r.removed, false);
   sayPersona(session, r.persona);
@@ -194,6 +220,7 @@ int runInfo(Command& c, const std::string& file) {
 // ------------------------------------------------------------------ drive
 struct DriveCli {
   std::string model, persona, track, out, csv, neutral = "first-second", match = "retargeted";
+  std::string registration = "2d", shape = "auto";
   int face = -1, blend = 0, smooth = 5;
   double spread = 5.0;
   std::string corrections;
@@ -202,9 +229,12 @@ struct DriveCli {
 
 // The drive options of drive and evaluate, checked.
 DriveOptions driveOptions(int face, const std::string& neutral, double spread,
-                          const std::string& match, int smooth, const std::string& persona,
+                          const std::string& match, int smooth, const std::string& registration,
+                          const std::string& shape, const std::string& persona,
                           const std::string& track) {
   DriveOptions d;
+  d.registration = registrationFromString(registration);
+  d.shape = shapeSourceFromString(shape);
   d.smoothWindow = smooth;
   d.face = face;
   d.neutral = NeutralChoice::parse(neutral);
@@ -225,13 +255,14 @@ DrivenFiles driveFiles(Session& session, const std::string& modelPath,
                                    session.progress("driving"), corrections);
   session.finishProgress();
   for (const auto& w : out.result.warnings) session.warn("warning: " + w);
+  if (!out.result.userShape.note.empty()) session.say(out.result.userShape.note);
   return out;
 }
 
 int runDrive(Command& c, const DriveCli& o) {
   Session session(c.common);
-  const DriveOptions d =
-      driveOptions(o.face, o.neutral, o.spread, o.match, o.smooth, o.persona, o.track);
+  const DriveOptions d = driveOptions(o.face, o.neutral, o.spread, o.match, o.smooth,
+                                      o.registration, o.shape, o.persona, o.track);
   if (o.blend < 0) throw InvalidArgument("--blend must be 0 (off) or a number of frames");
   const auto corrections = correctionsOption(o.corrections, o.falloff);
   const DrivenFiles dr =
@@ -246,7 +277,9 @@ int runDrive(Command& c, const DriveCli& o) {
   nlohmann::json comps = nlohmann::json::array();
   session.say(std::to_string(r.frames.size()) + " frames, " + std::to_string(tracked) +
               " tracked, " + std::to_string(r.keyframeCount()) +
-              " keyframes (match: " + std::string(toString(r.match)) + ")");
+              " keyframes (match: " + std::string(toString(r.match)) +
+              ", registration: " + std::string(toString(r.registration)) +
+              "; the user's neutral depth: " + shapeLine(r.userShape) + ")");
   for (std::size_t k = 0; k < r.components.size(); ++k) {
     int known = 0, matched = 0, fallback = 0;
     const int switches = classSwitches(r, k);
@@ -283,6 +316,8 @@ int runDrive(Command& c, const DriveCli& o) {
                     {"match", toString(r.match)},
                     {"blend", o.blend},
                     {"neutral", {{"rule", r.neutral.rule}, {"frames", r.neutral.frames}}},
+                    {"registration", toString(r.registration)},
+                    {"user_shape", shapeSummary(r.userShape)},
                     {"warnings", r.warnings},
                     {"components", comps}});
   return kOk;
@@ -291,14 +326,15 @@ int runDrive(Command& c, const DriveCli& o) {
 struct EvaluateCli {
   std::string model, persona, track, userTruth, actorTruth, out, neutral = "first-second",
                                                                  match = "retargeted";
+  std::string registration = "2d", shape = "auto";
   int face = -1, smooth = 5;
   double spread = 5.0;
 };
 
 int runEvaluate(Command& c, const EvaluateCli& o) {
   Session session(c.common);
-  const DriveOptions d =
-      driveOptions(o.face, o.neutral, o.spread, o.match, o.smooth, o.persona, o.track);
+  const DriveOptions d = driveOptions(o.face, o.neutral, o.spread, o.match, o.smooth,
+                                      o.registration, o.shape, o.persona, o.track);
   // The truth files first: a wrong pair is found before any work.
   const PerformanceTruth userTruth = readPerformanceTruth(o.userTruth);
   const PerformanceTruth actorTruth = readPerformanceTruth(o.actorTruth);
@@ -346,7 +382,17 @@ void addModelPersonaOptions(CLI::App* a, std::string& model, std::string& person
       ->check(CLI::ExistingFile);
 }
 
-void addFaceOptions(CLI::App* a, int& face, std::string& neutral, double& spread) {
+void addFaceOptions(CLI::App* a, int& face, std::string& neutral, double& spread,
+                    std::string& registration, std::string& shape) {
+  a->add_option("--registration", registration,
+                "2d (a similarity on the stable points, for frontal video) or 3d (frontalised by "
+                "the head pose first: the track's, or estimated; for a turning head)")
+      ->capture_default_str();
+  a->add_option("--shape", shape,
+                "Neutral depth of the face's masks: auto (the face's own shape from its head "
+                "turning when it turns enough, K0's otherwise), standard (K0's) or "
+                "head-motion (the face's own, an error when the head does not turn)")
+      ->capture_default_str();
   a->add_option("--face", face, "Face id in the track (default: its only face)");
   a->add_option("--neutral", neutral,
                 "'first-second' (per-point median of the first second), 'auto' (the calm, "
@@ -370,7 +416,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
         ->required()
         ->check(CLI::ExistingFile);
     c->app->add_option("--out", o->out, "Persona file to write")->required();
-    addFaceOptions(c->app, o->face, o->neutral, o->spread);
+    addFaceOptions(c->app, o->face, o->neutral, o->spread, o->registration, o->shape);
     c->app->add_option(
         "--depth", o->depth,
         "Depth offsets of lower-face masks: per-class-subject (one database subject per "
@@ -426,7 +472,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
     c->app->add_option("--csv", o->csv, "Also write the dense per-frame output as CSV");
     c->app->add_option("--blend", o->blend,
                        "Average the dense masks over this many frames (0: off)");
-    addFaceOptions(c->app, o->face, o->neutral, o->spread);
+    addFaceOptions(c->app, o->face, o->neutral, o->spread, o->registration, o->shape);
     c->app->add_option("--match", o->match,
                        "retargeted (the user's displacement on the actor's neutral) or direct (the "
                        "user's points, the thesis)");
@@ -459,7 +505,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
         ->check(CLI::ExistingFile);
     c->app->add_option("--out", o->out, "Folder for evaluation.json and evaluation.html")
         ->required();
-    addFaceOptions(c->app, o->face, o->neutral, o->spread);
+    addFaceOptions(c->app, o->face, o->neutral, o->spread, o->registration, o->shape);
     c->app->add_option("--match", o->match, "retargeted or direct (as drive)");
     c->app->add_option("--smooth,--smooth-window", o->smooth, "User smoothing window (as drive)");
     addCommonOptions(c->app, c->common);

@@ -99,6 +99,26 @@ QComboBox* neutralBox() {
   return neutral;
 }
 
+// --registration and --shape of build and drive, the engine's words, its defaults first.
+QComboBox* registrationBox() {
+  auto* box = new QComboBox;
+  for (auto r : {persona::Registration::Image2D, persona::Registration::Pose3D})
+    box->addItem(QString::fromStdString(std::string(persona::toString(r))));
+  box->setToolTip(
+      QObject::tr("2d for a frontal video, 3d to frontalise a turning head by its pose"));
+  return box;
+}
+QComboBox* shapeBox() {
+  auto* box = new QComboBox;
+  for (auto s :
+       {persona::ShapeSource::Auto, persona::ShapeSource::Standard, persona::ShapeSource::Motion})
+    box->addItem(QString::fromStdString(std::string(persona::toString(s))));
+  box->setToolTip(QObject::tr(
+      "Neutral depth of the masks: the face's own shape when its head turns (auto), the "
+      "standard mask's, or insist on the face's own"));
+  return box;
+}
+
 // Fills 'd' with the rows and OK / Cancel; true when accepted. The row widgets belong to 'd'
 // from then on (read them before 'd' goes).
 bool ask(QDialog& d, const QString& title, const QList<QPair<QString, QWidget*>>& rows) {
@@ -484,12 +504,16 @@ void PipelinePanel::buildDialog() {
   l3->setRange(0.0, 1.0);
   l3->setSingleStep(0.01);
   l3->setValue(persona::BuildOptions{}.l3Fraction);
+  QComboBox* registration = registrationBox();
+  QComboBox* shape = shapeBox();
   QDialog d(this);
   if (!ask(d, tr("Build a Persona"),
            {{tr("Model"), model},
             {tr("Actor's track"), track},
             {tr("Face"), face},
             {tr("Neutral (rule or frame)"), neutral},
+            {tr("Registration"), registration},
+            {tr("Neutral depth"), shape},
             {tr("l3 (fraction)"), l3},
             {tr("Persona file"), out}}))
     return;
@@ -497,6 +521,8 @@ void PipelinePanel::buildDialog() {
     persona::BuildOptions o;
     o.face = face->value();
     o.neutral = persona::NeutralChoice::parse(neutral->currentText().toStdString());
+    o.registration = persona::registrationFromString(registration->currentText().toStdString());
+    o.shape = persona::shapeSourceFromString(shape->currentText().toStdString());
     o.l3Fraction = l3->value();
     pipeline_->build(model->currentText(), track->currentText(), out->text(), o);
   } catch (const std::exception& e) {
@@ -511,6 +537,8 @@ void PipelinePanel::driveDialog() {
   QLineEdit* out = outputBeside(track, QStringLiteral(".keyframes.json"));
   QSpinBox* face = faceBox();
   QComboBox* neutral = neutralBox();
+  QComboBox* registration = registrationBox();
+  QComboBox* shape = shapeBox();
   QDialog d(this);
   if (!ask(d, tr("Drive a Persona"),
            {{tr("Model"), model},
@@ -518,12 +546,16 @@ void PipelinePanel::driveDialog() {
             {tr("User's track"), track},
             {tr("Face"), face},
             {tr("Neutral (rule or frame)"), neutral},
+            {tr("Registration"), registration},
+            {tr("Neutral depth"), shape},
             {tr("Keyframes file"), out}}))
     return;
   try {
     persona::DriveOptions o;
     o.face = face->value();
     o.neutral = persona::NeutralChoice::parse(neutral->currentText().toStdString());
+    o.registration = persona::registrationFromString(registration->currentText().toStdString());
+    o.shape = persona::shapeSourceFromString(shape->currentText().toStdString());
     pipeline_->drive(model->currentText(), persona->currentText(), track->currentText(),
                      out->text(), o);
   } catch (const std::exception& e) {

@@ -372,6 +372,7 @@ bool PreviewSession::redriveWithNeutral(int videoFrame) {
   o.neutral.frame = videoFrame;
   o.match = in_->keyframes.match;
   o.smoothWindow = in_->keyframes.smoothWindow;  // as the keyframes were driven
+  o.registration = in_->keyframes.registration;
   o.personaPath = in_->personaFile.toStdString();
   o.trackPath = in_->trackFile.toStdString();
   const QString out = redrivePath(in_->keyframesFile, videoFrame);

@@ -121,6 +121,61 @@ class TestCliPersona : public QObject {
     QVERIFY(readBinaryFile(keys2) == readBinaryFile(keys));
   }
 
+  void turningHeadGivesTheActorsOwnDepth() {
+    // Two performances of the default script, one turning the head (10°) and one frontal.
+    const fs::path turning = tmp_.path / "turning.track.json",
+                   frontal = tmp_.path / "frontal.track.json";
+    auto r = runCli({"synth-performance", "--subject", "3", "--seed", "5", "--head-motion", "10",
+                     "--out-track", q(turning), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"synth-performance", "--subject", "3", "--seed", "5", "--out-track", q(frontal),
+                "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const fs::path persona = tmp_.path / "turning.persona.json";
+    r = runCli({"build", "--model", q(model_), "--track", q(turning), "--out", q(persona),
+                "--registration", "3d", "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    auto j = nlohmann::json::parse(r.out.toStdString());
+    QCOMPARE(j["registration"].get<std::string>(), std::string("3d"));
+    QCOMPARE(j["shape"]["source"].get<std::string>(), std::string("head-motion"));
+    QVERIFY(j["shape"]["frames"].get<int>() >= 10);
+    QVERIFY(j["shape"]["spread_deg"].get<double>() >= 4.0);
+    QVERIFY(nlohmann::json::parse(readTextFile(persona))["shape"]["points"].size() == 68);
+    r = runCli({"persona-info", q(persona)});
+    QVERIFY2(r.out.contains("registration: 3d; neutral depth: own shape from head motion ("),
+             qPrintable(r.out));
+    // The user's own masks take the user's depth; the keyframes say so.
+    const fs::path keys = tmp_.path / "turning.keyframes.json";
+    r = runCli({"drive", "--model", q(model_), "--persona", q(persona), "--track", q(turning),
+                "--registration", "3d", "--out", q(keys), "--json"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    j = nlohmann::json::parse(r.out.toStdString());
+    QCOMPARE(j["user_shape"]["source"].get<std::string>(), std::string("head-motion"));
+    QVERIFY(nlohmann::json::parse(readTextFile(keys))["user"].contains("shape"));
+
+    // A frontal track keeps K0's depth and says why; insisting is a clear error.
+    const fs::path flat = tmp_.path / "frontal.persona.json";
+    r = runCli({"build", "--model", q(model_), "--track", q(frontal), "--out", q(flat)});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains("the actor: K0's depth, no shape from head motion: the head turns by"),
+             qPrintable(r.out));
+    QVERIFY(!nlohmann::json::parse(readTextFile(flat)).contains("shape"));
+    r = runCli({"build", "--model", q(model_), "--track", q(frontal), "--out",
+                q(tmp_.path / "insist.persona.json"), "--shape", "head-motion"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("no shape from head motion") && r.err.count('\n') == 1,
+             qPrintable(r.err));
+    QVERIFY(!fs::exists(tmp_.path / "insist.persona.json"));
+    r = runCli({"build", "--model", q(model_), "--track", q(frontal), "--out",
+                q(tmp_.path / "x.json"), "--shape", "guess"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("'standard', 'auto' or 'head-motion'"), qPrintable(r.err));
+    r = runCli({"drive", "--model", q(model_), "--persona", q(flat), "--track", q(frontal), "--out",
+                q(tmp_.path / "x.json"), "--registration", "4d"});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("registration must be '2d' or '3d'"), qPrintable(r.err));
+  }
+
   void badInput() {
     const fs::path persona = tmp_.path / "bad.persona.json";
     auto r = runCli({"build", "--model", q(model_), "--track", q(actor_), "--out", q(persona),

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "common/parametric_model.h"
 #include "common/subject_frames.h"
 #include "persona/core/error.h"
 #include "persona/geometry/hausdorff.h"
@@ -75,16 +76,8 @@ class TestPersona : public QObject {
 
  private slots:
   void initTestCase() {
-    SyntheticLandmarkOptions so;
-    so.subjects = 10;
-    so.magnitude = 1.5;
-    so.fullMask = true;
-    scans_ = syntheticLandmarkResults(so);
-    TrainOptions to;
-    to.restarts = 1;
-    to.maxEpochs = 200;
-    to.seed = 3;
-    model_ = train(scans_, to).model;
+    scans_ = persona::test::parametricScans(true);
+    model_ = persona::test::parametricModel(scans_);
     fc_ = std::make_unique<FrameClassifier>(model_);
     QVERIFY(model_.provenance.testSubjects.size() >= 2);
     actor_ = std::stoi(model_.provenance.testSubjects[0].substr(2));

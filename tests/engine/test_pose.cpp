@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/parametric_model.h"
 #include "persona/learn/pose.h"
 #include "persona/learn/synthetic.h"
 #include "persona/learn/training.h"
@@ -80,14 +81,7 @@ class TestPose : public QObject {
 
  private slots:
   void initTestCase() {
-    SyntheticLandmarkOptions so;
-    so.subjects = 10;
-    so.magnitude = 1.5;
-    TrainOptions to;
-    to.restarts = 1;
-    to.maxEpochs = 200;
-    to.seed = 3;
-    model_ = train(syntheticLandmarkResults(so), to).model;
+    model_ = persona::test::parametricModel(persona::test::parametricScans(false));
     fc_ = std::make_unique<FrameClassifier>(model_);
   }
 

@@ -1,7 +1,9 @@
 #include <algorithm>
 
 #include "persona/core/error.h"
+#include "persona/learn/shape_from_motion.h"
 #include "persona/mask/mask_topology.h"
+#include "persona/persona/neutral.h"
 #include "persona_internal.h"
 
 namespace persona::detail {
@@ -34,9 +36,10 @@ Points3 Analysis::mask(std::size_t f, std::size_t k, std::string* depthScan) con
   return masks->fromDerived(frames[f].derived, s);
 }
 
-Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const Points2& neutral,
-                 const MaskBuilder& masks, DepthPolicy policy, const std::string& modelFile,
-                 const Progress& progress, int smoothWindow, int depthSubjects) {
+Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face,
+                 std::vector<Points2> registered, const Points2& neutral, const MaskBuilder& masks,
+                 DepthPolicy policy, const std::string& modelFile, const Progress& progress,
+                 int smoothWindow, int depthSubjects) {
   const Model& model = classifier.model();
   Analysis a;
   a.model = &model;
@@ -47,10 +50,10 @@ Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const
   std::vector<std::string> mouthClass(face.frames.size());
   std::vector<Eigen::VectorXd> mouthPca(face.frames.size());
   a.frames.resize(face.frames.size());
-  std::vector<Points2> registered(face.frames.size());
-  for (std::size_t f = 0; f < face.frames.size(); ++f)
-    if (face.frames[f].success)
-      registered[f] = toReferenceFrame(face.frames[f].points, model.reference);
+  if (registered.size() != face.frames.size())
+    throw InvalidArgument("registered " + std::to_string(registered.size()) + " frames of face " +
+                          std::to_string(face.id) + ", which has " +
+                          std::to_string(face.frames.size()));
   if (smoothWindow > 1) {
     // Centred moving average within each run of consecutive tracked frames.
     const std::ptrdiff_t h = smoothWindow / 2, n = static_cast<std::ptrdiff_t>(registered.size());
@@ -113,6 +116,60 @@ Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face, const
     a.depth.push_back(masks.meanDepthSample(c));
   progress.report(1.0, "classified");
   return a;
+}
+
+FaceShape recoverShape(const FaceTrack& face, const Analysis& a, ShapeSource source,
+                       const std::string& who) {
+  FaceShape out;
+  if (source == ShapeSource::Standard) return out;
+  std::vector<Points2> still;
+  for (std::size_t f = 0; f < a.frames.size(); ++f) {
+    const FrameAnalysis& fa = a.frames[f];
+    if (!fa.tracked) continue;
+    const bool neutral =
+        std::all_of(fa.results.begin(), fa.results.end(), [](const ComponentScores& r) {
+          return r.interpretation.kind == Interpretation::Kind::Simple &&
+                 r.interpretation.label == "N";
+        });
+    if (neutral) still.push_back(face.frames[f].points);
+  }
+  const Points3& k0 = MaskTopology::standard().neutral();
+  const MotionShape m = shapeFromMotion(still, Points3(k0.begin(), k0.begin() + ibug::kCount));
+  if (!m.recovered) {
+    out.note = who + ": K0's depth, no shape from head motion: " + m.reason;
+    if (source == ShapeSource::Motion) throw InvalidArgument(out.note);
+    return out;
+  }
+  out.recovered = true;
+  out.points = m.points;
+  out.frames = m.framesUsed;
+  out.spreadDegrees = m.spreadDegrees;
+  out.rms = m.rms;
+  out.depthChange = m.depthChange;
+  out.heldOutRms = m.heldOutRms;
+  out.heldOutK0DepthRms = m.heldOutPriorDepthRms;
+  return out;
+}
+
+FaceAnalysis analyseFace(const FrameClassifier& classifier, const FaceTrack& face,
+                         const VideoInfo& video, const FaceOptions& o, const Progress& progress) {
+  const Model& model = classifier.model();
+  FaceAnalysis out;
+  out.masks = std::make_unique<MaskBuilder>(model);
+  auto pass = [&](const Points3* head, const Progress& p) {
+    RegisteredFace reg = registerFace(face, video, model.reference, o.registration, head);
+    out.neutral = estimateNeutral(face, reg, o.neutral, o.neutralMaxSpread);
+    out.analysis = analyse(classifier, face, std::move(reg.points), out.neutral.info.points,
+                           *out.masks, o.depth, o.modelFile, p, o.smoothWindow, o.depthSubjects);
+  };
+  const bool again = o.registration == Registration::Pose3D && o.shape != ShapeSource::Standard;
+  pass(nullptr, again ? progress.sub(0.0, 0.5) : progress);
+  out.shape = recoverShape(face, out.analysis, o.shape, o.who);
+  if (!out.shape.recovered) return out;
+  out.masks = std::make_unique<MaskBuilder>(model, &out.shape);
+  if (again) pass(&out.shape.points, progress.sub(0.5, 1.0));
+  out.analysis.masks = out.masks.get();
+  return out;
 }
 
 }  // namespace persona::detail

@@ -9,7 +9,9 @@
 
 #include "persona/core/error.h"
 #include "persona/geometry/hausdorff.h"
+#include "persona/mask/mask_depth.h"
 #include "persona/mask/mask_topology.h"
+#include "persona/persona/neutral.h"
 #include "persona/scan/bosphorus.h"
 #include "persona_internal.h"
 
@@ -44,6 +46,18 @@ DepthPolicy depthPolicyFromString(std::string_view s) {
       "depth");
 }
 
+std::string_view toString(ShapeSource s) {
+  return s == ShapeSource::Standard ? "standard" : s == ShapeSource::Auto ? "auto" : "head-motion";
+}
+
+ShapeSource shapeSourceFromString(std::string_view s) {
+  if (s == "standard") return ShapeSource::Standard;
+  if (s == "auto") return ShapeSource::Auto;
+  if (s == "head-motion") return ShapeSource::Motion;
+  throw InvalidArgument("must be 'standard', 'auto' or 'head-motion', not '" + std::string(s) + "'",
+                        {}, -1, "shape");
+}
+
 // ------------------------------------------------------------------------ masks
 namespace {
 bool lowerGroup(int ibugIndex, bool allowNose) {
@@ -53,8 +67,17 @@ bool lowerGroup(int ibugIndex, bool allowNose) {
 }
 }  // namespace
 
-MaskBuilder::MaskBuilder(const Model& model)
+MaskBuilder::MaskBuilder(const Model& model, const FaceShape* shape)
     : model_(model), mapping_(classMappingFromString(model.provenance.classMapping)) {
+  const Points3& k0 = MaskTopology::standard().neutral();
+  for (const Point3& v : k0) neutralZ_.push_back(v.z());
+  if (shape && shape->recovered) {
+    // The face's depth as an offset from K0's, both made by the same rule, so that the
+    // derived vertices keep K0's measured detail and move with the face's recovered points.
+    const Points3 own = maskFromFace3D(shape->points);
+    const Points3 base = maskFromFace3D(Points3(k0.begin(), k0.begin() + ibug::kCount));
+    for (std::size_t v = 0; v < neutralZ_.size(); ++v) neutralZ_[v] += own[v].z() - base[v].z();
+  }
   for (const MaskVertex& v : MaskTopology::standard().vertices()) {
     if (!v.derived()) {
       lower_.push_back(lowerGroup(v.ibug, false));
@@ -76,10 +99,13 @@ Points3 MaskBuilder::fromDerived(const Points2& xy, const DepthSample* sample) c
     throw InvalidArgument("depth sample " + sample->scan + " has " +
                           std::to_string(sample->dz.size()) + " offsets, the control mask " +
                           std::to_string(xy.size()) + " vertices");
+  if (xy.size() != neutralZ_.size())
+    throw InvalidArgument("a control mask of " + std::to_string(xy.size()) + " vertices, " +
+                          std::to_string(k0.vertexCount()) + " expected");
   Points3 out(xy.size());
   for (std::size_t v = 0; v < xy.size(); ++v)
-    out[v] = Point3(xy[v].x(), xy[v].y(),
-                    k0.neutral()[v].z() + (sample && lower_[v] ? sample->dz[v] : 0.0));
+    out[v] =
+        Point3(xy[v].x(), xy[v].y(), neutralZ_[v] + (sample && lower_[v] ? sample->dz[v] : 0.0));
   return out;
 }
 
@@ -275,15 +301,18 @@ BuildResult buildPersona(const FrameClassifier& classifier, const Track& track,
   p.face = face.id;
   p.depthPolicy = std::string(toString(o.depth));
   p.depthSubjects = o.depth == DepthPolicy::PerClassSubject ? o.depthSubjects : 1;
-  const NeutralEstimate ne = estimateNeutral(face, model.reference, o.neutral, o.neutralMaxSpread);
+  const detail::FaceAnalysis fa =
+      detail::analyseFace(classifier, face, track.video,
+                          {o.registration, o.shape, o.neutral, o.neutralMaxSpread, o.depth,
+                           o.smoothWindow, o.depthSubjects, o.modelPath, "the actor"},
+                          progress);
+  const NeutralEstimate& ne = fa.neutral;
+  const detail::Analysis& a = fa.analysis;
   if (!ne.warning.empty()) out.warnings.push_back(ne.warning);
-  const MaskBuilder masks(model);
+  p.registration = std::string(toString(o.registration));
+  p.shape = fa.shape;
   p.neutral = ne.info;
-  p.neutral.mask = masks.upperFaceMask(ne.info.points);
-
-  const detail::Analysis a =
-      detail::analyse(classifier, face, ne.info.points, masks, o.depth, o.modelPath, progress,
-                      o.smoothWindow, o.depthSubjects);
+  p.neutral.mask = fa.masks->upperFaceMask(ne.info.points);
   p.framesTotal = static_cast<int>(face.frames.size());
   p.framesTracked = face.successCount();
   const auto& table = model.components;

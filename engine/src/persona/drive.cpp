@@ -10,6 +10,7 @@
 #include "persona/core/text.h"
 #include "persona/geometry/hausdorff.h"
 #include "persona/mask/mask_topology.h"
+#include "persona/persona/neutral.h"
 #include "persona_internal.h"
 
 namespace persona {
@@ -71,15 +72,19 @@ DriveResult drive(const FrameClassifier& classifier, const Persona& persona, con
   r.face = face.id;
   r.match = o.match;
   r.smoothWindow = o.smoothWindow;
-  const NeutralEstimate ne = estimateNeutral(face, model.reference, o.neutral, o.neutralMaxSpread);
-  if (!ne.warning.empty()) r.warnings.push_back(ne.warning);
-  r.neutral = ne.info;
-  const MaskBuilder masks(model);
-  r.neutral.mask = masks.upperFaceMask(ne.info.points);
   // K_U takes depth as the Persona's masks did: as many depth subjects averaged.
-  const detail::Analysis a =
-      detail::analyse(classifier, face, ne.info.points, masks, o.depth, "the model",
-                      progress.sub(0.0, 0.5), o.smoothWindow, persona.depthSubjects);
+  const detail::FaceAnalysis fa =
+      detail::analyseFace(classifier, face, userTrack.video,
+                          {o.registration, o.shape, o.neutral, o.neutralMaxSpread, o.depth,
+                           o.smoothWindow, persona.depthSubjects, "the model", "the user"},
+                          progress.sub(0.0, 0.5));
+  const NeutralEstimate& ne = fa.neutral;
+  const detail::Analysis& a = fa.analysis;
+  if (!ne.warning.empty()) r.warnings.push_back(ne.warning);
+  r.registration = o.registration;
+  r.userShape = fa.shape;
+  r.neutral = ne.info;
+  r.neutral.mask = fa.masks->upperFaceMask(ne.info.points);
 
   // Per component: its vertices, anchor, and the Persona's masks as anchored shapes.
   struct Comp {
@@ -320,8 +325,10 @@ std::string serializeKeyframes(const DriveResult& r) {
   j["user"] = {{"track", r.trackPath}, {"video", r.video},          {"fps", r.fps},
                {"face", r.face},       {"frames", r.frames.size()}, {"tracked", tracked}};
   if (r.corrections) j["user"]["corrections"] = json::parse(serializeCorrections(*r.corrections));
+  if (r.userShape.recovered) j["user"]["shape"] = detail::faceShapeJson(r.userShape);
   j["match"] = toString(r.match);
   j["smooth"] = r.smoothWindow;
+  if (r.registration != Registration::Image2D) j["registration"] = toString(r.registration);
   j["components"] = r.components;
   j["neutral"] = {{"rule", r.neutral.rule}, {"frames", r.neutral.frames}};
   j["warnings"] = r.warnings;
@@ -398,6 +405,7 @@ DriveResult parseKeyframesBody(const std::string& text, const std::string& file)
   // Written since drive takes corrections; absent when none were applied.
   if (u.contains("corrections"))
     d.corrections = parseCorrections(u.at("corrections").dump(), file + ": user.corrections");
+  if (u.contains("shape")) d.userShape = detail::readFaceShape(r, u["shape"], "user.shape");
   const std::string match = r.string(r.at(j, "match", ""), "match");
   if (match != toString(DriveOptions::Match::Retargeted) &&
       match != toString(DriveOptions::Match::Direct))
@@ -408,6 +416,7 @@ DriveResult parseKeyframesBody(const std::string& text, const std::string& file)
     d.smoothWindow = r.integer(j["smooth"], "smooth", 1);
     if (d.smoothWindow % 2 == 0) r.fail("smooth", "must be an odd number of frames");
   }
+  d.registration = registrationFromString(detail::readRegistrationName(r, j));
   const json& comps = r.at(j, "components", "");
   if (!comps.is_array()) r.fail("components", "not a list");
   for (std::size_t k = 0; k < comps.size(); ++k) {

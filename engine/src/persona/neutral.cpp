@@ -72,7 +72,7 @@ Registration registrationFromString(std::string_view s) {
 }
 
 RegisteredFace registerFace(const FaceTrack& face, const VideoInfo& video, const Points2& reference,
-                            Registration mode) {
+                            Registration mode, const Points3* head) {
   RegisteredFace r;
   r.mode = mode;
   r.points.resize(face.frames.size());
@@ -90,13 +90,14 @@ RegisteredFace registerFace(const FaceTrack& face, const VideoInfo& video, const
         r.pose[f] = HeadRotation::fromEulerXYZ(
             t.pose->rotation, t.pose->translation.value_or(Eigen::Vector3d::Zero()));
       } else {
-        r.pose[f] = estimateHeadPose(
-            t.points, PinholeCamera::forImage(video.width, video.height, t.points), previous);
+        r.pose[f] =
+            estimateHeadPose(t.points, PinholeCamera::forImage(video.width, video.height, t.points),
+                             previous, PoseFit::Orthographic, head);
         r.poseEstimated[f] = r.pose[f].has_value();
       }
       previous = r.pose[f] ? &*r.pose[f] : nullptr;
     }
-    r.points[f] = r.pose[f] ? toReferenceFrame3D(t.points, *r.pose[f], reference)
+    r.points[f] = r.pose[f] ? toReferenceFrame3D(t.points, *r.pose[f], reference, head)
                             : toReferenceFrame(t.points, reference);
   }
   return r;

@@ -53,6 +53,8 @@ std::string serializePersona(const Persona& p) {
                   {"frames", p.neutral.frames},
                   {"points", detail::pointsJson(p.neutral.points)},
                   {"mask", detail::pointsJson(p.neutral.mask)}};
+  if (p.registration != "2d") j["registration"] = p.registration;
+  if (p.shape.recovered) j["shape"] = detail::faceShapeJson(p.shape);
   j["depth_policy"] = p.depthPolicy;
   // Written only when several, so a Persona of one depth subject keeps its bytes and identity.
   if (p.depthSubjects != 1) j["depth_subjects"] = p.depthSubjects;
@@ -132,6 +134,8 @@ Persona parsePersona(const std::string& text, const std::string& file) {
       r.pointList<2, Points2>(r.at(n, "points", "neutral."), "neutral.points", ibug::kCount);
   p.neutral.mask =
       r.pointList<3, Points3>(r.at(n, "mask", "neutral."), "neutral.mask", vertices, "vertices");
+  p.registration = detail::readRegistrationName(r, j);
+  if (j.contains("shape")) p.shape = detail::readFaceShape(r, j["shape"], "shape");
   p.depthPolicy = r.string(r.at(j, "depth_policy", ""), "depth_policy");
   if (j.contains("depth_subjects"))  // optional: absent is one subject
     p.depthSubjects = r.wholeNumber(j["depth_subjects"], "depth_subjects", 1);

@@ -25,6 +25,25 @@ struct NeutralChoice {
   static NeutralChoice parse(const std::string& text);
 };
 
+// How a frame's points are brought to the mask frame (neutral.h registerFace()).
+enum class Registration {
+  Image2D,  // toReferenceFrame: the y flip and a 2D similarity on the stable points
+  Pose3D,   // toReferenceFrame3D: frontalised by the head pose first
+};
+std::string_view toString(Registration r);  // "2d", "3d"
+Registration registrationFromString(std::string_view s);
+
+// Where a face's masks take their neutral depth from (docs/method.md departure 24).
+enum class ShapeSource {
+  Standard,  // K0's depth (the thesis)
+  // The face's own shape recovered from its head turning (shapeFromMotion() on the frames
+  // classified neutral in every component) when the head turns enough; K0's otherwise.
+  Auto,
+  Motion,  // the same, and InvalidArgument naming the reason when it cannot be recovered
+};
+std::string_view toString(ShapeSource s);  // "standard", "auto", "head-motion"
+ShapeSource shapeSourceFromString(std::string_view s);
+
 // The neutral of a face, in the mask frame, and how steady its frames were.
 struct NeutralEstimate {
   NeutralInfo info;
@@ -75,15 +94,17 @@ DepthPolicy depthPolicyFromString(std::string_view s);
 // whose rules use only jaw, lip and lower-nose points).
 class MaskBuilder {
  public:
-  explicit MaskBuilder(const Model& model);
+  // 'shape' recovered: the neutral depth of the face's own shape (maskFromFace3D of its 68
+  // points, as an offset from K0's made the same way) in place of K0's; otherwise K0's.
+  explicit MaskBuilder(const Model& model, const FaceShape* shape = nullptr);
   // Δz is applied on these vertices (standard mask order).
   const std::vector<bool>& lowerFaceVertices() const { return lower_; }
-  // K0's z only.
+  // The neutral depth only (K0's, or the face's own shape's).
   Points3 upperFaceMask(const Points2& registered68) const;
-  // K0's z plus the sample's Δz on the lower-face vertices.
+  // The neutral depth plus the sample's Δz on the lower-face vertices.
   Points3 lowerFaceMask(const Points2& registered68, const DepthSample& sample) const;
   // The same from the 95 vertices' x, y already derived (MaskTopology::derive2D); 'sample'
-  // nullptr: K0's z only.
+  // nullptr: the neutral depth only.
   Points3 fromDerived(const Points2& derived, const DepthSample* sample) const;
 
   // Chooses depth samples for each frame of a sequence: 'mouthClass[f]' the principal mouth
@@ -103,6 +124,7 @@ class MaskBuilder {
   const Model& model_;
   ClassMapping mapping_;
   std::vector<bool> lower_;
+  std::vector<double> neutralZ_;  // per vertex
 };
 
 // What a component's vertices are when masks are compared (pruning, selection): the
@@ -148,6 +170,8 @@ struct BuildOptions {
   // construction: a centred moving average over this many frames (odd; clipped at the ends
   // of each run of tracked frames); 1: none (the thesis). Method.md departure 16.
   int smoothWindow = 5;
+  Registration registration = Registration::Image2D;
+  ShapeSource shape = ShapeSource::Auto;
   std::string trackPath, modelPath;  // recorded in the Persona
   void check() const;
 };

@@ -37,6 +37,10 @@ struct DriveOptions {
   // the thesis). A centred window: it reads the frames after each frame, as a whole track
   // allows (a live source would need a causal one).
   int smoothWindow = 5;
+  // The user's registration, and where the user's own masks K_U take their neutral depth
+  // from (build.h; the user's shape from head motion as the actor's).
+  Registration registration = Registration::Image2D;
+  ShapeSource shape = ShapeSource::Auto;
   std::string personaPath, trackPath;  // recorded in the keyframes
   void check() const;
 };
@@ -75,6 +79,10 @@ struct DriveResult {
   int face = 0;
   DriveOptions::Match match = DriveOptions::Match::Retargeted;
   int smoothWindow = 1;  // DriveOptions::smoothWindow (files written before it record 1)
+  // DriveOptions::registration ("registration", written only for 3d) and the user's shape
+  // ("user.shape", written only when recovered).
+  Registration registration = Registration::Image2D;
+  FaceShape userShape;
   // The hand corrections applied to the user's track before driving (drive --corrections, the
   // studio's Track mode), recorded in the keyframes so that whoever reads them (preview,
   // drive again) works on the same points; none when the track was used as it is.

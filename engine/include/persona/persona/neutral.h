@@ -13,13 +13,6 @@
 
 namespace persona {
 
-enum class Registration {
-  Image2D,  // toReferenceFrame: the y flip and a 2D similarity on the stable points
-  Pose3D,   // toReferenceFrame3D: frontalised by the head pose first
-};
-std::string_view toString(Registration r);  // "2d", "3d"
-Registration registrationFromString(std::string_view s);
-
 struct RegisteredFace {
   Registration mode = Registration::Image2D;
   std::vector<Points2> points;                    // per frame of the face; empty when not tracked
@@ -31,8 +24,10 @@ struct RegisteredFace {
 // pose from the track when it has one, otherwise estimateHeadPose() with the camera of
 // 'video' (seeded by the previous frame's pose); a frame whose pose cannot be found is
 // registered in 2D (its pose stays empty). DataError for a frame that cannot be registered.
+// 'head' (Pose3D): the face's own 68 points in 3D for the pose and the frontalisation
+// (estimateHeadPose(), frontalize()), K0's when null.
 RegisteredFace registerFace(const FaceTrack& face, const VideoInfo& video, const Points2& reference,
-                            Registration mode);
+                            Registration mode, const Points3* head = nullptr);
 
 // The thresholds of the auto rule, in % of the outer-eye-corner distance (36–45) of the
 // face's median registered shape.

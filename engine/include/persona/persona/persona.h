@@ -67,6 +67,18 @@ struct PruneInfo {
   bool merge = false;
 };
 
+// A face's own neutral 3D shape recovered from its head turning (persona/learn/
+// shape_from_motion.h; docs/method.md departure 24): its masks take their neutral depth from
+// it instead of K0's.
+struct FaceShape {
+  bool recovered = false;  // false: K0's depth (a frontal video, or too few still frames)
+  Points3 points;          // 68 iBUG points, mask frame (recovered only)
+  int frames = 0;          // still frames used
+  double spreadDegrees = 0.0, rms = 0.0, depthChange = 0.0;  // MotionShape's figures
+  double heldOutRms = 0.0, heldOutK0DepthRms = 0.0;          // its cross-validation
+  std::string note;  // why it was not recovered, when it was asked for ("" otherwise)
+};
+
 struct Persona {
   static constexpr int kFormatVersion = 1;
   std::string modelIdentity;  // modelIdentity() of the model it was built with
@@ -77,6 +89,10 @@ struct Persona {
   std::string depthPolicy;  // "per-class-subject" or "nearest-scan"
   int depthSubjects = 1;    // per-class-subject: subjects whose Δz are averaged ("depth_subjects")
   NeutralInfo neutral;
+  // How the actor's frames were registered: "2d" or "3d" (by head pose; key "registration",
+  // written only for "3d", so 2D Personas keep their bytes and identity).
+  std::string registration = "2d";
+  FaceShape shape;  // key "shape", written only when recovered
   PruneInfo prune;
   int framesTotal = 0;                       // frames of the face in the track
   int framesTracked = 0;                     // successful ones
