@@ -38,21 +38,14 @@ void sayRemovals(Session& s, const std::vector<PruneRemoval>& removed, bool dryR
 
 // A face's neutral depth, for --json: where it came from and, when recovered, how well.
 nlohmann::json shapeSummary(const FaceShape& f) {
-  if (!f.recovered) return {{"source", "standard"}};
-  return {{"source", "head-motion"},         {"frames", f.frames},
-          {"spread_deg", f.spreadDegrees},   {"rms_px", f.rms},
-          {"held_out_rms_px", f.heldOutRms}, {"held_out_k0_depth_rms_px", f.heldOutK0DepthRms},
+  if (!f.recovered) return {{"source", std::string(toString(ShapeSource::Standard))}};
+  return {{"source", std::string(toString(ShapeSource::Motion))},
+          {"frames", f.frames},
+          {"spread_deg", f.spreadDegrees},
+          {"rms_px", f.rms},
+          {"held_out_rms_px", f.heldOutRms},
+          {"held_out_k0_depth_rms_px", f.heldOutK0DepthRms},
           {"depth_change_mm", f.depthChange}};
-}
-
-// The same in words.
-std::string shapeLine(const FaceShape& f) {
-  if (!f.recovered) return "K0's depth";
-  return "own shape from head motion (" + std::to_string(f.frames) +
-         " still frames, head turning " + fmt("%.1f", f.spreadDegrees) + "° RMS, reprojection " +
-         fmt("%.2f", f.rms) + " px; on frames it was not fitted to " + fmt("%.2f", f.heldOutRms) +
-         " px, " + fmt("%.2f", f.heldOutK0DepthRms) + " px with K0's depth; depth " +
-         fmt("%.2f", f.depthChange) + " mm from K0's on average)";
 }
 
 nlohmann::json personaSummary(const Persona& p) {
@@ -102,7 +95,7 @@ void sayPersona(Session& s, const Persona& p) {
   s.say("frames " + std::to_string(p.framesTotal) + ", tracked " + std::to_string(p.framesTracked) +
         ", used " + std::to_string(p.framesUsed) + "; neutral: " + p.neutral.rule + " (" +
         std::to_string(p.neutral.frames.size()) + " frames); registration: " + p.registration +
-        "; neutral depth: " + shapeLine(p.shape) + "; depth offsets: " + p.depthPolicy +
+        "; neutral depth: " + describeShape(p.shape) + "; depth offsets: " + p.depthPolicy +
         (p.depthSubjects > 1 ? " (" + std::to_string(p.depthSubjects) + " subjects averaged)"
                              : std::string()) +
         "; pruning: " +
@@ -161,7 +154,6 @@ int runBuild(Command& c, const BuildCli& o) {
                                               corrections ? &*corrections : nullptr);
   session.finishProgress();
   for (const auto& w : r.warnings) session.warn("warning: " + w);
-  if (!r.persona.shape.note.empty()) session.say(r.persona.shape.note);
   writePersona(o.out, r.persona);
   sayRemovals(session, r.removed, false);
   sayPersona(session, r.persona);
@@ -255,7 +247,6 @@ DrivenFiles driveFiles(Session& session, const std::string& modelPath,
                                    session.progress("driving"), corrections);
   session.finishProgress();
   for (const auto& w : out.result.warnings) session.warn("warning: " + w);
-  if (!out.result.userShape.note.empty()) session.say(out.result.userShape.note);
   return out;
 }
 
@@ -279,7 +270,7 @@ int runDrive(Command& c, const DriveCli& o) {
               " tracked, " + std::to_string(r.keyframeCount()) +
               " keyframes (match: " + std::string(toString(r.match)) +
               ", registration: " + std::string(toString(r.registration)) +
-              "; the user's neutral depth: " + shapeLine(r.userShape) + ")");
+              "; the user's neutral depth: " + describeShape(r.userShape) + ")");
   for (std::size_t k = 0; k < r.components.size(); ++k) {
     int known = 0, matched = 0, fallback = 0;
     const int switches = classSwitches(r, k);

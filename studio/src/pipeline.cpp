@@ -281,6 +281,7 @@ bool Pipeline::build(const QString& modelFile, const QString& trackFile, const Q
         const auto& r = std::any_cast<const persona::BuildResult&>(v);
         QStringList lines;
         for (const auto& w : r.warnings) lines << QStringLiteral("warning: ") + qs(w);
+        lines << QStringLiteral("neutral depth: ") + qs(persona::describeShape(r.persona.shape));
         lines << QStringLiteral("%1 masks, %2 removed by pruning")
                      .arg(r.persona.maskCount())
                      .arg(r.removed.size());
@@ -307,6 +308,8 @@ bool Pipeline::drive(const QString& modelFile, const QString& personaFile, const
         const auto& r = std::any_cast<const persona::DriveResult&>(v);
         QStringList lines;
         for (const auto& w : r.warnings) lines << QStringLiteral("warning: ") + qs(w);
+        lines << QStringLiteral("the user's neutral depth: ") +
+                     qs(persona::describeShape(r.userShape));
         lines << QStringLiteral("%1 frames, %2 keyframes")
                      .arg(r.frames.size())
                      .arg(r.keyframeCount());

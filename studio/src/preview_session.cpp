@@ -373,6 +373,10 @@ bool PreviewSession::redriveWithNeutral(int videoFrame) {
   o.match = in_->keyframes.match;
   o.smoothWindow = in_->keyframes.smoothWindow;  // as the keyframes were driven
   o.registration = in_->keyframes.registration;
+  // A recovered shape is recovered again from the same track; otherwise K0's, as it was (a
+  // file written before shapes, or driven with --shape standard, records none).
+  o.shape = in_->keyframes.userShape.recovered ? persona::ShapeSource::Auto
+                                               : persona::ShapeSource::Standard;
   o.personaPath = in_->personaFile.toStdString();
   o.trackPath = in_->trackFile.toStdString();
   const QString out = redrivePath(in_->keyframesFile, videoFrame);

@@ -157,13 +157,16 @@ class TestCliPersona : public QObject {
     const fs::path flat = tmp_.path / "frontal.persona.json";
     r = runCli({"build", "--model", q(model_), "--track", q(frontal), "--out", q(flat)});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
-    QVERIFY2(r.out.contains("the actor: K0's depth, no shape from head motion: the head turns by"),
-             qPrintable(r.out));
+    QVERIFY2(
+        r.out.contains("neutral depth: K0's depth, no shape from head motion: the head turns by"),
+        qPrintable(r.out));
     QVERIFY(!nlohmann::json::parse(readTextFile(flat)).contains("shape"));
     r = runCli({"build", "--model", q(model_), "--track", q(frontal), "--out",
                 q(tmp_.path / "insist.persona.json"), "--shape", "head-motion"});
-    QCOMPARE(r.exitCode, 2);
-    QVERIFY2(r.err.contains("no shape from head motion") && r.err.count('\n') == 1,
+    QCOMPARE(r.exitCode, 3);
+    QVERIFY2(r.err.contains("the actor: no shape from head motion (--shape head-motion): the head "
+                            "turns by") &&
+                 r.err.count('\n') == 1,
              qPrintable(r.err));
     QVERIFY(!fs::exists(tmp_.path / "insist.persona.json"));
     r = runCli({"build", "--model", q(model_), "--track", q(frontal), "--out",

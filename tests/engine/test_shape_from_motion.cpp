@@ -161,7 +161,7 @@ class TestShapeFromMotion : public QObject {
     const MotionShape m = shapeFromMotion(frames, k0Face());
     QVERIFY(!m.recovered);
     QCOMPARE(m.framesGiven, 5);
-    QCOMPARE(m.reason, std::string("5 still frames, 10 needed"));
+    QCOMPARE(m.reason, std::string("5 still frames, 20 needed"));
     expectError([&] { shapeFromMotion(frames, Points3(20, Point3::Zero())); },
                 "the prior shape needs 68 finite iBUG points, got 20");
   }
@@ -238,10 +238,14 @@ class TestShapeFromMotion : public QObject {
     const Track frontal = performance(3, 0.0, &still);
     const BuildResult f = buildPersona(*fc_, frontal, flat);
     QVERIFY(!f.persona.shape.recovered);
-    QVERIFY(f.persona.shape.note.find("the actor: K0's depth, no shape from head motion: the head "
+    QVERIFY(f.persona.shape.note.find("K0's depth, no shape from head motion: the head "
                                       "turns by") != std::string::npos);
     const auto j = nlohmann::json::parse(serializePersona(f.persona));
     QVERIFY(!j.contains("shape") && !j.contains("registration"));
+    BuildOptions thesis = flat;  // the same frontal track with K0's depth by choice: same bytes
+    thesis.shape = ShapeSource::Standard;
+    QCOMPARE(serializePersona(buildPersona(*fc_, frontal, thesis).persona),
+             serializePersona(f.persona));
     BuildOptions must = flat;
     must.shape = ShapeSource::Motion;
     expectError([&] { buildPersona(*fc_, frontal, must); }, "no shape from head motion");

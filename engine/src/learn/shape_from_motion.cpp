@@ -122,7 +122,7 @@ Points3 factorize(const std::vector<Points2>& frames, const std::vector<std::siz
   ll << l[0], l[1], l[2], l[1], l[3], l[4], l[2], l[4], l[5];
   if (ll.trace() < 0) ll = -ll;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(ll);
-  if (eig.eigenvalues().minCoeff() <= 1e-9 * eig.eigenvalues().maxCoeff()) return prior;
+  if (eig.eigenvalues().minCoeff() <= 1e-6 * eig.eigenvalues().maxCoeff()) return prior;
   const Eigen::Matrix3d q = eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().asDiagonal();
   const Eigen::Matrix3d qInv = q.inverse();
   Points3 shape(prior.size()), mirror(prior.size());
@@ -171,9 +171,10 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
         if (ok[f] && cams[f].rms <= limit) used.push_back(f);
       if (static_cast<int>(used.size()) < o.minFrames) break;
       // Per point: min Σ_f ‖m_f X + t_f − p_f‖² + λ ‖X − prior‖², λ = σ² / priorSd² with σ
-      // the frames' typical reprojection error, so that the prior weighs as one more
-      // observation of that uncertainty. The normal matrix is the same for every point.
-      const double sigma = std::max(median(errors), 0.25);
+      // the frames' typical reprojection error per coordinate (a frame's RMS is per point, of
+      // two coordinates: √2 σ), the prior then weighing as a Gaussian of priorSd. The normal
+      // matrix is the same for every point.
+      const double sigma = std::max(median(errors), 0.25) / std::sqrt(2.0);
       const double lambda = sigma * sigma / (o.priorSd * o.priorSd);
       Eigen::Matrix3d h = lambda * Eigen::Matrix3d::Identity();
       for (std::size_t f : used) h += cams[f].m.transpose() * cams[f].m;
@@ -234,9 +235,10 @@ MotionShape shapeFromMotion(const std::vector<Points2>& imagePoints, const Point
     r.reason = std::move(why);
     return r;
   };
-  if (r.framesGiven < o.minFrames)
+  // Half of the frames check the depth fitted to the other half: twice the minimum.
+  if (r.framesGiven < 2 * o.minFrames)
     return notRecovered(std::to_string(r.framesGiven) + " still frames, " +
-                        std::to_string(o.minFrames) + " needed");
+                        std::to_string(2 * o.minFrames) + " needed");
 
   const RigidFit all = fitRigid(frames, {}, prior, o);
   const std::vector<std::size_t>& used = all.used;
@@ -245,8 +247,7 @@ MotionShape shapeFromMotion(const std::vector<Points2>& imagePoints, const Point
   r.framesUsed = static_cast<int>(used.size());
   if (r.framesUsed < 2 * o.minFrames)
     return notRecovered(std::to_string(r.framesUsed) + " frames fit one rigid shape, " +
-                        std::to_string(2 * o.minFrames) +
-                        " needed (half of them check the depth fitted to the other half)");
+                        std::to_string(2 * o.minFrames) + " needed");
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (std::size_t f : used) mean += cams[f].view;
   mean.normalize();
@@ -264,13 +265,20 @@ MotionShape shapeFromMotion(const std::vector<Points2>& imagePoints, const Point
                   o.minSpreadDegrees);
     return notRecovered(why);
   }
-  // Two-fold cross-validation of the depth: a shape fitted to every other used frame
-  // predicts the others, against the same shape with the prior's depth.
+  // Two-fold cross-validation of the depth: a shape fitted to every other block of used frames
+  // predicts the other blocks, against the same shape with the prior's depth. Blocks, not
+  // single frames, because neighbouring video frames show nearly the same view with
+  // correlated tracker error.
   std::vector<std::size_t> half[2];
-  for (std::size_t k = 0; k < used.size(); ++k) half[k % 2].push_back(used[k]);
+  for (std::size_t k = 0; k < used.size(); ++k)
+    half[(k / static_cast<std::size_t>(o.crossValidationBlock)) % 2].push_back(used[k]);
   double own = 0.0, flat = 0.0;
   for (int k = 0; k < 2; ++k) {
     const RigidFit part = fitRigid(frames, half[k], prior, o);
+    if (half[1 - k].empty() || static_cast<int>(part.used.size()) < o.minFrames)
+      return notRecovered("too few frames fit one rigid shape in half of them (" +
+                          std::to_string(part.used.size()) + ", " + std::to_string(o.minFrames) +
+                          " needed) to check the depth on the other half");
     Points3 withPriorDepth = part.shape;
     for (std::size_t i = 0; i < n; ++i) withPriorDepth[i].z() = prior[i].z();
     own += std::pow(reprojection(frames, half[1 - k], part.shape), 2);

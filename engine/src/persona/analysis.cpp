@@ -136,8 +136,9 @@ FaceShape recoverShape(const FaceTrack& face, const Analysis& a, ShapeSource sou
   const Points3& k0 = MaskTopology::standard().neutral();
   const MotionShape m = shapeFromMotion(still, Points3(k0.begin(), k0.begin() + ibug::kCount));
   if (!m.recovered) {
-    out.note = who + ": K0's depth, no shape from head motion: " + m.reason;
-    if (source == ShapeSource::Motion) throw InvalidArgument(out.note);
+    if (source == ShapeSource::Motion)
+      throw DataError(who + ": no shape from head motion (--shape head-motion): " + m.reason);
+    out.note = "K0's depth, no shape from head motion: " + m.reason;
     return out;
   }
   out.recovered = true;
@@ -165,7 +166,10 @@ FaceAnalysis analyseFace(const FrameClassifier& classifier, const FaceTrack& fac
   const bool again = o.registration == Registration::Pose3D && o.shape != ShapeSource::Standard;
   pass(nullptr, again ? progress.sub(0.0, 0.5) : progress);
   out.shape = recoverShape(face, out.analysis, o.shape, o.who);
-  if (!out.shape.recovered) return out;
+  if (!out.shape.recovered) {
+    progress.report(1.0, "classified");
+    return out;
+  }
   out.masks = std::make_unique<MaskBuilder>(model, &out.shape);
   if (again) pass(&out.shape.points, progress.sub(0.5, 1.0));
   out.analysis.masks = out.masks.get();

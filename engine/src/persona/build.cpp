@@ -301,18 +301,18 @@ BuildResult buildPersona(const FrameClassifier& classifier, const Track& track,
   p.face = face.id;
   p.depthPolicy = std::string(toString(o.depth));
   p.depthSubjects = o.depth == DepthPolicy::PerClassSubject ? o.depthSubjects : 1;
-  const detail::FaceAnalysis fa =
+  const detail::FaceAnalysis analysed =
       detail::analyseFace(classifier, face, track.video,
                           {o.registration, o.shape, o.neutral, o.neutralMaxSpread, o.depth,
                            o.smoothWindow, o.depthSubjects, o.modelPath, "the actor"},
                           progress);
-  const NeutralEstimate& ne = fa.neutral;
-  const detail::Analysis& a = fa.analysis;
+  const NeutralEstimate& ne = analysed.neutral;
+  const detail::Analysis& a = analysed.analysis;
   if (!ne.warning.empty()) out.warnings.push_back(ne.warning);
   p.registration = std::string(toString(o.registration));
-  p.shape = fa.shape;
+  p.shape = analysed.shape;
   p.neutral = ne.info;
-  p.neutral.mask = fa.masks->upperFaceMask(ne.info.points);
+  p.neutral.mask = analysed.masks->upperFaceMask(ne.info.points);
   p.framesTotal = static_cast<int>(face.frames.size());
   p.framesTracked = face.successCount();
   const auto& table = model.components;

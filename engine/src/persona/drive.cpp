@@ -73,18 +73,18 @@ DriveResult drive(const FrameClassifier& classifier, const Persona& persona, con
   r.match = o.match;
   r.smoothWindow = o.smoothWindow;
   // K_U takes depth as the Persona's masks did: as many depth subjects averaged.
-  const detail::FaceAnalysis fa =
+  const detail::FaceAnalysis analysed =
       detail::analyseFace(classifier, face, userTrack.video,
                           {o.registration, o.shape, o.neutral, o.neutralMaxSpread, o.depth,
                            o.smoothWindow, persona.depthSubjects, "the model", "the user"},
                           progress.sub(0.0, 0.5));
-  const NeutralEstimate& ne = fa.neutral;
-  const detail::Analysis& a = fa.analysis;
+  const NeutralEstimate& ne = analysed.neutral;
+  const detail::Analysis& a = analysed.analysis;
   if (!ne.warning.empty()) r.warnings.push_back(ne.warning);
   r.registration = o.registration;
-  r.userShape = fa.shape;
+  r.userShape = analysed.shape;
   r.neutral = ne.info;
-  r.neutral.mask = fa.masks->upperFaceMask(ne.info.points);
+  r.neutral.mask = analysed.masks->upperFaceMask(ne.info.points);
 
   // Per component: its vertices, anchor, and the Persona's masks as anchored shapes.
   struct Comp {

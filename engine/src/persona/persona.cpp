@@ -42,6 +42,17 @@ int Persona::maskCount() const {
   return n;
 }
 
+std::string describeShape(const FaceShape& f) {
+  if (!f.recovered) return f.note.empty() ? "K0's depth" : f.note;
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "own shape from head motion (%d still frames, head turning %.1f° RMS, "
+                "reprojection %.2f px; on frames it was not fitted to %.2f px, %.2f px with "
+                "K0's depth; depth %.2f mm from K0's on average)",
+                f.frames, f.spreadDegrees, f.rms, f.heldOutRms, f.heldOutK0DepthRms, f.depthChange);
+  return b;
+}
+
 std::string serializePersona(const Persona& p) {
   json j;
   j["format"] = kFormat;

@@ -25,17 +25,20 @@ inline void readNeutralRule(const JsonFields& r, const nlohmann::json& n, Neutra
 
 // The optional "registration" key of Persona and keyframes files: "2d" when absent.
 inline std::string readRegistrationName(const JsonFields& r, const nlohmann::json& j) {
-  if (!j.contains("registration")) return "2d";
+  if (!j.contains("registration")) return std::string(toString(Registration::Image2D));
   const std::string name = r.string(j["registration"], "registration");
-  if (name != "2d" && name != "3d")
-    r.fail("registration", "must be '2d' or '3d', not '" + name + "'");
+  try {
+    registrationFromString(name);
+  } catch (const InvalidArgument& e) {
+    r.fail("registration", e.what());
+  }
   return name;
 }
 
 // A recovered FaceShape as Persona and keyframes files hold it (key "shape"; written only when
 // recovered, so its reader sets recovered).
 inline nlohmann::json faceShapeJson(const FaceShape& s) {
-  return {{"source", "head-motion"},
+  return {{"source", toString(ShapeSource::Motion)},
           {"frames", s.frames},
           {"spread_deg", s.spreadDegrees},
           {"rms_px", s.rms},
@@ -49,7 +52,8 @@ inline FaceShape readFaceShape(const JsonFields& r, const nlohmann::json& j,
   const std::string f = field + ".";
   FaceShape s;
   const std::string source = r.string(r.at(j, "source", f), f + "source");
-  if (source != "head-motion") r.fail(f + "source", "unknown source '" + source + "'");
+  if (source != toString(ShapeSource::Motion))
+    r.fail(f + "source", "unknown source '" + source + "'");
   s.recovered = true;
   s.frames = r.wholeNumber(r.at(j, "frames", f), f + "frames", 0);
   s.spreadDegrees = r.number(r.at(j, "spread_deg", f), f + "spread_deg");

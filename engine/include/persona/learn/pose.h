@@ -55,7 +55,8 @@ enum class PoseFit {
 // vertices. The orthographic fit's translation is the perspective one a camera of 'camera's
 // focal length would see for the fitted scale. nullopt when the points are too few, not
 // finite, degenerate, or the solver fails. 'head': the face's own 68 points in 3D (mask frame,
-// e.g. a shape recovered from head motion, shape_from_motion.h) in place of K0's vertices.
+// e.g. a shape recovered from head motion, shape_from_motion.h) in place of K0's vertices;
+// InvalidArgument when it has fewer than 68 points (frontalize() too).
 std::optional<HeadRotation> estimateHeadPose(const Points2& imagePoints,
                                              const PinholeCamera& camera,
                                              const HeadRotation* previous = nullptr,

@@ -19,10 +19,12 @@ struct ShapeFromMotionOptions {
   // The frames' view directions must spread by at least this much (RMS angle about their
   // mean, degrees); below it the depth is not observable and the prior is returned.
   double minSpreadDegrees = 4.0;
-  int minFrames = 10;
+  int minFrames = 10;  // per half of the cross-validation: 20 frames in all
   // Frames whose reprojection RMS exceeds this multiple of the median frame's are left out
   // (an expression the caller took for neutral, a tracker slip).
   double outlierFactor = 3.0;
+  // The cross-validation's halves alternate blocks of this many consecutive frames.
+  int crossValidationBlock = 12;
 };
 
 struct MotionShape {
@@ -31,7 +33,7 @@ struct MotionShape {
   // registers a scan's mask to K0. The prior itself when not recovered.
   Points3 points;
   bool recovered = false;    // false: too few frames or too little rotation (reason says)
-  int framesGiven = 0;       // frames passed in
+  int framesGiven = 0;       // frames passed in with 68 finite points
   int framesUsed = 0;        // after leaving out the outliers
   double spreadDegrees = 0;  // RMS angle of the used frames' view directions about their mean
   double rms = 0;            // reprojection RMS over the used frames, pixels
@@ -41,7 +43,7 @@ struct MotionShape {
   // same shape with the prior's depth. Recovered only when the first is the smaller: the
   // depth predicts unseen views better than the prior's.
   double heldOutRms = 0, heldOutPriorDepthRms = 0;
-  std::string reason;        // one line: why not recovered ("" when recovered)
+  std::string reason;  // one line: why not recovered ("" when recovered)
 };
 
 // 'imagePoints': per frame the 68 iBUG points in image pixels (y down), each finite; frames

@@ -79,6 +79,10 @@ struct FaceShape {
   std::string note;  // why it was not recovered, when it was asked for ("" otherwise)
 };
 
+// In words, for the CLI and the studio alike: "K0's depth" (and why, when it was asked for),
+// or "own shape from head motion (22 still frames, head turning 10.8° RMS, ...)".
+std::string describeShape(const FaceShape& shape);
+
 struct Persona {
   static constexpr int kFormatVersion = 1;
   std::string modelIdentity;  // modelIdentity() of the model it was built with
