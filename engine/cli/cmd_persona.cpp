@@ -359,6 +359,10 @@ int runEvaluate(Command& c, const EvaluateCli& o) {
   nlohmann::json j = nlohmann::json::parse(evaluationJson(e));
   j.erase("rows");
   j["out"] = o.out;
+  // How the two faces' masks got their neutral depth, which both sides of the ratio depend on.
+  j["registration"] = toString(r.registration);
+  j["actor_shape"] = shapeSummary(dr.persona.shape);
+  j["user_shape"] = shapeSummary(r.userShape);
   session.emitJson(j);
   return kOk;
 }

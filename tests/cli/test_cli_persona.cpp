@@ -125,8 +125,9 @@ class TestCliPersona : public QObject {
     // Two performances of the default script, one turning the head (10°) and one frontal.
     const fs::path turning = tmp_.path / "turning.track.json",
                    frontal = tmp_.path / "frontal.track.json";
+    const fs::path truth = tmp_.path / "turning.truth.json";
     auto r = runCli({"synth-performance", "--subject", "3", "--seed", "5", "--head-motion", "10",
-                     "--out-track", q(turning), "--quiet"});
+                     "--out-track", q(turning), "--truth", q(truth), "--quiet"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     r = runCli({"synth-performance", "--subject", "3", "--seed", "5", "--out-track", q(frontal),
                 "--quiet"});
@@ -152,6 +153,15 @@ class TestCliPersona : public QObject {
     j = nlohmann::json::parse(r.out.toStdString());
     QCOMPARE(j["user_shape"]["source"].get<std::string>(), std::string("head-motion"));
     QVERIFY(nlohmann::json::parse(readTextFile(keys))["user"].contains("shape"));
+    // evaluate's summary says where each side's depth came from.
+    r = runCli({"evaluate", "--model", q(model_), "--persona", q(persona), "--user-track",
+                q(turning), "--user-truth", q(truth), "--actor-truth", q(truth), "--registration",
+                "3d", "--out", q(tmp_.path / "turning.evaluation"), "--json", "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    j = nlohmann::json::parse(r.out.toStdString());
+    QCOMPARE(j["registration"].get<std::string>(), std::string("3d"));
+    QCOMPARE(j["actor_shape"]["source"].get<std::string>(), std::string("head-motion"));
+    QCOMPARE(j["user_shape"]["source"].get<std::string>(), std::string("head-motion"));
 
     // A frontal track keeps K0's depth and says why; insisting is a clear error.
     const fs::path flat = tmp_.path / "frontal.persona.json";
