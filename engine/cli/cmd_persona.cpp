@@ -36,16 +36,9 @@ void sayRemovals(Session& s, const std::vector<PruneRemoval>& removed, bool dryR
           " is below l3 = " + fmt("%.3f", r.l3) + " mm");
 }
 
-// A face's neutral depth, for --json: where it came from and, when recovered, how well.
+// A face's neutral depth, for --json (shapeSummaryJson()).
 nlohmann::json shapeSummary(const FaceShape& f) {
-  if (!f.recovered) return {{"source", std::string(toString(ShapeSource::Standard))}};
-  return {{"source", std::string(toString(ShapeSource::Motion))},
-          {"frames", f.frames},
-          {"spread_deg", f.spreadDegrees},
-          {"rms_px", f.rms},
-          {"held_out_rms_px", f.heldOutRms},
-          {"held_out_k0_depth_rms_px", f.heldOutK0DepthRms},
-          {"depth_change_mm", f.depthChange}};
+  return nlohmann::json::parse(shapeSummaryJson(f));
 }
 
 nlohmann::json personaSummary(const Persona& p) {
@@ -120,12 +113,18 @@ void sayPersona(Session& s, const Persona& p) {
   }
 }
 
-// ------------------------------------------------------------------ build
-struct BuildCli {
-  std::string model, track, out, neutral = "first-second", depth = "per-class-subject";
-  std::string registration = "2d", shape = "auto";
+// The options build, drive and evaluate share about the face (addFaceOptions()).
+struct FaceCli {
   int face = -1;
-  double l3 = 0.05, spread = 5.0;
+  std::string neutral = "first-second";
+  double spread = 5.0;
+  std::string registration = "2d", shape = "auto";
+};
+
+// ------------------------------------------------------------------ build
+struct BuildCli : FaceCli {
+  std::string model, track, out, depth = "per-class-subject";
+  double l3 = 0.05;
   bool noPrune = false, noMerge = false;
   int smooth = 5;
   int depthSubjects = BuildOptions{}.depthSubjects;
@@ -210,27 +209,23 @@ int runInfo(Command& c, const std::string& file) {
 }
 
 // ------------------------------------------------------------------ drive
-struct DriveCli {
-  std::string model, persona, track, out, csv, neutral = "first-second", match = "retargeted";
-  std::string registration = "2d", shape = "auto";
-  int face = -1, blend = 0, smooth = 5;
-  double spread = 5.0;
+struct DriveCli : FaceCli {
+  std::string model, persona, track, out, csv, match = "retargeted";
+  int blend = 0, smooth = 5;
   std::string corrections;
   int falloff = -1;
 };
 
 // The drive options of drive and evaluate, checked.
-DriveOptions driveOptions(int face, const std::string& neutral, double spread,
-                          const std::string& match, int smooth, const std::string& registration,
-                          const std::string& shape, const std::string& persona,
-                          const std::string& track) {
+DriveOptions driveOptions(const FaceCli& f, const std::string& match, int smooth,
+                          const std::string& persona, const std::string& track) {
   DriveOptions d;
-  d.registration = registrationFromString(registration);
-  d.shape = shapeSourceFromString(shape);
+  d.registration = registrationFromString(f.registration);
+  d.shape = shapeSourceFromString(f.shape);
   d.smoothWindow = smooth;
-  d.face = face;
-  d.neutral = NeutralChoice::parse(neutral);
-  d.neutralMaxSpread = spread;
+  d.face = f.face;
+  d.neutral = NeutralChoice::parse(f.neutral);
+  d.neutralMaxSpread = f.spread;
   d.match = matchFromString(match);
   d.personaPath = persona;
   d.trackPath = track;
@@ -252,8 +247,7 @@ DrivenFiles driveFiles(Session& session, const std::string& modelPath,
 
 int runDrive(Command& c, const DriveCli& o) {
   Session session(c.common);
-  const DriveOptions d = driveOptions(o.face, o.neutral, o.spread, o.match, o.smooth,
-                                      o.registration, o.shape, o.persona, o.track);
+  const DriveOptions d = driveOptions(o, o.match, o.smooth, o.persona, o.track);
   if (o.blend < 0) throw InvalidArgument("--blend must be 0 (off) or a number of frames");
   const auto corrections = correctionsOption(o.corrections, o.falloff);
   const DrivenFiles dr =
@@ -314,18 +308,14 @@ int runDrive(Command& c, const DriveCli& o) {
   return kOk;
 }
 // ------------------------------------------------------------------ evaluate
-struct EvaluateCli {
-  std::string model, persona, track, userTruth, actorTruth, out, neutral = "first-second",
-                                                                 match = "retargeted";
-  std::string registration = "2d", shape = "auto";
-  int face = -1, smooth = 5;
-  double spread = 5.0;
+struct EvaluateCli : FaceCli {
+  std::string model, persona, track, userTruth, actorTruth, out, match = "retargeted";
+  int smooth = 5;
 };
 
 int runEvaluate(Command& c, const EvaluateCli& o) {
   Session session(c.common);
-  const DriveOptions d = driveOptions(o.face, o.neutral, o.spread, o.match, o.smooth,
-                                      o.registration, o.shape, o.persona, o.track);
+  const DriveOptions d = driveOptions(o, o.match, o.smooth, o.persona, o.track);
   // The truth files first: a wrong pair is found before any work.
   const PerformanceTruth userTruth = readPerformanceTruth(o.userTruth);
   const PerformanceTruth actorTruth = readPerformanceTruth(o.actorTruth);
@@ -377,23 +367,22 @@ void addModelPersonaOptions(CLI::App* a, std::string& model, std::string& person
       ->check(CLI::ExistingFile);
 }
 
-void addFaceOptions(CLI::App* a, int& face, std::string& neutral, double& spread,
-                    std::string& registration, std::string& shape) {
-  a->add_option("--registration", registration,
+void addFaceOptions(CLI::App* a, FaceCli& f) {
+  a->add_option("--registration", f.registration,
                 "2d (a similarity on the stable points, for frontal video) or 3d (frontalised by "
                 "the head pose first: the track's, or estimated; for a turning head)")
       ->capture_default_str();
-  a->add_option("--shape", shape,
+  a->add_option("--shape", f.shape,
                 "Neutral depth of the face's masks: auto (the face's own shape from its head "
                 "turning when it turns enough, K0's otherwise), standard (K0's) or "
                 "head-motion (the face's own, an error when the head does not turn)")
       ->capture_default_str();
-  a->add_option("--face", face, "Face id in the track (default: its only face)");
-  a->add_option("--neutral", neutral,
+  a->add_option("--face", f.face, "Face id in the track (default: its only face)");
+  a->add_option("--neutral", f.neutral,
                 "'first-second' (per-point median of the first second), 'auto' (the calm, "
                 "closed-mouth window nearest the face's median shape: persona neutral) or a "
                 "frame index");
-  a->add_option("--neutral-spread,--neutral-max-spread", spread,
+  a->add_option("--neutral-spread,--neutral-max-spread", f.spread,
                 "Warn when a point of a first-second frame is farther than this from its median "
                 "(% of the eye-corner distance, default 5)");
 }
@@ -411,7 +400,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
         ->required()
         ->check(CLI::ExistingFile);
     c->app->add_option("--out", o->out, "Persona file to write")->required();
-    addFaceOptions(c->app, o->face, o->neutral, o->spread, o->registration, o->shape);
+    addFaceOptions(c->app, *o);
     c->app->add_option(
         "--depth", o->depth,
         "Depth offsets of lower-face masks: per-class-subject (one database subject per "
@@ -467,7 +456,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
     c->app->add_option("--csv", o->csv, "Also write the dense per-frame output as CSV");
     c->app->add_option("--blend", o->blend,
                        "Average the dense masks over this many frames (0: off)");
-    addFaceOptions(c->app, o->face, o->neutral, o->spread, o->registration, o->shape);
+    addFaceOptions(c->app, *o);
     c->app->add_option("--match", o->match,
                        "retargeted (the user's displacement on the actor's neutral) or direct (the "
                        "user's points, the thesis)");
@@ -500,7 +489,7 @@ void registerPersona(CLI::App& app, std::vector<std::unique_ptr<Command>>& comma
         ->check(CLI::ExistingFile);
     c->app->add_option("--out", o->out, "Folder for evaluation.json and evaluation.html")
         ->required();
-    addFaceOptions(c->app, o->face, o->neutral, o->spread, o->registration, o->shape);
+    addFaceOptions(c->app, *o);
     c->app->add_option("--match", o->match, "retargeted or direct (as drive)");
     c->app->add_option("--smooth,--smooth-window", o->smooth, "User smoothing window (as drive)");
     addCommonOptions(c->app, c->common);

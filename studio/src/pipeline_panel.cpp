@@ -99,24 +99,27 @@ QComboBox* neutralBox() {
   return neutral;
 }
 
-// --registration and --shape of build and drive, the engine's words, its defaults first.
-QComboBox* registrationBox() {
+// A choice among the engine's words for an option (toString() of its values), the default
+// first.
+template <typename E>
+QComboBox* wordsBox(std::initializer_list<E> values, const QString& tip) {
   auto* box = new QComboBox;
-  for (auto r : {persona::Registration::Image2D, persona::Registration::Pose3D})
-    box->addItem(QString::fromStdString(std::string(persona::toString(r))));
-  box->setToolTip(
-      QObject::tr("2d for a frontal video, 3d to frontalise a turning head by its pose"));
+  for (E v : values) box->addItem(QString::fromStdString(std::string(persona::toString(v))));
+  box->setToolTip(tip);
   return box;
 }
+
+// --registration and --shape of build and drive.
+QComboBox* registrationBox() {
+  return wordsBox(
+      {persona::Registration::Image2D, persona::Registration::Pose3D},
+      QObject::tr("2d for a frontal video, 3d to frontalise a turning head by its pose"));
+}
 QComboBox* shapeBox() {
-  auto* box = new QComboBox;
-  for (auto s :
-       {persona::ShapeSource::Auto, persona::ShapeSource::Standard, persona::ShapeSource::Motion})
-    box->addItem(QString::fromStdString(std::string(persona::toString(s))));
-  box->setToolTip(QObject::tr(
-      "Neutral depth of the masks: the face's own shape when its head turns (auto), the "
-      "standard mask's, or insist on the face's own"));
-  return box;
+  return wordsBox(
+      {persona::ShapeSource::Auto, persona::ShapeSource::Standard, persona::ShapeSource::Motion},
+      QObject::tr("Neutral depth of the masks: the face's own shape when its head turns (auto), "
+                  "the standard mask's, or insist on the face's own"));
 }
 
 // Fills 'd' with the rows and OK / Cancel; true when accepted. The row widgets belong to 'd'

@@ -53,6 +53,13 @@ std::string describeShape(const FaceShape& f) {
   return b;
 }
 
+std::string shapeSummaryJson(const FaceShape& f) {
+  if (!f.recovered) return json{{"source", toString(ShapeSource::Standard)}}.dump();
+  json j = detail::faceShapeJson(f);
+  j.erase("points");
+  return j.dump();
+}
+
 std::string serializePersona(const Persona& p) {
   json j;
   j["format"] = kFormat;
