@@ -9,6 +9,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
+#include "orthographic_fit.h"
 #include "persona/core/error.h"
 #include "persona/learn/model.h"
 #include "persona/mask/mask_topology.h"
@@ -82,40 +83,26 @@ const Points3& headPoints(const Points3* head) {
 
 std::optional<HeadRotation> orthographicPose(const Points2& image, const PinholeCamera& camera,
                                              const Points3& k0) {
-  constexpr int n = static_cast<int>(MaskTopology::kStablePoints.size());
-  Eigen::Matrix<double, 2, n> p;
-  Eigen::Matrix<double, 3, n> x;
-  for (int k = 0; k < n; ++k) {
-    const auto i =
-        static_cast<std::size_t>(MaskTopology::kStablePoints[static_cast<std::size_t>(k)]);
-    p.col(k) = flipImageY(image[i]);
-    x.col(k) = k0[i];
+  Points2 p;
+  Points3 x;
+  for (int i : MaskTopology::kStablePoints) {
+    p.push_back(flipImageY(image[static_cast<std::size_t>(i)]));
+    x.push_back(k0[static_cast<std::size_t>(i)]);
   }
-  const Eigen::Vector2d pc = p.rowwise().mean();
-  const Eigen::Vector3d xc = x.rowwise().mean();
-  p.colwise() -= pc;
-  x.colwise() -= xc;
-  // flipImageY(p) ≈ M · X + c by least squares, then M ≈ s · (two orthonormal rows).
-  const Eigen::Matrix3d xx = x * x.transpose();
-  if (std::abs(xx.determinant()) < 1e-9) return std::nullopt;
-  const Eigen::Matrix<double, 2, 3> m = p * x.transpose() * xx.inverse();
-  const Eigen::JacobiSVD<Eigen::Matrix<double, 2, 3>> svd(
-      m, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const double s = svd.singularValues().mean();
-  if (!(s > 0) || !std::isfinite(s)) return std::nullopt;
+  const std::optional<detail::OrthographicCamera> c = detail::fitOrthographic(p, x);
+  if (!c) return std::nullopt;
   Eigen::Matrix3d r;
-  r.topRows<2>() = svd.matrixU() * svd.matrixV().leftCols<2>().transpose();
-  r.row(2) = r.row(0).cross(r.row(1));
+  r.topRows<2>() = c->rows;
+  r.row(2) = c->view().transpose();
   HeadRotation h;
   h.camera_from_head = kCvFromMask * r * kCvFromMask;
   // Where K0's origin projects (image pixels), and the distance at which the camera's focal
   // length gives the fitted scale.
-  const Eigen::Vector2d origin = flipImageY(pc - s * (r * xc).head<2>());
-  const double z = camera.focal / s;
-  h.translation = Eigen::Vector3d((origin.x() - camera.cx) / s, (origin.y() - camera.cy) / s, z);
-  double sum = 0;
-  for (int k = 0; k < n; ++k) sum += (s * (r * x.col(k)).head<2>() - p.col(k)).squaredNorm();
-  h.rms = std::sqrt(sum / n);
+  const Eigen::Vector2d origin = flipImageY(c->t);
+  const double s = c->scale;
+  h.translation =
+      Eigen::Vector3d((origin.x() - camera.cx) / s, (origin.y() - camera.cy) / s, camera.focal / s);
+  h.rms = c->rms;
   if (!h.camera_from_head.allFinite()) return std::nullopt;
   return h;
 }

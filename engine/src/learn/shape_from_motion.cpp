@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "orthographic_fit.h"
 #include "persona/core/error.h"
 #include "persona/geometry/procrustes.h"
 #include "persona/mask/mask_topology.h"
@@ -15,42 +16,19 @@
 namespace persona {
 
 namespace {
-// One frame's scaled orthographic camera: upright image point ≈ m · X + t, m = s · two
-// orthonormal rows.
+// One frame's scaled orthographic camera (fitOrthographic): upright image point ≈ m · X + t.
 struct Camera {
   Eigen::Matrix<double, 2, 3> m;
   Eigen::Vector2d t;
-  Eigen::Vector3d view;  // the third row of the rotation: the direction the face is seen along
+  Eigen::Vector3d view;  // the direction the face is seen along
   double rms = 0.0;      // pixels
 };
 
 bool fitCamera(const Points2& upright, const Points3& shape, Camera& c) {
-  const std::size_t n = shape.size();
-  Eigen::Vector2d pc = Eigen::Vector2d::Zero();
-  Eigen::Vector3d xc = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) pc += upright[i], xc += shape[i];
-  pc /= static_cast<double>(n);
-  xc /= static_cast<double>(n);
-  Eigen::Matrix3d xx = Eigen::Matrix3d::Zero();
-  Eigen::Matrix<double, 2, 3> px = Eigen::Matrix<double, 2, 3>::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d x = shape[i] - xc;
-    xx += x * x.transpose();
-    px += (upright[i] - pc) * x.transpose();
-  }
-  if (std::abs(xx.determinant()) < 1e-9) return false;
-  const Eigen::JacobiSVD<Eigen::Matrix<double, 2, 3>> svd(
-      px * xx.inverse(), Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const double s = svd.singularValues().mean();
-  if (!(s > 0) || !std::isfinite(s)) return false;
-  const Eigen::Matrix<double, 2, 3> rows = svd.matrixU() * svd.matrixV().leftCols<2>().transpose();
-  c.m = s * rows;
-  c.t = pc - c.m * xc;
-  c.view = rows.row(0).transpose().cross(rows.row(1).transpose()).normalized();
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum += (c.m * shape[i] + c.t - upright[i]).squaredNorm();
-  c.rms = std::sqrt(sum / static_cast<double>(n));
-  return std::isfinite(c.rms);
+  const std::optional<detail::OrthographicCamera> f = detail::fitOrthographic(upright, shape);
+  if (!f) return false;
+  c = {f->m(), f->t, f->view(), f->rms};
+  return true;
 }
 
 double median(std::vector<double> v) {

@@ -69,15 +69,10 @@ bool lowerGroup(int ibugIndex, bool allowNose) {
 
 MaskBuilder::MaskBuilder(const Model& model, const FaceShape* shape)
     : model_(model), mapping_(classMappingFromString(model.provenance.classMapping)) {
-  const Points3& k0 = MaskTopology::standard().neutral();
-  for (const Point3& v : k0) neutralZ_.push_back(v.z());
-  if (shape && shape->recovered) {
-    // The face's depth as an offset from K0's, both made by the same rule, so that the
-    // derived vertices keep K0's measured detail and move with the face's recovered points.
-    const Points3 own = maskFromFace3D(shape->points);
-    const Points3 base = maskFromFace3D(Points3(k0.begin(), k0.begin() + ibug::kCount));
-    for (std::size_t v = 0; v < neutralZ_.size(); ++v) neutralZ_[v] += own[v].z() - base[v].z();
-  }
+  // The face's own mask by the rule that made K0 from the mean face, or K0.
+  const Points3 neutral = shape && shape->recovered ? maskFromFace3D(shape->points)
+                                                    : MaskTopology::standard().neutral();
+  for (const Point3& v : neutral) neutralZ_.push_back(v.z());
   for (const MaskVertex& v : MaskTopology::standard().vertices()) {
     if (!v.derived()) {
       lower_.push_back(lowerGroup(v.ibug, false));

@@ -108,8 +108,8 @@ Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face,
 
 // The face's own neutral shape (docs/method.md departure 24): shapeFromMotion() on the image
 // points of the frames classified N in every component, K0's iBUG vertices the prior.
-// Standard: not tried. Not recovered: 'note' says why ("<who>: K0's depth: <reason>"), and
-// with Motion that is an InvalidArgument instead.
+// Standard: not tried. Not recovered: 'note' says why ("K0's depth, no shape from head motion:
+// <reason>"), and with Motion that is a DataError naming 'who' instead.
 FaceShape recoverShape(const FaceTrack& face, const Analysis& a, ShapeSource source,
                        const std::string& who);
 

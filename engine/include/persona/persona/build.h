@@ -39,7 +39,7 @@ enum class ShapeSource {
   // The face's own shape recovered from its head turning (shapeFromMotion() on the frames
   // classified neutral in every component) when the head turns enough; K0's otherwise.
   Auto,
-  Motion,  // the same, and InvalidArgument naming the reason when it cannot be recovered
+  Motion,  // the same, and DataError naming the reason when it cannot be recovered
 };
 std::string_view toString(ShapeSource s);  // "standard", "auto", "head-motion"
 ShapeSource shapeSourceFromString(std::string_view s);
@@ -95,7 +95,7 @@ DepthPolicy depthPolicyFromString(std::string_view s);
 class MaskBuilder {
  public:
   // 'shape' recovered: the neutral depth of the face's own shape (maskFromFace3D of its 68
-  // points, as an offset from K0's made the same way) in place of K0's; otherwise K0's.
+  // points, the rule K0 is made by from the mean face) in place of K0's; otherwise K0's.
   explicit MaskBuilder(const Model& model, const FaceShape* shape = nullptr);
   // Δz is applied on these vertices (standard mask order).
   const std::vector<bool>& lowerFaceVertices() const { return lower_; }
