@@ -186,6 +186,40 @@ class TestShapeFromMotion : public QObject {
     QVERIFY(meanDepthError(m.points, truth) < 0.8);
   }
 
+  void pointsOfASmallExpressionAreLeftOut() {
+    // Whenever the head is turned furthest to one side (yaw above 8°: a fifth of the frames)
+    // the mouth corners are pulled 2 mm apart and the lower lip 2.5 mm down, as an action the
+    // classifier missed would while the person looks aside: eleven points of a few frames,
+    // too few to lift the frames' RMS above 3× the median while they bend the camera, and
+    // because the change comes with one view it reads as depth (all frames kept, the worst
+    // mouth point 3.9 mm deep, before those points were left out).
+    const Points3 truth = onK0(otherFace());
+    Points3 moved = truth;
+    for (int i : {55, 56, 57, 58, 59, 64, 65, 66, 67}) moved[i].y() -= 2.5;
+    moved[48].x() -= 2.0;
+    moved[54].x() += 2.0;
+    std::mt19937 rng(11);
+    std::vector<Points2> frames;
+    for (int f = 0; f < 240; ++f) {
+      const double yaw = 10 * std::sin(f * 0.07);
+      frames.push_back(view(yaw > 8.0 ? moved : truth, yaw, 6 * std::sin(f * 0.11 + 1), 0.5, rng));
+    }
+    const MotionShape m = shapeFromMotion(frames, k0Face());
+    double mouth = 0, worst = 0;
+    for (int i = 48; i < ibug::kCount; ++i) {
+      const double e = std::abs(m.points[i].z() - truth[i].z());
+      mouth += e / 20.0;
+      worst = std::max(worst, e);
+    }
+    qInfo(
+        "%d of %d frames used; depth error: all %.2f mm, mouth %.2f mm, worst mouth point %.2f mm",
+        m.framesUsed, m.framesGiven, meanDepthError(m.points, truth), mouth, worst);
+    QVERIFY(m.recovered);
+    QVERIFY(meanDepthError(m.points, truth) < 0.4);
+    QVERIFY(mouth < 0.4);
+    QVERIFY(worst < 1.0);
+  }
+
   void maskDepthOfK0IsK0() {
     // The rule the recovered shape's mask is made by reproduces K0 from K0's own points.
     const Points3 again = maskFromFace3D(k0Face());

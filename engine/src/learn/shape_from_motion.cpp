@@ -1,5 +1,6 @@
 #include "persona/learn/shape_from_motion.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -24,11 +25,27 @@ struct Camera {
   double rms = 0.0;      // pixels
 };
 
-bool fitCamera(const Points2& upright, const Points3& shape, Camera& c) {
-  const std::optional<detail::OrthographicCamera> f = detail::fitOrthographic(upright, shape);
+// The camera of one frame, fitted on the points 'inlier' marks (all when it is empty or marks
+// fewer than six); 'rms' is over all 68 points either way, so that frames compare.
+bool fitCamera(const Points2& upright, const Points3& shape, Camera& c,
+               const std::vector<char>& inlier = {}) {
+  std::optional<detail::OrthographicCamera> f;
+  if (!inlier.empty() && std::count(inlier.begin(), inlier.end(), 1) >= 6) {
+    Points2 p;
+    Points3 x;
+    for (std::size_t i = 0; i < shape.size(); ++i)
+      if (inlier[i]) p.push_back(upright[i]), x.push_back(shape[i]);
+    f = detail::fitOrthographic(p, x);
+  } else {
+    f = detail::fitOrthographic(upright, shape);
+  }
   if (!f) return false;
-  c = {f->m(), f->t, f->view(), f->rms};
-  return true;
+  c = {f->m(), f->t, f->view(), 0.0};
+  double sum = 0.0;
+  for (std::size_t i = 0; i < shape.size(); ++i)
+    sum += (c.m * shape[i] + c.t - upright[i]).squaredNorm();
+  c.rms = std::sqrt(sum / static_cast<double>(shape.size()));
+  return std::isfinite(c.rms);
 }
 
 double median(std::vector<double> v) {
@@ -135,12 +152,15 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
   std::vector<std::size_t>& used = fit.used;
   used = subset;
   Points3 shape = prior;
+  // Per frame of the subset and point: whether the point takes part (see below).
+  std::vector<std::vector<char>> inlier(frames.size());
   for (int round = 0; round < 2 && static_cast<int>(used.size()) >= o.minFrames; ++round) {
     shape = factorize(frames, used, prior);
+    for (std::size_t f : subset) inlier[f].assign(n, 1);
     for (int it = 0; it < o.iterations; ++it) {
       std::vector<double> errors;
       for (std::size_t f : subset) {
-        ok[f] = fitCamera(frames[f], shape, cams[f]);
+        ok[f] = fitCamera(frames[f], shape, cams[f], inlier[f]);
         if (ok[f]) errors.push_back(cams[f].rms);
       }
       const double limit = o.outlierFactor * median(errors);
@@ -148,20 +168,36 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
       for (std::size_t f : subset)
         if (ok[f] && cams[f].rms <= limit) used.push_back(f);
       if (static_cast<int>(used.size()) < o.minFrames) break;
-      // Per point: min Σ_f ‖m_f X + t_f − p_f‖² + λ ‖X − prior‖², λ = σ² / priorSd² with σ
-      // the frames' typical reprojection error per coordinate (a frame's RMS is per point, of
-      // two coordinates: √2 σ), the prior then weighing as a Gaussian of priorSd. The normal
-      // matrix is the same for every point.
+      // A point of a kept frame that lies further from the shape than outlierFactor times that
+      // point's median distance over the kept frames (at least 0.25 px) is left out of the
+      // point's depth and of the frame's camera: a lip parted, a corner pulled in a frame the
+      // caller took for neutral moves a few points by a few pixels, too little to reject the
+      // frame, enough to bend the depth of exactly those points.
+      std::vector<std::vector<double>> residual(n);
+      for (std::size_t f : used)
+        for (std::size_t i = 0; i < n; ++i)
+          residual[i].push_back((cams[f].m * shape[i] + cams[f].t - frames[f][i]).norm());
+      for (std::size_t i = 0; i < n; ++i) {
+        const double pointLimit = o.outlierFactor * std::max(median(residual[i]), 0.25);
+        for (std::size_t k = 0; k < used.size(); ++k)
+          inlier[used[k]][i] = residual[i][k] <= pointLimit ? 1 : 0;
+      }
+      // Per point: min Σ_f ‖m_f X + t_f − p_f‖² + λ ‖X − prior‖² over the frames where it is an
+      // inlier, λ = σ² / priorSd² with σ the frames' typical reprojection error per coordinate
+      // (a frame's RMS is per point, of two coordinates: √2 σ), the prior then weighing as a
+      // Gaussian of priorSd.
       const double sigma = std::max(median(errors), 0.25) / std::sqrt(2.0);
       const double lambda = sigma * sigma / (o.priorSd * o.priorSd);
-      Eigen::Matrix3d h = lambda * Eigen::Matrix3d::Identity();
-      for (std::size_t f : used) h += cams[f].m.transpose() * cams[f].m;
-      const Eigen::Matrix3d hInv = h.inverse();
       Points3 next(n);
       for (std::size_t i = 0; i < n; ++i) {
+        Eigen::Matrix3d h = lambda * Eigen::Matrix3d::Identity();
         Eigen::Vector3d b = lambda * prior[i];
-        for (std::size_t f : used) b += cams[f].m.transpose() * (frames[f][i] - cams[f].t);
-        next[i] = hInv * b;
+        for (std::size_t f : used) {
+          if (!inlier[f][i]) continue;
+          h += cams[f].m.transpose() * cams[f].m;
+          b += cams[f].m.transpose() * (frames[f][i] - cams[f].t);
+        }
+        next[i] = h.ldlt().solve(b);
       }
       shape = ontoPrior(next, prior);
     }
