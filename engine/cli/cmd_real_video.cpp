@@ -411,7 +411,8 @@ void registerRealVideo(CLI::App& app, std::vector<std::unique_ptr<Command>>& com
     auto c = std::make_unique<Command>();
     auto o = std::make_shared<PoseCli>();
     c->app = app.add_subcommand(
-        "pose", "Store each frame's head pose (fitted on the six stable points) in a track");
+        "pose",
+        "Store each frame's head pose (fitted on the nose and inner eye corners) in a track");
     c->app->add_option("TRACK", o->track, "Landmark track")->required()->check(CLI::ExistingFile);
     c->app->add_option("--out", o->out, "Write here (default: rewrite TRACK)");
     c->app->add_flag("--replace", o->replace,

@@ -21,14 +21,13 @@ using namespace persona;
 namespace {
 constexpr double kDeg = M_PI / 180.0;
 
-// K0's 68 iBUG vertices seen at 'pose' by a 640×480 pinhole camera (focal 640), or by an
-// orthographic one (2.35 px/mm, as the generator's photos).
-Points2 projectK0(const HeadRotation& pose, bool perspective = true) {
-  const Points3& k0 = MaskTopology::standard().neutral();
+// A face's 68 iBUG points (mask frame) seen at 'pose' by a 640×480 pinhole camera (focal 640),
+// or by an orthographic one (2.35 px/mm, as the generator's photos).
+Points2 projectFace(const Points3& face, const HeadRotation& pose, bool perspective) {
   Points2 out;
   for (int i = 0; i < ibug::kCount; ++i) {
     const Eigen::Vector3d x =
-        pose.camera_from_head * Eigen::Vector3d(k0[i].x(), -k0[i].y(), -k0[i].z()) +
+        pose.camera_from_head * Eigen::Vector3d(face[i].x(), -face[i].y(), -face[i].z()) +
         pose.translation;
     if (perspective)
       out.emplace_back(320 + 640 * x.x() / x.z(), 240 + 640 * x.y() / x.z());
@@ -36,6 +35,10 @@ Points2 projectK0(const HeadRotation& pose, bool perspective = true) {
       out.emplace_back(320 + 2.35 * x.x(), 240 + 2.35 * x.y());
   }
   return out;
+}
+
+Points2 projectK0(const HeadRotation& pose, bool perspective = true) {
+  return projectFace(MaskTopology::standard().neutral(), pose, perspective);
 }
 
 Points2 k0Reference() {
@@ -117,6 +120,33 @@ class TestPose : public QObject {
       QVERIFY(seeded && (seeded->eulerXYZ() - persp->eulerXYZ()).norm() < 1e-4);
     }
     QVERIFY(!estimateHeadPose(Points2(10, Point2::Zero()), kCamera));
+  }
+
+  void anExpressionIsNotAHeadPitch() {
+    // An upper-lip raise (AU 10: the upper lip 3 mm up and 1 mm forward, the nostril wings 1 mm
+    // up) and a nose wrinkle (AU 9: the nostril wings 5 mm up, the nose tip and the point under
+    // it 2.5 mm, the upper lip 2.5 mm) on K0 turned 10° and pitched 5°: the pose points keep the
+    // head's pitch. The six stable points read each as a few degrees of pitch (docs/method.md,
+    // departure 25), which frontalising then turns into a mouth moved by millimetres.
+    const Eigen::Vector3d deg(5, 10, 0);
+    const HeadRotation truth = HeadRotation::fromEulerXYZ(deg * kDeg, {0, 0, 650});
+    const Points3& k0 = MaskTopology::standard().neutral();
+    Points3 au10(k0.begin(), k0.begin() + ibug::kCount), au9 = au10;
+    for (int i : {50, 51, 52, 61, 62, 63}) au10[i] += Point3(0, 3, 1);
+    for (int i : {49, 53}) au10[i] += Point3(0, 2, 0.8);
+    for (int i : {31, 35}) au10[i].y() += 1;
+    for (int i : {31, 35}) au9[i].y() += 5;
+    for (int i : {32, 34}) au9[i].y() += 4;
+    for (int i : {30, 33, 51}) au9[i].y() += 2.5;
+    au9[29].y() += 0.7;
+    for (const Points3* face : {&au10, &au9}) {
+      const auto pose = estimateHeadPose(projectFace(*face, truth, false), kCamera);
+      QVERIFY(pose);
+      const Eigen::Vector3d error = pose->eulerXYZ() / kDeg - deg;
+      qInfo("%s: pitch error %+.2f deg, yaw %+.2f, roll %+.2f", face == &au10 ? "AU 10" : "AU 9",
+            error.x(), error.y(), error.z());
+      QVERIFY(error.cwiseAbs().maxCoeff() < 1.0);
+    }
   }
 
   void identityPoseIsThe2DRegistration() {

@@ -25,12 +25,12 @@ namespace {
 constexpr double kMaxElement = 0.3;    // any single feature element, mm
 constexpr double kMaxRelative = 0.06;  // RMS difference / RMS of the 3D features
 // The registration by head pose (persona/learn/pose.h) on the same scans: its pose fit against
-// K0, which is not this subject's face, finds about -10° of pitch on these frontal scans
-// (measured: -9.4 to -13.0°), and frontalising by it moves feature elements by up to 1.33 mm
-// (the left eye of UFAU_43: closed lids lifted with K0's open-lid depth) and by at most 12.6 % of
+// K0, which is not this subject's face, finds about -5° of pitch on these frontal scans
+// (measured: -3.3 to -6.7°), and frontalising by it moves feature elements by up to 0.67 mm
+// (the left eye of UFAU_43: closed lids lifted with K0's open-lid depth) and by at most 10.3 % of
 // the features' RMS (right eye of E_SURPRISE); the bounds below hold that.
-constexpr double kMaxElementPose = 1.5;
-constexpr double kMaxRelativePose = 0.15;
+constexpr double kMaxElementPose = 1.0;
+constexpr double kMaxRelativePose = 0.13;
 
 SynthOptions options() {
   SynthOptions o;

@@ -85,7 +85,7 @@ std::optional<HeadRotation> orthographicPose(const Points2& image, const Pinhole
                                              const Points3& k0) {
   Points2 p;
   Points3 x;
-  for (int i : MaskTopology::kStablePoints) {
+  for (int i : kPosePoints) {
     p.push_back(flipImageY(image[static_cast<std::size_t>(i)]));
     x.push_back(k0[static_cast<std::size_t>(i)]);
   }
@@ -117,7 +117,7 @@ std::optional<HeadRotation> estimateHeadPose(const Points2& image, const Pinhole
   if (fit == PoseFit::Orthographic) return orthographicPose(image, camera, k0);
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> pixels;
-  for (int i : MaskTopology::kStablePoints) {
+  for (int i : kPosePoints) {
     const Eigen::Vector3d x = kCvFromMask * k0[static_cast<std::size_t>(i)];
     object.emplace_back(x.x(), x.y(), x.z());
     pixels.emplace_back(image[static_cast<std::size_t>(i)].x(),

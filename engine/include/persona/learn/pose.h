@@ -1,15 +1,25 @@
 #pragma once
 // Head pose of a video frame and registration in 3D (docs/method.md §4, "Head pose and 3D
-// registration"; method limitation 2): the pose is found from the six stable points
-// (MaskTopology::kStablePoints) against the standard mask K0, and a frame is brought to a
-// frontal view by rotating K0 by that pose, before the one 2D similarity on the stable points
-// to the model's reference (docs/architecture.md, "One registration convention").
+// registration"; method limitation 2): the pose is found from the pose points (kPosePoints)
+// against the standard mask K0, and a frame is brought to a frontal view by rotating K0 by
+// that pose, before the one 2D similarity on the stable points to the model's reference
+// (docs/architecture.md, "One registration convention").
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 
 #include "persona/core/landmarks.h"
 
 namespace persona {
+
+// The points the head pose is fitted on: the nose bridge 27-30, the point under the nose 33
+// and the inner eye corners 39 and 42. Not the six stable points of the registration: their
+// upper-lip middle 51 moves with the lip actions (up to 9 mm on the generator's subjects) and
+// the nostril wings 31 and 35 with AU 9 (5 mm), which the fit read as the head pitching, by
+// up to 12° in an upper-lip raise (AU 10). Of these only the nose tip and the point under it
+// move more than 0.7 mm (2.8 mm, up, with AU 9), which the fit takes as a shift, not a pitch
+// (docs/method.md, departure 25).
+inline constexpr std::array<int, 7> kPosePoints = {27, 28, 29, 30, 33, 39, 42};
 
 // Rotation and translation of the head in the camera, in OpenCV's camera axes (x right,
 // y down, z away from the camera) for a head model in the same axes (K0 with y and z
@@ -19,7 +29,7 @@ namespace persona {
 struct HeadRotation {
   Eigen::Matrix3d camera_from_head = Eigen::Matrix3d::Identity();
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // mm (K0's scale), camera frame
-  double rms = 0.0;  // reprojection RMS on the stable points, pixels (estimated poses)
+  double rms = 0.0;  // reprojection RMS on the pose points, pixels (estimated poses)
   // Euler angles as the track file stores them: rotation = Rx(a) · Ry(b) · Rz(c), radians.
   Eigen::Vector3d eulerXYZ() const;
   static HeadRotation fromEulerXYZ(const Eigen::Vector3d& angles,
@@ -38,7 +48,7 @@ struct PinholeCamera {
   static PinholeCamera forImage(int width, int height, const Points2& points);
 };
 
-// How the head pose is fitted to the six stable points.
+// How the head pose is fitted to the pose points.
 enum class PoseFit {
   // Scaled orthographic camera, closed form: the affine map of K0's stable vertices onto the
   // points by least squares, made a scaled rotation by its SVD. Needs no focal length; exact on
@@ -51,7 +61,7 @@ enum class PoseFit {
   Perspective,
 };
 
-// Head pose of 68 iBUG image points (pixels, y down) on the six stable points against K0's
+// Head pose of 68 iBUG image points (pixels, y down) on the pose points against K0's
 // vertices. The orthographic fit's translation is the perspective one a camera of 'camera's
 // focal length would see for the fitted scale. nullopt when the points are too few, not
 // finite, degenerate, or the solver fails. 'head': the face's own 68 points in 3D (mask frame,
