@@ -126,8 +126,10 @@ class TestPose : public QObject {
     // An upper-lip raise (AU 10: the upper lip 3 mm up and 1 mm forward, the nostril wings 1 mm
     // up) and a nose wrinkle (AU 9: the nostril wings 5 mm up, the nose tip and the point under
     // it 2.5 mm, the upper lip 2.5 mm) on K0 turned 10° and pitched 5°: the pose points keep the
-    // head's pitch. The six stable points read each as a few degrees of pitch (docs/method.md,
-    // departure 25), which frontalising then turns into a mouth moved by millimetres.
+    // head's pitch: the AU 10 moves none of them, the AU 9 moves two along the face. Fitted on
+    // the six stable points instead (kPosePoints set to them), this test fails: the AU 10 reads
+    // as 4.5° of pitch (docs/method.md, departure 25), which frontalising turns into a mouth
+    // moved by millimetres.
     const Eigen::Vector3d deg(5, 10, 0);
     const HeadRotation truth = HeadRotation::fromEulerXYZ(deg * kDeg, {0, 0, 650});
     const Points3& k0 = MaskTopology::standard().neutral();

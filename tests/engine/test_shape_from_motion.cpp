@@ -189,10 +189,12 @@ class TestShapeFromMotion : public QObject {
   void pointsOfASmallExpressionAreLeftOut() {
     // Whenever the head is turned furthest to one side (yaw above 8°: a fifth of the frames)
     // the mouth corners are pulled 2 mm apart and the lower lip 2.5 mm down, as an action the
-    // classifier missed would while the person looks aside: eleven points of a few frames,
-    // too few to lift the frames' RMS above 3× the median while they bend the camera, and
-    // because the change comes with one view it reads as depth (all frames kept, the worst
-    // mouth point 3.9 mm deep, before those points were left out).
+    // classifier missed would while the person looks aside: eleven points of a few frames.
+    // Fitted with every point, those frames bend the cameras too little for their RMS to
+    // exceed 3× the median, all are kept, and because the change comes with one view it reads
+    // as depth (the worst mouth point 3.9 mm off, measured before single points were left
+    // out); with them left out, the frames' cameras fit the rest and the moved points stand
+    // out, whether as points or, by the frames' RMS, as whole frames.
     const Points3 truth = onK0(otherFace());
     Points3 moved = truth;
     for (int i : {55, 56, 57, 58, 59, 64, 65, 66, 67}) moved[i].y() -= 2.5;

@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include "persona/core/landmarks.h"
 
@@ -26,20 +27,27 @@ struct OrthographicCamera {
   }
 };
 
-// 'upright' and 'model' paired point by point (as many of each); nullopt when the model points
-// are degenerate (coplanar or fewer than four) or the fit is not finite.
+// 'upright' and 'model' paired point by point (as many of each); 'use', when given (as many
+// entries), marks the pairs to fit on, and 'rms' is then over those. nullopt when the points
+// fitted are degenerate (coplanar or fewer than four) or the fit is not finite.
 inline std::optional<OrthographicCamera> fitOrthographic(const Points2& upright,
-                                                         const Points3& model) {
-  const std::size_t n = model.size();
-  if (n == 0 || upright.size() != n) return std::nullopt;
+                                                         const Points3& model,
+                                                         const std::vector<char>* use = nullptr) {
+  const std::size_t all = model.size();
+  if (all == 0 || upright.size() != all || (use && use->size() != all)) return std::nullopt;
+  auto used = [&](std::size_t i) { return !use || (*use)[i]; };
+  std::size_t n = 0;
   Eigen::Vector2d pc = Eigen::Vector2d::Zero();
   Eigen::Vector3d xc = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) pc += upright[i], xc += model[i];
+  for (std::size_t i = 0; i < all; ++i)
+    if (used(i)) pc += upright[i], xc += model[i], ++n;
+  if (n < 4) return std::nullopt;
   pc /= static_cast<double>(n);
   xc /= static_cast<double>(n);
   Eigen::Matrix3d xx = Eigen::Matrix3d::Zero();
   Eigen::Matrix<double, 2, 3> px = Eigen::Matrix<double, 2, 3>::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < all; ++i) {
+    if (!used(i)) continue;
     const Eigen::Vector3d x = model[i] - xc;
     xx += x * x.transpose();
     px += (upright[i] - pc) * x.transpose();
@@ -53,7 +61,8 @@ inline std::optional<OrthographicCamera> fitOrthographic(const Points2& upright,
   c.rows = svd.matrixU() * svd.matrixV().leftCols<2>().transpose();
   c.t = pc - c.m() * xc;
   double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum += (c.m() * model[i] + c.t - upright[i]).squaredNorm();
+  for (std::size_t i = 0; i < all; ++i)
+    if (used(i)) sum += (c.m() * model[i] + c.t - upright[i]).squaredNorm();
   c.rms = std::sqrt(sum / static_cast<double>(n));
   if (!std::isfinite(c.rms) || !c.rows.allFinite()) return std::nullopt;
   return c;

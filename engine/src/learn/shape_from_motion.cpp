@@ -25,20 +25,15 @@ struct Camera {
   double rms = 0.0;      // pixels
 };
 
-// The camera of one frame, fitted on the points 'inlier' marks (all when it is empty or marks
-// fewer than six); 'rms' is over all 68 points either way, so that frames compare.
+// The camera of one frame, fitted on the points 'inlier' marks when it marks at least six and
+// that fit is not degenerate, on all points otherwise; 'rms' is over all 68 points either way,
+// so that frames compare.
 bool fitCamera(const Points2& upright, const Points3& shape, Camera& c,
-               const std::vector<char>& inlier = {}) {
+               const std::vector<char>* inlier = nullptr) {
   std::optional<detail::OrthographicCamera> f;
-  if (!inlier.empty() && std::count(inlier.begin(), inlier.end(), 1) >= 6) {
-    Points2 p;
-    Points3 x;
-    for (std::size_t i = 0; i < shape.size(); ++i)
-      if (inlier[i]) p.push_back(upright[i]), x.push_back(shape[i]);
-    f = detail::fitOrthographic(p, x);
-  } else {
-    f = detail::fitOrthographic(upright, shape);
-  }
+  if (inlier && std::count(inlier->begin(), inlier->end(), 1) >= 6)
+    f = detail::fitOrthographic(upright, shape, inlier);
+  if (!f) f = detail::fitOrthographic(upright, shape);
   if (!f) return false;
   c = {f->m(), f->t, f->view(), 0.0};
   double sum = 0.0;
@@ -152,15 +147,18 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
   std::vector<std::size_t>& used = fit.used;
   used = subset;
   Points3 shape = prior;
-  // Per frame of the subset and point: whether the point takes part (see below).
+  // Per frame and point: whether the point takes part (see below); per point its distances
+  // from the shape over the kept frames; per frame mᵀm.
   std::vector<std::vector<char>> inlier(frames.size());
+  std::vector<double> residual, scratch;
+  std::vector<Eigen::Matrix3d> mtm(frames.size());
   for (int round = 0; round < 2 && static_cast<int>(used.size()) >= o.minFrames; ++round) {
     shape = factorize(frames, used, prior);
     for (std::size_t f : subset) inlier[f].assign(n, 1);
     for (int it = 0; it < o.iterations; ++it) {
       std::vector<double> errors;
       for (std::size_t f : subset) {
-        ok[f] = fitCamera(frames[f], shape, cams[f], inlier[f]);
+        ok[f] = fitCamera(frames[f], shape, cams[f], &inlier[f]);
         if (ok[f]) errors.push_back(cams[f].rms);
       }
       const double limit = o.outlierFactor * median(errors);
@@ -168,19 +166,30 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
       for (std::size_t f : subset)
         if (ok[f] && cams[f].rms <= limit) used.push_back(f);
       if (static_cast<int>(used.size()) < o.minFrames) break;
-      // A point of a kept frame that lies further from the shape than outlierFactor times that
-      // point's median distance over the kept frames (at least 0.25 px) is left out of the
-      // point's depth and of the frame's camera: a lip parted, a corner pulled in a frame the
-      // caller took for neutral moves a few points by a few pixels, too little to reject the
-      // frame, enough to bend the depth of exactly those points.
-      std::vector<std::vector<double>> residual(n);
-      for (std::size_t f : used)
+      // A point farther from the shape than outlierFactor times that point's median distance
+      // over the kept frames (the median taken as at least 0.25 px) is left out of the point's
+      // position and of the frame's camera: a lip parted, a corner pulled in a frame the caller
+      // took for neutral moves a few points by a few pixels, too little to reject the frame,
+      // enough to bend exactly those points. Every frame of the subset with a camera is marked
+      // by the same limits, so that a frame left out as a whole is judged again by this shape.
+      const std::size_t m = used.size();
+      residual.resize(n * m);
+      for (std::size_t k = 0; k < m; ++k) {
+        const Camera& c = cams[used[k]];
         for (std::size_t i = 0; i < n; ++i)
-          residual[i].push_back((cams[f].m * shape[i] + cams[f].t - frames[f][i]).norm());
+          residual[i * m + k] = (c.m * shape[i] + c.t - frames[used[k]][i]).norm();
+      }
+      std::vector<double> pointLimit(n);
       for (std::size_t i = 0; i < n; ++i) {
-        const double pointLimit = o.outlierFactor * std::max(median(residual[i]), 0.25);
-        for (std::size_t k = 0; k < used.size(); ++k)
-          inlier[used[k]][i] = residual[i][k] <= pointLimit ? 1 : 0;
+        scratch.assign(residual.begin() + static_cast<std::ptrdiff_t>(i * m),
+                       residual.begin() + static_cast<std::ptrdiff_t>((i + 1) * m));
+        pointLimit[i] = o.outlierFactor * std::max(median(std::move(scratch)), 0.25);
+      }
+      for (std::size_t f : subset) {
+        if (!ok[f]) continue;
+        const Camera& c = cams[f];
+        for (std::size_t i = 0; i < n; ++i)
+          inlier[f][i] = (c.m * shape[i] + c.t - frames[f][i]).norm() <= pointLimit[i] ? 1 : 0;
       }
       // Per point: min Σ_f ‖m_f X + t_f − p_f‖² + λ ‖X − prior‖² over the frames where it is an
       // inlier, λ = σ² / priorSd² with σ the frames' typical reprojection error per coordinate
@@ -188,13 +197,14 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
       // Gaussian of priorSd.
       const double sigma = std::max(median(errors), 0.25) / std::sqrt(2.0);
       const double lambda = sigma * sigma / (o.priorSd * o.priorSd);
+      for (std::size_t f : used) mtm[f] = cams[f].m.transpose() * cams[f].m;
       Points3 next(n);
       for (std::size_t i = 0; i < n; ++i) {
         Eigen::Matrix3d h = lambda * Eigen::Matrix3d::Identity();
         Eigen::Vector3d b = lambda * prior[i];
         for (std::size_t f : used) {
           if (!inlier[f][i]) continue;
-          h += cams[f].m.transpose() * cams[f].m;
+          h += mtm[f];
           b += cams[f].m.transpose() * (frames[f][i] - cams[f].t);
         }
         next[i] = h.ldlt().solve(b);
@@ -206,7 +216,8 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
   return fit;
 }
 
-// The RMS reprojection error of 'shape' on the frames 'which', each by its own fitted camera.
+// The RMS reprojection error of 'shape' on the frames 'which', each by its own camera fitted on
+// all points (no point left out: the cross-validation's two shapes are judged alike).
 double reprojection(const std::vector<Points2>& frames, const std::vector<std::size_t>& which,
                     const Points3& shape) {
   double sum = 0.0;

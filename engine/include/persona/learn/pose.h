@@ -17,8 +17,8 @@ namespace persona {
 // upper-lip middle 51 moves with the lip actions (up to 9 mm on the generator's subjects) and
 // the nostril wings 31 and 35 with AU 9 (5 mm), which the fit read as the head pitching, by
 // up to 12° in an upper-lip raise (AU 10). Of these only the nose tip and the point under it
-// move more than 0.7 mm (2.8 mm, up, with AU 9), which the fit takes as a shift, not a pitch
-// (docs/method.md, departure 25).
+// move more than 0.7 mm (2.8 mm, up, with AU 9), which the fit takes mostly as a shift (0.7°
+// of pitch in tests/engine/test_pose.cpp; docs/method.md, departure 25).
 inline constexpr std::array<int, 7> kPosePoints = {27, 28, 29, 30, 33, 39, 42};
 
 // Rotation and translation of the head in the camera, in OpenCV's camera axes (x right,
@@ -50,8 +50,8 @@ struct PinholeCamera {
 
 // How the head pose is fitted to the pose points.
 enum class PoseFit {
-  // Scaled orthographic camera, closed form: the affine map of K0's stable vertices onto the
-  // points by least squares, made a scaled rotation by its SVD. Needs no focal length; exact on
+  // Scaled orthographic camera, closed form: the affine map of K0's pose-point vertices onto
+  // the points by least squares, made a scaled rotation by its SVD. Needs no focal length; exact on
   // the generator's (orthographic) renders, and on video off by about the face's depth over
   // its distance from the camera (a few percent at arm's length). The default.
   Orthographic,

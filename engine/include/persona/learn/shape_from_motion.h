@@ -22,9 +22,9 @@ struct ShapeFromMotionOptions {
   int minFrames = 10;  // per half of the cross-validation: 20 frames in all
   // Frames whose reprojection RMS exceeds this multiple of the median frame's are left out
   // (an expression the caller took for neutral, a tracker slip); within the frames kept, a
-  // point farther from the shape than this multiple of that point's median distance (at
-  // least 0.25 px) is left out of its position and of the frame's camera (a smaller action
-  // the caller missed: a few points moved by a few pixels).
+  // point farther from the shape than this multiple of that point's median distance (the
+  // median taken as at least 0.25 px) is left out of its position and of the frame's camera
+  // (a smaller action the caller missed: a few points moved by a few pixels).
   double outlierFactor = 3.0;
   // The cross-validation's halves alternate blocks of this many consecutive frames.
   int crossValidationBlock = 12;

@@ -35,8 +35,8 @@ struct ClassifiedFrame {
   int index = 0;
   double time = 0.0;
   bool tracked = false;
-  std::optional<HeadRotation> pose;  // Pose3D: the pose the frame was registered with
-  bool poseEstimated = false;        // estimated from the stable points (the track had none)
+  std::optional<HeadRotation> pose;             // Pose3D: the pose the frame was registered with
+  bool poseEstimated = false;                   // estimated on the pose points (the track had none)
   std::vector<ClassifiedComponent> components;  // the model's components, in order (tracked)
   Points2 registered;  // the 68 points in the mask frame, as classified (tracked frames)
 };

@@ -2,7 +2,7 @@
 // A person's neutral from a landmark track (method limitation 3; docs/method.md §6,
 // "Neutral estimation"), and the per-frame registration every later stage starts from:
 // in 2D (the y flip and a similarity on the stable points) or in 3D by the frame's head pose
-// (persona/learn/pose.h: the track's pose, or one estimated from the stable points).
+// (persona/learn/pose.h: the track's pose, or one estimated on the pose points).
 #include <optional>
 #include <string>
 #include <vector>

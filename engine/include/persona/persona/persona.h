@@ -80,7 +80,7 @@ struct FaceShape {
 };
 
 // In words, for the CLI and the studio alike: "K0's depth" (and why, when it was asked for),
-// or "own shape from head motion (22 still frames, head turning 10.8° RMS, ...)".
+// or "own shape from head motion (30 still frames, head turning 14.1° RMS, ...)".
 std::string describeShape(const FaceShape& shape);
 // For JSON summaries: the file's "shape" object without its points, or {"source": "standard"}
 // when not recovered; JSON text.
