@@ -151,6 +151,18 @@ class TestShapeFromMotion : public QObject {
     QVERIFY(m.reason.find("the head turns by") != std::string::npos);
     QVERIFY(m.points == k0Face());
     QCOMPARE(m.depthChange, 0.0);
+    QCOMPARE(m.framesUsed, 0);  // rejected by the quick look against the prior: nothing fitted
+    // A head turning a little (yaw 4° amplitude, about 2.8° RMS) passes the quick look, is
+    // fitted, and is still too little.
+    std::vector<Points2> little;
+    for (int f = 0; f < 200; ++f)
+      little.push_back(view(otherFace(), 4 * std::sin(f * 0.07), 0, 1.0, rng));
+    const MotionShape l = shapeFromMotion(little, k0Face());
+    qInfo("a little: %s; %d frames used", l.reason.c_str(), l.framesUsed);
+    QVERIFY(!l.recovered);
+    QVERIFY(l.reason.find("the head turns by") != std::string::npos);
+    QCOMPARE(l.framesUsed, 200);
+    QVERIFY(l.spreadDegrees > 2.0 && l.spreadDegrees < 4.0);
   }
 
   void tooFewFramesOrABadPrior() {

@@ -216,6 +216,27 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
   return fit;
 }
 
+// The RMS angle (degrees) of the frames' view directions about their mean.
+double spreadDegrees(const std::vector<Camera>& cams, const std::vector<std::size_t>& which) {
+  if (which.empty()) return 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t f : which) mean += cams[f].view;
+  mean.normalize();
+  double angles = 0.0;
+  for (std::size_t f : which) {
+    const double a = std::acos(std::clamp(cams[f].view.dot(mean), -1.0, 1.0));
+    angles += a * a;
+  }
+  return std::sqrt(angles / static_cast<double>(which.size())) * 180.0 / M_PI;
+}
+
+std::string headTurnsTooLittle(double spread, const ShapeFromMotionOptions& o) {
+  char why[128];
+  std::snprintf(why, sizeof why, "the head turns by %.1f° (RMS), %.1f° needed", spread,
+                o.minSpreadDegrees);
+  return why;
+}
+
 // The RMS reprojection error of 'shape' on the frames 'which', each by its own camera fitted on
 // all points (no point left out: the cross-validation's two shapes are judged alike).
 double reprojection(const std::vector<Points2>& frames, const std::vector<std::size_t>& which,
@@ -265,6 +286,21 @@ MotionShape shapeFromMotion(const std::vector<Points2>& imagePoints, const Point
     return notRecovered(std::to_string(r.framesGiven) + " still frames, " +
                         std::to_string(2 * o.minFrames) + " needed");
 
+  // A cheap look first: the frames' views against the prior's shape. A head that turns by
+  // less than a fraction of the limit there is not fitted at all (on a frontal video the fit
+  // is most of what drive spends); above it, the fitted shape's own views decide.
+  {
+    std::vector<Camera> rough(frames.size());
+    std::vector<std::size_t> seen;
+    for (std::size_t f = 0; f < frames.size(); ++f)
+      if (fitCamera(frames[f], prior, rough[f])) seen.push_back(f);
+    const double spread = spreadDegrees(rough, seen);
+    if (spread < o.quickRejectFraction * o.minSpreadDegrees) {
+      r.spreadDegrees = spread;
+      return notRecovered(headTurnsTooLittle(spread, o));
+    }
+  }
+
   const RigidFit all = fitRigid(frames, {}, prior, o);
   const std::vector<std::size_t>& used = all.used;
   const std::vector<Camera>& cams = all.cams;
@@ -273,23 +309,12 @@ MotionShape shapeFromMotion(const std::vector<Points2>& imagePoints, const Point
   if (r.framesUsed < 2 * o.minFrames)
     return notRecovered(std::to_string(r.framesUsed) + " frames fit one rigid shape, " +
                         std::to_string(2 * o.minFrames) + " needed");
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t f : used) mean += cams[f].view;
-  mean.normalize();
-  double angles = 0.0, rms = 0.0;
-  for (std::size_t f : used) {
-    const double a = std::acos(std::clamp(cams[f].view.dot(mean), -1.0, 1.0));
-    angles += a * a;
-    rms += cams[f].rms * cams[f].rms;
-  }
-  r.spreadDegrees = std::sqrt(angles / static_cast<double>(used.size())) * 180.0 / M_PI;
+  double rms = 0.0;
+  for (std::size_t f : used) rms += cams[f].rms * cams[f].rms;
+  r.spreadDegrees = spreadDegrees(cams, used);
   r.rms = std::sqrt(rms / static_cast<double>(used.size()));
-  if (r.spreadDegrees < o.minSpreadDegrees) {
-    char why[128];
-    std::snprintf(why, sizeof why, "the head turns by %.1f° (RMS), %.1f° needed", r.spreadDegrees,
-                  o.minSpreadDegrees);
-    return notRecovered(why);
-  }
+  if (r.spreadDegrees < o.minSpreadDegrees)
+    return notRecovered(headTurnsTooLittle(r.spreadDegrees, o));
   // Two-fold cross-validation of the depth: a shape fitted to every other block of used frames
   // predicts the other blocks, against the same shape with the prior's depth. Blocks, not
   // single frames, because neighbouring video frames show nearly the same view with

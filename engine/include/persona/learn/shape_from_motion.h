@@ -19,6 +19,10 @@ struct ShapeFromMotionOptions {
   // The frames' view directions must spread by at least this much (RMS angle about their
   // mean, degrees); below it the depth is not observable and the prior is returned.
   double minSpreadDegrees = 4.0;
+  // Before any fit, the views are measured against the prior's shape; below this fraction of
+  // minSpreadDegrees there the prior is returned without fitting (a frontal video costs one
+  // camera per frame instead of the whole fit).
+  double quickRejectFraction = 0.5;
   int minFrames = 10;  // per half of the cross-validation: 20 frames in all
   // Frames whose reprojection RMS exceeds this multiple of the median frame's are left out
   // (an expression the caller took for neutral, a tracker slip); within the frames kept, a
@@ -35,12 +39,14 @@ struct MotionShape {
   // the similarity on the stable points (MaskTopology::kStablePoints), as preprocessing
   // registers a scan's mask to K0. The prior itself when not recovered.
   Points3 points;
-  bool recovered = false;    // false: too few frames or too little rotation (reason says)
-  int framesGiven = 0;       // frames passed in with 68 finite points
-  int framesUsed = 0;        // after leaving out the outliers
-  double spreadDegrees = 0;  // RMS angle of the used frames' view directions about their mean
-  double rms = 0;            // reprojection RMS over the used frames, pixels
-  double depthChange = 0;    // mean |z − prior z| over the 68 points, mm
+  bool recovered = false;  // false: too few frames or too little rotation (reason says)
+  int framesGiven = 0;     // frames passed in with 68 finite points
+  int framesUsed = 0;      // after leaving out the outliers
+  // RMS angle of the used frames' view directions about their mean (measured against the prior
+  // when the quick look rejected the frames: framesUsed is then 0)
+  double spreadDegrees = 0;
+  double rms = 0;          // reprojection RMS over the used frames, pixels
+  double depthChange = 0;  // mean |z − prior z| over the 68 points, mm
   // Two-fold cross-validation (when the head turns enough): the reprojection RMS (pixels) of
   // a shape fitted to every other used frame on the frames it was not fitted to, and of the
   // same shape with the prior's depth. Recovered only when the first is the smaller: the
