@@ -147,10 +147,10 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
   std::vector<std::size_t>& used = fit.used;
   used = subset;
   Points3 shape = prior;
-  // Per frame and point: whether the point takes part (see below); per point its distances
-  // from the shape over the kept frames; per frame mᵀm.
+  // Per frame and point: whether the point takes part (see below) and its distance from the
+  // shape (frame f's at f·n); per point its limit; per frame mᵀm.
   std::vector<std::vector<char>> inlier(frames.size());
-  std::vector<double> residual, scratch;
+  std::vector<double> distance(frames.size() * n), pointLimit(n), scratch;
   std::vector<Eigen::Matrix3d> mtm(frames.size());
   for (int round = 0; round < 2 && static_cast<int>(used.size()) >= o.minFrames; ++round) {
     shape = factorize(frames, used, prior);
@@ -172,25 +172,21 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
       // took for neutral moves a few points by a few pixels, too little to reject the frame,
       // enough to bend exactly those points. Every frame of the subset with a camera is marked
       // by the same limits, so that a frame left out as a whole is judged again by this shape.
-      const std::size_t m = used.size();
-      residual.resize(n * m);
-      for (std::size_t k = 0; k < m; ++k) {
-        const Camera& c = cams[used[k]];
-        for (std::size_t i = 0; i < n; ++i)
-          residual[i * m + k] = (c.m * shape[i] + c.t - frames[used[k]][i]).norm();
-      }
-      std::vector<double> pointLimit(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        scratch.assign(residual.begin() + static_cast<std::ptrdiff_t>(i * m),
-                       residual.begin() + static_cast<std::ptrdiff_t>((i + 1) * m));
-        pointLimit[i] = o.outlierFactor * std::max(median(std::move(scratch)), 0.25);
-      }
       for (std::size_t f : subset) {
         if (!ok[f]) continue;
         const Camera& c = cams[f];
         for (std::size_t i = 0; i < n; ++i)
-          inlier[f][i] = (c.m * shape[i] + c.t - frames[f][i]).norm() <= pointLimit[i] ? 1 : 0;
+          distance[f * n + i] = (c.m * shape[i] + c.t - frames[f][i]).norm();
       }
+      for (std::size_t i = 0; i < n; ++i) {
+        scratch.clear();
+        for (std::size_t f : used) scratch.push_back(distance[f * n + i]);
+        pointLimit[i] = o.outlierFactor * std::max(median(scratch), 0.25);
+      }
+      for (std::size_t f : subset)
+        if (ok[f])
+          for (std::size_t i = 0; i < n; ++i)
+            inlier[f][i] = distance[f * n + i] <= pointLimit[i] ? 1 : 0;
       // Per point: min Σ_f ‖m_f X + t_f − p_f‖² + λ ‖X − prior‖² over the frames where it is an
       // inlier, λ = σ² / priorSd² with σ the frames' typical reprojection error per coordinate
       // (a frame's RMS is per point, of two coordinates: √2 σ), the prior then weighing as a
