@@ -98,6 +98,9 @@ struct AvatarView::Impl {
   vtkNew<vtkActor> actor;
   AvatarWindow* widget = nullptr;
   bool hasMesh = false;
+  // The mesh at rest, which the view is framed on: a frame's expression (a dropped jaw) must
+  // not move the camera that "Reset view" returns to.
+  double restBounds[6] = {-1, 1, -1, 1, -1, 1};
 };
 
 namespace {
@@ -155,6 +158,7 @@ void AvatarView::setAvatar(const persona::avatar::Avatar& a) {
   impl_->hasMesh = true;
   impl_->actor->VisibilityOn();
   setVertices(a.vertices);
+  impl_->mesh->GetBounds(impl_->restBounds);
   resetView();
 }
 
@@ -173,8 +177,9 @@ void AvatarView::resetView() {
   cam->SetFocalPoint(0, 0, 0);
   cam->SetPosition(0, 0, 1);
   cam->SetViewUp(0, 1, 0);
-  impl_->renderer->ResetCamera();
+  impl_->renderer->ResetCamera(impl_->restBounds);
   cam->Zoom(1.35);
+  impl_->renderer->ResetCameraClippingRange();  // on what is shown, expression and all
   impl_->widget->update();
 }
 
