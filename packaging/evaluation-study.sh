@@ -8,7 +8,10 @@
 #   bash packaging/evaluation-study.sh [--persona BIN] [--work DIR] [--seed S]
 #        [--subjects N] [--pairs "1 2 3 ..."] [--pool P] [--tracker PLUGIN] [--drive-smooth N]
 #        [--depth-subjects N] [--head-motion DEG] [--registration 2d|3d] [--shape S]
+#        [--mouth-nose]
 #
+# --mouth-nose: the model is trained with train --mouth-nose (WORK/model-mouth-nose.json);
+# Personas and results go to a further mouth-nose/ folder.
 # --drive-smooth N: evaluate (drive) smooths the user's points over N frames instead of the
 # tool's default (5); results then go to WORK[/tracker-PLUGIN]/drive-smooth-N/.
 # --depth-subjects N: build averages the depth offsets of N database subjects instead of the
@@ -36,6 +39,7 @@ subjects=16
 pairs="1 2 3 4 5 6 7 8 9 10"
 pool=100
 tracker=""
+mouth_nose=""
 drive_smooth=""
 depth_subjects=""
 head_motion=""
@@ -55,6 +59,7 @@ while [[ $# -gt 0 ]]; do
     --head-motion) head_motion="$2"; shift 2 ;;
     --registration) registration="$2"; shift 2 ;;
     --shape) shape="$2"; shift 2 ;;
+    --mouth-nose) mouth_nose=1; shift ;;
     -h|--help) sed -n 2,30p "$0"; exit 0 ;;
     *) echo "evaluation-study.sh: unknown option $1" >&2; exit 2 ;;
   esac
@@ -62,9 +67,14 @@ done
 
 mkdir -p "$work"
 db="$work/db"; prep="$work/work"; model="$work/model.json"
+train_arg=()
+if [[ -n "$mouth_nose" ]]; then
+  model="$work/model-mouth-nose.json"
+  train_arg=(--mouth-nose)
+fi
 [[ -f "$db/.done" ]] || { "$persona" synth --out "$db" --subjects "$subjects" --seed "$seed" --quiet && touch "$db/.done"; }
 [[ -f "$prep/.done" ]] || { "$persona" prep --db "$db" --out "$prep" -j 2 --quiet && touch "$prep/.done"; }
-[[ -f "$model" ]] || "$persona" train --work "$prep" --out "$model" --quiet
+[[ -f "$model" ]] || "$persona" train --work "$prep" --out "$model" --quiet "${train_arg[@]}"
 
 # Where the performances (and their truth) go: the work folder, or its head-motion-DEG/.
 perf_root="$work"
@@ -112,6 +122,7 @@ if [[ -n "$registration$shape" ]]; then
   [[ -n "$registration" ]] && face_arg+=(--registration "$registration")
   [[ -n "$shape" ]] && face_arg+=(--shape "$shape")
 fi
+[[ -n "$mouth_nose" ]] && variant="$variant/mouth-nose"
 runs_personas="$runs$variant/personas"
 pairs_dir="$runs$variant"
 smooth_arg=()

@@ -182,6 +182,9 @@ void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
                    "Augmentation: tracker noise sd per coordinate, fraction of the outer-eye "
                    "distance (default: face-api's measured still-video jitter)")
       ->capture_default_str();
+  c->app->add_flag("--mouth-nose", o->train.mouthNose,
+                   "The mouth also takes the nose base 31-35 as features (tells AU 9 from AU 10 "
+                   "on synthetic performances; lowers Megamind's mouth agreement: README)");
   c->app->add_option("--label", o->label, "This run's name in the report's comparison table");
   c->app->add_option("--compare", o->compare,
                      "LABEL=REPORT.json of another run, shown beside this one in report.html "

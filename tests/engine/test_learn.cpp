@@ -64,6 +64,10 @@ class TestLearn : public QObject {
     const Component& mouth = component(ComponentId::Mouth);
     QCOMPARE(mouth.anchor, 51);
     QCOMPARE(mouth.points.size(), std::size_t(19));  // 48..67 without the anchor
+    // No context points in the table; train --mouth-nose gives the mouth the nose base.
+    QVERIFY(mouth.contextPoints.empty());
+    QCOMPARE(mouth.featureCount(), 2 * 19);
+    QCOMPARE(noseBasePoints(), (std::vector<int>{31, 32, 33, 34, 35}));
     QCOMPARE(component(ComponentId::RightEye).anchor, 39);
     QCOMPARE(component(ComponentId::LeftBrow).anchor, 42);
     QCOMPARE(component(ComponentId::RightBrow).points.front(), 17);
@@ -238,6 +242,18 @@ class TestLearn : public QObject {
     expr = neutral;
     expr[51] += Point2(0, 1);
     QCOMPARE(componentFeatures(mouth, expr, neutral)[1], -1.0);
+    // Context points come after the lips, anchored on the lip like them: a nose wrinkle's
+    // raised nostril wing 35 is its own feature, and moves no lip feature; without the
+    // context the lips do not see it.
+    expr = neutral;
+    expr[35] += Point2(0, -2);
+    QVERIFY(componentFeatures(mouth, expr, neutral).norm() < 1e-12);
+    Component withNose = mouth;
+    withNose.contextPoints = noseBasePoints();
+    const Eigen::VectorXd nose = componentFeatures(withNose, expr, neutral);
+    QCOMPARE(nose.size(), Eigen::Index(2 * (19 + 5)));
+    QCOMPARE(nose[2 * (19 + 4) + 1], -2.0);
+    QCOMPARE(nose.norm(), 2.0);
     QVERIFY_THROWS_EXCEPTION(InvalidArgument, componentFeatures(mouth, Points2(10), neutral));
   }
 
@@ -566,6 +582,38 @@ class TestLearn : public QObject {
     QVERIFY_THROWS_EXCEPTION(DataError, train(std::vector<ScanResult>{}, quickOptions()));
   }
 
+  // train --mouth-nose: the mouth's features take the nose base, the model records it, and
+  // classification computes the same features from the model (a nostril raise moves the
+  // mouth's coordinates; without the option it does not).
+  void mouthNoseContext() {
+    SyntheticLandmarkOptions so;
+    so.subjects = 8;
+    const auto data = syntheticLandmarkResults(so);
+    TrainOptions o = quickOptions();
+    o.mouthNose = true;
+    const Model withNose = train(data, o).model;
+    const Model lipsOnly = train(data, quickOptions()).model;
+    QCOMPARE(withNose.components[0].component, std::string("mouth"));
+    QCOMPARE(withNose.components[0].contextPoints, noseBasePoints());
+    QCOMPARE(withNose.components[0].standardizer.mean.size(), Eigen::Index(2 * (19 + 5)));
+    QVERIFY(withNose.components[1].contextPoints.empty());
+    QVERIFY(lipsOnly.components[0].contextPoints.empty());
+    const std::string text = serializeModel(withNose);
+    QCOMPARE(parseModel(text, "m.json").components[0].contextPoints, noseBasePoints());
+    QCOMPARE(serializeModel(parseModel(text, "m.json")), text);
+    Points2 neutral = withNose.reference;
+    Points2 wrinkle = neutral;
+    wrinkle[31] += Point2(0, 2);
+    wrinkle[35] += Point2(0, 2);
+    const FrameClassifier nose(withNose), lips(lipsOnly);
+    QVERIFY((nose.componentCoordinates(0, wrinkle, neutral) -
+             nose.componentCoordinates(0, neutral, neutral))
+                .norm() > 0.1);
+    QVERIFY((lips.componentCoordinates(0, wrinkle, neutral) -
+             lips.componentCoordinates(0, neutral, neutral))
+                .norm() < 1e-12);
+  }
+
   // --- the model file ---------------------------------------------------------------------
   void modelFile() {
     SyntheticLandmarkOptions so;
@@ -613,6 +661,30 @@ class TestLearn : public QObject {
     j = nlohmann::json::parse(text);
     j["components"][2]["classifier"]["opencv"][0] = "{ \"format\": 3, \"layer_sizes\": [";
     expectError(j.dump(), "left_eye: stored classifier cannot be read", false);
+    // A model whose component points are not this version's table: its numbers would be
+    // read against other landmarks, so it is refused with what to do.
+    j = nlohmann::json::parse(text);
+    auto points = j["components"][0]["points"].get<std::vector<int>>();
+    points.pop_back();
+    j["components"][0]["points"] = points;
+    expectError(j.dump(), "components[0].points", false);
+    expectError(j.dump(), "train the model again", false);
+    j = nlohmann::json::parse(text);
+    j["components"][3]["anchor"] = 42;
+    expectError(j.dump(), "right_brow features are on other landmarks (anchor 42", false);
+    // Context points must lie outside the component, once each.
+    for (const auto& [bad, what] : std::vector<std::pair<int, const char*>>{
+             {68, "landmark 68"}, {51, "landmark 51"}, {60, "landmark 60"}, {33, "landmark 33"}}) {
+      j = nlohmann::json::parse(text);
+      j["components"][0]["context_points"] = {33, bad};
+      expectError(j.dump(), "components[0].context_points[1]", false);
+      expectError(j.dump(), what, false);
+    }
+    // A model written before context points existed has none, and reads as before.
+    j = nlohmann::json::parse(text);
+    j["components"][0].erase("context_points");
+    writeFileAtomic(path, j.dump());
+    QCOMPARE(serializeModel(readModel(path)), text);
     std::filesystem::remove_all(dir);
   }
 };

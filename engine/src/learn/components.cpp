@@ -61,6 +61,11 @@ std::vector<int> actionUnitsOf(const ExpressionClass& k) {
   return out;
 }
 
+const std::vector<int>& noseBasePoints() {
+  static const std::vector<int> points = range(ibug::kRightNostril, ibug::kLeftNostril, -1);
+  return points;
+}
+
 const std::vector<Component>& components() {
   using namespace ibug;
   // AUs that move the eye landmarks: lid raiser, cheek raiser, lid tightener, nose wrinkler
@@ -76,15 +81,44 @@ const std::vector<Component>& components() {
        FaceRegion::Lower,
        30,
        11,
+       {},
        {}},
-      {ComponentId::RightEye, "right_eye", kRightEyeInner, range(36, 41, kRightEyeInner),
-       FaceRegion::Upper, 20, 5, kEyeUnits},
-      {ComponentId::LeftEye, "left_eye", kLeftEyeInner, range(42, 47, kLeftEyeInner),
-       FaceRegion::Upper, 20, 5, kEyeUnits},
-      {ComponentId::RightBrow, "right_brow", kRightEyeInner,
-       range(kRightBrowFirst, kRightBrowLast, -1), FaceRegion::Upper, 20, 5, kBrowUnits},
-      {ComponentId::LeftBrow, "left_brow", kLeftEyeInner, range(kLeftBrowFirst, kLeftBrowLast, -1),
-       FaceRegion::Upper, 20, 5, kBrowUnits},
+      {ComponentId::RightEye,
+       "right_eye",
+       kRightEyeInner,
+       range(36, 41, kRightEyeInner),
+       FaceRegion::Upper,
+       20,
+       5,
+       kEyeUnits,
+       {}},
+      {ComponentId::LeftEye,
+       "left_eye",
+       kLeftEyeInner,
+       range(42, 47, kLeftEyeInner),
+       FaceRegion::Upper,
+       20,
+       5,
+       kEyeUnits,
+       {}},
+      {ComponentId::RightBrow,
+       "right_brow",
+       kRightEyeInner,
+       range(kRightBrowFirst, kRightBrowLast, -1),
+       FaceRegion::Upper,
+       20,
+       5,
+       kBrowUnits,
+       {}},
+      {ComponentId::LeftBrow,
+       "left_brow",
+       kLeftEyeInner,
+       range(kLeftBrowFirst, kLeftBrowLast, -1),
+       FaceRegion::Upper,
+       20,
+       5,
+       kBrowUnits,
+       {}},
   };
   return table;
 }

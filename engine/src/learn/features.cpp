@@ -17,12 +17,13 @@ Eigen::VectorXd componentFeatures(const Component& c, const Points2& expression,
   Eigen::VectorXd f(c.featureCount());
   const Point2 ea = expression[c.anchor];
   const Point2 na = neutral[c.anchor];
-  for (std::size_t k = 0; k < c.points.size(); ++k) {
-    const int p = c.points[k];
-    const Point2 d = (expression[p] - ea) - (neutral[p] - na);
-    f[2 * k] = d.x();
-    f[2 * k + 1] = d.y();
-  }
+  Eigen::Index k = 0;
+  for (const std::vector<int>* list : {&c.points, &c.contextPoints})
+    for (int p : *list) {
+      const Point2 d = (expression[p] - ea) - (neutral[p] - na);
+      f[k++] = d.x();
+      f[k++] = d.y();
+    }
   return f;
 }
 

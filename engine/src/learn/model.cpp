@@ -1,5 +1,6 @@
 #include "persona/learn/model.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -36,6 +37,13 @@ struct Reader : detail::JsonFields {
     std::vector<std::string> out;
     for (std::size_t i = 0; i < j.size(); ++i)
       out.push_back(string(j[i], field + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+  std::vector<int> integers(const json& j, const std::string& field) const {
+    if (!j.is_array()) fail(field, "not a list");
+    std::vector<int> out;
+    for (std::size_t i = 0; i < j.size(); ++i)
+      out.push_back(integer(j[i], field + "[" + std::to_string(i) + "]"));
     return out;
   }
   Eigen::VectorXd vector(const json& j, const std::string& field, Eigen::Index size = -1) const {
@@ -89,6 +97,7 @@ std::string serializeModel(const Model& m) {
         {"name", c.component},
         {"anchor", table ? table->anchor : -1},
         {"points", table ? table->points : std::vector<int>{}},
+        {"context_points", c.contextPoints},
         {"classes", c.classes},
         {"training_samples", c.trainingSamples},
         {"standardizer", {{"mean", vec(c.standardizer.mean)}, {"sd", vec(c.standardizer.sd)}}},
@@ -123,6 +132,12 @@ std::string serializeModel(const Model& m) {
 }
 
 namespace {
+std::string formatList(const std::vector<int>& v) {
+  std::string out;
+  for (int i : v) out += (out.empty() ? "" : " ") + std::to_string(i);
+  return out;
+}
+
 Model parseModelBody(const std::string& text, const std::string& file) {
   json j;
   try {
@@ -175,10 +190,35 @@ Model parseModelBody(const std::string& text, const std::string& file) {
     cm.component = r.string(r.at(c, "name", f), f + "name");
     const Component* table = findComponent(cm.component);
     if (!table) r.fail(f + "name", "unknown component '" + cm.component + "'");
+    // The features a model was trained on: the component table's points of the software that
+    // trained it, which another version may have changed (the numbers alone would not show
+    // it), and the model's own context points (absent before train --mouth-nose existed).
+    const int anchor = r.integer(r.at(c, "anchor", f), f + "anchor");
+    const std::vector<int> points = r.integers(r.at(c, "points", f), f + "points");
+    if (anchor != table->anchor || points != table->points)
+      r.fail(f + "points",
+             "the model's " + cm.component + " features are on other landmarks (anchor " +
+                 std::to_string(anchor) + ", points " + formatList(points) +
+                 ") than this version computes (anchor " + std::to_string(table->anchor) +
+                 ", points " + formatList(table->points) +
+                 "): train the model again with this version");
+    if (c.contains("context_points"))
+      cm.contextPoints = r.integers(c["context_points"], f + "context_points");
+    for (std::size_t i = 0; i < cm.contextPoints.size(); ++i) {
+      const int p = cm.contextPoints[i];
+      const auto& cp = cm.contextPoints;
+      if (p < 0 || p >= ibug::kCount || p == anchor ||
+          std::find(points.begin(), points.end(), p) != points.end() ||
+          std::find(cp.begin(), cp.begin() + static_cast<std::ptrdiff_t>(i), p) !=
+              cp.begin() + static_cast<std::ptrdiff_t>(i))
+        r.fail(f + "context_points[" + std::to_string(i) + "]",
+               "landmark " + std::to_string(p) +
+                   " is not a point outside the component (0-67, not its anchor or points, once)");
+    }
     cm.classes = r.texts(r.at(c, "classes", f), f + "classes");
     if (cm.classes.size() < 2) r.fail(f + "classes", "fewer than two classes");
     cm.trainingSamples = r.integer(r.at(c, "training_samples", f), f + "training_samples", 0);
-    const Eigen::Index d = table->featureCount();
+    const Eigen::Index d = cm.featureTable().featureCount();
     const json& s = r.at(c, "standardizer", f);
     cm.standardizer.mean =
         r.vector(r.at(s, "mean", f + "standardizer."), f + "standardizer.mean", d);
@@ -256,6 +296,14 @@ void writeModel(const std::filesystem::path& path, const Model& m) {
   writeFileAtomic(path, serializeModel(m));
 }
 
+Component ComponentModel::featureTable() const {
+  const Component* table = findComponent(component);
+  if (!table) throw InvalidArgument("unknown component '" + component + "'");
+  Component c = *table;
+  c.contextPoints = contextPoints;
+  return c;
+}
+
 Eigen::VectorXd ComponentModel::classifierInputs(const Eigen::VectorXd& features) const {
   return pca.project(standardizer.apply(features));
 }
@@ -310,9 +358,9 @@ Points2 toReferenceFrame(const Points2& image, const Points2& reference) {
 
 FrameClassifier::FrameClassifier(const Model& model, const std::string& source) : model_(model) {
   for (const auto& c : model_.components) {
-    const Component* t = findComponent(c.component);
-    if (!t) throw FormatError("unknown component '" + c.component + "'", source);
-    table_.push_back(t);
+    if (!findComponent(c.component))
+      throw FormatError("unknown component '" + c.component + "'", source);
+    table_.push_back(c.featureTable());
     runtimes_.emplace_back(c.classifier,
                            source.empty() ? c.component : source + ": " + c.component);
   }
@@ -321,13 +369,13 @@ FrameClassifier::FrameClassifier(const Model& model, const std::string& source) 
 Eigen::VectorXd FrameClassifier::componentCoordinates(std::size_t k, const Points2& points,
                                                       const Points2& neutral) const {
   const ComponentModel& c = model_.components.at(k);
-  return c.classifierInputs(componentFeatures(*table_[k], points, neutral));
+  return c.classifierInputs(componentFeatures(table_[k], points, neutral));
 }
 
 void FrameClassifier::componentScores(std::size_t k, const Points2& points, const Points2& neutral,
                                       std::vector<double>& out) const {
   scoreComponent(model_.components.at(k), runtimes_[k],
-                 componentFeatures(*table_[k], points, neutral), out);
+                 componentFeatures(table_[k], points, neutral), out);
 }
 
 std::vector<ComponentResult> FrameClassifier::classifyRegistered(const Points2& points,

@@ -143,6 +143,7 @@ std::vector<ProjectedSample> projectDataset(const Model& model, std::size_t comp
   const ComponentModel& cm = model.components.at(component);
   const Component* comp = findComponent(cm.component);
   if (!comp) throw DataError("the model's component '" + cm.component + "' is not in the table");
+  const Component features = cm.featureTable();
   const ClassMapping mapping = model.provenance.classMapping.empty()
                                    ? ClassMapping::Region
                                    : classMappingFromString(model.provenance.classMapping);
@@ -152,7 +153,7 @@ std::vector<ProjectedSample> projectDataset(const Model& model, std::size_t comp
     if (label.empty() || std::find(cm.classes.begin(), cm.classes.end(), label) == cm.classes.end())
       continue;
     const Eigen::VectorXd v =
-        cm.classifierInputs(componentFeatures(*comp, s.points, data.neutrals.at(s.id.subject)));
+        cm.classifierInputs(componentFeatures(features, s.points, data.neutrals.at(s.id.subject)));
     ProjectedSample p;
     p.scan = s.id.stem();
     p.subject = s.id.subject;

@@ -128,7 +128,7 @@ void storeDepthSamples(const Dataset& data, const std::set<int>& testSet, Model&
                                     [](const ComponentModel& c) { return c.component == "mouth"; });
   if (mouthIt == m.components.end()) return;
   const ComponentModel& mouth = *mouthIt;
-  const Component& table = component(ComponentId::Mouth);
+  const Component table = mouth.featureTable();
   const std::size_t vertices = static_cast<std::size_t>(MaskTopology::standard().vertexCount());
   int skipped = 0;
   for (const auto& s : data.scans) {
@@ -294,6 +294,7 @@ ComponentModel fitComponent(const Component& comp, std::size_t componentIndex,
                             const Progress& progress) {
   ComponentModel cm;
   cm.component = comp.name;
+  cm.contextPoints = comp.contextPoints;
   cm.classes = classes;
   cm.trainingSamples = static_cast<int>(samples.trainFeatures.size());
   const Eigen::MatrixXd xTrain = stackRows(samples.trainFeatures, comp.featureCount());
@@ -412,7 +413,8 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   std::vector<std::vector<std::vector<double>>> heldOut;
   std::vector<std::vector<double>> calibrationBest;
   for (std::size_t k = 0; k < table.size(); ++k) {
-    const Component& comp = table[k];
+    Component comp = table[k];
+    if (o.mouthNose && comp.id == ComponentId::Mouth) comp.contextPoints = noseBasePoints();
     const Progress sub = progress.sub(static_cast<double>(k) / table.size(),
                                       static_cast<double>(k + 1) / table.size());
     sub.throwIfCancelled();

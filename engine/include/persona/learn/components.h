@@ -37,9 +37,19 @@ struct Component {
   int thesisPcaDimensions;       // thesis: 11 for the mouth, 5 for the others (for reports)
   std::vector<int> actingUnits;  // FACS AUs that move these points (ClassMapping::Action);
                                  // empty: every AU of the region
+  // iBUG indices outside the component's region whose anchored x, y displacements are
+  // features too, after those of 'points'. Empty in the table: a model trained with them sets
+  // them (ComponentModel::contextPoints; train --mouth-nose gives the mouth noseBasePoints()).
+  // They are not the component's vertices: pruning, matching and evaluation measure the
+  // region alone (componentVertices, persona/persona/build.h).
+  std::vector<int> contextPoints;
 
-  int featureCount() const { return 2 * static_cast<int>(points.size()); }
+  int featureCount() const { return 2 * static_cast<int>(points.size() + contextPoints.size()); }
 };
+
+// The nose base 31-35, the mouth's context points with train --mouth-nose: AU 9 raises them
+// and AU 10 barely moves them, so the two can be told apart (docs/method.md departure 26).
+const std::vector<int>& noseBasePoints();
 
 // Mouth, right eye, left eye, right brow, left brow: in this fixed order.
 const std::vector<Component>& components();

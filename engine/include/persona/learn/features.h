@@ -10,9 +10,9 @@
 
 namespace persona {
 
-// The component's feature vector: for each of c.points p (in order), x then y of
-// (expr[p] - expr[anchor]) - (neutral[p] - neutral[anchor]). Both sets are in the same
-// frame (the mask frame) and hold at least 68 points; InvalidArgument otherwise.
+// The component's feature vector: for each of c.points then c.contextPoints p (in order), x then y
+// of (expr[p] - expr[anchor]) - (neutral[p] - neutral[anchor]). Both sets are in the same frame
+// (the mask frame) and hold at least 68 points; InvalidArgument otherwise.
 Eigen::VectorXd componentFeatures(const Component& c, const Points2& expression,
                                   const Points2& neutral);
 

@@ -22,6 +22,11 @@ struct ComponentModel {
   Pca pca;                           // of the standardised features
   TrainedClassifier classifier;      // on the PCA coordinates
   int trainingSamples = 0;
+  std::vector<int> contextPoints;  // Component::contextPoints it was trained with
+
+  // The component table's entry with this model's context points: what its features are
+  // computed from (componentFeatures). InvalidArgument for a name not in the table.
+  Component featureTable() const;
 
   // Standardise, then project on the PCA: the classifier's inputs for raw component
   // features (one vector, or one sample per row). Training and classification both call it.
@@ -130,7 +135,7 @@ class FrameClassifier {
  private:
   Model model_;
   std::vector<ClassifierRuntime> runtimes_;
-  std::vector<const Component*> table_;
+  std::vector<Component> table_;  // ComponentModel::featureTable() of each component
 };
 
 }  // namespace persona

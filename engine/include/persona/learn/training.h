@@ -37,6 +37,9 @@ struct TrainOptions {
   int maxEpochs = 600;
   // Augmented copies of the training subjects' scans (not of validation or held-out ones).
   AugmentOptions augment;
+  // The mouth also takes the nose base as features (noseBasePoints(), Component::contextPoints;
+  // docs/method.md departure 26).
+  bool mouthNose = false;
   unsigned threads = 0;
   std::string database;  // recorded in the model's provenance
   void check() const;    // InvalidArgument naming the bad option
