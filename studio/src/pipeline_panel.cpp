@@ -1,5 +1,6 @@
 #include "pipeline_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDialog>
 #include <QDialogButtonBox>
@@ -315,18 +316,24 @@ void PipelinePanel::trainDialog() {
   seed->setValue(1);
   auto* classifier = new QComboBox;
   classifier->addItems({QStringLiteral("mlp"), QStringLiteral("svm")});
+  auto* mouthNose = new QCheckBox(tr("also the nose base (train --mouth-nose)"));
+  mouthNose->setToolTip(
+      tr("Tells a nose wrinkle from an upper-lip raise on synthetic performances; lowers "
+         "Megamind's mouth agreement, so not the default (README, \"A turning head\")"));
   QDialog d(this);
   if (!ask(d, tr("Train a model"),
            {{tr("Work folder"), workBox},
             {tr("Model file"), out},
             {tr("Classifier"), classifier},
             {tr("Restarts"), restarts},
-            {tr("Seed"), seed}}))
+            {tr("Seed"), seed},
+            {tr("Mouth features"), mouthNose}}))
     return;
   persona::TrainOptions o;
   o.kind = persona::classifierKindFromString(classifier->currentText().toStdString());
   o.restarts = restarts->value();
   o.seed = static_cast<std::uint64_t>(seed->value());
+  o.mouthNose = mouthNose->isChecked();
   pipeline_->train(workBox->currentText(), out->text(), reportFolderFor(out->text()), o);
 }
 

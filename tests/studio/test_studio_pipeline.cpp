@@ -92,6 +92,21 @@ class TestStudioPipeline : public QObject {
     QCOMPARE(withoutTimings(report / "report.json"), withoutTimings(cliReport / "report.json"));
     // The job's log has the outcome per component.
     QVERIFY(pipeline_->jobs().back().log.join('\n').contains("mouth: "));
+    // With the nose base in the mouth's features, as train --mouth-nose.
+    persona::TrainOptions nose = persona::test::PipelineFixture::trainOptions();
+    nose.mouthNose = true;
+    const fs::path noseModel = dir_ / "studio.nose.json", cliNoseModel = dir_ / "cli.nose.json";
+    QCOMPARE(finish(pipeline_->train(q(fx_.work), q(noseModel), q(dir_ / "studio.nose"), nose)),
+             int(PipelineJob::Finished));
+    QStringList args =
+        persona::test::PipelineFixture::trainArguments(fx_.work, cliNoseModel, dir_ / "cli.nose");
+    args << "--mouth-nose";
+    const auto rn = persona::test::runCli(args);
+    QVERIFY2(rn.exitCode == 0, qPrintable(rn.err));
+    QVERIFY(persona::readBinaryFile(noseModel) == persona::readBinaryFile(cliNoseModel));
+    QVERIFY(persona::readBinaryFile(noseModel) != persona::readBinaryFile(model));
+    QCOMPARE(persona::readModel(noseModel).components.front().contextPoints,
+             persona::noseBasePoints());
   }
 
   void buildAndDriveGiveTheCommandsFiles() {
