@@ -60,7 +60,7 @@ while [[ $# -gt 0 ]]; do
     --registration) registration="$2"; shift 2 ;;
     --shape) shape="$2"; shift 2 ;;
     --mouth-nose) mouth_nose=1; shift ;;
-    -h|--help) sed -n 2,30p "$0"; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "evaluation-study.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done

@@ -6,7 +6,10 @@
 #
 #   bash packaging/tracker-study.sh [--persona BIN] [--work DIR] [--subjects N] [--seed S]
 #        [--plugin NAME] [--augment N] [--restarts N] [--pca-variance F] [--synth "OPTIONS"]
+#        [--mouth-nose]
 #
+# --mouth-nose: the three trainings use train --mouth-nose (docs/method.md departure 26); their
+# models and reports are named *-mouth-nose (the database and work folders are shared).
 # --pca-variance: the trainings' explained variance (default 0.995, which keeps 11 mouth
 # dimensions as the thesis did; chosen on a tuning database of seed 2, README "Scan databases
 # from a tracker"; `persona train`'s own default stays 0.95).
@@ -27,6 +30,8 @@ augment=4
 restarts=5
 pca_variance=0.995
 synth_options="--crop bosphorus --head-rotation 2 --depth-noise 0.15"
+mouth_nose=()
+suffix=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --persona) persona="$2"; shift 2 ;;
@@ -38,6 +43,7 @@ while [[ $# -gt 0 ]]; do
     --restarts) restarts="$2"; shift 2 ;;
     --pca-variance) pca_variance="$2"; shift 2 ;;
     --synth) synth_options="$2"; shift 2 ;;
+    --mouth-nose) mouth_nose=(--mouth-nose); suffix="-mouth-nose"; shift ;;
     *) echo "tracker-study: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -55,12 +61,12 @@ fi
   "$persona" prep --db "$db" --out "$work/work-truth" --landmarks-from truth --quiet
 [[ -f "$work/work-tracker/summary.json" ]] ||
   "$persona" prep --db "$db" --out "$work/work-tracker" --quiet
-"$persona" train --work "$work/work-truth" --out "$work/truth.model.json" \
-  --report "$work/report-truth" --augment 0 --label truth --restarts "$restarts" --pca-variance "$pca_variance" --quiet
-"$persona" train --work "$work/work-tracker" --out "$work/tracker.model.json" \
-  --report "$work/report-tracker" --augment 0 --label tracker --restarts "$restarts" --pca-variance "$pca_variance" --quiet
-"$persona" train --work "$work/work-tracker" --out "$work/augmented.model.json" \
-  --report "$work/report" --augment "$augment" --label "tracker + augmentation" --restarts "$restarts" --pca-variance "$pca_variance" \
-  --compare "truth=$work/report-truth/report.json" \
-  --compare "tracker=$work/report-tracker/report.json" --quiet
-echo "tracker-study: side by side in $work/report/report.html"
+"$persona" train --work "$work/work-truth" --out "$work/truth$suffix.model.json" \
+  --report "$work/report-truth$suffix" --augment 0 --label truth --restarts "$restarts" --pca-variance "$pca_variance" "${mouth_nose[@]}" --quiet
+"$persona" train --work "$work/work-tracker" --out "$work/tracker$suffix.model.json" \
+  --report "$work/report-tracker$suffix" --augment 0 --label tracker --restarts "$restarts" --pca-variance "$pca_variance" "${mouth_nose[@]}" --quiet
+"$persona" train --work "$work/work-tracker" --out "$work/augmented$suffix.model.json" \
+  --report "$work/report$suffix" --augment "$augment" --label "tracker + augmentation" --restarts "$restarts" --pca-variance "$pca_variance" \
+  --compare "truth=$work/report-truth$suffix/report.json" \
+  --compare "tracker=$work/report-tracker$suffix/report.json" "${mouth_nose[@]}" --quiet
+echo "tracker-study: side by side in $work/report$suffix/report.html"

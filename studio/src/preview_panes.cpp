@@ -158,7 +158,9 @@ void AvatarView::setAvatar(const persona::avatar::Avatar& a) {
   impl_->hasMesh = true;
   impl_->actor->VisibilityOn();
   setVertices(a.vertices);
-  impl_->mesh->GetBounds(impl_->restBounds);
+  double b[6];
+  impl_->mesh->GetBounds(b);
+  if (b[0] <= b[1]) std::copy(b, b + 6, impl_->restBounds);  // an empty mesh keeps the default
   resetView();
 }
 

@@ -671,10 +671,11 @@ class TestLearn : public QObject {
     expectError(j.dump(), "train the model again", false);
     j = nlohmann::json::parse(text);
     j["components"][3]["anchor"] = 42;
+    expectError(j.dump(), "components[3].anchor", false);
     expectError(j.dump(), "right_brow features are on other landmarks (anchor 42", false);
     // Context points must lie outside the component, once each.
     for (const auto& [bad, what] : std::vector<std::pair<int, const char*>>{
-             {68, "landmark 68"}, {51, "landmark 51"}, {60, "landmark 60"}, {33, "landmark 33"}}) {
+             {68, "0..67"}, {51, "landmark 51"}, {60, "landmark 60"}, {33, "landmark 33"}}) {
       j = nlohmann::json::parse(text);
       j["components"][0]["context_points"] = {33, bad};
       expectError(j.dump(), "components[0].context_points[1]", false);

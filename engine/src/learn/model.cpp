@@ -196,24 +196,26 @@ Model parseModelBody(const std::string& text, const std::string& file) {
     const int anchor = r.integer(r.at(c, "anchor", f), f + "anchor");
     const std::vector<int> points = r.integers(r.at(c, "points", f), f + "points");
     if (anchor != table->anchor || points != table->points)
-      r.fail(f + "points",
+      r.fail(f + (anchor != table->anchor ? "anchor" : "points"),
              "the model's " + cm.component + " features are on other landmarks (anchor " +
                  std::to_string(anchor) + ", points " + formatList(points) +
                  ") than this version computes (anchor " + std::to_string(table->anchor) +
                  ", points " + formatList(table->points) +
                  "): train the model again with this version");
-    if (c.contains("context_points"))
-      cm.contextPoints = r.integers(c["context_points"], f + "context_points");
-    for (std::size_t i = 0; i < cm.contextPoints.size(); ++i) {
-      const int p = cm.contextPoints[i];
-      const auto& cp = cm.contextPoints;
-      if (p < 0 || p >= ibug::kCount || p == anchor ||
-          std::find(points.begin(), points.end(), p) != points.end() ||
-          std::find(cp.begin(), cp.begin() + static_cast<std::ptrdiff_t>(i), p) !=
-              cp.begin() + static_cast<std::ptrdiff_t>(i))
-        r.fail(f + "context_points[" + std::to_string(i) + "]",
-               "landmark " + std::to_string(p) +
-                   " is not a point outside the component (0-67, not its anchor or points, once)");
+    if (c.contains("context_points")) {
+      const json& cp = c["context_points"];
+      if (!cp.is_array()) r.fail(f + "context_points", "not a list");
+      for (std::size_t i = 0; i < cp.size(); ++i) {
+        const std::string field = f + "context_points[" + std::to_string(i) + "]";
+        const int p = r.integer(cp[i], field, 0, ibug::kCount - 1);
+        if (p == anchor || std::find(points.begin(), points.end(), p) != points.end() ||
+            std::find(cm.contextPoints.begin(), cm.contextPoints.end(), p) !=
+                cm.contextPoints.end())
+          r.fail(field, "landmark " + std::to_string(p) +
+                            " is not a point outside the component (its anchor or points, or "
+                            "listed twice)");
+        cm.contextPoints.push_back(p);
+      }
     }
     cm.classes = r.texts(r.at(c, "classes", f), f + "classes");
     if (cm.classes.size() < 2) r.fail(f + "classes", "fewer than two classes");
@@ -299,6 +301,10 @@ void writeModel(const std::filesystem::path& path, const Model& m) {
 Component ComponentModel::featureTable() const {
   const Component* table = findComponent(component);
   if (!table) throw InvalidArgument("unknown component '" + component + "'");
+  for (int p : contextPoints)
+    if (p < 0 || p >= ibug::kCount)
+      throw InvalidArgument(component + ": context point " + std::to_string(p) +
+                            " is not an iBUG landmark");
   Component c = *table;
   c.contextPoints = contextPoints;
   return c;

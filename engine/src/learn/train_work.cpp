@@ -141,15 +141,15 @@ TrainReport readTrainReport(const std::filesystem::path& file) {
 std::vector<ProjectedSample> projectDataset(const Model& model, std::size_t component,
                                             const Dataset& data) {
   const ComponentModel& cm = model.components.at(component);
-  const Component* comp = findComponent(cm.component);
-  if (!comp) throw DataError("the model's component '" + cm.component + "' is not in the table");
+  if (!findComponent(cm.component))
+    throw DataError("the model's component '" + cm.component + "' is not in the table");
   const Component features = cm.featureTable();
   const ClassMapping mapping = model.provenance.classMapping.empty()
                                    ? ClassMapping::Region
                                    : classMappingFromString(model.provenance.classMapping);
   std::vector<ProjectedSample> out;
   for (const auto& s : data.scans) {
-    std::string label = componentLabel(*comp, s.className, mapping);
+    std::string label = componentLabel(features, s.className, mapping);
     if (label.empty() || std::find(cm.classes.begin(), cm.classes.end(), label) == cm.classes.end())
       continue;
     const Eigen::VectorXd v =

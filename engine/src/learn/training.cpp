@@ -431,6 +431,8 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
     m.components.push_back(std::move(cm));
     sub.report(1.0, comp.name);
   }
+  if (o.mouthNose)
+    rep.notes.push_back("the mouth's features take the nose base too (--mouth-nose)");
   if (o.augment.copies > 0)
     rep.notes.push_back(std::to_string(o.augment.copies) +
                         " augmented copies of each training scan (rotation sd " +
