@@ -27,6 +27,15 @@ std::vector<std::string_view> splitBlanks(std::string_view s) {
   return out;
 }
 
+std::string joinIntegers(const std::vector<int>& v, std::string_view separator,
+                         std::size_t maxItems) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size() && i < maxItems; ++i)
+    s.append(i ? separator : std::string_view()).append(std::to_string(v[i]));
+  if (v.size() > maxItems) s.append(separator).append("...");
+  return s;
+}
+
 std::vector<std::string_view> split(std::string_view s, char separator) {
   std::vector<std::string_view> out;
   std::size_t b = 0;

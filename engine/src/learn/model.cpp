@@ -132,12 +132,6 @@ std::string serializeModel(const Model& m) {
 }
 
 namespace {
-std::string formatList(const std::vector<int>& v) {
-  std::string out;
-  for (int i : v) out += (out.empty() ? "" : " ") + std::to_string(i);
-  return out;
-}
-
 Model parseModelBody(const std::string& text, const std::string& file) {
   json j;
   try {
@@ -198,9 +192,9 @@ Model parseModelBody(const std::string& text, const std::string& file) {
     if (anchor != table->anchor || points != table->points)
       r.fail(f + (anchor != table->anchor ? "anchor" : "points"),
              "the model's " + cm.component + " features are on other landmarks (anchor " +
-                 std::to_string(anchor) + ", points " + formatList(points) +
+                 std::to_string(anchor) + ", points " + text::joinIntegers(points, " ") +
                  ") than this version computes (anchor " + std::to_string(table->anchor) +
-                 ", points " + formatList(table->points) +
+                 ", points " + text::joinIntegers(table->points, " ") +
                  "): train the model again with this version");
     if (c.contains("context_points")) {
       const json& cp = c["context_points"];

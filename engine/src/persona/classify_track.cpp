@@ -212,8 +212,7 @@ std::string classificationCsv(const TrackClassification& c) {
   out += "\n";
   char b[64];
   for (const auto& f : c.faces) {
-    std::string nf;
-    for (int i : f.neutral.info.frames) nf += (nf.empty() ? "" : " ") + std::to_string(i);
+    const std::string nf = text::joinIntegers(f.neutral.info.frames, " ");
     for (const auto& fr : f.frames) {
       std::snprintf(b, sizeof b, "%d,%d,%.6g,%d", f.id, fr.index, fr.time, fr.tracked ? 1 : 0);
       out += b;

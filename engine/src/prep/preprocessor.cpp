@@ -12,6 +12,7 @@
 #include "persona/core/image.h"
 #include "persona/core/parallel.h"
 #include "persona/core/pts.h"
+#include "persona/core/text.h"
 #include "persona/scan/depth_map.h"
 
 namespace persona {
@@ -138,12 +139,7 @@ bool contains(const std::vector<int>& v, int k) {
 double beyondImage(const Point2& p, int width, int height) {
   return std::max({0.0, -p.x(), -p.y(), p.x() - width, p.y() - height});
 }
-std::string listOf(const std::vector<int>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size() && i < 8; ++i) s += (i ? ", " : "") + std::to_string(v[i]);
-  if (v.size() > 8) s += ", ...";
-  return s;
-}
+std::string listOf(const std::vector<int>& v) { return text::joinIntegers(v, ", ", 8); }
 }  // namespace
 
 // The steps of Preprocessor::run, in order; each fills its part of the result.

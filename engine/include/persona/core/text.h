@@ -19,6 +19,9 @@ std::optional<long> toLong(std::string_view s);
 // True when s is well-formed UTF-8 (no stray continuation byte, overlong form, surrogate
 // or code point above U+10FFFF): names read from disk must be, to appear in JSON files.
 bool isValidUtf8(std::string_view s);
+// The numbers with 'separator' between them; past 'maxItems' of them, separator and "...".
+std::string joinIntegers(const std::vector<int>& v, std::string_view separator,
+                         std::size_t maxItems = SIZE_MAX);
 // Shortest representation that reads back to the same double.
 std::string formatDouble(double v);
 // 64-bit FNV-1a hash of the bytes (stable across platforms; not cryptographic).
