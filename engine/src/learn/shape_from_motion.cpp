@@ -27,9 +27,9 @@ struct Camera {
 
 // The camera of one frame, fitted on the points 'inlier' marks when it marks at least six and
 // that fit is not degenerate, on all points otherwise; 'rms' is over all 68 points either way,
-// so that frames compare.
+// so that frames compare. 'distances', when given, receives each point's reprojection distance.
 bool fitCamera(const Points2& upright, const Points3& shape, Camera& c,
-               const std::vector<char>* inlier = nullptr) {
+               const std::vector<char>* inlier = nullptr, double* distances = nullptr) {
   std::optional<detail::OrthographicCamera> f;
   if (inlier && std::count(inlier->begin(), inlier->end(), 1) >= 6)
     f = detail::fitOrthographic(upright, shape, inlier);
@@ -37,8 +37,11 @@ bool fitCamera(const Points2& upright, const Points3& shape, Camera& c,
   if (!f) return false;
   c = {f->m(), f->t, f->view(), 0.0};
   double sum = 0.0;
-  for (std::size_t i = 0; i < shape.size(); ++i)
-    sum += (c.m * shape[i] + c.t - upright[i]).squaredNorm();
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    const double d2 = (c.m * shape[i] + c.t - upright[i]).squaredNorm();
+    sum += d2;
+    if (distances) distances[i] = std::sqrt(d2);
+  }
   c.rms = std::sqrt(sum / static_cast<double>(shape.size()));
   return std::isfinite(c.rms);
 }
@@ -148,7 +151,8 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
   used = subset;
   Points3 shape = prior;
   // Per frame and point: whether the point takes part (see below) and its distance from the
-  // shape (frame f's at f·n); per point its limit; per frame mᵀm.
+  // shape by the frame's camera (frame f's at f·n, filled by fitCamera); per point its limit;
+  // per frame mᵀm.
   std::vector<std::vector<char>> inlier(frames.size());
   std::vector<double> distance(frames.size() * n), pointLimit(n), scratch;
   std::vector<Eigen::Matrix3d> mtm(frames.size());
@@ -158,7 +162,7 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
     for (int it = 0; it < o.iterations; ++it) {
       std::vector<double> errors;
       for (std::size_t f : subset) {
-        ok[f] = fitCamera(frames[f], shape, cams[f], &inlier[f]);
+        ok[f] = fitCamera(frames[f], shape, cams[f], &inlier[f], &distance[f * n]);
         if (ok[f]) errors.push_back(cams[f].rms);
       }
       const double limit = o.outlierFactor * median(errors);
@@ -171,13 +175,8 @@ RigidFit fitRigid(const std::vector<Points2>& frames, std::vector<std::size_t> s
       // position and of the frame's camera: a lip parted, a corner pulled in a frame the caller
       // took for neutral moves a few points by a few pixels, too little to reject the frame,
       // enough to bend exactly those points. Every frame of the subset with a camera is marked
-      // by the same limits, so that a frame left out as a whole is judged again by this shape.
-      for (std::size_t f : subset) {
-        if (!ok[f]) continue;
-        const Camera& c = cams[f];
-        for (std::size_t i = 0; i < n; ++i)
-          distance[f * n + i] = (c.m * shape[i] + c.t - frames[f][i]).norm();
-      }
+      // by the same limits, so that a frame left out as a whole is judged again by this shape
+      // (the distances are its camera fit's).
       for (std::size_t i = 0; i < n; ++i) {
         scratch.clear();
         for (std::size_t f : used) scratch.push_back(distance[f * n + i]);
