@@ -636,7 +636,7 @@ class TestLearn : public QObject {
       writeFileAtomic(path, content);
       try {
         readModel(path);
-        QFAIL("no error");
+        QFAIL(qPrintable("no error: " + part));
       } catch (const VersionError& e) {
         QVERIFY(version);
         QVERIFY2(QString(e.what()).contains(QString::fromStdString(path.string())), e.what());
@@ -661,6 +661,10 @@ class TestLearn : public QObject {
     j = nlohmann::json::parse(text);
     j["components"][2]["classifier"]["opencv"][0] = "{ \"format\": 3, \"layer_sizes\": [";
     expectError(j.dump(), "left_eye: stored classifier cannot be read", false);
+    // A whole number below its field's lower bound (nlohmann reads it as unsigned).
+    j = nlohmann::json::parse(text);
+    j["provenance"]["restarts"] = 0;
+    expectError(j.dump(), "provenance.restarts: expected a whole number >= 1, found 0", false);
     // A model whose component points are not this version's table: its numbers would be
     // read against other landmarks, so it is refused with what to do.
     j = nlohmann::json::parse(text);

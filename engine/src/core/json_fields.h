@@ -53,8 +53,9 @@ struct JsonFields {
               int hi = INT_MAX) const {
     if (!j.is_number()) fail(field, "not a number");
     if (j.is_number_unsigned()) {
+      // nlohmann reads every non-negative integer as unsigned: the lower bound counts too.
       const auto v = j.get<std::uint64_t>();
-      if (v > static_cast<std::uint64_t>(hi))
+      if (v > static_cast<std::uint64_t>(hi) || (lo > 0 && v < static_cast<std::uint64_t>(lo)))
         fail(field, "expected " + wholeRange(lo, hi) + ", found " + std::to_string(v));
       return static_cast<int>(v);
     }
