@@ -308,14 +308,29 @@ void PipelinePanel::trainDialog() {
       sourceBox(work.isEmpty() ? QStringList{} : QStringList{work}, QStringLiteral("trainWork"));
   auto* out = new QLineEdit(
       work.isEmpty() ? QString() : QFileInfo(work).dir().filePath(QStringLiteral("model.json")));
+  const persona::TrainOptions defaults;
   auto* restarts = new QSpinBox;
   restarts->setRange(1, 100);
-  restarts->setValue(persona::TrainOptions{}.restarts);
+  restarts->setValue(defaults.restarts);
   auto* seed = new QSpinBox;
   seed->setRange(0, 1 << 30);
-  seed->setValue(1);
+  seed->setValue(static_cast<int>(defaults.seed));
   auto* classifier = new QComboBox;
   classifier->addItems({QStringLiteral("mlp"), QStringLiteral("svm")});
+  auto* pcaVariance = new QDoubleSpinBox;
+  pcaVariance->setRange(0.5, 1.0);
+  pcaVariance->setDecimals(4);
+  pcaVariance->setSingleStep(0.005);
+  pcaVariance->setValue(defaults.pcaVariance);
+  pcaVariance->setToolTip(
+      tr("Explained variance that chooses each component's PCA dimension (train "
+         "--pca-variance); the tracker study uses 0.995"));
+  auto* augment = new QSpinBox;
+  augment->setRange(0, 50);
+  augment->setValue(defaults.augment.copies);
+  augment->setToolTip(
+      tr("Augmented copies of each training scan: head rotation, scale and position jitter, "
+         "tracker noise (train --augment); for a database whose points come from a tracker"));
   auto* mouthNose = new QCheckBox(tr("also the nose base (train --mouth-nose)"));
   mouthNose->setToolTip(
       tr("Tells a nose wrinkle from an upper-lip raise on synthetic performances; lowers "
@@ -327,12 +342,16 @@ void PipelinePanel::trainDialog() {
             {tr("Classifier"), classifier},
             {tr("Restarts"), restarts},
             {tr("Seed"), seed},
+            {tr("PCA variance"), pcaVariance},
+            {tr("Augmented copies"), augment},
             {tr("Mouth features"), mouthNose}}))
     return;
   persona::TrainOptions o;
   o.kind = persona::classifierKindFromString(classifier->currentText().toStdString());
   o.restarts = restarts->value();
   o.seed = static_cast<std::uint64_t>(seed->value());
+  o.pcaVariance = pcaVariance->value();
+  o.augment.copies = augment->value();
   o.mouthNose = mouthNose->isChecked();
   pipeline_->train(workBox->currentText(), out->text(), reportFolderFor(out->text()), o);
 }

@@ -690,6 +690,28 @@ class TestLearn : public QObject {
     j["components"][0].erase("context_points");
     writeFileAtomic(path, j.dump());
     QCOMPARE(serializeModel(readModel(path)), text);
+    // The training's augmentation is recorded; a model trained without any has no "augment",
+    // as models written before it was recorded.
+    QVERIFY(!nlohmann::json::parse(text)["provenance"].contains("augment"));
+    Model augmented = r.model;
+    augmented.provenance.augment.copies = 3;
+    augmented.provenance.augment.noise = 0.01;
+    const std::string augmentedText = serializeModel(augmented);
+    const Model back = parseModel(augmentedText, "m.json");
+    QCOMPARE(back.provenance.augment.copies, 3);
+    QCOMPARE(back.provenance.augment.noise, 0.01);
+    QCOMPARE(back.provenance.augment.rotation, AugmentOptions{}.rotation);
+    QCOMPARE(serializeModel(back), augmentedText);
+    j = nlohmann::json::parse(augmentedText);
+    j["provenance"]["augment"]["noise"] = 0.5;
+    expectError(j.dump(), "provenance.augment.noise", false);
+    expectError(j.dump(), "must be 0..0.2", false);
+    j = nlohmann::json::parse(augmentedText);
+    j["provenance"]["augment"]["copies"] = 0;
+    expectError(j.dump(), "provenance.augment.copies", false);
+    j = nlohmann::json::parse(augmentedText);
+    j["provenance"]["augment"].erase("shift");
+    expectError(j.dump(), "provenance.augment.shift", false);
     std::filesystem::remove_all(dir);
   }
 };

@@ -85,6 +85,12 @@ std::string serializeModel(const Model& m) {
                      {"pca_variance", p.pcaVariance},
                      {"class_mapping", p.classMapping},
                      {"test_subjects", p.testSubjects}};
+  if (p.augment.copies > 0)
+    j["provenance"]["augment"] = {{"copies", p.augment.copies},
+                                  {"rotation", p.augment.rotation},
+                                  {"scale", p.augment.scale},
+                                  {"shift", p.augment.shift},
+                                  {"noise", p.augment.noise}};
   j["thresholds"] = {{"l1", m.thresholds.l1}, {"l2", m.thresholds.l2}};
   json ref = json::array();
   for (const auto& q : m.reference) ref.push_back({q.x(), q.y()});
@@ -169,6 +175,21 @@ Model parseModelBody(const std::string& text, const std::string& file) {
       r.string(r.at(p, "class_mapping", "provenance."), "provenance.class_mapping");
   m.provenance.testSubjects =
       r.texts(r.at(p, "test_subjects", "provenance."), "provenance.test_subjects");
+  if (p.contains("augment")) {
+    const json& a = p["augment"];
+    const std::string f = "provenance.augment.";
+    AugmentOptions& o = m.provenance.augment;
+    o.copies = r.integer(r.at(a, "copies", f), f + "copies", 1);  // present: at least one
+    o.rotation = r.number(r.at(a, "rotation", f), f + "rotation");
+    o.scale = r.number(r.at(a, "scale", f), f + "scale");
+    o.shift = r.number(r.at(a, "shift", f), f + "shift");
+    o.noise = r.number(r.at(a, "noise", f), f + "noise");
+    try {
+      o.check();
+    } catch (const InvalidArgument& e) {
+      r.fail(f + e.field(), e.message());
+    }
+  }
   const json& th = r.at(j, "thresholds", "");
   m.thresholds.l1 = r.number(r.at(th, "l1", "thresholds."), "thresholds.l1");
   m.thresholds.l2 = r.number(r.at(th, "l2", "thresholds."), "thresholds.l2");

@@ -206,6 +206,7 @@ void startModel(Model& m, const Dataset& data, const TrainOptions& o, const Subj
   m.provenance.pcaVariance = o.pcaVariance;
   m.provenance.classMapping = std::string(toString(o.classMapping));
   m.provenance.testSubjects = split.testNames;
+  m.provenance.augment = o.augment;
 }
 
 Eigen::MatrixXd stackRows(const std::vector<Eigen::VectorXd>& rows, int columns) {

@@ -10,6 +10,7 @@
 
 #include "persona/core/landmarks.h"
 #include "persona/geometry/procrustes.h"
+#include "persona/learn/augment.h"
 #include "persona/learn/classifier.h"
 #include "persona/learn/features.h"
 
@@ -50,6 +51,9 @@ struct Provenance {
   double pcaVariance = 0.0;               // explained-variance target used to choose PCA dimensions
   std::string classMapping;               // "region" or "action" (ClassMapping)
   std::vector<std::string> testSubjects;  // held out from training ("bs007", ...)
+  // The training's augmentation (train --augment; copies 0: none, and the file has no
+  // "augment", as models written before it was recorded).
+  AugmentOptions augment;
 };
 
 // One training scan's depth, so that 3D control masks built from 2D video frames get a
