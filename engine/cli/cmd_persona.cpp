@@ -322,8 +322,8 @@ int runEvaluate(Command& c, const EvaluateCli& o) {
   checkSameScript(actorTruth, userTruth);
   const DrivenFiles dr = driveFiles(session, o.model, o.persona, o.track, d);
   const DriveResult& r = dr.result;
-  const EvaluationResult e =
-      evaluate(r, userTruth, actorTruth, classMappingFromString(dr.model.provenance.classMapping));
+  const EvaluationResult e = evaluate(r, dr.persona.shape, userTruth, actorTruth,
+                                      classMappingFromString(dr.model.provenance.classMapping));
   writeEvaluation(o.out, e);
   auto line = [](const std::string& name, const EvaluationStats& s) {
     char b[256];
@@ -349,10 +349,6 @@ int runEvaluate(Command& c, const EvaluateCli& o) {
   nlohmann::json j = nlohmann::json::parse(evaluationJson(e));
   j.erase("rows");
   j["out"] = o.out;
-  // How the two faces' masks got their neutral depth, which both sides of the ratio depend on.
-  j["registration"] = toString(r.registration);
-  j["actor_shape"] = shapeSummary(dr.persona.shape);
-  j["user_shape"] = shapeSummary(r.userShape);
   session.emitJson(j);
   return kOk;
 }

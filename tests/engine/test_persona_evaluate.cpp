@@ -104,7 +104,7 @@ class TestPersonaEvaluate : public QObject {
     const PerformanceTruth actor = truth("actor.truth.json", ka, cls);
     const PerformanceTruth user = truth("user.truth.json", ka, cls);
     const DriveResult dr = constructed(ka);
-    const EvaluationResult e = evaluate(dr, user, actor, ClassMapping::Region);
+    const EvaluationResult e = evaluate(dr, FaceShape{}, user, actor, ClassMapping::Region);
 
     QCOMPARE(e.rows.size(), std::size_t{4});
     QCOMPARE(e.rows[0].ratio, 0.0);
@@ -163,7 +163,7 @@ class TestPersonaEvaluate : public QObject {
     // K_P = K_U everywhere: every ratio 1, the goal is not met.
     DriveResult same = dr;
     for (auto& f : same.frames) f.components[0].mask = f.components[0].userMask;
-    const EvaluationResult e1 = evaluate(same, user, actor, ClassMapping::Region);
+    const EvaluationResult e1 = evaluate(same, FaceShape{}, user, actor, ClassMapping::Region);
     QCOMPARE(e1.overall.meanRatio, 1.0);
     QCOMPARE(e1.overall.ratioOfMeans, 1.0);
     QVERIFY(!e1.goalMet());
@@ -171,16 +171,29 @@ class TestPersonaEvaluate : public QObject {
     // An upper-face truth class counts as N for the mouth (the components' class table).
     PerformanceTruth upper = user;
     upper.frames[0].className = "UFAU_1";
-    const EvaluationResult e2 = evaluate(dr, upper, actor, ClassMapping::Region);
+    const EvaluationResult e2 = evaluate(dr, FaceShape{}, upper, actor, ClassMapping::Region);
     QCOMPARE(QString::fromStdString(e2.rows[0].truthClass), QString("N"));
   }
 
   void jsonAndHtml() {
     const auto ka = actorMasks();
     const std::vector<std::string> cls = {"LFAU_12", "LFAU_12", "LFAU_12", "N"};
-    const EvaluationResult e = evaluate(constructed(ka), truth("u.json", ka, cls),
+    // The actor's depth recovered from its head turning, the user's K0's, 3D registration.
+    FaceShape actorShape;
+    actorShape.recovered = true;
+    actorShape.points.assign(68, Eigen::Vector3d::Zero());
+    actorShape.frames = 31;
+    actorShape.spreadDegrees = 6.3;
+    DriveResult dr = constructed(ka);
+    dr.registration = Registration::Pose3D;
+    const EvaluationResult e = evaluate(dr, actorShape, truth("u.json", ka, cls),
                                         truth("a.json", ka, cls), ClassMapping::Region);
     const auto j = nlohmann::json::parse(evaluationJson(e));
+    // Where both sides' neutral depth came from, which both distances depend on.
+    QCOMPARE(QString::fromStdString(j["registration"].get<std::string>()), QString("3d"));
+    QCOMPARE(j["actor_shape"]["frames"].get<int>(), 31);
+    QVERIFY(!j["actor_shape"].contains("points"));
+    QCOMPARE(QString::fromStdString(j["user_shape"].dump()), QString(R"({"source":"standard"})"));
     QCOMPARE(QString::fromStdString(j["format"].get<std::string>()), QString("persona-evaluation"));
     QCOMPARE(QString::fromStdString(j["headline"].get<std::string>()), QString("mean_ratio"));
     QCOMPARE(j["overall"]["mean_ratio"].get<double>(), 0.3333);
@@ -191,6 +204,10 @@ class TestPersonaEvaluate : public QObject {
     QVERIFY(j["goal"]["met"].get<bool>());
     const QString html = QString::fromStdString(evaluationHtml(e));
     QVERIFY(html.contains("<svg"));
+    QVERIFY(
+        html.contains("Registration 3d; the actor's neutral depth: own shape from head motion "
+                      "(31 still frames, head turning 6.3° RMS"));
+    QVERIFY(html.contains("the user's: K0's depth."));
     QCOMPARE(html.count("<polyline"), 2);
     QVERIFY(html.contains("LFAU_12"));
     QVERIFY(!html.contains("<script"));
@@ -216,7 +233,7 @@ class TestPersonaEvaluate : public QObject {
     // Another script: an event at other times.
     PerformanceTruth other = truth("user.json", ka, cls);
     other.events[0].apex = 1.4;
-    expectError([&] { evaluate(dr, other, actor, ClassMapping::Region); }, "user.json",
+    expectError([&] { evaluate(dr, FaceShape{}, other, actor, ClassMapping::Region); }, "user.json",
                 "not the same script as actor.json: events[0] differs");
     // Another length.
     auto longer = ka;
@@ -224,13 +241,17 @@ class TestPersonaEvaluate : public QObject {
     auto cls5 = cls;
     cls5.push_back("N");
     expectError(
-        [&] { evaluate(dr, truth("user.json", longer, cls5), actor, ClassMapping::Region); },
+        [&] {
+          evaluate(dr, FaceShape{}, truth("user.json", longer, cls5), actor, ClassMapping::Region);
+        },
         "user.json", "5 frames vs 4");
     // The track is not this truth file's performance.
     DriveResult shorter = dr;
     shorter.frames.pop_back();
     expectError(
-        [&] { evaluate(shorter, truth("user.json", ka, cls), actor, ClassMapping::Region); },
+        [&] {
+          evaluate(shorter, FaceShape{}, truth("user.json", ka, cls), actor, ClassMapping::Region);
+        },
         "user.json", "has 3 frames, its truth file 4");
   }
 

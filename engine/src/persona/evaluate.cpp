@@ -160,8 +160,9 @@ int classSwitches(const DriveResult& r, std::size_t component) {
   return switches;
 }
 
-EvaluationResult evaluate(const DriveResult& drive, const PerformanceTruth& userTruth,
-                          const PerformanceTruth& actorTruth, ClassMapping mapping) {
+EvaluationResult evaluate(const DriveResult& drive, const FaceShape& actorShape,
+                          const PerformanceTruth& userTruth, const PerformanceTruth& actorTruth,
+                          ClassMapping mapping) {
   checkSameScript(actorTruth, userTruth);
   if (drive.frames.size() != userTruth.frames.size())
     throw FormatError("the user's track " + drive.trackPath + " has " +
@@ -173,6 +174,9 @@ EvaluationResult evaluate(const DriveResult& drive, const PerformanceTruth& user
   r.actorTruth = actorTruth.file;
   r.userSubject = userTruth.subject;
   r.actorSubject = actorTruth.subject;
+  r.registration = drive.registration;
+  r.actorShape = actorShape;
+  r.userShape = drive.userShape;
   r.frames = static_cast<int>(drive.frames.size());
   r.keyframes = drive.keyframeCount();
 
@@ -298,6 +302,9 @@ std::string evaluationJson(const EvaluationResult& r) {
                   {"keyframes", r.keyframes},
                   {"keyframe_coverage", round4(r.keyframeCoverage())},
                   {"class_switches", r.classSwitches},
+                  {"registration", toString(r.registration)},
+                  {"actor_shape", json::parse(shapeSummaryJson(r.actorShape))},
+                  {"user_shape", json::parse(shapeSummaryJson(r.userShape))},
                   {"headline", "mean_ratio"},
                   {"overall", statsJson(r.overall)},
                   {"goal",
@@ -325,8 +332,11 @@ std::string evaluationHtml(const EvaluationResult& r) {
        std::to_string(r.userSubject) + "). " + std::to_string(r.frames) + " frames, " +
        std::to_string(r.tracked) + " tracked, " + std::to_string(r.keyframes) +
        " keyframes (coverage " + fmt(100 * r.keyframeCoverage(), "%.1f") + " %), " +
-       std::to_string(r.classSwitches) +
-       " class switches.</p>\n<p>Headline: the mean of the per-frame ratios "
+       std::to_string(r.classSwitches) + " class switches. Registration " +
+       std::string(toString(r.registration)) +
+       "; the actor's neutral depth: " + escape(describeShape(r.actorShape)) +
+       "; the user's: " + escape(describeShape(r.userShape)) +
+       ".</p>\n<p>Headline: the mean of the per-frame ratios "
        "MHD(K_P,K_A)/MHD(K_U,K_A) (symmetric modified Hausdorff distance, 3D, on each "
        "component's vertices) = <b>" +
        fmt(r.overall.meanRatio) + "</b> overall; goal (&le; 0.5 overall, &lt; 1 per class with " +

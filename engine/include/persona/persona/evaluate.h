@@ -78,6 +78,10 @@ struct EvaluationResult {
   std::vector<EvaluationComponent> components;  // per component
   EvaluationStats overall;                      // every component-frame
   int classSwitches = 0;                        // summed over the components
+  // How both sides' masks were made, which both MHDs depend on: the registration, and where
+  // each face's neutral depth came from (the actor's Persona's shape, the user's from drive).
+  Registration registration = Registration::Image2D;
+  FaceShape actorShape, userShape;
   double keyframeCoverage() const {
     return tracked ? static_cast<double>(keyframes) / tracked : 0.0;
   }
@@ -93,8 +97,10 @@ int classSwitches(const DriveResult& r, std::size_t component);
 
 // FormatError (one line, naming the file) when the two truth files are not of the same
 // script (checkSameScript) or the drive has another frame count than the user's truth.
-EvaluationResult evaluate(const DriveResult& drive, const PerformanceTruth& userTruth,
-                          const PerformanceTruth& actorTruth, ClassMapping mapping);
+// actorShape: the driven Persona's (Persona::shape).
+EvaluationResult evaluate(const DriveResult& drive, const FaceShape& actorShape,
+                          const PerformanceTruth& userTruth, const PerformanceTruth& actorTruth,
+                          ClassMapping mapping);
 
 // "persona-evaluation" version 1 (README.md): summary, per class and component, per frame.
 std::string evaluationJson(const EvaluationResult& r);
