@@ -17,6 +17,7 @@ struct Options {
   int every = 10;
   int maxFrames = 0;
   double minScore = 0.5;
+  double identityThreshold = 0.0;
   PluginChoice plugin;
 };
 
@@ -27,6 +28,7 @@ int run(Command& c, const Options& o) {
   to.every = o.every;
   to.maxFrames = o.maxFrames;
   to.minScore = o.minScore;
+  to.identityThreshold = o.identityThreshold;
   to.check();
   Session session(c.common);
   VideoTracking run = trackVideo(o.video, trackerChoice(o.plugin), to, session.progress("track"));
@@ -106,6 +108,12 @@ void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
   c->app->add_option("--min-score", o->minScore, "Ignore detections scored below this")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  c->app
+      ->add_option("--identity-threshold", o->identityThreshold,
+                   "--face identity: faces whose descriptors are nearer than this are one "
+                   "person (0: the plugin's own, its manifest's identity_threshold)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   addPluginOptions(c->app, o->plugin);
   addCommonOptions(c->app, c->common);
   c->run = [o](Command& self) { return run(self, *o); };

@@ -95,7 +95,8 @@ async function init(request) {
   const warm = human.tf.zeros([1, 192, 192, 3], 'float32');
   await human.detect(warm, config(true));
   warm.dispose();
-  send({ ready: true, protocol: PROTOCOL, name: 'human', backend: human.tf.getBackend(),
+  send({ ready: true, protocol: PROTOCOL, name: 'human', version: `human ${human.version}`,
+    backend: human.tf.getBackend(),
     human: human.version, tfjs: human.tf.version_core, settings });
 }
 
@@ -134,8 +135,10 @@ async function detect(request, pixels) {
     const p = pose(f);
     if (p) face.pose = p;
     if (request.descriptors && f.embedding && f.embedding.length) {
-      // Unit length, so that the engine's Euclidean identity threshold means the same as
-      // for face-api's descriptors.
+      // Unit length: human's own embeddings vary in length (5 to 13 on Megamind), which
+      // would make a distance threshold depend on it. Their distances are still not on
+      // face-api's scale: plugin.json's identity_threshold is human's (README, "Trackers
+      // compared").
       const norm = Math.hypot(...f.embedding) || 1;
       face.descriptor = Array.from(f.embedding, (v) => Math.round(v / norm * 1e5) / 1e5);
     }

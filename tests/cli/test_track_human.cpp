@@ -1,7 +1,9 @@
 // The human plugin (plugins/human, @vladmandic/human) end to end: `persona track --plugin
 // human` on the first Megamind frames keeps the 478 mesh points and the head pose, its 68
-// points are the mesh mapped by the MediaPipe map and lie on the face face-api finds; and a
-// real human plugin that dies half-way is reported with the frames done kept.
+// points are the mesh mapped by the MediaPipe map and lie on the face face-api finds; by
+// identity it finds Megamind's two characters, each where face-api's identity track has it
+// (human's own identity threshold); and a real human plugin that dies half-way is reported
+// with the frames done kept.
 // Needs the plugin's npm packages (`npm ci` in plugins/human) and opencv-doc's Megamind.avi.
 #include <QDir>
 #include <QFile>
@@ -74,6 +76,58 @@ class TestTrackHuman : public QObject {
     QVERIFY2(success >= 20, qPrintable(QString::number(success)));
     QVERIFY2(followed >= success / 2, "human follows between detections");
     QVERIFY2(compared >= 15, qPrintable(QString::number(compared)));
+  }
+
+  // The two characters by human's 1024-d descriptors: with face-api's threshold (0.55,
+  // --identity-threshold 0.55) they split into several persons, with the manifest's own two;
+  // each person's frames are those of one of face-api's two persons (the box centres within
+  // half the eye distance of its points' centre).
+  void identityFindsTheTwoCharacters() {
+    TempDir dir;
+    const auto human = dir.path / "human.json", faceapi = dir.path / "faceapi.json",
+               strict = dir.path / "strict.json";
+    auto r = runCli({"track", kVideo, "--plugin", "human", "--face", "identity", "--out",
+                     str(human), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"track", kVideo, "--plugin", "faceapi", "--face", "identity", "--out", str(faceapi),
+                "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    r = runCli({"track", kVideo, "--plugin", "human", "--face", "identity", "--identity-threshold",
+                "0.55", "--out", str(strict), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY2(readTrack(strict).faces.size() > 2,
+             qPrintable(QString::number(readTrack(strict).faces.size())));
+    const Track t = readTrack(human), ref = readTrack(faceapi);
+    QCOMPARE(ref.faces.size(), std::size_t(2));
+    QCOMPARE(t.faces.size(), std::size_t(2));
+    std::vector<int> matchedTo;
+    for (const FaceTrack& person : t.faces) {
+      std::vector<int> votes(ref.faces.size(), 0);
+      int tracked = 0;
+      for (const TrackFrame& f : person.frames) {
+        if (!f.success) continue;
+        ++tracked;
+        const Point2 c = Box::around(f.points).center();
+        for (std::size_t k = 0; k < ref.faces.size(); ++k) {
+          const TrackFrame* g = ref.faces[k].find(f.index);
+          if (!g || !g->success) continue;
+          const double eyes = (g->points[36] - g->points[45]).norm();
+          votes[k] += (Box::around(g->points).center() - c).norm() < 0.5 * eyes;
+        }
+      }
+      const auto best = std::max_element(votes.begin(), votes.end()) - votes.begin();
+      const QString what = QString("%1: %2 frames, %3 and %4 on face-api's persons")
+                               .arg(QString::fromStdString(person.label))
+                               .arg(tracked)
+                               .arg(votes[0])
+                               .arg(votes[1]);
+      qInfo("%s", qPrintable(what));
+      QVERIFY2(tracked >= 90, qPrintable(what));
+      QVERIFY2(votes[static_cast<std::size_t>(best)] >= 0.95 * tracked, qPrintable(what));
+      QVERIFY2(votes[static_cast<std::size_t>(1 - best)] == 0, qPrintable(what));
+      matchedTo.push_back(static_cast<int>(best));
+    }
+    QVERIFY2(matchedTo[0] != matchedTo[1], "both persons are one character");
   }
 
   // The real plugin, wrapped so that it exits after its fifth answer (ready + 4 frames).

@@ -96,18 +96,28 @@ class ScriptedFaces : public LandmarkTracker {
     std::function<Box(int)> box;
   };
   explicit ScriptedFaces(std::vector<Face> faces) : faces_(std::move(faces)) {}
+  // Descriptors per face (in the faces' order), and the tracker's identity threshold.
+  ScriptedFaces(std::vector<Face> faces, std::vector<std::vector<float>> descriptors,
+                double identityThreshold)
+      : faces_(std::move(faces)),
+        descriptors_(std::move(descriptors)),
+        identityThreshold_(identityThreshold) {}
   std::string name() const override { return "scripted"; }
-  bool hasDescriptors() const override { return false; }
-  std::vector<DetectedFace> detect(int frame, const RgbImage&, bool) override {
+  bool hasDescriptors() const override { return !descriptors_.empty(); }
+  double identityThreshold() const override { return identityThreshold_; }
+  std::vector<DetectedFace> detect(int frame, const RgbImage&, bool descriptors) override {
     std::vector<DetectedFace> out;
-    for (const auto& f : faces_)
+    for (std::size_t k = 0; k < faces_.size(); ++k) {
+      const Face& f = faces_[k];
       if (frame >= f.from && frame <= f.to) {
         DetectedFace d;
         d.box = f.box(frame);
         d.score = 0.9;
         d.points = shape(d.box);
+        if (descriptors && k < descriptors_.size()) d.descriptor = descriptors_[k];
         out.push_back(d);
       }
+    }
     return out;
   }
   std::vector<FaceLandmarks> landmarks(int frame, const RgbImage&,
@@ -144,6 +154,8 @@ class ScriptedFaces : public LandmarkTracker {
 
  private:
   std::vector<Face> faces_;
+  std::vector<std::vector<float>> descriptors_;
+  double identityThreshold_ = kDefaultIdentityThreshold;
 };
 
 // Opens GreyFrames anew each time and counts the openings.
@@ -462,6 +474,23 @@ class TestTrack : public QObject {
     qunsetenv("PERSONA_PLUGIN_PATH");
     const QString m = message([&] { findPlugin("nope", {dir.path().toStdString()}); });
     QVERIFY2(m.contains("nope") && m.contains("good"), qPrintable(m));
+    // A manifest's identity threshold: read, 0.55 when absent, refused when not positive.
+    QCOMPARE(found[0].identityThreshold, kDefaultIdentityThreshold);
+    const QString manifest = dir.path() + "/good/plugin.json";
+    QFile f(manifest);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QByteArray text = f.readAll();
+    f.close();
+    auto withThreshold = [&](const QByteArray& value) {
+      QFile w(manifest);
+      w.open(QIODevice::WriteOnly | QIODevice::Truncate);
+      w.write(text.left(text.lastIndexOf('}')) + ", \"identity_threshold\": " + value + "}");
+    };
+    withThreshold("0.76");
+    QCOMPARE(readPluginManifest(manifest.toStdString()).identityThreshold, 0.76);
+    withThreshold("0");
+    const QString bad = message([&] { readPluginManifest(manifest.toStdString()); });
+    QVERIFY2(bad.contains("plugin.json") && bad.contains("identity_threshold"), qPrintable(bad));
     // The face-api plugin of the source tree is found without any option.
     bool faceapi = false;
     for (const auto& p : discoverPlugins(pluginSearchPath())) faceapi |= p.name == "faceapi";
@@ -597,6 +626,32 @@ class TestTrack : public QObject {
       QVERIFY(firstLeft != secondLeft);
       QCOMPARE(t.faces[1].label, std::string("person 2"));
     }
+  }
+
+  // Two faces one after the other whose descriptors are 0.63 apart: one person for a
+  // tracker whose own identity threshold is 0.7 (human's descriptors are on another scale
+  // than face-api's), two for the default 0.55 and when TrackOptions gives 0.5 itself.
+  void identityThresholdIsTheTrackersUnlessGiven() {
+    const auto a = [](int) { return Box{100, 80, 90, 90}; };
+    const auto b = [](int) { return Box{200, 90, 90, 90}; };
+    const std::vector<ScriptedFaces::Face> faces = {{0, 11, a}, {12, 23, b}};
+    const std::vector<std::vector<float>> descriptors = {{1, 0, 0, 0}, {0.8f, 0.6f, 0, 0}};
+    TrackOptions o;
+    o.choice = FaceChoice::Identity;
+    o.every = 4;
+    o.minPersonFrames = 3;
+    auto persons = [&](double trackerThreshold, double optionThreshold) {
+      ScriptedFaces tracker(faces, descriptors, trackerThreshold);
+      TrackOptions oo = o;
+      oo.identityThreshold = optionThreshold;
+      return trackFrames(GreyOpener{24}, tracker, oo).faces.size();
+    };
+    QCOMPARE(persons(0.7, 0), std::size_t(1));
+    QCOMPARE(persons(kDefaultIdentityThreshold, 0), std::size_t(2));
+    QCOMPARE(persons(0.7, 0.5), std::size_t(2));
+    QCOMPARE(persons(kDefaultIdentityThreshold, 0.7), std::size_t(1));
+    o.identityThreshold = -1;
+    QVERIFY(message([&] { o.check(); }).contains("identityThreshold"));
   }
 
   // A face chosen in frame 20 that appears only at frame 6, with another face present all

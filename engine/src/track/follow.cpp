@@ -63,7 +63,8 @@ void TrackOptions::check() const {
   PERSONA_CHECK_OPTION(maxScaleChange, maxScaleChange > 1, "must be above 1");
   PERSONA_CHECK_OPTION(maxShift, maxShift > 0, "must be positive");
   PERSONA_CHECK_OPTION(cropScale, cropScale >= 1, "must be at least 1");
-  PERSONA_CHECK_OPTION(identityThreshold, identityThreshold > 0, "must be positive");
+  PERSONA_CHECK_OPTION(identityThreshold, identityThreshold >= 0,
+                       "must be positive (0: the tracker's own)");
   PERSONA_CHECK_OPTION(maxFrames, maxFrames >= 0, "must not be negative");
   PERSONA_CHECK_OPTION(at, at >= 0, "must not be negative");
   PERSONA_CHECK_OPTION(at, at == 0 || choice == FaceChoice::NearestBox,
@@ -133,7 +134,13 @@ class Loop {
  public:
   Loop(const FrameOpener& open, LandmarkTracker& tracker, const TrackOptions& o,
        const Progress& progress, TrackRunStats& stats)
-      : open_(open), tracker_(tracker), o_(o), progress_(progress), stats_(stats) {}
+      : open_(open),
+        tracker_(tracker),
+        o_(o),
+        identityThreshold_(o.identityThreshold > 0 ? o.identityThreshold
+                                                   : tracker.identityThreshold()),
+        progress_(progress),
+        stats_(stats) {}
 
   // Forward from frame 'at' to the end, then (at > 0) backward from 'at' - 1 to frame 0,
   // starting from the face as it was at 'at'.
@@ -450,7 +457,7 @@ class Loop {
       if (!faces[f].descriptor.empty()) {
         for (std::size_t p = 0; p < persons_.size(); ++p) {
           const double d = descriptorDistance(persons_[p], faces[f].descriptor);
-          if (d < o_.identityThreshold) pairs.push_back({d, f, static_cast<int>(p)});
+          if (d < identityThreshold_) pairs.push_back({d, f, static_cast<int>(p)});
         }
       } else {
         for (const auto& t : previous) {
@@ -506,7 +513,7 @@ class Loop {
             Person& pa = persons_[a];
             Person& pb = persons_[b];
             const double d = personDistance(pa, pb);
-            if (d >= o_.identityThreshold || !disjoint(pa, pb)) continue;
+            if (d >= identityThreshold_ || !disjoint(pa, pb)) continue;
             for (const auto& q : pb.descriptors)
               pa.addDescriptor(std::vector<float>(q.data(), q.data() + q.size()));
             pa.frames.insert(pa.frames.end(), std::make_move_iterator(pb.frames.begin()),
@@ -570,6 +577,7 @@ class Loop {
   const FrameOpener& open_;
   LandmarkTracker& tracker_;
   const TrackOptions& o_;
+  const double identityThreshold_;  // o_'s, or the tracker's own
   const Progress& progress_;
   TrackRunStats& stats_;
   double fps_ = 25.0;

@@ -115,6 +115,12 @@ PluginManifest readPluginManifestBody(const std::filesystem::path& path) {
       fail("crop_size", "must be a whole number of pixels, at least 32");
     m.cropSize = j["crop_size"].get<int>();
   }
+  if (j.contains("identity_threshold")) {
+    const json& t = j["identity_threshold"];
+    if (!t.is_number() || !(t.get<double>() > 0) || !std::isfinite(t.get<double>()))
+      fail("identity_threshold", "must be a positive number (a descriptor distance)");
+    m.identityThreshold = t.get<double>();
+  }
   if (j.contains("photo_settings")) {
     if (!j["photo_settings"].is_object()) fail("photo_settings", "not an object");
     for (const auto& [k, v] : j["photo_settings"].items()) {
@@ -564,6 +570,7 @@ bool TrackerProcess::hasDescriptors() const { return impl_->manifest.descriptorS
 std::string TrackerProcess::meshScheme() const {
   return impl_->manifest.scheme == kMediaPipeMeshScheme ? impl_->manifest.scheme : std::string();
 }
+double TrackerProcess::identityThreshold() const { return impl_->manifest.identityThreshold; }
 const PluginManifest& TrackerProcess::manifest() const { return impl_->manifest; }
 std::string TrackerProcess::readyInfo() const { return impl_->ready; }
 

@@ -61,8 +61,9 @@ struct TrackOptions {
   // A scene cut (mean absolute grey difference of 64x48 thumbnails, 0-255) forces detection.
   double sceneCut = 30.0;
   // Identity: a face whose descriptor is nearer than this (mean Euclidean distance to the
-  // person's descriptors) is that person.
-  double identityThreshold = 0.55;
+  // person's descriptors) is that person; 0: the tracker's own
+  // (LandmarkTracker::identityThreshold(), its manifest's "identity_threshold").
+  double identityThreshold = 0.0;
   // Identity: persons are kept when they have at least this many successful frames and
   // this fraction of the most-present person's frames.
   int minPersonFrames = 10;

@@ -6,7 +6,8 @@
 //    "operations": ["detect", "landmarks"],
 //    "outputs": {"scheme": "ibug68", "points": 68, "descriptor": 128},
 //    "startup_timeout": 120, "frame_timeout": 20,  // seconds, optional
-//    "crop_size": 160}                             // optional, landmark crops' longer side
+//    "crop_size": 160,                             // optional, landmark crops' longer side
+//    "identity_threshold": 0.55}                   // optional, see PluginManifest
 // A plugin whose scheme is "mediapipe478" sends MediaPipe's face mesh (478 or 468 points);
 // the engine maps it to iBUG 68 with mediapipeToIbug() and keeps the mesh.
 // The wire protocol (README.md, "Tracker plugin protocol"): newline-terminated JSON
@@ -26,6 +27,10 @@
 namespace persona {
 
 inline constexpr int kPluginProtocolVersion = 1;
+// Identity (track --face identity): a face whose descriptor is nearer than this (mean
+// Euclidean distance to a person's descriptors) is that person, unless the plugin's manifest
+// says otherwise. Set for face-api's 128-d descriptors (its own FaceMatcher uses 0.6).
+inline constexpr double kDefaultIdentityThreshold = 0.55;
 
 // A plugin failed: crashed, timed out, or sent something that is not the protocol.
 // The message names the plugin and the frame.
@@ -55,6 +60,9 @@ struct PluginManifest {
   double startupTimeout = 120.0;
   double frameTimeout = 20.0;
   int cropSize = 160;  // landmark crops are scaled so their longer side is at most this
+  // The descriptor distance below which two faces are one person ("identity_threshold"):
+  // each tracker's descriptors have their own scale.
+  double identityThreshold = kDefaultIdentityThreshold;
   // Settings for still photos (`persona landmarks`), under any the user gives: a slower,
   // surer detector where video needs speed ("photo_settings" in plugin.json).
   std::map<std::string, std::string> photoSettings;
@@ -105,6 +113,8 @@ class LandmarkTracker {
   virtual std::string meshScheme() const { return {}; }
   // What the tracker says about itself (JSON object; "version" when it gives one).
   virtual std::string readyInfo() const { return "{}"; }
+  // The descriptor distance below which two faces are one person (its manifest's).
+  virtual double identityThreshold() const { return kDefaultIdentityThreshold; }
   // Faces in the whole frame.
   virtual std::vector<DetectedFace> detect(int frame, const RgbImage& image, bool descriptors) = 0;
   // The points for each box (frame pixels in, frame pixels out), one answer per box.
@@ -135,6 +145,7 @@ class TrackerProcess : public LandmarkTracker {
   std::string name() const override;
   bool hasDescriptors() const override;
   std::string meshScheme() const override;
+  double identityThreshold() const override;
   std::vector<DetectedFace> detect(int frame, const RgbImage& image, bool descriptors) override;
   std::vector<FaceLandmarks> landmarks(int frame, const RgbImage& image,
                                        const std::vector<Box>& boxes) override;
