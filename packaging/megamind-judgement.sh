@@ -6,25 +6,33 @@
 # registrations; mouth open also for the classes whose training scans have the lips apart
 # (judge --work). Settings are to be chosen on the tune split; the test split is held out.
 #   bash packaging/megamind-judgement.sh [--persona BIN] [--work DIR] [--mouth-nose]
+#        [--lip-closure F] [--seed S]
 # Reuses DIR/model.json and DIR/megamind.track.json when they exist. --mouth-nose: the model is
 # trained with train --mouth-nose, as DIR/model-mouth-nose.json (docs/method.md departure 26).
+# --lip-closure F: trained with train --augment 4 --augment-lip-closure F (departure 27), as
+# DIR/model-lip-F.json; --seed S: train --seed S, as DIR/model-seed-S.json; the options combine
+# (DIR/model-lip-0.5-seed-2.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 persona=build/bin/persona
 work=build/megamind-judgement
-mouth_nose=()
-model_name=model.json
-report_name=report
+train_options=()
+suffix=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --persona) persona="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
-    --mouth-nose)
-      mouth_nose=(--mouth-nose); model_name=model-mouth-nose.json; report_name=report-mouth-nose
-      shift ;;
-    *) echo "usage: $0 [--persona BIN] [--work DIR] [--mouth-nose]" >&2; exit 2 ;;
+    --mouth-nose) train_options+=(--mouth-nose); suffix="$suffix-mouth-nose"; shift ;;
+    --lip-closure)
+      train_options+=(--augment 4 --augment-lip-closure "$2"); suffix="$suffix-lip-$2"; shift 2 ;;
+    --seed) train_options+=(--seed "$2"); suffix="$suffix-seed-$2"; shift 2 ;;
+    *)
+      echo "usage: $0 [--persona BIN] [--work DIR] [--mouth-nose] [--lip-closure F] [--seed S]" >&2
+      exit 2 ;;
   esac
 done
+model_name="model$suffix.json"
+report_name="report$suffix"
 video=/usr/share/doc/opencv-doc/examples/data/Megamind.avi
 labels=tests/data/megamind/labels.csv
 mkdir -p "$work"
@@ -32,7 +40,7 @@ if [ ! -f "$work/$model_name" ]; then
   [ -f "$work/db/database.json" ] || "$persona" synth --out "$work/db" --subjects 16 --seed 1 --quiet
   [ -f "$work/work/summary.json" ] || "$persona" prep --db "$work/db" --out "$work/work" --quiet
   "$persona" train --work "$work/work" --out "$work/$model_name" \
-    --report "$work/$report_name" "${mouth_nose[@]}" --quiet
+    --report "$work/$report_name" "${train_options[@]}" --quiet
 fi
 if [ ! -f "$work/megamind.track.json" ]; then
   "$persona" track "$video" --out "$work/megamind.track.json" --face identity --quiet

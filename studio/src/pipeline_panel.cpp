@@ -331,6 +331,14 @@ void PipelinePanel::trainDialog() {
   augment->setToolTip(
       tr("Augmented copies of each training scan: head rotation, scale and position jitter, "
          "tracker noise (train --augment); for a database whose points come from a tracker"));
+  auto* lipClosure = new QDoubleSpinBox;
+  lipClosure->setRange(0.0, 1.0);
+  lipClosure->setSingleStep(0.05);
+  lipClosure->setValue(defaults.augment.lipClosure);
+  lipClosure->setToolTip(
+      tr("Augmented copies also have their inner-lip gaps shrunk by up to this fraction, as a "
+         "tracker's inner lips stay near closed on open mouths (train --augment-lip-closure; "
+         "README, \"Real video\")"));
   auto* mouthNose = new QCheckBox(tr("also the nose base (train --mouth-nose)"));
   mouthNose->setToolTip(
       tr("Tells a nose wrinkle from an upper-lip raise on synthetic performances; lowers "
@@ -344,6 +352,7 @@ void PipelinePanel::trainDialog() {
             {tr("Seed"), seed},
             {tr("PCA variance"), pcaVariance},
             {tr("Augmented copies"), augment},
+            {tr("Inner-lip closure"), lipClosure},
             {tr("Mouth features"), mouthNose}}))
     return;
   persona::TrainOptions o;
@@ -352,6 +361,7 @@ void PipelinePanel::trainDialog() {
   o.seed = static_cast<std::uint64_t>(seed->value());
   o.pcaVariance = pcaVariance->value();
   o.augment.copies = augment->value();
+  o.augment.lipClosure = lipClosure->value();
   o.mouthNose = mouthNose->isChecked();
   pipeline_->train(workBox->currentText(), out->text(), reportFolderFor(out->text()), o);
 }

@@ -118,6 +118,41 @@ class TestLearn : public QObject {
       mean += (pa[i] - xy[i]).norm() / eyes / ibug::kCount;
     }
     QVERIFY2(mean > 0.001 && mean < 0.06, qPrintable(QString::number(mean)));
+
+    // Lip closure: on an open mouth (the lower inner lip 6 mm down) each copy's three
+    // inner-lip gaps shrink by one fraction drawn from [0, lipClosure], about their
+    // midpoints; every other point stays where it was.
+    Points3 open = k0;
+    for (int i : {65, 66, 67}) open[i].y() -= 6.0;
+    Points2 openXy;
+    for (int i = 0; i < ibug::kCount; ++i) openXy.push_back(open[i].head<2>());
+    AugmentOptions closing = none;
+    closing.lipClosure = 0.8;
+    Rng c(11);
+    double sum = 0, smallest = 1;
+    const int draws = 400;
+    for (int n = 0; n < draws; ++n) {
+      const Points2 p = augmentPoints(open, openXy, closing, c);
+      const double f = (p[66] - p[62]).norm() / (openXy[66] - openXy[62]).norm();
+      for (const auto& [u, l] : {std::pair{61, 67}, {63, 65}})
+        QVERIFY(std::abs((p[l] - p[u]).norm() / (openXy[l] - openXy[u]).norm() - f) < 1e-9);
+      QVERIFY((0.5 * (p[62] + p[66]) - 0.5 * (openXy[62] + openXy[66])).norm() < 1e-9);
+      for (int i = 0; i < ibug::kCount; ++i)
+        if (i < 61 || i == 64) QVERIFY((p[i] - openXy[i]).norm() < 1e-9);
+      QVERIFY(f >= 0.2 - 1e-12 && f <= 1 + 1e-12);
+      sum += f;
+      smallest = std::min(smallest, f);
+    }
+    QVERIFY2(std::abs(sum / draws - 0.6) < 0.03, qPrintable(QString::number(sum / draws)));
+    QVERIFY2(smallest < 0.25, qPrintable(QString::number(smallest)));
+    closing.lipClosure = 1.5;
+    bool refused = false;
+    try {
+      closing.check();
+    } catch (const InvalidArgument& e) {
+      refused = e.field() == "lipClosure";
+    }
+    QVERIFY(refused);
   }
 
   void componentLabels_data() {
@@ -696,10 +731,12 @@ class TestLearn : public QObject {
     Model augmented = r.model;
     augmented.provenance.augment.copies = 3;
     augmented.provenance.augment.noise = 0.01;
+    augmented.provenance.augment.lipClosure = 0.5;
     const std::string augmentedText = serializeModel(augmented);
     const Model back = parseModel(augmentedText, "m.json");
     QCOMPARE(back.provenance.augment.copies, 3);
     QCOMPARE(back.provenance.augment.noise, 0.01);
+    QCOMPARE(back.provenance.augment.lipClosure, 0.5);
     QCOMPARE(back.provenance.augment.rotation, AugmentOptions{}.rotation);
     QCOMPARE(serializeModel(back), augmentedText);
     j = nlohmann::json::parse(augmentedText);

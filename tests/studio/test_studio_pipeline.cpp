@@ -107,16 +107,17 @@ class TestStudioPipeline : public QObject {
     QVERIFY(persona::readBinaryFile(noseModel) != persona::readBinaryFile(model));
     QCOMPARE(persona::readModel(noseModel).components.front().contextPoints,
              persona::noseBasePoints());
-    // With augmentation and another PCA variance (the Train dialog's other options), as
-    // train --augment 2 --pca-variance 0.99.
+    // With augmentation, inner-lip closure and another PCA variance (the Train dialog's other
+    // options), as train --augment 2 --augment-lip-closure 0.5 --pca-variance 0.99.
     persona::TrainOptions augmented = persona::test::PipelineFixture::trainOptions();
     augmented.augment.copies = 2;
+    augmented.augment.lipClosure = 0.5;
     augmented.pcaVariance = 0.99;
     const fs::path augModel = dir_ / "studio.aug.json", cliAugModel = dir_ / "cli.aug.json";
     QCOMPARE(finish(pipeline_->train(q(fx_.work), q(augModel), q(dir_ / "studio.aug"), augmented)),
              int(PipelineJob::Finished));
     args = persona::test::PipelineFixture::trainArguments(fx_.work, cliAugModel, dir_ / "cli.aug");
-    args += {"--augment", "2", "--pca-variance", "0.99"};
+    args += {"--augment", "2", "--augment-lip-closure", "0.5", "--pca-variance", "0.99"};
     const auto ra = persona::test::runCli(args);
     QVERIFY2(ra.exitCode == 0, qPrintable(ra.err));
     QVERIFY(persona::readBinaryFile(augModel) == persona::readBinaryFile(cliAugModel));
@@ -124,6 +125,7 @@ class TestStudioPipeline : public QObject {
     const persona::Model aug = persona::readModel(augModel);
     QCOMPARE(aug.provenance.pcaVariance, 0.99);
     QCOMPARE(aug.provenance.augment.copies, 2);
+    QCOMPARE(aug.provenance.augment.lipClosure, 0.5);
   }
 
   void buildAndDriveGiveTheCommandsFiles() {

@@ -13,6 +13,7 @@ void AugmentOptions::check() const {
   PERSONA_CHECK_OPTION(scale, scale >= 0 && scale <= 0.5, "must be 0..0.5");
   PERSONA_CHECK_OPTION(shift, shift >= 0 && shift <= 1, "must be 0..1");
   PERSONA_CHECK_OPTION(noise, noise >= 0 && noise <= 0.2, "must be 0..0.2");
+  PERSONA_CHECK_OPTION(lipClosure, lipClosure >= 0 && lipClosure <= 1, "must be 0..1");
 }
 
 Points2 augmentPoints(const Points3& mask3d, const Points2& registered, const AugmentOptions& o,
@@ -31,10 +32,19 @@ Points2 augmentPoints(const Points3& mask3d, const Points2& registered, const Au
   const double eyes = ibug::outerEyeDistance(registered);
   const double s = 1.0 + normal(rng, 0, o.scale);
   const Point2 t(normal(rng, 0, o.shift * eyes), normal(rng, 0, o.shift * eyes));
+  Points3 shape(mask3d.begin(), mask3d.begin() + ibug::kCount);
+  if (o.lipClosure > 0) {
+    const double u = uniform(rng, 0.0, o.lipClosure);
+    for (const auto& [upper, lower] : {std::pair{61, 67}, {62, 66}, {63, 65}}) {
+      const Point3 mid = 0.5 * (shape[upper] + shape[lower]);
+      shape[upper] = mid + (1 - u) * (shape[upper] - mid);
+      shape[lower] = mid + (1 - u) * (shape[lower] - mid);
+    }
+  }
   // As an image: y down (the registration takes image points, like a tracked frame).
   Points2 image(ibug::kCount);
   for (int i = 0; i < ibug::kCount; ++i) {
-    const Point3 q = r * (mask3d[i] - c) + c;
+    const Point3 q = r * (shape[i] - c) + c;
     const Point2 p = s * (q.head<2>() - c.head<2>()) + c.head<2>() + t;
     image[i] = flipImageY(Point2(p.x() + normal(rng, 0, o.noise * s * eyes),
                                  p.y() + normal(rng, 0, o.noise * s * eyes)));

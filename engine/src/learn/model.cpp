@@ -86,11 +86,10 @@ std::string serializeModel(const Model& m) {
                      {"class_mapping", p.classMapping},
                      {"test_subjects", p.testSubjects}};
   if (p.augment.copies > 0)
-    j["provenance"]["augment"] = {{"copies", p.augment.copies},
-                                  {"rotation", p.augment.rotation},
-                                  {"scale", p.augment.scale},
-                                  {"shift", p.augment.shift},
-                                  {"noise", p.augment.noise}};
+    j["provenance"]["augment"] = {
+        {"copies", p.augment.copies}, {"rotation", p.augment.rotation},
+        {"scale", p.augment.scale},   {"shift", p.augment.shift},
+        {"noise", p.augment.noise},   {"lip_closure", p.augment.lipClosure}};
   j["thresholds"] = {{"l1", m.thresholds.l1}, {"l2", m.thresholds.l2}};
   json ref = json::array();
   for (const auto& q : m.reference) ref.push_back({q.x(), q.y()});
@@ -184,6 +183,7 @@ Model parseModelBody(const std::string& text, const std::string& file) {
     o.scale = r.number(r.at(a, "scale", f), f + "scale");
     o.shift = r.number(r.at(a, "shift", f), f + "shift");
     o.noise = r.number(r.at(a, "noise", f), f + "noise");
+    o.lipClosure = r.number(r.at(a, "lip_closure", f), f + "lip_closure");
     try {
       o.check();
     } catch (const InvalidArgument& e) {

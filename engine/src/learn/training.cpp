@@ -435,10 +435,14 @@ TrainResult train(const Dataset& data, const TrainOptions& o, const Progress& pr
   if (o.mouthNose)
     rep.notes.push_back("the mouth's features take the nose base too (--mouth-nose)");
   if (o.augment.copies > 0)
-    rep.notes.push_back(std::to_string(o.augment.copies) +
-                        " augmented copies of each training scan (rotation sd " +
-                        std::to_string(o.augment.rotation).substr(0, 4) + " deg, noise sd " +
-                        std::to_string(o.augment.noise).substr(0, 6) + " of the eye distance)");
+    rep.notes.push_back(
+        std::to_string(o.augment.copies) + " augmented copies of each training scan (rotation sd " +
+        std::to_string(o.augment.rotation).substr(0, 4) + " deg, noise sd " +
+        std::to_string(o.augment.noise).substr(0, 6) + " of the eye distance" +
+        (o.augment.lipClosure > 0 ? ", inner-lip gaps closed by up to " +
+                                        std::to_string(o.augment.lipClosure).substr(0, 4)
+                                  : std::string()) +
+        ")");
   if (m.components.empty())
     throw DataError("no component could be trained: " +
                     (rep.notes.empty() ? std::string("no usable scans") : rep.notes.back()));
