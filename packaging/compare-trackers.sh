@@ -85,7 +85,7 @@ def pts(frame):
 
 def dist(a, b): return math.hypot(a[0] - b[0], a[1] - b[1])
 def eyes(p): return dist(p[36], p[45])
-def gap(p):  # inner-lip gap over the eye-corner distance
+def gap(p):  # inner-lip gap over the eye-corner distance (ibug::innerLipGap / outerEyeDistance)
     return sum(dist(p[u], p[l]) for u, l in ((61, 67), (62, 66), (63, 65))) / 3 / eyes(p)
 
 result = {}

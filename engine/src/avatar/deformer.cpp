@@ -79,7 +79,8 @@ Deformer::Deformer(const Avatar& a, const Binding& b)
 
   std::vector<Zone> zones;
   zones.push_back(makeZone(ck, 48, 54, {49, 50, 51, 52, 53, 61, 62, 63},
-                           {55, 56, 57, 58, 59, 65, 66, 67}, {{61, 67}, {62, 66}, {63, 65}}, 8.0));
+                           {55, 56, 57, 58, 59, 65, 66, 67},
+                           {ibug::kInnerLipPairs.begin(), ibug::kInnerLipPairs.end()}, 8.0));
   zones.back().top = ck[33].y();
   zones.back().vramp = 3.0;
   zones.push_back(makeZone(ck, 36, 39, {37, 38}, {40, 41}, {{37, 41}, {38, 40}}, 3.0));

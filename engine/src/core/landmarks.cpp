@@ -122,7 +122,9 @@ std::string_view mpeg4Of(int index) {
 double outerEyeDistance(const Points2& p) { return (p[kRightEyeOuter] - p[kLeftEyeOuter]).norm(); }
 
 double innerLipGap(const Points2& p) {
-  return ((p[61] - p[67]).norm() + (p[62] - p[66]).norm() + (p[63] - p[65]).norm()) / 3.0;
+  double sum = 0;
+  for (const auto& [upper, lower] : kInnerLipPairs) sum += (p[upper] - p[lower]).norm();
+  return sum / kInnerLipPairs.size();
 }
 
 const Points2& meanFace() {

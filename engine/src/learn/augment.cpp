@@ -35,7 +35,7 @@ Points2 augmentPoints(const Points3& mask3d, const Points2& registered, const Au
   Points3 shape(mask3d.begin(), mask3d.begin() + ibug::kCount);
   if (o.lipClosure > 0) {
     const double u = uniform(rng, 0.0, o.lipClosure);
-    for (const auto& [upper, lower] : {std::pair{61, 67}, {62, 66}, {63, 65}}) {
+    for (const auto& [upper, lower] : ibug::kInnerLipPairs) {
       const Point3 mid = 0.5 * (shape[upper] + shape[lower]);
       shape[upper] = mid + (1 - u) * (shape[upper] - mid);
       shape[lower] = mid + (1 - u) * (shape[lower] - mid);

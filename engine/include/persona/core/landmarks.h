@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace persona {
@@ -63,7 +64,10 @@ const Points2& meanFace();
 // The distance between the outer eye corners 36 and 45: the unit that makes image-space
 // tolerances and lip gaps independent of the face's size in the image.
 double outerEyeDistance(const Points2& p);
-// The mean of the three inner-lip gaps 61-67, 62-66 and 63-65, in the points' own units.
+// The inner-lip points facing each other across the mouth, (upper, lower).
+inline constexpr std::array<std::pair<int, int>, 3> kInnerLipPairs = {
+    std::pair{61, 67}, std::pair{62, 66}, std::pair{63, 65}};
+// The mean of the three inner-lip gaps (kInnerLipPairs), in the points' own units.
 double innerLipGap(const Points2& p);
 }  // namespace ibug
 

@@ -22,7 +22,7 @@ struct AugmentOptions {
   // tracker").
   double noise = 0.0042;
   // Trackers' habit of inner lips that stay near closed on an open mouth: each copy's inner-lip
-  // gaps (61-67, 62-66, 63-65) shrink by a fraction drawn uniformly from [0, lipClosure]
+  // gaps (ibug::kInnerLipPairs) shrink by a fraction drawn uniformly from [0, lipClosure]
   // (0: none).
   double lipClosure = 0.0;
   void check() const;  // InvalidArgument naming the option
