@@ -1,35 +1,36 @@
 // persona: the command-line tool over the engine, one subcommand per stage.
-#include <cctype>
+#include <algorithm>
 #include <iostream>
 
 #include "commands.h"
 #include "commands_avatar.h"
 #include "common.h"
 #include "persona/core/error.h"
+#include "persona/core/text.h"
 #include "persona/core/version.h"
 
 namespace {
-// An engine InvalidArgument names the options member ("restarts", "thresholds.l1"); on the
-// command line the user knows it as a flag. camelCase → --kebab-case when the subcommand
-// has such a flag ("handNoise2D" → --hand-noise-2d; an option whose flag is shorter than its
-// member takes the member's spelling as a second name, "--smooth,--smooth-window", and is
-// printed by its first), else the member name as it is.
+// An engine InvalidArgument names the options member ("restarts", "thresholds.l1",
+// "augment.lipClosure"); on the command line the user knows it as a flag. camelCase →
+// --kebab-case when the subcommand has such a flag, tried for the whole path first
+// ("augment.lipClosure" → --augment-lip-closure), then for its last member ("thresholds.l1"
+// → --l1; "handNoise2D" → --hand-noise-2d; an option whose flag is shorter than its member
+// takes the member's spelling as a second name, "--smooth,--smooth-window", and is printed by
+// its first), else the member name as it is.
 std::string usageMessage(CLI::App& app, const persona::InvalidArgument& e) {
-  std::string member = e.field();
-  if (const auto dot = member.rfind('.'); dot != std::string::npos) member = member.substr(dot + 1);
-  std::string flag = "--";
-  for (std::size_t i = 0; i < member.size(); ++i) {
-    const unsigned char ch = static_cast<unsigned char>(member[i]);
-    const bool boundary =
-        i > 0 && (std::isupper(ch) ||
-                  (std::isdigit(ch) && std::isalpha(static_cast<unsigned char>(member[i - 1]))));
-    if (boundary && !(std::isupper(ch) && std::isdigit(static_cast<unsigned char>(member[i - 1]))))
-      flag += '-';
-    flag += static_cast<char>(std::tolower(ch));
+  const std::string path = e.field();
+  if (path.empty()) return e.what();
+  std::string whole = path;
+  std::replace(whole.begin(), whole.end(), '.', '-');
+  const auto dot = path.rfind('.');
+  for (const std::string& member :
+       {whole, dot == std::string::npos ? path : path.substr(dot + 1)}) {
+    if (const CLI::Option* option =
+            app.get_option_no_throw("--" + persona::text::separateWords(member, '-')))
+      return persona::formatError(e.message(), e.file(), e.line(),
+                                  "--" + option->get_lnames().front());
   }
-  const CLI::Option* option = member.empty() ? nullptr : app.get_option_no_throw(flag);
-  if (!option) return e.what();
-  return persona::formatError(e.message(), e.file(), e.line(), "--" + option->get_lnames().front());
+  return e.what();
 }
 }  // namespace
 

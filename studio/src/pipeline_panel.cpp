@@ -339,6 +339,10 @@ void PipelinePanel::trainDialog() {
       tr("Augmented copies also have their inner-lip gaps shrunk by up to this fraction, as a "
          "tracker's inner lips stay near closed on open mouths (train --augment-lip-closure; "
          "README, \"Real video\")"));
+  // Closure acts on the augmented copies only (the engine refuses it without them).
+  lipClosure->setEnabled(augment->value() > 0);
+  connect(augment, &QSpinBox::valueChanged, lipClosure,
+          [lipClosure](int copies) { lipClosure->setEnabled(copies > 0); });
   auto* mouthNose = new QCheckBox(tr("also the nose base (train --mouth-nose)"));
   mouthNose->setToolTip(
       tr("Tells a nose wrinkle from an upper-lip raise on synthetic performances; lowers "
@@ -361,7 +365,7 @@ void PipelinePanel::trainDialog() {
   o.seed = static_cast<std::uint64_t>(seed->value());
   o.pcaVariance = pcaVariance->value();
   o.augment.copies = augment->value();
-  o.augment.lipClosure = lipClosure->value();
+  o.augment.lipClosure = augment->value() > 0 ? lipClosure->value() : 0.0;
   o.mouthNose = mouthNose->isChecked();
   pipeline_->train(workBox->currentText(), out->text(), reportFolderFor(out->text()), o);
 }

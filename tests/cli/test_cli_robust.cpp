@@ -70,6 +70,22 @@ class TestCliRobust : public QObject {
     const CliResult r = runCli(a);
     QCOMPARE(r.exitCode, 2);
     expectOneLine(r, "--restarts: must be at least 1");
+    // A nested option's member (augment.lipClosure) is named by its own flag, and closure
+    // without augmented copies is refused rather than dropped unseen.
+    a = trainArgs(tmp_.path / "two", tmp_.path / "two.json");
+    a << "--augment-lip-closure"
+      << "0.5";
+    const CliResult closure = runCli(a);
+    QCOMPARE(closure.exitCode, 2);
+    expectOneLine(closure, "--augment-lip-closure: needs augmented copies");
+    a << "--augment"
+      << "2"
+      << "--augment-rotation"
+      << "45";
+    const CliResult rotation = runCli(a);
+    QCOMPARE(rotation.exitCode, 2);
+    expectOneLine(rotation, "--augment-rotation: must be 0..30 degrees");
+    QVERIFY(!fs::exists(tmp_.path / "two.json"));
   }
 
   void trainRefusesAnIncompleteWorkFolder() {

@@ -153,6 +153,18 @@ class TestLearn : public QObject {
       refused = e.field() == "lipClosure";
     }
     QVERIFY(refused);
+    // Closure without copies would be dropped unseen (nothing augmented, nothing recorded).
+    closing.lipClosure = 0.5;
+    closing.copies = 0;
+    refused = false;
+    try {
+      closing.check();
+    } catch (const InvalidArgument& e) {
+      refused = e.field() == "lipClosure" && e.message().find("copies") != std::string::npos;
+    }
+    QVERIFY(refused);
+    closing.copies = 1;
+    closing.check();
   }
 
   void componentLabels_data() {
@@ -749,6 +761,9 @@ class TestLearn : public QObject {
     j = nlohmann::json::parse(augmentedText);
     j["provenance"]["augment"].erase("shift");
     expectError(j.dump(), "provenance.augment.shift", false);
+    j = nlohmann::json::parse(augmentedText);  // the file's name for it, not the member's
+    j["provenance"]["augment"]["lip_closure"] = 1.5;
+    expectError(j.dump(), "provenance.augment.lip_closure: must be 0..1", false);
     std::filesystem::remove_all(dir);
   }
 };

@@ -1,5 +1,6 @@
 #include "persona/core/text.h"
 
+#include <cctype>
 #include <charconv>
 #include <cstdio>
 
@@ -66,6 +67,21 @@ std::optional<long> toLong(std::string_view s) {
   auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
   return v;
+}
+
+std::string separateWords(std::string_view camel, char separator) {
+  std::string out;
+  for (std::size_t i = 0; i < camel.size(); ++i) {
+    const auto ch = static_cast<unsigned char>(camel[i]);
+    const auto prev = i > 0 ? static_cast<unsigned char>(camel[i - 1]) : 0;
+    // An upper-case letter starts a word unless it follows a digit ("2D"); so does a digit
+    // after a letter.
+    if (i > 0 &&
+        ((std::isupper(ch) && !std::isdigit(prev)) || (std::isdigit(ch) && std::isalpha(prev))))
+      out += separator;
+    out += static_cast<char>(std::tolower(ch));
+  }
+  return out;
 }
 
 std::string formatDouble(double v) {

@@ -14,6 +14,9 @@ void AugmentOptions::check() const {
   PERSONA_CHECK_OPTION(shift, shift >= 0 && shift <= 1, "must be 0..1");
   PERSONA_CHECK_OPTION(noise, noise >= 0 && noise <= 0.2, "must be 0..0.2");
   PERSONA_CHECK_OPTION(lipClosure, lipClosure >= 0 && lipClosure <= 1, "must be 0..1");
+  // Closure acts on the augmented copies only: without them it would be dropped unseen.
+  PERSONA_CHECK_OPTION(lipClosure, lipClosure == 0 || copies > 0,
+                       "needs augmented copies (copies > 0)");
 }
 
 Points2 augmentPoints(const Points3& mask3d, const Points2& registered, const AugmentOptions& o,

@@ -187,7 +187,7 @@ Model parseModelBody(const std::string& text, const std::string& file) {
     try {
       o.check();
     } catch (const InvalidArgument& e) {
-      r.fail(f + e.field(), e.message());
+      r.fail(f + text::separateWords(e.field(), '_'), e.message());  // lipClosure: lip_closure
     }
   }
   const json& th = r.at(j, "thresholds", "");

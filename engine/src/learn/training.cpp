@@ -28,7 +28,11 @@ void TrainOptions::check() const {
   PERSONA_CHECK_OPTION(unknownTarget, unknownTarget >= 0.0 && unknownTarget < 1.0,
                        "must be in [0, 1)");
   PERSONA_CHECK_OPTION(maxEpochs, maxEpochs >= 1, "must be at least 1");
-  augment.check();
+  try {
+    augment.check();
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(e.message(), {}, -1, "augment." + e.field());
+  }
 }
 
 Dataset buildDataset(const std::vector<ScanResult>& results) {

@@ -63,8 +63,8 @@ void TrackOptions::check() const {
   PERSONA_CHECK_OPTION(maxScaleChange, maxScaleChange > 1, "must be above 1");
   PERSONA_CHECK_OPTION(maxShift, maxShift > 0, "must be positive");
   PERSONA_CHECK_OPTION(cropScale, cropScale >= 1, "must be at least 1");
-  PERSONA_CHECK_OPTION(identityThreshold, identityThreshold >= 0,
-                       "must be positive (0: the tracker's own)");
+  PERSONA_CHECK_OPTION(identityThreshold, identityThreshold >= 0 && identityThreshold < HUGE_VAL,
+                       "must be 0 (the tracker's own) or a positive number");
   PERSONA_CHECK_OPTION(maxFrames, maxFrames >= 0, "must not be negative");
   PERSONA_CHECK_OPTION(at, at >= 0, "must not be negative");
   PERSONA_CHECK_OPTION(at, at == 0 || choice == FaceChoice::NearestBox,

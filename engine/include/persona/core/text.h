@@ -22,6 +22,9 @@ bool isValidUtf8(std::string_view s);
 // The numbers with 'separator' between them; past 'maxItems' of them, separator and "...".
 std::string joinIntegers(const std::vector<int>& v, std::string_view separator,
                          std::size_t maxItems = SIZE_MAX);
+// A camelCase member name in separated lower-case words: "lipClosure" → "lip_closure" with
+// '_', "handNoise2D" → "hand-noise-2d" with '-' (a digit after a letter starts a word).
+std::string separateWords(std::string_view camel, char separator);
 // Shortest representation that reads back to the same double.
 std::string formatDouble(double v);
 // 64-bit FNV-1a hash of the bytes (stable across platforms; not cryptographic).
