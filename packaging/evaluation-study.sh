@@ -8,10 +8,13 @@
 #   bash packaging/evaluation-study.sh [--persona BIN] [--work DIR] [--seed S]
 #        [--subjects N] [--pairs "1 2 3 ..."] [--pool P] [--tracker PLUGIN] [--drive-smooth N]
 #        [--depth-subjects N] [--head-motion DEG] [--registration 2d|3d] [--shape S]
-#        [--mouth-nose]
+#        [--mouth-nose] [--lip-closure F]
 #
 # --mouth-nose: the model is trained with train --mouth-nose (WORK/model-mouth-nose.json);
 # Personas and results go to a further mouth-nose/ folder.
+# --lip-closure F: the model is trained with train --augment 4 --augment-lip-closure F
+# (WORK/model-lip-F.json, docs/method.md departure 27); Personas and results go to a further
+# lip-F/ folder (with --mouth-nose: WORK/model-mouth-nose-lip-F.json, mouth-nose/lip-F/).
 # --drive-smooth N: evaluate (drive) smooths the user's points over N frames instead of the
 # tool's default (5); results then go to WORK[/tracker-PLUGIN]/drive-smooth-N/.
 # --depth-subjects N: build averages the depth offsets of N database subjects instead of the
@@ -40,6 +43,7 @@ pairs="1 2 3 4 5 6 7 8 9 10"
 pool=100
 tracker=""
 mouth_nose=""
+lip_closure=""
 drive_smooth=""
 depth_subjects=""
 head_motion=""
@@ -60,6 +64,7 @@ while [[ $# -gt 0 ]]; do
     --registration) registration="$2"; shift 2 ;;
     --shape) shape="$2"; shift 2 ;;
     --mouth-nose) mouth_nose=1; shift ;;
+    --lip-closure) lip_closure="$2"; shift 2 ;;
     -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "evaluation-study.sh: unknown option $1" >&2; exit 2 ;;
   esac
@@ -68,10 +73,16 @@ done
 mkdir -p "$work"
 db="$work/db"; prep="$work/work"; model="$work/model.json"
 train_arg=()
+model_suffix=""
 if [[ -n "$mouth_nose" ]]; then
-  model="$work/model-mouth-nose.json"
+  model_suffix="-mouth-nose"
   train_arg=(--mouth-nose)
 fi
+if [[ -n "$lip_closure" ]]; then
+  model_suffix="$model_suffix-lip-$lip_closure"
+  train_arg+=(--augment 4 --augment-lip-closure "$lip_closure")
+fi
+[[ -n "$model_suffix" ]] && model="$work/model$model_suffix.json"
 [[ -f "$db/.done" ]] || { "$persona" synth --out "$db" --subjects "$subjects" --seed "$seed" --quiet && touch "$db/.done"; }
 [[ -f "$prep/.done" ]] || { "$persona" prep --db "$db" --out "$prep" -j 2 --quiet && touch "$prep/.done"; }
 [[ -f "$model" ]] || "$persona" train --work "$prep" --out "$model" --quiet "${train_arg[@]}"
@@ -123,6 +134,7 @@ if [[ -n "$registration$shape" ]]; then
   [[ -n "$shape" ]] && face_arg+=(--shape "$shape")
 fi
 [[ -n "$mouth_nose" ]] && variant="$variant/mouth-nose"
+[[ -n "$lip_closure" ]] && variant="$variant/lip-$lip_closure"
 runs_personas="$runs$variant/personas"
 pairs_dir="$runs$variant"
 smooth_arg=()

@@ -16,21 +16,28 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 persona=build/bin/persona
 work=build/megamind-judgement
-train_options=()
-suffix=""
+mouth_nose=""; lip_closure=""; seed=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --persona) persona="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
-    --mouth-nose) train_options+=(--mouth-nose); suffix="$suffix-mouth-nose"; shift ;;
-    --lip-closure)
-      train_options+=(--augment 4 --augment-lip-closure "$2"); suffix="$suffix-lip-$2"; shift 2 ;;
-    --seed) train_options+=(--seed "$2"); suffix="$suffix-seed-$2"; shift 2 ;;
+    --mouth-nose) mouth_nose=1; shift ;;
+    --lip-closure) lip_closure="$2"; shift 2 ;;
+    --seed) seed="$2"; shift 2 ;;
     *)
       echo "usage: $0 [--persona BIN] [--work DIR] [--mouth-nose] [--lip-closure F] [--seed S]" >&2
       exit 2 ;;
   esac
 done
+# The model's name in one order whatever the order of the options, so a model is not trained
+# twice under two names.
+train_options=()
+suffix=""
+if [ -n "$mouth_nose" ]; then train_options+=(--mouth-nose); suffix="$suffix-mouth-nose"; fi
+if [ -n "$lip_closure" ]; then
+  train_options+=(--augment 4 --augment-lip-closure "$lip_closure"); suffix="$suffix-lip-$lip_closure"
+fi
+if [ -n "$seed" ]; then train_options+=(--seed "$seed"); suffix="$suffix-seed-$seed"; fi
 model_name="model$suffix.json"
 report_name="report$suffix"
 video=/usr/share/doc/opencv-doc/examples/data/Megamind.avi
