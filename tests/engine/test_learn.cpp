@@ -751,6 +751,11 @@ class TestLearn : public QObject {
     QCOMPARE(back.provenance.augment.lipClosure, 0.5);
     QCOMPARE(back.provenance.augment.rotation, AugmentOptions{}.rotation);
     QCOMPARE(serializeModel(back), augmentedText);
+    // The training report records it the same way (and not at all without augmentation).
+    QVERIFY(!nlohmann::json::parse(reportJson(r.report, r.model)).contains("augment"));
+    const auto reported = nlohmann::json::parse(reportJson(r.report, augmented))["augment"];
+    QVERIFY(reported == nlohmann::json::parse(augmentedText)["provenance"]["augment"]);
+    QCOMPARE(reported.value("lip_closure", 0.0), 0.5);
     j = nlohmann::json::parse(augmentedText);
     j["provenance"]["augment"]["noise"] = 0.5;
     expectError(j.dump(), "provenance.augment.noise", false);

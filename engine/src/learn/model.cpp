@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "augment_json.h"
 #include "core/json_fields.h"
 #include "persona/core/error.h"
 #include "persona/core/files.h"
@@ -85,11 +86,7 @@ std::string serializeModel(const Model& m) {
                      {"pca_variance", p.pcaVariance},
                      {"class_mapping", p.classMapping},
                      {"test_subjects", p.testSubjects}};
-  if (p.augment.copies > 0)
-    j["provenance"]["augment"] = {
-        {"copies", p.augment.copies}, {"rotation", p.augment.rotation},
-        {"scale", p.augment.scale},   {"shift", p.augment.shift},
-        {"noise", p.augment.noise},   {"lip_closure", p.augment.lipClosure}};
+  if (p.augment.copies > 0) j["provenance"]["augment"] = detail::augmentJson(p.augment);
   j["thresholds"] = {{"l1", m.thresholds.l1}, {"l2", m.thresholds.l2}};
   json ref = json::array();
   for (const auto& q : m.reference) ref.push_back({q.x(), q.y()});

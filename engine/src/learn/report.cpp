@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "augment_json.h"
 #include "core/json_fields.h"
 #include "persona/core/files.h"
 #include "persona/learn/training.h"
@@ -60,6 +61,7 @@ std::string reportJson(const TrainReport& r, const Model& m) {
                   {"notes", r.notes},
                   {"seconds", r.seconds}};
   json out = j;
+  if (m.provenance.augment.copies > 0) out["augment"] = detail::augmentJson(m.provenance.augment);
   out["label"] = r.label;
   json compared = json::array();
   for (const auto& c : r.compared)
