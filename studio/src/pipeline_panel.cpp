@@ -308,16 +308,20 @@ void PipelinePanel::trainDialog() {
       sourceBox(work.isEmpty() ? QStringList{} : QStringList{work}, QStringLiteral("trainWork"));
   auto* out = new QLineEdit(
       work.isEmpty() ? QString() : QFileInfo(work).dir().filePath(QStringLiteral("model.json")));
+  out->setObjectName(QStringLiteral("trainOut"));
   const persona::TrainOptions defaults;
   auto* restarts = new QSpinBox;
+  restarts->setObjectName(QStringLiteral("trainRestarts"));
   restarts->setRange(1, 100);
   restarts->setValue(defaults.restarts);
   auto* seed = new QSpinBox;
+  seed->setObjectName(QStringLiteral("trainSeed"));
   seed->setRange(0, 1 << 30);
   seed->setValue(static_cast<int>(defaults.seed));
   auto* classifier = new QComboBox;
   classifier->addItems({QStringLiteral("mlp"), QStringLiteral("svm")});
   auto* pcaVariance = new QDoubleSpinBox;
+  pcaVariance->setObjectName(QStringLiteral("trainPcaVariance"));
   pcaVariance->setRange(0.5, 1.0);
   pcaVariance->setDecimals(4);
   pcaVariance->setSingleStep(0.005);
@@ -326,12 +330,14 @@ void PipelinePanel::trainDialog() {
       tr("Explained variance that chooses each component's PCA dimension (train "
          "--pca-variance); the tracker study uses 0.995"));
   auto* augment = new QSpinBox;
+  augment->setObjectName(QStringLiteral("trainAugment"));
   augment->setRange(0, 50);
   augment->setValue(defaults.augment.copies);
   augment->setToolTip(
       tr("Augmented copies of each training scan: head rotation, scale and position jitter, "
          "tracker noise (train --augment); for a database whose points come from a tracker"));
   auto* lipClosure = new QDoubleSpinBox;
+  lipClosure->setObjectName(QStringLiteral("trainLipClosure"));
   lipClosure->setRange(0.0, 1.0);
   lipClosure->setSingleStep(0.05);
   lipClosure->setValue(defaults.augment.lipClosure);
@@ -348,6 +354,7 @@ void PipelinePanel::trainDialog() {
       tr("Tells a nose wrinkle from an upper-lip raise on synthetic performances; lowers "
          "Megamind's mouth agreement, so not the default (README, \"A turning head\")"));
   QDialog d(this);
+  d.setObjectName(QStringLiteral("trainDialog"));
   if (!ask(d, tr("Train a model"),
            {{tr("Work folder"), workBox},
             {tr("Model file"), out},

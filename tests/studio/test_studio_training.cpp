@@ -7,14 +7,18 @@
 #include <QBarSeries>
 #include <QBarSet>
 #include <QChart>
+#include <QDialog>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLineEdit>
 #include <QLineSeries>
 #include <QListWidget>
 #include <QPlainTextEdit>
 #include <QScatterSeries>
 #include <QScreen>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTimer>
@@ -263,6 +267,57 @@ class TestStudioTraining : public QObject {
     }
     QVERIFY(listed);
     grab("pipeline.png");
+  }
+
+  // The Train dialog as a user fills it: inner-lip closure offered only with augmented copies,
+  // and the job trains the model train gives for the same options.
+  void trainDialogTrainsAsTheCommand() {
+    auto* panel = w_->findChild<PipelinePanel*>();
+    QVERIFY(panel);
+    const fs::path out = fx_.tmp.path / "dialog.model.json", cli = fx_.tmp.path / "cli.model.json";
+    QString problem = "the Train dialog did not open";
+    QTimer::singleShot(0, [&] {
+      auto* d = qobject_cast<QDialog*>(QApplication::activeModalWidget());
+      if (!d || d->objectName() != "trainDialog") return;  // the test fails on 'problem'
+      auto* augment = d->findChild<QSpinBox*>("trainAugment");
+      auto* closure = d->findChild<QDoubleSpinBox*>("trainLipClosure");
+      auto* restarts = d->findChild<QSpinBox*>("trainRestarts");
+      auto* seed = d->findChild<QSpinBox*>("trainSeed");
+      auto* variance = d->findChild<QDoubleSpinBox*>("trainPcaVariance");
+      auto* model = d->findChild<QLineEdit*>("trainOut");
+      if (!augment || !closure || !restarts || !seed || !variance || !model) {
+        problem = "a Train dialog field is missing";
+        d->reject();
+        return;
+      }
+      problem = augment->value() == 0 && !closure->isEnabled()
+                    ? QString()
+                    : "lip closure offered without augmented copies";
+      augment->setValue(2);
+      if (!closure->isEnabled()) problem = "lip closure not offered with copies";
+      closure->setValue(0.5);
+      restarts->setValue(1);
+      seed->setValue(3);
+      variance->setValue(0.99);
+      model->setText(q(out));
+      d->accept();
+    });
+    // Should the dialog not be found, it is closed all the same, so the test fails, not hangs.
+    QTimer::singleShot(20000, [] {
+      if (auto* d = qobject_cast<QDialog*>(QApplication::activeModalWidget())) d->reject();
+    });
+    QSignalSpy ended(panel->pipeline(), &Pipeline::jobEnded);
+    panel->trainDialog();
+    QVERIFY2(problem.isEmpty(), qPrintable(problem));
+    QVERIFY(ended.wait(120000));
+    QCOMPARE(ended.front().at(1).toInt(), int(PipelineJob::Finished));
+    const auto r = persona::test::runCli(
+        {"train", "--work", q(fx_.work), "--out", q(cli), "--report",
+         q(fx_.tmp.path / "cli.report"), "--restarts", "1", "--seed", "3", "--augment", "2",
+         "--augment-lip-closure", "0.5", "--pca-variance", "0.99", "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QVERIFY(persona::readBinaryFile(out) == persona::readBinaryFile(cli));
+    QCOMPARE(persona::readModel(out).provenance.augment.lipClosure, 0.5);
   }
 };
 
