@@ -183,9 +183,10 @@ void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
                    "distance (default: face-api's measured still-video jitter)")
       ->capture_default_str();
   c->app
-      ->add_option("--augment-lip-closure", o->train.augment.lipClosure,
-                   "Augmentation: the inner-lip gaps shrink by up to this fraction, as a "
-                   "tracker's inner lips stay near closed on open mouths (0: none)")
+      ->add_option(
+          "--augment-lip-closure", o->train.augment.lipClosure,
+          "Augmentation: the inner-lip gaps shrink by up to this fraction, as a "
+          "tracker's inner lips stay near closed on open mouths (needs --augment N; 0: none)")
       ->capture_default_str();
   c->app->add_flag("--mouth-nose", o->train.mouthNose,
                    "The mouth also takes the nose base 31-35 as features (tells AU 9 from AU 10 "
