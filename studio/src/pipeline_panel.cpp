@@ -331,24 +331,46 @@ void PipelinePanel::trainDialog() {
          "--pca-variance); the tracker study uses 0.995"));
   auto* augment = new QSpinBox;
   augment->setObjectName(QStringLiteral("trainAugment"));
-  augment->setRange(0, 50);
+  augment->setRange(0, persona::AugmentOptions::kMaxCopies);
   augment->setValue(defaults.augment.copies);
   augment->setToolTip(
       tr("Augmented copies of each training scan: head rotation, scale and position jitter, "
          "tracker noise (train --augment); for a database whose points come from a tracker"));
+  auto* rotation = new QDoubleSpinBox;
+  rotation->setObjectName(QStringLiteral("trainAugmentRotation"));
+  rotation->setRange(0.0, persona::AugmentOptions::kMaxRotation);
+  rotation->setSingleStep(0.5);
+  rotation->setSuffix(QStringLiteral(" °"));
+  rotation->setValue(defaults.augment.rotation);
+  rotation->setToolTip(
+      tr("Augmentation: sd of the copies' yaw and pitch, roll half of it "
+         "(train --augment-rotation)"));
+  auto* noise = new QDoubleSpinBox;
+  noise->setObjectName(QStringLiteral("trainAugmentNoise"));
+  noise->setRange(0.0, persona::AugmentOptions::kMaxNoise);
+  noise->setDecimals(4);
+  noise->setSingleStep(0.0005);
+  noise->setValue(defaults.augment.noise);
+  noise->setToolTip(
+      tr("Augmentation: tracker noise sd per coordinate, fraction of the outer-eye distance "
+         "(train --augment-noise; the default is face-api's measured still-video jitter)"));
   auto* lipClosure = new QDoubleSpinBox;
   lipClosure->setObjectName(QStringLiteral("trainLipClosure"));
-  lipClosure->setRange(0.0, 1.0);
+  lipClosure->setRange(0.0, persona::AugmentOptions::kMaxLipClosure);
   lipClosure->setSingleStep(0.05);
   lipClosure->setValue(defaults.augment.lipClosure);
   lipClosure->setToolTip(
       tr("Augmented copies also have their inner-lip gaps shrunk by up to this fraction, as a "
          "tracker's inner lips stay near closed on open mouths (train --augment-lip-closure; "
          "README, \"Real video\")"));
-  // Closure acts on the augmented copies only (the engine refuses it without them).
-  lipClosure->setEnabled(augment->value() > 0);
-  connect(augment, &QSpinBox::valueChanged, lipClosure,
-          [lipClosure](int copies) { lipClosure->setEnabled(copies > 0); });
+  // These act on the augmented copies only (the engine refuses a closure without them).
+  const auto offerAugmentation = [rotation, noise, lipClosure](int copies) {
+    for (QWidget* w : {static_cast<QWidget*>(rotation), static_cast<QWidget*>(noise),
+                       static_cast<QWidget*>(lipClosure)})
+      w->setEnabled(copies > 0);
+  };
+  offerAugmentation(augment->value());
+  connect(augment, &QSpinBox::valueChanged, this, offerAugmentation);
   auto* mouthNose = new QCheckBox(tr("also the nose base (train --mouth-nose)"));
   mouthNose->setToolTip(
       tr("Tells a nose wrinkle from an upper-lip raise on synthetic performances; lowers "
@@ -363,6 +385,8 @@ void PipelinePanel::trainDialog() {
             {tr("Seed"), seed},
             {tr("PCA variance"), pcaVariance},
             {tr("Augmented copies"), augment},
+            {tr("Copies' head rotation"), rotation},
+            {tr("Copies' tracker noise"), noise},
             {tr("Inner-lip closure"), lipClosure},
             {tr("Mouth features"), mouthNose}}))
     return;
@@ -372,7 +396,11 @@ void PipelinePanel::trainDialog() {
   o.seed = static_cast<std::uint64_t>(seed->value());
   o.pcaVariance = pcaVariance->value();
   o.augment.copies = augment->value();
-  o.augment.lipClosure = augment->value() > 0 ? lipClosure->value() : 0.0;
+  if (o.augment.copies > 0) {
+    o.augment.rotation = rotation->value();
+    o.augment.noise = noise->value();
+    o.augment.lipClosure = lipClosure->value();
+  }
   o.mouthNose = mouthNose->isChecked();
   pipeline_->train(workBox->currentText(), out->text(), reportFolderFor(out->text()), o);
 }

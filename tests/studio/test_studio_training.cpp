@@ -269,7 +269,7 @@ class TestStudioTraining : public QObject {
     grab("pipeline.png");
   }
 
-  // The Train dialog as a user fills it: inner-lip closure offered only with augmented copies,
+  // The Train dialog as a user fills it: the copies' settings offered only with copies,
   // and the job trains the model train gives for the same options.
   void trainDialogTrainsAsTheCommand() {
     auto* panel = w_->findChild<PipelinePanel*>();
@@ -281,20 +281,27 @@ class TestStudioTraining : public QObject {
       if (!d || d->objectName() != "trainDialog") return;  // the test fails on 'problem'
       auto* augment = d->findChild<QSpinBox*>("trainAugment");
       auto* closure = d->findChild<QDoubleSpinBox*>("trainLipClosure");
+      auto* rotation = d->findChild<QDoubleSpinBox*>("trainAugmentRotation");
+      auto* noise = d->findChild<QDoubleSpinBox*>("trainAugmentNoise");
       auto* restarts = d->findChild<QSpinBox*>("trainRestarts");
       auto* seed = d->findChild<QSpinBox*>("trainSeed");
       auto* variance = d->findChild<QDoubleSpinBox*>("trainPcaVariance");
       auto* model = d->findChild<QLineEdit*>("trainOut");
-      if (!augment || !closure || !restarts || !seed || !variance || !model) {
+      if (!augment || !closure || !rotation || !noise || !restarts || !seed || !variance ||
+          !model) {
         problem = "a Train dialog field is missing";
         d->reject();
         return;
       }
-      problem = augment->value() == 0 && !closure->isEnabled()
+      problem = augment->value() == 0 && !closure->isEnabled() && !rotation->isEnabled() &&
+                        !noise->isEnabled()
                     ? QString()
-                    : "lip closure offered without augmented copies";
+                    : "augmentation settings offered without augmented copies";
       augment->setValue(2);
-      if (!closure->isEnabled()) problem = "lip closure not offered with copies";
+      if (!closure->isEnabled() || !rotation->isEnabled() || !noise->isEnabled())
+        problem = "augmentation settings not offered with copies";
+      rotation->setValue(6.0);
+      noise->setValue(0.006);
       closure->setValue(0.5);
       restarts->setValue(1);
       seed->setValue(3);
@@ -311,13 +318,34 @@ class TestStudioTraining : public QObject {
     QVERIFY2(problem.isEmpty(), qPrintable(problem));
     QVERIFY(ended.wait(120000));
     QCOMPARE(ended.front().at(1).toInt(), int(PipelineJob::Finished));
-    const auto r = persona::test::runCli(
-        {"train", "--work", q(fx_.work), "--out", q(cli), "--report",
-         q(fx_.tmp.path / "cli.report"), "--restarts", "1", "--seed", "3", "--augment", "2",
-         "--augment-lip-closure", "0.5", "--pca-variance", "0.99", "--quiet"});
+    const auto r = persona::test::runCli({"train",
+                                          "--work",
+                                          q(fx_.work),
+                                          "--out",
+                                          q(cli),
+                                          "--report",
+                                          q(fx_.tmp.path / "cli.report"),
+                                          "--restarts",
+                                          "1",
+                                          "--seed",
+                                          "3",
+                                          "--augment",
+                                          "2",
+                                          "--augment-rotation",
+                                          "6",
+                                          "--augment-noise",
+                                          "0.006",
+                                          "--augment-lip-closure",
+                                          "0.5",
+                                          "--pca-variance",
+                                          "0.99",
+                                          "--quiet"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     QVERIFY(persona::readBinaryFile(out) == persona::readBinaryFile(cli));
-    QCOMPARE(persona::readModel(out).provenance.augment.lipClosure, 0.5);
+    const persona::Model dialog = persona::readModel(out);
+    QCOMPARE(dialog.provenance.augment.lipClosure, 0.5);
+    QCOMPARE(dialog.provenance.augment.rotation, 6.0);
+    QCOMPARE(dialog.provenance.augment.noise, 0.006);
   }
 };
 

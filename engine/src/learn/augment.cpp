@@ -3,17 +3,22 @@
 #include <Eigen/Geometry>
 
 #include "persona/core/error.h"
+#include "persona/core/text.h"
 #include "persona/learn/model.h"
 
 namespace persona {
 
 void AugmentOptions::check() const {
-  PERSONA_CHECK_OPTION(copies, copies >= 0 && copies <= 50, "must be 0..50");
-  PERSONA_CHECK_OPTION(rotation, rotation >= 0 && rotation <= 30, "must be 0..30 degrees");
+  PERSONA_CHECK_OPTION(copies, copies >= 0 && copies <= kMaxCopies,
+                       "must be 0.." + std::to_string(kMaxCopies));
+  PERSONA_CHECK_OPTION(rotation, rotation >= 0 && rotation <= kMaxRotation,
+                       "must be 0.." + text::formatDouble(kMaxRotation) + " degrees");
   PERSONA_CHECK_OPTION(scale, scale >= 0 && scale <= 0.5, "must be 0..0.5");
   PERSONA_CHECK_OPTION(shift, shift >= 0 && shift <= 1, "must be 0..1");
-  PERSONA_CHECK_OPTION(noise, noise >= 0 && noise <= 0.2, "must be 0..0.2");
-  PERSONA_CHECK_OPTION(lipClosure, lipClosure >= 0 && lipClosure <= 1, "must be 0..1");
+  PERSONA_CHECK_OPTION(noise, noise >= 0 && noise <= kMaxNoise,
+                       "must be 0.." + text::formatDouble(kMaxNoise));
+  PERSONA_CHECK_OPTION(lipClosure, lipClosure >= 0 && lipClosure <= kMaxLipClosure,
+                       "must be 0.." + text::formatDouble(kMaxLipClosure));
   // Closure acts on the augmented copies only: without them it would be dropped unseen.
   PERSONA_CHECK_OPTION(lipClosure, lipClosure == 0 || copies > 0,
                        "needs augmented copies (copies > 0)");

@@ -25,6 +25,9 @@ struct AugmentOptions {
   // gaps (ibug::kInnerLipPairs) shrink by a fraction drawn uniformly from [0, lipClosure]
   // (0: none).
   double lipClosure = 0.0;
+  // The largest values check() accepts (the studio's fields take their ranges from them).
+  static constexpr int kMaxCopies = 50;
+  static constexpr double kMaxRotation = 30.0, kMaxNoise = 0.2, kMaxLipClosure = 1.0;
   void check() const;  // InvalidArgument naming the option
 };
 
