@@ -54,6 +54,19 @@ QString kindName(persona::SourceKind k) {
   }
 }
 
+// A number field of the Train dialog: named for tests, ranged, stepped, holding 'value'.
+QDoubleSpinBox* numberField(const QString& name, double hi, double step, int decimals, double value,
+                            const QString& tip, double lo = 0.0) {
+  auto* box = new QDoubleSpinBox;
+  box->setObjectName(name);
+  box->setRange(lo, hi);
+  box->setDecimals(decimals);
+  box->setSingleStep(step);
+  box->setValue(value);
+  box->setToolTip(tip);
+  return box;
+}
+
 // A file of one kind of the workspace's sources, or typed in.
 QComboBox* sourceBox(const QStringList& files, const QString& name) {
   auto* box = new QComboBox;
@@ -320,15 +333,11 @@ void PipelinePanel::trainDialog() {
   seed->setValue(static_cast<int>(defaults.seed));
   auto* classifier = new QComboBox;
   classifier->addItems({QStringLiteral("mlp"), QStringLiteral("svm")});
-  auto* pcaVariance = new QDoubleSpinBox;
-  pcaVariance->setObjectName(QStringLiteral("trainPcaVariance"));
-  pcaVariance->setRange(0.5, 1.0);
-  pcaVariance->setDecimals(4);
-  pcaVariance->setSingleStep(0.005);
-  pcaVariance->setValue(defaults.pcaVariance);
-  pcaVariance->setToolTip(
-      tr("Explained variance that chooses each component's PCA dimension (train "
-         "--pca-variance); the tracker study uses 0.995"));
+  auto* pcaVariance =
+      numberField(QStringLiteral("trainPcaVariance"), 1.0, 0.005, 4, defaults.pcaVariance,
+                  tr("Explained variance that chooses each component's PCA dimension (train "
+                     "--pca-variance); the tracker study uses 0.995"),
+                  0.5);
   auto* augment = new QSpinBox;
   augment->setObjectName(QStringLiteral("trainAugment"));
   augment->setRange(0, persona::AugmentOptions::kMaxCopies);
@@ -336,30 +345,19 @@ void PipelinePanel::trainDialog() {
   augment->setToolTip(
       tr("Augmented copies of each training scan: head rotation, scale and position jitter, "
          "tracker noise (train --augment); for a database whose points come from a tracker"));
-  auto* rotation = new QDoubleSpinBox;
-  rotation->setObjectName(QStringLiteral("trainAugmentRotation"));
-  rotation->setRange(0.0, persona::AugmentOptions::kMaxRotation);
-  rotation->setSingleStep(0.5);
-  rotation->setSuffix(QStringLiteral(" °"));
-  rotation->setValue(defaults.augment.rotation);
-  rotation->setToolTip(
-      tr("Augmentation: sd of the copies' yaw and pitch, roll half of it "
-         "(train --augment-rotation)"));
-  auto* noise = new QDoubleSpinBox;
-  noise->setObjectName(QStringLiteral("trainAugmentNoise"));
-  noise->setRange(0.0, persona::AugmentOptions::kMaxNoise);
-  noise->setDecimals(4);
-  noise->setSingleStep(0.0005);
-  noise->setValue(defaults.augment.noise);
-  noise->setToolTip(
+  auto* rotation = numberField(
+      QStringLiteral("trainAugmentRotation"), persona::AugmentOptions::kMaxRotation, 0.5, 2,
+      defaults.augment.rotation,
+      tr("Augmentation: sd of the copies' yaw and pitch in degrees, roll half of it (train "
+         "--augment-rotation)"));
+  auto* noise = numberField(
+      QStringLiteral("trainAugmentNoise"), persona::AugmentOptions::kMaxNoise, 0.0005, 4,
+      defaults.augment.noise,
       tr("Augmentation: tracker noise sd per coordinate, fraction of the outer-eye distance "
          "(train --augment-noise; the default is face-api's measured still-video jitter)"));
-  auto* lipClosure = new QDoubleSpinBox;
-  lipClosure->setObjectName(QStringLiteral("trainLipClosure"));
-  lipClosure->setRange(0.0, persona::AugmentOptions::kMaxLipClosure);
-  lipClosure->setSingleStep(0.05);
-  lipClosure->setValue(defaults.augment.lipClosure);
-  lipClosure->setToolTip(
+  auto* lipClosure = numberField(
+      QStringLiteral("trainLipClosure"), persona::AugmentOptions::kMaxLipClosure, 0.05, 2,
+      defaults.augment.lipClosure,
       tr("Augmented copies also have their inner-lip gaps shrunk by up to this fraction, as a "
          "tracker's inner lips stay near closed on open mouths (train --augment-lip-closure; "
          "README, \"Real video\")"));
