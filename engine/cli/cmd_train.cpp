@@ -117,6 +117,7 @@ int run(Command& c, Options& o) {
                     {"test_subjects", r.report.testSubjects.size()},
                     {"components", comps},
                     {"l1", r.model.thresholds.l1},
+                    {"emotion_agreement", r.model.thresholds.emotionAgreement},
                     {"acceptance_met", anyEvaluated ? nlohmann::json(allMet) : nlohmann::json()},
                     {"notes", r.report.notes},
                     {"read_errors", errors},
@@ -166,6 +167,11 @@ void registerTrain(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
   c->app
       ->add_option("--l2", o->train.thresholds.l2,
                    "Interpretation: composite when runner-up > l2 x best")
+      ->capture_default_str();
+  c->app
+      ->add_option("--emotion-agreement", o->train.thresholds.emotionAgreement,
+                   "Interpretation: an emotion two other components read gains this much score "
+                   "in a component (0: each component alone; docs/method.md departure 28)")
       ->capture_default_str();
   o->train.augment.copies = 0;  // not yet the default: README "Scan databases from a tracker"
   c->app

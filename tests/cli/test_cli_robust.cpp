@@ -70,21 +70,18 @@ class TestCliRobust : public QObject {
     const CliResult r = runCli(a);
     QCOMPARE(r.exitCode, 2);
     expectOneLine(r, "--restarts: must be at least 1");
+    // Each refused with exit 2 and one line naming the flag the user typed.
+    const auto refused = [&](const QStringList& extra, const QString& message) {
+      const CliResult bad = runCli(trainArgs(tmp_.path / "two", tmp_.path / "two.json") + extra);
+      QCOMPARE(bad.exitCode, 2);
+      expectOneLine(bad, message);
+    };
     // A nested option's member (augment.lipClosure) is named by its own flag, and closure
     // without augmented copies is refused rather than dropped unseen.
-    a = trainArgs(tmp_.path / "two", tmp_.path / "two.json");
-    a << "--augment-lip-closure"
-      << "0.5";
-    const CliResult closure = runCli(a);
-    QCOMPARE(closure.exitCode, 2);
-    expectOneLine(closure, "--augment-lip-closure: needs augmented copies");
-    a << "--augment"
-      << "2"
-      << "--augment-rotation"
-      << "45";
-    const CliResult rotation = runCli(a);
-    QCOMPARE(rotation.exitCode, 2);
-    expectOneLine(rotation, "--augment-rotation: must be 0..30 degrees");
+    refused({"--augment-lip-closure", "0.5"}, "--augment-lip-closure: needs augmented copies");
+    refused({"--augment", "2", "--augment-rotation", "45"},
+            "--augment-rotation: must be 0..30 degrees");
+    refused({"--emotion-agreement", "2.5"}, "--emotion-agreement: must be in [0, 2]");
     QVERIFY(!fs::exists(tmp_.path / "two.json"));
   }
 

@@ -385,6 +385,45 @@ class TestLearn : public QObject {
     QVERIFY_THROWS_EXCEPTION(InvalidArgument, interpret({1.0}, classes, t));
   }
 
+  // A face's components read together: an emotion two other components read pulls a third
+  // that can read it and nearly does; one vote, a clear reading, or the rule off do not.
+  void emotionAgreement() {
+    const std::vector<std::string> mouth{"N", "E_ANGER", "LFAU_23"}, eye{"N", "E_ANGER", "E_HAPPY"},
+        brow{"N", "E_ANGER", "UFAU_4"};
+    auto face = [&](std::vector<double> m, std::vector<double> r, std::vector<double> l,
+                    double agreement) {
+      std::vector<std::vector<double>> s{std::move(m), std::move(r), std::move(l)};
+      InterpretationThresholds t;
+      t.emotionAgreement = agreement;
+      std::vector<std::string> labels;
+      for (const auto& in : interpretFace({&s[0], &s[1], &s[2]}, {&mouth, &eye, &brow}, t))
+        labels.push_back(in.label);
+      return labels;
+    };
+    using L = std::vector<std::string>;
+    // Mouth and eye read anger; the brow reads AU 4 with anger close behind.
+    const std::vector<double> angryMouth{-0.9, 0.8, -0.5}, angryEye{-0.8, 0.7, -0.9},
+        browAu4{-0.9, 0.1, 0.8};
+    QCOMPARE(face(angryMouth, angryEye, browAu4, 1.0), (L{"E_ANGER", "E_ANGER", "E_ANGER/UFAU_4"}));
+    QCOMPARE(face(angryMouth, angryEye, browAu4, 0.0), (L{"E_ANGER", "E_ANGER", "UFAU_4"}));
+    // A smaller gain is not enough against a clear reading: 0.1 + 0.5 < 0.8.
+    QCOMPARE(face(angryMouth, angryEye, browAu4, 0.5), (L{"E_ANGER", "E_ANGER", "UFAU_4/E_ANGER"}));
+    QCOMPARE(face(angryMouth, angryEye, {-0.9, -0.9, 0.8}, 0.5),
+             (L{"E_ANGER", "E_ANGER", "UFAU_4"}));
+    // One other component is not a vote: the eye alone does not move the brow.
+    QCOMPARE(face({0.9, -0.9, -0.5}, angryEye, browAu4, 1.0), (L{"N", "E_ANGER", "UFAU_4"}));
+    // An unknown component does not vote, and can be read again: the brow was unknown.
+    QCOMPARE(face(angryMouth, angryEye, {-0.9, -0.2, -0.5}, 1.0),
+             (L{"E_ANGER", "E_ANGER", "E_ANGER"}));
+    QCOMPARE(face(angryMouth, angryEye, {-0.9, -0.2, -0.5}, 0.0), (L{"E_ANGER", "E_ANGER", ""}));
+    // A component without the emotion among its classes keeps its reading.
+    const std::vector<std::string> noAnger{"N", "UFAU_4", "UFAU_1"};
+    std::vector<std::vector<double>> s{angryMouth, angryEye, {-0.9, 0.8, 0.1}};
+    const auto in = interpretFace({&s[0], &s[1], &s[2]}, {&mouth, &eye, &noAnger}, {});
+    QCOMPARE(QString::fromStdString(in[2].label), QString("UFAU_4"));
+    QVERIFY_THROWS_EXCEPTION(InvalidArgument, interpretFace({&s[0]}, {&mouth, &eye}, {}));
+  }
+
   // --- training: determinism, accuracy, bad input ----------------------------------------
   void sameSeedSameModelBytes() {
     SyntheticLandmarkOptions so;
@@ -737,6 +776,17 @@ class TestLearn : public QObject {
     j["components"][0].erase("context_points");
     writeFileAtomic(path, j.dump());
     QCOMPARE(serializeModel(readModel(path)), text);
+    // The emotion agreement is the model's; a model written before it (no key) reads each
+    // component alone, and keeps its identity.
+    QCOMPARE(nlohmann::json::parse(text)["thresholds"].value("emotion_agreement", -1.0),
+             InterpretationThresholds{}.emotionAgreement);
+    j = nlohmann::json::parse(text);
+    j["thresholds"].erase("emotion_agreement");
+    const Model before = parseModel(j.dump(), "m.json");
+    QCOMPARE(before.thresholds.emotionAgreement, 0.0);
+    QVERIFY(nlohmann::json::parse(serializeModel(before)) == j);
+    j["thresholds"]["emotion_agreement"] = 2.5;
+    expectError(j.dump(), "thresholds.emotion_agreement: must be in [0, 2]", false);
     // The training's augmentation is recorded; a model trained without any has no "augment",
     // as models written before it was recorded.
     QVERIFY(!nlohmann::json::parse(text)["provenance"].contains("augment"));

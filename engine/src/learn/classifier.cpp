@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
@@ -56,6 +57,38 @@ Interpretation interpret(const std::vector<double>& scores, const std::vector<st
     r.label = classes[r.first];
   }
   return r;
+}
+
+std::vector<Interpretation> interpretFace(
+    const std::vector<const std::vector<double>*>& scores,
+    const std::vector<const std::vector<std::string>*>& classes,
+    const InterpretationThresholds& t) {
+  if (scores.size() != classes.size())
+    throw InvalidArgument("interpretation: " + std::to_string(scores.size()) + " score sets for " +
+                          std::to_string(classes.size()) + " components");
+  std::vector<Interpretation> out(scores.size());
+  std::vector<std::string> read(scores.size());  // each component's c1 alone, "" when unknown
+  std::map<std::string, int> votes;
+  for (std::size_t k = 0; k < scores.size(); ++k) {
+    out[k] = interpret(*scores[k], *classes[k], t);
+    if (out[k].kind == Interpretation::Kind::Unknown) continue;
+    read[k] = (*classes[k])[static_cast<std::size_t>(out[k].first)];
+    if (read[k].rfind("E_", 0) == 0) ++votes[read[k]];
+  }
+  if (!(t.emotionAgreement > 0.0)) return out;
+  for (std::size_t k = 0; k < scores.size(); ++k) {
+    std::vector<double> raised;
+    for (const auto& [emotion, n] : votes) {
+      if (emotion == read[k] || n < t.kEmotionVotes) continue;  // n counts other components
+      const auto& names = *classes[k];
+      const auto it = std::find(names.begin(), names.end(), emotion);
+      if (it == names.end()) continue;
+      if (raised.empty()) raised = *scores[k];
+      raised[static_cast<std::size_t>(it - names.begin())] += t.emotionAgreement;
+    }
+    if (!raised.empty()) out[k] = interpret(raised, *classes[k], t);
+  }
+  return out;
 }
 
 double calibrateUnknownThreshold(const std::vector<std::vector<double>>& bestScores,

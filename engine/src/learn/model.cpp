@@ -88,6 +88,9 @@ std::string serializeModel(const Model& m) {
                      {"test_subjects", p.testSubjects}};
   if (p.augment.copies > 0) j["provenance"]["augment"] = detail::augmentJson(p.augment);
   j["thresholds"] = {{"l1", m.thresholds.l1}, {"l2", m.thresholds.l2}};
+  // Left out at 0, so a model written before the rule keeps its identity.
+  if (m.thresholds.emotionAgreement != 0.0)
+    j["thresholds"]["emotion_agreement"] = m.thresholds.emotionAgreement;
   json ref = json::array();
   for (const auto& q : m.reference) ref.push_back({q.x(), q.y()});
   j["reference"] = ref;
@@ -190,6 +193,13 @@ Model parseModelBody(const std::string& text, const std::string& file) {
   const json& th = r.at(j, "thresholds", "");
   m.thresholds.l1 = r.number(r.at(th, "l1", "thresholds."), "thresholds.l1");
   m.thresholds.l2 = r.number(r.at(th, "l2", "thresholds."), "thresholds.l2");
+  m.thresholds.emotionAgreement = 0.0;  // a model written before the rule: components alone
+  if (th.contains("emotion_agreement")) {
+    const double a = r.number(th.at("emotion_agreement"), "thresholds.emotion_agreement");
+    if (!(a >= 0.0 && a <= InterpretationThresholds::kMaxEmotionAgreement))
+      r.fail("thresholds.emotion_agreement", "must be in [0, 2]");
+    m.thresholds.emotionAgreement = a;
+  }
   const Eigen::MatrixXd ref = r.matrix(r.at(j, "reference", ""), "reference", 2);
   if (ref.rows() != ibug::kCount) r.fail("reference", "expected 68 points");
   for (Eigen::Index i = 0; i < ref.rows(); ++i) m.reference.emplace_back(ref(i, 0), ref(i, 1));
@@ -404,9 +414,9 @@ std::vector<ComponentResult> FrameClassifier::classifyRegistered(const Points2& 
     r.component = model_.components[k].component;
     r.classes = model_.components[k].classes;
     componentScores(k, points, neutral, r.scores);
-    r.interpretation = interpret(r.scores, r.classes, model_.thresholds);
     out.push_back(std::move(r));
   }
+  interpretFrame(model_, out);
   return out;
 }
 

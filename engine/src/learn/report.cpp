@@ -51,7 +51,10 @@ std::string reportJson(const TrainReport& r, const Model& m) {
                   {"restarts", m.provenance.restarts},
                   {"pca_variance", m.provenance.pcaVariance},
                   {"class_mapping", m.provenance.classMapping},
-                  {"thresholds", {{"l1", m.thresholds.l1}, {"l2", m.thresholds.l2}}},
+                  {"thresholds",
+                   {{"l1", m.thresholds.l1},
+                    {"l2", m.thresholds.l2},
+                    {"emotion_agreement", m.thresholds.emotionAgreement}}},
                   {"scans", r.scans},
                   {"train_subjects", r.trainSubjects},
                   {"validation_subjects", r.validationSubjects},
@@ -244,7 +247,9 @@ std::string reportHtml(const TrainReport& r, const Model& m) {
     << "</b>, seed " << m.provenance.seed << ", " << m.provenance.restarts
     << " restarts, PCA variance target " << pct(m.provenance.pcaVariance) << ", class mapping "
     << esc(m.provenance.classMapping) << ", thresholds l1 = " << m.thresholds.l1
-    << ", l2 = " << m.thresholds.l2 << "; software " << esc(m.provenance.softwareVersion)
+    << ", l2 = " << m.thresholds.l2 << ", emotion agreement " << m.thresholds.emotionAgreement
+    << " (the held-out figures rate each component alone)"
+    << "; software " << esc(m.provenance.softwareVersion)
     << ". Split by subject: " << r.trainSubjects.size() << " training, "
     << r.validationSubjects.size() << " validation (early stopping), " << r.testSubjects.size()
     << " held out for this evaluation. Training took " << num(r.seconds) << " s.</p>";

@@ -25,6 +25,11 @@ void TrainOptions::check() const {
                        "must be in [-1, 1]");
   PERSONA_CHECK_OPTION(thresholds.l2, thresholds.l2 >= 0.0 && thresholds.l2 <= 1.0,
                        "must be in [0, 1]");
+  PERSONA_CHECK_OPTION(
+      thresholds.emotionAgreement,
+      thresholds.emotionAgreement >= 0.0 &&
+          thresholds.emotionAgreement <= InterpretationThresholds::kMaxEmotionAgreement,
+      "must be in [0, 2]");
   PERSONA_CHECK_OPTION(unknownTarget, unknownTarget >= 0.0 && unknownTarget < 1.0,
                        "must be in [0, 1)");
   PERSONA_CHECK_OPTION(maxEpochs, maxEpochs >= 1, "must be at least 1");

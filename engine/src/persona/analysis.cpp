@@ -95,10 +95,11 @@ Analysis analyse(const FrameClassifier& classifier, const FaceTrack& face,
     fa.registered = std::move(registered[f]);
     fa.derived = MaskTopology::standard().derive2D(fa.registered);
     fa.results.resize(model.components.size());
+    for (std::size_t k = 0; k < model.components.size(); ++k)
+      classifier.componentScores(k, fa.registered, neutral, fa.results[k].scores);
+    interpretFrame(model, fa.results);
     for (std::size_t k = 0; k < model.components.size(); ++k) {
       ComponentScores& r = fa.results[k];
-      classifier.componentScores(k, fa.registered, neutral, r.scores);
-      r.interpretation = interpret(r.scores, model.components[k].classes, model.thresholds);
       if (k == mouth && r.interpretation.kind != Interpretation::Kind::Unknown) {
         fa.mouthPca = classifier.componentCoordinates(k, fa.registered, neutral);
         mouthClass[f] =

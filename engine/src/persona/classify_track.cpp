@@ -129,11 +129,9 @@ TrackClassification classifyTrack(const FrameClassifier& classifier, const Track
       fr.pose = reg.pose[i];
       fr.poseEstimated = reg.poseEstimated[i];
       fr.components.resize(model.components.size());
-      for (std::size_t k = 0; k < model.components.size(); ++k) {
-        ClassifiedComponent& c = fr.components[k];
-        classifier.componentScores(k, reg.points[i], neutral, c.scores);
-        c.interpretation = interpret(c.scores, model.components[k].classes, model.thresholds);
-      }
+      for (std::size_t k = 0; k < model.components.size(); ++k)
+        classifier.componentScores(k, reg.points[i], neutral, fr.components[k].scores);
+      interpretFrame(model, fr.components);
     }
     out.faces.push_back(std::move(cf));
   }

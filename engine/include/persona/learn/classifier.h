@@ -28,6 +28,13 @@ ClassifierKind classifierKindFromString(std::string_view s);
 struct InterpretationThresholds {
   double l1 = 0.1;  // below this best score the frame is unknown
   double l2 = 0.6;  // runner-up above l2 · best score makes the class composite
+  // Emotion agreement across a face's components (interpretFace(); docs/method.md departure
+  // 28): the score an emotion gains in a component when kEmotionVotes other components read
+  // it. 0: each component is interpreted alone (the thesis's rule, and models written before
+  // the rule existed).
+  double emotionAgreement = 1.0;
+  static constexpr double kMaxEmotionAgreement = 2.0;  // scores lie in about [-1, 1]
+  static constexpr int kEmotionVotes = 2;
 };
 
 struct Interpretation {
@@ -43,6 +50,15 @@ std::string_view toString(Interpretation::Kind k);  // "unknown", "simple", "com
 // simple "c1". Ties go to the lower index. 'classes' names the scores (same size).
 Interpretation interpret(const std::vector<double>& scores, const std::vector<std::string>& classes,
                          const InterpretationThresholds& t = {});
+// The components of one face interpreted together: each by interpret(); then, for every
+// emotion class E (a name beginning "E_") that at least t.kEmotionVotes other components
+// read as their c1, a component that has E among its classes and reads another class (or
+// none) is interpreted again with φ(E) raised by t.emotionAgreement. The scores themselves
+// are left as they are. 'scores[k]' and 'classes[k]' are component k's; InvalidArgument for
+// sizes that do not match.
+std::vector<Interpretation> interpretFace(
+    const std::vector<const std::vector<double>*>& scores,
+    const std::vector<const std::vector<std::string>*>& classes, const InterpretationThresholds& t);
 // The calibrated l1 (docs/method.md §4): 'requested' lowered to the largest value at which at
 // most 'target' of the samples of every component are unknown, given each sample's best score
 // φ(c1) per component ('bestScores[k]'); never below -1. 'target' 0 (or no samples): requested.

@@ -108,6 +108,21 @@ Points2 toReferenceFrame(const Points2& imagePoints, const Points2& reference);
 Similarity2 registerUprightToReference(const Points2& uprightPoints, const Points2& reference);
 Points2 uprightToReferenceFrame(const Points2& uprightPoints, const Points2& reference);
 
+// One frame's components interpreted together (interpretFace() with the model's classes
+// and thresholds): 'results[k]' holds component k's 'scores' and receives its
+// 'interpretation'. The one rule build, drive, classify and classify-track read frames by.
+template <class Result>
+void interpretFrame(const Model& model, std::vector<Result>& results) {
+  std::vector<const std::vector<double>*> scores;
+  std::vector<const std::vector<std::string>*> classes;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    scores.push_back(&results[k].scores);
+    classes.push_back(&model.components.at(k).classes);
+  }
+  const std::vector<Interpretation> in = interpretFace(scores, classes, model.thresholds);
+  for (std::size_t k = 0; k < results.size(); ++k) results[k].interpretation = in[k];
+}
+
 struct ComponentResult {
   std::string component;
   std::vector<std::string> classes;
