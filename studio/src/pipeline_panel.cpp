@@ -373,6 +373,12 @@ void PipelinePanel::trainDialog() {
   mouthNose->setToolTip(
       tr("Tells a nose wrinkle from an upper-lip raise on synthetic performances; lowers "
          "Megamind's mouth agreement, so not the default (README, \"A turning head\")"));
+  auto* agreement = numberField(
+      QStringLiteral("trainEmotionAgreement"),
+      persona::InterpretationThresholds::kMaxEmotionAgreement, 0.1, 2,
+      defaults.thresholds.emotionAgreement,
+      tr("Score an emotion gains in a component when two other components of the frame read it "
+         "(train --emotion-agreement; 0: each component alone, as the thesis)"));
   QDialog d(this);
   d.setObjectName(QStringLiteral("trainDialog"));
   if (!ask(d, tr("Train a model"),
@@ -386,7 +392,8 @@ void PipelinePanel::trainDialog() {
             {tr("Copies' head rotation"), rotation},
             {tr("Copies' tracker noise"), noise},
             {tr("Inner-lip closure"), lipClosure},
-            {tr("Mouth features"), mouthNose}}))
+            {tr("Mouth features"), mouthNose},
+            {tr("Emotion agreement"), agreement}}))
     return;
   persona::TrainOptions o;
   o.kind = persona::classifierKindFromString(classifier->currentText().toStdString());
@@ -400,6 +407,7 @@ void PipelinePanel::trainDialog() {
     o.augment.lipClosure = lipClosure->value();
   }
   o.mouthNose = mouthNose->isChecked();
+  o.thresholds.emotionAgreement = agreement->value();
   pipeline_->train(workBox->currentText(), out->text(), reportFolderFor(out->text()), o);
 }
 

@@ -287,8 +287,9 @@ class TestStudioTraining : public QObject {
       auto* seed = d->findChild<QSpinBox*>("trainSeed");
       auto* variance = d->findChild<QDoubleSpinBox*>("trainPcaVariance");
       auto* model = d->findChild<QLineEdit*>("trainOut");
+      auto* agreement = d->findChild<QDoubleSpinBox*>("trainEmotionAgreement");
       if (!augment || !closure || !rotation || !noise || !restarts || !seed || !variance ||
-          !model) {
+          !model || !agreement) {
         problem = "a Train dialog field is missing";
         d->reject();
         return;
@@ -306,6 +307,7 @@ class TestStudioTraining : public QObject {
       restarts->setValue(1);
       seed->setValue(3);
       variance->setValue(0.99);
+      agreement->setValue(0.5);
       model->setText(q(out));
       d->accept();
     });
@@ -339,6 +341,8 @@ class TestStudioTraining : public QObject {
                                           "0.5",
                                           "--pca-variance",
                                           "0.99",
+                                          "--emotion-agreement",
+                                          "0.5",
                                           "--quiet"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     QVERIFY(persona::readBinaryFile(out) == persona::readBinaryFile(cli));
@@ -346,6 +350,7 @@ class TestStudioTraining : public QObject {
     QCOMPARE(dialog.provenance.augment.lipClosure, 0.5);
     QCOMPARE(dialog.provenance.augment.rotation, 6.0);
     QCOMPARE(dialog.provenance.augment.noise, 0.006);
+    QCOMPARE(dialog.thresholds.emotionAgreement, 0.5);
   }
 };
 
