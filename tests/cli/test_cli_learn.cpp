@@ -63,6 +63,57 @@ class TestCliLearn : public QObject {
     QVERIFY(readBinaryFile(dir_ / "model.json") == readBinaryFile(dir_ / "model2.json"));
   }
 
+  // Another run's report beside this one: each column says how its run was trained, so two
+  // runs that differ only in augmentation or interpretation are told apart.
+  void compareRunsShowsTheirTraining() {
+    const QString plain = q(dir_ / "report" / "report.json");  // trainWritesModelAndReport's
+    QVERIFY(fs::exists(dir_ / "report" / "report.json"));
+    const QStringList args{"train",
+                           "--work",
+                           q(dir_ / "work"),
+                           "--out",
+                           q(dir_ / "augmented.json"),
+                           "--report",
+                           q(dir_ / "augmented-report"),
+                           "--restarts",
+                           "1",
+                           "--max-epochs",
+                           "50",
+                           "--augment",
+                           "1",
+                           "--augment-lip-closure",
+                           "0.5",
+                           "--emotion-agreement",
+                           "0",
+                           "--label",
+                           "closure",
+                           "--compare",
+                           "plain=" + plain};
+    const persona::test::CliResult r = runCli(args);
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    const auto rep = nlohmann::json::parse(readTextFile(dir_ / "augmented-report" / "report.json"));
+    QCOMPARE(rep["compared"].size(), std::size_t(1));
+    QCOMPARE(rep["compared"][0]["label"].get<std::string>(), std::string("plain"));
+    QCOMPARE(rep["compared"][0]["settings"].get<std::string>(),
+             std::string("no augmentation, emotion agreement 1"));
+    QCOMPARE(rep["mouth_nose"].get<bool>(), false);
+    const std::string html = readTextFile(dir_ / "augmented-report" / "report.html");
+    QVERIFY(html.find("<th>plain</th>") != std::string::npos);
+    QVERIFY(html.find("<th>closure</th>") != std::string::npos);
+    QVERIFY2(html.find("<td>augment 1 (rotation 4°, noise 0.0042, lip closure 0.5), emotion "
+                       "agreement 0</td>") != std::string::npos,
+             html.c_str());
+    // A report that is not one is refused naming the file, and nothing is written.
+    QStringList bad = args;
+    bad[4] = q(dir_ / "never.json");
+    bad.last() = "plain=" + q(dir_ / "model.json");
+    const persona::test::CliResult e = runCli(bad);
+    QCOMPARE(e.exitCode, 3);
+    QVERIFY2(e.err.contains("model.json") && e.err.contains("not a training report"),
+             qPrintable(e.err));
+    QVERIFY(!fs::exists(dir_ / "never.json"));
+  }
+
   void classifyOneFrame() {
     // A smile of subject 1 and its neutral, as image pixels (x right, y down).
     auto pixels = [](const ScanResult& s) {

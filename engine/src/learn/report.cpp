@@ -1,4 +1,5 @@
 // The evaluation report of `persona train`: JSON, and an HTML page with inline SVG plots.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -65,16 +66,47 @@ std::string reportJson(const TrainReport& r, const Model& m) {
                   {"seconds", r.seconds}};
   json out = j;
   if (m.provenance.augment.copies > 0) out["augment"] = detail::augmentJson(m.provenance.augment);
+  out["mouth_nose"] = std::any_of(m.components.begin(), m.components.end(),
+                                  [](const ComponentModel& c) { return !c.contextPoints.empty(); });
   out["label"] = r.label;
   json compared = json::array();
   for (const auto& c : r.compared)
     compared.push_back({{"label", c.label},
                         {"database", c.database},
+                        {"settings", c.settings},
                         {"accuracy", c.accuracy},
                         {"unknown_rate", c.unknownRate}});
   out["compared"] = compared;
   return detail::dumpJson(out, 2) + "\n";
 }
+
+namespace {
+// What a run's report.json says of how it was trained, in one line for the comparison table:
+// "augment 4 (rotation 3°, noise 0.004, lip closure 0.5), mouth with nose base, emotion
+// agreement 1"; reports written before a field existed leave it out.
+std::string trainingSettings(const json& report) {
+  auto num = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  std::string s;
+  const json* a = report.contains("augment") ? &report["augment"] : nullptr;
+  if (a && a->is_object() && a->value("copies", 0) > 0) {
+    s = "augment " + std::to_string(a->value("copies", 0)) + " (rotation " +
+        num(a->value("rotation", 0.0)) + "°, noise " + num(a->value("noise", 0.0));
+    if (a->value("lip_closure", 0.0) > 0) s += ", lip closure " + num(a->value("lip_closure", 0.0));
+    s += ")";
+  } else {
+    s = "no augmentation";
+  }
+  if (report.value("mouth_nose", false)) s += ", mouth with nose base";
+  const json& t = report.contains("thresholds") ? report["thresholds"] : json();
+  if (t.is_object() && t.contains("emotion_agreement") && t["emotion_agreement"].is_number())
+    s += ", emotion agreement " + num(t["emotion_agreement"].get<double>());
+  return s;
+}
+}  // namespace
 
 ComparedRun readComparedReport(const std::string& label, const std::string& file) {
   const json j = detail::parseJson(readTextFile(file, kMaxModelFileBytes), file);
@@ -85,6 +117,7 @@ ComparedRun readComparedReport(const std::string& label, const std::string& file
   c.label = label;
   const json& db = rd.at(j, "database", "");
   if (db.is_string()) c.database = db.get<std::string>();
+  c.settings = trainingSettings(j);
   const json& comps = rd.at(j, "components", "");
   if (!comps.is_array()) rd.fail("components", "not a list");
   for (std::size_t i = 0; i < comps.size(); ++i) {
@@ -291,6 +324,9 @@ std::string reportHtml(const TrainReport& r, const Model& m) {
       }
       s << "<td>" << pct(c.accuracy) << " (" << pct(c.unknownRate) << ")</td></tr>";
     }
+    s << "<tr><th>training</th>";
+    for (const auto& o : r.compared) s << "<td>" << esc(o.settings) << "</td>";
+    s << "<td>" << esc(trainingSettings(json::parse(reportJson(r, m)))) << "</td></tr>";
     s << "</table><p>Work folders: ";
     for (const auto& o : r.compared)
       s << esc(o.label) << " <code>" << esc(o.database) << "</code>; ";

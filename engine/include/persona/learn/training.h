@@ -101,6 +101,7 @@ double acceptanceLevel(std::string_view component);
 struct ComparedRun {
   std::string label;     // "truth", "tracker", "tracker + augmentation"
   std::string database;  // its work folder, as its report records it
+  std::string settings;  // trainingSettings() of its report: augmentation, mouth features, ...
   std::map<std::string, double> accuracy, unknownRate;  // by component
 };
 // Reads a persona-train-report JSON (report.json); FormatError naming the file and field.
