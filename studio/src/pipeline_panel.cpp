@@ -331,6 +331,11 @@ void PipelinePanel::trainDialog() {
   seed->setObjectName(QStringLiteral("trainSeed"));
   seed->setRange(0, 1 << 30);
   seed->setValue(static_cast<int>(defaults.seed));
+  auto* maxEpochs = new QSpinBox;
+  maxEpochs->setObjectName(QStringLiteral("trainMaxEpochs"));
+  maxEpochs->setRange(1, 100000);
+  maxEpochs->setValue(defaults.maxEpochs);
+  maxEpochs->setToolTip(tr("RPROP epochs per restart at most (train --max-epochs)"));
   auto* classifier = new QComboBox;
   classifier->addItems({QStringLiteral("mlp"), QStringLiteral("svm")});
   auto* pcaVariance =
@@ -387,6 +392,7 @@ void PipelinePanel::trainDialog() {
             {tr("Classifier"), classifier},
             {tr("Restarts"), restarts},
             {tr("Seed"), seed},
+            {tr("Max epochs"), maxEpochs},
             {tr("PCA variance"), pcaVariance},
             {tr("Augmented copies"), augment},
             {tr("Copies' head rotation"), rotation},
@@ -399,6 +405,7 @@ void PipelinePanel::trainDialog() {
   o.kind = persona::classifierKindFromString(classifier->currentText().toStdString());
   o.restarts = restarts->value();
   o.seed = static_cast<std::uint64_t>(seed->value());
+  o.maxEpochs = maxEpochs->value();
   o.pcaVariance = pcaVariance->value();
   o.augment.copies = augment->value();
   if (o.augment.copies > 0) {

@@ -288,8 +288,9 @@ class TestStudioTraining : public QObject {
       auto* variance = d->findChild<QDoubleSpinBox*>("trainPcaVariance");
       auto* model = d->findChild<QLineEdit*>("trainOut");
       auto* agreement = d->findChild<QDoubleSpinBox*>("trainEmotionAgreement");
+      auto* epochs = d->findChild<QSpinBox*>("trainMaxEpochs");
       if (!augment || !closure || !rotation || !noise || !restarts || !seed || !variance ||
-          !model || !agreement) {
+          !model || !agreement || !epochs) {
         problem = "a Train dialog field is missing";
         d->reject();
         return;
@@ -308,6 +309,7 @@ class TestStudioTraining : public QObject {
       seed->setValue(3);
       variance->setValue(0.99);
       agreement->setValue(0.5);
+      epochs->setValue(120);
       model->setText(q(out));
       d->accept();
     });
@@ -343,6 +345,8 @@ class TestStudioTraining : public QObject {
                                           "0.99",
                                           "--emotion-agreement",
                                           "0.5",
+                                          "--max-epochs",
+                                          "120",
                                           "--quiet"});
     QVERIFY2(r.exitCode == 0, qPrintable(r.err));
     QVERIFY(persona::readBinaryFile(out) == persona::readBinaryFile(cli));
