@@ -197,7 +197,7 @@ Model parseModelBody(const std::string& text, const std::string& file) {
   if (th.contains("emotion_agreement")) {
     const double a = r.number(th.at("emotion_agreement"), "thresholds.emotion_agreement");
     if (!(a >= 0.0 && a <= InterpretationThresholds::kMaxEmotionAgreement))
-      r.fail("thresholds.emotion_agreement", "must be in [0, 2]");
+      r.fail("thresholds.emotion_agreement", InterpretationThresholds::kEmotionAgreementRange);
     m.thresholds.emotionAgreement = a;
   }
   const Eigen::MatrixXd ref = r.matrix(r.at(j, "reference", ""), "reference", 2);

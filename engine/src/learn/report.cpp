@@ -82,7 +82,7 @@ std::string reportJson(const TrainReport& r, const Model& m) {
 
 namespace {
 // What a run's report.json says of how it was trained, in one line for the comparison table:
-// "augment 4 (rotation 3°, noise 0.004, lip closure 0.5), mouth with nose base, emotion
+// "augment 4 (rotation 4°, noise 0.0042, lip closure 0.5), mouth with nose base, emotion
 // agreement 1"; reports written before a field existed leave it out.
 std::string trainingSettings(const json& report) {
   auto num = [](double v) {

@@ -29,7 +29,7 @@ void TrainOptions::check() const {
       thresholds.emotionAgreement,
       thresholds.emotionAgreement >= 0.0 &&
           thresholds.emotionAgreement <= InterpretationThresholds::kMaxEmotionAgreement,
-      "must be in [0, 2]");
+      InterpretationThresholds::kEmotionAgreementRange);
   PERSONA_CHECK_OPTION(unknownTarget, unknownTarget >= 0.0 && unknownTarget < 1.0,
                        "must be in [0, 1)");
   PERSONA_CHECK_OPTION(maxEpochs, maxEpochs >= 1, "must be at least 1");

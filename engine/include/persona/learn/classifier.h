@@ -34,6 +34,7 @@ struct InterpretationThresholds {
   // the rule existed).
   double emotionAgreement = 1.0;
   static constexpr double kMaxEmotionAgreement = 2.0;  // scores lie in about [-1, 1]
+  static constexpr const char* kEmotionAgreementRange = "must be in [0, 2]";  // the above
   static constexpr int kEmotionVotes = 2;
 };
 
