@@ -45,6 +45,7 @@ int run(Command& c, const Options& o) {
       }
       line += ")";
     }
+    if (in.agreed) line += "  by emotion agreement";
     session.say(line);
     nlohmann::json scores = nlohmann::json::object();
     for (std::size_t k = 0; k < r.classes.size(); ++k) scores[r.classes[k]] = r.scores[k];
@@ -53,6 +54,7 @@ int run(Command& c, const Options& o) {
                      {"label", in.label},
                      {"first", in.first >= 0 ? r.classes[in.first] : ""},
                      {"second", in.second >= 0 ? r.classes[in.second] : ""},
+                     {"agreed", in.agreed},
                      {"scores", scores}});
   }
   session.emitJson(

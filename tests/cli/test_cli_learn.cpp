@@ -141,6 +141,7 @@ class TestCliLearn : public QObject {
     QCOMPARE(j["components"][0]["first"].get<std::string>(), std::string("LFAU_12"));
     QCOMPARE(j["components"][0]["scores"].size(), std::size_t(27));
     QCOMPARE(j["components"][1]["first"].get<std::string>(), std::string("N"));
+    QCOMPARE(j["components"][0]["agreed"].get<bool>(), false);  // no emotion to agree on
     // Human-readable form names the class and its score.
     const persona::test::CliResult h =
         runCli({"classify", "--model", q(dir_ / "model.json"), "--pts", q(dir_ / "smile.pts"),

@@ -416,6 +416,16 @@ class TestLearn : public QObject {
     QCOMPARE(face(angryMouth, angryEye, {-0.9, -0.2, -0.5}, 1.0),
              (L{"E_ANGER", "E_ANGER", "E_ANGER"}));
     QCOMPARE(face(angryMouth, angryEye, {-0.9, -0.2, -0.5}, 0.0), (L{"E_ANGER", "E_ANGER", ""}));
+    // The readings the rule changed say so; the others do not.
+    {
+      std::vector<std::vector<double>> f{angryMouth, angryEye, browAu4};
+      const auto in = interpretFace({&f[0], &f[1], &f[2]}, {&mouth, &eye, &brow}, {});
+      QVERIFY(!in[0].agreed && !in[1].agreed && in[2].agreed);
+      f[2] = {-0.9, -0.9, 0.8};  // raised, but still read UFAU_4 alone
+      InterpretationThresholds half;
+      half.emotionAgreement = 0.5;
+      QVERIFY(!interpretFace({&f[0], &f[1], &f[2]}, {&mouth, &eye, &brow}, half)[2].agreed);
+    }
     // A component without the emotion among its classes keeps its reading.
     const std::vector<std::string> noAnger{"N", "UFAU_4", "UFAU_1"};
     std::vector<std::vector<double>> s{angryMouth, angryEye, {-0.9, 0.8, 0.1}};

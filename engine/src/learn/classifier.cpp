@@ -86,7 +86,10 @@ std::vector<Interpretation> interpretFace(
       if (raised.empty()) raised = *scores[k];
       raised[static_cast<std::size_t>(it - names.begin())] += t.emotionAgreement;
     }
-    if (!raised.empty()) out[k] = interpret(raised, *classes[k], t);
+    if (raised.empty()) continue;
+    Interpretation again = interpret(raised, *classes[k], t);
+    again.agreed = again.label != out[k].label;
+    out[k] = std::move(again);
   }
   return out;
 }

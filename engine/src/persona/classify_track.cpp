@@ -165,6 +165,7 @@ std::string serializeClassification(const TrackClassification& c) {
                            {"first", in.first >= 0 ? c.classes[k][in.first] : ""},
                            {"second", in.second >= 0 ? c.classes[k][in.second] : ""},
                            {"scores", scores}});
+          if (in.agreed) comps.back()["agreed"] = true;
         }
         j["components"] = comps;
       }

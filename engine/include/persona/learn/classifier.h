@@ -41,9 +41,10 @@ struct InterpretationThresholds {
 struct Interpretation {
   enum class Kind { Unknown, Simple, Composite };
   Kind kind = Kind::Unknown;
-  int first = -1;     // index of c1 (argmax), -1 when there are no scores
-  int second = -1;    // index of c2 (runner-up), -1 when there is none
-  std::string label;  // "" (unknown), "c1" or "c1/c2"
+  int first = -1;       // index of c1 (argmax), -1 when there are no scores
+  int second = -1;      // index of c2 (runner-up), -1 when there is none
+  std::string label;    // "" (unknown), "c1" or "c1/c2"
+  bool agreed = false;  // interpretFace(): the emotion agreement changed this reading
 };
 std::string_view toString(Interpretation::Kind k);  // "unknown", "simple", "composite"
 
@@ -54,9 +55,9 @@ Interpretation interpret(const std::vector<double>& scores, const std::vector<st
 // The components of one face interpreted together: each by interpret(); then, for every
 // emotion class E (a name beginning "E_") that at least t.kEmotionVotes other components
 // read as their c1, a component that has E among its classes and reads another class (or
-// none) is interpreted again with φ(E) raised by t.emotionAgreement. The scores themselves
-// are left as they are. 'scores[k]' and 'classes[k]' are component k's; InvalidArgument for
-// sizes that do not match.
+// none) is interpreted again with φ(E) raised by t.emotionAgreement ('agreed' when that
+// changes its label). The scores themselves are left as they are. 'scores[k]' and 'classes[k]' are
+// component k's; InvalidArgument for sizes that do not match.
 std::vector<Interpretation> interpretFace(
     const std::vector<const std::vector<double>*>& scores,
     const std::vector<const std::vector<std::string>*>& classes, const InterpretationThresholds& t);
