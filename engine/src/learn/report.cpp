@@ -14,6 +14,48 @@ namespace persona {
 
 using nlohmann::json;
 
+namespace {
+// How the model was trained, as report.json records it: "thresholds", "augment" (with
+// augmented copies), "mouth_nose". What trainingSettings() reads, for this run and others.
+json trainingFields(const Model& m) {
+  json f = {{"thresholds",
+             {{"l1", m.thresholds.l1},
+              {"l2", m.thresholds.l2},
+              {"emotion_agreement", m.thresholds.emotionAgreement}}},
+            {"mouth_nose",
+             std::any_of(m.components.begin(), m.components.end(),
+                         [](const ComponentModel& c) { return !c.contextPoints.empty(); })}};
+  if (m.provenance.augment.copies > 0) f["augment"] = detail::augmentJson(m.provenance.augment);
+  return f;
+}
+
+// What a run's report.json says of how it was trained, in one line for the comparison table:
+// "augment 4 (rotation 4°, noise 0.0042, lip closure 0.5), mouth with nose base, emotion
+// agreement 1"; reports written before a field existed leave it out.
+std::string trainingSettings(const json& report) {
+  auto num = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  std::string s;
+  const json* a = report.contains("augment") ? &report["augment"] : nullptr;
+  if (a && a->is_object() && a->value("copies", 0) > 0) {
+    s = "augment " + std::to_string(a->value("copies", 0)) + " (rotation " +
+        num(a->value("rotation", 0.0)) + "°, noise " + num(a->value("noise", 0.0));
+    if (a->value("lip_closure", 0.0) > 0) s += ", lip closure " + num(a->value("lip_closure", 0.0));
+    s += ")";
+  } else {
+    s = "no augmentation";
+  }
+  if (report.value("mouth_nose", false)) s += ", mouth with nose base";
+  const json& t = report.contains("thresholds") ? report["thresholds"] : json();
+  if (t.is_object() && t.contains("emotion_agreement") && t["emotion_agreement"].is_number())
+    s += ", emotion agreement " + num(t["emotion_agreement"].get<double>());
+  return s;
+}
+}  // namespace
+
 std::string reportJson(const TrainReport& r, const Model& m) {
   json comps = json::array();
   for (const auto& c : r.components) {
@@ -52,10 +94,6 @@ std::string reportJson(const TrainReport& r, const Model& m) {
                   {"restarts", m.provenance.restarts},
                   {"pca_variance", m.provenance.pcaVariance},
                   {"class_mapping", m.provenance.classMapping},
-                  {"thresholds",
-                   {{"l1", m.thresholds.l1},
-                    {"l2", m.thresholds.l2},
-                    {"emotion_agreement", m.thresholds.emotionAgreement}}},
                   {"scans", r.scans},
                   {"train_subjects", r.trainSubjects},
                   {"validation_subjects", r.validationSubjects},
@@ -65,9 +103,7 @@ std::string reportJson(const TrainReport& r, const Model& m) {
                   {"notes", r.notes},
                   {"seconds", r.seconds}};
   json out = j;
-  if (m.provenance.augment.copies > 0) out["augment"] = detail::augmentJson(m.provenance.augment);
-  out["mouth_nose"] = std::any_of(m.components.begin(), m.components.end(),
-                                  [](const ComponentModel& c) { return !c.contextPoints.empty(); });
+  out.update(trainingFields(m));
   out["label"] = r.label;
   json compared = json::array();
   for (const auto& c : r.compared)
@@ -79,34 +115,6 @@ std::string reportJson(const TrainReport& r, const Model& m) {
   out["compared"] = compared;
   return detail::dumpJson(out, 2) + "\n";
 }
-
-namespace {
-// What a run's report.json says of how it was trained, in one line for the comparison table:
-// "augment 4 (rotation 4°, noise 0.0042, lip closure 0.5), mouth with nose base, emotion
-// agreement 1"; reports written before a field existed leave it out.
-std::string trainingSettings(const json& report) {
-  auto num = [](double v) {
-    std::ostringstream o;
-    o << v;
-    return o.str();
-  };
-  std::string s;
-  const json* a = report.contains("augment") ? &report["augment"] : nullptr;
-  if (a && a->is_object() && a->value("copies", 0) > 0) {
-    s = "augment " + std::to_string(a->value("copies", 0)) + " (rotation " +
-        num(a->value("rotation", 0.0)) + "°, noise " + num(a->value("noise", 0.0));
-    if (a->value("lip_closure", 0.0) > 0) s += ", lip closure " + num(a->value("lip_closure", 0.0));
-    s += ")";
-  } else {
-    s = "no augmentation";
-  }
-  if (report.value("mouth_nose", false)) s += ", mouth with nose base";
-  const json& t = report.contains("thresholds") ? report["thresholds"] : json();
-  if (t.is_object() && t.contains("emotion_agreement") && t["emotion_agreement"].is_number())
-    s += ", emotion agreement " + num(t["emotion_agreement"].get<double>());
-  return s;
-}
-}  // namespace
 
 ComparedRun readComparedReport(const std::string& label, const std::string& file) {
   const json j = detail::parseJson(readTextFile(file, kMaxModelFileBytes), file);
@@ -326,7 +334,7 @@ std::string reportHtml(const TrainReport& r, const Model& m) {
     }
     s << "<tr><th>training</th>";
     for (const auto& o : r.compared) s << "<td>" << esc(o.settings) << "</td>";
-    s << "<td>" << esc(trainingSettings(json::parse(reportJson(r, m)))) << "</td></tr>";
+    s << "<td>" << esc(trainingSettings(trainingFields(m))) << "</td></tr>";
     s << "</table><p>Work folders: ";
     for (const auto& o : r.compared)
       s << esc(o.label) << " <code>" << esc(o.database) << "</code>; ";
