@@ -11,6 +11,7 @@
 #include "persona/core/error.h"
 #include "persona/core/parallel.h"
 #include "persona/core/random.h"
+#include "persona/core/text.h"
 
 namespace persona {
 
@@ -57,6 +58,11 @@ Interpretation interpret(const std::vector<double>& scores, const std::vector<st
     r.label = classes[r.first];
   }
   return r;
+}
+
+std::string InterpretationThresholds::emotionAgreementProblem(double a) {
+  if (a >= 0.0 && a <= kMaxEmotionAgreement) return {};
+  return "must be in [0, " + text::formatDouble(kMaxEmotionAgreement) + "]";
 }
 
 std::vector<Interpretation> interpretFace(

@@ -196,8 +196,8 @@ Model parseModelBody(const std::string& text, const std::string& file) {
   m.thresholds.emotionAgreement = 0.0;  // a model written before the rule: components alone
   if (th.contains("emotion_agreement")) {
     const double a = r.number(th.at("emotion_agreement"), "thresholds.emotion_agreement");
-    if (!(a >= 0.0 && a <= InterpretationThresholds::kMaxEmotionAgreement))
-      r.fail("thresholds.emotion_agreement", InterpretationThresholds::kEmotionAgreementRange);
+    if (const std::string bad = InterpretationThresholds::emotionAgreementProblem(a); !bad.empty())
+      r.fail("thresholds.emotion_agreement", bad);
     m.thresholds.emotionAgreement = a;
   }
   const Eigen::MatrixXd ref = r.matrix(r.at(j, "reference", ""), "reference", 2);

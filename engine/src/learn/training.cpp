@@ -25,11 +25,9 @@ void TrainOptions::check() const {
                        "must be in [-1, 1]");
   PERSONA_CHECK_OPTION(thresholds.l2, thresholds.l2 >= 0.0 && thresholds.l2 <= 1.0,
                        "must be in [0, 1]");
-  PERSONA_CHECK_OPTION(
-      thresholds.emotionAgreement,
-      thresholds.emotionAgreement >= 0.0 &&
-          thresholds.emotionAgreement <= InterpretationThresholds::kMaxEmotionAgreement,
-      InterpretationThresholds::kEmotionAgreementRange);
+  const std::string agreement =
+      InterpretationThresholds::emotionAgreementProblem(thresholds.emotionAgreement);
+  PERSONA_CHECK_OPTION(thresholds.emotionAgreement, agreement.empty(), agreement);
   PERSONA_CHECK_OPTION(unknownTarget, unknownTarget >= 0.0 && unknownTarget < 1.0,
                        "must be in [0, 1)");
   PERSONA_CHECK_OPTION(maxEpochs, maxEpochs >= 1, "must be at least 1");

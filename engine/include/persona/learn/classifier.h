@@ -34,7 +34,9 @@ struct InterpretationThresholds {
   // the rule existed).
   double emotionAgreement = 1.0;
   static constexpr double kMaxEmotionAgreement = 2.0;  // scores lie in about [-1, 1]
-  static constexpr const char* kEmotionAgreementRange = "must be in [0, 2]";  // the above
+  // What is wrong with 'a' as emotionAgreement ("must be in [0, 2]"), "" when nothing: the
+  // options' check and the model reader both ask it.
+  static std::string emotionAgreementProblem(double a);
   static constexpr int kEmotionVotes = 2;
 };
 
