@@ -67,6 +67,16 @@ QDoubleSpinBox* numberField(const QString& name, double hi, double step, int dec
   return box;
 }
 
+// A whole-number field of the Train dialog, likewise.
+QSpinBox* countField(const QString& name, int lo, int hi, int value, const QString& tip = {}) {
+  auto* box = new QSpinBox;
+  box->setObjectName(name);
+  box->setRange(lo, hi);
+  box->setValue(value);
+  box->setToolTip(tip);
+  return box;
+}
+
 // A file of one kind of the workspace's sources, or typed in.
 QComboBox* sourceBox(const QStringList& files, const QString& name) {
   auto* box = new QComboBox;
@@ -323,19 +333,10 @@ void PipelinePanel::trainDialog() {
       work.isEmpty() ? QString() : QFileInfo(work).dir().filePath(QStringLiteral("model.json")));
   out->setObjectName(QStringLiteral("trainOut"));
   const persona::TrainOptions defaults;
-  auto* restarts = new QSpinBox;
-  restarts->setObjectName(QStringLiteral("trainRestarts"));
-  restarts->setRange(1, 100);
-  restarts->setValue(defaults.restarts);
-  auto* seed = new QSpinBox;
-  seed->setObjectName(QStringLiteral("trainSeed"));
-  seed->setRange(0, 1 << 30);
-  seed->setValue(static_cast<int>(defaults.seed));
-  auto* maxEpochs = new QSpinBox;
-  maxEpochs->setObjectName(QStringLiteral("trainMaxEpochs"));
-  maxEpochs->setRange(1, 100000);
-  maxEpochs->setValue(defaults.maxEpochs);
-  maxEpochs->setToolTip(tr("RPROP epochs per restart at most (train --max-epochs)"));
+  auto* restarts = countField(QStringLiteral("trainRestarts"), 1, 100, defaults.restarts);
+  auto* seed = countField(QStringLiteral("trainSeed"), 0, 1 << 30, static_cast<int>(defaults.seed));
+  auto* maxEpochs = countField(QStringLiteral("trainMaxEpochs"), 1, 100000, defaults.maxEpochs,
+                               tr("RPROP epochs per restart at most (train --max-epochs)"));
   auto* classifier = new QComboBox;
   classifier->addItems({QStringLiteral("mlp"), QStringLiteral("svm")});
   auto* pcaVariance =
@@ -343,11 +344,9 @@ void PipelinePanel::trainDialog() {
                   tr("Explained variance that chooses each component's PCA dimension (train "
                      "--pca-variance); the tracker study uses 0.995"),
                   0.5);
-  auto* augment = new QSpinBox;
-  augment->setObjectName(QStringLiteral("trainAugment"));
-  augment->setRange(0, persona::AugmentOptions::kMaxCopies);
-  augment->setValue(defaults.augment.copies);
-  augment->setToolTip(
+  auto* augment = countField(
+      QStringLiteral("trainAugment"), 0, persona::AugmentOptions::kMaxCopies,
+      defaults.augment.copies,
       tr("Augmented copies of each training scan: head rotation, scale and position jitter, "
          "tracker noise (train --augment); for a database whose points come from a tracker"));
   auto* rotation = numberField(
