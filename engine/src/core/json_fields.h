@@ -112,6 +112,26 @@ struct JsonFields {
       out.push_back(number(j[i], field + "[" + std::to_string(i) + "]"));
     return out;
   }
+  // A list of numbers as a vector; with size >= 0 exactly that many ("expected 136 numbers,
+  // found 135").
+  Eigen::VectorXd vector(const nlohmann::json& j, const std::string& field,
+                         Eigen::Index size = -1) const {
+    const auto v = numbers(j, field);
+    if (size >= 0 && static_cast<Eigen::Index>(v.size()) != size)
+      fail(field,
+           "expected " + std::to_string(size) + " numbers, found " + std::to_string(v.size()));
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  }
+  // A list of rows of `cols` numbers each as a matrix.
+  Eigen::MatrixXd matrix(const nlohmann::json& j, const std::string& field,
+                         Eigen::Index cols) const {
+    if (!j.is_array()) fail(field, "not a list");
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(j.size()), cols);
+    for (std::size_t i = 0; i < j.size(); ++i)
+      m.row(static_cast<Eigen::Index>(i)) =
+          vector(j[i], field + "[" + std::to_string(i) + "]", cols).transpose();
+    return m;
+  }
   // D numbers as a vector ("expected D numbers").
   template <int D>
   Eigen::Matrix<double, D, 1> vector(const nlohmann::json& j, const std::string& field) const {
@@ -165,6 +185,18 @@ auto guardJson(const std::string& file, Body&& body) -> decltype(body()) {
   } catch (const nlohmann::json::exception& e) {
     throw FormatError(std::string("malformed: ") + e.what(), file);
   }
+}
+
+// A vector as a JSON list of numbers, a matrix as a list of its rows (full precision).
+inline nlohmann::json vectorJson(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+inline nlohmann::json matrixJson(const Eigen::MatrixXd& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(vectorJson(m.row(i).transpose()));
+  return a;
 }
 
 // Points as JSON lists of numbers, as written (full precision).

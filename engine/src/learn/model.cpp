@@ -19,19 +19,8 @@ using nlohmann::json;
 namespace {
 constexpr const char* kFormat = "persona-model";
 
-json vec(const Eigen::VectorXd& v) {
-  json a = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-json mat(const Eigen::MatrixXd& m) {
-  json a = json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(vec(m.row(i).transpose()));
-  return a;
-}
-
 // Field-by-field reading with file and field in every error (shared helpers), plus the
-// list and matrix shapes of the model file.
+// lists of the model file.
 struct Reader : detail::JsonFields {
   std::vector<std::string> texts(const json& j, const std::string& field) const {
     if (!j.is_array()) fail(field, "not a list");
@@ -46,21 +35,6 @@ struct Reader : detail::JsonFields {
     for (std::size_t i = 0; i < j.size(); ++i)
       out.push_back(integer(j[i], field + "[" + std::to_string(i) + "]"));
     return out;
-  }
-  Eigen::VectorXd vector(const json& j, const std::string& field, Eigen::Index size = -1) const {
-    const auto v = numbers(j, field);
-    if (size >= 0 && static_cast<Eigen::Index>(v.size()) != size)
-      fail(field,
-           "expected " + std::to_string(size) + " numbers, found " + std::to_string(v.size()));
-    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-  }
-  Eigen::MatrixXd matrix(const json& j, const std::string& field, Eigen::Index cols) const {
-    if (!j.is_array()) fail(field, "not a list");
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(j.size()), cols);
-    for (std::size_t i = 0; i < j.size(); ++i)
-      m.row(static_cast<Eigen::Index>(i)) =
-          vector(j[i], field + "[" + std::to_string(i) + "]", cols).transpose();
-    return m;
   }
 };
 }  // namespace
@@ -105,12 +79,14 @@ std::string serializeModel(const Model& m) {
         {"context_points", c.contextPoints},
         {"classes", c.classes},
         {"training_samples", c.trainingSamples},
-        {"standardizer", {{"mean", vec(c.standardizer.mean)}, {"sd", vec(c.standardizer.sd)}}},
+        {"standardizer",
+         {{"mean", detail::vectorJson(c.standardizer.mean)},
+          {"sd", detail::vectorJson(c.standardizer.sd)}}},
         {"pca",
-         {{"mean", vec(c.pca.mean)},
-          {"basis", mat(c.pca.basis)},
-          {"explained_variance", vec(c.pca.explainedVariance)},
-          {"explained_ratio", vec(c.pca.explainedRatio)}}},
+         {{"mean", detail::vectorJson(c.pca.mean)},
+          {"basis", detail::matrixJson(c.pca.basis)},
+          {"explained_variance", detail::vectorJson(c.pca.explainedVariance)},
+          {"explained_ratio", detail::vectorJson(c.pca.explainedRatio)}}},
         {"classifier",
          {{"kind", toString(t.kind)},
           {"inputs", t.inputs},
@@ -130,7 +106,7 @@ std::string serializeModel(const Model& m) {
     samples.push_back({{"scan", d.scan},
                        {"subject", d.subject},
                        {"class", d.className},
-                       {"mouth_pca", vec(d.mouthPca)},
+                       {"mouth_pca", detail::vectorJson(d.mouthPca)},
                        {"dz", d.dz}});
   j["depth_samples"] = samples;
   return detail::dumpJson(j, 1) + "\n";
