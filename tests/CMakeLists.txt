@@ -18,6 +18,11 @@ persona_add_test(test_track SOURCES engine/test_track.cpp support/fake_plugin.h
   LIBS persona_track LABELS engine)
 persona_add_test(test_track_corrections SOURCES engine/test_track_corrections.cpp
   LIBS persona_track LABELS engine)
+persona_add_test(test_track_calibration SOURCES engine/test_track_calibration.cpp
+  LIBS persona_track nlohmann_json::nlohmann_json LABELS engine)
+persona_add_test(test_cli_calibrate SOURCES cli/test_cli_calibrate.cpp
+  LIBS persona_track persona_synth Qt6::Core LABELS cli)
+add_dependencies(test_cli_calibrate persona)
 persona_add_test(test_cli_correct_track SOURCES cli/test_cli_correct_track.cpp
   LIBS persona_track persona_workspace Qt6::Core LABELS cli)
 add_dependencies(test_cli_correct_track persona)

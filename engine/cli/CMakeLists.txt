@@ -2,7 +2,8 @@ add_executable(persona
   main.cpp common.cpp cmd_scan_info.cpp cmd_synth.cpp)
 target_link_libraries(persona PRIVATE persona_synth persona_prep CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_sources(persona PRIVATE track_options.cpp cmd_track.cpp cmd_import.cpp cmd_track_info.cpp
-  cmd_overlay.cpp cmd_bench_track.cpp cmd_landmarks.cpp cmd_correct_track.cpp)
+  cmd_overlay.cpp cmd_bench_track.cpp cmd_landmarks.cpp cmd_correct_track.cpp
+  cmd_calibrate.cpp)
 target_link_libraries(persona PRIVATE persona_track)
 target_sources(persona PRIVATE cmd_train.cpp cmd_classify.cpp cmd_bench_train.cpp)
 target_link_libraries(persona PRIVATE persona_learn)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <set>
 
 #include "commands.h"
 #include "persona/core/error.h"
@@ -10,13 +11,15 @@
 #include "persona/core/pts.h"
 #include "persona/prep/preprocessor.h"
 #include "persona/synth/generator.h"
+#include "persona/track/calibration.h"
+#include "persona/track/scan_landmarks.h"
 #include "persona/workspace/workspace.h"
 
 namespace persona::cli {
 
 namespace {
 struct Options {
-  std::string db, out, landmarks, workspace;
+  std::string db, out, landmarks, workspace, calibration;
   std::string landmarksFrom = "pts";
   double edgeMargin = PreprocessOptions{}.edgeMargin;
 };
@@ -47,6 +50,45 @@ std::filesystem::path truthLandmarks(Session& session, const std::filesystem::pa
   return dir;
 }
 
+// --calibration CAL: the tracker's .pts (those landmarks.json records as this tracker's)
+// through the calibration, written into WORK/calibrated_landmarks/, which then serves as the
+// landmark folder. A scan the record does not list as tracked is reported and then fails in
+// prep for its missing .pts; so does one whose .pts cannot be read.
+std::filesystem::path calibratedLandmarks(Session& session, const Options& o,
+                                          const std::filesystem::path& db) {
+  const TrackerCalibration cal = readCalibration(o.calibration);
+  const ScanLandmarkRun record = readLandmarkRecord(db);
+  if (record.tracker != cal.tracker)
+    throw InvalidArgument(o.calibration + ": was fitted for tracker '" + cal.tracker + "', the " +
+                              landmarkRecordFile(db).string() + " points are '" + record.tracker +
+                              "'",
+                          {}, -1, "--calibration");
+  std::set<std::string> tracked;
+  for (const ScanLandmarkItem& i : record.items)
+    if (i.source == LandmarkSource::Detected || i.source == LandmarkSource::Lm2Crop)
+      tracked.insert(i.scan);
+  const std::filesystem::path dir = std::filesystem::path(o.out) / "calibrated_landmarks";
+  std::filesystem::remove_all(dir);
+  ensureDirectory(dir);
+  int written = 0;
+  for (const auto& f : listScans(db, o.landmarks).scans) {
+    if (!tracked.count(f.id.stem()) || f.pts.empty()) {
+      session.warn("error: " + f.id.stem() + ": no points of " + cal.tracker +
+                   " to calibrate (landmarks.json does not list it as tracked)");
+      continue;
+    }
+    try {
+      writePts(dir / (f.id.stem() + ".pts"), calibratePoints(cal, readPts(f.pts)));
+      ++written;
+    } catch (const Error& e) {
+      session.warn("error: " + f.pts.string() + ": " + e.what());
+    }
+  }
+  session.say("prep: " + std::to_string(written) + " scans' " + cal.tracker + " points through " +
+              o.calibration + " in " + dir.string());
+  return dir;
+}
+
 int run(Command& c, const Options& o) {
   Session session(c.common);
   // A studio workspace supplies the manual corrections (and, when --db is left out, the
@@ -66,7 +108,12 @@ int run(Command& c, const Options& o) {
     if (!o.landmarks.empty())
       throw InvalidArgument("give either --landmarks or --landmarks-from truth", {}, -1,
                             "--landmarks-from");
+    if (!o.calibration.empty())
+      throw InvalidArgument("--calibration takes a tracker's points, not the generator truth", {},
+                            -1, "--calibration");
     landmarks = truthLandmarks(session, db, o.out);
+  } else if (!o.calibration.empty()) {
+    landmarks = calibratedLandmarks(session, o, db);
   }
   const ScanListing listing = listScans(db, landmarks);
   if (listing.scans.empty())
@@ -134,6 +181,7 @@ int run(Command& c, const Options& o) {
                     {"contour_fallback_scans", fallback},
                     {"edge_margin_scans", nearEdge},
                     {"landmarks_from", o.landmarksFrom},
+                    {"calibration", o.calibration},
                     {"edge_margin", o.edgeMargin},
                     {"seconds", seconds},
                     {"summary", work.summaryFile().string()}});
@@ -165,6 +213,11 @@ void registerPrep(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands
                    "database's generator truth (<stem>.truth.json), for comparison")
       ->capture_default_str()
       ->check(CLI::IsMember({"pts", "truth"}));
+  c->app
+      ->add_option("--calibration", o->calibration,
+                   "Tracker calibration (persona calibrate-tracker) the .pts go through first; "
+                   "landmarks.json must name the same tracker")
+      ->check(CLI::ExistingFile);
   c->app
       ->add_option("--edge-margin", o->edgeMargin,
                    "Points a component uses may lie this far beyond the photo or the scanned "

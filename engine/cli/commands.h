@@ -29,6 +29,7 @@ void registerExport(CLI::App& app, std::vector<std::unique_ptr<Command>>& comman
 void registerRealVideo(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerCurate(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 void registerCorrectTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
+void registerCalibrate(CLI::App& app, std::vector<std::unique_ptr<Command>>& commands);
 
 inline std::vector<Registrar> allCommands() {
   return {
@@ -39,7 +40,7 @@ inline std::vector<Registrar> allCommands() {
       &registerClassify,     &registerBenchTrain,   &registerSynthPerformance,
       &registerPersona,      &registerBenchPersona, &registerLandmarks,
       &registerDemo,         &registerExport,       &registerRealVideo,
-      &registerCurate,       &registerCorrectTrack,
+      &registerCurate,       &registerCorrectTrack, &registerCalibrate,
   };
 }
 

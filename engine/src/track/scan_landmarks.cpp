@@ -276,4 +276,41 @@ void writeLandmarkRecord(const std::filesystem::path& databaseDir, const ScanLan
   writeFileAtomic(landmarkRecordFile(databaseDir), serializeLandmarkRecord(run, options));
 }
 
+ScanLandmarkRun readLandmarkRecord(const std::filesystem::path& databaseDir) {
+  const std::filesystem::path path = landmarkRecordFile(databaseDir);
+  const std::string file = path.string();
+  return detail::guardJson(file, [&] {
+    const nlohmann::json j = detail::parseJson(readTextFile(path, kMaxModelFileBytes), file);
+    const detail::JsonFields rd{file};
+    rd.formatVersion(j, "persona-landmarks", 1, "scan landmark record");
+    ScanLandmarkRun run;
+    run.tracker = rd.string(rd.at(j, "tracker", ""), "tracker");
+    if (j.contains("tracker_version"))
+      run.trackerVersion = rd.string(j["tracker_version"], "tracker_version");
+    if (j.contains("error")) run.error = rd.string(j["error"], "error");
+    if (j.contains("stopped_at")) run.stoppedAt = rd.string(j["stopped_at"], "stopped_at");
+    const nlohmann::json& scans = rd.at(j, "scans", "");
+    if (!scans.is_array()) rd.fail("scans", "not a list");
+    for (std::size_t k = 0; k < scans.size(); ++k) {
+      const std::string f = "scans[" + std::to_string(k) + "].";
+      ScanLandmarkItem item;
+      item.scan = rd.string(rd.at(scans[k], "scan", f), f + "scan");
+      item.pts = rd.string(rd.at(scans[k], "pts", f), f + "pts");
+      const std::string source = rd.string(rd.at(scans[k], "source", f), f + "source");
+      bool known = false;
+      for (LandmarkSource s :
+           {LandmarkSource::Detected, LandmarkSource::Lm2Crop, LandmarkSource::Kept,
+            LandmarkSource::Failed, LandmarkSource::NotRun})
+        if (toString(s) == source) {
+          item.source = s;
+          known = true;
+        }
+      if (!known) rd.fail(f + "source", "unknown source '" + source + "'");
+      if (scans[k].contains("error")) item.error = rd.string(scans[k]["error"], f + "error");
+      run.items.push_back(std::move(item));
+    }
+    return run;
+  });
+}
+
 }  // namespace persona

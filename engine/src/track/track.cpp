@@ -192,6 +192,7 @@ std::string serializeTrack(const Track& t) {
             {"faces", std::move(faces)}};
   if (!t.meshScheme.empty()) j["mesh_scheme"] = t.meshScheme;
   if (!t.incomplete.empty()) j["incomplete"] = t.incomplete;
+  if (!t.calibration.empty()) j["calibration"] = t.calibration;
   return detail::dumpJson(j) + "\n";
 }
 
@@ -212,6 +213,7 @@ Track parseTrackBody(const std::string& text, const std::string& file) {
   t.video.frameCount = rd.integer(rd.at(v, "frame_count", "video."), "video.frame_count", 0);
   if (j.contains("incomplete")) t.incomplete = rd.string(j["incomplete"], "incomplete");
   if (j.contains("mesh_scheme")) t.meshScheme = rd.string(j["mesh_scheme"], "mesh_scheme");
+  if (j.contains("calibration")) t.calibration = rd.string(j["calibration"], "calibration");
   const json& faces = rd.at(j, "faces", "");
   if (!faces.is_array()) rd.fail("faces", "not a list");
   for (std::size_t k = 0; k < faces.size(); ++k) {

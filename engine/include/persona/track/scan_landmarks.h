@@ -91,5 +91,9 @@ std::filesystem::path landmarkRecordFile(const std::filesystem::path& databaseDi
 std::string serializeLandmarkRecord(const ScanLandmarkRun& run, const ScanLandmarkOptions& options);
 void writeLandmarkRecord(const std::filesystem::path& databaseDir, const ScanLandmarkRun& run,
                          const ScanLandmarkOptions& options);
+// The record's tracker, version, stop reason and per-scan items (scan, the .pts file name as
+// the record gives it, source, error). IoError when the database has no record, FormatError
+// naming the file and the field when it is corrupt.
+ScanLandmarkRun readLandmarkRecord(const std::filesystem::path& databaseDir);
 
 }  // namespace persona

@@ -92,6 +92,9 @@ struct Track {
   std::vector<FaceTrack> faces;
   // Set when tracking stopped early (plugin failure, cancel); the frames done are kept.
   std::string incomplete;
+  // The identity of the tracker calibration its points went through (track/calibration.h);
+  // empty: the tracker's own points.
+  std::string calibration;
 
   // The face with this id, or nullptr.
   const FaceTrack* findFace(int id) const;
