@@ -8,7 +8,7 @@
 #   bash packaging/evaluation-study.sh [--persona BIN] [--work DIR] [--seed S]
 #        [--subjects N] [--pairs "1 2 3 ..."] [--pool P] [--tracker PLUGIN] [--drive-smooth N]
 #        [--depth-subjects N] [--head-motion DEG] [--registration 2d|3d] [--shape S]
-#        [--mouth-nose] [--lip-closure F]
+#        [--mouth-nose] [--lip-closure F] [--calibration CAL]
 #
 # --mouth-nose: the model is trained with train --mouth-nose (WORK/model-mouth-nose.json);
 # Personas and results go to a further mouth-nose/ folder.
@@ -28,6 +28,10 @@
 # (synth-performance --video) and tracked by the plugin (persona track, default options); the
 # actor's Persona is built from, and the user drives it with, those tracks, while the truth
 # stays the generator's. Its results go to WORK/tracker-PLUGIN/ (the model is shared).
+# --calibration CAL (with --tracker): each tracked track then goes through the tracker
+# calibration CAL (persona calibrate-track; docs/method.md departure 29); the calibrated tracks,
+# their Personas and results go to WORK/tracker-PLUGIN/calibrated-NAME/, NAME the file's name
+# without .json (the raw tracks stay in WORK/tracker-PLUGIN/perf/).
 #
 # Pair seed k draws two distinct subjects from N .. N+P-1 (default P = 100) with Python's
 # random.Random(k), so a pair is reproducible from its seed alone. Steps already done (the
@@ -46,6 +50,7 @@ mouth_nose=""
 lip_closure=""
 drive_smooth=""
 depth_subjects=""
+calibration=""
 head_motion=""
 registration=""
 shape=""
@@ -65,6 +70,7 @@ while [[ $# -gt 0 ]]; do
     --shape) shape="$2"; shift 2 ;;
     --mouth-nose) mouth_nose=1; shift ;;
     --lip-closure) lip_closure="$2"; shift 2 ;;
+    --calibration) calibration="$2"; shift 2 ;;
     -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "evaluation-study.sh: unknown option $1" >&2; exit 2 ;;
   esac
@@ -105,21 +111,31 @@ perform() {  # subject → track and truth of the default script (and its video,
       --truth "$perf_root/perf/$s.truth.json.tmp"
     mv "$perf_root/perf/$s.truth.json.tmp" "$perf_root/perf/$s.truth.json"
   fi
-  if [[ -n "$tracker" && ! -f "$runs/perf/$s.track.json" ]]; then
+  if [[ -n "$tracker" && ! -f "$tracked/perf/$s.track.json" ]]; then
     if [[ ! -f "$perf_root/perf/$s.avi" ]]; then  # performed earlier without a video
       "$persona" synth-performance --subject "$s" --seed "$seed" --quiet "${motion_arg[@]}" \
         --video "$perf_root/perf/$s.avi"
     fi
-    mkdir -p "$runs/perf"
+    mkdir -p "$tracked/perf"
     "$persona" track "$perf_root/perf/$s.avi" --plugin "$tracker" --quiet \
-      --out "$runs/perf/$s.track.json" >"$runs/perf/$s.track.log" 2>&1
+      --out "$tracked/perf/$s.track.json" >"$tracked/perf/$s.track.log" 2>&1
+  fi
+  if [[ -n "$calibration" && ! -f "$runs/perf/$s.track.json" ]]; then
+    mkdir -p "$runs/perf"
+    "$persona" calibrate-track --track "$tracked/perf/$s.track.json" --calibration "$calibration" \
+      --out "$runs/perf/$s.track.json" --quiet
   fi
 }
 
 # Where this run's tracks, Personas and pairs go: the performances' folder, or its
-# tracker-PLUGIN/.
+# tracker-PLUGIN/ (the tracker's own tracks), or that folder's calibrated-NAME/.
 runs="$perf_root"
 [[ -n "$tracker" ]] && runs="$perf_root/tracker-$tracker"
+tracked="$runs"
+if [[ -n "$calibration" ]]; then
+  [[ -n "$tracker" ]] || { echo "evaluation-study.sh: --calibration needs --tracker" >&2; exit 2; }
+  runs="$tracked/calibrated-$(basename "$calibration" .json)"
+fi
 mkdir -p "$runs"
 build_arg=()
 face_arg=()  # build's and evaluate's
