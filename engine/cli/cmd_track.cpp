@@ -1,8 +1,10 @@
 // persona track: landmarks from a video through a tracker plugin, written as a track.
 #include <filesystem>
+#include <optional>
 
 #include "commands.h"
 #include "persona/core/error.h"
+#include "persona/track/calibration.h"
 #include "persona/track/filter.h"
 #include "track_options.h"
 
@@ -18,6 +20,7 @@ struct Options {
   int maxFrames = 0;
   double minScore = 0.5;
   double identityThreshold = 0.0;
+  std::string calibration;
   PluginChoice plugin;
 };
 
@@ -30,9 +33,19 @@ int run(Command& c, const Options& o) {
   to.minScore = o.minScore;
   to.identityThreshold = o.identityThreshold;
   to.check();
+  // The calibration is read, and matched to the plugin, before any frame is tracked.
+  std::optional<TrackerCalibration> calibration;
+  if (!o.calibration.empty()) {
+    calibration = readCalibration(o.calibration);
+    if (calibration->tracker != o.plugin.name)
+      throw InvalidArgument(o.calibration + ": was fitted for tracker '" + calibration->tracker +
+                                "', not '" + o.plugin.name + "'",
+                            {}, -1, "--calibration");
+  }
   Session session(c.common);
   VideoTracking run = trackVideo(o.video, trackerChoice(o.plugin), to, session.progress("track"));
   session.finishProgress();
+  if (calibration) run.track = calibrateTrack(run.track, *calibration);
   const Track& track = run.track;
   const TrackRunStats& stats = run.stats;
   const std::string& pluginDir = run.pluginDir;
@@ -58,6 +71,7 @@ int run(Command& c, const Options& o) {
                             {"out", o.out},
                             {"plugin", o.plugin.name},
                             {"plugin_dir", pluginDir},
+                            {"calibration", track.calibration},
                             {"frames", stats.frames},
                             {"face_at", to.at},
                             {"faces", faces},
@@ -88,6 +102,11 @@ void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
       ->required()
       ->check(CLI::ExistingFile);
   c->app->add_option("--out", o->out, "Track file to write (.json)")->required();
+  c->app
+      ->add_option("--calibration", o->calibration,
+                   "Tracker calibration (persona calibrate-tracker) of this plugin: the track's "
+                   "points go through it, as persona calibrate-track would put them")
+      ->check(CLI::ExistingFile);
   c->app
       ->add_option("--face", o->face,
                    "Which face: largest, box=x,y,w,h (nearest to it) or "

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "persona/track/calibration.h"
 #include "persona/track/track.h"
 #include "support/fake_plugin.h"
 #include "support/test_support.h"
@@ -150,6 +151,57 @@ class TestTrackCli : public QObject {
     cv::VideoCapture back((dir.path() + "/overlay.avi").toStdString());
     QVERIFY(back.isOpened());
     QCOMPARE(static_cast<int>(back.get(cv::CAP_PROP_FRAME_COUNT)), 6);
+  }
+
+  void trackThroughACalibration() {
+    // A calibration of the fake tracker (every point 2 px right of the truth, whatever the
+    // face), fitted on shapes of its own; the tracked points go through it.
+    QTemporaryDir dir;
+    persona::test::writeFakePlugin(dir.path() + "/plugins", "fake", "ok", -1);
+    std::vector<persona::CalibrationSample> samples;
+    for (int k = 0; k < 24; ++k) {
+      persona::CalibrationSample s;
+      s.subject = k % 3;
+      for (int i = 0; i < persona::ibug::kCount; ++i) {
+        const persona::Point2 p = persona::flipImageY(persona::ibug::meanFace()[i]);
+        s.truth.push_back(4.0 * p + persona::Point2(200 + k + 0.3 * ((i * 7 + k) % 5), 150));
+        s.tracked.push_back(s.truth.back() + persona::Point2(2.0, 0.0));
+      }
+      samples.push_back(s);
+    }
+    persona::TrackerCalibration cal = persona::fitTrackerCalibration(samples);
+    cal.tracker = "fake";
+    const std::string calFile = (dir.path() + "/fake.cal.json").toStdString();
+    persona::writeCalibration(calFile, cal);
+    const QString video = writeVideo(dir.path(), 3);
+    const QString raw = dir.path() + "/raw.json", out = dir.path() + "/cal.json";
+    const QStringList common = {"--plugins", dir.path() + "/plugins", "--plugin", "fake",
+                                "--face",    "box=90,70,220,160"};
+    QCOMPARE(runCli(QStringList{"track", video, "--out", raw} + common).exitCode, 0);
+    const CliResult r = runCli(QStringList{"track", video, "--out", out, "--calibration",
+                                           QString::fromStdString(calFile), "--json"} +
+                               common);
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QCOMPARE(r.json()["calibration"].toString().toStdString(), cal.identity());
+    const persona::Track a = persona::readTrack(raw.toStdString());
+    const persona::Track b = persona::readTrack(out.toStdString());
+    QCOMPARE(b.calibration, cal.identity());
+    for (std::size_t f = 0; f < a.faces[0].frames.size(); ++f) {
+      const persona::Points2 want = persona::calibratePoints(cal, a.faces[0].frames[f].points);
+      for (std::size_t i = 0; i < want.size(); ++i)
+        QVERIFY((b.faces[0].frames[f].points[i] - want[i]).norm() < 2e-3);
+      QVERIFY((b.faces[0].frames[f].points[30] - a.faces[0].frames[f].points[30]).norm() > 0.1);
+    }
+    // Another plugin's calibration: refused before any frame is tracked.
+    cal.tracker = "faceapi";
+    persona::writeCalibration(calFile, cal);
+    const QString none = dir.path() + "/none.json";
+    const CliResult bad = runCli(QStringList{"track", video, "--out", none, "--calibration",
+                                             QString::fromStdString(calFile)} +
+                                 common);
+    QCOMPARE(bad.exitCode, 2);
+    QVERIFY2(bad.err.contains("'faceapi'") && bad.err.contains("'fake'"), qPrintable(bad.err));
+    QVERIFY(!QFile::exists(none));
   }
 
   void crashingPluginKeepsTheFramesDone() {
