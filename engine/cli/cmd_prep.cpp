@@ -59,10 +59,9 @@ std::filesystem::path calibratedLandmarks(Session& session, const Options& o,
   const TrackerCalibration cal = readCalibration(o.calibration);
   const ScanLandmarkRun record = readLandmarkRecord(db);
   if (record.tracker != cal.tracker)
-    throw InvalidArgument(o.calibration + ": was fitted for tracker '" + cal.tracker + "', the " +
-                              landmarkRecordFile(db).string() + " points are '" + record.tracker +
-                              "'",
-                          {}, -1, "--calibration");
+    throw DataError("was fitted for tracker '" + cal.tracker + "', the points of " +
+                        landmarkRecordFile(db).string() + " are '" + record.tracker + "'",
+                    o.calibration);
   std::set<std::string> tracked;
   for (const ScanLandmarkItem& i : record.items)
     if (i.source == LandmarkSource::Detected || i.source == LandmarkSource::Lm2Crop)
