@@ -58,10 +58,7 @@ std::filesystem::path calibratedLandmarks(Session& session, const Options& o,
                                           const std::filesystem::path& db) {
   const TrackerCalibration cal = readCalibration(o.calibration);
   const ScanLandmarkRun record = readLandmarkRecord(db);
-  if (record.tracker != cal.tracker)
-    throw DataError("was fitted for tracker '" + cal.tracker + "', the points of " +
-                        landmarkRecordFile(db).string() + " are '" + record.tracker + "'",
-                    o.calibration);
+  requireCalibrationFor(cal, record.tracker);  // the tracker landmarks.json names
   std::set<std::string> tracked;
   for (const ScanLandmarkItem& i : record.items)
     if (i.source == LandmarkSource::Detected || i.source == LandmarkSource::Lm2Crop)

@@ -1,10 +1,8 @@
 // persona track: landmarks from a video through a tracker plugin, written as a track.
 #include <filesystem>
-#include <optional>
 
 #include "commands.h"
 #include "persona/core/error.h"
-#include "persona/track/calibration.h"
 #include "persona/track/filter.h"
 #include "track_options.h"
 
@@ -33,19 +31,11 @@ int run(Command& c, const Options& o) {
   to.minScore = o.minScore;
   to.identityThreshold = o.identityThreshold;
   to.check();
-  // The calibration is read, and matched to the plugin, before any frame is tracked.
-  std::optional<TrackerCalibration> calibration;
-  if (!o.calibration.empty()) {
-    calibration = readCalibration(o.calibration);
-    if (calibration->tracker != o.plugin.name)
-      throw InvalidArgument(o.calibration + ": was fitted for tracker '" + calibration->tracker +
-                                "', not '" + o.plugin.name + "'",
-                            {}, -1, "--calibration");
-  }
+  TrackerChoice tracker = trackerChoice(o.plugin);
+  tracker.calibration = o.calibration;
   Session session(c.common);
-  VideoTracking run = trackVideo(o.video, trackerChoice(o.plugin), to, session.progress("track"));
+  VideoTracking run = trackVideo(o.video, tracker, to, session.progress("track"));
   session.finishProgress();
-  if (calibration) run.track = calibrateTrack(run.track, *calibration);
   const Track& track = run.track;
   const TrackRunStats& stats = run.stats;
   const std::string& pluginDir = run.pluginDir;

@@ -180,7 +180,7 @@ class TestCliCalibrate : public QObject {
     r = runCli({"prep", "--db", q(db_), "--out", q(tmp_.path / "w2"), "--calibration", q(cal)});
     writeRecord("faceapi");
     QCOMPARE(r.exitCode, 3);
-    QVERIFY2(r.err.contains("'faceapi'") && r.err.contains("'human'") && r.err.contains(q(cal)),
+    QVERIFY2(r.err.contains("'faceapi'") && r.err.contains("human's") && r.err.contains(q(cal)),
              qPrintable(r.err));
     QVERIFY(!fs::exists(tmp_.path / "w2" / "summary.json"));
     // The truth and a calibration do not go together.

@@ -199,8 +199,8 @@ class TestTrackCli : public QObject {
     const CliResult bad = runCli(QStringList{"track", video, "--out", none, "--calibration",
                                              QString::fromStdString(calFile)} +
                                  common);
-    QCOMPARE(bad.exitCode, 2);
-    QVERIFY2(bad.err.contains("'faceapi'") && bad.err.contains("'fake'"), qPrintable(bad.err));
+    QCOMPARE(bad.exitCode, 3);
+    QVERIFY2(bad.err.contains("'faceapi'") && bad.err.contains("fake's"), qPrintable(bad.err));
     QVERIFY(!QFile::exists(none));
   }
 

@@ -218,7 +218,7 @@ class TestTrackCalibration : public QObject {
     const Track back = readTrack(tmp.path / "c.track.json");
     QCOMPARE(back.calibration, c.identity());
     expectError([&] { calibrateTrack(back, c); }, "calibrated already", c.identity().c_str());
-    expectError([&] { calibrateTrack(trackOf(frames, "human"), c); }, "'faceapi'", "'human'");
+    expectError([&] { calibrateTrack(trackOf(frames, "human"), c); }, "'faceapi'", "human's");
     // An uncalibrated track writes no mark.
     QVERIFY(serializeTrack(t).find("calibration") == std::string::npos);
   }

@@ -223,14 +223,18 @@ Points2 calibratePoints(const TrackerCalibration& c, const Points2& tracked) {
   return out;
 }
 
-Track calibrateTrack(const Track& track, const TrackerCalibration& c) {
-  const std::string file = c.file.empty() ? "calibration" : c.file;
-  if (!track.calibration.empty())
-    throw FormatError("the track is calibrated already (" + track.calibration + ")", file);
-  if (track.tracker != c.tracker)
+void requireCalibrationFor(const TrackerCalibration& c, const std::string& tracker) {
+  if (tracker != c.tracker)
     throw FormatError(
-        "was fitted for tracker '" + c.tracker + "', the track was made by '" + track.tracker + "'",
-        file, -1, "tracker");
+        "was fitted for tracker '" + c.tracker + "', these points are " + tracker + "'s",
+        c.file.empty() ? "calibration" : c.file, -1, "tracker");
+}
+
+Track calibrateTrack(const Track& track, const TrackerCalibration& c) {
+  if (!track.calibration.empty())
+    throw FormatError("the track is calibrated already (" + track.calibration + ")",
+                      c.file.empty() ? "calibration" : c.file);
+  requireCalibrationFor(c, track.tracker);
   Track out = track;
   for (FaceTrack& face : out.faces)
     for (TrackFrame& f : face.frames)

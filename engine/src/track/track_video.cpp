@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "persona/core/error.h"
+#include "persona/track/calibration.h"
 
 namespace persona {
 
@@ -67,11 +69,17 @@ bool followFaceAt(const std::vector<DetectedFace>& faces, double x, double y, Tr
 VideoTracking trackVideo(const std::filesystem::path& video, const TrackerChoice& choice,
                          const TrackOptions& options, const Progress& progress) {
   options.check();
+  std::optional<TrackerCalibration> calibration;
+  if (!choice.calibration.empty()) {
+    calibration = readCalibration(choice.calibration);
+    requireCalibrationFor(*calibration, choice.name);
+  }
   auto plugin = startTracker(choice, progress.cancelFlag());
   VideoTracking out;
   out.pluginDir = plugin->manifest().dir.string();
   out.track =
       trackFrames([&video] { return openVideo(video); }, *plugin, options, progress, &out.stats);
+  if (calibration) out.track = calibrateTrack(out.track, *calibration);
   return out;
 }
 

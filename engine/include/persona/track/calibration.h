@@ -84,6 +84,10 @@ TrackerCalibration fitTrackerCalibration(const std::vector<CalibrationSample>& s
 // The points through the calibration (68 finite points; InvalidArgument otherwise).
 Points2 calibratePoints(const TrackerCalibration& c, const Points2& tracked);
 
+// FormatError naming c.file (field "tracker") unless the calibration was fitted for `tracker`
+// ("was fitted for tracker 'faceapi', these points are human's").
+void requireCalibrationFor(const TrackerCalibration& c, const std::string& tracker);
+
 // Every tracked frame's 68 points through the calibration, the track marked with the
 // calibration's identity (Track::calibration). The tracker's dense mesh and its head pose are
 // left as they are. FormatError naming c.file when the track was made by another tracker than

@@ -24,6 +24,10 @@ struct TrackerChoice {
   double timeout = 0;                           // seconds per frame (0: the manifest's)
   // Still photos (persona landmarks): the manifest's photo_settings apply, under 'settings'.
   bool photos = false;
+  // A tracker calibration of this plugin (persona/track/calibration.h) that trackVideo() puts
+  // the track's points through; empty: none. Read and matched to 'name' before the plugin
+  // starts.
+  std::filesystem::path calibration;
 };
 
 // Finds (pluginSearchPath(dirs)) and starts the plugin; InvalidArgument when it is not found,
@@ -51,8 +55,9 @@ bool followFaceAt(const std::vector<DetectedFace>& faces, double x, double y, Tr
                   int frame = 0);
 
 // The whole run: the video opened (again for each block followed backward), the plugin
-// started, trackFrames(). A cancel or a plugin failure stops it with the frames done kept
-// (stats say why).
+// started, trackFrames(), then choice.calibration applied (calibrateTrack). A cancel or a
+// plugin failure stops it with the frames done kept (stats say why). An unreadable
+// calibration, or one of another tracker, is an error before any frame is tracked.
 struct VideoTracking {
   Track track;
   TrackRunStats stats;
