@@ -443,6 +443,13 @@ void PipelinePanel::trackDialog() {
   });
   auto* plugin = new QLineEdit(QString::fromStdString(persona::TrackerChoice{}.name));
   plugin->setObjectName(QStringLiteral("trackPlugin"));
+  // persona track --calibration: the track's points through a tracker calibration of the plugin.
+  auto* calibration = new QLineEdit;
+  calibration->setObjectName(QStringLiteral("trackCalibration"));
+  calibration->setPlaceholderText(tr("none: the tracker's own points"));
+  calibration->setToolTip(
+      tr("A tracker calibration of this plugin (persona calibrate-tracker): the track's points go "
+         "through it"));
   auto* whom = new QComboBox;
   whom->setObjectName(QStringLiteral("trackWhom"));
   whom->addItems(
@@ -483,6 +490,7 @@ void PipelinePanel::trackDialog() {
   form->addRow(tr("Video"), videoRow);
   form->addRow(tr("Track file"), out);
   form->addRow(tr("Tracker plugin"), plugin);
+  form->addRow(tr("Calibration"), calibration);
   form->addRow(tr("Follow"), whom);
   form->addRow(tr("Faces"), detectRow);
   form->addRow(picker);
@@ -491,9 +499,10 @@ void PipelinePanel::trackDialog() {
   connect(buttons, &QDialogButtonBox::accepted, &d, &QDialog::accept);
   connect(buttons, &QDialogButtonBox::rejected, &d, &QDialog::reject);
   form->addRow(buttons);
-  auto tracker = [plugin] {
+  auto tracker = [plugin, calibration] {
     persona::TrackerChoice t;
     t.name = plugin->text().toStdString();
+    t.calibration = calibration->text().trimmed().toStdString();
     return t;
   };
   connect(detect, &QPushButton::clicked, &d, [this, video, frame, tracker] {

@@ -11,6 +11,7 @@
 
 #include "persona/track/calibration.h"
 #include "persona/track/track.h"
+#include "support/calibration_fixture.h"
 #include "support/fake_plugin.h"
 #include "support/test_support.h"
 
@@ -154,23 +155,10 @@ class TestTrackCli : public QObject {
   }
 
   void trackThroughACalibration() {
-    // A calibration of the fake tracker (every point 2 px right of the truth, whatever the
-    // face), fitted on shapes of its own; the tracked points go through it.
+    // A calibration of the fake tracker; the tracked points go through it.
     QTemporaryDir dir;
     persona::test::writeFakePlugin(dir.path() + "/plugins", "fake", "ok", -1);
-    std::vector<persona::CalibrationSample> samples;
-    for (int k = 0; k < 24; ++k) {
-      persona::CalibrationSample s;
-      s.subject = k % 3;
-      for (int i = 0; i < persona::ibug::kCount; ++i) {
-        const persona::Point2 p = persona::flipImageY(persona::ibug::meanFace()[i]);
-        s.truth.push_back(4.0 * p + persona::Point2(200 + k + 0.3 * ((i * 7 + k) % 5), 150));
-        s.tracked.push_back(s.truth.back() + persona::Point2(2.0, 0.0));
-      }
-      samples.push_back(s);
-    }
-    persona::TrackerCalibration cal = persona::fitTrackerCalibration(samples);
-    cal.tracker = "fake";
+    persona::TrackerCalibration cal = persona::test::fakeTrackerCalibration("fake");
     const std::string calFile = (dir.path() + "/fake.cal.json").toStdString();
     persona::writeCalibration(calFile, cal);
     const QString video = writeVideo(dir.path(), 3);

@@ -16,6 +16,7 @@
 #include "persona/persona/pipeline.h"
 #include "pipeline.h"
 #include "review_session.h"
+#include "support/calibration_fixture.h"
 #include "support/fake_plugin.h"
 #include "support/pipeline_fixture.h"
 #include "task_runner.h"
@@ -290,6 +291,26 @@ class TestStudioPipeline : public QObject {
     QVERIFY(t6.faces[0].frames[6].source == persona::FrameSource::Detected);
     QVERIFY(t6.faces[0].frames[5].source == persona::FrameSource::Followed);  // backward
     for (const auto& f : t6.faces[0].frames) QVERIFY(f.points[0].x() < 120);
+
+    // Through a tracker calibration (the Track dialog's Calibration): the same track as
+    // `persona track --calibration` writes, and a calibration of another plugin fails the job.
+    const fs::path calFile = dir_ / "two.calibration.json";
+    persona::writeCalibration(calFile, persona::test::fakeTrackerCalibration("two"));
+    persona::TrackerChoice calibrated = tracker;
+    calibrated.calibration = calFile;
+    const fs::path outC = dir_ / "studioC.track.json", cliC = dir_ / "cliC.track.json";
+    QCOMPARE(finish(pipeline_->track(q(video), q(outC), calibrated, o)),
+             int(PipelineJob::Finished));
+    const auto rC = persona::test::runCli(
+        {"track", q(video), "--out", q(cliC), "--plugins", q(plugins), "--plugin", "two", "--face",
+         "box=20,100,80,80", "--calibration", q(calFile), "--quiet"});
+    QVERIFY2(rC.exitCode == 0, qPrintable(rC.err));
+    QVERIFY(persona::readBinaryFile(outC) == persona::readBinaryFile(cliC));
+    QVERIFY(!persona::readTrack(outC).calibration.empty());
+    persona::writeCalibration(calFile, persona::test::fakeTrackerCalibration("faceapi"));
+    const fs::path outX = dir_ / "studioX.track.json";
+    QCOMPARE(finish(pipeline_->track(q(video), q(outX), calibrated, o)), int(PipelineJob::Failed));
+    QVERIFY(!fs::exists(outX));
   }
 
   void neutralIsTheCommands() {
