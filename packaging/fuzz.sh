@@ -17,7 +17,7 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 all=(fuzz_bnt fuzz_lm fuzz_pts fuzz_track fuzz_openface fuzz_mediapipe fuzz_faceapi fuzz_model
-     fuzz_prep_result fuzz_workspace fuzz_gltf_avatar)
+     fuzz_prep_result fuzz_workspace fuzz_gltf_avatar fuzz_calibration)
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 
 bash packaging/install-deps.sh
@@ -38,7 +38,10 @@ fi
 
 # ---------------------------------------------------------------- seed corpora
 seeds=$out/seeds
-if [ ! -f "$seeds/.done" ] || [ "$cli" -nt "$seeds/.done" ]; then
+stale=
+[ -f "$seeds/.done" ] && [ ! "$cli" -nt "$seeds/.done" ] || stale=1
+for t in "${all[@]}"; do [ -d "$seeds/$t" ] || stale=1; done  # a target added since
+if [ -n "$stale" ]; then
   echo "fuzz: making seed corpora with $cli"
   rm -rf "$seeds" "$out/gen"
   gen=$out/gen
@@ -68,6 +71,7 @@ if [ ! -f "$seeds/.done" ] || [ "$cli" -nt "$seeds/.done" ]; then
   cp tests/data/track/*.pts "$seeds/fuzz_pts/"
   find "$gen/work/scans" -name '*.json' | head -n 6 | xargs -I{} cp {} "$seeds/fuzz_prep_result/"
   "$bin/fuzz_make_seeds" workspace "$seeds/fuzz_workspace/review.persona-ws"
+  "$bin/fuzz_make_seeds" calibration "$seeds/fuzz_calibration/faceapi.calibration.json"
   # Importer inputs (the project's test files) and the tracks `persona import` makes of them.
   cp tests/data/track/openface*.csv "$seeds/fuzz_openface/"
   cp tests/data/track/mediapipe_*.json "$seeds/fuzz_mediapipe/"

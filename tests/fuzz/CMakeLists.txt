@@ -28,10 +28,11 @@ persona_add_fuzzer(model LIBS persona_learn)
 persona_add_fuzzer(prep_result LIBS persona_prep)
 persona_add_fuzzer(workspace LIBS persona_workspace)
 persona_add_fuzzer(gltf_avatar LIBS persona_avatar)
+persona_add_fuzzer(calibration LIBS persona_track)
 
 # Writes the seeds that `persona` cannot write small enough (a workspace, cropped .bnt).
 add_executable(fuzz_make_seeds make_seeds.cpp)
-target_link_libraries(fuzz_make_seeds PRIVATE persona_workspace persona_learn)
+target_link_libraries(fuzz_make_seeds PRIVATE persona_workspace persona_learn persona_track)
 persona_warnings(fuzz_make_seeds)
 
 # `cmake --build --preset fuzz` builds this: the targets and the engine layers they use.

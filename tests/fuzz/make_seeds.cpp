@@ -3,13 +3,17 @@
 //                                            undone and redone ones among them
 //   fuzz_make_seeds crop-bnt IN OUT ROWS COLS the centre ROWS x COLS cells of a .bnt
 //   fuzz_make_seeds shrink-model IN OUT      the model with its smallest component only
+//   fuzz_make_seeds calibration OUT          a tracker calibration (the tests' fitted one, its
+//                                            map rounded to 3 decimals so the seed stays small)
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
 #include <string>
 
+#include "../support/calibration_fixture.h"
 #include "persona/learn/model.h"
 #include "persona/scan/bosphorus.h"
 #include "persona/workspace/workspace.h"
@@ -53,6 +57,15 @@ void cropBnt(const std::string& in, const std::string& out, int rows, int cols) 
   persona::writeBnt(out, c);
 }
 
+void makeCalibration(const std::string& out) {
+  persona::TrackerCalibration c = persona::test::fakeTrackerCalibration("faceapi");
+  const auto round3 = [](double v) { return std::round(v * 1000) / 1000; };
+  c.map = c.map.unaryExpr(round3);
+  c.inputMean = c.inputMean.unaryExpr(round3);
+  c.outputMean = c.outputMean.unaryExpr(round3);
+  persona::writeCalibration(out, c);
+}
+
 void shrinkModel(const std::string& in, const std::string& out) {
   persona::Model m = persona::readModel(in);
   if (m.components.empty()) throw std::runtime_error(in + ": no component");
@@ -74,6 +87,10 @@ int main(int argc, char** argv) {
       makeWorkspace(argv[2]);
       return 0;
     }
+    if (what == "calibration" && argc == 3) {
+      makeCalibration(argv[2]);
+      return 0;
+    }
     if (what == "crop-bnt" && argc == 6) {
       cropBnt(argv[2], argv[3], std::stoi(argv[4]), std::stoi(argv[5]));
       return 0;
@@ -84,7 +101,7 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr,
                  "usage: fuzz_make_seeds workspace OUT | crop-bnt IN OUT ROWS COLS | "
-                 "shrink-model IN OUT\n");
+                 "shrink-model IN OUT | calibration OUT\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fuzz_make_seeds: %s\n", e.what());
