@@ -76,8 +76,10 @@ struct TrackerCalibration {
 // Point error (CalibrationError) of tracked against true points, pairwise.
 CalibrationError pointError(const std::vector<Points2>& tracked, const std::vector<Points2>& truth);
 
-// Fits the map. DataError when there are fewer than 20 samples or fewer than 2 subjects, or a
-// sample's points are not 68 finite points; InvalidArgument for bad options.
+// Fits the map. The caller names what it was fitted for and on (tracker, trackerVersion,
+// source): a calibration without a tracker is not written. DataError when there are fewer than
+// 20 samples or fewer than 2 subjects, or a sample's points are not 68 finite points;
+// InvalidArgument for bad options.
 TrackerCalibration fitTrackerCalibration(const std::vector<CalibrationSample>& samples,
                                          const CalibrationOptions& options = {});
 
