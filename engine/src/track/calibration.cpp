@@ -79,8 +79,11 @@ LinearMap fitMap(const std::vector<const FrameSample*>& s, double ridge) {
   return m;
 }
 
-Eigen::VectorXd applyMap(const LinearMap& m, const Eigen::VectorXd& x) {
-  return x + m.map.transpose() * (x - m.inputMean) + m.outputMean;
+// calibrated(x) = x + (x - inputMean) * map + outputMean, by reference: the map is 136 x 136
+// and this runs once per tracked frame.
+Eigen::VectorXd applyMap(const Eigen::VectorXd& inputMean, const Eigen::VectorXd& outputMean,
+                         const Eigen::MatrixXd& map, const Eigen::VectorXd& x) {
+  return x + map.transpose() * (x - inputMean) + outputMean;
 }
 
 // Per-sample error in % of the truth's outer-eye-corner distance, in the face frame.
@@ -193,7 +196,7 @@ TrackerCalibration fitTrackerCalibration(const std::vector<CalibrationSample>& s
       const LinearMap m = fitMap(fit, ridge);
       for (std::size_t i = 0; i < frame.size(); ++i)
         if (foldOf(frame[i].subject) == k)
-          held[i] = sampleError(applyMap(m, frame[i].x), frame[i].y);
+          held[i] = sampleError(applyMap(m.inputMean, m.outputMean, m.map, frame[i].x), frame[i].y);
     }
     const CalibrationError e = summarise(held);
     if (first || e.median < c.heldOut.median) {
@@ -214,8 +217,7 @@ TrackerCalibration fitTrackerCalibration(const std::vector<CalibrationSample>& s
 Points2 calibratePoints(const TrackerCalibration& c, const Points2& tracked) {
   if (!finite68(tracked)) throw InvalidArgument("calibration: not 68 finite points");
   const Similarity2 t = frameFromPoints(c, tracked);
-  const LinearMap m{c.inputMean, c.outputMean, c.map};
-  const Eigen::VectorXd y = applyMap(m, flatten(tracked, t));
+  const Eigen::VectorXd y = applyMap(c.inputMean, c.outputMean, c.map, flatten(tracked, t));
   const Similarity2 back = t.inverse();
   Points2 out;
   out.reserve(tracked.size());
