@@ -46,13 +46,13 @@ int runFit(Command& c, const FitOptions& o) {
         throw DataError("is listed in landmarks.json but its .pts is not in the database",
                         item.scan);
       const ScanFiles& s = f->second;
-      const std::filesystem::path any = !s.png.empty() ? s.png : !s.bnt.empty() ? s.bnt : s.pts;
+      if (o.truth.empty() && truthFileOf(s).empty())
+        throw DataError("has no .bnt, .png or .lm2 for a truth file to lie beside", item.scan);
       CalibrationSample sample;
       sample.tracked = readPts(s.pts);
-      sample.truth =
-          o.truth.empty()
-              ? readTruthImageLandmarks(std::filesystem::path(any).replace_extension(".truth.json"))
-              : readPts(std::filesystem::path(o.truth) / (item.scan + ".pts"));
+      sample.truth = o.truth.empty()
+                         ? readTruthImageLandmarks(truthFileOf(s))
+                         : readPts(std::filesystem::path(o.truth) / (item.scan + ".pts"));
       sample.subject = s.id.subject;
       samples.push_back(std::move(sample));
     } catch (const Error& e) {

@@ -35,9 +35,8 @@ std::filesystem::path truthLandmarks(Session& session, const std::filesystem::pa
   ensureDirectory(dir);
   int written = 0;
   for (const auto& f : listScans(db).scans) {
-    const std::filesystem::path any = !f.bnt.empty() ? f.bnt : !f.png.empty() ? f.png : f.lm2;
-    if (any.empty()) continue;
-    const std::filesystem::path truth = std::filesystem::path(any).replace_extension(".truth.json");
+    const std::filesystem::path truth = truthFileOf(f);
+    if (truth.empty()) continue;
     try {
       writePts(dir / (f.id.stem() + ".pts"), readTruthImageLandmarks(truth));
       ++written;

@@ -72,7 +72,7 @@ class TestCliCalibrate : public QObject {
     QVERIFY(scans_.size() > 60);
     ensureDirectory(hand_);
     for (const ScanFiles& f : scans_) {
-      const Points2 t = readTruthImageLandmarks(fs::path(f.png).replace_extension(".truth.json"));
+      const Points2 t = readTruthImageLandmarks(truthFileOf(f));
       writePts(f.pts, biased(t));
       writePts(hand_ / (f.id.stem() + ".pts"), t);
     }
@@ -165,7 +165,7 @@ class TestCliCalibrate : public QObject {
   void badInput() {
     const fs::path cal = tmp_.path / "faceapi.json";
     // A scan whose truth is gone: reported by name, the others still fit (exit 1).
-    const fs::path truth = fs::path(scans_[3].png).replace_extension(".truth.json");
+    const fs::path truth = truthFileOf(scans_[3]);
     const fs::path moved = tmp_.path / "moved.truth.json";
     fs::rename(truth, moved);
     auto r = runCli({"calibrate-tracker", "--db", q(db_), "--out", q(tmp_.path / "partial.json"),

@@ -31,6 +31,14 @@ SynthCrop synthCropFromString(std::string_view s) {
                         -1, "--crop");
 }
 
+std::filesystem::path truthFileOf(const ScanFiles& scan) {
+  const std::filesystem::path& any = !scan.bnt.empty()   ? scan.bnt
+                                     : !scan.png.empty() ? scan.png
+                                                         : scan.lm2;
+  if (any.empty()) return {};
+  return std::filesystem::path(any).replace_extension(".truth.json");
+}
+
 Points2 readTruthImageLandmarks(const std::filesystem::path& truthFile) {
   const std::string file = truthFile.string();
   const nlohmann::json j = detail::parseJson(readTextFile(truthFile, kMaxModelFileBytes), file);

@@ -80,6 +80,9 @@ struct SyntheticScan {
   std::map<std::string, double> actions;  // "AU12L" → intensity applied
 };
 
+// Where a generated scan's truth file is: <stem>.truth.json beside its .bnt (or .png, or
+// .lm2); empty when the listing found none of them.
+std::filesystem::path truthFileOf(const ScanFiles& scan);
 // The noise-free 68 image points of a generated scan's truth file (<stem>.truth.json,
 // "landmarks_image"); FormatError naming the file and field otherwise.
 Points2 readTruthImageLandmarks(const std::filesystem::path& truthFile);
