@@ -38,8 +38,7 @@ int runFit(Command& c, const FitOptions& o) {
   std::vector<CalibrationSample> samples;
   int problems = 0;
   for (const ScanLandmarkItem& item : record.items) {
-    // Only points this tracker made: a kept .pts may come from anywhere.
-    if (item.source != LandmarkSource::Detected && item.source != LandmarkSource::Lm2Crop) continue;
+    if (!madeByTheTracker(item.source)) continue;
     const auto f = byStem.find(item.scan);
     try {
       if (f == byStem.end() || f->second.pts.empty())

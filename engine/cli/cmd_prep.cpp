@@ -60,8 +60,7 @@ std::filesystem::path calibratedLandmarks(Session& session, const Options& o,
   requireCalibrationFor(cal, record.tracker);  // the tracker landmarks.json names
   std::set<std::string> tracked;
   for (const ScanLandmarkItem& i : record.items)
-    if (i.source == LandmarkSource::Detected || i.source == LandmarkSource::Lm2Crop)
-      tracked.insert(i.scan);
+    if (madeByTheTracker(i.source)) tracked.insert(i.scan);
   const std::filesystem::path dir = std::filesystem::path(o.out) / "calibrated_landmarks";
   std::filesystem::remove_all(dir);
   ensureDirectory(dir);

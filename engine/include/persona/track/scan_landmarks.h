@@ -52,6 +52,11 @@ enum class LandmarkSource {
   NotRun,    // the run stopped (plugin died, cancelled) before this scan
 };
 std::string_view toString(LandmarkSource s);  // "detect", "lm2_crop", "kept", "failed", "not_run"
+// Whether the run's tracker made the scan's points (Detected, Lm2Crop): a Kept .pts may come
+// from anywhere.
+inline bool madeByTheTracker(LandmarkSource s) {
+  return s == LandmarkSource::Detected || s == LandmarkSource::Lm2Crop;
+}
 
 struct ScanLandmarkItem {
   std::string scan;           // stem
