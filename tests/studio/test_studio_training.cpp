@@ -314,11 +314,19 @@ class TestStudioTraining : public QObject {
       d->accept();
     });
     // Should the dialog not be found, it is closed all the same, so the test fails, not hangs.
-    QTimer::singleShot(20000, [] {
-      if (auto* d = qobject_cast<QDialog*>(QApplication::activeModalWidget())) d->reject();
+    // The guard closes only the Train dialog and only while it is open: once the job runs, a
+    // loaded machine may take longer than the guard's 20 s, and whatever modal window the job
+    // shows then is not the guard's to close.
+    QTimer guard;
+    guard.setSingleShot(true);
+    connect(&guard, &QTimer::timeout, [] {
+      auto* d = qobject_cast<QDialog*>(QApplication::activeModalWidget());
+      if (d && d->objectName() == "trainDialog") d->reject();
     });
+    guard.start(20000);
     QSignalSpy ended(panel->pipeline(), &Pipeline::jobEnded);
     panel->trainDialog();
+    guard.stop();
     QVERIFY2(problem.isEmpty(), qPrintable(problem));
     QVERIFY(ended.wait(120000));
     QCOMPARE(ended.front().at(1).toInt(), int(PipelineJob::Finished));
