@@ -29,7 +29,7 @@ PerformanceTruth truth(const std::string& file, const std::vector<Points3>& mask
   t.fps = 25;
   t.events.push_back({"LFAU_12", "LFAU_12", 1.0, 1.3, 2.1, 2.4});
   for (std::size_t i = 0; i < masks.size(); ++i)
-    t.frames.push_back({static_cast<int>(i), i / 25.0, classes[i], masks[i]});
+    t.frames.push_back({static_cast<int>(i), i / 25.0, classes[i], masks[i], {}});
   return t;
 }
 
@@ -282,6 +282,9 @@ class TestPersonaEvaluate : public QObject {
                QString::fromStdString(frames[i].className));
       for (std::size_t v = 0; v < frames[i].mask.size(); ++v)
         QVERIFY((t.frames[i].mask[v] - frames[i].mask[v]).norm() < 1e-3);
+      QCOMPARE(t.frames[i].image.size(), frames[i].truthImage.size());
+      for (std::size_t v = 0; v < frames[i].truthImage.size(); ++v)
+        QVERIFY((t.frames[i].image[v] - frames[i].truthImage[v]).norm() < 1e-3);
     }
     // The same script by another subject is a valid pair.
     o.subject = 21;
@@ -300,6 +303,11 @@ class TestPersonaEvaluate : public QObject {
     j["frames"].erase(j["frames"].size() - 1);
     expectError([&] { parsePerformanceTruth(j.dump(), "short.json"); }, "short.json",
                 "frame_count says");
+    // A frame's true image points (what a tracker calibration is fitted on) cut short.
+    j = nlohmann::json::parse(text);
+    j["frames"][1]["landmarks_image"].erase(67);
+    expectError([&] { parsePerformanceTruth(j.dump(), "points.json"); }, "points.json",
+                "frames[1].landmarks_image: expected 68 points, found 67");
   }
 };
 

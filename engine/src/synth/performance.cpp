@@ -692,15 +692,9 @@ PerformanceTruth parsePerformanceTruth(const std::string& text, const std::strin
                                  std::to_string(fr.index) + " (frames out of order)");
       fr.time = rd.number(rd.at(fj, "time", f), f + "time");
       fr.className = rd.string(rd.at(fj, "class", f), f + "class");
-      const json& m = rd.at(fj, "mask", f);
-      if (!m.is_array() || m.size() != vertices)
-        rd.fail(f + "mask", "expected " + std::to_string(vertices) + " vertices");
-      for (std::size_t v = 0; v < vertices; ++v) {
-        const std::string g = f + "mask[" + std::to_string(v) + "]";
-        const std::vector<double> xyz = rd.numbers(m[v], g);
-        if (xyz.size() != 3) rd.fail(g, "expected [x, y, z]");
-        fr.mask.emplace_back(xyz[0], xyz[1], xyz[2]);
-      }
+      fr.mask = rd.pointList<3, Points3>(rd.at(fj, "mask", f), f + "mask", vertices, "vertices");
+      fr.image = rd.pointList<2, Points2>(rd.at(fj, "landmarks_image", f), f + "landmarks_image",
+                                          static_cast<std::size_t>(ibug::kCount));
       t.frames.push_back(std::move(fr));
     }
     return t;

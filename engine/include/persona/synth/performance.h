@@ -163,6 +163,7 @@ struct PerformanceTruth {
     double time = 0.0;
     std::string className;  // as written: the strongest event's class, "N" or ""
     Points3 mask;           // 95 vertices, K0 frame
+    Points2 image;          // 68 iBUG points, noise-free, video pixels ("landmarks_image")
   };
   std::string file;
   int subject = 0, take = 0;
