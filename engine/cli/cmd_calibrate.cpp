@@ -1,14 +1,18 @@
-// persona calibrate-tracker: a tracker calibration fitted on a database whose photos were
-// tracked (persona landmarks) and whose true points are known (the generator's .truth.json, or
-// 68 points placed by hand as .pts in a folder of their own);
+// persona calibrate-tracker: a tracker calibration fitted where the true points are known: a
+// database whose photos were tracked (persona landmarks), with the generator's .truth.json or 68
+// points placed by hand as .pts in a folder of their own, and tracked renders of synthetic
+// performances with their truth files;
 // persona calibrate-track: a track's points through a calibration (persona/track/calibration.h).
+#include <algorithm>
 #include <cstdio>
 #include <map>
+#include <utility>
 
 #include "commands.h"
 #include "persona/core/error.h"
 #include "persona/core/pts.h"
 #include "persona/synth/generator.h"
+#include "persona/synth/performance.h"
 #include "persona/track/calibration.h"
 #include "persona/track/scan_landmarks.h"
 
@@ -17,6 +21,9 @@ namespace persona::cli {
 namespace {
 struct FitOptions {
   std::string db, truth, out;
+  // Tracked renders of synthetic performances: (track of the video, its truth file).
+  std::vector<std::pair<std::string, std::string>> performances;
+  int every = 5;
   CalibrationOptions calibration;
 };
 
@@ -30,13 +37,29 @@ std::string percent(const CalibrationError& e) {
   return s;
 }
 
-int runFit(Command& c, const FitOptions& o) {
-  Session session(c.common);
+// What the samples were tracked by; every source must agree.
+struct TrackerName {
+  std::string name, version, from;
+  void require(const std::string& other, const std::string& file) {
+    if (name.empty()) {
+      name = other;
+      from = file;
+    } else if (other != name) {
+      throw FormatError("was made by tracker '" + other + "', " + from + " by '" + name +
+                            "': a calibration is fitted for one tracker",
+                        file);
+    }
+  }
+};
+
+// The photos `persona landmarks` tracked, with the generator's truth or --truth's points.
+void databaseSamples(Session& session, const FitOptions& o, std::vector<CalibrationSample>& out,
+                     TrackerName& tracker, int& problems) {
   const ScanLandmarkRun record = readLandmarkRecord(o.db);
+  tracker.require(record.tracker, o.db);
+  tracker.version = record.trackerVersion;
   std::map<std::string, ScanFiles> byStem;
   for (const ScanFiles& f : listScans(o.db).scans) byStem[f.id.stem()] = f;
-  std::vector<CalibrationSample> samples;
-  int problems = 0;
   for (const ScanLandmarkItem& item : record.items) {
     if (!madeByTheTracker(item.source)) continue;
     const auto f = byStem.find(item.scan);
@@ -53,28 +76,88 @@ int runFit(Command& c, const FitOptions& o) {
                          ? readTruthImageLandmarks(truthFileOf(s))
                          : readPts(std::filesystem::path(o.truth) / (item.scan + ".pts"));
       sample.subject = s.id.subject;
-      samples.push_back(std::move(sample));
+      out.push_back(std::move(sample));
     } catch (const Error& e) {
       ++problems;
       session.warn("error: " + std::string(e.what()));
     }
   }
+}
+
+// Every `every`-th tracked frame of each performance with its true image points. Each
+// performance counts as a subject of its own for the cross-validation, numbered after the
+// database's, so that a face is never both fitted and judged.
+void performanceSamples(Session& session, const FitOptions& o, std::vector<CalibrationSample>& out,
+                        TrackerName& tracker, int& problems) {
+  int subject = 0;
+  for (const CalibrationSample& s : out) subject = std::max(subject, s.subject + 1);
+  for (const auto& [trackFile, truthFile] : o.performances) {
+    try {
+      const Track track = readTrack(trackFile);
+      if (!track.calibration.empty())
+        throw FormatError("is calibrated already: fit on the tracker's own points", trackFile);
+      if (track.faces.size() != 1)
+        throw FormatError(
+            "holds " + std::to_string(track.faces.size()) + " faces; a performance has one",
+            trackFile);
+      tracker.require(track.tracker, trackFile);
+      const PerformanceTruth truth = readPerformanceTruth(truthFile);
+      std::vector<CalibrationSample> frames;  // all of the performance or none of it
+      for (const TrackFrame& f : track.faces.front().frames) {
+        if (!f.success || f.index % o.every != 0) continue;
+        if (f.index < 0 || f.index >= static_cast<int>(truth.frames.size()))
+          throw FormatError("frame " + std::to_string(f.index) + " is beyond the truth's " +
+                                std::to_string(truth.frames.size()) + " frames (" + truthFile + ")",
+                            trackFile);
+        frames.push_back(
+            {f.points, truth.frames[static_cast<std::size_t>(f.index)].image, subject});
+      }
+      if (frames.empty()) throw DataError("has no tracked frame to fit on", trackFile);
+      out.insert(out.end(), frames.begin(), frames.end());
+      ++subject;
+    } catch (const Error& e) {
+      ++problems;
+      session.warn("error: " + std::string(e.what()));
+    }
+  }
+}
+
+int runFit(Command& c, const FitOptions& o) {
+  Session session(c.common);
+  if (o.db.empty() && o.performances.empty())
+    throw InvalidArgument("give --db, --performance, or both");
+  std::vector<CalibrationSample> samples;
+  TrackerName tracker;
+  int problems = 0;
+  if (!o.db.empty()) databaseSamples(session, o, samples, tracker, problems);
+  const std::size_t photos = samples.size();
+  performanceSamples(session, o, samples, tracker, problems);
   TrackerCalibration cal = fitTrackerCalibration(samples, o.calibration);
-  cal.tracker = record.tracker;
-  cal.trackerVersion = record.trackerVersion;
+  cal.tracker = tracker.name;
+  cal.trackerVersion = tracker.version;
   cal.source = o.db;
+  if (!o.performances.empty())
+    cal.source += (cal.source.empty() ? "" : " + ") + std::to_string(o.performances.size()) +
+                  " performance(s)";
   writeCalibration(o.out, cal);
   char ridge[32];
   std::snprintf(ridge, sizeof ridge, "%g", cal.ridge);
-  session.say("calibrate-tracker: " + cal.tracker + " (" + cal.trackerVersion + ") on " +
-              std::to_string(cal.samples) + " photos of " + std::to_string(cal.subjects) +
-              " subjects; point error " + percent(cal.before) + " -> held-out subjects " +
-              percent(cal.heldOut) + " (ridge " + ridge + "); wrote " + o.out);
+  const std::size_t frames = samples.size() - photos;
+  std::string on = o.db.empty() ? "" : std::to_string(photos) + " photos";
+  if (!o.performances.empty())
+    on += (on.empty() ? "" : " and ") + std::to_string(frames) + " performance frames";
+  session.say("calibrate-tracker: " + cal.tracker +
+              (cal.trackerVersion.empty() ? "" : " (" + cal.trackerVersion + ")") + " on " + on +
+              " of " + std::to_string(cal.subjects) + " subjects; point error " +
+              percent(cal.before) + " -> held-out subjects " + percent(cal.heldOut) + " (ridge " +
+              ridge + "); wrote " + o.out);
   session.emitJson({{"database", o.db},
+                    {"performances", o.performances.size()},
                     {"out", o.out},
                     {"tracker", cal.tracker},
                     {"tracker_version", cal.trackerVersion},
-                    {"photos", cal.samples},
+                    {"photos", photos},
+                    {"performance_frames", frames},
                     {"subjects", cal.subjects},
                     {"skipped_with_errors", problems},
                     {"ridge", cal.ridge},
@@ -113,12 +196,21 @@ void registerCalibrate(CLI::App& app, std::vector<std::unique_ptr<Command>>& com
     auto o = std::make_shared<FitOptions>();
     c->app = app.add_subcommand(
         "calibrate-tracker",
-        "Fit a tracker calibration on a database tracked by `persona landmarks` whose true "
-        "points are known (the generator's .truth.json, or --truth): a linear map of the 68 "
-        "points, in a face frame, that removes the tracker's bias");
+        "Fit a tracker calibration where the true points are known: a database tracked by "
+        "`persona landmarks` (the generator's .truth.json, or --truth), tracked renders of "
+        "synthetic performances (--performance), or both: a linear map of the 68 points, in a "
+        "face frame, that removes the tracker's bias");
     c->app->add_option("--db", o->db, "Database folder (with landmarks.json)")
-        ->required()
         ->check(CLI::ExistingDirectory);
+    c->app->add_option(
+        "--performance", o->performances,
+        "TRACK TRUTH: the track of a rendered performance (persona track on synth-performance "
+        "--video) and the performance's truth file (synth-performance --truth); repeatable. "
+        "Fits the map on video frames, the way the tracker follows a face");
+    c->app
+        ->add_option("--every", o->every,
+                     "Performances: fit on every N-th frame (neighbours are near copies)")
+        ->check(CLI::Range(1, 1000));
     c->app
         ->add_option("--truth", o->truth,
                      "Folder of .pts files with the true 68 points of the photos (same names as "

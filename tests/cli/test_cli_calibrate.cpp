@@ -3,7 +3,8 @@
 // face's own frame, the inner lips pulled together): the calibration is fitted from the
 // database's landmarks.json and .truth.json (or a folder of hand-placed .pts), prep puts the
 // .pts through it, a track is calibrated once; a scan without truth is reported and the rest
-// goes on; another tracker's points, a calibrated track and bad options are clear errors.
+// goes on; another tracker's points, a calibrated track and bad options are clear errors. The
+// same fit on tracked performances (their tracks against their truth files).
 #include <QtTest>
 #include <filesystem>
 
@@ -198,6 +199,95 @@ class TestCliCalibrate : public QObject {
     QCOMPARE(r.exitCode, 2);
     QVERIFY2(r.err.contains("folds"), qPrintable(r.err));
     QVERIFY(!fs::exists(tmp_.path / "x.json"));
+  }
+
+  // Tracked renders of performances: the frames of each track against its truth file's image
+  // points, alone or with the database's photos; a bad performance is reported by name and the
+  // others still fit.
+  void fitsOnPerformances() {
+    const fs::path script = tmp_.path / "script.json", shortScript = tmp_.path / "short.json";
+    writeFileAtomic(script, R"({"format": "persona-performance-script", "version": 1, "fps": 25,
+ "duration": 4.0, "events": [
+  {"class": "LFAU_12", "onset": 1.0, "apex": 1.3, "offset": 1.7, "end": 2.0},
+  {"class": "LFAU_26", "onset": 2.0, "apex": 2.3, "offset": 2.7, "end": 3.0},
+  {"class": "UFAU_1", "onset": 3.0, "apex": 3.3, "offset": 3.7, "end": 3.9}]})");
+    writeFileAtomic(shortScript, R"({"format": "persona-performance-script", "version": 1,
+ "fps": 25, "duration": 2.0,
+ "events": [{"class": "LFAU_12", "onset": 1.0, "apex": 1.3, "offset": 1.7, "end": 1.9}]})");
+    QStringList args = {"calibrate-tracker"};
+    std::vector<fs::path> tracks, truths;
+    for (int subject : {40, 41, 42}) {
+      const std::string name = "perf" + std::to_string(subject);
+      const fs::path gen = tmp_.path / (name + ".gen.track.json");
+      tracks.push_back(tmp_.path / (name + ".track.json"));
+      truths.push_back(tmp_.path / (name + ".truth.json"));
+      auto r = runCli({"synth-performance", "--subject", QString::number(subject), "--seed", "5",
+                       "--script", q(script), "--pts-noise", "0", "--out-track", q(gen), "--truth",
+                       q(truths.back()), "--quiet"});
+      QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+      // The biased tracker's points on the rendered frames.
+      Track t = readTrack(gen);
+      t.tracker = "faceapi";
+      for (TrackFrame& f : t.faces.at(0).frames)
+        if (f.success) f.points = biased(f.points);
+      writeTrack(tracks.back(), t);
+      args << "--performance" << q(tracks.back()) << q(truths.back());
+    }
+    args << "--every"
+         << "2"
+         << "--json"
+         << "--quiet";
+    auto with = [&](const QStringList& more) { return args + more; };
+    auto r = runCli(with({"--out", q(tmp_.path / "perf.cal.json")}));
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QJsonObject j = r.json();
+    QCOMPARE(j["photos"].toInt(), 0);
+    QCOMPARE(j["performance_frames"].toInt(), 3 * 50);  // frames 0, 2, ..., 98 of each
+    QCOMPARE(j["subjects"].toInt(), 3);
+    const double before = j["error_before"].toObject()["median"].toDouble();
+    const double after = j["error_held_out"].toObject()["median"].toDouble();
+    QVERIFY2(before > 2.0 && after < before / 5,
+             qPrintable(QString("%1 -> %2").arg(before).arg(after)));
+    QCOMPARE(readCalibration(tmp_.path / "perf.cal.json").tracker, std::string("faceapi"));
+
+    // With the database: its photos and subjects, and the performances as subjects of their own.
+    r = runCli(with({"--db", q(db_), "--out", q(tmp_.path / "both.cal.json")}));
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    QCOMPARE(r.json()["photos"].toInt(), static_cast<int>(scans_.size()));
+    QCOMPARE(r.json()["performance_frames"].toInt(), 150);
+    QCOMPARE(r.json()["subjects"].toInt(), 6);
+
+    // A calibrated track, a truth of fewer frames than the track, another tracker's track:
+    // each reported by its file, the other performances still fit (exit 1).
+    const TrackerCalibration cal = readCalibration(tmp_.path / "perf.cal.json");
+    writeTrack(tmp_.path / "calibrated.track.json", calibrateTrack(readTrack(tracks[0]), cal));
+    const fs::path shortTruth = tmp_.path / "short.truth.json";
+    r = runCli({"synth-performance", "--subject", "43", "--seed", "5", "--script", q(shortScript),
+                "--truth", q(shortTruth), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    Track human = readTrack(tracks[2]);
+    human.tracker = "human";
+    writeTrack(tmp_.path / "human.track.json", human);
+    r = runCli(with({"--performance", q(tmp_.path / "calibrated.track.json"), q(truths[0]),
+                     "--performance", q(tracks[1]), q(shortTruth), "--performance",
+                     q(tmp_.path / "human.track.json"), q(truths[2]), "--out",
+                     q(tmp_.path / "partial.cal.json")}));
+    QCOMPARE(r.exitCode, 1);
+    QCOMPARE(r.json()["skipped_with_errors"].toInt(), 3);
+    QCOMPARE(r.json()["performance_frames"].toInt(), 150);
+    QVERIFY2(r.err.contains(q(tmp_.path / "calibrated.track.json")) &&
+                 r.err.contains("calibrated already"),
+             qPrintable(r.err));
+    QVERIFY2(r.err.contains("beyond the truth's 50 frames") && r.err.contains(q(shortTruth)),
+             qPrintable(r.err));
+    QVERIFY2(r.err.contains(q(tmp_.path / "human.track.json")) && r.err.contains("'human'"),
+             qPrintable(r.err));
+
+    // Neither a database nor a performance.
+    r = runCli({"calibrate-tracker", "--out", q(tmp_.path / "none.cal.json")});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("--performance"), qPrintable(r.err));
+    QVERIFY(!fs::exists(tmp_.path / "none.cal.json"));
   }
 };
 
