@@ -1,7 +1,8 @@
 #pragma once
 // Tracker calibration: a linear map that takes a tracker's 68 points into the landmark
 // convention of a scan database, fitted where both are known (the synthetic generator's
-// photos, whose true points each scan's .truth.json holds). A tracker's error on such photos
+// photos, whose true points each scan's .truth.json holds, and tracked renders of its
+// performances, whose truth files hold each frame's). A tracker's error on such photos
 // is mostly a bias that every face shares (face-api puts the outer brow ends outside the
 // brows, the jaw low, ...): what the map removes.
 //
@@ -25,7 +26,7 @@
 
 namespace persona {
 
-// One photo: the tracker's points and the true ones, of one subject.
+// One photo or video frame: the tracker's points and the true ones, of one subject.
 struct CalibrationSample {
   Points2 tracked;
   Points2 truth;
