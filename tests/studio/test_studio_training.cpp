@@ -314,9 +314,8 @@ class TestStudioTraining : public QObject {
       d->accept();
     });
     // Should the dialog not be found, it is closed all the same, so the test fails, not hangs.
-    // The guard closes only the Train dialog and only while it is open: once the job runs, a
-    // loaded machine may take longer than the guard's 20 s, and whatever modal window the job
-    // shows then is not the guard's to close.
+    // The guard closes only the Train dialog, and only while the test waits for it to close:
+    // once the job runs it has nothing left to guard.
     QTimer guard;
     guard.setSingleShot(true);
     connect(&guard, &QTimer::timeout, [] {
