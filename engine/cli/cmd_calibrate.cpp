@@ -4,6 +4,7 @@
 // performances with their truth files;
 // persona calibrate-track: a track's points through a calibration (persona/track/calibration.h).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <utility>
@@ -102,6 +103,16 @@ void performanceSamples(Session& session, const FitOptions& o, std::vector<Calib
             trackFile);
       tracker.require(track.tracker, trackFile);
       const PerformanceTruth truth = readPerformanceTruth(truthFile);
+      const bool sameLength = track.video.frameCount == 0 ||
+                              track.video.frameCount == static_cast<int>(truth.frames.size());
+      if (!sameLength || std::abs(track.video.fps - truth.fps) > 1e-6) {
+        char what[128];
+        std::snprintf(what, sizeof what,
+                      "is of a video of %d frames at %g fps, the truth of %zu frames at %g fps",
+                      track.video.frameCount, track.video.fps, truth.frames.size(), truth.fps);
+        throw FormatError(std::string(what) + " (" + truthFile + "): not that video's truth",
+                          trackFile);
+      }
       std::vector<CalibrationSample> frames;  // all of the performance or none of it
       for (const TrackFrame& f : track.faces.front().frames) {
         if (!f.success || f.index % o.every != 0) continue;

@@ -257,7 +257,7 @@ class TestCliCalibrate : public QObject {
     QCOMPARE(r.json()["performance_frames"].toInt(), 150);
     QCOMPARE(r.json()["subjects"].toInt(), 6);
 
-    // A calibrated track, a truth of fewer frames than the track, another tracker's track:
+    // A calibrated track, the truth of another (shorter) performance, another tracker's track:
     // each reported by its file, the other performances still fit (exit 1).
     const TrackerCalibration cal = readCalibration(tmp_.path / "perf.cal.json");
     writeTrack(tmp_.path / "calibrated.track.json", calibrateTrack(readTrack(tracks[0]), cal));
@@ -278,7 +278,8 @@ class TestCliCalibrate : public QObject {
     QVERIFY2(r.err.contains(q(tmp_.path / "calibrated.track.json")) &&
                  r.err.contains("calibrated already"),
              qPrintable(r.err));
-    QVERIFY2(r.err.contains("beyond the truth's 50 frames") && r.err.contains(q(shortTruth)),
+    QVERIFY2(r.err.contains("a video of 100 frames at 25 fps, the truth of 50 frames at 25 fps") &&
+                 r.err.contains(q(shortTruth)) && r.err.contains(q(tracks[1])),
              qPrintable(r.err));
     QVERIFY2(r.err.contains(q(tmp_.path / "human.track.json")) && r.err.contains("'human'"),
              qPrintable(r.err));
