@@ -60,24 +60,37 @@ struct LinearMap {
   Eigen::MatrixXd map;
 };
 
-LinearMap fitMap(const std::vector<const FrameSample*>& s, double ridge) {
-  const auto n = static_cast<Eigen::Index>(s.size());
-  constexpr int d = TrackerCalibration::kDims;
-  Eigen::MatrixXd x(n, d), r(n, d);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    x.row(i) = s[static_cast<std::size_t>(i)]->x.transpose();
-    r.row(i) = (s[static_cast<std::size_t>(i)]->y - s[static_cast<std::size_t>(i)]->x).transpose();
+// The normal equations of a ridge regression of the residual on some samples: everything but
+// the ridge weight, so that the weights tried share one pass over the samples.
+struct NormalEquations {
+  Eigen::VectorXd inputMean, outputMean;
+  Eigen::MatrixXd gram, xr;  // Xᵀ X and Xᵀ R of the centred samples
+  double count = 0;
+
+  explicit NormalEquations(const std::vector<const FrameSample*>& s) {
+    const auto n = static_cast<Eigen::Index>(s.size());
+    constexpr int d = TrackerCalibration::kDims;
+    Eigen::MatrixXd x(n, d), r(n, d);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      x.row(i) = s[static_cast<std::size_t>(i)]->x.transpose();
+      r.row(i) =
+          (s[static_cast<std::size_t>(i)]->y - s[static_cast<std::size_t>(i)]->x).transpose();
+    }
+    inputMean = x.colwise().mean().transpose();
+    outputMean = r.colwise().mean().transpose();
+    x.rowwise() -= inputMean.transpose();
+    r.rowwise() -= outputMean.transpose();
+    gram = x.transpose() * x;
+    xr = x.transpose() * r;
+    count = static_cast<double>(n);
   }
-  LinearMap m;
-  m.inputMean = x.colwise().mean().transpose();
-  m.outputMean = r.colwise().mean().transpose();
-  x.rowwise() -= m.inputMean.transpose();
-  r.rowwise() -= m.outputMean.transpose();
-  Eigen::MatrixXd gram = x.transpose() * x;
-  gram.diagonal().array() += ridge * static_cast<double>(n);
-  m.map = gram.ldlt().solve(x.transpose() * r);
-  return m;
-}
+
+  LinearMap solve(double ridge) const {
+    Eigen::MatrixXd g = gram;
+    g.diagonal().array() += ridge * count;
+    return {inputMean, outputMean, g.ldlt().solve(xr)};
+  }
+};
 
 // calibrated(x) = x + (x - inputMean) * map + outputMean, by reference: the map is 136 x 136
 // and this runs once per tracked frame.
@@ -186,28 +199,31 @@ TrackerCalibration fitTrackerCalibration(const std::vector<CalibrationSample>& s
   for (const FrameSample& s : frame) before.push_back(sampleError(s.x, s.y));
   c.before = summarise(before);
 
-  bool first = true;
-  for (const double ridge : options.ridges) {
-    std::vector<double> held(frame.size());
-    for (int k = 0; k < folds; ++k) {
-      std::vector<const FrameSample*> fit;
-      for (const FrameSample& s : frame)
-        if (foldOf(s.subject) != k) fit.push_back(&s);
-      const LinearMap m = fitMap(fit, ridge);
+  // Per fold, the normal equations once, then a held-out error per ridge weight.
+  std::vector<std::vector<double>> held(options.ridges.size(), std::vector<double>(frame.size()));
+  for (int k = 0; k < folds; ++k) {
+    std::vector<const FrameSample*> fit;
+    for (const FrameSample& s : frame)
+      if (foldOf(s.subject) != k) fit.push_back(&s);
+    const NormalEquations normal(fit);
+    for (std::size_t r = 0; r < options.ridges.size(); ++r) {
+      const LinearMap m = normal.solve(options.ridges[r]);
       for (std::size_t i = 0; i < frame.size(); ++i)
         if (foldOf(frame[i].subject) == k)
-          held[i] = sampleError(applyMap(m.inputMean, m.outputMean, m.map, frame[i].x), frame[i].y);
+          held[r][i] =
+              sampleError(applyMap(m.inputMean, m.outputMean, m.map, frame[i].x), frame[i].y);
     }
-    const CalibrationError e = summarise(held);
-    if (first || e.median < c.heldOut.median) {
+  }
+  for (std::size_t r = 0; r < options.ridges.size(); ++r) {
+    const CalibrationError e = summarise(held[r]);
+    if (r == 0 || e.median < c.heldOut.median) {
       c.heldOut = e;
-      c.ridge = ridge;
-      first = false;
+      c.ridge = options.ridges[r];
     }
   }
   std::vector<const FrameSample*> all;
   for (const FrameSample& s : frame) all.push_back(&s);
-  const LinearMap m = fitMap(all, c.ridge);
+  const LinearMap m = NormalEquations(all).solve(c.ridge);
   c.inputMean = m.inputMean;
   c.outputMean = m.outputMean;
   c.map = m.map;
