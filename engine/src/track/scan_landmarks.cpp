@@ -56,6 +56,10 @@ int ScanLandmarkRun::count(LandmarkSource s) const {
 }
 
 namespace {
+// The record's format, written and read here.
+constexpr const char* kRecordFormat = "persona-landmarks";
+constexpr int kRecordVersion = 1;
+
 // Where a scan's .pts goes: the existing sidecar, else beside the scan's photo (or, without
 // one, its grid or landmark files).
 std::filesystem::path ptsPathOf(const ScanFiles& f) {
@@ -243,8 +247,8 @@ std::string serializeLandmarkRecord(const ScanLandmarkRun& run, const ScanLandma
   }
   json ready = json::parse(run.readyInfo, nullptr, false);
   if (ready.is_discarded()) ready = json::object();
-  json j = {{"format", "persona-landmarks"},
-            {"version", 1},
+  json j = {{"format", kRecordFormat},
+            {"version", kRecordVersion},
             {"written_by", std::string("persona ") + PERSONA_VERSION_STRING},
             {"tracker", run.tracker},
             {"tracker_version", run.trackerVersion},
@@ -282,7 +286,7 @@ ScanLandmarkRun readLandmarkRecord(const std::filesystem::path& databaseDir) {
   return detail::guardJson(file, [&] {
     const nlohmann::json j = detail::parseJson(readTextFile(path, kMaxModelFileBytes), file);
     const detail::JsonFields rd{file};
-    rd.formatVersion(j, "persona-landmarks", 1, "scan landmark record");
+    rd.formatVersion(j, kRecordFormat, kRecordVersion, "scan landmark record");
     ScanLandmarkRun run;
     run.tracker = rd.string(rd.at(j, "tracker", ""), "tracker");
     if (j.contains("tracker_version"))
