@@ -69,6 +69,8 @@ int run(Command& c, const Options& o) {
                             {"landmark_calls", stats.landmarkCalls},
                             {"scene_cuts", stats.sceneCuts},
                             {"lost", stats.lost},
+                            {"kept_undetected", stats.keptUndetected},
+                            {"followed_back", stats.followedBack},
                             {"seconds", stats.seconds},
                             {"fps", fps},
                             {"complete", stats.error.empty()}};

@@ -86,14 +86,16 @@ class GreyFrames : public FrameReader {
 };
 
 // An in-process tracker over scripted faces: each is present in frames [from, to] with its
-// box a function of the frame. detect() lists the faces present; landmarks() answers for a
-// crop the face it overlaps most (none when that covers less than half of the face), as a
-// landmark net sees the face in its crop.
+// box a function of the frame. detect() lists the faces present (and, where a face has
+// 'detectable', only in the frames it accepts: a detector that misses it); landmarks()
+// answers for a crop the face it overlaps most (none when that covers less than half of the
+// face), as a landmark net sees the face in its crop.
 class ScriptedFaces : public LandmarkTracker {
  public:
   struct Face {
     int from, to;
     std::function<Box(int)> box;
+    std::function<bool(int)> detectable = {};
   };
   explicit ScriptedFaces(std::vector<Face> faces) : faces_(std::move(faces)) {}
   // Descriptors per face (in the faces' order), and the tracker's identity threshold.
@@ -109,7 +111,7 @@ class ScriptedFaces : public LandmarkTracker {
     std::vector<DetectedFace> out;
     for (std::size_t k = 0; k < faces_.size(); ++k) {
       const Face& f = faces_[k];
-      if (frame >= f.from && frame <= f.to) {
+      if (frame >= f.from && frame <= f.to && (!f.detectable || f.detectable(frame))) {
         DetectedFace d;
         d.box = f.box(frame);
         d.score = 0.9;
@@ -723,6 +725,107 @@ class TestTrack : public QObject {
       const auto c = centreAt(t.faces[0], i);
       QVERIFY2(c && (*c - chosen(i).center()).norm() < 1.0, qPrintable(QString("frame %1").arg(i)));
     }
+  }
+
+  // A face the detector finds only at frame 20 (face-api's tiny detector misses some faces
+  // on most frames): followed back into frames 0-19 and on through every re-detection that
+  // misses it, in all 60 frames, where it is. Leaving at frame 44, it is lost there.
+  void followsAFaceTheDetectorMisses() {
+    const auto a = [](int i) { return Box{60.0 + 3 * i, 80, 90, 90}; };
+    ScriptedFaces tracker({{0, 59, a, [](int i) { return i == 20; }}});
+    TrackOptions o;
+    o.every = 5;
+    TrackRunStats stats;
+    const Track t = trackFrames(GreyOpener{60}, tracker, o, {}, &stats);
+    QVERIFY2(stats.error.empty(), stats.error.c_str());
+    QCOMPARE(stats.frames, 60);
+    const FaceTrack& f = t.faces[0];
+    QCOMPARE(f.successCount(), 60);
+    for (int i = 0; i < 60; ++i) {
+      const auto c = centreAt(f, i);
+      QVERIFY2(c && (*c - a(i).center()).norm() < 1.0, qPrintable(QString("frame %1").arg(i)));
+      QVERIFY2((f.frames[static_cast<std::size_t>(i)].source == FrameSource::Detected) == (i == 20),
+               qPrintable(QString("frame %1").arg(i)));
+    }
+    QCOMPARE(stats.followedBack, 20);
+    QCOMPARE(stats.keptUndetected, 7);    // the re-detections at 25, 30, ..., 55
+    QCOMPARE(stats.detectCalls, 21 + 7);  // every frame up to 20, then every 5th
+    QCOMPARE(stats.lost, 0);
+
+    ScriptedFaces leaving({{0, 43, a, [](int i) { return i == 20; }}});
+    const Track gone = trackFrames(GreyOpener{60}, leaving, o, {}, &stats);
+    for (int i = 0; i < 60; ++i)
+      QVERIFY2(centreAt(gone.faces[0], i).has_value() == (i <= 43),
+               qPrintable(QString("frame %1").arg(i)));
+    QCOMPARE(stats.lost, 1);  // at 44; then detection on every frame, finding nobody
+    QCOMPARE(stats.detectCalls, 21 + 4 + 1 + 15);  // up to 20; 25-40; 44; 45-59
+  }
+
+  // Two persons told apart by descriptors, one of them detected only at frames 0 and 12:
+  // both are followed in every frame, as two faces, not three (the one the detector misses
+  // is not doubled, nor taken for a new person where it is detected again).
+  void identityKeepsAPersonTheDetectorMisses() {
+    const auto a = [](int) { return Box{40, 80, 90, 90}; };
+    const auto b = [](int) { return Box{250, 90, 90, 90}; };
+    ScriptedFaces tracker({{0, 29, a}, {0, 29, b, [](int i) { return i == 0 || i == 12; }}},
+                          {{1, 0, 0, 0}, {0, 1, 0, 0}}, kDefaultIdentityThreshold);
+    TrackOptions o;
+    o.choice = FaceChoice::Identity;
+    o.every = 4;
+    o.minPersonFrames = 3;
+    TrackRunStats stats;
+    const Track t = trackFrames(GreyOpener{30}, tracker, o, {}, &stats);
+    QCOMPARE(t.faces.size(), std::size_t(2));
+    std::vector<bool> isA;
+    for (const auto& f : t.faces) {
+      QCOMPARE(f.successCount(), 30);
+      isA.push_back((*centreAt(f, 0) - a(0).center()).norm() < 1.0);
+      const Box want = isA.back() ? a(0) : b(0);
+      for (int i = 0; i < 30; ++i)
+        QVERIFY2((*centreAt(f, i) - want.center()).norm() < 1.0,
+                 qPrintable(QString("frame %1").arg(i)));
+    }
+    QVERIFY(isA[0] != isA[1]);
+    QCOMPARE(stats.keptUndetected, 6);  // b at the re-detections 4, 8, 16, 20, 24, 28
+  }
+
+  // A scene cut drops the faces followed so far: a face the detector misses after the cut is
+  // not followed on across it, nor back across it from the first detection.
+  void sceneCutDropsAFaceTheDetectorMisses() {
+    // Frames 0-5 dark, 6-11 bright: a cut at 6.
+    struct Cut {
+      std::unique_ptr<FrameReader> operator()() const {
+        class Reader : public FrameReader {
+         public:
+          VideoInfo info() const override { return {"cut", 25.0, 400, 300, 12}; }
+          bool read(RgbImage& f) override {
+            if (next_ >= 12) return false;
+            f.width = 400;
+            f.height = 300;
+            f.rgb.assign(400 * 300 * 3, static_cast<std::uint8_t>(next_ < 6 ? 30 : 200));
+            ++next_;
+            return true;
+          }
+          int next_ = 0;
+        };
+        return std::make_unique<Reader>();
+      }
+    };
+    const auto box = [](int) { return Box{100, 80, 90, 90}; };
+    auto tracked = [&](std::function<bool(int)> detectable, int& cuts) {
+      ScriptedFaces tracker({{0, 11, box, std::move(detectable)}});
+      TrackRunStats stats;
+      const Track t = trackFrames(Cut{}, tracker, TrackOptions{}, {}, &stats);
+      cuts = stats.sceneCuts;
+      QString frames;
+      for (int i = 0; i < 12; ++i) frames += centreAt(t.faces[0], i) ? 'x' : '.';
+      return frames;
+    };
+    int cuts = 0;
+    QCOMPARE(tracked([](int i) { return i == 0 || i == 9; }, cuts), QString("xxxxxx...xxx"));
+    QCOMPARE(cuts, 1);
+    QCOMPARE(tracked([](int i) { return i == 8; }, cuts), QString("......xxxxxx"));
+    QCOMPARE(cuts, 2);  // the cut seen forward, and again following back from frame 8
   }
 
   void followingFromAFrameIsChecked() {

@@ -157,6 +157,7 @@ class Loop {
       forward(*reader, info, before);
       reader.reset();
       backward(before);
+      followBack();
     } catch (const PluginError& e) {
       stats_.error = e.what();
     } catch (const Cancelled&) {
@@ -220,6 +221,17 @@ class Loop {
       step(index, frame);
       length_ = index + 1;
       if (index == o_.at) anchor_ = State{targets_, lastDetect_, thumb_.clone(), lastSeen_};
+      if (o_.at == 0 && firstFound_ < 0) {
+        // Until the first face is found the frames are kept, to follow it back into them.
+        if (!targets_.empty()) {
+          firstFound_ = index;
+          firstTargets_ = targets_;
+          firstThumb_ = thumb_.clone();
+        } else {
+          unfound_.push_back(frame);
+          if (unfound_.size() > blockFrames(frame)) unfound_.pop_front();
+        }
+      }
       processed(index);
     }
   }
@@ -232,25 +244,63 @@ class Loop {
     lastSeen_ = anchor_.lastSeen;
     int end = o_.at;  // frames [0, end) are still to do
     while (end > 0) {
-      if (block.empty()) {
-        // The next earlier block: read from the first frame up to 'end'.
-        auto reader = open_();
-        RgbImage frame;
-        for (int index = 0; index < end; ++index) {
-          if (!read(*reader, frame))
-            throw DataError("the video ended at frame " + std::to_string(index) +
-                                " when read again (it had " + std::to_string(length_) + ")",
-                            reader->info().path);
-          block.push_back(frame);
-          if (block.size() > blockFrames(frame)) block.pop_front();
-        }
-      }
+      if (block.empty()) readBlockBefore(end, block);
       const int begin = end - static_cast<int>(block.size());
       for (int index = end - 1; index >= begin; --index) {
         progress_.throwIfCancelled();
         step(index, block.back());
         block.pop_back();
         processed(index);
+      }
+      end = begin;
+    }
+  }
+
+  // The frames up to 'end' (exclusive), read again from the first; the last ones that fit
+  // in TrackOptions::backwardBytes are kept in 'block'.
+  void readBlockBefore(int end, std::deque<RgbImage>& block) {
+    auto reader = open_();
+    RgbImage frame;
+    for (int index = 0; index < end; ++index) {
+      if (!read(*reader, frame))
+        throw DataError("the video ended at frame " + std::to_string(index) +
+                            " when read again (it had " + std::to_string(length_) + ")",
+                        reader->info().path);
+      block.push_back(frame);
+      if (block.size() > blockFrames(frame)) block.pop_front();
+    }
+  }
+
+  // The frames before the first detection (at == 0): the detector found no face there, but
+  // the faces it found first are often already in them (face-api's tiny detector misses a
+  // neutral start of some faces for a second or more, the very frames a user's
+  // "first second" neutral is made of). They are followed back from that first detection,
+  // without detecting again (it failed on these frames), while their points stay plausible
+  // and up to a scene cut.
+  void followBack() {
+    if (firstFound_ <= 0) return;
+    targets_ = firstTargets_;
+    thumb_ = firstThumb_;
+    int end = firstFound_;
+    while (end > 0 && !targets_.empty()) {
+      if (unfound_.empty()) readBlockBefore(end, unfound_);
+      const int begin = end - static_cast<int>(unfound_.size());
+      for (int index = end - 1; index >= begin && !targets_.empty(); --index) {
+        progress_.throwIfCancelled();
+        if (sceneCut(unfound_.back())) {
+          ++stats_.sceneCuts;
+          return;
+        }
+        auto followed = follow(index, unfound_.back(), targets_);
+        unfound_.pop_back();
+        std::vector<Target> kept;
+        for (auto& f : followed) {
+          if (!f) continue;
+          kept.push_back(std::move(f->target));
+          persons_[kept.back().person].frames.push_back(std::move(f->frame));
+          ++stats_.followedBack;
+        }
+        targets_ = std::move(kept);
       }
       end = begin;
     }
@@ -307,11 +357,12 @@ class Loop {
     return f;
   }
 
-  // Landmarks of every target on a crop around its current points (boxes: the crops).
+  // Landmarks of the targets on crops around their current points (boxes: the crops).
   std::vector<FaceLandmarks> followCrops(int index, const RgbImage& frame,
+                                         const std::vector<Target>& targets,
                                          std::vector<Box>& boxes) {
     boxes.clear();
-    for (const auto& t : targets_) boxes.push_back(cropAround(t.points, o_.cropScale));
+    for (const auto& t : targets) boxes.push_back(cropAround(t.points, o_.cropScale));
     const auto t0 = Clock::now();
     auto pts = tracker_.landmarks(index, frame, boxes);
     stats_.pluginSeconds += seconds(t0);
@@ -319,36 +370,55 @@ class Loop {
     return pts;
   }
 
+  // A target followed onto a frame: its new points and the frame they make.
+  struct Followed {
+    Target target;
+    TrackFrame frame;
+  };
+  // Each target followed onto this frame's crop, or none where its points there are not
+  // plausible (the face is lost).
+  std::vector<std::optional<Followed>> follow(int index, const RgbImage& frame,
+                                              const std::vector<Target>& targets) {
+    std::vector<std::optional<Followed>> out(targets.size());
+    if (targets.empty()) return out;
+    std::vector<Box> boxes;
+    const auto pts = followCrops(index, frame, targets, boxes);
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      const double p = pts[k].points.size() == static_cast<std::size_t>(ibug::kCount)
+                           ? plausibility(targets[k], pts[k].points)
+                           : 0.0;
+      if (p <= 0) {
+        ++stats_.lost;
+        continue;
+      }
+      Followed f{targets[k],
+                 makeFrame(index, pts[k], targets[k].score * p, FrameSource::Followed, boxes[k])};
+      f.target.points = pts[k].points;
+      out[k] = std::move(f);
+    }
+    return out;
+  }
+
   void step(int index, const RgbImage& frame) {
     const bool cut = sceneCut(frame);
     if (cut) ++stats_.sceneCuts;
-    bool detectNow = targets_.empty() || std::abs(index - lastDetect_) >= o_.every || cut;
-    if (!detectNow) {
-      std::vector<Box> boxes;
-      const auto pts = followCrops(index, frame, boxes);
-      std::vector<TrackFrame> done;
-      for (std::size_t k = 0; k < targets_.size() && !detectNow; ++k) {
-        const double p = pts[k].points.size() == static_cast<std::size_t>(ibug::kCount)
-                             ? plausibility(targets_[k], pts[k].points)
-                             : 0.0;
-        if (p <= 0) {
-          ++stats_.lost;
-          detectNow = true;
-          break;
-        }
-        done.push_back(
-            makeFrame(index, pts[k], targets_[k].score * p, FrameSource::Followed, boxes[k]));
-      }
-      if (!detectNow) {
+    if (targets_.empty() || cut) {
+      detect(index, frame, Carry::None);  // after a cut the faces are found anew
+    } else if (std::abs(index - lastDetect_) >= o_.every) {
+      detect(index, frame, Carry::Follow);
+    } else {
+      auto followed = follow(index, frame, targets_);
+      if (std::all_of(followed.begin(), followed.end(),
+                      [](const auto& f) { return f.has_value(); })) {
         for (std::size_t k = 0; k < targets_.size(); ++k) {
-          targets_[k].points = pts[k].points;
-          persons_[targets_[k].person].frames.push_back(std::move(done[k]));
+          targets_[k] = std::move(followed[k]->target);
+          persons_[targets_[k].person].frames.push_back(std::move(followed[k]->frame));
         }
-        seen();
-        return;
+      } else {
+        // A face lost: detect, and keep following the faces that were not.
+        detect(index, frame, Carry::Followed, std::move(followed));
       }
     }
-    detect(index, frame);
     seen();
   }
 
@@ -358,7 +428,18 @@ class Loop {
       lastSeen_ = Box::around(targets_[0].points);
   }
 
-  void detect(int index, const RgbImage& frame) {
+  // What becomes of the faces followed so far that a detection does not find again. The
+  // detector (face-api's tiny one above all) misses faces that the landmark net still holds
+  // on a crop around their last points; dropping them at every missed re-detection lost
+  // most of the frames of some faces.
+  enum class Carry {
+    None,      // dropped (a scene cut)
+    Follow,    // followed onto this frame's crop, kept where plausible
+    Followed,  // kept where 'followed' (their points on this frame's crops) has them
+  };
+
+  void detect(int index, const RgbImage& frame, Carry carry,
+              std::vector<std::optional<Followed>> followed = {}) {
     const bool identity = o_.choice == FaceChoice::Identity;
     const auto t0 = Clock::now();
     auto faces = tracker_.detect(index, frame, identity);
@@ -375,6 +456,14 @@ class Loop {
     });
     std::vector<Target> previous = std::move(targets_);
     targets_.clear();
+    choose(index, faces, previous);
+    if (o_.refine) refine(index, frame);
+    if (carry != Carry::None) keepMissed(index, frame, previous, carry, followed);
+  }
+
+  // The detected faces that become targets (and their frames), by the face choice.
+  void choose(int index, const std::vector<DetectedFace>& faces,
+              const std::vector<Target>& previous) {
     auto add = [&](int person, const DetectedFace& f) {
       Target t;
       t.person = person;
@@ -414,7 +503,35 @@ class Loop {
     } else {
       assignIdentities(faces, previous, add);
     }
-    if (o_.refine) refine(index, frame);
+  }
+
+  // The previous targets whose person no detected face continues, and that no detected
+  // face overlaps (the detector did find that face, under another person), followed on.
+  void keepMissed(int index, const RgbImage& frame, const std::vector<Target>& previous,
+                  Carry carry, std::vector<std::optional<Followed>>& followed) {
+    std::vector<std::size_t> missed;
+    for (std::size_t k = 0; k < previous.size(); ++k) {
+      const Target& p = previous[k];
+      const Box was = Box::around(p.points);
+      const bool found = std::any_of(targets_.begin(), targets_.end(), [&](const Target& t) {
+        return t.person == p.person || Box::around(t.points).iou(was) > 0.3;
+      });
+      if (!found) missed.push_back(k);
+    }
+    if (missed.empty()) return;
+    if (carry == Carry::Follow) {
+      std::vector<Target> ts;
+      for (std::size_t k : missed) ts.push_back(previous[k]);
+      auto f = follow(index, frame, ts);
+      followed.assign(previous.size(), std::nullopt);
+      for (std::size_t i = 0; i < missed.size(); ++i) followed[missed[i]] = std::move(f[i]);
+    }
+    for (std::size_t k : missed) {
+      if (k >= followed.size() || !followed[k]) continue;
+      ++stats_.keptUndetected;
+      targets_.push_back(std::move(followed[k]->target));
+      persons_[targets_.back().person].frames.push_back(std::move(followed[k]->frame));
+    }
   }
 
   // Detected points come from the detector's box; followed ones from a crop around the
@@ -423,7 +540,7 @@ class Loop {
   void refine(int index, const RgbImage& frame) {
     if (targets_.empty()) return;
     std::vector<Box> boxes;
-    const auto pts = followCrops(index, frame, boxes);
+    const auto pts = followCrops(index, frame, targets_, boxes);
     for (std::size_t k = 0; k < targets_.size(); ++k) {
       Target& t = targets_[k];
       if (pts[k].points.size() != static_cast<std::size_t>(ibug::kCount) ||
@@ -588,6 +705,12 @@ class Loop {
   std::optional<Box> lastSeen_;
   cv::Mat thumb_;
   int lastDetect_ = -1;
+  // at == 0: the first frame with a face (-1: none yet), its targets and thumbnail, and the
+  // last frames before it.
+  int firstFound_ = -1;
+  std::vector<Target> firstTargets_;
+  cv::Mat firstThumb_;
+  std::deque<RgbImage> unfound_;
   std::vector<Target> targets_;
   std::vector<Person> persons_;
 };

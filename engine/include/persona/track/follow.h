@@ -40,11 +40,16 @@ struct TrackOptions {
   Box box;  // for NearestBox, in video pixels
   // NearestBox: the frame 'box' was chosen in. Following starts there and goes forward to
   // the end and backward to frame 0 (the frames before it are read again in blocks).
+  // At 0, the faces of the first detection are followed back into the frames before it.
   int at = 0;
-  // Memory for the frames held while following backward (at > 0): the frames before 'at'
-  // are decoded in blocks of this many bytes, the last block while reading up to 'at'.
+  // Memory for the frames held while following backward: the frames before 'at' (or before
+  // the first detection) are decoded in blocks of this many bytes, the last block while
+  // reading up to there.
   std::size_t backwardBytes = std::size_t(256) << 20;
-  int every = 10;         // re-detect at least every N frames (1: detection on every frame)
+  // Re-detect at least every N frames (1: detection on every frame). A re-detection finds
+  // new faces and re-anchors the followed ones; a followed face it misses is followed on
+  // from its crop while its points there stay plausible.
+  int every = 10;
   double minScore = 0.5;  // detections below this are ignored
   // Detections whose landmarks span less than this fraction of the box's width or height
   // are ignored.
@@ -77,7 +82,12 @@ struct TrackRunStats {
   int detectCalls = 0;
   int landmarkCalls = 0;
   int sceneCuts = 0;
-  int lost = 0;          // follow attempts rejected
+  int lost = 0;  // follow attempts rejected
+  // Faces a detection did not find again that were followed on from their crops (per face
+  // and detection).
+  int keptUndetected = 0;
+  // Frames before the first detection that its faces were followed back into.
+  int followedBack = 0;
   double seconds = 0.0;  // wall time of the loop
   double decodeSeconds = 0.0;
   double pluginSeconds = 0.0;
