@@ -85,6 +85,25 @@ class GreyFrames : public FrameReader {
   int next_ = 0;
 };
 
+// Grey frames, dark before frame 'cut' and bright from it: a scene cut there.
+class CutFrames : public FrameReader {
+ public:
+  CutFrames(int count, int cut) : count_(count), cut_(cut) {}
+  VideoInfo info() const override { return {"cut", 25.0, 400, 300, count_}; }
+  bool read(RgbImage& f) override {
+    if (next_ >= count_) return false;
+    f.width = 400;
+    f.height = 300;
+    f.rgb.assign(400 * 300 * 3, static_cast<std::uint8_t>(next_ < cut_ ? 30 : 200));
+    ++next_;
+    return true;
+  }
+
+ private:
+  int count_, cut_;
+  int next_ = 0;
+};
+
 // An in-process tracker over scripted faces: each is present in frames [from, to] with its
 // box a function of the frame. detect() lists the faces present (and, where a face has
 // 'detectable', only in the frames it accepts: a detector that misses it); landmarks()
@@ -792,30 +811,13 @@ class TestTrack : public QObject {
   // A scene cut drops the faces followed so far: a face the detector misses after the cut is
   // not followed on across it, nor back across it from the first detection.
   void sceneCutDropsAFaceTheDetectorMisses() {
-    // Frames 0-5 dark, 6-11 bright: a cut at 6.
-    struct Cut {
-      std::unique_ptr<FrameReader> operator()() const {
-        class Reader : public FrameReader {
-         public:
-          VideoInfo info() const override { return {"cut", 25.0, 400, 300, 12}; }
-          bool read(RgbImage& f) override {
-            if (next_ >= 12) return false;
-            f.width = 400;
-            f.height = 300;
-            f.rgb.assign(400 * 300 * 3, static_cast<std::uint8_t>(next_ < 6 ? 30 : 200));
-            ++next_;
-            return true;
-          }
-          int next_ = 0;
-        };
-        return std::make_unique<Reader>();
-      }
-    };
     const auto box = [](int) { return Box{100, 80, 90, 90}; };
     auto tracked = [&](std::function<bool(int)> detectable, int& cuts) {
       ScriptedFaces tracker({{0, 11, box, std::move(detectable)}});
       TrackRunStats stats;
-      const Track t = trackFrames(Cut{}, tracker, TrackOptions{}, {}, &stats);
+      // A cut at 6; read again from the first frame when following back.
+      const Track t = trackFrames([] { return std::make_unique<CutFrames>(12, 6); }, tracker,
+                                  TrackOptions{}, {}, &stats);
       cuts = stats.sceneCuts;
       QString frames;
       for (int i = 0; i < 12; ++i) frames += centreAt(t.faces[0], i) ? 'x' : '.';
@@ -849,19 +851,7 @@ class TestTrack : public QObject {
     QTemporaryDir dir;
     test::writeFakePlugin(dir.path(), "fake", "ok", -1);
     TrackerProcess plugin(findPlugin("fake", {dir.path().toStdString()}));
-    class Cut : public FrameReader {
-     public:
-      VideoInfo info() const override { return {"cut", 25.0, 400, 300, 8}; }
-      bool read(RgbImage& f) override {
-        if (next_ >= 8) return false;
-        f.width = 400;
-        f.height = 300;
-        f.rgb.assign(400 * 300 * 3, static_cast<std::uint8_t>(next_ < 5 ? 30 : 200));
-        ++next_;
-        return true;
-      }
-      int next_ = 0;
-    } frames;
+    CutFrames frames(8, 5);
     TrackRunStats stats;
     trackFrames(frames, plugin, TrackOptions{}, {}, &stats);
     QCOMPARE(stats.sceneCuts, 1);
