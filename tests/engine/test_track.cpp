@@ -755,9 +755,22 @@ class TestTrack : public QObject {
     TrackOptions o;
     o.every = 5;
     TrackRunStats stats;
-    const Track t = trackFrames(GreyOpener{60}, tracker, o, {}, &stats);
+    // Progress counts the 20 frames followed back as work too: it never goes backwards, and
+    // reaches 1 only when they are done.
+    std::vector<std::pair<double, std::string>> reports;
+    const Progress progress([&](double f, const std::string& m) { reports.emplace_back(f, m); });
+    const Track t = trackFrames(GreyOpener{60}, tracker, o, progress, &stats);
     QVERIFY2(stats.error.empty(), stats.error.c_str());
     QCOMPARE(stats.frames, 60);
+    QVERIFY(!reports.empty());
+    for (std::size_t k = 1; k < reports.size(); ++k)
+      QVERIFY(reports[k].first >= reports[k - 1].first);
+    QVERIFY(std::abs(reports.back().first - 1.0) < 1e-9);
+    QVERIFY2(QString::fromStdString(reports.back().second).startsWith("following back"),
+             reports.back().second.c_str());
+    const auto forwardDone = std::find_if(reports.begin(), reports.end(),
+                                          [](const auto& r) { return r.second == "frame 60/60"; });
+    QVERIFY(forwardDone != reports.end() && forwardDone->first < 0.8);  // 60 of 80 frames
     const FaceTrack& f = t.faces[0];
     QCOMPARE(f.successCount(), 60);
     for (int i = 0; i < 60; ++i) {

@@ -195,9 +195,16 @@ class Loop {
     first_ = std::min(first_, index);
     last_ = std::max(last_, index);
     ++stats_.frames;
-    if (total_ > 0)
-      progress_.report(std::min(1.0, static_cast<double>(stats_.frames) / total_),
-                       "frame " + std::to_string(index + 1) + "/" + std::to_string(total_));
+    report(stats_.frames, "frame " + std::to_string(index + 1) + "/" + std::to_string(total_));
+  }
+
+  // Progress over the frames to do and, once the first face is found at frame F > 0, the F
+  // frames before it to follow it back into (never going backwards).
+  void report(int done, const std::string& what) {
+    if (total_ <= 0) return;
+    const int work = total_ + std::max(0, firstFound_);
+    fraction_ = std::max(fraction_, std::min(1.0, static_cast<double>(done) / work));
+    progress_.report(fraction_, what);
   }
 
   void forward(FrameReader& reader, const VideoInfo& info, std::deque<RgbImage>& before) {
@@ -293,6 +300,8 @@ class Loop {
         }
         auto followed = follow(index, unfound_.back(), targets_);
         unfound_.pop_back();
+        report(stats_.frames + (firstFound_ - index),
+               "following back: frame " + std::to_string(index + 1));
         std::vector<Target> kept;
         for (auto& f : followed) {
           if (!f) continue;
@@ -699,6 +708,7 @@ class Loop {
   TrackRunStats& stats_;
   double fps_ = 25.0;
   int total_ = 0;             // frames to do (0: unknown)
+  double fraction_ = 0.0;     // the progress reported so far
   int length_ = 0;            // frames in the track: up to the last one read forward
   int first_ = 0, last_ = 0;  // the range of frames done
   State anchor_;
