@@ -784,6 +784,18 @@ class TestTrack : public QObject {
     QCOMPARE(stats.detectCalls, 21 + 7);  // every frame up to 20, then every 5th
     QCOMPARE(stats.lost, 0);
 
+    // A face walking out of the 400-pixel-wide frame, which the scripted landmark net would
+    // follow beyond the edge: lost once most of its crop is outside. The crop for frame i is
+    // about the face's box of frame i - 1, x from 55 + 5 i, 90 wide: half inside near i = 60
+    // (without the rule it would be followed to the last frame).
+    const auto out = [](int i) { return Box{60.0 + 5 * i, 80, 90, 90}; };
+    ScriptedFaces walking({{0, 99, out, [](int i) { return i == 0; }}});
+    const Track walked = trackFrames(GreyOpener{100}, walking, o, {}, &stats);
+    int last = -1;
+    for (int i = 0; i < 100; ++i)
+      if (centreAt(walked.faces[0], i)) last = i;
+    QVERIFY2(last >= 57 && last <= 61, qPrintable(QString::number(last)));
+
     ScriptedFaces leaving({{0, 43, a, [](int i) { return i == 20; }}});
     const Track gone = trackFrames(GreyOpener{60}, leaving, o, {}, &stats);
     for (int i = 0; i < 60; ++i)

@@ -331,6 +331,15 @@ class Loop {
     return cut;
   }
 
+  // The part of a box's area inside the frame.
+  static double insideFraction(const Box& b, const RgbImage& frame) {
+    const double w = std::min(b.x + b.width, static_cast<double>(frame.width)) - std::max(b.x, 0.0);
+    const double h =
+        std::min(b.y + b.height, static_cast<double>(frame.height)) - std::max(b.y, 0.0);
+    const double area = b.width * b.height;
+    return w > 0 && h > 0 && area > 0 ? w * h / area : 0.0;
+  }
+
   // Followed points are plausible when the face keeps its size, stays near and keeps its
   // shape; the returned value in (0, 1] goes into the confidence, 0 means rejected.
   double plausibility(const Target& t, const Points2& next) const {
@@ -393,7 +402,10 @@ class Loop {
     std::vector<Box> boxes;
     const auto pts = followCrops(index, frame, targets, boxes);
     for (std::size_t k = 0; k < targets.size(); ++k) {
-      const double p = pts[k].points.size() == static_cast<std::size_t>(ibug::kCount)
+      // A crop mostly outside the frame is a face leaving it: the landmark net would still
+      // draw a face on the strip that is left.
+      const double p = pts[k].points.size() == static_cast<std::size_t>(ibug::kCount) &&
+                               insideFraction(boxes[k], frame) >= 0.5
                            ? plausibility(targets[k], pts[k].points)
                            : 0.0;
       if (p <= 0) {
