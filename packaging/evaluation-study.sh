@@ -193,7 +193,7 @@ EOF
 done
 
 python3 - "$results" "$pairs_dir" <<'EOF'
-import csv, json, glob, statistics, sys
+import csv, json, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1]), delimiter="\t"))
 r = [float(x["mean_ratio"]) for x in rows]
 print(f"pairs {len(r)}: mean ratio {statistics.mean(r):.3f}, sd {statistics.stdev(r) if len(r) > 1 else 0:.3f}, "
@@ -202,15 +202,18 @@ own = [float(x["actor_own_mhd"]) for x in rows]
 floor = [float(x["floor"]) for x in rows]
 print(f"  the track's floor: the actor's own masks {statistics.mean(own):.3f} mm from its truth; "
       f"MHD(own, K_A) / MHD(K_U, K_A) {statistics.mean(floor):.3f}")
+# This run's pairs only: the folder also holds the pairs of earlier runs with other seeds.
+summaries = [f"{sys.argv[2]}/pairs/{x['pair_seed']}-a{x['actor']}-u{x['user']}.summary.json"
+             for x in rows]
 comp = {}
-for f in sorted(glob.glob(sys.argv[2] + "/pairs/*[0-9].summary.json")):
+for f in summaries:
     for c in json.load(open(f))["components"]:
         comp.setdefault(c["component"], []).append(c["mean_ratio"])
 for name, v in comp.items():
     print(f"  {name}: mean ratio {statistics.mean(v):.3f}, sd {statistics.stdev(v) if len(v) > 1 else 0:.3f}")
 # Per class over the pairs (classes with >= 10 paired frames in a pair).
 per = {}
-for f in glob.glob(sys.argv[2] + "/pairs/*[0-9].summary.json"):
+for f in summaries:
     for c in json.load(open(f))["classes"]:
         if c["paired"] >= 10:
             per.setdefault((c["component"], c["class"]), []).append(c["mean_ratio"])
