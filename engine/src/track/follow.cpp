@@ -227,13 +227,12 @@ class Loop {
       }
       step(index, frame);
       length_ = index + 1;
-      if (index == o_.at) anchor_ = State{targets_, lastDetect_, thumb_.clone(), lastSeen_};
+      if (index == o_.at) anchor_ = snapshot();
       if (o_.at == 0 && firstFound_ < 0) {
         // Until the first face is found the frames are kept, to follow it back into them.
         if (!targets_.empty()) {
           firstFound_ = index;
-          firstTargets_ = targets_;
-          firstThumb_ = thumb_.clone();
+          firstState_ = snapshot();
         } else {
           unfound_.push_back(frame);
           if (unfound_.size() > blockFrames(frame)) unfound_.pop_front();
@@ -286,8 +285,8 @@ class Loop {
   // and up to a scene cut.
   void followBack() {
     if (firstFound_ <= 0) return;
-    targets_ = firstTargets_;
-    thumb_ = firstThumb_;
+    targets_ = firstState_.targets;
+    thumb_ = firstState_.thumb;
     int end = firstFound_;
     while (end > 0 && !targets_.empty()) {
       if (unfound_.empty()) readBlockBefore(end, unfound_);
@@ -305,8 +304,7 @@ class Loop {
         std::vector<Target> kept;
         for (auto& f : followed) {
           if (!f) continue;
-          kept.push_back(std::move(f->target));
-          persons_[kept.back().person].frames.push_back(std::move(f->frame));
+          keep(std::move(*f), kept);
           ++stats_.followedBack;
         }
         targets_ = std::move(kept);
@@ -424,23 +422,28 @@ class Loop {
     const bool cut = sceneCut(frame);
     if (cut) ++stats_.sceneCuts;
     if (targets_.empty() || cut) {
-      detect(index, frame, Carry::None);  // after a cut the faces are found anew
+      detect(index, frame, false);  // after a cut the faces are found anew
     } else if (std::abs(index - lastDetect_) >= o_.every) {
-      detect(index, frame, Carry::Follow);
+      detect(index, frame, true);
     } else {
       auto followed = follow(index, frame, targets_);
       if (std::all_of(followed.begin(), followed.end(),
                       [](const auto& f) { return f.has_value(); })) {
-        for (std::size_t k = 0; k < targets_.size(); ++k) {
-          targets_[k] = std::move(followed[k]->target);
-          persons_[targets_[k].person].frames.push_back(std::move(followed[k]->frame));
-        }
+        std::vector<Target> kept;
+        for (auto& f : followed) keep(std::move(*f), kept);
+        targets_ = std::move(kept);
       } else {
         // A face lost: detect, and keep following the faces that were not.
-        detect(index, frame, Carry::Followed, std::move(followed));
+        detect(index, frame, true, std::move(followed));
       }
     }
     seen();
+  }
+
+  // A followed face kept: its target into 'targets', its frame into its person's.
+  void keep(Followed&& f, std::vector<Target>& targets) {
+    targets.push_back(std::move(f.target));
+    persons_[targets.back().person].frames.push_back(std::move(f.frame));
   }
 
   // NearestBox: where the chosen face was last seen.
@@ -449,17 +452,13 @@ class Loop {
       lastSeen_ = Box::around(targets_[0].points);
   }
 
-  // What becomes of the faces followed so far that a detection does not find again. The
-  // detector (face-api's tiny one above all) misses faces that the landmark net still holds
-  // on a crop around their last points; dropping them at every missed re-detection lost
-  // most of the frames of some faces.
-  enum class Carry {
-    None,      // dropped (a scene cut)
-    Follow,    // followed onto this frame's crop, kept where plausible
-    Followed,  // kept where 'followed' (their points on this frame's crops) has them
-  };
-
-  void detect(int index, const RgbImage& frame, Carry carry,
+  // carry: the faces followed so far that the detection does not find again are kept where
+  // they are followed plausibly onto this frame ('followed': already done for each of them;
+  // empty: not yet). The detector (face-api's tiny one above all) misses faces that the
+  // landmark net still holds on a crop around their last points; dropping them at every
+  // missed re-detection lost most of the frames of some faces. Without carry (a scene cut,
+  // or nothing followed) only the detected faces remain.
+  void detect(int index, const RgbImage& frame, bool carry,
               std::vector<std::optional<Followed>> followed = {}) {
     const bool identity = o_.choice == FaceChoice::Identity;
     const auto t0 = Clock::now();
@@ -479,7 +478,7 @@ class Loop {
     targets_.clear();
     choose(index, faces, previous);
     if (o_.refine) refine(index, frame);
-    if (carry != Carry::None) keepMissed(index, frame, previous, carry, followed);
+    if (carry) keepMissed(index, frame, previous, followed);
   }
 
   // The detected faces that become targets (and their frames), by the face choice.
@@ -529,7 +528,7 @@ class Loop {
   // The previous targets whose person no detected face continues, and that no detected
   // face overlaps (the detector did find that face, under another person), followed on.
   void keepMissed(int index, const RgbImage& frame, const std::vector<Target>& previous,
-                  Carry carry, std::vector<std::optional<Followed>>& followed) {
+                  std::vector<std::optional<Followed>>& followed) {
     std::vector<std::size_t> missed;
     for (std::size_t k = 0; k < previous.size(); ++k) {
       const Target& p = previous[k];
@@ -540,7 +539,7 @@ class Loop {
       if (!found) missed.push_back(k);
     }
     if (missed.empty()) return;
-    if (carry == Carry::Follow) {
+    if (followed.empty()) {
       std::vector<Target> ts;
       for (std::size_t k : missed) ts.push_back(previous[k]);
       auto f = follow(index, frame, ts);
@@ -548,10 +547,9 @@ class Loop {
       for (std::size_t i = 0; i < missed.size(); ++i) followed[missed[i]] = std::move(f[i]);
     }
     for (std::size_t k : missed) {
-      if (k >= followed.size() || !followed[k]) continue;
+      if (!followed[k]) continue;
       ++stats_.keptUndetected;
-      targets_.push_back(std::move(followed[k]->target));
-      persons_[targets_.back().person].frames.push_back(std::move(followed[k]->frame));
+      keep(std::move(*followed[k]), targets_);
     }
   }
 
@@ -704,13 +702,15 @@ class Loop {
     return t;
   }
 
-  // The loop's state after a frame: the backward pass starts from the one after 'at'.
+  // The loop's state after a frame: the backward pass starts from the one after 'at', and
+  // following back from the first one with a face.
   struct State {
     std::vector<Target> targets;
     int lastDetect = -1;
     cv::Mat thumb;
     std::optional<Box> lastSeen;
   };
+  State snapshot() const { return State{targets_, lastDetect_, thumb_.clone(), lastSeen_}; }
 
   const FrameOpener& open_;
   LandmarkTracker& tracker_;
@@ -727,11 +727,10 @@ class Loop {
   std::optional<Box> lastSeen_;
   cv::Mat thumb_;
   int lastDetect_ = -1;
-  // at == 0: the first frame with a face (-1: none yet), its targets and thumbnail, and the
-  // last frames before it.
+  // at == 0: the first frame with a face (-1: none yet), the loop's state there, and the last
+  // frames before it.
   int firstFound_ = -1;
-  std::vector<Target> firstTargets_;
-  cv::Mat firstThumb_;
+  State firstState_;
   std::deque<RgbImage> unfound_;
   std::vector<Target> targets_;
   std::vector<Person> persons_;
