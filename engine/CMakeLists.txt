@@ -46,7 +46,7 @@ persona_add_engine_library(mask
 persona_add_engine_library(track
   SOURCES src/track/track.cpp src/track/importers.cpp src/track/filter.cpp
           src/track/plugin.cpp src/track/follow.cpp src/track/overlay.cpp
-          src/track/video_writer.cpp src/track/scan_landmarks.cpp
+          src/track/video_writer.cpp src/track/scan_landmarks.cpp src/track/border.cpp
           src/track/track_video.cpp src/track/corrections.cpp src/track/calibration.cpp
   DEPENDS geometry scan
   PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgproc)

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
 #include <thread>
 
 #include "core/json_fields.h"
@@ -42,14 +41,6 @@ std::string_view toString(LandmarkSource s) {
   return "not_run";
 }
 
-std::string_view toString(PadFill f) { return f == PadFill::Grey ? "grey" : "edge"; }
-
-PadFill padFillFromString(std::string_view s) {
-  if (s == "edge") return PadFill::Edge;
-  if (s == "grey") return PadFill::Grey;
-  throw InvalidArgument("pad fill '" + std::string(s) + "': must be edge or grey");
-}
-
 int ScanLandmarkRun::count(LandmarkSource s) const {
   return static_cast<int>(
       std::count_if(items.begin(), items.end(), [s](const auto& i) { return i.source == s; }));
@@ -79,25 +70,6 @@ const DetectedFace* bestFace(const std::vector<DetectedFace>& faces, double minS
   return best;
 }
 
-// The photo inside a border of pad x its width (left, right) and pad x its height (top,
-// bottom); `offset` is where the photo's origin lies in the result.
-RgbImage padded(const RgbImage& photo, const ScanLandmarkOptions& o, Point2& offset) {
-  const int dx = static_cast<int>(std::lround(o.pad * photo.width));
-  const int dy = static_cast<int>(std::lround(o.pad * photo.height));
-  offset = Point2(dx, dy);
-  if (dx == 0 && dy == 0) return photo;
-  RgbImage out;
-  out.width = photo.width + 2 * dx;
-  out.height = photo.height + 2 * dy;
-  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
-  const cv::Mat in(photo.height, photo.width, CV_8UC3, const_cast<std::uint8_t*>(photo.rgb.data()));
-  cv::Mat result(out.height, out.width, CV_8UC3, out.rgb.data());
-  cv::copyMakeBorder(in, result, dy, dy, dx, dx,
-                     o.padFill == PadFill::Grey ? cv::BORDER_CONSTANT : cv::BORDER_REPLICATE,
-                     cv::Scalar(128, 128, 128));
-  return out;
-}
-
 // One scan through the tracker. A PluginError (and Cancelled) escapes; every other fault of
 // the scan's files is this item's failure.
 void trackOne(const ScanFiles& f, int index, LandmarkTracker& tracker, const ScanLandmarkOptions& o,
@@ -106,7 +78,7 @@ void trackOne(const ScanFiles& f, int index, LandmarkTracker& tracker, const Sca
     if (f.png.empty())
       throw IoError("missing image (.png)", ptsPathOf(f).replace_extension(".png"));
     Point2 offset;
-    const RgbImage photo = padded(readImage(f.png), o, offset);
+    const RgbImage photo = withBorder(readImage(f.png), o.pad, o.padFill, offset);
     Points2 points;
     const std::vector<DetectedFace> faces = tracker.detect(index, photo, false);
     if (const DetectedFace* face = bestFace(faces, o.minScore)) {

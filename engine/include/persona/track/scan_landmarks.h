@@ -13,17 +13,10 @@
 
 #include "persona/core/progress.h"
 #include "persona/scan/bosphorus.h"
+#include "persona/track/border.h"
 #include "persona/track/plugin.h"
 
 namespace persona {
-
-// What fills the border added around a photo before it is tracked.
-enum class PadFill {
-  Edge,  // each border pixel repeats the nearest edge pixel of the photo
-  Grey,  // neutral grey (128, 128, 128)
-};
-std::string_view toString(PadFill f);           // "edge", "grey"
-PadFill padFillFromString(std::string_view s);  // InvalidArgument for anything else
 
 struct ScanLandmarkOptions {
   bool overwrite = false;  // false: a scan that has a .pts keeps it
