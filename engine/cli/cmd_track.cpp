@@ -17,6 +17,7 @@ struct Options {
   int every = 10;
   int maxFrames = 0;
   double minScore = 0.5;
+  double detectPad = TrackOptions{}.detectPad;
   double identityThreshold = 0.0;
   std::string calibration;
   PluginChoice plugin;
@@ -29,6 +30,7 @@ int run(Command& c, const Options& o) {
   to.every = o.every;
   to.maxFrames = o.maxFrames;
   to.minScore = o.minScore;
+  to.detectPad = o.detectPad;
   to.identityThreshold = o.identityThreshold;
   to.check();
   TrackerChoice tracker = trackerChoice(o.plugin);
@@ -71,6 +73,8 @@ int run(Command& c, const Options& o) {
                             {"lost", stats.lost},
                             {"kept_undetected", stats.keptUndetected},
                             {"followed_back", stats.followedBack},
+                            {"detect_pad", to.detectPad},
+                            {"border_detections", stats.borderDetections},
                             {"seconds", stats.seconds},
                             {"fps", fps},
                             {"complete", stats.error.empty()}};
@@ -119,6 +123,13 @@ void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
   c->app->add_option("--min-score", o->minScore, "Ignore detections scored below this")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  c->app
+      ->add_option("--detect-pad", o->detectPad,
+                   "Detect in the frame inside a border of this fraction of its width and "
+                   "height, edge pixels repeated (detectors miss faces that fill the frame; 0: "
+                   "the frame as it is)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 2.0));
   c->app
       ->add_option("--identity-threshold", o->identityThreshold,
                    "--face identity: faces whose descriptors are nearer than this are one "

@@ -90,6 +90,47 @@ class TestSynthPerformanceTracked : public QObject {
     QVERIFY(std::all_of(onFace.begin(), onFace.begin() + 56, [](bool b) { return b; }));
     QVERIFY2(mouthError / errorFrames < 8.0, qPrintable(QString::number(mouthError / errorFrames)));
   }
+
+  // Subject 54's face fills the 480 x 600 render; face-api's tiny detector misses it on most
+  // frames as they are (9 of 67 detection calls over the first 400 frames, measured), and
+  // finds it inside the tracking loop's border (TrackOptions::detectPad) at every scheduled
+  // re-detection.
+  void detectorFindsAFaceThatFillsTheFrame() {
+    if (!std::filesystem::exists(PERSONA_SOURCE_DIR "/plugins/faceapi/node_modules"))
+      QSKIP("plugins/faceapi has no node_modules: run npm ci there");
+    TempDir dir;
+    const auto script = dir.path / "s.json";
+    std::ofstream(script) << R"({"fps": 25, "duration": 2.4, "events": [
+      {"class": "LFAU_12", "onset": 1.0, "apex": 1.3, "offset": 1.9, "end": 2.2}]})";
+    const auto video = dir.path / "perf.avi";
+    auto r = runCli({"synth-performance", "--subject", "54", "--script", str(script), "--video",
+                     str(video), "--quiet"});
+    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+    auto detected = [&](const QStringList& extra, QJsonObject& summary) {
+      const auto out = dir.path / "t.json";
+      const auto run = runCli(QStringList{"track", str(video), "--out", str(out), "--every", "10",
+                                          "--json", "--quiet"} +
+                              extra);
+      if (run.exitCode != 0) qWarning("%s", qPrintable(run.err));
+      summary = run.json();
+      const Track t = readTrack(out);
+      int n = 0;
+      for (const auto& f : t.faces.at(0).frames)
+        n += f.success && f.source == FrameSource::Detected;
+      return n;
+    };
+    QJsonObject plain, bordered;
+    const int without = detected({"--detect-pad", "0"}, plain);
+    const int with = detected({}, bordered);
+    qInfo(
+        "subject 54, 60 frames: %d detected frames without the border, %d with it (%d found "
+        "only inside it)",
+        without, with, bordered["border_detections"].toInt());
+    QCOMPARE(bordered["detect_pad"].toDouble(), 0.25);
+    QCOMPARE(with, 6);  // frames 0, 10, ..., 50
+    QVERIFY(bordered["border_detections"].toInt() >= 1);
+    QCOMPARE(plain["border_detections"].toInt(), 0);
+  }
 };
 
 QTEST_GUILESS_MAIN(TestSynthPerformanceTracked)

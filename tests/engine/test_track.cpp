@@ -66,16 +66,20 @@ QString message(const std::function<void()>& fn) {
   return {};
 }
 
+// The size of the test videos' frames.
+constexpr int kFrameWidth = 400, kFrameHeight = 300;
+constexpr std::size_t kGreyFrameBytes = std::size_t(kFrameWidth) * kFrameHeight * 3;
+
 // Solid grey frames; a video stand-in for the tracking loop.
 class GreyFrames : public FrameReader {
  public:
   explicit GreyFrames(int count) : count_(count) {}
-  VideoInfo info() const override { return {"grey", 25.0, 400, 300, count_}; }
+  VideoInfo info() const override { return {"grey", 25.0, kFrameWidth, kFrameHeight, count_}; }
   bool read(RgbImage& f) override {
     if (next_ >= count_) return false;
-    f.width = 400;
-    f.height = 300;
-    f.rgb.assign(400 * 300 * 3, static_cast<std::uint8_t>(100));
+    f.width = kFrameWidth;
+    f.height = kFrameHeight;
+    f.rgb.assign(kGreyFrameBytes, static_cast<std::uint8_t>(100));
     ++next_;
     return true;
   }
@@ -89,12 +93,12 @@ class GreyFrames : public FrameReader {
 class CutFrames : public FrameReader {
  public:
   CutFrames(int count, int cut) : count_(count), cut_(cut) {}
-  VideoInfo info() const override { return {"cut", 25.0, 400, 300, count_}; }
+  VideoInfo info() const override { return {"cut", 25.0, kFrameWidth, kFrameHeight, count_}; }
   bool read(RgbImage& f) override {
     if (next_ >= count_) return false;
-    f.width = 400;
-    f.height = 300;
-    f.rgb.assign(400 * 300 * 3, static_cast<std::uint8_t>(next_ < cut_ ? 30 : 200));
+    f.width = kFrameWidth;
+    f.height = kFrameHeight;
+    f.rgb.assign(kGreyFrameBytes, static_cast<std::uint8_t>(next_ < cut_ ? 30 : 200));
     ++next_;
     return true;
   }
@@ -115,6 +119,9 @@ class ScriptedFaces : public LandmarkTracker {
     int from, to;
     std::function<Box(int)> box;
     std::function<bool(int)> detectable = {};
+    // Like a real detector, the face is missed when it fills more than this fraction of the
+    // image's width (a close-up); 0: found at any size.
+    double maxFill = 0.0;
   };
   explicit ScriptedFaces(std::vector<Face> faces) : faces_(std::move(faces)) {}
   // Descriptors per face (in the faces' order), and the tracker's identity threshold.
@@ -126,13 +133,19 @@ class ScriptedFaces : public LandmarkTracker {
   std::string name() const override { return "scripted"; }
   bool hasDescriptors() const override { return !descriptors_.empty(); }
   double identityThreshold() const override { return identityThreshold_; }
-  std::vector<DetectedFace> detect(int frame, const RgbImage&, bool descriptors) override {
+  // Boxes are scripted in the frames' pixels (kFrameWidth x kFrameHeight); an image larger
+  // than that is the frame inside a border (TrackOptions::detectPad), answered in its pixels.
+  std::vector<DetectedFace> detect(int frame, const RgbImage& image, bool descriptors) override {
     std::vector<DetectedFace> out;
+    const double dx = (image.width - kFrameWidth) / 2.0, dy = (image.height - kFrameHeight) / 2.0;
     for (std::size_t k = 0; k < faces_.size(); ++k) {
       const Face& f = faces_[k];
-      if (frame >= f.from && frame <= f.to && (!f.detectable || f.detectable(frame))) {
+      if (frame >= f.from && frame <= f.to && (!f.detectable || f.detectable(frame)) &&
+          (f.maxFill <= 0 || f.box(frame).width <= f.maxFill * image.width)) {
         DetectedFace d;
         d.box = f.box(frame);
+        d.box.x += dx;
+        d.box.y += dy;
         d.score = 0.9;
         d.points = shape(d.box);
         if (descriptors && k < descriptors_.size()) d.descriptor = descriptors_[k];
@@ -188,7 +201,6 @@ struct GreyOpener {
     return std::make_unique<GreyFrames>(frames);
   }
 };
-constexpr std::size_t kGreyFrameBytes = 400 * 300 * 3;
 
 // The followed face's box centre in each frame, or none.
 std::optional<Point2> centreAt(const FaceTrack& f, int frame) {
@@ -780,8 +792,10 @@ class TestTrack : public QObject {
                qPrintable(QString("frame %1").arg(i)));
     }
     QCOMPARE(stats.followedBack, 20);
-    QCOMPARE(stats.keptUndetected, 7);    // the re-detections at 25, 30, ..., 55
-    QCOMPARE(stats.detectCalls, 21 + 7);  // every frame up to 20, then every 5th
+    QCOMPARE(stats.keptUndetected, 7);  // the re-detections at 25, 30, ..., 55
+    // Every frame up to 20, then every 5th; each that misses the face is tried again inside
+    // the border (TrackOptions::detectPad).
+    QCOMPARE(stats.detectCalls, 2 * (21 + 7) - 1);
     QCOMPARE(stats.lost, 0);
 
     // A face walking out of the 400-pixel-wide frame, which the scripted landmark net would
@@ -802,7 +816,54 @@ class TestTrack : public QObject {
       QVERIFY2(centreAt(gone.faces[0], i).has_value() == (i <= 43),
                qPrintable(QString("frame %1").arg(i)));
     QCOMPARE(stats.lost, 1);  // at 44; then detection on every frame, finding nobody
-    QCOMPARE(stats.detectCalls, 21 + 4 + 1 + 15);  // up to 20; 25-40; 44; 45-59
+    QCOMPARE(stats.detectCalls, 2 * (21 + 4 + 1 + 15) - 1);  // up to 20; 25-40; 44; 45-59
+  }
+
+  // A close-up: the face fills 80 % of the frame's width, and the detector (like face-api's
+  // tiny one on the generator's renders) misses faces filling more than 60 % of the image.
+  // Inside the default border (0.25 of the frame on each side: 600 px wide) it fills 53 %
+  // and is found at every re-detection, at the right place in the frame; without the border
+  // it is never found. A face small in the frame is found as the frame is, with no second
+  // call.
+  void detectsAFaceThatFillsTheFrameInsideABorder() {
+    const auto close = [](int i) { return Box{40.0 + i, 20, 320, 260}; };
+    ScriptedFaces tracker({{0, 39, close, {}, 0.6}});
+    TrackOptions o;
+    o.every = 5;
+    QCOMPARE(o.detectPad, 0.25);
+    TrackRunStats stats;
+    const Track t = trackFrames(GreyOpener{40}, tracker, o, {}, &stats);
+    QVERIFY2(stats.error.empty(), stats.error.c_str());
+    QCOMPARE(t.faces.size(), std::size_t(1));
+    const FaceTrack& f = t.faces[0];
+    QCOMPARE(f.successCount(), 40);
+    for (int i = 0; i < 40; ++i) {
+      const auto c = centreAt(f, i);
+      QVERIFY2(c && (*c - close(i).center()).norm() < 1.0, qPrintable(QString("frame %1").arg(i)));
+      QVERIFY2(
+          (f.frames[static_cast<std::size_t>(i)].source == FrameSource::Detected) == (i % 5 == 0),
+          qPrintable(QString("frame %1").arg(i)));
+    }
+    QCOMPARE(stats.borderDetections, 8);  // frames 0, 5, ..., 35
+    QCOMPARE(stats.detectCalls, 16);      // each as the frame is, then inside the border
+    QCOMPARE(stats.keptUndetected, 0);
+
+    o.detectPad = 0;
+    ScriptedFaces plain({{0, 39, close, {}, 0.6}});
+    const Track none = trackFrames(GreyOpener{40}, plain, o, {}, &stats);
+    QVERIFY(none.faces.empty() || none.faces[0].successCount() == 0);
+    QCOMPARE(stats.borderDetections, 0);
+
+    o.detectPad = 0.25;
+    const auto small = [](int) { return Box{150, 100, 90, 90}; };
+    ScriptedFaces wide({{0, 39, small, {}, 0.6}});
+    const Track found = trackFrames(GreyOpener{40}, wide, o, {}, &stats);
+    QCOMPARE(found.faces[0].successCount(), 40);
+    QCOMPARE(stats.detectCalls, 8);
+    QCOMPARE(stats.borderDetections, 0);
+
+    o.detectPad = 2.5;
+    QVERIFY(message([&] { o.check(); }).contains("detectPad"));
   }
 
   // Two persons told apart by descriptors, one of them detected only at frames 0 and 12:

@@ -14,6 +14,7 @@
 #include "persona/core/files.h"
 #include "persona/core/module.h"
 #include "persona/geometry/procrustes.h"
+#include "persona/track/border.h"
 #include "track/video_module.h"
 
 namespace persona {
@@ -60,6 +61,7 @@ void TrackOptions::check() const {
   PERSONA_CHECK_OPTION(box, choice != FaceChoice::NearestBox || (box.width > 0 && box.height > 0),
                        "needs a positive width and height");
   PERSONA_CHECK_OPTION(minScore, minScore >= 0 && minScore <= 1, "must be in [0, 1]");
+  PERSONA_CHECK_OPTION(detectPad, detectPad >= 0 && detectPad <= 2, "must be 0..2");
   PERSONA_CHECK_OPTION(maxScaleChange, maxScaleChange > 1, "must be above 1");
   PERSONA_CHECK_OPTION(maxShift, maxShift > 0, "must be positive");
   PERSONA_CHECK_OPTION(cropScale, cropScale >= 1, "must be at least 1");
@@ -452,6 +454,34 @@ class Loop {
       lastSeen_ = Box::around(targets_[0].points);
   }
 
+  // The detector's faces in the frame, inside a border of 'pad' (persona/track/border.h) when
+  // it is not 0, in frame pixels; detections scored below minScore, and those whose landmarks
+  // fill only a small part of their box (not a face the landmark net understood, e.g. a box
+  // around a whole head seen from behind), left out.
+  std::vector<DetectedFace> detectFaces(int index, const RgbImage& frame, bool identity,
+                                        double pad) {
+    const auto t0 = Clock::now();
+    Point2 offset(0, 0);
+    auto faces =
+        pad > 0 ? tracker_.detect(index, withBorder(frame, pad, PadFill::Edge, offset), identity)
+                : tracker_.detect(index, frame, identity);
+    stats_.pluginSeconds += seconds(t0);
+    ++stats_.detectCalls;
+    std::erase_if(faces, [&](const DetectedFace& f) {
+      if (f.score < o_.minScore || f.points.size() != static_cast<std::size_t>(ibug::kCount))
+        return true;
+      const Box lm = Box::around(f.points);
+      return lm.width < o_.minFill * f.box.width || lm.height < o_.minFill * f.box.height;
+    });
+    for (DetectedFace& f : faces) {
+      f.box.x -= offset.x();
+      f.box.y -= offset.y();
+      for (auto* pts : {&f.points, &f.mesh})
+        for (Point2& p : *pts) p -= offset;
+    }
+    return faces;
+  }
+
   // carry: the faces followed so far that the detection does not find again are kept where
   // they are followed plausibly onto this frame ('followed': already done for each of them;
   // empty: not yet). The detector (face-api's tiny one above all) misses faces that the
@@ -461,19 +491,18 @@ class Loop {
   void detect(int index, const RgbImage& frame, bool carry,
               std::vector<std::optional<Followed>> followed = {}) {
     const bool identity = o_.choice == FaceChoice::Identity;
-    const auto t0 = Clock::now();
-    auto faces = tracker_.detect(index, frame, identity);
-    stats_.pluginSeconds += seconds(t0);
-    ++stats_.detectCalls;
     lastDetect_ = index;
-    // A detection whose landmarks fill only a small part of its box is not a face the
-    // landmark net understood (e.g. a box around a whole head seen from behind).
-    std::erase_if(faces, [&](const DetectedFace& f) {
-      if (f.score < o_.minScore || f.points.size() != static_cast<std::size_t>(ibug::kCount))
-        return true;
-      const Box lm = Box::around(f.points);
-      return lm.width < o_.minFill * f.box.width || lm.height < o_.minFill * f.box.height;
-    });
+    auto faces = detectFaces(index, frame, identity, 0.0);
+    // Fewer faces than are followed (or none at all): the detector may have missed faces that
+    // fill the frame; it finds them with context around them. The frame as it is comes first,
+    // so that faces small in a wide frame are not made smaller still.
+    if (o_.detectPad > 0 && faces.size() < std::max<std::size_t>(1, targets_.size())) {
+      auto bordered = detectFaces(index, frame, identity, o_.detectPad);
+      if (bordered.size() > faces.size()) {
+        faces = std::move(bordered);
+        ++stats_.borderDetections;
+      }
+    }
     std::vector<Target> previous = std::move(targets_);
     targets_.clear();
     choose(index, faces, previous);

@@ -51,6 +51,12 @@ struct TrackOptions {
   // from its crop while its points there stay plausible.
   int every = 10;
   double minScore = 0.5;  // detections below this are ignored
+  // When a detection finds fewer faces than are being followed (or none), detect once more
+  // in the frame inside a border of this fraction of its width (left, right) and height (top,
+  // bottom), edge pixels repeated (persona/track/border.h), and keep that answer when it
+  // finds more; boxes and points are mapped back to the frame. Detectors miss faces that
+  // fill the frame (close-ups: face-api's tiny detector on the generator's renders); 0: never.
+  double detectPad = 0.25;
   // Detections whose landmarks span less than this fraction of the box's width or height
   // are ignored.
   double minFill = 0.45;
@@ -88,6 +94,8 @@ struct TrackRunStats {
   int keptUndetected = 0;
   // Frames before the first detection that its faces were followed back into.
   int followedBack = 0;
+  // Detections whose faces were found only inside the border (TrackOptions::detectPad).
+  int borderDetections = 0;
   double seconds = 0.0;  // wall time of the loop
   double decodeSeconds = 0.0;
   double pluginSeconds = 0.0;
