@@ -18,6 +18,7 @@ struct Options {
   int maxFrames = 0;
   double minScore = 0.5;
   double detectPad = TrackOptions{}.detectPad;
+  double maxUndetected = TrackOptions{}.maxUndetected;
   double identityThreshold = 0.0;
   std::string calibration;
   PluginChoice plugin;
@@ -31,6 +32,7 @@ int run(Command& c, const Options& o) {
   to.maxFrames = o.maxFrames;
   to.minScore = o.minScore;
   to.detectPad = o.detectPad;
+  to.maxUndetected = o.maxUndetected;
   to.identityThreshold = o.identityThreshold;
   to.check();
   TrackerChoice tracker = trackerChoice(o.plugin);
@@ -75,6 +77,8 @@ int run(Command& c, const Options& o) {
                             {"followed_back", stats.followedBack},
                             {"detect_pad", to.detectPad},
                             {"border_detections", stats.borderDetections},
+                            {"max_undetected", to.maxUndetected},
+                            {"unconfirmed", stats.unconfirmed},
                             {"seconds", stats.seconds},
                             {"fps", fps},
                             {"complete", stats.error.empty()}};
@@ -118,6 +122,12 @@ void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
                    "Re-detect at least every N frames (1: detect on every frame)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  c->app
+      ->add_option("--max-undetected", o->maxUndetected,
+                   "Seconds a face is followed away from the last detection that found it; a "
+                   "re-detection that misses it after that drops it (0: no limit)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   c->app->add_option("--max-frames", o->maxFrames, "Stop after N frames (0: all)")
       ->check(CLI::NonNegativeNumber);
   c->app->add_option("--min-score", o->minScore, "Ignore detections scored below this")

@@ -819,6 +819,30 @@ class TestTrack : public QObject {
     QCOMPARE(stats.detectCalls, 2 * (21 + 4 + 1 + 15) - 1);  // up to 20; 25-40; 44; 45-59
   }
 
+  // The face of followsAFaceTheDetectorMisses (found by the detector only at frame 20),
+  // followed at most 0.5 s (13 frames at 25 fps) away from that detection: forward up to the
+  // re-detection at 35, which drops it (35 - 20 > 13), and back to frame 7.
+  void followsAFaceNoDetectionConfirmsAtMostMaxUndetected() {
+    const auto a = [](int i) { return Box{60.0 + 3 * i, 80, 90, 90}; };
+    ScriptedFaces tracker({{0, 59, a, [](int i) { return i == 20; }}});
+    TrackOptions o;
+    o.every = 5;
+    QCOMPARE(o.maxUndetected, 3.0);
+    o.maxUndetected = 0.5;
+    TrackRunStats stats;
+    const Track t = trackFrames(GreyOpener{60}, tracker, o, {}, &stats);
+    QVERIFY2(stats.error.empty(), stats.error.c_str());
+    for (int i = 0; i < 60; ++i)
+      QVERIFY2(centreAt(t.faces[0], i).has_value() == (i >= 7 && i < 35),
+               qPrintable(QString("frame %1").arg(i)));
+    QCOMPARE(stats.unconfirmed, 2);     // at 35, and following back onto frame 6
+    QCOMPARE(stats.keptUndetected, 2);  // the re-detections at 25 and 30
+    QCOMPARE(stats.followedBack, 13);   // frames 7-19
+
+    o.maxUndetected = -1;
+    QVERIFY(message([&] { o.check(); }).contains("maxUndetected"));
+  }
+
   // A close-up: the face fills 80 % of the frame's width, and the detector (like face-api's
   // tiny one on the generator's renders) misses faces filling more than 60 % of the image.
   // Inside the default border (0.25 of the frame on each side: 600 px wide) it fills 53 %

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
@@ -62,6 +63,8 @@ void TrackOptions::check() const {
                        "needs a positive width and height");
   PERSONA_CHECK_OPTION(minScore, minScore >= 0 && minScore <= 1, "must be in [0, 1]");
   PERSONA_CHECK_OPTION(detectPad, detectPad >= 0 && detectPad <= 2, "must be 0..2");
+  PERSONA_CHECK_OPTION(maxUndetected, maxUndetected >= 0 && maxUndetected < HUGE_VAL,
+                       "must be 0 (no limit) or a number of seconds");
   PERSONA_CHECK_OPTION(maxScaleChange, maxScaleChange > 1, "must be above 1");
   PERSONA_CHECK_OPTION(maxShift, maxShift > 0, "must be positive");
   PERSONA_CHECK_OPTION(cropScale, cropScale >= 1, "must be at least 1");
@@ -101,7 +104,8 @@ struct Person {
 struct Target {
   int person = 0;
   Points2 points;
-  Points2 reference;  // points at the last detection
+  Points2 reference;   // points at the last detection
+  int detectedAt = 0;  // the frame of that detection
   double score = 0.0;
 };
 
@@ -154,6 +158,9 @@ class Loop {
                  ? (info.frameCount > 0 ? std::min(o_.maxFrames, info.frameCount) : o_.maxFrames)
                  : info.frameCount;
     fps_ = info.fps > 0 ? info.fps : 25.0;
+    maxUndetectedFrames_ = o_.maxUndetected > 0
+                               ? static_cast<int>(std::lround(o_.maxUndetected * fps_))
+                               : std::numeric_limits<int>::max();
     std::deque<RgbImage> before;  // the last block of frames before 'at'
     try {
       forward(*reader, info, before);
@@ -306,6 +313,7 @@ class Loop {
         std::vector<Target> kept;
         for (auto& f : followed) {
           if (!f) continue;
+          if (unconfirmed(index, f->target)) continue;
           keep(std::move(*f), kept);
           ++stats_.followedBack;
         }
@@ -442,6 +450,14 @@ class Loop {
     seen();
   }
 
+  // A face followed onto frame 'index' farther than maxUndetected from the detection that
+  // last found it (either way in time): counted, and to be dropped.
+  bool unconfirmed(int index, const Target& t) {
+    if (std::abs(index - t.detectedAt) <= maxUndetectedFrames_) return false;
+    ++stats_.unconfirmed;
+    return true;
+  }
+
   // A followed face kept: its target into 'targets', its frame into its person's.
   void keep(Followed&& f, std::vector<Target>& targets) {
     targets.push_back(std::move(f.target));
@@ -517,6 +533,7 @@ class Loop {
       Target t;
       t.person = person;
       t.points = t.reference = f.points;
+      t.detectedAt = index;
       t.score = f.score;
       targets_.push_back(t);
       persons_[person].frames.push_back(makeFrame(index, f, f.score, FrameSource::Detected, f.box));
@@ -576,7 +593,7 @@ class Loop {
       for (std::size_t i = 0; i < missed.size(); ++i) followed[missed[i]] = std::move(f[i]);
     }
     for (std::size_t k : missed) {
-      if (!followed[k]) continue;
+      if (!followed[k] || unconfirmed(index, followed[k]->target)) continue;
       ++stats_.keptUndetected;
       keep(std::move(*followed[k]), targets_);
     }
@@ -748,10 +765,11 @@ class Loop {
   const Progress& progress_;
   TrackRunStats& stats_;
   double fps_ = 25.0;
-  int total_ = 0;             // frames to do (0: unknown)
-  double fraction_ = 0.0;     // the progress reported so far
-  int length_ = 0;            // frames in the track: up to the last one read forward
-  int first_ = 0, last_ = 0;  // the range of frames done
+  int maxUndetectedFrames_ = 0;  // TrackOptions::maxUndetected in frames
+  int total_ = 0;                // frames to do (0: unknown)
+  double fraction_ = 0.0;        // the progress reported so far
+  int length_ = 0;               // frames in the track: up to the last one read forward
+  int first_ = 0, last_ = 0;     // the range of frames done
   State anchor_;
   std::optional<Box> lastSeen_;
   cv::Mat thumb_;

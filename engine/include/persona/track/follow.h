@@ -48,8 +48,13 @@ struct TrackOptions {
   std::size_t backwardBytes = std::size_t(256) << 20;
   // Re-detect at least every N frames (1: detection on every frame). A re-detection finds
   // new faces and re-anchors the followed ones; a followed face it misses is followed on
-  // from its crop while its points there stay plausible.
+  // from its crop while its points there stay plausible, for at most maxUndetected.
   int every = 10;
+  // Seconds a face is followed away from the last detection that found it (forward, and back
+  // from the first detection); beyond that, a re-detection that misses it drops it. The
+  // landmark net draws a face on whatever crop it gets (a hand over the face, a head turned
+  // away), so a face no detection confirms is not followed for ever. 0: no limit.
+  double maxUndetected = 3.0;
   double minScore = 0.5;  // detections below this are ignored
   // When a detection finds fewer faces than are being followed (or none), detect once more
   // in the frame inside a border of this fraction of its width (left, right) and height (top,
@@ -96,6 +101,9 @@ struct TrackRunStats {
   int followedBack = 0;
   // Detections whose faces were found only inside the border (TrackOptions::detectPad).
   int borderDetections = 0;
+  // Followed faces dropped for being followed longer than TrackOptions::maxUndetected away
+  // from a detection that found them (per face; forward at a re-detection, or following back).
+  int unconfirmed = 0;
   double seconds = 0.0;  // wall time of the loop
   double decodeSeconds = 0.0;
   double pluginSeconds = 0.0;
