@@ -23,9 +23,12 @@ QString str(const std::filesystem::path& p) { return QString::fromStdString(p.st
 class TestSynthPerformanceTracked : public QObject {
   Q_OBJECT
  private slots:
-  void trackerFindsTheRenderedFace() {
+  void initTestCase() {
     if (!std::filesystem::exists(PERSONA_SOURCE_DIR "/plugins/faceapi/node_modules"))
       QSKIP("plugins/faceapi has no node_modules: run npm ci there");
+  }
+
+  void trackerFindsTheRenderedFace() {
     TempDir dir;
     const auto script = dir.path / "s.json";
     std::ofstream(script) << R"({"fps": 25, "duration": 4.0, "events": [
@@ -96,8 +99,6 @@ class TestSynthPerformanceTracked : public QObject {
   // finds it inside the tracking loop's border (TrackOptions::detectPad) at every scheduled
   // re-detection.
   void detectorFindsAFaceThatFillsTheFrame() {
-    if (!std::filesystem::exists(PERSONA_SOURCE_DIR "/plugins/faceapi/node_modules"))
-      QSKIP("plugins/faceapi has no node_modules: run npm ci there");
     TempDir dir;
     const auto script = dir.path / "s.json";
     std::ofstream(script) << R"({"fps": 25, "duration": 2.4, "events": [
