@@ -19,6 +19,7 @@ struct Options {
   double minScore = 0.5;
   double detectPad = TrackOptions{}.detectPad;
   double maxUndetected = TrackOptions{}.maxUndetected;
+  bool mirror = false;
   double identityThreshold = 0.0;
   std::string calibration;
   PluginChoice plugin;
@@ -33,6 +34,7 @@ int run(Command& c, const Options& o) {
   to.minScore = o.minScore;
   to.detectPad = o.detectPad;
   to.maxUndetected = o.maxUndetected;
+  to.mirror = o.mirror;
   to.identityThreshold = o.identityThreshold;
   to.check();
   TrackerChoice tracker = trackerChoice(o.plugin);
@@ -78,6 +80,7 @@ int run(Command& c, const Options& o) {
                             {"detect_pad", to.detectPad},
                             {"border_detections", stats.borderDetections},
                             {"max_undetected", to.maxUndetected},
+                            {"mirror", to.mirror},
                             {"unconfirmed", stats.unconfirmed},
                             {"seconds", stats.seconds},
                             {"fps", fps},
@@ -128,6 +131,9 @@ void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
                    "re-detection that misses it after that drops it (0: no limit)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  c->app->add_flag("--mirror", o->mirror,
+                   "Also run the landmarks on the mirrored frame and average each point with its "
+                   "mirror point (twice the landmark calls; the tracker's lopsided errors cancel)");
   c->app->add_option("--max-frames", o->maxFrames, "Stop after N frames (0: all)")
       ->check(CLI::NonNegativeNumber);
   c->app->add_option("--min-score", o->minScore, "Ignore detections scored below this")

@@ -108,6 +108,29 @@ class CutFrames : public FrameReader {
   int next_ = 0;
 };
 
+// Frames that darken from left to right, so that a tracker can tell a mirrored frame.
+class GradientFrames : public FrameReader {
+ public:
+  explicit GradientFrames(int count) : count_(count) {}
+  VideoInfo info() const override { return {"gradient", 25.0, kFrameWidth, kFrameHeight, count_}; }
+  bool read(RgbImage& f) override {
+    if (next_ >= count_) return false;
+    f.width = kFrameWidth;
+    f.height = kFrameHeight;
+    f.rgb.resize(kGreyFrameBytes);
+    for (int y = 0; y < kFrameHeight; ++y)
+      for (int x = 0; x < kFrameWidth; ++x)
+        for (int c = 0; c < 3; ++c)
+          f.pixel(x, y)[c] = static_cast<std::uint8_t>(255 - x * 255 / kFrameWidth);
+    ++next_;
+    return true;
+  }
+
+ private:
+  int count_;
+  int next_ = 0;
+};
+
 // An in-process tracker over scripted faces: each is present in frames [from, to] with its
 // box a function of the frame. detect() lists the faces present (and, where a face has
 // 'detectable', only in the frames it accepts: a detector that misses it); landmarks()
@@ -841,6 +864,77 @@ class TestTrack : public QObject {
 
     o.maxUndetected = -1;
     QVERIFY(message([&] { o.check(); }).contains("maxUndetected"));
+  }
+
+  // A tracker with a habit that is not mirror-symmetric: every point 2 px to the image's
+  // right and sheared (x + 0.05 (y - 150)). On the mirrored frame the habit is the same in
+  // that frame's pixels, so mirrored back it is the opposite, and the average cancels it.
+  void mirrorAveragingCancelsALopsidedHabit() {
+    struct Habit : LandmarkTracker {
+      Box face{120, 60, 160, 180};
+      int calls = 0, mirroredCalls = 0;
+      std::string name() const override { return "habit"; }
+      bool hasDescriptors() const override { return false; }
+      // The true points of the face in an image, mirrored or not; each point i is the
+      // subject's point i, as a tracker reports it.
+      Points2 truth(bool mirrored) const {
+        Points2 p = ScriptedFaces::shape(face);
+        if (!mirrored) return p;
+        Points2 m(p.size());
+        for (int i = 0; i < ibug::kCount; ++i) {
+          const Point2& q = p[static_cast<std::size_t>(ibug::mirror(i))];
+          m[static_cast<std::size_t>(i)] = Point2(kFrameWidth - q.x(), q.y());
+        }
+        return m;
+      }
+      Points2 biased(const RgbImage& image) {
+        const bool mirrored = image.pixel(0, 0)[0] < image.pixel(image.width - 1, 0)[0];
+        ++(mirrored ? mirroredCalls : calls);
+        Points2 p = truth(mirrored);
+        for (Point2& q : p) q.x() += 2.0 + 0.05 * (q.y() - 150.0);
+        return p;
+      }
+      std::vector<DetectedFace> detect(int, const RgbImage& image, bool) override {
+        DetectedFace d;
+        d.box = face;
+        d.score = 0.9;
+        d.points = biased(image);
+        return {d};
+      }
+      std::vector<FaceLandmarks> landmarks(int, const RgbImage& image,
+                                           const std::vector<Box>& boxes) override {
+        std::vector<FaceLandmarks> out(boxes.size());
+        for (auto& lm : out) lm.points = biased(image);
+        return out;
+      }
+    };
+    TrackOptions o;
+    o.every = 5;
+    QVERIFY(!o.mirror);
+    Habit plain;
+    GradientFrames a(10);
+    const Track off = trackFrames(a, plain, o, {}, nullptr);
+    QCOMPARE(plain.mirroredCalls, 0);
+    o.mirror = true;
+    Habit habit;
+    GradientFrames b(10);
+    TrackRunStats stats;
+    const Track on = trackFrames(b, habit, o, {}, &stats);
+    QCOMPARE(habit.mirroredCalls, habit.calls - 2);  // every landmark call; not the 2 detections
+    QCOMPARE(stats.landmarkCalls, 2 * (habit.calls - 2));
+    const Points2 truth = habit.truth(false);
+    double worstOff = 0, worstOn = 0;
+    for (int f = 0; f < 10; ++f)
+      for (int i = 0; i < ibug::kCount; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        worstOff = std::max(
+            worstOff,
+            (off.faces[0].frames[static_cast<std::size_t>(f)].points[k] - truth[k]).norm());
+        worstOn = std::max(
+            worstOn, (on.faces[0].frames[static_cast<std::size_t>(f)].points[k] - truth[k]).norm());
+      }
+    QVERIFY2(worstOff > 5.0, qPrintable(QString::number(worstOff)));
+    QVERIFY2(worstOn < 1e-9, qPrintable(QString::number(worstOn)));
   }
 
   // A close-up: the face fills 80 % of the frame's width, and the detector (like face-api's

@@ -391,9 +391,38 @@ class Loop {
     for (const auto& t : targets) boxes.push_back(cropAround(t.points, o_.cropScale));
     const auto t0 = Clock::now();
     auto pts = tracker_.landmarks(index, frame, boxes);
-    stats_.pluginSeconds += seconds(t0);
     ++stats_.landmarkCalls;
+    if (o_.mirror) mirrorAverage(index, frame, boxes, pts);
+    stats_.pluginSeconds += seconds(t0);
     return pts;
+  }
+
+  // TrackOptions::mirror: the same crops of the mirrored frame (x -> width - x), their points
+  // mirrored back and matched point to mirror point, averaged into 'pts'. A crop for which
+  // either call found no face keeps what the unmirrored one gave.
+  void mirrorAverage(int index, const RgbImage& frame, const std::vector<Box>& boxes,
+                     std::vector<FaceLandmarks>& pts) {
+    RgbImage mirrored;
+    mirrored.width = frame.width;
+    mirrored.height = frame.height;
+    mirrored.rgb.resize(frame.rgb.size());
+    const cv::Mat in(frame.height, frame.width, CV_8UC3,
+                     const_cast<std::uint8_t*>(frame.rgb.data()));
+    cv::Mat out(mirrored.height, mirrored.width, CV_8UC3, mirrored.rgb.data());
+    cv::flip(in, out, 1);
+    std::vector<Box> flipped = boxes;
+    for (Box& b : flipped) b.x = frame.width - b.x - b.width;
+    const auto other = tracker_.landmarks(index, mirrored, flipped);
+    ++stats_.landmarkCalls;
+    const auto n = static_cast<std::size_t>(ibug::kCount);
+    for (std::size_t k = 0; k < pts.size() && k < other.size(); ++k) {
+      if (pts[k].points.size() != n || other[k].points.size() != n) continue;
+      for (int i = 0; i < ibug::kCount; ++i) {
+        const Point2& q = other[k].points[static_cast<std::size_t>(ibug::mirror(i))];
+        Point2& p = pts[k].points[static_cast<std::size_t>(i)];
+        p = 0.5 * (p + Point2(frame.width - q.x(), q.y()));
+      }
+    }
   }
 
   // A target followed onto a frame: its new points and the frame they make.

@@ -71,6 +71,12 @@ struct TrackOptions {
   double maxScaleChange = 1.5;
   double maxShift = 0.5;
   double cropScale = 1.25;  // crop side = this x the larger side of the previous points' box
+  // Every landmark call on crops also runs on the mirrored frame, and each point is the mean
+  // of its own position and its mirror point's (ibug::mirror) mirrored back: the part of a
+  // tracker's error that is not mirror-symmetric (a lean to one side, a shear) cancels and
+  // its noise averages, for twice the landmark calls; a mirror-symmetric habit (both brow
+  // ends too far out) stays. A mesh (human's 478 points) keeps the unmirrored call's.
+  bool mirror = false;
   // After a detection, run the landmarks once more on the follow crop around the detected
   // points, so that detected and followed frames agree (less jump at re-detections).
   bool refine = true;
