@@ -117,11 +117,36 @@ class TestTrackCli : public QObject {
              4 + 2);  // followed frames + refinement after each detection
     QVERIFY(j["complete"].toBool());
     for (const char* key :
-         {"video", "out", "plugin", "faces", "scene_cuts", "lost", "seconds", "fps"})
+         {"video", "out", "plugin", "faces", "scene_cuts", "lost", "seconds", "fps",
+          "kept_undetected", "followed_back", "border_detections", "unconfirmed"})
       QVERIFY2(j.contains(key), key);
+    QCOMPARE(j["detect_pad"].toDouble(), 0.25);
+    QCOMPARE(j["max_undetected"].toDouble(), 3.0);
+    QVERIFY(!j["mirror"].toBool());
     const persona::Track t = persona::readTrack(out.toStdString());
     QCOMPARE(t.video.frameCount, 6);
     QCOMPARE(t.faces[0].successCount(), 6);
+    // The loop's options reach it from the command line. (--mirror's averaging is checked in
+    // test_track; the fake plugin's ring of points is no face, so its mirror points scramble
+    // it: here only that every landmark call is made twice.)
+    const CliResult m = runCli({"track", video, "--out", dir.path() + "/m.json", "--plugins",
+                                dir.path() + "/plugins", "--plugin", "fake", "--face",
+                                "box=90,70,220,160", "--every", "4", "--mirror", "--detect-pad",
+                                "0", "--max-undetected", "1.5", "--json"});
+    QVERIFY2(m.exitCode == 0, m.err.toUtf8().constData());
+    QVERIFY(m.json()["landmark_calls"].toInt() % 2 == 0);
+    QVERIFY(m.json()["landmark_calls"].toInt() >= 2 * (4 + 2));
+    QVERIFY(m.json()["mirror"].toBool());
+    QCOMPARE(m.json()["detect_pad"].toDouble(), 0.0);
+    QCOMPARE(m.json()["max_undetected"].toDouble(), 1.5);
+    for (const QStringList& bad : {QStringList{"--detect-pad", "3"}, {"--max-undetected", "-1"}}) {
+      const CliResult b =
+          runCli(QStringList{"track", video, "--out", dir.path() + "/b.json", "--plugins",
+                             dir.path() + "/plugins", "--plugin", "fake"} +
+                 bad);
+      QCOMPARE(b.exitCode, 2);
+      QVERIFY2(b.err.contains(bad[0]), qPrintable(b.err));
+    }
     // Chosen in frame 3: followed from there both ways, the same six frames.
     const QString out3 = dir.path() + "/t3.json";
     const CliResult r3 =
