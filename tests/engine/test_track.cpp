@@ -70,65 +70,49 @@ QString message(const std::function<void()>& fn) {
 constexpr int kFrameWidth = 400, kFrameHeight = 300;
 constexpr std::size_t kGreyFrameBytes = std::size_t(kFrameWidth) * kFrameHeight * 3;
 
-// Solid grey frames; a video stand-in for the tracking loop.
-class GreyFrames : public FrameReader {
+// Test frames, each pixel's grey value painted by a function of the frame index and x.
+class PaintedFrames : public FrameReader {
  public:
-  explicit GreyFrames(int count) : count_(count) {}
-  VideoInfo info() const override { return {"grey", 25.0, kFrameWidth, kFrameHeight, count_}; }
-  bool read(RgbImage& f) override {
-    if (next_ >= count_) return false;
-    f.width = kFrameWidth;
-    f.height = kFrameHeight;
-    f.rgb.assign(kGreyFrameBytes, static_cast<std::uint8_t>(100));
-    ++next_;
-    return true;
-  }
-
- private:
-  int count_;
-  int next_ = 0;
-};
-
-// Grey frames, dark before frame 'cut' and bright from it: a scene cut there.
-class CutFrames : public FrameReader {
- public:
-  CutFrames(int count, int cut) : count_(count), cut_(cut) {}
-  VideoInfo info() const override { return {"cut", 25.0, kFrameWidth, kFrameHeight, count_}; }
-  bool read(RgbImage& f) override {
-    if (next_ >= count_) return false;
-    f.width = kFrameWidth;
-    f.height = kFrameHeight;
-    f.rgb.assign(kGreyFrameBytes, static_cast<std::uint8_t>(next_ < cut_ ? 30 : 200));
-    ++next_;
-    return true;
-  }
-
- private:
-  int count_, cut_;
-  int next_ = 0;
-};
-
-// Frames that darken from left to right, so that a tracker can tell a mirrored frame.
-class GradientFrames : public FrameReader {
- public:
-  explicit GradientFrames(int count) : count_(count) {}
-  VideoInfo info() const override { return {"gradient", 25.0, kFrameWidth, kFrameHeight, count_}; }
+  PaintedFrames(std::string name, int count, std::function<std::uint8_t(int, int)> paint)
+      : name_(std::move(name)), count_(count), paint_(std::move(paint)) {}
+  VideoInfo info() const override { return {name_, 25.0, kFrameWidth, kFrameHeight, count_}; }
   bool read(RgbImage& f) override {
     if (next_ >= count_) return false;
     f.width = kFrameWidth;
     f.height = kFrameHeight;
     f.rgb.resize(kGreyFrameBytes);
-    for (int y = 0; y < kFrameHeight; ++y)
-      for (int x = 0; x < kFrameWidth; ++x)
-        for (int c = 0; c < 3; ++c)
-          f.pixel(x, y)[c] = static_cast<std::uint8_t>(255 - x * 255 / kFrameWidth);
+    for (int x = 0; x < kFrameWidth; ++x) {
+      const std::uint8_t v = paint_(next_, x);
+      for (int y = 0; y < kFrameHeight; ++y) std::fill_n(f.pixel(x, y), 3, v);
+    }
     ++next_;
     return true;
   }
 
  private:
+  std::string name_;
   int count_;
+  std::function<std::uint8_t(int, int)> paint_;
   int next_ = 0;
+};
+
+// Solid grey frames; a video stand-in for the tracking loop.
+struct GreyFrames : PaintedFrames {
+  explicit GreyFrames(int count) : PaintedFrames("grey", count, [](int, int) { return 100; }) {}
+};
+
+// Grey frames, dark before frame 'cut' and bright from it: a scene cut there.
+struct CutFrames : PaintedFrames {
+  CutFrames(int count, int cut)
+      : PaintedFrames("cut", count, [cut](int i, int) { return i < cut ? 30 : 200; }) {}
+};
+
+// Frames that darken from left to right, so that a tracker can tell a mirrored frame.
+struct GradientFrames : PaintedFrames {
+  explicit GradientFrames(int count)
+      : PaintedFrames("gradient", count, [](int, int x) {
+          return static_cast<std::uint8_t>(255 - x * 255 / kFrameWidth);
+        }) {}
 };
 
 // An in-process tracker over scripted faces: each is present in frames [from, to] with its
