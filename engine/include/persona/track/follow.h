@@ -75,7 +75,7 @@ struct TrackOptions {
   // of its own position and its mirror point's (ibug::mirror) mirrored back: the part of a
   // tracker's error that is not mirror-symmetric (a lean to one side, a shear) cancels and
   // its noise averages, for twice the landmark calls; a mirror-symmetric habit (both brow
-  // ends too far out) stays. A mesh (human's 478 points) keeps the unmirrored call's.
+  // ends too far out) stays. A mesh (human's 478 points) and a pose keep the unmirrored call's.
   bool mirror = false;
   // After a detection, run the landmarks once more on the follow crop around the detected
   // points, so that detected and followed frames agree (less jump at re-detections).
