@@ -13,29 +13,14 @@ struct Options {
   std::string video;
   std::string out;
   std::string face = "largest";
-  int faceAt = 0;
-  int every = 10;
-  int maxFrames = 0;
-  double minScore = 0.5;
-  double detectPad = TrackOptions{}.detectPad;
-  double maxUndetected = TrackOptions{}.maxUndetected;
-  bool mirror = false;
-  double identityThreshold = 0.0;
+  TrackOptions loop;  // the loop's flags bind to its fields: its defaults are theirs
   std::string calibration;
   PluginChoice plugin;
 };
 
 int run(Command& c, const Options& o) {
-  TrackOptions to;
+  TrackOptions to = o.loop;
   parseFaceChoice(o.face, to);
-  to.at = o.faceAt;
-  to.every = o.every;
-  to.maxFrames = o.maxFrames;
-  to.minScore = o.minScore;
-  to.detectPad = o.detectPad;
-  to.maxUndetected = o.maxUndetected;
-  to.mirror = o.mirror;
-  to.identityThreshold = o.identityThreshold;
   to.check();
   TrackerChoice tracker = trackerChoice(o.plugin);
   tracker.calibration = o.calibration;
@@ -116,38 +101,38 @@ void registerTrack(CLI::App& app, std::vector<std::unique_ptr<Command>>& command
                    "identity (one track per person)")
       ->capture_default_str();
   c->app
-      ->add_option("--face-at,--at", o->faceAt,
+      ->add_option("--face-at,--at", o->loop.at,
                    "The frame --face box= was chosen in: the face is followed from there "
                    "forward to the end and backward to frame 0")
       ->check(CLI::NonNegativeNumber);
   c->app
-      ->add_option("--every", o->every,
+      ->add_option("--every", o->loop.every,
                    "Re-detect at least every N frames (1: detect on every frame)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   c->app
-      ->add_option("--max-undetected", o->maxUndetected,
+      ->add_option("--max-undetected", o->loop.maxUndetected,
                    "Seconds a face is followed away from the last detection that found it; a "
                    "re-detection that misses it after that drops it (0: no limit)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  c->app->add_flag("--mirror", o->mirror,
+  c->app->add_flag("--mirror", o->loop.mirror,
                    "Also run the landmarks on the mirrored frame and average each point with its "
                    "mirror point (twice the landmark calls; the tracker's lopsided errors cancel)");
-  c->app->add_option("--max-frames", o->maxFrames, "Stop after N frames (0: all)")
+  c->app->add_option("--max-frames", o->loop.maxFrames, "Stop after N frames (0: all)")
       ->check(CLI::NonNegativeNumber);
-  c->app->add_option("--min-score", o->minScore, "Ignore detections scored below this")
+  c->app->add_option("--min-score", o->loop.minScore, "Ignore detections scored below this")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   c->app
-      ->add_option("--detect-pad", o->detectPad,
+      ->add_option("--detect-pad", o->loop.detectPad,
                    "Detect in the frame inside a border of this fraction of its width and "
                    "height, edge pixels repeated (detectors miss faces that fill the frame; 0: "
                    "the frame as it is)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 2.0));
   c->app
-      ->add_option("--identity-threshold", o->identityThreshold,
+      ->add_option("--identity-threshold", o->loop.identityThreshold,
                    "--face identity: faces whose descriptors are nearer than this are one "
                    "person (0: the plugin's own, its manifest's identity_threshold)")
       ->capture_default_str()

@@ -402,17 +402,16 @@ class Loop {
   // either call found no face keeps what the unmirrored one gave.
   void mirrorAverage(int index, const RgbImage& frame, const std::vector<Box>& boxes,
                      std::vector<FaceLandmarks>& pts) {
-    RgbImage mirrored;
-    mirrored.width = frame.width;
-    mirrored.height = frame.height;
-    mirrored.rgb.resize(frame.rgb.size());
+    mirrored_.width = frame.width;
+    mirrored_.height = frame.height;
+    mirrored_.rgb.resize(frame.rgb.size());  // the buffer of the previous frame, reused
     const cv::Mat in(frame.height, frame.width, CV_8UC3,
                      const_cast<std::uint8_t*>(frame.rgb.data()));
-    cv::Mat out(mirrored.height, mirrored.width, CV_8UC3, mirrored.rgb.data());
+    cv::Mat out(mirrored_.height, mirrored_.width, CV_8UC3, mirrored_.rgb.data());
     cv::flip(in, out, 1);
     std::vector<Box> flipped = boxes;
     for (Box& b : flipped) b.x = frame.width - b.x - b.width;
-    const auto other = tracker_.landmarks(index, mirrored, flipped);
+    const auto other = tracker_.landmarks(index, mirrored_, flipped);
     ++stats_.landmarkCalls;
     const auto n = static_cast<std::size_t>(ibug::kCount);
     for (std::size_t k = 0; k < pts.size() && k < other.size(); ++k) {
@@ -802,6 +801,7 @@ class Loop {
   State anchor_;
   std::optional<Box> lastSeen_;
   cv::Mat thumb_;
+  RgbImage mirrored_;  // TrackOptions::mirror: the mirrored frame
   int lastDetect_ = -1;
   // at == 0: the first frame with a face (-1: none yet), the loop's state there, and the last
   // frames before it.
